@@ -1,0 +1,11 @@
+# `tetdrill`: every step headless (drill, mesh, info, simulate, render).
+add_executable(tetdrill
+  main.cpp
+  cmd_drill.cpp
+  cmd_ct.cpp
+  cmd_simulate.cpp
+  cmd_render.cpp
+)
+target_link_libraries(tetdrill PRIVATE tetdrill_core tetdrill_io tetdrill_haptics tetdrill_render
+  tetdrill_versions CLI11::CLI11 nlohmann_json::nlohmann_json tetdrill_build_options)
+install(TARGETS tetdrill RUNTIME DESTINATION bin)

@@ -1,0 +1,1 @@
+# Google Benchmark programs; the numbers in the README come from these. They never fail on timing.

@@ -1,0 +1,8 @@
+# tetdrill_haptics: devices (virtual, scripted, recording, hidapi), the force loop, the simulator threads.
+add_library(tetdrill_haptics STATIC
+  src/device.cpp
+)
+add_library(TetDrill::haptics ALIAS tetdrill_haptics)
+target_include_directories(tetdrill_haptics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(tetdrill_haptics PUBLIC tetdrill_core
+  PRIVATE PkgConfig::HIDAPI nlohmann_json::nlohmann_json tetdrill_build_options)

@@ -1,0 +1,11 @@
+# tetdrill_io: the outside world. ITK (CT loading, segmentation), VTK (surfaces, files), TetGen.
+add_library(tetdrill_io STATIC
+  src/mesh_files.cpp
+)
+add_library(TetDrill::io ALIAS tetdrill_io)
+target_include_directories(tetdrill_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(tetdrill_io
+  PUBLIC tetdrill_core ${VTK_LIBRARIES}
+  PRIVATE ${ITK_LIBRARIES} TetGen::tet tetdrill_build_options)
+target_include_directories(tetdrill_io PRIVATE ${ITK_INCLUDE_DIRS})
+vtk_module_autoinit(TARGETS tetdrill_io MODULES ${VTK_LIBRARIES})

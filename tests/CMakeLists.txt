@@ -1,0 +1,11 @@
+# One GoogleTest executable per module (labels core, io, haptics, app, render).
+add_subdirectory(core)
+if(TETDRILL_WITH_IO)
+  add_subdirectory(io)
+endif()
+if(TETDRILL_WITH_HAPTICS)
+  add_subdirectory(haptics)
+endif()
+if(TETDRILL_WITH_IO AND TETDRILL_WITH_HAPTICS)
+  add_subdirectory(app)
+endif()
