@@ -1,6 +1,9 @@
 # tetdrill_io: the outside world. ITK (CT loading, segmentation), VTK (surfaces, files), TetGen.
+# VTK is PUBLIC because vtk_convert.h hands out VTK data sets; ITK and TetGen stay PRIVATE.
 add_library(tetdrill_io STATIC
+  src/atomic_file.cpp
   src/mesh_files.cpp
+  src/vtk_convert.cpp
 )
 add_library(TetDrill::io ALIAS tetdrill_io)
 target_include_directories(tetdrill_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

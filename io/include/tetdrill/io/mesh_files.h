@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-// Reading and writing meshes (VTK XML and legacy, STL). Every writer is atomic (temp file + rename).
+// Reading and writing meshes (VTK XML and legacy, STL). Every writer is atomic (temp file +
+// rename).
 #pragma once
 #include <filesystem>
 
@@ -21,5 +22,9 @@ void writeSubTetsVtu(const core::SubTetMesh& mesh, const std::filesystem::path& 
 
 /// Writes a surface: .vtp (cell data root_id) or .stl (binary), chosen by the extension.
 void writeSurface(const core::SurfaceMesh& surface, const std::filesystem::path& file);
+
+/// Reads a closed triangle surface: .off, .stl (ASCII or binary), .vtp, .obj (by the extension).
+/// Points are merged where a format duplicates them (STL). Anything else -> InputError.
+core::SurfaceMesh readSurface(const std::filesystem::path& file);
 
 }  // namespace tetdrill::io
