@@ -13,7 +13,7 @@ for f in ./usr/bin/tetdrill ./usr/bin/tetdrill-gui \
          ./usr/share/icons/hicolor/scalable/apps/org.tetdrill.TetDrill.svg \
          ./usr/share/metainfo/org.tetdrill.TetDrill.metainfo.xml \
          ./usr/share/doc/tetdrill/LICENSE ./usr/share/doc/tetdrill/THIRD_PARTY_LICENSES \
-         ./lib/udev/rules.d/60-tetdrill-haptics.rules; do
+         ./usr/lib/udev/rules.d/60-tetdrill-haptics.rules; do
   if ! grep -q " $f\$" <<<"$contents"; then
     echo "check-deb: $deb lacks $f" >&2
     exit 1
