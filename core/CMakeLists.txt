@@ -3,6 +3,9 @@ add_library(tetdrill_core STATIC
   src/tet_mesh.cpp
   src/hierarchical_mesh.cpp
   src/tool_path.cpp
+  src/tool.cpp
+  src/spatial_hash.cpp
+  src/contact.cpp
 )
 add_library(TetDrill::core ALIAS tetdrill_core)
 target_include_directories(tetdrill_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

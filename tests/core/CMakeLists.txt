@@ -1,1 +1,14 @@
-# Tests of the core module.
+# Tests of the core module: one GoogleTest executable, tetdrill_core_tests (label core).
+# Other engineers append their sources (test_oracle_*.cpp) to this list.
+tetdrill_add_gtest(tetdrill_core_tests
+  SOURCES
+    test_tet_mesh.cpp
+    test_subdivision.cpp
+    test_tree_table.cpp
+    test_hierarchy.cpp
+    test_tool_path.cpp
+    test_spatial_hash.cpp
+    test_contact.cpp
+  LIBS tetdrill_core
+  LABELS core
+  TIMEOUT 300)
