@@ -9,6 +9,11 @@ tetdrill_add_gtest(tetdrill_core_tests
     test_tool_path.cpp
     test_spatial_hash.cpp
     test_contact.cpp
+    test_oracle_volume.cpp
+    test_oracle_visibility.cpp
+    test_oracle_parity.cpp
+    test_oracle_convergence.cpp
+    test_oracle_determinism.cpp
   LIBS tetdrill_core
   LABELS core
   TIMEOUT 300)

@@ -1,0 +1,175 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// Oracle (d) of issue 3: the erosion rule of §3.2 checked on every remaining leaves-tet, and the
+// removed volume converging to the exact value as dMax grows (a ball inside cube12, a ball over
+// its corner against Monte Carlo, a straight stroke against the capsule volume).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "oracle_geometry.h"
+#include "oracle_scenarios.h"
+#include "tetdrill/core/tool_path.h"
+
+namespace tetdrill::oracle {
+namespace {
+
+double maxFaceArea(const std::array<Vec3, 4>& v) {
+  double a = 0.0;
+  for (int f = 0; f < 4; ++f) {
+    a = std::max(a, triangleArea(v[(f + 1) % 4], v[(f + 2) % 4], v[(f + 3) % 4]));
+  }
+  return a;
+}
+
+class OracleErosionRule : public ::testing::TestWithParam<int> {};
+
+// §3.2 as the issue states it: nodes crossing the tool are refined to dMax (or until their face
+// area is below aMin), nodes inside are erased, a crossing leaf at the limit is erased iff its
+// centroid is inside. So no remaining leaves-tet is inside a capsule, a remaining leaves-tet that
+// is not at the limit never crossed one, a remaining limit leaf has its centroid outside all of
+// them, and material far enough outside every capsule is still there.
+TEST_P(OracleErosionRule, EveryRemainingSubTetObeysTheRule) {
+  const Scenario s = oracleScenarios()[GetParam()];
+  SCOPED_TRACE(s.name);
+  core::HierarchicalMesh hm(s.mesh, s.params);
+  runScenario(s, hm);
+  const core::SubTetMesh leaves = hm.remainingSubTets();
+  const SubTetIndex idx(leaves);
+  const double eps = 1e-9;
+  std::size_t inside = 0, unrefinedCrossing = 0, limitCentroidInside = 0;
+  for (std::size_t t = 0; t < idx.size(); ++t) {
+    const auto& v = idx.tet(t);
+    const bool atLimit =
+        idx.depth(t) == s.params.dMax || (s.params.aMin > 0 && maxFaceArea(v) < s.params.aMin);
+    const Vec3 cen = scale(add(add(v[0], v[1]), add(v[2], v[3])), 0.25);
+    for (const auto& c : s.path) {
+      bool allIn = true;
+      for (const auto& p : v) allIn = allIn && capsuleSignedDistance(c, p) < -eps;
+      if (allIn) ++inside;
+      if (!atLimit && segmentTetDistance(c.a, c.b, v) < c.radius - eps) ++unrefinedCrossing;
+      if (atLimit && capsuleSignedDistance(c, cen) < -eps) ++limitCentroidInside;
+    }
+  }
+  EXPECT_EQ(inside, 0U);
+  EXPECT_EQ(unrefinedCrossing, 0U);
+  EXPECT_EQ(limitCentroidInside, 0U);
+
+  // Material points farther than a finest leaves-tet from the tool's surface keep their state.
+  double h = 3.0 * maxRootEdge(s.mesh) / std::pow(2.0, s.params.dMax);
+  if (s.params.aMin > 0) {
+    // aMin stops refinement early: bound by the largest remaining leaf that is not at dMax.
+    for (std::size_t t = 0; t < idx.size(); ++t) {
+      const auto& v = idx.tet(t);
+      if (maxFaceArea(v) >= s.params.aMin) continue;
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j) h = std::max(h, 1.5 * norm(sub(v[i], v[j])));
+    }
+  }
+  std::mt19937_64 rng(555 + GetParam());
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int wronglyErased = 0, wronglyKept = 0, farOut = 0, farIn = 0;
+  for (int n = 0; n < 3000; ++n) {
+    Vec3 p{};
+    for (int d = 0; d < 3; ++d) p[d] = s.lo[d] + u01(rng) * (s.hi[d] - s.lo[d]);
+    double dist = 1e300;
+    for (const auto& c : s.path) dist = std::min(dist, capsuleSignedDistance(c, p));
+    const bool present = !idx.containing(p, 1e-12).empty();
+    if (dist > h) {
+      ++farOut;
+      if (!present) ++wronglyErased;
+    } else if (dist < -h) {
+      ++farIn;
+      if (present) ++wronglyKept;
+    }
+  }
+  EXPECT_EQ(wronglyErased, 0);
+  EXPECT_EQ(wronglyKept, 0);
+  EXPECT_GT(farOut, 100);
+  EXPECT_GT(farIn, 20);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, OracleErosionRule, ::testing::Range(0, 5),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                           return oracleScenarios()[i.param].name;
+                         });
+
+/// Removed volume after eroding `tools` from a fresh cube12 at each dMax in [d0, d1].
+std::vector<double> removedByDepth(const std::vector<core::Capsule>& tools, int d0, int d1) {
+  std::vector<double> out;
+  for (int d = d0; d <= d1; ++d) {
+    core::ErosionParams p;
+    p.dMax = d;
+    core::HierarchicalMesh hm(core::makeCube12(10.0), p);
+    for (const auto& c : tools) hm.erode(c);
+    out.push_back(hm.initialVolumeMm3() - hm.remainingVolumeMm3());
+  }
+  return out;
+}
+
+void expectConvergence(const std::vector<double>& removed, double exact, double finalTol,
+                       const char* what) {
+  std::string trace;
+  std::vector<double> err;
+  for (double r : removed) {
+    err.push_back(std::abs(r - exact) / exact);
+    trace += " " + std::to_string(err.back());
+  }
+  SCOPED_TRACE(std::string(what) + ": relative errors by dMax:" + trace);
+  ::testing::Test::RecordProperty(what, trace);
+  EXPECT_LT(err.back(), finalTol);
+  EXPECT_LT(err.back(), 0.5 * err.front());
+  // Non-increasing up to a small wobble of the centroid rule.
+  for (std::size_t i = 1; i < err.size(); ++i) {
+    EXPECT_LE(err[i], err[i - 1] + 0.25 * finalTol) << "dMax step " << i;
+  }
+}
+
+TEST(OracleConvergence, BallInsideCube12) {
+  const double r = 3.0;
+  const core::Capsule ball{{0.31, -0.27, 0.18}, {0.31, -0.27, 0.18}, r};
+  const double exact = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  expectConvergence(removedByDepth({ball}, 2, 6), exact, 0.01, "ball_inside");
+}
+
+TEST(OracleConvergence, BallOverCornerAgainstMonteCarlo) {
+  const core::Capsule ball{{4.0, 4.2, 3.9}, {4.0, 4.2, 3.9}, 2.5};
+  // Monte Carlo over the ball's bounding box clipped to the cube, fixed seed.
+  std::mt19937_64 rng(31415);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  Vec3 lo{}, hi{};
+  for (int d = 0; d < 3; ++d) {
+    lo[d] = std::max(-5.0, ball.a[d] - ball.radius);
+    hi[d] = std::min(5.0, ball.a[d] + ball.radius);
+  }
+  const int n = 2'000'000;
+  int hits = 0;
+  for (int i = 0; i < n; ++i) {
+    const Vec3 p{lo[0] + u01(rng) * (hi[0] - lo[0]), lo[1] + u01(rng) * (hi[1] - lo[1]),
+                 lo[2] + u01(rng) * (hi[2] - lo[2])};
+    hits += norm(sub(p, ball.a)) < ball.radius ? 1 : 0;
+  }
+  const double box = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
+  const double frac = static_cast<double>(hits) / n;
+  const double mc = box * frac;
+  const double sigma = box * std::sqrt(frac * (1 - frac) / n);
+  ASSERT_LT(3 * sigma / mc, 0.004);  // the reference itself is good to better than 0.4 %
+  expectConvergence(removedByDepth({ball}, 2, 6), mc, 0.015, "ball_corner");
+}
+
+TEST(OracleConvergence, StraightStrokeAgainstCapsuleVolume) {
+  // 2 kHz placements along a straight line, swept into short capsules by the public tool path.
+  std::vector<core::ToolPlacement> path;
+  const Vec3 a{-2.5, -1.0, 0.6}, b{2.0, 1.5, -0.4};
+  for (int i = 0; i <= 200; ++i) path.push_back({i * 0.0005, lerp(a, b, i / 200.0), 0.0});
+  const double r = 1.5;
+  const auto capsules = core::sweepCapsules(path, r, 0.25);
+  ASSERT_GE(capsules.size(), 2U);
+  const double len = norm(sub(b, a));
+  const double exact = std::numbers::pi * r * r * len + 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  expectConvergence(removedByDepth(capsules, 2, 6), exact, 0.01, "straight_stroke");
+}
+
+}  // namespace
+}  // namespace tetdrill::oracle
