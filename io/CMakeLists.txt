@@ -2,6 +2,8 @@
 # VTK is PUBLIC because vtk_convert.h hands out VTK data sets; ITK and TetGen stay PRIVATE.
 add_library(tetdrill_io STATIC
   src/atomic_file.cpp
+  src/ct_volume.cpp
+  src/segmentation.cpp
   src/mesh_files.cpp
   src/vtk_convert.cpp
 )

@@ -20,11 +20,12 @@ void writeAtomically(const std::filesystem::path& file,
   if (!fs::is_directory(folder, ec)) {
     throw InputError(file.string() + ": folder " + folder.string() + " does not exist");
   }
-  // Unique per process and call: several threads may write into the same folder.
+  // Unique per process and call: several threads may write into the same folder. The full file
+  // name is kept as the suffix so that writers choosing the format by extension (.nii.gz) agree.
   static std::atomic<unsigned> counter{0};
   const fs::path temp =
-      folder / ("." + file.filename().string() + ".tmp" + std::to_string(::getpid()) + "_" +
-                std::to_string(counter.fetch_add(1)) + file.extension().string());
+      folder / (".tmp" + std::to_string(::getpid()) + "_" + std::to_string(counter.fetch_add(1)) +
+                "." + file.filename().string());
   try {
     write(temp);
     fs::rename(temp, file, ec);

@@ -5,6 +5,8 @@
 
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
+#include <vtkSmartPointer.h>
+#include <vtkXMLUnstructuredGridWriter.h>
 
 #include <filesystem>
 #include <fstream>
@@ -86,17 +88,28 @@ TEST(MeshFiles, AcceptsEveryTetraEncodingVtkWrites) {
   core::TetMesh c = io::readTetMesh(kRef / "Cells" / "Tetra.vtk");
   EXPECT_EQ(c.numTets(), 1u);
   EXPECT_NEAR(core::totalVolume(b), core::totalVolume(c), 1e-9);
-  // ASCII
-  core::TetMesh d = io::readTetMesh(kRef / "tetra.vtu");
-  EXPECT_GT(d.numTets(), 0u);
+  // ASCII (tetra.vtu in the reference set holds quadratic tets): VTK writes one for us.
+  const fs::path dir = outDir("ascii");
+  {
+    auto writer = vtkSmartPointer<vtkXMLUnstructuredGridWriter>::New();
+    core::TetMesh m = io::readTetMesh(kRef / "Tetrahedron.vtu");
+    writer->SetInputData(io::toUnstructuredGrid(m));
+    writer->SetDataModeToAscii();
+    writer->SetFileName((dir / "ascii.vtu").c_str());
+    ASSERT_EQ(writer->Write(), 1);
+  }
+  core::TetMesh d = io::readTetMesh(dir / "ascii.vtu");
+  EXPECT_EQ(d.numTets(), 96u);
+  EXPECT_NEAR(core::totalVolume(d), core::totalVolume(a), 1e-5);
   for (const core::TetMesh* m : {&a, &b, &c, &d}) EXPECT_GT(core::totalVolume(*m), 0.0);
 }
 
 TEST(MeshFiles, RejectsNonTetraCellsWithMessage) {
   for (const fs::path& f :
-       {kRef / "QuadraticTetra.vtu", kRef / "quadraticTetra01.vtu", kRef / "polyhedron2pieces.vtu",
-        kRef / "Hexahedron.vtu", kRef / "Wedge.vtu", kRef / "Cells" / "Pyramid.vtk",
-        kRef / "Cells" / "Voxel.vtu", kRef / "Cells" / "Triangle.vtu"}) {
+       {kRef / "tetra.vtu", kRef / "QuadraticTetra.vtu", kRef / "quadraticTetra01.vtu",
+        kRef / "polyhedron2pieces.vtu", kRef / "Hexahedron.vtu", kRef / "Wedge.vtu",
+        kRef / "Cells" / "Pyramid.vtk", kRef / "Cells" / "Voxel.vtu",
+        kRef / "Cells" / "Triangle.vtu"}) {
     try {
       (void)io::readTetMesh(f);
       ADD_FAILURE() << f << " was accepted";
