@@ -3,6 +3,7 @@ add_library(tetdrill_core STATIC
   src/tet_mesh.cpp
   src/hierarchical_mesh.cpp
   src/tool_path.cpp
+  src/subdivision_scheme.cpp
   src/tool.cpp
   src/spatial_hash.cpp
   src/contact.cpp

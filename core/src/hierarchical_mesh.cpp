@@ -1,2 +1,744 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
+// The erosion engine (paper §2.1, §3.2). Layout:
+//  - one pool of 32-bit node states for all hierarchies: pool[r] is root r, and the children of a
+//    node are a block of 8 contiguous states pool[nRoots + 8b .. + 7];
+//  - a node state is either "internal | block" or, for a leaf, 4 visible bits + an erased bit;
+//  - node indices (root 0, children 8i+1..8i+8) are not stored: they follow from the path, and
+//    every visit carries them (and the same-level neighbours, see NbRef) down from the root;
+//  - the v_list (the paper's list of non-erased leaves) is implicit: the live leaves are found by
+//    walking the instantiated part of each hierarchy, which costs no memory per node.
 #include "tetdrill/core/hierarchical_mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <istream>
+#include <limits>
+#include <ostream>
+#include <string>
+#include <unordered_map>
+
+#include "tetdrill/core/error.h"
+#include "tetdrill/core/subdivision_scheme.h"
+
+namespace tetdrill::core {
+
+namespace {
+
+using scheme::kMaxDepth;
+using scheme::Lattice;
+
+constexpr std::uint32_t kInternal = 1u << 31;
+constexpr std::uint32_t kErased = 1u << 4;
+constexpr std::uint32_t kVisMask = 0xFu;
+constexpr std::uint32_t kBlockMask = 0x3FFFFFFFu;
+
+bool isInternal(std::uint32_t s) { return (s & kInternal) != 0; }
+bool isErased(std::uint32_t s) { return !isInternal(s) && (s & kErased) != 0; }
+bool isLiveLeaf(std::uint32_t s) { return !isInternal(s) && (s & kErased) == 0; }
+
+// Volume of a depth-d node in units of rootVolume / 8^kMaxDepth (red refinement halves edges, so
+// all 8 children have exactly 1/8 of the parent's volume).
+std::uint64_t unitsAt(int depth) { return std::uint64_t{1} << (3 * (kMaxDepth - depth)); }
+constexpr double kUnitScale = 1.0 / static_cast<double>(std::uint64_t{1} << 60);
+
+// The same-level node across a face (maybe not instantiated: then its deepest instantiated
+// ancestor covers it). vmap: our vertex slot -> its vertex slot for the 3 shared vertices;
+// vmap[ourFace] = face (its face on the shared triangle).
+struct NbRef {
+  std::uint32_t root = kNoTet;  // kNoTet: mesh boundary
+  std::uint8_t face = 0;
+  std::array<std::uint8_t, 4> vmap{};
+  std::uint64_t index = 0;
+};
+
+Vec3 mid(const Vec3& a, const Vec3& b) {
+  return {0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])};
+}
+Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+// Squared distance from p to the segment [a, b].
+double segDist2(const Capsule& c, const Vec3& p) {
+  const Vec3 ab = sub(c.b, c.a);
+  const Vec3 ap = sub(p, c.a);
+  const double l2 = dot(ab, ab);
+  double t = l2 > 0 ? dot(ap, ab) / l2 : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  const Vec3 q = {c.a[0] + t * ab[0] - p[0], c.a[1] + t * ab[1] - p[1], c.a[2] + t * ab[2] - p[2]};
+  return dot(q, q);
+}
+
+enum class Cls { kOutside, kInside, kCrossing };
+
+// §3.2 classification against the capsule. Inside: all 4 vertices inside (the capsule is convex).
+// Outside: proven by a bounding sphere or a separating face plane (conservative: never wrong,
+// possibly "crossing" for a tet that just misses the tool).
+Cls classify(const Capsule& c, const std::array<Vec3, 4>& p) {
+  const double r2 = c.radius * c.radius;
+  bool all = true;
+  for (const Vec3& q : p) {
+    if (segDist2(c, q) > r2) {
+      all = false;
+      break;
+    }
+  }
+  if (all) return Cls::kInside;
+  const Vec3 g = {0.25 * (p[0][0] + p[1][0] + p[2][0] + p[3][0]),
+                  0.25 * (p[0][1] + p[1][1] + p[2][1] + p[3][1]),
+                  0.25 * (p[0][2] + p[1][2] + p[2][2] + p[3][2])};
+  double rr = 0.0;
+  for (const Vec3& q : p) rr = std::max(rr, dot(sub(q, g), sub(q, g)));
+  const double reach = c.radius + std::sqrt(rr);
+  if (segDist2(c, g) > reach * reach) return Cls::kOutside;
+  for (int f = 0; f < 4; ++f) {
+    const Vec3& o = p[f];
+    const Vec3& q0 = p[scheme::faceSlotToVertex(f, 0)];
+    Vec3 n = cross(sub(p[scheme::faceSlotToVertex(f, 1)], q0),
+                   sub(p[scheme::faceSlotToVertex(f, 2)], q0));
+    if (dot(n, sub(o, q0)) > 0) n = {-n[0], -n[1], -n[2]};
+    const double len = std::sqrt(dot(n, n));
+    if (!(len > 0)) continue;
+    const double da = dot(n, sub(c.a, q0)) / len;
+    const double db = dot(n, sub(c.b, q0)) / len;
+    if (std::min(da, db) > c.radius) return Cls::kOutside;
+  }
+  return Cls::kCrossing;
+}
+
+double maxFaceArea(const std::array<Vec3, 4>& p) {
+  double m = 0.0;
+  for (int f = 0; f < 4; ++f) {
+    const Vec3& q0 = p[scheme::faceSlotToVertex(f, 0)];
+    const Vec3 n = cross(sub(p[scheme::faceSlotToVertex(f, 1)], q0),
+                         sub(p[scheme::faceSlotToVertex(f, 2)], q0));
+    m = std::max(m, 0.5 * std::sqrt(dot(n, n)));
+  }
+  return m;
+}
+
+// Canonical key of a lattice point: the global vertex ids with nonzero weight, sorted, and their
+// weights (over 2^kMaxDepth). Every root sharing the point gives the same key.
+struct PointKey {
+  std::array<std::uint32_t, 4> id{kNoTet, kNoTet, kNoTet, kNoTet};
+  std::array<std::uint32_t, 4> w{};
+  bool operator==(const PointKey&) const = default;
+};
+struct PointKeyHash {
+  std::size_t operator()(const PointKey& k) const {
+    std::uint64_t h = 1469598103934665603ull;
+    for (int i = 0; i < 4; ++i) {
+      h = (h ^ k.id[i]) * 1099511628211ull;
+      h = (h ^ k.w[i]) * 1099511628211ull;
+    }
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+};
+
+PointKey makeKey(const std::array<std::uint32_t, 4>& tet, const Lattice& l) {
+  PointKey k;
+  int n = 0;
+  for (int i = 0; i < 4; ++i) {
+    if (l[i] != 0) {
+      k.id[n] = tet[i];
+      k.w[n] = l[i];
+      ++n;
+    }
+  }
+  for (int i = 1; i < n; ++i) {
+    for (int j = i; j > 0 && k.id[j - 1] > k.id[j]; --j) {
+      std::swap(k.id[j - 1], k.id[j]);
+      std::swap(k.w[j - 1], k.w[j]);
+    }
+  }
+  return k;
+}
+
+// Merges points by canonical key; coordinates are computed in the key's order, so a point gets
+// bit-identical coordinates from every root.
+class PointMerger {
+ public:
+  PointMerger(const TetMesh& mesh, std::vector<double>& out) : mesh_(mesh), out_(out) {}
+  std::uint32_t get(const std::array<std::uint32_t, 4>& tet, const Lattice& l) {
+    const PointKey k = makeKey(tet, l);
+    auto [it, inserted] = map_.emplace(k, static_cast<std::uint32_t>(out_.size() / 3));
+    if (inserted) {
+      double x[3] = {0, 0, 0};
+      for (int i = 0; i < 4 && k.id[i] != kNoTet; ++i) {
+        const double w = static_cast<double>(k.w[i]) / static_cast<double>(scheme::kLatticeOne);
+        for (int j = 0; j < 3; ++j) x[j] += w * mesh_.points[3 * std::size_t{k.id[i]} + j];
+      }
+      out_.insert(out_.end(), {x[0], x[1], x[2]});
+    }
+    return it->second;
+  }
+
+ private:
+  const TetMesh& mesh_;
+  std::vector<double>& out_;
+  std::unordered_map<PointKey, std::uint32_t, PointKeyHash> map_;
+};
+
+Lattice latticeMid(const Lattice& a, const Lattice& b) {
+  return {(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2, (a[3] + b[3]) / 2};
+}
+
+}  // namespace
+
+struct HierarchicalMesh::Impl {
+  TetMesh mesh;
+  Adjacency adj;
+  ErosionParams params;
+  // pool[r] (r < nRoots) is root r; block b is pool[nRoots + 8b .. + 7].
+  std::vector<std::uint32_t> pool;
+  std::vector<std::uint32_t> freeBlocks;
+  std::vector<std::uint64_t> liveUnits;  // per root, in units of rootVolume / 8^kMaxDepth
+  std::vector<double> rootVolume;
+  double initialVolume = 0.0;
+
+  // Per-step scratch.
+  StepResult* step = nullptr;
+  std::vector<std::uint32_t> changed;
+
+  std::uint32_t nRoots() const { return static_cast<std::uint32_t>(mesh.tets.size()); }
+  std::uint64_t blockBase(std::uint32_t state) const {
+    return nRoots() + 8 * std::uint64_t{state & kBlockMask};
+  }
+
+  void init() {
+    adj = buildAdjacency(mesh);
+    const std::uint32_t n = nRoots();
+    pool.assign(n, 0);
+    liveUnits.assign(n, unitsAt(0));
+    rootVolume.resize(n);
+    initialVolume = 0.0;
+    for (std::uint32_t r = 0; r < n; ++r) {
+      const auto& t = mesh.tets[r];
+      rootVolume[r] =
+          signedVolume(mesh.point(t[0]), mesh.point(t[1]), mesh.point(t[2]), mesh.point(t[3]));
+      initialVolume += rootVolume[r];
+      std::uint32_t vis = 0;
+      for (int f = 0; f < 4; ++f) {
+        if (adj.faces[r][f].tet == kNoTet) vis |= 1u << f;
+      }
+      pool[r] = vis;
+    }
+  }
+
+  NbRef rootRef(std::uint32_t r, int g) const {
+    const Adjacency::Entry& e = adj.faces[r][g];
+    NbRef ref;
+    if (e.tet == kNoTet) return ref;
+    ref.root = e.tet;
+    ref.face = e.face;
+    ref.index = 0;
+    for (int k = 0; k < 3; ++k) {
+      ref.vmap[scheme::faceSlotToVertex(g, k)] =
+          static_cast<std::uint8_t>(scheme::faceSlotToVertex(e.face, e.perm[k]));
+    }
+    ref.vmap[g] = e.face;
+    return ref;
+  }
+
+  // Same-level neighbour of child c across its face f, from the parent's neighbours.
+  static NbRef childRef(const std::array<NbRef, 4>& parentRefs, std::uint32_t ourRoot,
+                        std::uint64_t parentIdx, int c, int f) {
+    const scheme::ChildFace& cf = scheme::tables().childFace[c][f];
+    NbRef ref;
+    if (cf.parentFace < 0) {
+      ref.root = ourRoot;
+      ref.index = scheme::childIndex(parentIdx, cf.sibling);
+      ref.vmap = cf.siblingMap;
+      ref.face = cf.siblingMap[f];
+      return ref;
+    }
+    const NbRef& p = parentRefs[cf.parentFace];
+    if (p.root == kNoTet) return ref;
+    const scheme::CrossLink link =
+        scheme::crossChild(p.vmap, cf.parentFace, scheme::kChildVertices[c], f);
+    ref.root = p.root;
+    ref.index = scheme::childIndex(p.index, link.child);
+    ref.vmap = link.vmap;
+    ref.face = link.vmap[f];
+    return ref;
+  }
+
+  // Walks root -> ref.index as far as instantiated. Returns the slot reached and its depth;
+  // digits[k] is the child number taken below depth k.
+  std::uint64_t resolve(const NbRef& ref, int& reached, int& depth,
+                        std::array<std::uint8_t, kMaxDepth>& digits) const {
+    depth = 0;
+    std::uint64_t i = ref.index;
+    std::array<std::uint8_t, kMaxDepth> rev{};
+    while (i > 0) {
+      rev[depth++] = static_cast<std::uint8_t>(scheme::childNumber(i));
+      i = scheme::parentIndex(i);
+    }
+    for (int k = 0; k < depth; ++k) digits[k] = rev[depth - 1 - k];
+    std::uint64_t slot = ref.root;
+    for (int k = 0; k < depth; ++k) {
+      const std::uint32_t s = pool[slot];
+      if (!isInternal(s)) {
+        reached = k;
+        return slot;
+      }
+      slot = blockBase(s) + digits[k];
+    }
+    reached = depth;
+    return slot;
+  }
+
+  // True when the face region (slot, face) is entirely covered by live leaves.
+  bool coveredSub(std::uint64_t slot, int face) const {
+    const std::uint32_t s = pool[slot];
+    if (!isInternal(s)) return (s & kErased) == 0;
+    const std::uint64_t base = blockBase(s);
+    const auto& cof = scheme::tables().childOnFace[face];
+    for (int q = 0; q < 5; ++q) {
+      if (q == face) continue;
+      if (!coveredSub(base + cof[q].child, cof[q].face)) return false;
+    }
+    return true;
+  }
+
+  bool covered(const NbRef& ref) const {
+    int reached = 0, depth = 0;
+    std::array<std::uint8_t, kMaxDepth> digits{};
+    const std::uint64_t slot = resolve(ref, reached, depth, digits);
+    if (reached < depth) return (pool[slot] & kErased) == 0;
+    return coveredSub(slot, ref.face);
+  }
+
+  bool setVisibleSub(std::uint64_t slot, int face) {
+    const std::uint32_t s = pool[slot];
+    if (!isInternal(s)) {
+      if ((s & kErased) || (s & (1u << face))) return false;
+      pool[slot] = s | (1u << face);
+      return true;
+    }
+    const std::uint64_t base = blockBase(s);
+    const auto& cof = scheme::tables().childOnFace[face];
+    bool any = false;
+    for (int q = 0; q < 5; ++q) {
+      if (q == face) continue;
+      any = setVisibleSub(base + cof[q].child, cof[q].face) || any;
+    }
+    return any;
+  }
+
+  // Erase rule (§2.1): the leaves of NTree(adj(t,i), j) become visible.
+  void markVisible(const NbRef& ref) {
+    if (ref.root == kNoTet) return;
+    int reached = 0, depth = 0;
+    std::array<std::uint8_t, kMaxDepth> digits{};
+    const std::uint64_t slot = resolve(ref, reached, depth, digits);
+    bool any = false;
+    if (reached < depth) {
+      // A coarser leaf covers the neighbour: find its face that contains ours.
+      int face = ref.face;
+      for (int k = depth - 1; k >= reached; --k) {
+        face = scheme::tables().childFace[digits[k]][face].parentFace;
+      }
+      const std::uint32_t s = pool[slot];
+      if (face >= 0 && isLiveLeaf(s) && !(s & (1u << face))) {
+        pool[slot] = s | (1u << face);
+        any = true;
+      }
+    } else {
+      any = setVisibleSub(slot, ref.face);
+    }
+    if (any) changed.push_back(ref.root);
+  }
+
+  std::uint64_t allocBlock() {
+    if (!freeBlocks.empty()) {
+      const std::uint32_t b = freeBlocks.back();
+      freeBlocks.pop_back();
+      return b;
+    }
+    const std::uint64_t b = (pool.size() - nRoots()) / 8;
+    pool.resize(pool.size() + 8, 0);
+    return b;
+  }
+
+  // Refine rule (§2.1).
+  void refine(std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
+              const std::array<NbRef, 4>& refs) {
+    const std::uint32_t vis = pool[slot] & kVisMask;
+    const std::uint64_t b = allocBlock();
+    const std::uint64_t base = nRoots() + 8 * b;
+    const auto& tab = scheme::tables();
+    for (int c = 0; c < 8; ++c) {
+      std::uint32_t bits = 0;
+      for (int f = 0; f < 4; ++f) {
+        const int g = tab.childFace[c][f].parentFace;
+        if (g < 0 || !(vis & (1u << g))) continue;
+        if (refs[g].root == kNoTet) {
+          bits |= 1u << f;
+          continue;
+        }
+        if (!covered(childRef(refs, r, idx, c, f))) bits |= 1u << f;
+      }
+      pool[base + c] = bits;
+    }
+    pool[slot] = kInternal | static_cast<std::uint32_t>(b);
+    if (step) ++step->refinedNodes;
+  }
+
+  void eraseLeaf(std::uint32_t r, std::uint64_t slot, int depth, const std::array<NbRef, 4>& refs) {
+    pool[slot] = kErased;
+    liveUnits[r] -= unitsAt(depth);
+    if (step) {
+      step->removedVolumeMm3 += rootVolume[r] * static_cast<double>(unitsAt(depth)) * kUnitScale;
+      ++step->erasedNodes;
+    }
+    changed.push_back(r);
+    for (int f = 0; f < 4; ++f) markVisible(refs[f]);
+  }
+
+  // Erases every live leaf below slot, frees the blocks; slot becomes an erased leaf.
+  void eraseBelow(std::uint32_t r, std::uint64_t slot, int depth) {
+    const std::uint32_t s = pool[slot];
+    if (!isInternal(s)) {
+      if (!(s & kErased)) {
+        liveUnits[r] -= unitsAt(depth);
+        if (step) {
+          step->removedVolumeMm3 +=
+              rootVolume[r] * static_cast<double>(unitsAt(depth)) * kUnitScale;
+          ++step->erasedNodes;
+        }
+      }
+      pool[slot] = kErased;
+      return;
+    }
+    const std::uint64_t base = blockBase(s);
+    for (int c = 0; c < 8; ++c) eraseBelow(r, base + c, depth + 1);
+    freeBlocks.push_back(s & kBlockMask);
+    pool[slot] = kErased;
+  }
+
+  void eraseSubtree(std::uint32_t r, std::uint64_t slot, int depth,
+                    const std::array<NbRef, 4>& refs) {
+    eraseBelow(r, slot, depth);
+    changed.push_back(r);
+    for (int f = 0; f < 4; ++f) markVisible(refs[f]);
+  }
+
+  bool refinable(int depth, const std::array<Vec3, 4>& p) const {
+    if (depth >= params.dMax) return false;
+    return params.aMin <= 0.0 || maxFaceArea(p) >= params.aMin;
+  }
+
+  void visit(const Capsule& tool, std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
+             const std::array<Vec3, 4>& p, const std::array<NbRef, 4>& refs) {
+    const Cls cls = classify(tool, p);
+    if (cls == Cls::kOutside) return;
+    const std::uint32_t s = pool[slot];
+    if (!isInternal(s)) {
+      if (s & kErased) return;
+      if (cls == Cls::kInside) {
+        eraseLeaf(r, slot, depth, refs);
+        return;
+      }
+      if (!refinable(depth, p)) {
+        const Vec3 g = {0.25 * (p[0][0] + p[1][0] + p[2][0] + p[3][0]),
+                        0.25 * (p[0][1] + p[1][1] + p[2][1] + p[3][1]),
+                        0.25 * (p[0][2] + p[1][2] + p[2][2] + p[3][2])};
+        if (segDist2(tool, g) <= tool.radius * tool.radius) eraseLeaf(r, slot, depth, refs);
+        return;
+      }
+      refine(r, slot, idx, refs);
+      changed.push_back(r);
+    } else if (cls == Cls::kInside) {
+      eraseSubtree(r, slot, depth, refs);
+      return;
+    }
+    const std::uint64_t base = blockBase(pool[slot]);
+    bool allErased = true;
+    for (int c = 0; c < 8; ++c) {
+      std::array<Vec3, 4> cp;
+      std::array<NbRef, 4> cr;
+      for (int k = 0; k < 4; ++k) {
+        const scheme::VertexPair vp = scheme::kChildVertices[c][k];
+        cp[k] = vp.a == vp.b ? p[vp.a] : mid(p[vp.a], p[vp.b]);
+        cr[k] = childRef(refs, r, idx, c, k);
+      }
+      visit(tool, r, base + c, scheme::childIndex(idx, c), depth + 1, cp, cr);
+      allErased = allErased && isErased(pool[base + c]);
+    }
+    if (allErased) {
+      // Collapse a fully erased subtree: same region, less memory.
+      freeBlocks.push_back(pool[slot] & kBlockMask);
+      pool[slot] = kErased;
+    }
+  }
+
+  std::array<Vec3, 4> rootPoints(std::uint32_t r) const {
+    const auto& t = mesh.tets[r];
+    return {mesh.point(t[0]), mesh.point(t[1]), mesh.point(t[2]), mesh.point(t[3])};
+  }
+  std::array<NbRef, 4> rootRefs(std::uint32_t r) const {
+    return {rootRef(r, 0), rootRef(r, 1), rootRef(r, 2), rootRef(r, 3)};
+  }
+
+  StepResult erode(const Capsule& tool) {
+    StepResult res;
+    step = &res;
+    changed.clear();
+    if (std::isfinite(tool.radius) && tool.radius > 0) {
+      for (std::uint32_t r = 0; r < nRoots(); ++r) {
+        visit(tool, r, r, 0, 0, rootPoints(r), rootRefs(r));
+      }
+    }
+    step = nullptr;
+    std::sort(changed.begin(), changed.end());
+    changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+    res.changedRoots = changed;
+    changed.clear();
+    return res;
+  }
+
+  // ---- traversal for output ----------------------------------------------------------------
+  struct LeafVisit {
+    std::uint32_t root;
+    std::uint64_t slot;
+    std::uint64_t index;
+    int depth;
+    int sign;
+    std::array<Lattice, 4> lat;
+    std::array<NbRef, 4> refs;
+  };
+
+  template <class Fn>
+  void forEachLiveLeaf(std::uint32_t r, bool withRefs, Fn&& fn) const {
+    LeafVisit v{r, r, 0, 0, 1, scheme::rootLattice(), {}};
+    if (withRefs) v.refs = rootRefs(r);
+    walk(v, withRefs, fn);
+  }
+
+  template <class Fn>
+  void walk(const LeafVisit& v, bool withRefs, Fn& fn) const {
+    const std::uint32_t s = pool[v.slot];
+    if (!isInternal(s)) {
+      if (!(s & kErased)) fn(v);
+      return;
+    }
+    const std::uint64_t base = blockBase(s);
+    for (int c = 0; c < 8; ++c) {
+      LeafVisit cv;
+      cv.root = v.root;
+      cv.slot = base + c;
+      cv.index = scheme::childIndex(v.index, c);
+      cv.depth = v.depth + 1;
+      cv.sign = v.sign * scheme::tables().childSign[c];
+      cv.lat = scheme::childLattice(v.lat, c);
+      if (withRefs) {
+        for (int k = 0; k < 4; ++k) cv.refs[k] = childRef(v.refs, v.root, v.index, c, k);
+      }
+      walk(cv, withRefs, fn);
+    }
+  }
+
+  // Emits our face triangle `tri` (positions != f) oriented outward.
+  template <class Emit>
+  static void emitTri(int f, int sign, const std::array<Lattice, 4>& tri, Emit& emit) {
+    int k[3];
+    int n = 0;
+    for (int j = 0; j < 4; ++j) {
+      if (j != f) k[n++] = j;
+    }
+    // For a positively oriented tet, faces 0 and 2 are outward in slot order, 1 and 3 reversed.
+    const bool reverse = ((f & 1) != 0) != (sign < 0);
+    if (reverse) std::swap(k[1], k[2]);
+    emit(tri[k[0]], tri[k[1]], tri[k[2]]);
+  }
+
+  // Exact surface (design note): recurse the face's quadtree along the other side's hierarchy and
+  // emit the sub-triangles where the other side is erased.
+  template <class Emit>
+  void emitExposed(std::uint64_t theirSlot, const std::array<std::uint8_t, 4>& vmap, int f,
+                   int sign, const std::array<Lattice, 4>& tri, Emit& emit) const {
+    const std::uint32_t s = pool[theirSlot];
+    if (!isInternal(s)) {
+      if (s & kErased) emitTri(f, sign, tri, emit);
+      return;
+    }
+    const std::uint64_t base = blockBase(s);
+    for (int q = 0; q < 5; ++q) {
+      if (q == f) continue;
+      const auto pairs = scheme::subTrianglePairs(f, q);
+      const scheme::CrossLink link = scheme::crossChild(vmap, f, pairs, f);
+      std::array<Lattice, 4> sub{};
+      for (int k = 0; k < 4; ++k) {
+        if (k != f) sub[k] = latticeMid(tri[pairs[k].a], tri[pairs[k].b]);
+      }
+      emitExposed(base + link.child, link.vmap, f, sign, sub, emit);
+    }
+  }
+
+  template <class Emit>
+  void emitVisible(const LeafVisit& v, Emit& emit) const {
+    const std::uint32_t s = pool[v.slot];
+    for (int f = 0; f < 4; ++f) {
+      if (!(s & (1u << f))) continue;
+      const NbRef& ref = v.refs[f];
+      if (ref.root == kNoTet) {
+        emitTri(f, v.sign, v.lat, emit);
+        continue;
+      }
+      int reached = 0, depth = 0;
+      std::array<std::uint8_t, kMaxDepth> digits{};
+      const std::uint64_t slot = resolve(ref, reached, depth, digits);
+      if (reached < depth) {
+        if (pool[slot] & kErased) emitTri(f, v.sign, v.lat, emit);
+        continue;
+      }
+      emitExposed(slot, ref.vmap, f, v.sign, v.lat, emit);
+    }
+  }
+
+  void appendVisible(std::uint32_t r, SurfaceMesh& out, PointMerger& merger) const {
+    const auto& tet = mesh.tets[r];
+    auto emit = [&](const Lattice& a, const Lattice& b, const Lattice& c) {
+      out.triangles.push_back({merger.get(tet, a), merger.get(tet, b), merger.get(tet, c)});
+      out.rootId.push_back(r);
+    };
+    forEachLiveLeaf(r, true, [&](const LeafVisit& v) { emitVisible(v, emit); });
+  }
+
+  HierarchyStats stats() const {
+    HierarchyStats st;
+    st.nodes = pool.size() - 8 * freeBlocks.size();
+    for (std::uint32_t r = 0; r < nRoots(); ++r) countLeaves(r, st);
+    st.bytes = pool.capacity() * sizeof(std::uint32_t) +
+               freeBlocks.capacity() * sizeof(std::uint32_t) +
+               liveUnits.capacity() * sizeof(std::uint64_t);
+    st.bytesPerNode =
+        st.nodes ? static_cast<double>(st.bytes) / static_cast<double>(st.nodes) : 0.0;
+    return st;
+  }
+
+  void countLeaves(std::uint64_t slot, HierarchyStats& st) const {
+    const std::uint32_t s = pool[slot];
+    if (!isInternal(s)) {
+      ++st.leaves;
+      if (!(s & kErased)) {
+        ++st.liveLeaves;
+        st.visibleFaces += static_cast<std::uint64_t>(__builtin_popcount(s & kVisMask));
+      }
+      return;
+    }
+    const std::uint64_t base = blockBase(s);
+    for (int c = 0; c < 8; ++c) countLeaves(base + c, st);
+  }
+
+  double remaining() const {
+    double sum = 0.0;
+    for (std::uint32_t r = 0; r < nRoots(); ++r) {
+      sum += rootVolume[r] * static_cast<double>(liveUnits[r]) * kUnitScale;
+    }
+    return sum;
+  }
+};
+
+// ---- public API ------------------------------------------------------------------------------
+
+HierarchicalMesh::HierarchicalMesh(TetMesh mesh, ErosionParams params)
+    : impl_(std::make_unique<Impl>()) {
+  if (params.dMax < 0 || params.dMax > kMaxDepth) {
+    throw InputError("dmax: " + std::to_string(params.dMax) + " is out of range 0.." +
+                     std::to_string(kMaxDepth));
+  }
+  if (!std::isfinite(params.aMin) || params.aMin < 0) {
+    throw InputError("amin: must be a finite number >= 0");
+  }
+  if (params.treeTableDepth < 0 || params.treeTableDepth > 7) {
+    throw InputError("tree table depth: " + std::to_string(params.treeTableDepth) +
+                     " is out of range 0..7");
+  }
+  validateAndOrient(mesh);
+  impl_->mesh = std::move(mesh);
+  impl_->params = params;
+  impl_->init();
+}
+
+HierarchicalMesh::HierarchicalMesh(const HierarchicalMesh& o)
+    : impl_(std::make_unique<Impl>(*o.impl_)) {}
+HierarchicalMesh& HierarchicalMesh::operator=(const HierarchicalMesh& o) {
+  if (this != &o) impl_ = std::make_unique<Impl>(*o.impl_);
+  return *this;
+}
+HierarchicalMesh::HierarchicalMesh(HierarchicalMesh&&) noexcept = default;
+HierarchicalMesh& HierarchicalMesh::operator=(HierarchicalMesh&&) noexcept = default;
+HierarchicalMesh::~HierarchicalMesh() = default;
+
+const TetMesh& HierarchicalMesh::rootMesh() const { return impl_->mesh; }
+const Adjacency& HierarchicalMesh::adjacency() const { return impl_->adj; }
+const ErosionParams& HierarchicalMesh::params() const { return impl_->params; }
+
+StepResult HierarchicalMesh::erode(const Capsule& tool) { return impl_->erode(tool); }
+
+StepResult HierarchicalMesh::erode(const Capsule& tool, ErosionBudget& budget) {
+  return impl_->erode(tool);
+}
+
+double HierarchicalMesh::initialVolumeMm3() const { return impl_->initialVolume; }
+double HierarchicalMesh::remainingVolumeMm3() const { return impl_->remaining(); }
+HierarchyStats HierarchicalMesh::stats() const { return impl_->stats(); }
+
+bool HierarchicalMesh::isBorderRoot(std::uint32_t root) const {
+  bool any = false;
+  impl_->forEachLiveLeaf(root, false, [&](const Impl::LeafVisit& v) {
+    if (impl_->pool[v.slot] & kVisMask) any = true;
+  });
+  return any;
+}
+
+void HierarchicalMesh::appendVisibleTriangles(std::uint32_t root, SurfaceMesh& out) const {
+  PointMerger merger(impl_->mesh, out.points);
+  impl_->appendVisible(root, out, merger);
+}
+
+SurfaceMesh HierarchicalMesh::visibleSurface() const {
+  SurfaceMesh out;
+  PointMerger merger(impl_->mesh, out.points);
+  for (std::uint32_t r = 0; r < impl_->nRoots(); ++r) impl_->appendVisible(r, out, merger);
+  return out;
+}
+
+SubTetMesh HierarchicalMesh::remainingSubTets() const {
+  SubTetMesh out;
+  PointMerger merger(impl_->mesh, out.points);
+  const auto& m = impl_->mesh;
+  for (std::uint32_t r = 0; r < impl_->nRoots(); ++r) {
+    const auto& tet = m.tets[r];
+    const float rho = m.density.empty() ? 0.0f : m.density[r];
+    impl_->forEachLiveLeaf(r, false, [&](const Impl::LeafVisit& v) {
+      std::array<std::uint32_t, 4> t{};
+      for (int k = 0; k < 4; ++k) t[k] = merger.get(tet, v.lat[k]);
+      if (v.sign < 0) std::swap(t[2], t[3]);
+      out.tets.push_back(t);
+      out.rootId.push_back(r);
+      out.depth.push_back(static_cast<std::uint8_t>(v.depth));
+      out.nodeIndex.push_back(v.index);
+      out.density.push_back(rho);
+    });
+  }
+  return out;
+}
+
+FragmentReport HierarchicalMesh::fragments(double minVolumeMm3, StepResult* removed) {
+  FragmentReport rep;
+  return rep;
+}
+
+void HierarchicalMesh::save(std::ostream& out) const {}
+
+HierarchicalMesh HierarchicalMesh::load(std::istream& in, const char* what) {
+  throw InputError(std::string(what) + ": not implemented");
+}
+
+}  // namespace tetdrill::core

@@ -1,0 +1,163 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include "tetdrill/core/error.h"
+#include "tetdrill/core/hierarchical_mesh.h"
+
+namespace tetdrill::core {
+namespace {
+
+// Signed volume enclosed by a triangle surface (divergence theorem).
+double enclosedVolume(const SurfaceMesh& s) {
+  double v = 0;
+  for (const auto& t : s.triangles) {
+    const Vec3 a = {s.points[3 * t[0]], s.points[3 * t[0] + 1], s.points[3 * t[0] + 2]};
+    const Vec3 b = {s.points[3 * t[1]], s.points[3 * t[1] + 1], s.points[3 * t[1] + 2]};
+    const Vec3 c = {s.points[3 * t[2]], s.points[3 * t[2] + 1], s.points[3 * t[2] + 2]};
+    v += signedVolume({0, 0, 0}, a, b, c);
+  }
+  return v;
+}
+
+// Closed and consistently oriented: the oriented area vectors sum to zero, so the enclosed volume
+// does not depend on the origin. (Faces of neighbouring leaves of different depths meet in
+// T-junctions, so edges are not matched one to one; the oracle tests check ray parity.)
+void expectClosed(const SurfaceMesh& s) {
+  double n[3] = {0, 0, 0};
+  double area = 0;
+  for (const auto& t : s.triangles) {
+    double p[3][3];
+    for (int k = 0; k < 3; ++k) {
+      for (int d = 0; d < 3; ++d) p[k][d] = s.points[3 * t[k] + d];
+    }
+    const double u[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
+    const double v[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
+    const double c[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                         u[0] * v[1] - u[1] * v[0]};
+    const double a = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    EXPECT_GT(a, 0.0);
+    area += a;
+    for (int d = 0; d < 3; ++d) n[d] += c[d];
+  }
+  for (int d = 0; d < 3; ++d) EXPECT_NEAR(n[d], 0.0, 1e-12 * std::max(area, 1.0));
+}
+
+double subTetVolume(const SubTetMesh& m) {
+  double v = 0;
+  for (const auto& t : m.tets) {
+    auto p = [&](std::uint32_t i) {
+      return Vec3{m.points[3 * i], m.points[3 * i + 1], m.points[3 * i + 2]};
+    };
+    const double tv = signedVolume(p(t[0]), p(t[1]), p(t[2]), p(t[3]));
+    EXPECT_GT(tv, 0);
+    v += tv;
+  }
+  return v;
+}
+
+void expectConsistent(const HierarchicalMesh& h) {
+  const double rem = h.remainingVolumeMm3();
+  const SurfaceMesh s = h.visibleSurface();
+  const SubTetMesh m = h.remainingSubTets();
+  EXPECT_NEAR(subTetVolume(m), rem, 1e-9 * h.initialVolumeMm3());
+  EXPECT_NEAR(enclosedVolume(s), rem, 1e-9 * h.initialVolumeMm3());
+  expectClosed(s);
+  const HierarchyStats st = h.stats();
+  EXPECT_EQ(st.liveLeaves, m.tets.size());
+  EXPECT_LE(st.leaves, st.nodes);
+  EXPECT_GE(st.visibleFaces > 0, !s.triangles.empty());
+  EXPECT_EQ(s.rootId.size(), s.triangles.size());
+}
+
+TEST(Hierarchy, FreshCube12) {
+  HierarchicalMesh h(makeCube12(), {});
+  EXPECT_NEAR(h.initialVolumeMm3(), 1000.0, 1e-9);
+  EXPECT_NEAR(h.remainingVolumeMm3(), 1000.0, 1e-9);
+  const auto st = h.stats();
+  EXPECT_EQ(st.nodes, 12u);
+  EXPECT_EQ(st.leaves, 12u);
+  EXPECT_EQ(st.visibleFaces, 12u);
+  const auto s = h.visibleSurface();
+  EXPECT_EQ(s.triangles.size(), 12u);
+  EXPECT_EQ(s.points.size(), 8u * 3);
+  expectConsistent(h);
+}
+
+TEST(Hierarchy, SphereInsideCube12) {
+  ErosionParams p;
+  p.dMax = 4;
+  HierarchicalMesh h(makeCube12(), p);
+  const StepResult r = h.erode({{1.0, 0.5, -0.7}, {1.0, 0.5, -0.7}, 2.5});
+  EXPECT_GT(r.removedVolumeMm3, 0.0);
+  EXPECT_GT(r.erasedNodes, 0u);
+  EXPECT_GT(r.refinedNodes, 0u);
+  EXPECT_NEAR(h.remainingVolumeMm3() + r.removedVolumeMm3, 1000.0, 1e-9);
+  // The ball (65.4 mm^3) is approximated within a few percent at depth 4.
+  const double exact = 4.0 / 3.0 * M_PI * 2.5 * 2.5 * 2.5;
+  EXPECT_NEAR(r.removedVolumeMm3, exact, 0.15 * exact);
+  EXPECT_TRUE(std::is_sorted(r.changedRoots.begin(), r.changedRoots.end()));
+  EXPECT_FALSE(r.changedRoots.empty());
+  expectConsistent(h);
+  // A cavity inside the cube: the surface has the 12 outer faces (subdivided) + the cavity.
+  const auto st = h.stats();
+  EXPECT_GT(st.nodes, 12u);
+  EXPECT_GT(st.bytesPerNode, 0.0);
+}
+
+TEST(Hierarchy, RandomStrokesStayConsistent) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-6.0, 6.0);
+  std::uniform_real_distribution<double> ur(0.5, 2.0);
+  ErosionParams p;
+  p.dMax = 4;
+  HierarchicalMesh h(makeCube12(), p);
+  double removed = 0;
+  for (int i = 0; i < 12; ++i) {
+    const Capsule c{{u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}, ur(rng)};
+    removed += h.erode(c).removedVolumeMm3;
+    EXPECT_NEAR(h.remainingVolumeMm3() + removed, 1000.0, 1e-9);
+  }
+  expectConsistent(h);
+}
+
+TEST(Hierarchy, ErodingEverythingLeavesNothing) {
+  ErosionParams p;
+  p.dMax = 3;
+  HierarchicalMesh h(makeCube12(), p);
+  h.erode({{-1, 0, 0}, {1, 0, 0}, 2.0});  // a cavity first, so that hierarchies exist
+  h.erode({{0, 0, 0}, {0, 0, 0}, 20.0});
+  EXPECT_EQ(h.remainingVolumeMm3(), 0.0);
+  EXPECT_TRUE(h.visibleSurface().triangles.empty());
+  EXPECT_TRUE(h.remainingSubTets().tets.empty());
+  EXPECT_EQ(h.stats().liveLeaves, 0u);
+  for (std::uint32_t r = 0; r < 12; ++r) EXPECT_FALSE(h.isBorderRoot(r));
+}
+
+TEST(Hierarchy, RejectsBadParams) {
+  ErosionParams p;
+  p.dMax = 21;
+  EXPECT_THROW(HierarchicalMesh(makeCube12(), p), InputError);
+  p.dMax = -1;
+  EXPECT_THROW(HierarchicalMesh(makeCube12(), p), InputError);
+  p = {};
+  p.aMin = std::nan("");
+  EXPECT_THROW(HierarchicalMesh(makeCube12(), p), InputError);
+}
+
+TEST(Hierarchy, CopyIsAnIndependentSnapshot) {
+  ErosionParams p;
+  p.dMax = 3;
+  HierarchicalMesh h(makeCube12(), p);
+  HierarchicalMesh copy = h;
+  h.erode({{5, 5, 5}, {5, 5, 5}, 3.0});
+  EXPECT_LT(h.remainingVolumeMm3(), 1000.0);
+  EXPECT_NEAR(copy.remainingVolumeMm3(), 1000.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace tetdrill::core
