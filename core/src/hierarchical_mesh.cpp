@@ -109,6 +109,12 @@ Cls classify(const Capsule& c, const std::array<Vec3, 4>& p) {
   return Cls::kCrossing;
 }
 
+Vec3 centroid(const std::array<Vec3, 4>& p) {
+  return {0.25 * (p[0][0] + p[1][0] + p[2][0] + p[3][0]),
+          0.25 * (p[0][1] + p[1][1] + p[2][1] + p[3][1]),
+          0.25 * (p[0][2] + p[1][2] + p[2][2] + p[3][2])};
+}
+
 double maxFaceArea(const std::array<Vec3, 4>& p) {
   double m = 0.0;
   for (int f = 0; f < 4; ++f) {
@@ -432,6 +438,99 @@ struct HierarchicalMesh::Impl {
     return params.aMin <= 0.0 || maxFaceArea(p) >= params.aMin;
   }
 
+  // Budget mode (ErosionBudget): erasures are collected and done afterwards, nearest first.
+  struct Candidate {
+    double dist2;
+    std::uint32_t root;
+    std::uint64_t index;
+  };
+  std::vector<Candidate>* collect = nullptr;
+
+  void eraseOrCollect(const Capsule& tool, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
+                      int depth, const std::array<Vec3, 4>& p, const std::array<NbRef, 4>& refs) {
+    if (collect) {
+      collect->push_back({segDist2(tool, centroid(p)), r, idx});
+    } else if (isInternal(pool[slot])) {
+      eraseSubtree(r, slot, depth, refs);
+    } else {
+      eraseLeaf(r, slot, depth, refs);
+    }
+  }
+
+  // Live volume below a slot, in units.
+  std::uint64_t liveUnitsBelow(std::uint64_t slot, int depth) const {
+    const std::uint32_t s = pool[slot];
+    if (!isInternal(s)) return (s & kErased) ? 0 : unitsAt(depth);
+    std::uint64_t sum = 0;
+    const std::uint64_t base = blockBase(s);
+    for (int c = 0; c < 8; ++c) sum += liveUnitsBelow(base + c, depth + 1);
+    return sum;
+  }
+
+  // Slot and same-level neighbours of node `index` of root r (the path computation); false when
+  // the node is not instantiated.
+  bool locate(std::uint32_t r, std::uint64_t index, std::uint64_t& slot, int& depth,
+              std::array<NbRef, 4>& refs) const {
+    std::array<std::uint8_t, kMaxDepth> digits{};
+    depth = 0;
+    for (std::uint64_t i = index; i > 0; i = scheme::parentIndex(i)) {
+      digits[depth++] = static_cast<std::uint8_t>(scheme::childNumber(i));
+    }
+    std::reverse(digits.begin(), digits.begin() + depth);
+    slot = r;
+    refs = rootRefs(r);
+    std::uint64_t idx = 0;
+    for (int k = 0; k < depth; ++k) {
+      const std::uint32_t s = pool[slot];
+      if (!isInternal(s)) return false;
+      std::array<NbRef, 4> cr;
+      for (int f = 0; f < 4; ++f) cr[f] = childRef(refs, r, idx, digits[k], f);
+      refs = cr;
+      idx = scheme::childIndex(idx, digits[k]);
+      slot = blockBase(s) + digits[k];
+    }
+    return true;
+  }
+
+  StepResult erodeWithBudget(const Capsule& tool, ErosionBudget& budget) {
+    std::vector<Candidate> cands;
+    collect = &cands;
+    StepResult res = erode(tool);
+    collect = nullptr;
+    std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) {
+      if (a.dist2 != b.dist2) return a.dist2 < b.dist2;
+      if (a.root != b.root) return a.root < b.root;
+      return a.index < b.index;
+    });
+    step = &res;
+    changed.assign(res.changedRoots.begin(), res.changedRoots.end());
+    for (const Candidate& c : cands) {
+      std::uint64_t slot = 0;
+      int depth = 0;
+      std::array<NbRef, 4> refs;
+      if (!locate(c.root, c.index, slot, depth, refs)) continue;
+      const std::uint64_t units = liveUnitsBelow(slot, depth);
+      if (units == 0) continue;
+      const double vol = rootVolume[c.root] * static_cast<double>(units) * kUnitScale;
+      const double rho = mesh.density.empty() ? 1000.0 : static_cast<double>(mesh.density[c.root]);
+      const double cost =
+          vol * budget.specificEnergyJPerMm3 * std::max(rho, budget.minDensityHu) / 1000.0;
+      if (cost > budget.energyJ) break;  // nearest first: the rest waits for more work
+      budget.energyJ -= cost;
+      if (isInternal(pool[slot])) {
+        eraseSubtree(c.root, slot, depth, refs);
+      } else {
+        eraseLeaf(c.root, slot, depth, refs);
+      }
+    }
+    step = nullptr;
+    std::sort(changed.begin(), changed.end());
+    changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+    res.changedRoots = changed;
+    changed.clear();
+    return res;
+  }
+
   void visit(const Capsule& tool, std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
              const std::array<Vec3, 4>& p, const std::array<NbRef, 4>& refs) {
     const Cls cls = classify(tool, p);
@@ -440,20 +539,19 @@ struct HierarchicalMesh::Impl {
     if (!isInternal(s)) {
       if (s & kErased) return;
       if (cls == Cls::kInside) {
-        eraseLeaf(r, slot, depth, refs);
+        eraseOrCollect(tool, r, slot, idx, depth, p, refs);
         return;
       }
       if (!refinable(depth, p)) {
-        const Vec3 g = {0.25 * (p[0][0] + p[1][0] + p[2][0] + p[3][0]),
-                        0.25 * (p[0][1] + p[1][1] + p[2][1] + p[3][1]),
-                        0.25 * (p[0][2] + p[1][2] + p[2][2] + p[3][2])};
-        if (segDist2(tool, g) <= tool.radius * tool.radius) eraseLeaf(r, slot, depth, refs);
+        if (segDist2(tool, centroid(p)) <= tool.radius * tool.radius) {
+          eraseOrCollect(tool, r, slot, idx, depth, p, refs);
+        }
         return;
       }
       refine(r, slot, idx, refs);
       changed.push_back(r);
     } else if (cls == Cls::kInside) {
-      eraseSubtree(r, slot, depth, refs);
+      eraseOrCollect(tool, r, slot, idx, depth, p, refs);
       return;
     }
     const std::uint64_t base = blockBase(pool[slot]);
@@ -469,7 +567,7 @@ struct HierarchicalMesh::Impl {
       visit(tool, r, base + c, scheme::childIndex(idx, c), depth + 1, cp, cr);
       allErased = allErased && isErased(pool[base + c]);
     }
-    if (allErased) {
+    if (allErased && !collect) {
       // Collapse a fully erased subtree: same region, less memory.
       freeBlocks.push_back(pool[slot] & kBlockMask);
       pool[slot] = kErased;
@@ -635,6 +733,111 @@ struct HierarchicalMesh::Impl {
     for (int c = 0; c < 8; ++c) countLeaves(base + c, st);
   }
 
+  // ---- fragments (connected components of live leaves through shared faces) ----------------
+  struct LeafRef {
+    std::uint32_t root;
+    std::uint64_t index;
+    int depth;
+  };
+
+  // Calls fn(slot) for each live leaf of the face region (slot, face).
+  template <class Fn>
+  void forLiveOnFace(std::uint64_t slot, int face, Fn& fn) const {
+    const std::uint32_t s = pool[slot];
+    if (!isInternal(s)) {
+      if (!(s & kErased)) fn(slot);
+      return;
+    }
+    const std::uint64_t base = blockBase(s);
+    const auto& cof = scheme::tables().childOnFace[face];
+    for (int q = 0; q < 5; ++q) {
+      if (q != face) forLiveOnFace(base + cof[q].child, cof[q].face, fn);
+    }
+  }
+
+  FragmentReport fragments(double minVolume, StepResult* removed) {
+    constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+    std::vector<std::uint32_t> leafOfSlot(pool.size(), kNone);
+    std::vector<LeafRef> leaves;
+    for (std::uint32_t r = 0; r < nRoots(); ++r) {
+      forEachLiveLeaf(r, false, [&](const LeafVisit& v) {
+        leafOfSlot[v.slot] = static_cast<std::uint32_t>(leaves.size());
+        leaves.push_back({r, v.index, v.depth});
+      });
+    }
+    std::vector<std::uint32_t> parent(leaves.size());
+    for (std::uint32_t i = 0; i < parent.size(); ++i) parent[i] = i;
+    auto find = [&](std::uint32_t x) {
+      while (parent[x] != x) {
+        parent[x] = parent[parent[x]];
+        x = parent[x];
+      }
+      return x;
+    };
+    auto unite = [&](std::uint32_t a, std::uint32_t b) {
+      a = find(a);
+      b = find(b);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    };
+    for (std::uint32_t r = 0; r < nRoots(); ++r) {
+      forEachLiveLeaf(r, true, [&](const LeafVisit& v) {
+        const std::uint32_t me = leafOfSlot[v.slot];
+        for (int f = 0; f < 4; ++f) {
+          const NbRef& ref = v.refs[f];
+          if (ref.root == kNoTet) continue;
+          int reached = 0, depth = 0;
+          std::array<std::uint8_t, kMaxDepth> digits{};
+          const std::uint64_t slot = resolve(ref, reached, depth, digits);
+          auto join = [&](std::uint64_t other) { unite(me, leafOfSlot[other]); };
+          if (reached < depth) {
+            if (isLiveLeaf(pool[slot])) join(slot);
+          } else {
+            forLiveOnFace(slot, ref.face, join);
+          }
+        }
+      });
+    }
+    std::vector<double> vol(leaves.size(), 0.0);
+    for (std::uint32_t i = 0; i < leaves.size(); ++i) {
+      const LeafRef& l = leaves[i];
+      vol[find(i)] += rootVolume[l.root] * static_cast<double>(unitsAt(l.depth)) * kUnitScale;
+    }
+    FragmentReport rep;
+    std::vector<std::uint32_t> small;
+    for (std::uint32_t i = 0; i < leaves.size(); ++i) {
+      if (find(i) != i) continue;
+      if (minVolume > 0 && vol[i] < minVolume) {
+        small.push_back(i);
+      } else {
+        rep.volumesMm3.push_back(vol[i]);
+      }
+    }
+    std::stable_sort(rep.volumesMm3.begin(), rep.volumesMm3.end(), std::greater<double>());
+    StepResult res;
+    if (!small.empty()) {
+      std::vector<std::uint8_t> drop(leaves.size(), 0);
+      for (std::uint32_t c : small) drop[c] = 1;
+      step = &res;
+      changed.clear();
+      for (std::uint32_t i = 0; i < leaves.size(); ++i) {
+        if (!drop[find(i)]) continue;
+        std::uint64_t slot = 0;
+        int depth = 0;
+        std::array<NbRef, 4> refs;
+        if (locate(leaves[i].root, leaves[i].index, slot, depth, refs) && isLiveLeaf(pool[slot])) {
+          eraseLeaf(leaves[i].root, slot, depth, refs);
+        }
+      }
+      step = nullptr;
+      std::sort(changed.begin(), changed.end());
+      changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+      res.changedRoots = changed;
+      changed.clear();
+    }
+    if (removed) *removed = std::move(res);
+    return rep;
+  }
+
   double remaining() const {
     double sum = 0.0;
     for (std::uint32_t r = 0; r < nRoots(); ++r) {
@@ -682,7 +885,7 @@ const ErosionParams& HierarchicalMesh::params() const { return impl_->params; }
 StepResult HierarchicalMesh::erode(const Capsule& tool) { return impl_->erode(tool); }
 
 StepResult HierarchicalMesh::erode(const Capsule& tool, ErosionBudget& budget) {
-  return impl_->erode(tool);
+  return impl_->erodeWithBudget(tool, budget);
 }
 
 double HierarchicalMesh::initialVolumeMm3() const { return impl_->initialVolume; }
@@ -731,14 +934,143 @@ SubTetMesh HierarchicalMesh::remainingSubTets() const {
 }
 
 FragmentReport HierarchicalMesh::fragments(double minVolumeMm3, StepResult* removed) {
-  FragmentReport rep;
-  return rep;
+  return impl_->fragments(minVolumeMm3, removed);
 }
 
-void HierarchicalMesh::save(std::ostream& out) const {}
+namespace {
+
+constexpr char kMagic[8] = {'T', 'D', 'R', 'L', 'S', 'E', 'S', 'S'};
+constexpr std::uint32_t kVersion = 1;
+
+template <class T>
+void put(std::ostream& out, const T& v) {
+  out.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <class T>
+void putVec(std::ostream& out, const std::vector<T>& v) {
+  put<std::uint64_t>(out, v.size());
+  if (!v.empty()) {
+    out.write(reinterpret_cast<const char*>(v.data()),
+              static_cast<std::streamsize>(v.size() * sizeof(T)));
+  }
+}
+
+struct Reader {
+  std::istream& in;
+  std::string what;
+  template <class T>
+  T get() {
+    T v{};
+    if (!in.read(reinterpret_cast<char*>(&v), sizeof(T))) fail("truncated");
+    return v;
+  }
+  template <class T>
+  std::vector<T> getVec(std::uint64_t maxCount) {
+    const auto n = get<std::uint64_t>();
+    if (n > maxCount) fail("corrupt (array too long)");
+    std::vector<T> v;
+    // Read in chunks so that a corrupt length cannot allocate more than the stream holds.
+    constexpr std::uint64_t kChunk = 1 << 20;
+    for (std::uint64_t done = 0; done < n;) {
+      const std::uint64_t k = std::min(kChunk, n - done);
+      v.resize(static_cast<std::size_t>(done + k));
+      if (!in.read(reinterpret_cast<char*>(v.data() + done),
+                   static_cast<std::streamsize>(k * sizeof(T)))) {
+        fail("truncated");
+      }
+      done += k;
+    }
+    return v;
+  }
+  [[noreturn]] void fail(const std::string& msg) const { throw InputError(what + ": " + msg); }
+};
+
+}  // namespace
+
+void HierarchicalMesh::save(std::ostream& out) const {
+  const Impl& m = *impl_;
+  out.write(kMagic, sizeof(kMagic));
+  put(out, kVersion);
+  put<std::int32_t>(out, m.params.dMax);
+  put<double>(out, m.params.aMin);
+  put<std::int32_t>(out, m.params.treeTableDepth);
+  putVec(out, m.mesh.points);
+  putVec(out, m.mesh.tets);
+  putVec(out, m.mesh.density);
+  putVec(out, m.mesh.material);
+  putVec(out, m.pool);
+  putVec(out, m.freeBlocks);
+}
 
 HierarchicalMesh HierarchicalMesh::load(std::istream& in, const char* what) {
-  throw InputError(std::string(what) + ": not implemented");
+  Reader rd{in, what ? what : "session"};
+  char magic[8];
+  if (!in.read(magic, sizeof(magic)) || std::memcmp(magic, kMagic, sizeof(magic)) != 0) {
+    rd.fail("not a TetDrill session");
+  }
+  if (rd.get<std::uint32_t>() != kVersion) rd.fail("unsupported session version");
+  ErosionParams params;
+  params.dMax = rd.get<std::int32_t>();
+  params.aMin = rd.get<double>();
+  params.treeTableDepth = rd.get<std::int32_t>();
+  constexpr std::uint64_t kMax = std::uint64_t{1} << 40;
+  TetMesh mesh;
+  mesh.points = rd.getVec<double>(kMax);
+  mesh.tets = rd.getVec<std::array<std::uint32_t, 4>>(kMax);
+  mesh.density = rd.getVec<float>(kMax);
+  mesh.material = rd.getVec<std::int32_t>(kMax);
+  std::vector<std::uint32_t> pool = rd.getVec<std::uint32_t>(kMax);
+  std::vector<std::uint32_t> freeBlocks = rd.getVec<std::uint32_t>(kMax);
+  HierarchicalMesh h = [&]() {
+    try {
+      return HierarchicalMesh(std::move(mesh), params);
+    } catch (const InputError& e) {
+      rd.fail(std::string("corrupt (") + e.what() + ")");
+    }
+  }();
+  Impl& m = *h.impl_;
+  const std::uint64_t n = m.nRoots();
+  if (pool.size() < n || (pool.size() - n) % 8 != 0) rd.fail("corrupt (node pool size)");
+  const std::uint64_t nBlocks = (pool.size() - n) / 8;
+  // Every block is used exactly once: by one internal node or by the free list.
+  std::vector<std::uint8_t> used(nBlocks, 0);
+  for (std::uint32_t b : freeBlocks) {
+    if (b >= nBlocks || used[b]) rd.fail("corrupt (free list)");
+    used[b] = 1;
+  }
+  m.pool = std::move(pool);
+  m.freeBlocks = std::move(freeBlocks);
+  // Walk every hierarchy from its root (iteratively, depth bounded by dMax).
+  struct Item {
+    std::uint64_t slot;
+    int depth;
+  };
+  std::vector<Item> stack;
+  for (std::uint32_t r = 0; r < n; ++r) {
+    std::uint64_t units = 0;
+    stack.push_back({r, 0});
+    while (!stack.empty()) {
+      const Item it = stack.back();
+      stack.pop_back();
+      const std::uint32_t s = m.pool[it.slot];
+      if (!isInternal(s)) {
+        if (s & ~(kVisMask | kErased)) rd.fail("corrupt (node state)");
+        if (!(s & kErased)) units += unitsAt(it.depth);
+        continue;
+      }
+      const std::uint32_t b = s & kBlockMask;
+      if ((s & ~(kInternal | kBlockMask)) || b >= nBlocks || used[b] || it.depth >= params.dMax) {
+        rd.fail("corrupt (node tree)");
+      }
+      used[b] = 1;
+      for (int c = 7; c >= 0; --c) stack.push_back({n + 8 * std::uint64_t{b} + c, it.depth + 1});
+    }
+    m.liveUnits[r] = units;
+  }
+  for (std::uint8_t u : used) {
+    if (!u) rd.fail("corrupt (unreferenced nodes)");
+  }
+  return h;
 }
 
 }  // namespace tetdrill::core

@@ -159,5 +159,122 @@ TEST(Hierarchy, CopyIsAnIndependentSnapshot) {
   EXPECT_NEAR(copy.remainingVolumeMm3(), 1000.0, 1e-9);
 }
 
+// Cuts cube12 with a wall of strokes at x = 2 (radius 1): two fragments.
+void cutWall(HierarchicalMesh& h) {
+  for (double z = -6.0; z <= 6.0; z += 0.5) h.erode({{2.0, -6.0, z}, {2.0, 6.0, z}, 1.0});
+}
+
+TEST(Hierarchy, FragmentsAfterACut) {
+  ErosionParams p;
+  p.dMax = 4;
+  HierarchicalMesh h(makeCube12(), p);
+  EXPECT_EQ(h.fragments().volumesMm3.size(), 1u);
+  h.erode({{0, 0, 0}, {0, 0, 0}, 1.0});
+  ASSERT_EQ(h.fragments().volumesMm3.size(), 1u);  // a cavity does not split the cube
+  cutWall(h);
+  const FragmentReport rep = h.fragments();
+  // Two big pieces, and possibly loose single sub-tets left in the wall (centroid outside).
+  ASSERT_GE(rep.volumesMm3.size(), 2u);
+  double sum = 0;
+  for (double v : rep.volumesMm3) sum += v;
+  EXPECT_NEAR(sum, h.remainingVolumeMm3(), 1e-9);
+  for (std::size_t i = 2; i < rep.volumesMm3.size(); ++i) EXPECT_LT(rep.volumesMm3[i], 1.0);
+  StepResult chips;
+  ASSERT_EQ(h.fragments(1.0, &chips).volumesMm3.size(), 2u);
+  EXPECT_NEAR(chips.removedVolumeMm3, sum - rep.volumesMm3[0] - rep.volumesMm3[1], 1e-9);
+  EXPECT_GT(rep.volumesMm3[0], rep.volumesMm3[1]);
+  // The small piece (x > 3) is about 2 x 10 x 10 mm.
+  EXPECT_NEAR(rep.volumesMm3[1], 200.0, 40.0);
+  const double before = h.remainingVolumeMm3();
+  StepResult removed;
+  const FragmentReport kept = h.fragments(rep.volumesMm3[1] + 1.0, &removed);
+  ASSERT_EQ(kept.volumesMm3.size(), 1u);
+  EXPECT_NEAR(removed.removedVolumeMm3, rep.volumesMm3[1], 1e-9);
+  EXPECT_NEAR(h.remainingVolumeMm3(), before - rep.volumesMm3[1], 1e-9);
+  EXPECT_FALSE(removed.changedRoots.empty());
+  EXPECT_EQ(h.fragments().volumesMm3.size(), 1u);
+  expectConsistent(h);
+}
+
+TEST(Hierarchy, SaveLoadRoundTrip) {
+  ErosionParams p;
+  p.dMax = 4;
+  p.aMin = 0.01;
+  HierarchicalMesh h(makeCube12(), p);
+  h.erode({{1, 2, 3}, {-2, 0, 4}, 1.7});
+  h.erode({{4, 4, 4}, {4, 4, 4}, 2.0});
+  std::stringstream ss;
+  h.save(ss);
+  const std::string bytes = ss.str();
+  std::istringstream in(bytes);
+  HierarchicalMesh g = HierarchicalMesh::load(in, "s.tds");
+  EXPECT_EQ(g.params().dMax, 4);
+  EXPECT_DOUBLE_EQ(g.params().aMin, 0.01);
+  EXPECT_EQ(g.remainingVolumeMm3(), h.remainingVolumeMm3());
+  EXPECT_EQ(g.stats().nodes, h.stats().nodes);
+  EXPECT_EQ(g.stats().visibleFaces, h.stats().visibleFaces);
+  const auto a = h.visibleSurface(), b = g.visibleSurface();
+  EXPECT_EQ(a.points, b.points);
+  EXPECT_EQ(a.triangles, b.triangles);
+  EXPECT_EQ(h.remainingSubTets().tets, g.remainingSubTets().tets);
+  std::stringstream again;
+  g.save(again);
+  EXPECT_EQ(again.str(), bytes);
+  // Both continue identically.
+  const Capsule c{{-3, -3, -3}, {0, 1, 0}, 1.2};
+  EXPECT_EQ(h.erode(c).removedVolumeMm3, g.erode(c).removedVolumeMm3);
+  EXPECT_EQ(h.remainingSubTets().tets, g.remainingSubTets().tets);
+
+  // Corrupt streams are rejected with the name.
+  auto expectCorrupt = [](const std::string& data) {
+    std::istringstream bad(data);
+    try {
+      HierarchicalMesh::load(bad, "s.tds");
+      ADD_FAILURE() << "accepted a corrupt session";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("s.tds"), std::string::npos);
+    }
+  };
+  expectCorrupt("");
+  expectCorrupt("not a session at all");
+  expectCorrupt(bytes.substr(0, bytes.size() / 2));
+  expectCorrupt(bytes.substr(0, bytes.size() - 3));
+  std::string garbage = bytes;
+  for (std::size_t i = bytes.size() - 200; i < bytes.size(); ++i)
+    garbage[i] = static_cast<char>(0xff);
+  expectCorrupt(garbage);
+}
+
+TEST(Hierarchy, BudgetLimitsErasure) {
+  ErosionParams p;
+  p.dMax = 4;
+  const Capsule c{{0, 0, 0}, {2, 0, 0}, 2.0};
+  HierarchicalMesh free(makeCube12(), p);
+  const double all = free.erode(c).removedVolumeMm3;
+
+  HierarchicalMesh none(makeCube12(), p);
+  ErosionBudget zero;
+  zero.energyJ = 0.0;
+  const StepResult r0 = none.erode(c, zero);
+  EXPECT_EQ(r0.removedVolumeMm3, 0.0);
+  EXPECT_GT(r0.refinedNodes, 0u);
+
+  // Density 1000 HU: 0.05 J/mm^3, so 1 J removes at most 20 mm^3.
+  HierarchicalMesh some(makeCube12(), p);
+  ErosionBudget b;
+  b.energyJ = 1.0;
+  const StepResult r1 = some.erode(c, b);
+  EXPECT_GT(r1.removedVolumeMm3, 0.0);
+  EXPECT_LE(r1.removedVolumeMm3, 20.0 + 1e-9);
+  EXPECT_NEAR(b.energyJ, 1.0 - r1.removedVolumeMm3 * 0.05, 1e-12);
+  EXPECT_GE(b.energyJ, 0.0);
+  // More work on the same spot finishes the job; the nearest material went first.
+  b.energyJ += 1000.0;
+  const StepResult r2 = some.erode(c, b);
+  EXPECT_NEAR(r1.removedVolumeMm3 + r2.removedVolumeMm3, all, 1e-9);
+  EXPECT_NEAR(some.remainingVolumeMm3(), free.remainingVolumeMm3(), 1e-9);
+  expectConsistent(some);
+}
+
 }  // namespace
 }  // namespace tetdrill::core
