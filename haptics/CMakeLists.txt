@@ -1,8 +1,16 @@
 # tetdrill_haptics: devices (virtual, scripted, recording, hidapi), the force loop, the simulator threads.
 add_library(tetdrill_haptics STATIC
   src/device.cpp
+  src/recording_device.cpp
+  src/hid_reports.cpp
+  src/hid_device.cpp
+  src/hidapi_transport.cpp
+  src/force_model.cpp
+  src/timing.cpp
+  src/simulator.cpp
+  src/stats_json.cpp
 )
 add_library(TetDrill::haptics ALIAS tetdrill_haptics)
 target_include_directories(tetdrill_haptics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(tetdrill_haptics PUBLIC tetdrill_core
+target_link_libraries(tetdrill_haptics PUBLIC tetdrill_core Threads::Threads
   PRIVATE PkgConfig::HIDAPI nlohmann_json::nlohmann_json tetdrill_build_options)

@@ -1,1 +1,13 @@
-# Tests of the haptics module.
+# Tests of the haptics module: tetdrill_haptics_tests (label haptics). Real-thread runs are short
+# (about a second each) because CI also runs them under ThreadSanitizer.
+tetdrill_add_gtest(tetdrill_haptics_tests
+  SOURCES
+    alloc_counter.cpp
+    test_lockfree.cpp
+    test_force_model.cpp
+    test_devices.cpp
+    test_hid.cpp
+    test_simulator.cpp
+  LIBS tetdrill_haptics tetdrill_core
+  LABELS haptics
+  TIMEOUT 240)

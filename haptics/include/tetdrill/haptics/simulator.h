@@ -1,0 +1,148 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// The three-thread simulator of the paper's §3: a haptic thread (device -> force at 1-4 kHz), a
+// collision thread (contact, erosion) and a rendering thread (or a headless consumer of the
+// changed root tets). They share nothing live: the haptic thread publishes ToolState, the
+// collision thread publishes ContactSnapshot, both through triple buffers, and changed roots go
+// through a ChangedRootChannel. The haptic loop never allocates, locks or waits (except for its
+// own deadline).
+#pragma once
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tetdrill/core/contact.h"
+#include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/core/tool.h"
+#include "tetdrill/haptics/device.h"
+#include "tetdrill/haptics/force_model.h"
+#include "tetdrill/haptics/lockfree.h"
+#include "tetdrill/haptics/timing.h"
+
+namespace tetdrill::haptics {
+
+/// Simulator settings. Defaults: 1 kHz haptics, 250 Hz collision, a 2 mm burr.
+struct SimulatorConfig {
+  double hapticHz = 1000.0;    ///< 100..10000
+  double collisionHz = 250.0;  ///< upper bound; a step that takes longer just runs slower
+  double durationS = 0.0;      ///< 0: until the device's script ends (or stop())
+  core::ToolParams tool{};
+  core::ContactParams contact{};
+  HapticParams haptic{};  ///< forceLimitN is lowered to the device's limit
+  ErosionDriveParams erosion{};
+  core::ErosionBudget budget{};
+  /// Sleep-then-spin: wake this long before each haptic deadline and spin the rest.
+  double spinUs = 150.0;
+  bool realtimePriority = true;  ///< try SCHED_FIFO for the haptic thread (silently skipped)
+  /// A tick that starts later than this after its deadline counts as late (fraction of a period).
+  double lateFraction = 0.2;
+  std::size_t changedQueueCapacity = 1u << 14;
+  /// Called on the consumer thread for every changed root (a renderer rebuilds those roots).
+  std::function<void(std::uint32_t root)> onChangedRoot;
+  /// Called on the collision thread after each erosion step that changed something, with the mesh
+  /// (the only thread that may read it while running); e.g. to copy a surface for a renderer.
+  std::function<void(const core::HierarchicalMesh&, const core::StepResult&)> onErosion;
+  /// Test hooks, called on the haptic thread just before the first and after the last tick (to
+  /// count allocations inside the loop).
+  std::function<void()> onHapticLoopEnter;
+  std::function<void()> onHapticLoopExit;
+};
+
+/// Percentiles in microseconds.
+struct Quantiles {
+  double p50 = 0, p99 = 0, p999 = 0, max = 0;
+};
+
+/// What a run measured (the `--stats` JSON).
+struct SimulationStats {
+  double targetHz = 0, achievedHz = 0;
+  std::uint64_t ticks = 0, lateTicks = 0, skippedTicks = 0;
+  double onTimeFraction = 0;
+  double lateThresholdUs = 0;
+  Quantiles periodUs, tickUs;
+  bool realtimePriority = false;
+  double collisionHz = 0;
+  std::uint64_t collisionSteps = 0;
+  Quantiles collisionStepUs;
+  Quantiles contactToForceUs;  ///< collision result computed -> first haptic tick using it
+  double maxForceN = 0, forceLimitN = 0;
+  std::uint64_t clampedTicks = 0, staleTicks = 0, deviceLostTicks = 0, deviceLostEvents = 0;
+  std::uint64_t erosionEvents = 0;  ///< erosion steps that removed material
+  double removedVolumeMm3 = 0;
+  double remainingVolumeMm3 = 0;
+  std::uint64_t changedRootsReceived = 0, consumerOverflows = 0;
+  double durationS = 0;
+  bool allForcesFinite = true;
+  std::string device;
+};
+
+/// Stats as the JSON of `tetdrill simulate --stats`.
+std::string statsToJson(const SimulationStats& s);
+
+/// Owns the mesh while it runs (the collision thread is its only user).
+class Simulator {
+ public:
+  /// Throws InputError on out-of-range settings.
+  Simulator(core::HierarchicalMesh mesh, Device& device, SimulatorConfig config);
+  ~Simulator();
+
+  /// Runs the three real threads in real time until the duration or the script ends, or stop().
+  SimulationStats run();
+  /// The same loop logic on the calling thread with a virtual clock: a haptic tick every
+  /// 1/hapticHz, a collision step every 1/collisionHz, the consumer drained after each.
+  /// Deterministic.
+  SimulationStats runDeterministic();
+  /// Asks a running run() to finish (any thread).
+  void stop() { stopRequested_.store(true, std::memory_order_release); }
+
+  [[nodiscard]] const core::HierarchicalMesh& mesh() const { return mesh_; }
+  [[nodiscard]] core::HierarchicalMesh& mesh() { return mesh_; }
+  /// Per-tick force log of the last deterministic run (time, force) for tests.
+  struct ForceSample {
+    double t;
+    Vec3 force;
+    double pressureN;
+  };
+  [[nodiscard]] const std::vector<ForceSample>& forceLog() const { return forceLog_; }
+  /// Where erosion removed material (burr centres of the steps that removed volume).
+  [[nodiscard]] const std::vector<Vec3>& erosionSites() const { return erosionSites_; }
+
+ private:
+  struct HapticState;
+  struct CollisionState;
+  void hapticTick(double t, std::int64_t nowNs, HapticState& hs);
+  void collisionStep(double t, CollisionState& cs);
+  void consumeChanged(std::uint64_t& received);
+  void hapticThread(std::int64_t startNs, double duration);
+  void collisionThread(std::int64_t startNs);
+  void consumerThread();
+  double effectiveDuration() const;
+
+  core::HierarchicalMesh mesh_;
+  Device& device_;
+  SimulatorConfig config_;
+  core::Tool tool_;
+  core::ContactDetector detector_;
+  core::BorderSurface surface_;
+  HapticController controller_;
+
+  TripleBuffer<ToolState> toolBuffer_;
+  TripleBuffer<ContactSnapshot> contactBuffer_;
+  ChangedRootChannel changed_;
+  std::atomic<bool> stopRequested_{false};
+  std::atomic<bool> hapticDone_{false};
+  std::atomic<bool> collisionDone_{false};
+
+  // Results, each written by one thread and read after join.
+  DurationHistogram periodHist_, tickHist_, latencyHist_, stepHist_;
+  std::unique_ptr<HapticState> haptic_;
+  std::unique_ptr<CollisionState> collision_;
+  std::uint64_t consumerReceived_ = 0, consumerOverflows_ = 0;
+  std::vector<ForceSample> forceLog_;
+  std::vector<Vec3> erosionSites_;
+  bool logForces_ = false;
+};
+
+}  // namespace tetdrill::haptics

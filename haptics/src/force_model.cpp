@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "tetdrill/haptics/force_model.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tetdrill::haptics {
+namespace {
+
+inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+}  // namespace
+
+ForceOutput HapticController::tick(double t, const Vec3& position, bool deviceValid,
+                                   const ContactSnapshot& contact) {
+  ForceOutput out;
+  if (!deviceValid) {
+    haveLast_ = false;
+    velocity_ = {};
+    out.fade = 0.0;
+    return out;
+  }
+  // Device velocity (mm/s) from position differences, smoothed: damping on raw differences of a
+  // quantised position would be noise.
+  if (haveLast_ && t > lastT_) {
+    const double dt = t - lastT_;
+    const double a = std::clamp(params_.velocityFilter, 0.0, 1.0);
+    for (int d = 0; d < 3; ++d) {
+      const double v = (position[d] - lastPosition_[d]) / dt;
+      velocity_[d] = (1.0 - a) * velocity_[d] + a * v;
+    }
+  }
+  haveLast_ = true;
+  lastT_ = t;
+  lastPosition_ = position;
+
+  if (contact.sequence == 0) return out;
+  // Stale contact data (the collision thread stalled): fade out rather than keep pushing.
+  const double age = t - contact.computedAtS;
+  if (age > params_.staleAfterS) {
+    out.fade = params_.fadeS > 0.0
+                   ? std::clamp(1.0 - (age - params_.staleAfterS) / params_.fadeS, 0.0, 1.0)
+                   : 0.0;
+  }
+
+  Vec3 f{};
+  // Extrapolation (§3.3): the contact plane stays where the collision thread found it; the depth
+  // follows the device along its normal until the next collision update.
+  const Vec3 moved{position[0] - contact.toolPosition[0], position[1] - contact.toolPosition[1],
+                   position[2] - contact.toolPosition[2]};
+  if (contact.active) {
+    const double depth = contact.depthMm - dot(moved, contact.normal);
+    if (depth > 0.0) {
+      out.depthMm = depth;
+      const double spring = params_.stiffnessNPerMm * depth;
+      // Damping resists motion into the surface only (no sticky pull when leaving).
+      const double vn = dot(velocity_, contact.normal);
+      const double damp = vn < 0.0 ? -params_.dampingNsPerMm * vn : 0.0;
+      const double mag = spring + damp;
+      out.pressureN = spring;
+      for (int d = 0; d < 3; ++d) f[d] += mag * contact.normal[d];
+    }
+  }
+  if (contact.passive) {
+    const double depth = contact.passiveDepthMm - dot(moved, contact.passiveNormal);
+    if (depth > 0.0) {
+      const double spring = params_.stiffnessNPerMm * depth;
+      for (int d = 0; d < 3; ++d) f[d] += spring * contact.passiveNormal[d];
+    }
+  }
+  double mag = std::sqrt(dot(f, f));
+  if (!std::isfinite(mag)) {  // never command garbage
+    return ForceOutput{};
+  }
+  out.unclampedN = mag;
+  const double limit = std::max(0.0, params_.forceLimitN);
+  double scale = out.fade;
+  if (mag > limit) {
+    out.clamped = true;
+    scale *= limit / mag;
+  }
+  for (int d = 0; d < 3; ++d) out.force[d] = f[d] * scale;
+  return out;
+}
+
+double erosionEnergy(const ErosionDriveParams& p, bool spinning, double pressureN, double dt) {
+  if (!spinning || !(pressureN >= p.pressureThresholdN) || !(dt > 0.0)) return 0.0;
+  return p.joulesPerNewtonSecond * pressureN * dt;
+}
+
+}  // namespace tetdrill::haptics

@@ -1,0 +1,343 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "tetdrill/haptics/simulator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <thread>
+
+#include "tetdrill/core/error.h"
+
+namespace tetdrill::haptics {
+namespace {
+
+constexpr std::int64_t kNsPerS = 1000000000LL;
+
+Quantiles quantiles(const DurationHistogram& h) {
+  return Quantiles{h.quantileUs(0.5), h.quantileUs(0.99), h.quantileUs(0.999), h.maxUs()};
+}
+
+}  // namespace
+
+struct Simulator::HapticState {
+  std::uint64_t ticks = 0, late = 0, skipped = 0, clamped = 0, stale = 0, lostTicks = 0;
+  std::uint64_t toolSeq = 0;
+  double maxForce = 0.0;
+  bool finite = true;
+  bool realtime = false;
+  std::int64_t prevWakeNs = -1;
+};
+
+struct Simulator::CollisionState {
+  std::uint64_t steps = 0;
+  std::uint64_t contactSeq = 0;
+  std::uint64_t erosionEvents = 0;
+  double removed = 0.0;
+  double lastT = 0.0;
+  bool placed = false;
+  core::ErosionBudget budget;
+};
+
+Simulator::Simulator(core::HierarchicalMesh mesh, Device& device, SimulatorConfig config)
+    : mesh_(std::move(mesh)),
+      device_(device),
+      config_(std::move(config)),
+      tool_(config_.tool),
+      detector_(config_.contact),
+      surface_(core::BorderSurface::fromMesh(mesh_, config_.contact.cellSizeMm)),
+      controller_(config_.haptic),
+      changed_(mesh_.rootMesh().numTets(), config_.changedQueueCapacity),
+      periodHist_(1000, 200 * 1000000LL),  // 1 us bins up to 200 ms
+      tickHist_(100, 20 * 1000000LL),      // 0.1 us bins up to 20 ms
+      latencyHist_(10000, 2 * kNsPerS),    // 10 us bins up to 2 s
+      stepHist_(10000, 2 * kNsPerS) {
+  if (!(config_.hapticHz >= 100.0 && config_.hapticHz <= 10000.0)) {
+    throw InputError("--haptic-hz: " + std::to_string(config_.hapticHz) + " is outside 100..10000");
+  }
+  if (!(config_.collisionHz >= 1.0 && config_.collisionHz <= 5000.0)) {
+    throw InputError("collision rate " + std::to_string(config_.collisionHz) +
+                     " Hz is outside 1..5000");
+  }
+  if (!(config_.durationS >= 0.0) || !std::isfinite(config_.durationS)) {
+    throw InputError("--duration must be a non-negative number of seconds");
+  }
+  if (!(config_.haptic.forceLimitN > 0.0)) throw InputError("force limit must be positive");
+  config_.budget.energyJ = 0.0;
+}
+
+Simulator::~Simulator() = default;
+
+double Simulator::effectiveDuration() const {
+  if (config_.durationS > 0.0) return config_.durationS;
+  if (device_.duration() > 0.0) return device_.duration();
+  return 5.0;
+}
+
+void Simulator::hapticTick(double t, std::int64_t nowNs, HapticState& hs) {
+  (void)nowNs;
+  DeviceSample s;
+  const bool ok = device_.poll(t, s);
+  bool fresh = false;
+  const ContactSnapshot& c = contactBuffer_.read(&fresh);
+  if (fresh && c.sequence != 0) {
+    latencyHist_.record(static_cast<std::int64_t>((t - c.computedAtS) * 1e9));
+  }
+  // The device's limit can change on hot-plug (another profile); never exceed either limit.
+  const double limit = std::min(config_.haptic.forceLimitN, std::max(0.0, device_.forceLimitN()));
+  controller_.setForceLimit(limit);
+  const ForceOutput f = controller_.tick(t, s.position, ok, c);
+  const double mag =
+      std::sqrt(f.force[0] * f.force[0] + f.force[1] * f.force[1] + f.force[2] * f.force[2]);
+  if (!std::isfinite(mag)) hs.finite = false;
+  if (ok) {
+    device_.sendForce(t, f.force);
+  } else {
+    ++hs.lostTicks;
+  }
+  hs.maxForce = std::max(hs.maxForce, mag);
+  if (f.clamped) ++hs.clamped;
+  if (f.fade < 1.0 && ok) ++hs.stale;
+  ToolState ts;
+  ts.sequence = ++hs.toolSeq;
+  ts.t = t;
+  ts.valid = ok;
+  ts.position = s.position;
+  ts.axis = s.axis;
+  ts.spinning = ok && (s.buttons & kButtonSpin) != 0;
+  ts.pressureN = ok ? f.pressureN : 0.0;
+  toolBuffer_.write(ts);
+  if (logForces_) forceLog_.push_back(ForceSample{t, f.force, f.pressureN});
+  ++hs.ticks;
+}
+
+void Simulator::collisionStep(double t, CollisionState& cs) {
+  const ToolState& ts = toolBuffer_.read();
+  if (ts.sequence == 0 || !ts.valid) {
+    cs.budget.energyJ = 0.0;
+    return;  // no device data: the haptic side fades the old contact out
+  }
+  const double dt = cs.placed ? std::max(0.0, t - cs.lastT) : 0.0;
+  cs.lastT = t;
+  if (!cs.placed) {
+    tool_.resetPose(ts.position, ts.axis);
+    cs.placed = true;
+  } else {
+    tool_.setPose(ts.position, ts.axis);
+  }
+  // Erosion (§3.2) only while the burr spins and is pressed hard enough; the mesh charges each
+  // erased node by its root's density.
+  const double e = erosionEnergy(config_.erosion, ts.spinning, ts.pressureN, dt);
+  if (e > 0.0) {
+    cs.budget.energyJ = std::min(cs.budget.energyJ + e, config_.erosion.maxStoredJ);
+    const core::StepResult r = mesh_.erode(tool_.sweptBurr(), cs.budget);
+    if (!r.changedRoots.empty()) {
+      surface_.update(mesh_, r.changedRoots);
+      for (std::uint32_t root : r.changedRoots) changed_.publish(root);
+      if (config_.onErosion) config_.onErosion(mesh_, r);
+    }
+    if (r.removedVolumeMm3 > 0.0) {
+      ++cs.erosionEvents;
+      cs.removed += r.removedVolumeMm3;
+      erosionSites_.push_back(tool_.burrCentre());
+    }
+  } else {
+    cs.budget.energyJ = 0.0;
+  }
+  const core::ContactResult& res = detector_.query(surface_, tool_);
+  ContactSnapshot snap;
+  snap.sequence = ++cs.contactSeq;
+  snap.computedAtS = t;
+  snap.toolTimeS = ts.t;
+  snap.toolPosition = ts.position;
+  snap.active = res.active.inContact;
+  snap.depthMm = res.active.depth;
+  for (int d = 0; d < 3; ++d) snap.normal[d] = -res.active.direction[d];
+  for (const core::PassiveContact& pc : res.passive) {
+    if (!snap.passive || pc.depth > snap.passiveDepthMm) {
+      snap.passive = true;
+      snap.passiveDepthMm = pc.depth;
+      snap.passiveNormal = pc.normal;
+    }
+  }
+  contactBuffer_.write(snap);
+  ++cs.steps;
+}
+
+void Simulator::consumeChanged(std::uint64_t& received) {
+  std::uint32_t root = 0;
+  while (changed_.pop(root)) {
+    ++received;
+    if (config_.onChangedRoot) config_.onChangedRoot(root);
+  }
+  if (changed_.takeOverflow()) ++consumerOverflows_;
+}
+
+void Simulator::hapticThread(std::int64_t startNs, double duration) {
+  HapticState& hs = *haptic_;
+  if (config_.realtimePriority) hs.realtime = tryRealtimePriority(80);
+  const auto periodNs = static_cast<std::int64_t>(std::llround(1e9 / config_.hapticHz));
+  const auto spinNs = static_cast<std::int64_t>(config_.spinUs * 1000.0);
+  const auto lateNs =
+      static_cast<std::int64_t>(config_.lateFraction * static_cast<double>(periodNs));
+  const auto endNs = startNs + static_cast<std::int64_t>(duration * 1e9);
+  std::int64_t deadline = startNs;
+  if (config_.onHapticLoopEnter) config_.onHapticLoopEnter();
+  for (;;) {
+    sleepUntil(deadline, spinNs);
+    const std::int64_t wake = monotonicNs();
+    if (wake >= endNs || stopRequested_.load(std::memory_order_acquire)) break;
+    if (wake - deadline > lateNs) ++hs.late;
+    if (hs.prevWakeNs >= 0) periodHist_.record(wake - hs.prevWakeNs);
+    hs.prevWakeNs = wake;
+    hapticTick(static_cast<double>(wake - startNs) * 1e-9, wake, hs);
+    const std::int64_t done = monotonicNs();
+    tickHist_.record(done - wake);
+    deadline += periodNs;
+    if (done > deadline + periodNs) {  // fell more than a period behind: skip, don't burst
+      const std::int64_t missed = (done - deadline) / periodNs;
+      hs.skipped += static_cast<std::uint64_t>(missed);
+      deadline += missed * periodNs;
+    }
+  }
+  if (config_.onHapticLoopExit) config_.onHapticLoopExit();
+  hapticDone_.store(true, std::memory_order_release);
+}
+
+void Simulator::collisionThread(std::int64_t startNs) {
+  CollisionState& cs = *collision_;
+  const auto periodNs = static_cast<std::int64_t>(std::llround(1e9 / config_.collisionHz));
+  std::int64_t next = startNs;
+  while (!hapticDone_.load(std::memory_order_acquire)) {
+    const std::int64_t s = monotonicNs();
+    collisionStep(static_cast<double>(s - startNs) * 1e-9, cs);
+    const std::int64_t e = monotonicNs();
+    stepHist_.record(e - s);
+    next = std::max(next + periodNs, e);
+    sleepUntil(next, 0);
+  }
+  collisionDone_.store(true, std::memory_order_release);
+}
+
+void Simulator::consumerThread() {
+  for (;;) {
+    const bool done = collisionDone_.load(std::memory_order_acquire);
+    consumeChanged(consumerReceived_);
+    if (done) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(4));  // a renderer's frame pace
+  }
+}
+
+SimulationStats Simulator::run() {
+  const double duration = effectiveDuration();
+  haptic_ = std::make_unique<HapticState>();
+  collision_ = std::make_unique<CollisionState>();
+  collision_->budget = config_.budget;
+  periodHist_.clear(), tickHist_.clear(), latencyHist_.clear(), stepHist_.clear();
+  hapticDone_.store(false), collisionDone_.store(false), stopRequested_.store(false);
+  consumerReceived_ = consumerOverflows_ = 0;
+  logForces_ = false;
+  erosionSites_.reserve(4096);
+  const double removedBefore = mesh_.initialVolumeMm3() - mesh_.remainingVolumeMm3();
+  (void)removedBefore;
+
+  device_.start();
+  const std::int64_t startNs = monotonicNs() + 2000000;  // 2 ms for the threads to get going
+  std::thread consumer([this] { consumerThread(); });
+  std::thread collision([this, startNs] { collisionThread(startNs); });
+  std::thread haptic([this, startNs, duration] { hapticThread(startNs, duration); });
+  haptic.join();
+  const std::int64_t endNs = monotonicNs();
+  collision.join();
+  consumer.join();
+  device_.stop();
+
+  SimulationStats s;
+  const HapticState& hs = *haptic_;
+  const CollisionState& cs = *collision_;
+  const double elapsed = std::max(1e-9, static_cast<double>(endNs - startNs) * 1e-9);
+  s.durationS = elapsed;
+  s.targetHz = config_.hapticHz;
+  s.ticks = hs.ticks;
+  s.achievedHz = static_cast<double>(hs.ticks) / elapsed;
+  s.lateTicks = hs.late;
+  s.skippedTicks = hs.skipped;
+  const double scheduled = static_cast<double>(hs.ticks + hs.skipped);
+  s.onTimeFraction =
+      scheduled > 0 ? static_cast<double>(hs.ticks - std::min(hs.ticks, hs.late)) / scheduled : 1.0;
+  s.lateThresholdUs = config_.lateFraction * 1e6 / config_.hapticHz;
+  s.periodUs = quantiles(periodHist_);
+  s.tickUs = quantiles(tickHist_);
+  s.realtimePriority = hs.realtime;
+  s.collisionSteps = cs.steps;
+  s.collisionHz = static_cast<double>(stepHist_.count()) / elapsed;
+  s.collisionStepUs = quantiles(stepHist_);
+  s.contactToForceUs = quantiles(latencyHist_);
+  s.maxForceN = hs.maxForce;
+  s.forceLimitN = std::min(config_.haptic.forceLimitN, std::max(0.0, device_.forceLimitN()));
+  s.clampedTicks = hs.clamped;
+  s.staleTicks = hs.stale;
+  s.deviceLostTicks = hs.lostTicks;
+  s.deviceLostEvents = device_.lostEvents();
+  s.erosionEvents = cs.erosionEvents;
+  s.removedVolumeMm3 = cs.removed;
+  s.remainingVolumeMm3 = mesh_.remainingVolumeMm3();
+  s.changedRootsReceived = consumerReceived_;
+  s.consumerOverflows = consumerOverflows_;
+  s.allForcesFinite = hs.finite;
+  s.device = device_.name();
+  return s;
+}
+
+SimulationStats Simulator::runDeterministic() {
+  const double duration = effectiveDuration();
+  haptic_ = std::make_unique<HapticState>();
+  collision_ = std::make_unique<CollisionState>();
+  collision_->budget = config_.budget;
+  periodHist_.clear(), tickHist_.clear(), latencyHist_.clear(), stepHist_.clear();
+  consumerReceived_ = consumerOverflows_ = 0;
+  logForces_ = true;
+  forceLog_.clear();
+  const double dtH = 1.0 / config_.hapticHz;
+  const double dtC = 1.0 / config_.collisionHz;
+  forceLog_.reserve(static_cast<std::size_t>(duration / dtH) + 2);
+  device_.start();
+  double nextCollision = 0.0;
+  const auto n = static_cast<std::uint64_t>(std::floor(duration / dtH + 1e-9));
+  for (std::uint64_t i = 0; i < n; ++i) {
+    const double t = static_cast<double>(i) * dtH;
+    hapticTick(t, 0, *haptic_);
+    if (t + 1e-12 >= nextCollision) {
+      collisionStep(t, *collision_);
+      nextCollision += dtC;
+      consumeChanged(consumerReceived_);
+    }
+  }
+  device_.stop();
+  SimulationStats s;
+  const HapticState& hs = *haptic_;
+  const CollisionState& cs = *collision_;
+  s.durationS = static_cast<double>(n) * dtH;
+  s.targetHz = s.achievedHz = config_.hapticHz;
+  s.ticks = hs.ticks;
+  s.onTimeFraction = 1.0;
+  s.collisionSteps = cs.steps;
+  s.collisionHz = config_.collisionHz;
+  s.contactToForceUs = quantiles(latencyHist_);
+  s.maxForceN = hs.maxForce;
+  s.forceLimitN = std::min(config_.haptic.forceLimitN, std::max(0.0, device_.forceLimitN()));
+  s.clampedTicks = hs.clamped;
+  s.staleTicks = hs.stale;
+  s.deviceLostTicks = hs.lostTicks;
+  s.deviceLostEvents = device_.lostEvents();
+  s.erosionEvents = cs.erosionEvents;
+  s.removedVolumeMm3 = cs.removed;
+  s.remainingVolumeMm3 = mesh_.remainingVolumeMm3();
+  s.changedRootsReceived = consumerReceived_;
+  s.consumerOverflows = consumerOverflows_;
+  s.allForcesFinite = hs.finite;
+  s.device = device_.name();
+  return s;
+}
+
+}  // namespace tetdrill::haptics

@@ -1,0 +1,273 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// HID: report parsing and force encoding with recorded bytes, device profiles, hot-plug and unplug
+// through a fake transport, and hidapi enumeration on a machine without HID devices.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <deque>
+
+#include "tetdrill/core/error.h"
+#include "tetdrill/haptics/hid.h"
+
+namespace tetdrill::haptics {
+namespace {
+
+using Bytes = std::vector<std::uint8_t>;
+
+const std::string kDevices = std::string(TETDRILL_SOURCE_DIR) + "/data/devices";
+
+DeviceProfile profileNamed(const std::string& file) {
+  return loadDeviceProfile(kDevices + "/" + file);
+}
+
+TEST(HidReports, SplitLayoutTranslationRotationButtons) {
+  const DeviceProfile p = profileNamed("3dconnexion-spacenavigator.json");
+  EXPECT_EQ(p.vid, 0x046d);
+  EXPECT_EQ(p.pid, 0xc626);
+  SixDofState s;
+  // Recorded SpaceNavigator reports: push right/away, twist, press the left button.
+  const Bytes tr{0x01, 0x2c, 0x00, 0xd4, 0xfe, 0x5e, 0x01};
+  const Bytes rot{0x02, 0xf6, 0xff, 0x0a, 0x00, 0x00, 0x00};
+  const Bytes btn{0x03, 0x01, 0x00};
+  EXPECT_EQ(parseSixDofReport(tr, p, s), kTranslation);
+  EXPECT_EQ(s.translation[0], 44);
+  EXPECT_EQ(s.translation[1], -300);
+  EXPECT_EQ(s.translation[2], 350);
+  EXPECT_EQ(parseSixDofReport(rot, p, s), kRotation);
+  EXPECT_EQ(s.rotation[0], -10);
+  EXPECT_EQ(s.rotation[1], 10);
+  EXPECT_EQ(parseSixDofReport(btn, p, s), kButtons);
+  EXPECT_EQ(s.buttons, 1u);
+  EXPECT_EQ(s.translation[0], 44);  // other parts untouched
+  // Truncated or unknown reports change nothing.
+  SixDofState before = s;
+  EXPECT_EQ(parseSixDofReport(Bytes{0x01, 0x10, 0x00}, p, s), kNothing);
+  EXPECT_EQ(parseSixDofReport(Bytes{0x17, 1, 2, 3, 4, 5, 6}, p, s), kNothing);
+  EXPECT_EQ(parseSixDofReport(Bytes{}, p, s), kNothing);
+  EXPECT_EQ(s.translation, before.translation);
+  // Deflection: axis signs of the profile, dead band, clamping to [-1, 1].
+  const Vec3 d = deflection(s, p);
+  EXPECT_NEAR(d[0], 44.0 / 350.0, 1e-12);
+  EXPECT_NEAR(d[1], 300.0 / 350.0, 1e-12);
+  EXPECT_NEAR(d[2], -1.0, 1e-12);
+  SixDofState small;
+  small.translation = {5, -5, 1000};
+  const Vec3 e = deflection(small, p);
+  EXPECT_EQ(e[0], 0.0);
+  EXPECT_EQ(e[2], -1.0);
+}
+
+TEST(HidReports, SingleLayoutSixAxesInOneReport) {
+  const DeviceProfile p = profileNamed("3dconnexion-spacemouse-compact.json");
+  EXPECT_EQ(p.layout, ReportLayout::kSingle);
+  SixDofState s;
+  const Bytes r{0x01, 0x64, 0x00, 0x9c, 0xff, 0x00, 0x00, 0x01, 0x00, 0x02, 0x00, 0xfd, 0xff};
+  EXPECT_EQ(parseSixDofReport(r, p, s), kTranslation | kRotation);
+  EXPECT_EQ(s.translation[0], 100);
+  EXPECT_EQ(s.translation[1], -100);
+  EXPECT_EQ(s.rotation[0], 1);
+  EXPECT_EQ(s.rotation[2], -3);
+  EXPECT_EQ(parseSixDofReport(Bytes{0x02, 0, 0, 0, 0, 0, 0}, p, s), kNothing);  // no report 2
+  EXPECT_EQ(parseSixDofReport(Bytes{0x03, 0x02, 0x00}, p, s), kButtons);
+  EXPECT_EQ(s.buttons, 2u);
+}
+
+TEST(HidReports, AxesForceEncodingIsClampedToTheLimit) {
+  const DeviceProfile p = profileNamed("generic-3dof-force.json");
+  ASSERT_EQ(p.force, ForceOutputKind::kAxes);
+  HidReport r = encodeAxesForce(p, {1.0, -0.5, 0.25});
+  ASSERT_EQ(r.size, 7u);
+  const Bytes want{0x02, 0xe8, 0x03, 0x0c, 0xfe, 0xfa, 0x00};  // 1000, -500, 250
+  EXPECT_EQ(Bytes(r.bytes.begin(), r.bytes.begin() + 7), want);
+  // 10 N along x is clamped to the profile's 3.3 N.
+  r = encodeAxesForce(p, {10.0, 0.0, 0.0});
+  const auto fx = static_cast<std::int16_t>(r.bytes[1] | (r.bytes[2] << 8));
+  EXPECT_EQ(fx, 3300);
+  r = encodeAxesForce(p, {NAN, 0.0, 0.0});
+  EXPECT_EQ(r.bytes[1], 0);
+  EXPECT_EQ(r.bytes[2], 0);
+}
+
+TEST(HidReports, PidConstantForceReports) {
+  const DeviceProfile p = profileNamed("generic-hid-pid-constant-force.json");
+  ASSERT_EQ(p.force, ForceOutputKind::kPidConstantForce);
+  // 1 N along +x: direction 90 degrees = 64/256, magnitude 5000.
+  auto reps = encodePidConstantForce(p, {1.0, 0.0, 0.7});
+  const Bytes setEffect{0x01, 0x01, 0x01, 0xff, 0xff, 0, 0, 0, 0, 0xff, 0xff, 0x03, 64, 0};
+  EXPECT_EQ(Bytes(reps[0].bytes.begin(), reps[0].bytes.begin() + reps[0].size), setEffect);
+  const Bytes constant{0x05, 0x01, 0x88, 0x13};  // 5000
+  EXPECT_EQ(Bytes(reps[1].bytes.begin(), reps[1].bytes.begin() + reps[1].size), constant);
+  // -y: 180 degrees; 5 N clamps to the 2 N limit -> 10000 (the logical maximum).
+  reps = encodePidConstantForce(p, {0.0, -5.0, 0.0});
+  EXPECT_EQ(reps[0].bytes[12], 128);
+  EXPECT_EQ(reps[1].bytes[2] | (reps[1].bytes[3] << 8), 10000);
+  const HidReport start = encodePidEffectOperation(p, true);
+  EXPECT_EQ(Bytes(start.bytes.begin(), start.bytes.begin() + 4), (Bytes{0x0a, 0x01, 0x01, 0xff}));
+  const HidReport stop = encodePidEffectOperation(p, false);
+  EXPECT_EQ(stop.bytes[2], 3);
+}
+
+TEST(DeviceProfiles, AllShippedProfilesLoadAndBadOnesAreRejected) {
+  const auto all = loadDeviceProfiles(kDevices);
+  EXPECT_GE(all.size(), 5u);
+  for (const auto& p : all) {
+    EXPECT_FALSE(p.name.empty());
+    EXPECT_NE(p.vid, 0);
+  }
+  EXPECT_THROW(parseDeviceProfile("{", "x.json"), InputError);
+  EXPECT_THROW(parseDeviceProfile(R"({"name":"a","vid":"zz","pid":"1"})", "x.json"), InputError);
+  EXPECT_THROW(
+      parseDeviceProfile(R"({"name":"a","vid":"1","pid":"1","input":{"layout":"odd"}})", "x.json"),
+      InputError);
+  EXPECT_THROW(
+      parseDeviceProfile(R"({"name":"a","vid":"1","pid":"1","force":{"type":"axes","limit_n":-1}})",
+                         "x.json"),
+      InputError);
+  try {
+    parseDeviceProfile(R"({"name":"a","pid":"1"})", "bad.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.json: missing 'vid'"), std::string::npos);
+  }
+  EXPECT_EQ(parseVidPid("256f:c635").first, 0x256f);
+  EXPECT_EQ(parseVidPid("256f:c635").second, 0xc635);
+  EXPECT_EQ(parseVidPid("0x046D:0xC626").first, 0x046d);
+  EXPECT_THROW(parseVidPid("256f"), InputError);
+  EXPECT_THROW(parseVidPid("12345:1"), InputError);
+}
+
+// A transport replaying recorded reports; a test can unplug and re-plug the device.
+class FakeTransport final : public HidTransport {
+ public:
+  struct Shared {
+    std::deque<Bytes> reports;
+    std::vector<Bytes> written;
+    bool plugged = true;
+    int opens = 0;
+  };
+  explicit FakeTransport(Shared& s, HidDeviceInfo info) : s_(s), info_(std::move(info)) {}
+  std::vector<HidDeviceInfo> enumerate() override {
+    if (!s_.plugged) return {};
+    return {HidDeviceInfo{0x1234, 0x9999, "/dev/other", "other"}, info_};
+  }
+  std::unique_ptr<HidConnection> open(const HidDeviceInfo& info) override {
+    if (!s_.plugged || info.path != info_.path) return nullptr;
+    ++s_.opens;
+    return std::make_unique<Conn>(s_);
+  }
+
+ private:
+  class Conn final : public HidConnection {
+   public:
+    explicit Conn(Shared& s) : s_(s) {}
+    int read(std::uint8_t* buf, std::size_t size, int) override {
+      if (!s_.plugged) return -1;
+      if (s_.reports.empty()) return 0;
+      const Bytes b = s_.reports.front();
+      s_.reports.pop_front();
+      std::copy(b.begin(), b.end(), buf);
+      return static_cast<int>(std::min(size, b.size()));
+    }
+    int write(const std::uint8_t* buf, std::size_t size) override {
+      if (!s_.plugged) return -1;
+      s_.written.emplace_back(buf, buf + size);
+      return static_cast<int>(size);
+    }
+
+   private:
+    Shared& s_;
+  };
+  Shared& s_;
+  HidDeviceInfo info_;
+};
+
+TEST(HidDevice, HotPlugReportsForceAndUnplugDrivenStepByStep) {
+  FakeTransport::Shared shared;
+  shared.plugged = false;
+  const DeviceProfile prof = profileNamed("generic-3dof-force.json");
+  HidDevice::Options opt;
+  opt.home = {0, 0, 10};
+  opt.hotplugPollS = 0.5;
+  HidDevice dev(
+      std::make_unique<FakeTransport>(shared, HidDeviceInfo{prof.vid, prof.pid, "/dev/f", "f"}),
+      {profileNamed("3dconnexion-spacenavigator.json"), prof}, opt);
+  DeviceSample s;
+  dev.ioStep(0.0);
+  EXPECT_FALSE(dev.connected());
+  EXPECT_FALSE(dev.poll(0.0, s));
+  EXPECT_DOUBLE_EQ(dev.forceLimitN(), 0.0);  // the SpaceNavigator (input only) could connect
+  shared.plugged = true;
+  dev.ioStep(0.1);  // before the next enumeration: still nothing
+  EXPECT_FALSE(dev.connected());
+  dev.ioStep(0.6);
+  ASSERT_TRUE(dev.connected());
+  EXPECT_EQ(dev.enumerations(), 2u);
+  EXPECT_DOUBLE_EQ(dev.forceLimitN(), 3.3);
+  // Position mode: full scale 32767 -> 40 mm.
+  shared.reports.push_back(Bytes{0x01, 0xff, 0x3f, 0x00, 0x00, 0x00, 0xc0, 0, 0, 0, 0, 0, 0});
+  shared.reports.push_back(Bytes{0x03, 0x01});
+  dev.ioStep(0.7);
+  EXPECT_EQ(dev.reportsParsed(), 2u);
+  ASSERT_TRUE(dev.poll(0.7, s));
+  EXPECT_NEAR(s.position[0], 40.0 * 16383.0 / 32767.0, 1e-9);
+  EXPECT_NEAR(s.position[2], 10.0 - 40.0 * 16384.0 / 32767.0, 1e-9);
+  EXPECT_EQ(s.buttons, 1u);
+  dev.sendForce(0.7, {1.0, 0.0, 0.0});
+  dev.ioStep(0.71);
+  ASSERT_FALSE(shared.written.empty());
+  EXPECT_EQ(shared.written.back(), (Bytes{0x02, 0xe8, 0x03, 0, 0, 0, 0}));
+  // Unplug: the device is lost, poll fails, and it is found again after re-plugging.
+  shared.plugged = false;
+  dev.ioStep(0.8);
+  EXPECT_FALSE(dev.connected());
+  EXPECT_EQ(dev.lostEvents(), 1u);
+  EXPECT_FALSE(dev.poll(0.8, s));
+  shared.plugged = true;
+  dev.ioStep(1.4);
+  EXPECT_TRUE(dev.connected());
+  EXPECT_EQ(shared.opens, 2);
+  ASSERT_TRUE(dev.poll(1.4, s));
+  EXPECT_NEAR(s.position[2], 10.0, 1e-12);  // fresh connection starts at home
+}
+
+TEST(HidDevice, IoThreadWithPidDeviceStartsTheEffect) {
+  FakeTransport::Shared shared;
+  const DeviceProfile prof = profileNamed("generic-hid-pid-constant-force.json");
+  HidDevice::Options opt;
+  opt.vidPid = std::make_pair(prof.vid, prof.pid);
+  HidDevice dev(
+      std::make_unique<FakeTransport>(shared, HidDeviceInfo{prof.vid, prof.pid, "/dev/p", "p"}),
+      {prof}, opt);
+  dev.ioStep(0.0);
+  ASSERT_TRUE(dev.connected());
+  dev.sendForce(0.0, {0.0, 0.5, 0.0});
+  dev.ioStep(0.01);
+  ASSERT_EQ(shared.written.size(), 3u);  // set effect, constant force, start
+  EXPECT_EQ(shared.written[0][0], 0x01);
+  EXPECT_EQ(shared.written[1][0], 0x05);
+  EXPECT_EQ(shared.written[2], (Bytes{0x0a, 0x01, 0x01, 0xff}));
+  dev.ioStep(0.02);  // no new force: nothing written
+  EXPECT_EQ(shared.written.size(), 3u);
+}
+
+TEST(HidapiTransport, EnumerationWithoutDevicesDoesNotCrash) {
+  std::unique_ptr<HidTransport> t;
+  try {
+    t = makeHidapiTransport();
+  } catch (const ProcessingError& e) {
+    GTEST_SKIP() << e.what();
+  }
+  const auto list = t->enumerate();
+  for (const auto& d : list) EXPECT_FALSE(d.path.empty());
+  // A HID device over hidapi finds nothing here and reports no data, without crashing.
+  HidDevice dev(std::move(t), loadDeviceProfiles(kDevices), HidDevice::Options{});
+  dev.start();
+  DeviceSample s;
+  for (int i = 0; i < 20; ++i) dev.poll(0.001 * i, s);
+  dev.stop();
+  SUCCEED();
+}
+
+}  // namespace
+}  // namespace tetdrill::haptics
