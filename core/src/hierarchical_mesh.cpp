@@ -28,6 +28,8 @@ namespace {
 using scheme::kMaxDepth;
 using scheme::Lattice;
 
+const scheme::Tables& kTab = scheme::tables();
+
 constexpr std::uint32_t kInternal = 1u << 31;
 constexpr std::uint32_t kErased = 1u << 4;
 constexpr std::uint32_t kVisMask = 0xFu;
@@ -61,14 +63,26 @@ Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
 
+// The capsule with the quantities every distance query needs, computed once per step.
+struct Tool {
+  Vec3 a{};
+  Vec3 b{};
+  double radius = 0.0;
+  Vec3 ab{};
+  double invL2 = 0.0;  // 1 / |ab|^2, 0 for a sphere
+  double r2 = 0.0;
+  explicit Tool(const Capsule& c) : a(c.a), b(c.b), radius(c.radius), r2(c.radius * c.radius) {
+    ab = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double l2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
+    invL2 = l2 > 0 ? 1.0 / l2 : 0.0;
+  }
+};
+
 // Squared distance from p to the segment [a, b].
-double segDist2(const Capsule& c, const Vec3& p) {
-  const Vec3 ab = sub(c.b, c.a);
-  const Vec3 ap = sub(p, c.a);
-  const double l2 = dot(ab, ab);
-  double t = l2 > 0 ? dot(ap, ab) / l2 : 0.0;
-  t = std::clamp(t, 0.0, 1.0);
-  const Vec3 q = {c.a[0] + t * ab[0] - p[0], c.a[1] + t * ab[1] - p[1], c.a[2] + t * ab[2] - p[2]};
+double segDist2(const Tool& c, const Vec3& p) {
+  const Vec3 ap = {p[0] - c.a[0], p[1] - c.a[1], p[2] - c.a[2]};
+  const double t = std::clamp(dot(ap, c.ab) * c.invL2, 0.0, 1.0);
+  const Vec3 q = {ap[0] - t * c.ab[0], ap[1] - t * c.ab[1], ap[2] - t * c.ab[2]};
   return dot(q, q);
 }
 
@@ -77,8 +91,8 @@ enum class Cls { kOutside, kInside, kCrossing };
 // §3.2 classification against the capsule. Inside: all 4 vertices inside (the capsule is convex).
 // Outside: proven by a bounding sphere or a separating face plane (conservative: never wrong,
 // possibly "crossing" for a tet that just misses the tool).
-Cls classify(const Capsule& c, const std::array<Vec3, 4>& p) {
-  const double r2 = c.radius * c.radius;
+Cls classify(const Tool& c, const std::array<Vec3, 4>& p) {
+  const double r2 = c.r2;
   bool all = true;
   for (const Vec3& q : p) {
     if (segDist2(c, q) > r2) {
@@ -113,6 +127,16 @@ Vec3 centroid(const std::array<Vec3, 4>& p) {
   return {0.25 * (p[0][0] + p[1][0] + p[2][0] + p[3][0]),
           0.25 * (p[0][1] + p[1][1] + p[2][1] + p[3][1]),
           0.25 * (p[0][2] + p[1][2] + p[2][2] + p[3][2])};
+}
+
+// At the limit depth only "inside" matters (else the centroid decides): kCrossing stands for
+// "not inside".
+Cls classifyAtLimit(const Tool& c, const std::array<Vec3, 4>& p) {
+  const double r2 = c.r2;
+  for (const Vec3& q : p) {
+    if (segDist2(c, q) > r2) return Cls::kCrossing;
+  }
+  return Cls::kInside;
 }
 
 double maxFaceArea(const std::array<Vec3, 4>& p) {
@@ -252,7 +276,7 @@ struct HierarchicalMesh::Impl {
   // Same-level neighbour of child c across its face f, from the parent's neighbours.
   static NbRef childRef(const std::array<NbRef, 4>& parentRefs, std::uint32_t ourRoot,
                         std::uint64_t parentIdx, int c, int f) {
-    const scheme::ChildFace& cf = scheme::tables().childFace[c][f];
+    const scheme::ChildFace& cf = kTab.childFace[c][f];
     NbRef ref;
     if (cf.parentFace < 0) {
       ref.root = ourRoot;
@@ -263,8 +287,7 @@ struct HierarchicalMesh::Impl {
     }
     const NbRef& p = parentRefs[cf.parentFace];
     if (p.root == kNoTet) return ref;
-    const scheme::CrossLink link =
-        scheme::crossChild(p.vmap, cf.parentFace, scheme::kChildVertices[c], f);
+    const scheme::CrossLink& link = scheme::crossChildTabled(scheme::vmapCode(p.vmap), c, f);
     ref.root = p.root;
     ref.index = scheme::childIndex(p.index, link.child);
     ref.vmap = link.vmap;
@@ -302,7 +325,7 @@ struct HierarchicalMesh::Impl {
     const std::uint32_t s = pool[slot];
     if (!isInternal(s)) return (s & kErased) == 0;
     const std::uint64_t base = blockBase(s);
-    const auto& cof = scheme::tables().childOnFace[face];
+    const auto& cof = kTab.childOnFace[face];
     for (int q = 0; q < 5; ++q) {
       if (q == face) continue;
       if (!coveredSub(base + cof[q].child, cof[q].face)) return false;
@@ -326,7 +349,7 @@ struct HierarchicalMesh::Impl {
       return true;
     }
     const std::uint64_t base = blockBase(s);
-    const auto& cof = scheme::tables().childOnFace[face];
+    const auto& cof = kTab.childOnFace[face];
     bool any = false;
     for (int q = 0; q < 5; ++q) {
       if (q == face) continue;
@@ -346,7 +369,7 @@ struct HierarchicalMesh::Impl {
       // A coarser leaf covers the neighbour: find its face that contains ours.
       int face = ref.face;
       for (int k = depth - 1; k >= reached; --k) {
-        face = scheme::tables().childFace[digits[k]][face].parentFace;
+        face = kTab.childFace[digits[k]][face].parentFace;
       }
       const std::uint32_t s = pool[slot];
       if (face >= 0 && isLiveLeaf(s) && !(s & (1u << face))) {
@@ -366,6 +389,9 @@ struct HierarchicalMesh::Impl {
       return b;
     }
     const std::uint64_t b = (pool.size() - nRoots()) / 8;
+    if (b > kBlockMask) throw ProcessingError("erosion: more than 2^30 node blocks");
+    // Grow by 1/8 rather than doubling: bytes per node stays close to 4 (amortised O(1) still).
+    if (pool.size() + 8 > pool.capacity()) pool.reserve(pool.capacity() + pool.capacity() / 8 + 64);
     pool.resize(pool.size() + 8, 0);
     return b;
   }
@@ -376,7 +402,7 @@ struct HierarchicalMesh::Impl {
     const std::uint32_t vis = pool[slot] & kVisMask;
     const std::uint64_t b = allocBlock();
     const std::uint64_t base = nRoots() + 8 * b;
-    const auto& tab = scheme::tables();
+    const auto& tab = kTab;
     for (int c = 0; c < 8; ++c) {
       std::uint32_t bits = 0;
       for (int f = 0; f < 4; ++f) {
@@ -446,7 +472,7 @@ struct HierarchicalMesh::Impl {
   };
   std::vector<Candidate>* collect = nullptr;
 
-  void eraseOrCollect(const Capsule& tool, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
+  void eraseOrCollect(const Tool& tool, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
                       int depth, const std::array<Vec3, 4>& p, const std::array<NbRef, 4>& refs) {
     if (collect) {
       collect->push_back({segDist2(tool, centroid(p)), r, idx});
@@ -531,40 +557,64 @@ struct HierarchicalMesh::Impl {
     return res;
   }
 
-  void visit(const Capsule& tool, std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
-             const std::array<Vec3, 4>& p, const std::array<NbRef, 4>& refs) {
-    const Cls cls = classify(tool, p);
-    if (cls == Cls::kOutside) return;
+  // §3.2 for one node already classified as not outside. `refs` are the node's same-level
+  // neighbours, computed lazily from the parent's (most visited nodes never need them).
+  struct LazyRefs {
+    const std::array<NbRef, 4>* parent = nullptr;  // null: `own` is set (a root)
+    std::uint64_t parentIdx = 0;
+    int child = 0;
+    std::array<NbRef, 4> own{};
+  };
+  const std::array<NbRef, 4>& refsOf(std::uint32_t r, LazyRefs& lr) const {
+    if (lr.parent) {
+      for (int k = 0; k < 4; ++k) lr.own[k] = childRef(*lr.parent, r, lr.parentIdx, lr.child, k);
+      lr.parent = nullptr;
+    }
+    return lr.own;
+  }
+
+  void visit(const Tool& tool, Cls cls, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
+             int depth, const std::array<Vec3, 4>& p, LazyRefs& lr) {
     const std::uint32_t s = pool[slot];
     if (!isInternal(s)) {
       if (s & kErased) return;
       if (cls == Cls::kInside) {
-        eraseOrCollect(tool, r, slot, idx, depth, p, refs);
+        eraseOrCollect(tool, r, slot, idx, depth, p, refsOf(r, lr));
         return;
       }
       if (!refinable(depth, p)) {
         if (segDist2(tool, centroid(p)) <= tool.radius * tool.radius) {
-          eraseOrCollect(tool, r, slot, idx, depth, p, refs);
+          eraseOrCollect(tool, r, slot, idx, depth, p, refsOf(r, lr));
         }
         return;
       }
-      refine(r, slot, idx, refs);
+      refine(r, slot, idx, refsOf(r, lr));
       changed.push_back(r);
     } else if (cls == Cls::kInside) {
-      eraseOrCollect(tool, r, slot, idx, depth, p, refs);
+      eraseOrCollect(tool, r, slot, idx, depth, p, refsOf(r, lr));
       return;
     }
+    const std::array<NbRef, 4>* myRefs = nullptr;
     const std::uint64_t base = blockBase(pool[slot]);
+    // At the limit depth "outside" and "crossing" lead to the same centroid test, so the cheap
+    // classification is enough there.
+    const bool childAtLimit = depth + 1 >= params.dMax && params.aMin <= 0.0;
     bool allErased = true;
     for (int c = 0; c < 8; ++c) {
       std::array<Vec3, 4> cp;
-      std::array<NbRef, 4> cr;
       for (int k = 0; k < 4; ++k) {
         const scheme::VertexPair vp = scheme::kChildVertices[c][k];
         cp[k] = vp.a == vp.b ? p[vp.a] : mid(p[vp.a], p[vp.b]);
-        cr[k] = childRef(refs, r, idx, c, k);
       }
-      visit(tool, r, base + c, scheme::childIndex(idx, c), depth + 1, cp, cr);
+      const Cls ccls = childAtLimit ? classifyAtLimit(tool, cp) : classify(tool, cp);
+      if (ccls != Cls::kOutside) {
+        if (!myRefs) myRefs = &refsOf(r, lr);
+        LazyRefs clr;
+        clr.parent = myRefs;
+        clr.parentIdx = idx;
+        clr.child = c;
+        visit(tool, ccls, r, base + c, scheme::childIndex(idx, c), depth + 1, cp, clr);
+      }
       allErased = allErased && isErased(pool[base + c]);
     }
     if (allErased && !collect) {
@@ -582,13 +632,24 @@ struct HierarchicalMesh::Impl {
     return {rootRef(r, 0), rootRef(r, 1), rootRef(r, 2), rootRef(r, 3)};
   }
 
-  StepResult erode(const Capsule& tool) {
+  StepResult erode(const Capsule& capsule) {
+    const Tool tool(capsule);
     StepResult res;
     step = &res;
     changed.clear();
-    if (std::isfinite(tool.radius) && tool.radius > 0) {
+    // A non-finite or empty tool erodes nothing (no exceptions in the haptic loop).
+    bool finite = std::isfinite(tool.radius) && tool.radius > 0;
+    for (int j = 0; j < 3; ++j)
+      finite = finite && std::isfinite(tool.a[j]) && std::isfinite(tool.b[j]);
+    if (finite) {
       for (std::uint32_t r = 0; r < nRoots(); ++r) {
-        visit(tool, r, r, 0, 0, rootPoints(r), rootRefs(r));
+        const auto p = rootPoints(r);
+        const Cls cls =
+            params.dMax == 0 && params.aMin <= 0.0 ? classifyAtLimit(tool, p) : classify(tool, p);
+        if (cls == Cls::kOutside) continue;
+        LazyRefs lr;
+        lr.own = rootRefs(r);
+        visit(tool, cls, r, r, 0, 0, p, lr);
       }
     }
     step = nullptr;
@@ -631,7 +692,7 @@ struct HierarchicalMesh::Impl {
       cv.slot = base + c;
       cv.index = scheme::childIndex(v.index, c);
       cv.depth = v.depth + 1;
-      cv.sign = v.sign * scheme::tables().childSign[c];
+      cv.sign = v.sign * kTab.childSign[c];
       cv.lat = scheme::childLattice(v.lat, c);
       if (withRefs) {
         for (int k = 0; k < 4; ++k) cv.refs[k] = childRef(v.refs, v.root, v.index, c, k);
@@ -749,7 +810,7 @@ struct HierarchicalMesh::Impl {
       return;
     }
     const std::uint64_t base = blockBase(s);
-    const auto& cof = scheme::tables().childOnFace[face];
+    const auto& cof = kTab.childOnFace[face];
     for (int q = 0; q < 5; ++q) {
       if (q != face) forLiveOnFace(base + cof[q].child, cof[q].face, fn);
     }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "tetdrill/core/subdivision_scheme.h"
 
+#include <algorithm>
 #include <cstdlib>
 
 namespace tetdrill::core::scheme {
@@ -114,6 +115,34 @@ CrossLink crossChild(const std::array<std::uint8_t, 4>& pvmap, int parentFace,
     }
   }
   return link;
+}
+
+namespace {
+
+struct CrossTable {
+  std::array<std::array<std::array<CrossLink, 4>, 8>, 256> link{};
+};
+
+CrossTable buildCross() {
+  CrossTable t;
+  std::array<std::uint8_t, 4> perm = {0, 1, 2, 3};
+  do {
+    const std::uint8_t code = vmapCode(perm);
+    for (int c = 0; c < 8; ++c) {
+      for (int f = 0; f < 4; ++f) {
+        const int g = tables().childFace[c][f].parentFace;
+        if (g >= 0) t.link[code][c][f] = crossChild(perm, g, kChildVertices[c], f);
+      }
+    }
+  } while (std::next_permutation(perm.begin(), perm.end()));
+  return t;
+}
+
+}  // namespace
+
+const CrossLink& crossChildTabled(std::uint8_t pvmapCode, int c, int f) {
+  static const CrossTable kCross = buildCross();
+  return kCross.link[pvmapCode][c][f];
 }
 
 std::array<VertexPair, 4> subTrianglePairs(int f, int s) {

@@ -105,6 +105,14 @@ struct CrossLink {
 CrossLink crossChild(const std::array<std::uint8_t, 4>& pvmap, int parentFace,
                      const std::array<VertexPair, 4>& ourPairs, int ourFace);
 
+/// crossChild for a real child (ourPairs = kChildVertices[c], ourFace = f on parent face
+/// childFace[c][f].parentFace), precomputed for every vertex map: O(1) in the hot loops.
+/// pvmapCode = pvmap[0] | pvmap[1] << 2 | pvmap[2] << 4 | pvmap[3] << 6.
+const CrossLink& crossChildTabled(std::uint8_t pvmapCode, int c, int f);
+inline std::uint8_t vmapCode(const std::array<std::uint8_t, 4>& m) {
+  return static_cast<std::uint8_t>(m[0] | (m[1] << 2) | (m[2] << 4) | (m[3] << 6));
+}
+
 /// The pairs of a virtual sub-triangle s (vertex slot or kCentre) of face f, by position
 /// (position f unused).
 std::array<VertexPair, 4> subTrianglePairs(int f, int s);
