@@ -229,9 +229,22 @@ struct HierarchicalMesh::Impl {
   std::vector<double> rootVolume;
   double initialVolume = 0.0;
 
+  // Uniform grid over the roots' bounding boxes, so a step only classifies the roots near the
+  // tool (an acceleration structure like the Tree Table: not counted in stats().bytes).
+  struct RootGrid {
+    Vec3 lo{};
+    double cell = 1.0;
+    std::array<int, 3> dims{0, 0, 0};
+    std::vector<std::uint32_t> start;  // per cell, CSR offsets into roots
+    std::vector<std::uint32_t> roots;
+  } grid;
+  std::vector<std::uint32_t> stamp;  // per root: last query that listed it
+  std::uint32_t stampNow = 0;
+
   // Per-step scratch.
   StepResult* step = nullptr;
   std::vector<std::uint32_t> changed;
+  std::vector<std::uint32_t> near;
 
   std::uint32_t nRoots() const { return static_cast<std::uint32_t>(mesh.tets.size()); }
   std::uint64_t blockBase(std::uint32_t state) const {
@@ -256,6 +269,105 @@ struct HierarchicalMesh::Impl {
       }
       pool[r] = vis;
     }
+    buildGrid();
+  }
+
+  std::array<Vec3, 2> rootBox(std::uint32_t r) const {
+    std::array<Vec3, 2> b = {mesh.point(mesh.tets[r][0]), mesh.point(mesh.tets[r][0])};
+    for (int k = 1; k < 4; ++k) {
+      const Vec3 p = mesh.point(mesh.tets[r][k]);
+      for (int j = 0; j < 3; ++j) {
+        b[0][j] = std::min(b[0][j], p[j]);
+        b[1][j] = std::max(b[1][j], p[j]);
+      }
+    }
+    return b;
+  }
+
+  void cellRange(const std::array<Vec3, 2>& box, std::array<int, 3>& c0,
+                 std::array<int, 3>& c1) const {
+    for (int j = 0; j < 3; ++j) {
+      const double a = std::floor((box[0][j] - grid.lo[j]) / grid.cell);
+      const double b = std::floor((box[1][j] - grid.lo[j]) / grid.cell);
+      c0[j] = static_cast<int>(std::clamp(a, 0.0, static_cast<double>(grid.dims[j] - 1)));
+      c1[j] = static_cast<int>(std::clamp(b, 0.0, static_cast<double>(grid.dims[j] - 1)));
+    }
+  }
+
+  void buildGrid() {
+    const std::uint32_t n = nRoots();
+    std::array<Vec3, 2> all = rootBox(0);
+    double meanEdge = 0.0;
+    for (std::uint32_t r = 0; r < n; ++r) {
+      const auto b = rootBox(r);
+      for (int j = 0; j < 3; ++j) {
+        all[0][j] = std::min(all[0][j], b[0][j]);
+        all[1][j] = std::max(all[1][j], b[1][j]);
+        meanEdge += (b[1][j] - b[0][j]) / 3.0;
+      }
+    }
+    meanEdge /= n;
+    grid.lo = all[0];
+    double ext = 0.0;
+    for (int j = 0; j < 3; ++j) ext = std::max(ext, all[1][j] - all[0][j]);
+    // About one root box per cell, at most 128 cells a side.
+    grid.cell = std::max(meanEdge, ext / 128.0);
+    if (!(grid.cell > 0)) grid.cell = 1.0;
+    for (int j = 0; j < 3; ++j) {
+      grid.dims[j] =
+          std::max(1, static_cast<int>(std::ceil((all[1][j] - all[0][j]) / grid.cell)) + 1);
+    }
+    const std::size_t cells = static_cast<std::size_t>(grid.dims[0]) * grid.dims[1] * grid.dims[2];
+    std::vector<std::uint32_t> count(cells + 1, 0);
+    auto forCells = [&](std::uint32_t r, auto&& fn) {
+      std::array<int, 3> c0, c1;
+      cellRange(rootBox(r), c0, c1);
+      for (int z = c0[2]; z <= c1[2]; ++z) {
+        for (int y = c0[1]; y <= c1[1]; ++y) {
+          for (int x = c0[0]; x <= c1[0]; ++x) {
+            fn((static_cast<std::size_t>(z) * grid.dims[1] + y) * grid.dims[0] + x);
+          }
+        }
+      }
+    };
+    for (std::uint32_t r = 0; r < n; ++r) forCells(r, [&](std::size_t c) { ++count[c + 1]; });
+    for (std::size_t c = 0; c < cells; ++c) count[c + 1] += count[c];
+    grid.start = count;
+    grid.roots.resize(count[cells]);
+    for (std::uint32_t r = 0; r < n; ++r)
+      forCells(r, [&](std::size_t c) { grid.roots[count[c]++] = r; });
+    stamp.assign(n, 0);
+  }
+
+  // Roots whose bounding box meets the tool's, ascending.
+  void rootsNear(const Tool& tool, std::vector<std::uint32_t>& out) {
+    out.clear();
+    std::array<Vec3, 2> box;
+    for (int j = 0; j < 3; ++j) {
+      box[0][j] = std::min(tool.a[j], tool.b[j]) - tool.radius;
+      box[1][j] = std::max(tool.a[j], tool.b[j]) + tool.radius;
+    }
+    if (++stampNow == 0) {
+      std::fill(stamp.begin(), stamp.end(), 0);
+      stampNow = 1;
+    }
+    std::array<int, 3> c0, c1;
+    cellRange(box, c0, c1);
+    for (int z = c0[2]; z <= c1[2]; ++z) {
+      for (int y = c0[1]; y <= c1[1]; ++y) {
+        for (int x = c0[0]; x <= c1[0]; ++x) {
+          const std::size_t c = (static_cast<std::size_t>(z) * grid.dims[1] + y) * grid.dims[0] + x;
+          for (std::uint32_t i = grid.start[c]; i < grid.start[c + 1]; ++i) {
+            const std::uint32_t r = grid.roots[i];
+            if (stamp[r] != stampNow) {
+              stamp[r] = stampNow;
+              out.push_back(r);
+            }
+          }
+        }
+      }
+    }
+    std::sort(out.begin(), out.end());
   }
 
   NbRef rootRef(std::uint32_t r, int g) const {
@@ -642,7 +754,8 @@ struct HierarchicalMesh::Impl {
     for (int j = 0; j < 3; ++j)
       finite = finite && std::isfinite(tool.a[j]) && std::isfinite(tool.b[j]);
     if (finite) {
-      for (std::uint32_t r = 0; r < nRoots(); ++r) {
+      rootsNear(tool, near);
+      for (const std::uint32_t r : near) {
         const auto p = rootPoints(r);
         const Cls cls =
             params.dMax == 0 && params.aMin <= 0.0 ? classifyAtLimit(tool, p) : classify(tool, p);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -274,6 +275,92 @@ TEST(Hierarchy, BudgetLimitsErasure) {
   EXPECT_NEAR(r1.removedVolumeMm3 + r2.removedVolumeMm3, all, 1e-9);
   EXPECT_NEAR(some.remainingVolumeMm3(), free.remainingVolumeMm3(), 1e-9);
   expectConsistent(some);
+}
+
+// n^3 cubes of side h, each split into 6 tets around its main diagonal (a conforming mesh).
+TetMesh gridMesh(int n, double h) {
+  TetMesh m;
+  auto id = [&](int x, int y, int z) {
+    return static_cast<std::uint32_t>((z * (n + 1) + y) * (n + 1) + x);
+  };
+  for (int z = 0; z <= n; ++z) {
+    for (int y = 0; y <= n; ++y) {
+      for (int x = 0; x <= n; ++x) m.points.insert(m.points.end(), {x * h, y * h, z * h});
+    }
+  }
+  const int paths[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  for (int z = 0; z < n; ++z) {
+    for (int y = 0; y < n; ++y) {
+      for (int x = 0; x < n; ++x) {
+        for (const auto& pa : paths) {
+          int c[3] = {x, y, z};
+          std::array<std::uint32_t, 4> t{};
+          t[0] = id(c[0], c[1], c[2]);
+          for (int k = 0; k < 3; ++k) {
+            ++c[pa[k]];
+            t[k + 1] = id(c[0], c[1], c[2]);
+          }
+          m.tets.push_back(t);
+        }
+      }
+    }
+  }
+  validateAndOrient(m);
+  return m;
+}
+
+TEST(Hierarchy, GridCullingMatchesBruteForceAtDepth0) {
+  const TetMesh mesh = gridMesh(8, 1.0);
+  ErosionParams p;
+  p.dMax = 0;
+  HierarchicalMesh h(mesh, p);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 9.0);
+  std::vector<Capsule> caps;
+  for (int i = 0; i < 10; ++i)
+    caps.push_back({{u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}, 0.9});
+  for (const auto& c : caps) h.erode(c);
+  auto inside = [&](const Capsule& c, const Vec3& q) {
+    const Vec3 ab = {c.b[0] - c.a[0], c.b[1] - c.a[1], c.b[2] - c.a[2]};
+    const double l2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
+    double t =
+        l2 > 0 ? ((q[0] - c.a[0]) * ab[0] + (q[1] - c.a[1]) * ab[1] + (q[2] - c.a[2]) * ab[2]) / l2
+               : 0;
+    t = std::clamp(t, 0.0, 1.0);
+    const double d[3] = {c.a[0] + t * ab[0] - q[0], c.a[1] + t * ab[1] - q[1],
+                         c.a[2] + t * ab[2] - q[2]};
+    return d[0] * d[0] + d[1] * d[1] + d[2] * d[2] <= c.radius * c.radius;
+  };
+  std::vector<std::uint32_t> expected;
+  for (std::uint32_t r = 0; r < mesh.numTets(); ++r) {
+    Vec3 g{};
+    for (int k = 0; k < 4; ++k) {
+      for (int j = 0; j < 3; ++j) g[j] += 0.25 * mesh.point(mesh.tets[r][k])[j];
+    }
+    bool erased = false;
+    for (const auto& c : caps) erased = erased || inside(c, g);
+    if (!erased) expected.push_back(r);
+  }
+  EXPECT_LT(expected.size(), mesh.numTets());
+  EXPECT_EQ(h.remainingSubTets().rootId, expected);
+}
+
+TEST(Hierarchy, MultiRootMeshStaysConsistent) {
+  ErosionParams p;
+  p.dMax = 3;
+  HierarchicalMesh h(gridMesh(3, 2.0), p);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.5, 6.5);
+  std::uniform_real_distribution<double> ur(0.4, 1.5);
+  double removed = 0;
+  for (int i = 0; i < 10; ++i) {
+    const StepResult r = h.erode({{u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}, ur(rng)});
+    removed += r.removedVolumeMm3;
+  }
+  EXPECT_NEAR(h.initialVolumeMm3(), 216.0, 1e-9);
+  EXPECT_NEAR(h.remainingVolumeMm3() + removed, 216.0, 1e-9);
+  EXPECT_GT(removed, 1.0);
+  expectConsistent(h);
 }
 
 }  // namespace
