@@ -4,6 +4,7 @@ add_library(tetdrill_core STATIC
   src/hierarchical_mesh.cpp
   src/tool_path.cpp
   src/subdivision_scheme.cpp
+  src/tree_table.cpp
   src/tool.cpp
   src/spatial_hash.cpp
   src/contact.cpp

@@ -20,6 +20,7 @@
 
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/subdivision_scheme.h"
+#include "tetdrill/core/tree_table.h"
 
 namespace tetdrill::core {
 
@@ -222,6 +223,7 @@ struct HierarchicalMesh::Impl {
   TetMesh mesh;
   Adjacency adj;
   ErosionParams params;
+  std::shared_ptr<const TreeTable> treeTable;
   // pool[r] (r < nRoots) is root r; block b is pool[nRoots + 8b .. + 7].
   std::vector<std::uint32_t> pool;
   std::vector<std::uint32_t> freeBlocks;
@@ -608,7 +610,7 @@ struct HierarchicalMesh::Impl {
   // Slot and same-level neighbours of node `index` of root r (the path computation); false when
   // the node is not instantiated.
   bool locate(std::uint32_t r, std::uint64_t index, std::uint64_t& slot, int& depth,
-              std::array<NbRef, 4>& refs) const {
+              std::array<NbRef, 4>& refs, bool useTable = true) const {
     std::array<std::uint8_t, kMaxDepth> digits{};
     depth = 0;
     for (std::uint64_t i = index; i > 0; i = scheme::parentIndex(i)) {
@@ -616,16 +618,65 @@ struct HierarchicalMesh::Impl {
     }
     std::reverse(digits.begin(), digits.begin() + depth);
     slot = r;
-    refs = rootRefs(r);
-    std::uint64_t idx = 0;
     for (int k = 0; k < depth; ++k) {
       const std::uint32_t s = pool[slot];
       if (!isInternal(s)) return false;
+      slot = blockBase(s) + digits[k];
+    }
+    if (useTable && treeTable && depth <= treeTable->depth()) {
+      // Tree Table (§2.1): neighbours inside the root by lookup; only faces on the root's
+      // boundary follow the path into the neighbouring root.
+      const TreeTable::Row row = treeTable->row(index);
+      for (int f = 0; f < 4; ++f) {
+        if (row.neighbour[f] != TreeTable::kOutsideRoot) {
+          refs[f].root = r;
+          refs[f].index = row.neighbour[f];
+          refs[f].face = row.neighbourFace[f];
+          refs[f].vmap = row.neighbourMap[f];
+          continue;
+        }
+        // The faces of the ancestors containing face f, bottom up, then across the root face.
+        std::array<std::uint8_t, kMaxDepth + 1> faces{};
+        faces[depth] = static_cast<std::uint8_t>(f);
+        for (int k = depth - 1; k >= 0; --k) {
+          faces[k] = static_cast<std::uint8_t>(kTab.childFace[digits[k]][faces[k + 1]].parentFace);
+        }
+        NbRef ref = rootRef(r, faces[0]);
+        for (int k = 0; k < depth && ref.root != kNoTet; ++k) {
+          const scheme::CrossLink& link =
+              scheme::crossChildTabled(scheme::vmapCode(ref.vmap), digits[k], faces[k + 1]);
+          ref.index = scheme::childIndex(ref.index, link.child);
+          ref.vmap = link.vmap;
+          ref.face = link.vmap[faces[k + 1]];
+        }
+        refs[f] = ref;
+      }
+      return true;
+    }
+    refs = rootRefs(r);
+    std::uint64_t idx = 0;
+    for (int k = 0; k < depth; ++k) {
       std::array<NbRef, 4> cr;
       for (int f = 0; f < 4; ++f) cr[f] = childRef(refs, r, idx, digits[k], f);
       refs = cr;
       idx = scheme::childIndex(idx, digits[k]);
-      slot = blockBase(s) + digits[k];
+    }
+    return true;
+  }
+
+  // Self-check: locate() through the Tree Table and through the path agree for the node.
+  bool refsAgree(std::uint32_t r, std::uint64_t index) const {
+    std::uint64_t s1 = 0, s2 = 0;
+    int d1 = 0, d2 = 0;
+    std::array<NbRef, 4> a, b;
+    const bool ok1 = locate(r, index, s1, d1, a, true);
+    const bool ok2 = locate(r, index, s2, d2, b, false);
+    if (ok1 != ok2 || s1 != s2) return false;
+    for (int f = 0; f < 4; ++f) {
+      if (a[f].root != b[f].root) return false;
+      if (a[f].root == kNoTet) continue;
+      if (a[f].index != b[f].index || a[f].face != b[f].face || a[f].vmap != b[f].vmap)
+        return false;
     }
     return true;
   }
@@ -1032,13 +1083,14 @@ HierarchicalMesh::HierarchicalMesh(TetMesh mesh, ErosionParams params)
   if (!std::isfinite(params.aMin) || params.aMin < 0) {
     throw InputError("amin: must be a finite number >= 0");
   }
-  if (params.treeTableDepth < 0 || params.treeTableDepth > 7) {
+  if (params.treeTableDepth < 0 || params.treeTableDepth > 6) {
     throw InputError("tree table depth: " + std::to_string(params.treeTableDepth) +
-                     " is out of range 0..7");
+                     " is out of range 0..6");
   }
   validateAndOrient(mesh);
   impl_->mesh = std::move(mesh);
   impl_->params = params;
+  impl_->treeTable = TreeTable::shared(params.treeTableDepth);
   impl_->init();
 }
 
@@ -1105,6 +1157,25 @@ SubTetMesh HierarchicalMesh::remainingSubTets() const {
     });
   }
   return out;
+}
+
+bool HierarchicalMesh::verifyTreeTable() const {
+  bool ok = true;
+  for (std::uint32_t r = 0; r < impl_->nRoots() && ok; ++r) {
+    // Every instantiated node, leaves and internal nodes alike.
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> stack = {{r, 0}};
+    while (!stack.empty() && ok) {
+      const auto [slot, index] = stack.back();
+      stack.pop_back();
+      ok = impl_->refsAgree(r, index);
+      const std::uint32_t s = impl_->pool[slot];
+      if (isInternal(s)) {
+        for (int c = 0; c < 8; ++c)
+          stack.push_back({impl_->blockBase(s) + c, scheme::childIndex(index, c)});
+      }
+    }
+  }
+  return ok;
 }
 
 FragmentReport HierarchicalMesh::fragments(double minVolumeMm3, StepResult* removed) {

@@ -98,6 +98,7 @@ TEST(Hierarchy, SphereInsideCube12) {
   EXPECT_GT(r.erasedNodes, 0u);
   EXPECT_GT(r.refinedNodes, 0u);
   EXPECT_NEAR(h.remainingVolumeMm3() + r.removedVolumeMm3, 1000.0, 1e-9);
+  EXPECT_TRUE(h.verifyTreeTable());
   // The ball (65.4 mm^3) is approximated within a few percent at depth 4.
   const double exact = 4.0 / 3.0 * M_PI * 2.5 * 2.5 * 2.5;
   EXPECT_NEAR(r.removedVolumeMm3, exact, 0.15 * exact);
@@ -361,6 +362,7 @@ TEST(Hierarchy, MultiRootMeshStaysConsistent) {
   EXPECT_NEAR(h.remainingVolumeMm3() + removed, 216.0, 1e-9);
   EXPECT_GT(removed, 1.0);
   expectConsistent(h);
+  EXPECT_TRUE(h.verifyTreeTable());
 }
 
 }  // namespace

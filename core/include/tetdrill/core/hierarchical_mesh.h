@@ -41,7 +41,8 @@ struct ErosionBudget {
 
 /// What one erosion step did.
 struct StepResult {
-  std::vector<std::uint32_t> changedRoots;  ///< root tets whose frontier or visibility changed, sorted
+  std::vector<std::uint32_t>
+      changedRoots;  ///< root tets whose frontier or visibility changed, sorted
   double removedVolumeMm3 = 0.0;
   std::uint64_t erasedNodes = 0;
   std::uint64_t refinedNodes = 0;
@@ -51,19 +52,19 @@ struct StepResult {
 /// outward (counter-clockwise seen from outside the material). Points are merged exactly (a
 /// sub-tet vertex shared by several roots is one point). mm.
 struct SurfaceMesh {
-  std::vector<double> points;                         ///< x,y,z,...
+  std::vector<double> points;  ///< x,y,z,...
   std::vector<std::array<std::uint32_t, 3>> triangles;
-  std::vector<std::uint32_t> rootId;                  ///< per triangle: the root tet it belongs to
+  std::vector<std::uint32_t> rootId;  ///< per triangle: the root tet it belongs to
 };
 
 /// Remaining material: every non-erased leaf of every hierarchy, points merged exactly.
 struct SubTetMesh {
   std::vector<double> points;
-  std::vector<std::array<std::uint32_t, 4>> tets;     ///< positively oriented
+  std::vector<std::array<std::uint32_t, 4>> tets;  ///< positively oriented
   std::vector<std::uint32_t> rootId;
   std::vector<std::uint8_t> depth;
-  std::vector<std::uint64_t> nodeIndex;               ///< index within its root's hierarchy
-  std::vector<float> density;                         ///< root's density, HU
+  std::vector<std::uint64_t> nodeIndex;  ///< index within its root's hierarchy
+  std::vector<float> density;            ///< root's density, HU
 };
 
 /// Counters (stats JSON of `tetdrill drill`).
@@ -72,7 +73,7 @@ struct HierarchyStats {
   std::uint64_t leaves = 0;        ///< frontier nodes, erased or not
   std::uint64_t liveLeaves = 0;    ///< non-erased leaves (the v_lists)
   std::uint64_t visibleFaces = 0;  ///< faces of live leaves whose visible bit is set
-  std::uint64_t bytes = 0;         ///< every container of the hierarchies and v_lists (not the Tree Table)
+  std::uint64_t bytes = 0;  ///< every container of the hierarchies and v_lists (not the Tree Table)
   double bytesPerNode = 0.0;
 };
 
@@ -123,7 +124,12 @@ class HierarchicalMesh {
   /// erased (bone chips that came loose) and the erased volume is reported in `removed`.
   FragmentReport fragments(double minVolumeMm3 = 0.0, StepResult* removed = nullptr);
 
-  /// Binary session state (mesh, params, hierarchies). load() throws InputError on a corrupt stream.
+  /// Self-check for tests: for every instantiated node, the same-level neighbours found through
+  /// the Tree Table equal those computed from the node's path (paper §2.1).
+  [[nodiscard]] bool verifyTreeTable() const;
+
+  /// Binary session state (mesh, params, hierarchies). load() throws InputError on a corrupt
+  /// stream.
   void save(std::ostream& out) const;
   static HierarchicalMesh load(std::istream& in, const char* what = "session");
 
