@@ -92,6 +92,8 @@ enum class Cls { kOutside, kInside, kCrossing };
 // §3.2 classification against the capsule. Inside: all 4 vertices inside (the capsule is convex).
 // Outside: proven by a bounding sphere or a separating face plane (conservative: never wrong,
 // possibly "crossing" for a tet that just misses the tool).
+Cls classifyNotInside(const Tool& c, const std::array<Vec3, 4>& p);
+
 Cls classify(const Tool& c, const std::array<Vec3, 4>& p) {
   const double r2 = c.r2;
   bool all = true;
@@ -102,6 +104,11 @@ Cls classify(const Tool& c, const std::array<Vec3, 4>& p) {
     }
   }
   if (all) return Cls::kInside;
+  return classifyNotInside(c, p);
+}
+
+// Outside or crossing, for a tet known to have a vertex outside the capsule.
+Cls classifyNotInside(const Tool& c, const std::array<Vec3, 4>& p) {
   const Vec3 g = {0.25 * (p[0][0] + p[1][0] + p[2][0] + p[3][0]),
                   0.25 * (p[0][1] + p[1][1] + p[2][1] + p[3][1]),
                   0.25 * (p[0][2] + p[1][2] + p[2][2] + p[3][2])};
@@ -129,6 +136,25 @@ Vec3 centroid(const std::array<Vec3, 4>& p) {
           0.25 * (p[0][1] + p[1][1] + p[2][1] + p[3][1]),
           0.25 * (p[0][2] + p[1][2] + p[2][2] + p[3][2])};
 }
+
+// Edges of a tet in the order of the midpoints 4..9 of a node's 10 points, and each child
+// vertex's point among them.
+constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+constexpr int pointOf(scheme::VertexPair v) {
+  if (v.a == v.b) return v.a;
+  for (int e = 0; e < 6; ++e) {
+    if (kEdges[e][0] == v.a && kEdges[e][1] == v.b) return 4 + e;
+  }
+  return -1;
+}
+constexpr std::array<std::array<int, 4>, 8> makeChildPoints() {
+  std::array<std::array<int, 4>, 8> t{};
+  for (int c = 0; c < 8; ++c) {
+    for (int k = 0; k < 4; ++k) t[c][k] = pointOf(scheme::kChildVertices[c][k]);
+  }
+  return t;
+}
+constexpr std::array<std::array<int, 4>, 8> kChildPoint = makeChildPoints();
 
 // At the limit depth only "inside" matters (else the centroid decides): kCrossing stands for
 // "not inside".
@@ -762,14 +788,24 @@ struct HierarchicalMesh::Impl {
     // At the limit depth "outside" and "crossing" lead to the same centroid test, so the cheap
     // classification is enough there.
     const bool childAtLimit = depth + 1 >= params.dMax && params.aMin <= 0.0;
+    // The 8 children share 10 points (4 vertices, 6 edge midpoints): test each point once.
+    std::array<Vec3, 10> pts;
+    std::array<bool, 10> in;
+    for (int k = 0; k < 4; ++k) pts[k] = p[k];
+    for (int e = 0; e < 6; ++e) pts[4 + e] = mid(p[kEdges[e][0]], p[kEdges[e][1]]);
+    for (int k = 0; k < 10; ++k) in[k] = segDist2(tool, pts[k]) <= tool.r2;
     bool allErased = true;
     for (int c = 0; c < 8; ++c) {
       std::array<Vec3, 4> cp;
+      bool allIn = true;
       for (int k = 0; k < 4; ++k) {
-        const scheme::VertexPair vp = scheme::kChildVertices[c][k];
-        cp[k] = vp.a == vp.b ? p[vp.a] : mid(p[vp.a], p[vp.b]);
+        const int q = kChildPoint[c][k];
+        cp[k] = pts[q];
+        allIn = allIn && in[q];
       }
-      const Cls ccls = childAtLimit ? classifyAtLimit(tool, cp) : classify(tool, cp);
+      const Cls ccls = allIn          ? Cls::kInside
+                       : childAtLimit ? Cls::kCrossing
+                                      : classifyNotInside(tool, cp);
       if (ccls != Cls::kOutside) {
         if (!myRefs) myRefs = &refsOf(r, lr);
         LazyRefs clr;
