@@ -1,0 +1,521 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// Erosion benchmark (issue 3, Performance): a 10 s stroke at 5 mm/s with a 2 mm burr sampled at
+// 1 kHz, consumed by the erosion loop one capsule per `--step-ms` samples, on cube12 (dMax 7) and
+// on a >= 100k-tet jittered Kuhn box 45 mm long (dMax giving ~50 um sub-tets). Side by side on the
+// same root mesh and stroke: whole-tet removal and a voxel grid of the same memory, each scored
+// against the exact swept volume. Prints one JSON document on stdout; never fails on timing.
+//
+//   bench_erosion [--mesh cube12|box|all] [--step-ms N] [--box-cells NX]
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <numbers>
+#include <string>
+#include <unordered_set>
+#include <vector>
+
+#include "oracle_geometry.h"
+#include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/core/tet_mesh.h"
+
+namespace {
+
+using tetdrill::core::Capsule;
+using tetdrill::core::Vec3;
+using namespace tetdrill::oracle;  // NOLINT: vector helpers and distances
+using Clock = std::chrono::steady_clock;
+
+constexpr double kDuration = 10.0;  // s
+constexpr double kSpeed = 5.0;      // mm/s
+constexpr double kRadius = 1.0;     // mm (2 mm burr)
+constexpr int kSampleHz = 1000;     // haptic loop rate
+
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+double peakRssMb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kilobytes
+}
+
+/// Positions of the burr centre at 1 kHz moving at constant speed along a curve (arc-length
+/// parametrised numerically).
+template <typename Curve>
+std::vector<Vec3> sampleStroke(Curve&& curve) {
+  const int n = 200000;
+  std::vector<double> s(n + 1, 0.0);
+  std::vector<Vec3> p(n + 1);
+  p[0] = curve(0.0);
+  for (int i = 1; i <= n; ++i) {
+    p[i] = curve(static_cast<double>(i) / n);
+    s[i] = s[i - 1] + norm(sub(p[i], p[i - 1]));
+  }
+  if (s[n] < kSpeed * kDuration) {
+    std::fprintf(stderr, "bench_erosion: stroke curve too short (%.2f mm)\n", s[n]);
+    std::exit(1);
+  }
+  std::vector<Vec3> out;
+  const int samples = static_cast<int>(kDuration * kSampleHz);
+  std::size_t j = 0;
+  for (int k = 0; k <= samples; ++k) {
+    const double target = kSpeed * k / kSampleHz;
+    while (j + 1 < s.size() && s[j + 1] < target) ++j;
+    const double f = s[j + 1] > s[j] ? (target - s[j]) / (s[j + 1] - s[j]) : 0.0;
+    out.push_back(lerp(p[j], p[j + 1], std::clamp(f, 0.0, 1.0)));
+  }
+  return out;
+}
+
+/// Distance from a point to a polyline, with a uniform grid of segment ids.
+class PolylineDistance {
+ public:
+  PolylineDistance(std::vector<Vec3> pts, double reach) : pts_(std::move(pts)), reach_(reach) {
+    lo_ = hi_ = pts_.front();
+    for (const auto& p : pts_)
+      for (int d = 0; d < 3; ++d) {
+        lo_[d] = std::min(lo_[d], p[d] - reach_);
+        hi_[d] = std::max(hi_[d], p[d] + reach_);
+      }
+    cell_ = reach_;
+    for (int d = 0; d < 3; ++d) dims_[d] = static_cast<int>((hi_[d] - lo_[d]) / cell_) + 1;
+    cells_.resize(static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2]);
+    for (std::size_t i = 0; i + 1 < pts_.size(); ++i) {
+      std::array<int, 3> a{}, b{};
+      for (int d = 0; d < 3; ++d) {
+        a[d] = cellOf(std::min(pts_[i][d], pts_[i + 1][d]) - reach_, d);
+        b[d] = cellOf(std::max(pts_[i][d], pts_[i + 1][d]) + reach_, d);
+      }
+      for (int z = a[2]; z <= b[2]; ++z)
+        for (int y = a[1]; y <= b[1]; ++y)
+          for (int x = a[0]; x <= b[0]; ++x) cells_[index(x, y, z)].push_back(i);
+    }
+  }
+  /// Exact distance (brute force when farther than `reach` from the polyline).
+  [[nodiscard]] double operator()(const Vec3& p) const {
+    const double d = atMostReach(p);
+    return d < reach_ ? d : farDistance(p);
+  }
+  /// min(distance, reach): cheap, and a valid lower bound for "this cell is outside" tests.
+  [[nodiscard]] double atMostReach(const Vec3& p) const {
+    std::array<int, 3> c{};
+    for (int d = 0; d < 3; ++d) {
+      const double f = (p[d] - lo_[d]) / cell_;
+      if (f < 0 || f >= dims_[d]) return reach_;
+      c[d] = static_cast<int>(f);
+    }
+    double best = reach_;
+    for (std::size_t i : cells_[index(c[0], c[1], c[2])]) {
+      best = std::min(best, pointSegmentDistance(p, pts_[i], pts_[i + 1]));
+    }
+    return best;
+  }
+
+ private:
+  double farDistance(const Vec3& p) const {
+    double best = 1e300;
+    for (std::size_t i = 0; i + 1 < pts_.size(); ++i)
+      best = std::min(best, pointSegmentDistance(p, pts_[i], pts_[i + 1]));
+    return best;
+  }
+  int cellOf(double x, int d) const {
+    return std::clamp(static_cast<int>((x - lo_[d]) / cell_), 0, dims_[d] - 1);
+  }
+  std::size_t index(int x, int y, int z) const {
+    return (static_cast<std::size_t>(z) * dims_[1] + y) * dims_[0] + x;
+  }
+  std::vector<Vec3> pts_;
+  double reach_;
+  Vec3 lo_{}, hi_{};
+  double cell_ = 1.0;
+  std::array<int, 3> dims_{};
+  std::vector<std::vector<std::size_t>> cells_;
+};
+
+/// Volume of (union of balls of radius r along the polyline) inside the box [lo, hi], by an
+/// adaptive octree down to `hMin` (cells provably inside or outside are taken whole; a finest
+/// boundary cell counts by its centre).
+double sweptVolumeInBox(const PolylineDistance& dist, double r, const Vec3& lo, const Vec3& hi,
+                        const Vec3& qlo, double size, double hMin) {
+  std::vector<std::pair<Vec3, double>> stack{{qlo, size}};
+  double vol = 0.0;
+  while (!stack.empty()) {
+    const auto [c0, s] = stack.back();
+    stack.pop_back();
+    double boxPart = 1.0;
+    for (int d = 0; d < 3; ++d) {
+      boxPart *= std::max(0.0, std::min(c0[d] + s, hi[d]) - std::max(c0[d], lo[d]));
+    }
+    if (boxPart <= 0) continue;
+    const Vec3 cen = add(c0, {s / 2, s / 2, s / 2});
+    const double dc = dist.atMostReach(cen);
+    const double half = s * std::sqrt(3.0) / 2;
+    if (dc - r > half) continue;
+    if (r - dc > half) {
+      vol += boxPart;
+      continue;
+    }
+    if (s <= hMin) {
+      if (dc <= r) vol += boxPart;
+      continue;
+    }
+    const double h = s / 2;
+    for (int k = 0; k < 8; ++k) {
+      stack.push_back({add(c0, {(k & 1) * h, ((k >> 1) & 1) * h, ((k >> 2) & 1) * h}), h});
+    }
+  }
+  return vol;
+}
+
+struct SurfaceError {
+  double rms = 0.0, max = 0.0;
+  std::size_t vertices = 0;
+};
+
+SurfaceError surfaceError(const std::vector<Vec3>& verts, const PolylineDistance& dist, double r) {
+  SurfaceError e;
+  double sum = 0.0;
+  for (const auto& p : verts) {
+    const double d = std::abs(dist(p) - r);
+    sum += d * d;
+    e.max = std::max(e.max, d);
+  }
+  e.vertices = verts.size();
+  e.rms = verts.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(verts.size()));
+  return e;
+}
+
+bool onBoxBoundary(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& lo, const Vec3& hi) {
+  const double tol = 1e-9 * (1.0 + std::abs(hi[0] - lo[0]));
+  for (int d = 0; d < 3; ++d) {
+    for (double w : {lo[d], hi[d]}) {
+      if (std::abs(a[d] - w) < tol && std::abs(b[d] - w) < tol && std::abs(c[d] - w) < tol) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+/// Unique points (exact bit equality) of a list of positions.
+std::vector<Vec3> uniquePoints(std::vector<Vec3> v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+struct Percentiles {
+  double median = 0, p99 = 0, max = 0;
+};
+Percentiles percentiles(std::vector<double> us) {
+  Percentiles p;
+  if (us.empty()) return p;
+  std::sort(us.begin(), us.end());
+  auto at = [&](double q) {
+    const auto k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(us.size())));
+    return us[std::clamp<std::size_t>(k, 1, us.size()) - 1];
+  };
+  p.median = at(0.5);
+  p.p99 = at(0.99);
+  p.max = us.back();
+  return p;
+}
+
+struct Case {
+  std::string name;
+  tetdrill::core::TetMesh mesh;
+  Vec3 lo{}, hi{};
+  int dMax = 0;
+  std::vector<Vec3> stroke;
+};
+
+void printMethod(const char* name, double seconds, std::size_t steps, const Percentiles& p,
+                 double removed, double reference, const SurfaceError& se, const char* extra,
+                 bool last) {
+  std::printf(
+      "    \"%s\": {\"erode_s\": %.4f, \"steps_per_s\": %.1f, \"real_time_factor\": %.3f, "
+      "\"step_us\": {\"median\": %.2f, \"p99\": %.2f, \"max\": %.2f}, \"removed_mm3\": %.5f, "
+      "\"volume_error_rel\": %.6f, \"surface_rms_mm\": %.6f, \"surface_max_mm\": %.6f, "
+      "\"cavity_vertices\": %zu%s}%s\n",
+      name, seconds, steps / seconds, kDuration / seconds, p.median, p.p99, p.max, removed,
+      (removed - reference) / reference, se.rms, se.max, se.vertices, extra, last ? "" : ",");
+}
+
+void runCase(const Case& c, int stepMs, bool lastCase) {
+  // Step capsules: the chord swept since the previous step (nothing between samples is skipped).
+  std::vector<Capsule> caps;
+  std::vector<Vec3> chordPts{c.stroke.front()};
+  for (std::size_t k = stepMs; k < c.stroke.size(); k += stepMs) {
+    caps.push_back({c.stroke[k - stepMs], c.stroke[k], kRadius});
+    chordPts.push_back(c.stroke[k]);
+  }
+  const PolylineDistance dist(chordPts, kRadius + 0.6);
+
+  // Exact reference: the swept volume inside the material box.
+  const auto tr0 = Clock::now();
+  Vec3 qlo = c.lo;
+  double ext = 0;
+  for (int d = 0; d < 3; ++d) ext = std::max(ext, c.hi[d] - c.lo[d]);
+  const double reference = sweptVolumeInBox(dist, kRadius, c.lo, c.hi, qlo, ext, 0.012);
+  const double refSeconds = seconds(tr0, Clock::now());
+
+  // TetDrill.
+  tetdrill::core::ErosionParams params;
+  params.dMax = c.dMax;
+  tetdrill::core::HierarchicalMesh hm(c.mesh, params);
+  std::vector<double> us;
+  us.reserve(caps.size());
+  const auto t0 = Clock::now();
+  for (const auto& cap : caps) {
+    const auto a = Clock::now();
+    hm.erode(cap);
+    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
+  }
+  const double tdSeconds = seconds(t0, Clock::now());
+  const double rssAfterTetDrill = peakRssMb();
+  const auto st = hm.stats();
+  const double tdRemoved = hm.initialVolumeMm3() - hm.remainingVolumeMm3();
+  const auto surf = hm.visibleSurface();
+  std::vector<Vec3> tdVerts;
+  for (const auto& t : surf.triangles) {
+    const Vec3 a = surfacePoint(surf, t[0]), b = surfacePoint(surf, t[1]),
+               cc = surfacePoint(surf, t[2]);
+    if (onBoxBoundary(a, b, cc, c.lo, c.hi)) continue;
+    tdVerts.insert(tdVerts.end(), {a, b, cc});
+  }
+  const SurfaceError tdErr = surfaceError(uniquePoints(std::move(tdVerts)), dist, kRadius);
+
+  // Whole-tet removal: delete every root tet the capsule touches.
+  const auto& mesh = c.mesh;
+  const auto adj = tetdrill::core::buildAdjacency(mesh);
+  std::vector<std::array<Vec3, 4>> rootV(mesh.numTets());
+  for (std::size_t t = 0; t < mesh.numTets(); ++t)
+    for (int k = 0; k < 4; ++k) rootV[t][k] = mesh.point(mesh.tets[t][k]);
+  tetdrill::core::SubTetMesh rootsAsSub;  // reuse the oracle's grid for candidate lookup
+  rootsAsSub.points = mesh.points;
+  rootsAsSub.tets = mesh.tets;
+  rootsAsSub.depth.assign(mesh.numTets(), 0);
+  const SubTetIndex rootIdx(rootsAsSub);
+  std::vector<char> gone(mesh.numTets(), 0);
+  std::vector<double> wtUs;
+  double wtRemoved = 0.0;
+  const auto w0 = Clock::now();
+  for (const auto& cap : caps) {
+    const auto a = Clock::now();
+    Vec3 blo{}, bhi{};
+    for (int d = 0; d < 3; ++d) {
+      blo[d] = std::min(cap.a[d], cap.b[d]) - cap.radius;
+      bhi[d] = std::max(cap.a[d], cap.b[d]) + cap.radius;
+    }
+    rootIdx.forEachNear(blo, bhi, [&](std::uint32_t t) {
+      if (gone[t] || segmentTetDistance(cap.a, cap.b, rootV[t]) >= cap.radius) return;
+      gone[t] = 1;
+      wtRemoved += std::abs(
+          tetdrill::core::signedVolume(rootV[t][0], rootV[t][1], rootV[t][2], rootV[t][3]));
+    });
+    wtUs.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
+  }
+  const double wtSeconds = seconds(w0, Clock::now());
+  std::vector<Vec3> wtVerts;
+  for (std::size_t t = 0; t < mesh.numTets(); ++t) {
+    if (gone[t]) continue;
+    for (int f = 0; f < 4; ++f) {
+      const auto& e = adj.faces[t][f];
+      if (e.tet == tetdrill::core::kNoTet || !gone[e.tet]) continue;
+      for (int k = 0; k < 4; ++k)
+        if (k != f) wtVerts.push_back(rootV[t][k]);
+    }
+  }
+  const SurfaceError wtErr = surfaceError(uniquePoints(std::move(wtVerts)), dist, kRadius);
+
+  // Voxel grid with the memory TetDrill used (hierarchies + root points and tets), 1 byte per
+  // voxel (a density value, as voxel drilling simulators store), aligned with the box.
+  const double budget =
+      static_cast<double>(st.bytes) + static_cast<double>(mesh.points.size() * sizeof(double) +
+                                                          mesh.tets.size() * sizeof(mesh.tets[0]));
+  const double boxVol = (c.hi[0] - c.lo[0]) * (c.hi[1] - c.lo[1]) * (c.hi[2] - c.lo[2]);
+  const double vs0 = std::cbrt(boxVol / budget);
+  std::array<int, 3> n{};
+  std::array<double, 3> vs{};
+  for (int d = 0; d < 3; ++d) {
+    n[d] = std::max(1, static_cast<int>(std::round((c.hi[d] - c.lo[d]) / vs0)));
+    vs[d] = (c.hi[d] - c.lo[d]) / n[d];
+  }
+  std::vector<std::uint8_t> vox(static_cast<std::size_t>(n[0]) * n[1] * n[2], 255);
+  auto vid = [&](int i, int j, int k) {
+    return (static_cast<std::size_t>(k) * n[1] + j) * n[0] + i;
+  };
+  std::vector<double> vxUs;
+  std::size_t vxRemovedCount = 0;
+  const auto v0 = Clock::now();
+  for (const auto& cap : caps) {
+    const auto a = Clock::now();
+    std::array<int, 3> i0{}, i1{};
+    for (int d = 0; d < 3; ++d) {
+      i0[d] = std::max(0, static_cast<int>(std::floor(
+                              (std::min(cap.a[d], cap.b[d]) - cap.radius - c.lo[d]) / vs[d])));
+      i1[d] = std::min(
+          n[d] - 1, static_cast<int>(
+                        std::floor((std::max(cap.a[d], cap.b[d]) + cap.radius - c.lo[d]) / vs[d])));
+    }
+    for (int k = i0[2]; k <= i1[2]; ++k)
+      for (int j = i0[1]; j <= i1[1]; ++j)
+        for (int i = i0[0]; i <= i1[0]; ++i) {
+          auto& v = vox[vid(i, j, k)];
+          if (v == 0) continue;
+          const Vec3 p{c.lo[0] + (i + 0.5) * vs[0], c.lo[1] + (j + 0.5) * vs[1],
+                       c.lo[2] + (k + 0.5) * vs[2]};
+          if (pointSegmentDistance(p, cap.a, cap.b) < cap.radius) {
+            v = 0;
+            ++vxRemovedCount;
+          }
+        }
+    vxUs.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
+  }
+  const double vxSeconds = seconds(v0, Clock::now());
+  const double vxRemoved = static_cast<double>(vxRemovedCount) * vs[0] * vs[1] * vs[2];
+  std::vector<Vec3> vxVerts;
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i) {
+        if (vox[vid(i, j, k)] == 0) continue;
+        const std::array<int, 3> ijk{i, j, k};
+        for (int d = 0; d < 3; ++d)
+          for (int s = -1; s <= 1; s += 2) {
+            std::array<int, 3> q = ijk;
+            q[d] += s;
+            if (q[d] < 0 || q[d] >= n[d] || vox[vid(q[0], q[1], q[2])] != 0) continue;
+            // The face between kept voxel ijk and removed voxel q: its 4 corners.
+            const int fd = s > 0 ? ijk[d] + 1 : ijk[d];
+            const int d1 = (d + 1) % 3, d2 = (d + 2) % 3;
+            for (int u = 0; u <= 1; ++u)
+              for (int w = 0; w <= 1; ++w) {
+                Vec3 p{};
+                p[d] = c.lo[d] + fd * vs[d];
+                p[d1] = c.lo[d1] + (ijk[d1] + u) * vs[d1];
+                p[d2] = c.lo[d2] + (ijk[d2] + w) * vs[d2];
+                vxVerts.push_back(p);
+              }
+          }
+      }
+  const SurfaceError vxErr = surfaceError(uniquePoints(std::move(vxVerts)), dist, kRadius);
+
+  double finestEdge = 0.0;
+  for (const auto& t : mesh.tets) {
+    double e = 0.0;
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) e += norm(sub(mesh.point(t[i]), mesh.point(t[j])));
+    finestEdge += e / 6.0;
+  }
+  finestEdge = finestEdge / static_cast<double>(mesh.numTets()) / std::pow(2.0, c.dMax);
+
+  std::printf(
+      "  {\n    \"mesh\": \"%s\", \"root_tets\": %zu, \"dmax\": %d, "
+      "\"mean_finest_edge_mm\": %.5f,\n",
+      c.name.c_str(), mesh.numTets(), c.dMax, finestEdge);
+  std::printf(
+      "    \"stroke\": {\"duration_s\": %.1f, \"speed_mm_s\": %.1f, \"radius_mm\": %.2f, "
+      "\"samples\": %zu, \"step_ms\": %d, \"steps\": %zu},\n",
+      kDuration, kSpeed, kRadius, c.stroke.size(), stepMs, caps.size());
+  std::printf(
+      "    \"reference\": {\"swept_volume_in_material_mm3\": %.5f, \"method\": "
+      "\"adaptive octree, cells <= 12 um\", \"seconds\": %.2f},\n",
+      reference, refSeconds);
+  char extra[512];
+  std::snprintf(extra, sizeof extra,
+                ", \"nodes\": %llu, \"leaves\": %llu, \"visible_faces\": %llu, \"bytes\": %llu, "
+                "\"bytes_per_node\": %.3f, \"peak_rss_mb\": %.1f",
+                static_cast<unsigned long long>(st.nodes),
+                static_cast<unsigned long long>(st.leaves),
+                static_cast<unsigned long long>(st.visibleFaces),
+                static_cast<unsigned long long>(st.bytes), st.bytesPerNode, rssAfterTetDrill);
+  printMethod("tetdrill", tdSeconds, caps.size(), percentiles(us), tdRemoved, reference, tdErr,
+              extra, false);
+  std::size_t goneCount = 0;
+  for (char g : gone) goneCount += g ? 1 : 0;
+  std::snprintf(extra, sizeof extra, ", \"removed_tets\": %zu", goneCount);
+  printMethod("whole_tet", wtSeconds, caps.size(), percentiles(wtUs), wtRemoved, reference, wtErr,
+              extra, false);
+  std::snprintf(extra, sizeof extra,
+                ", \"voxels\": [%d, %d, %d], \"voxel_mm\": %.5f, \"budget_bytes\": %.0f", n[0],
+                n[1], n[2], vs[0], budget);
+  printMethod("voxel_same_memory", vxSeconds, caps.size(), percentiles(vxUs), vxRemoved, reference,
+              vxErr, extra, false);
+  std::printf("    \"tetdrill_rms_over_whole_tet_rms\": %.4f, \"peak_rss_mb\": %.1f\n  }%s\n",
+              tdErr.rms / wtErr.rms, peakRssMb(), lastCase ? "" : ",");
+  std::fflush(stdout);
+}
+
+Case cube12Case() {
+  Case c;
+  c.name = "cube12";
+  c.mesh = tetdrill::core::makeCube12(10.0);
+  c.lo = {-5, -5, -5};
+  c.hi = {5, 5, 5};
+  c.dMax = 7;
+  // A Lissajous stroke under the top face, slowly going deeper; the burr breaks the surface at
+  // first and crosses its own groove several times.
+  c.stroke = sampleStroke([](double u) {
+    return Vec3{3.3 * std::sin(2 * std::numbers::pi * 2 * u),
+                3.4 * std::sin(2 * std::numbers::pi * 3 * u + 0.5), 4.3 - 1.6 * u};
+  });
+  return c;
+}
+
+Case boxCase(int nx) {
+  Case c;
+  c.name = "kuhn_box_45mm";
+  const double h = 45.0 / nx;
+  const int ny = static_cast<int>(std::round(10.0 / h));
+  c.mesh = makeJitteredKuhnMesh(nx, ny, ny, h, {-22.5, -ny * h / 2, -ny * h / 2}, 0.2, 2006);
+  c.lo = {-22.5, -ny * h / 2, -ny * h / 2};
+  c.hi = {22.5, ny * h / 2, ny * h / 2};
+  // dMax whose mean sub-tet edge is closest to 50 um (Kuhn tets: mean edge ~1.26 h).
+  double best = 1e9;
+  for (int d = 0; d <= 10; ++d) {
+    const double e = 1.26 * h / std::pow(2.0, d);
+    if (std::abs(std::log(e / 0.05)) < best) {
+      best = std::abs(std::log(e / 0.05));
+      c.dMax = d;
+    }
+  }
+  const double top = c.hi[2];
+  c.stroke = sampleStroke([top](double u) {
+    return Vec3{-21.0 + 42.0 * u, 2.5 * std::sin(2 * std::numbers::pi * 3 * u),
+                top - 0.6 - 0.8 * u};
+  });
+  return c;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string which = "all";
+  int stepMs = 2;
+  int boxCells = 71;  // 71 x 16 x 16 cubes x 6 = 109k tets
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--mesh" && i + 1 < argc) {
+      which = argv[++i];
+    } else if (a == "--step-ms" && i + 1 < argc) {
+      stepMs = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--box-cells" && i + 1 < argc) {
+      boxCells = std::max(4, std::atoi(argv[++i]));
+    } else {
+      std::fprintf(stderr,
+                   "usage: bench_erosion [--mesh cube12|box|all] [--step-ms N] [--box-cells NX]\n");
+      return 2;
+    }
+  }
+  std::printf("{\"benchmark\": \"erosion\", \"cases\": [\n");
+  if (which == "cube12" || which == "all") runCase(cube12Case(), stepMs, which != "all");
+  if (which == "box" || which == "all") runCase(boxCase(boxCells), stepMs, true);
+  std::printf("]}\n");
+  return 0;
+}
