@@ -14,3 +14,7 @@ add_library(TetDrill::haptics ALIAS tetdrill_haptics)
 target_include_directories(tetdrill_haptics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tetdrill_haptics PUBLIC tetdrill_core Threads::Threads
   PRIVATE PkgConfig::HIDAPI nlohmann_json::nlohmann_json tetdrill_build_options)
+include(GNUInstallDirs)
+target_compile_definitions(tetdrill_haptics PRIVATE
+  TETDRILL_PROFILES_SOURCE_DIR="${CMAKE_SOURCE_DIR}/data/devices"
+  TETDRILL_PROFILES_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/tetdrill/devices")

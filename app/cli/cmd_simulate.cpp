@@ -1,7 +1,267 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-// Placeholder registration, replaced by the module owner.
+// `tetdrill simulate`: the three-thread simulator (haptics, collision+erosion, a headless consumer
+// of the changed root tets) in real time, driven by a scripted, virtual or HID device.
+// Every input is checked before the threads start; outputs are written to temporary files and
+// renamed into place only after the run succeeded.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+
 #include "commands.h"
+#include "tetdrill/core/error.h"
+#include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/core/tet_mesh.h"
+#include "tetdrill/haptics/device.h"
+#include "tetdrill/haptics/hid.h"
+#include "tetdrill/haptics/simulator.h"
+#include "tetdrill/io/mesh_files.h"
 
 namespace tetdrill::cli {
-void addSimulateCommand(CLI::App& app) { (void)app; }
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SimulateOptions {
+  std::string mesh;
+  std::string device;
+  std::string duration = "0";
+  std::string hapticHz = "1000";
+  std::string collisionHz = "250";
+  std::string radius = "2";
+  std::string dmax = "5";
+  std::string forceLimit;
+  std::string profiles;
+  std::string record;
+  std::string out;
+  std::string stats;
+};
+
+double number(const std::string& text, const std::string& option) {
+  const char* b = text.c_str();
+  char* e = nullptr;
+  const double v = std::strtod(b, &e);
+  if (text.empty() || e == b || *e != '\0') {
+    throw InputError(option + ": '" + text + "' is not a number");
+  }
+  if (!std::isfinite(v)) throw InputError(option + ": '" + text + "' is not a finite number");
+  return v;
+}
+
+fs::path outputPath(const std::string& file, const std::string& option, const std::string& ext) {
+  const fs::path p(file);
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (e != ext) throw InputError(option + ": '" + file + "' must end in " + ext);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw InputError(option + ": folder '" + dir.string() + "' does not exist");
+  }
+  return p;
+}
+
+fs::path tempBeside(const fs::path& final) {
+  fs::path t = final;
+  t.replace_filename("." + final.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  return t;
+}
+
+/// Folder of the device profiles: --profiles, $TETDRILL_DEVICE_PROFILES, next to the installed
+/// program (../share/tetdrill/devices), or the source tree's data/devices.
+std::string profileFolder(const std::string& given) {
+  if (!given.empty()) {
+    std::error_code ec;
+    if (!fs::is_directory(given, ec)) throw InputError("--profiles: '" + given + "' not found");
+    return given;
+  }
+  if (const char* env = std::getenv("TETDRILL_DEVICE_PROFILES"); env != nullptr && *env != 0) {
+    return env;
+  }
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / "share" / "tetdrill" / "devices";
+    if (fs::is_directory(installed, ec)) return installed.string();
+  }
+  return haptics::defaultDeviceProfileFolder();
+}
+
+/// Top centre of the mesh's bounding box, lifted by `lift` mm along +z: where a device starts.
+core::Vec3 aboveMesh(const core::TetMesh& m, double lift) {
+  core::Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (std::size_t i = 0; i < m.numPoints(); ++i)
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], m.points[3 * i + d]);
+      hi[d] = std::max(hi[d], m.points[3 * i + d]);
+    }
+  return {(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, hi[2] + lift};
+}
+
+std::unique_ptr<haptics::Device> makeDevice(const std::string& spec, const std::string& profiles,
+                                            const core::TetMesh& mesh, double radius,
+                                            double forceLimit) {
+  if (spec.rfind("scripted:", 0) == 0) {
+    const std::string file = spec.substr(9);
+    std::error_code ec;
+    if (file.empty()) throw InputError("--device: scripted:PATH.csv needs a file");
+    if (!fs::is_regular_file(file, ec)) throw InputError("--device: '" + file + "' not found");
+    return std::make_unique<haptics::ScriptedDevice>(file, forceLimit);
+  }
+  if (spec == "virtual") {
+    auto v = std::make_unique<haptics::VirtualDevice>(forceLimit);
+    v->setPose(aboveMesh(mesh, 2.0 * radius), {0, 0, 1}, 0);
+    return v;
+  }
+  if (spec == "hid" || spec.rfind("hid:", 0) == 0) {
+    haptics::HidDevice::Options opt;
+    if (spec.size() > 4) opt.vidPid = haptics::parseVidPid(spec.substr(4));
+    auto list = haptics::loadDeviceProfiles(profileFolder(profiles));
+    if (opt.vidPid) {
+      const bool known = std::any_of(list.begin(), list.end(), [&](const auto& p) {
+        return p.vid == opt.vidPid->first && p.pid == opt.vidPid->second;
+      });
+      if (!known) {
+        throw InputError("--device: no device profile for " + spec.substr(4) +
+                         " (see data/devices/*.json)");
+      }
+    }
+    if (list.empty()) throw InputError("--device: no device profiles found");
+    opt.home = aboveMesh(mesh, 2.0 * radius);
+    return std::make_unique<haptics::HidDevice>(haptics::makeHidapiTransport(), std::move(list),
+                                                opt);
+  }
+  throw InputError("--device: unknown device '" + spec +
+                   "' (use scripted:PATH.csv, virtual, hid or hid:VID:PID)");
+}
+
+void runSimulate(const SimulateOptions& o) {
+  haptics::SimulatorConfig cfg;
+  cfg.durationS = number(o.duration, "--duration");
+  if (cfg.durationS < 0 || cfg.durationS > 24 * 3600) {
+    throw InputError("--duration: must be 0..86400 s, got " + o.duration);
+  }
+  cfg.hapticHz = number(o.hapticHz, "--haptic-hz");
+  if (cfg.hapticHz < 100 || cfg.hapticHz > 10000) {
+    throw InputError("--haptic-hz: must be 100..10000, got " + o.hapticHz);
+  }
+  cfg.collisionHz = number(o.collisionHz, "--collision-hz");
+  if (cfg.collisionHz < 1 || cfg.collisionHz > 5000) {
+    throw InputError("--collision-hz: must be 1..5000, got " + o.collisionHz);
+  }
+  cfg.tool.burrRadiusMm = number(o.radius, "--radius");
+  if (cfg.tool.burrRadiusMm < 0.5 || cfg.tool.burrRadiusMm > 5) {
+    throw InputError("--radius: must be 0.5..5 mm, got " + o.radius);
+  }
+  const double dmax = number(o.dmax, "--dmax");
+  if (dmax != std::floor(dmax) || dmax < 0 || dmax > 20) {
+    throw InputError("--dmax: must be an integer in 0..20, got " + o.dmax);
+  }
+  double forceLimit = cfg.haptic.forceLimitN;
+  if (!o.forceLimit.empty()) {
+    forceLimit = number(o.forceLimit, "--force-limit");
+    if (forceLimit <= 0 || forceLimit > 50) {
+      throw InputError("--force-limit: must be in (0, 50] N, got " + o.forceLimit);
+    }
+    cfg.haptic.forceLimitN = forceLimit;
+  }
+  fs::path out, stats, record;
+  if (!o.out.empty()) out = outputPath(o.out, "--out", ".vtu");
+  if (!o.stats.empty()) stats = outputPath(o.stats, "--stats", ".json");
+  if (!o.record.empty()) record = outputPath(o.record, "--record", ".csv");
+
+  core::TetMesh mesh;
+  if (o.mesh == "cube12") {
+    mesh = core::makeCube12(10.0);
+    core::validateAndOrient(mesh, "cube12");
+  } else {
+    std::error_code ec;
+    if (!fs::is_regular_file(o.mesh, ec)) throw InputError("--mesh: '" + o.mesh + "' not found");
+    mesh = io::readTetMesh(o.mesh);
+  }
+  std::unique_ptr<haptics::Device> device =
+      makeDevice(o.device, o.profiles, mesh, cfg.tool.burrRadiusMm, forceLimit);
+  haptics::RecordingDevice* recorder = nullptr;
+  fs::path recordTmp;
+  if (!record.empty()) {
+    recordTmp = tempBeside(record);
+    auto rec = std::make_unique<haptics::RecordingDevice>(std::move(device), recordTmp.string());
+    recorder = rec.get();
+    device = std::move(rec);
+  }
+  core::ErosionParams ep;
+  ep.dMax = static_cast<int>(dmax);
+  haptics::Simulator sim(core::HierarchicalMesh(std::move(mesh), ep), *device, cfg);
+  const haptics::SimulationStats s = sim.run();
+
+  if (s.deviceLostEvents > 0) {
+    std::cerr << "tetdrill: warning: the device was lost " << s.deviceLostEvents
+              << " time(s) during the run; forces were zero meanwhile\n";
+  }
+  if (s.deviceLostTicks == s.ticks && s.ticks > 0) {
+    std::cerr << "tetdrill: warning: no data from device '" << o.device << "' during the run\n";
+  }
+  // Outputs: temporaries first, renamed together at the end.
+  std::vector<std::pair<fs::path, fs::path>> done;
+  try {
+    if (!out.empty()) {
+      const fs::path t = tempBeside(out);
+      io::writeSubTetsVtu(sim.mesh().remainingSubTets(), t);
+      done.emplace_back(t, out);
+    }
+    if (!stats.empty()) {
+      const fs::path t = tempBeside(stats);
+      std::ofstream f(t);
+      f << haptics::statsToJson(s);
+      f.close();
+      if (!f) throw ProcessingError("--stats: cannot write '" + stats.string() + "'");
+      done.emplace_back(t, stats);
+    }
+    if (recorder != nullptr) done.emplace_back(recordTmp, record);
+    for (const auto& [from, to] : done) fs::rename(from, to);
+  } catch (...) {
+    std::error_code ec;
+    for (const auto& d : done) fs::remove(d.first, ec);
+    throw;
+  }
+  std::cout << "simulate: " << s.ticks << " haptic ticks at " << s.achievedHz << " Hz (target "
+            << s.targetHz << "), period p99 " << s.periodUs.p99 << " us, tick p99 " << s.tickUs.p99
+            << " us; " << s.collisionSteps << " collision steps; max force " << s.maxForceN
+            << " N (limit " << s.forceLimitN << " N); " << s.erosionEvents << " erosion events, "
+            << s.removedVolumeMm3 << " mm^3 removed\n";
+}
+
+}  // namespace
+
+void addSimulateCommand(CLI::App& app) {
+  auto opts = std::make_shared<SimulateOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "simulate", "Real-time drilling with haptic, collision and consumer threads (paper §3)");
+  cmd->add_option("--mesh", opts->mesh, "cube12 (the paper's 12-tet cube, side 10 mm) or FILE.vtu")
+      ->required();
+  cmd->add_option("--device", opts->device,
+                  "scripted:PATH.csv (t,x,y,z[,dx,dy,dz][,buttons]), virtual, hid or hid:VID:PID")
+      ->required();
+  cmd->add_option("--duration", opts->duration,
+                  "Seconds to run (default: the script's length; 5 s for other devices)");
+  cmd->add_option("--haptic-hz", opts->hapticHz, "Haptic loop rate, 100..10000 (default 1000)");
+  cmd->add_option("--collision-hz", opts->collisionHz,
+                  "Collision/erosion loop rate cap, 1..5000 (default 250)");
+  cmd->add_option("--radius", opts->radius, "Burr radius, 0.5..5 mm (default 2)");
+  cmd->add_option("--dmax", opts->dmax, "Deepest refinement level, 0..20 (default 5)");
+  cmd->add_option("--force-limit", opts->forceLimit,
+                  "Force limit in N (default 3; never above the device's own)");
+  cmd->add_option("--profiles", opts->profiles, "Folder of HID device profiles (*.json)");
+  cmd->add_option("--record", opts->record, "Write every device sample to this CSV");
+  cmd->add_option("-o,--out", opts->out, "Remaining sub-tets after the run (.vtu)");
+  cmd->add_option("--stats", opts->stats, "Loop timing and erosion statistics (.json)");
+  cmd->callback([opts] { runSimulate(*opts); });
+}
+
 }  // namespace tetdrill::cli

@@ -167,6 +167,13 @@ std::vector<DeviceProfile> loadDeviceProfiles(const std::string& folder) {
   return out;
 }
 
+std::string defaultDeviceProfileFolder() {
+  std::error_code ec;
+  for (const char* dir : {TETDRILL_PROFILES_SOURCE_DIR, TETDRILL_PROFILES_INSTALL_DIR})
+    if (std::filesystem::is_directory(dir, ec)) return dir;
+  return TETDRILL_PROFILES_INSTALL_DIR;
+}
+
 std::pair<std::uint16_t, std::uint16_t> parseVidPid(const std::string& text) {
   const auto colon = text.find(':');
   if (colon == std::string::npos) {

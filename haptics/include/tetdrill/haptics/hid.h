@@ -158,6 +158,10 @@ class HidTransport {
 /// hidapi (hidraw backend). Throws ProcessingError when hid_init fails.
 std::unique_ptr<HidTransport> makeHidapiTransport();
 
+/// The device profiles of the source tree or of the install prefix (data/devices), whichever
+/// exists (the source tree first: a build runs from it).
+std::string defaultDeviceProfileFolder();
+
 /// Parses "VID:PID" in hex (e.g. "256f:c635" or "0x256f:0xc635"); throws InputError.
 std::pair<std::uint16_t, std::uint16_t> parseVidPid(const std::string& text);
 
