@@ -35,6 +35,9 @@ constexpr std::uint32_t kInternal = 1u << 31;
 constexpr std::uint32_t kErased = 1u << 4;
 constexpr std::uint32_t kVisMask = 0xFu;
 constexpr std::uint32_t kBlockMask = 0x3FFFFFFFu;
+// On an internal node: some leaf below may have a visible face (a conservative hint, never
+// cleared while the node is internal), so surface walks skip the hidden parts of a hierarchy.
+constexpr std::uint32_t kMayShow = 1u << 30;
 
 bool isInternal(std::uint32_t s) { return (s & kInternal) != 0; }
 bool isErased(std::uint32_t s) { return !isInternal(s) && (s & kErased) != 0; }
@@ -495,6 +498,7 @@ struct HierarchicalMesh::Impl {
       if (q == face) continue;
       any = setVisibleSub(base + cof[q].child, cof[q].face) || any;
     }
+    if (any) pool[slot] |= kMayShow;
     return any;
   }
 
@@ -519,7 +523,14 @@ struct HierarchicalMesh::Impl {
     } else {
       any = setVisibleSub(slot, ref.face);
     }
-    if (any) changed.push_back(ref.root);
+    if (any) {
+      changed.push_back(ref.root);
+      std::uint64_t p = ref.root;
+      for (int k = 0; k < reached; ++k) {
+        pool[p] |= kMayShow;
+        p = blockBase(pool[p]) + digits[k];
+      }
+    }
   }
 
   std::uint64_t allocBlock() {
@@ -543,6 +554,7 @@ struct HierarchicalMesh::Impl {
     const std::uint64_t b = allocBlock();
     const std::uint64_t base = nRoots() + 8 * b;
     const auto& tab = kTab;
+    std::uint32_t mayShow = 0;
     for (int c = 0; c < 8; ++c) {
       std::uint32_t bits = 0;
       for (int f = 0; f < 4; ++f) {
@@ -555,8 +567,9 @@ struct HierarchicalMesh::Impl {
         if (!covered(childRef(refs, r, idx, c, f))) bits |= 1u << f;
       }
       pool[base + c] = bits;
+      if (bits) mayShow = kMayShow;
     }
-    pool[slot] = kInternal | static_cast<std::uint32_t>(b);
+    pool[slot] = kInternal | mayShow | static_cast<std::uint32_t>(b);
     if (step) ++step->refinedNodes;
   }
 
@@ -820,6 +833,14 @@ struct HierarchicalMesh::Impl {
       // Collapse a fully erased subtree: same region, less memory.
       freeBlocks.push_back(pool[slot] & kBlockMask);
       pool[slot] = kErased;
+    } else if (!(pool[slot] & kMayShow)) {
+      for (int c = 0; c < 8; ++c) {
+        const std::uint32_t cs = pool[base + c];
+        if (isInternal(cs) ? (cs & kMayShow) != 0 : isLiveLeaf(cs) && (cs & kVisMask) != 0) {
+          pool[slot] |= kMayShow;
+          break;
+        }
+      }
     }
   }
 
@@ -871,20 +892,22 @@ struct HierarchicalMesh::Impl {
     std::array<NbRef, 4> refs;
   };
 
+  // onlyShowing: skip subtrees without visible faces (the kMayShow hint).
   template <class Fn>
-  void forEachLiveLeaf(std::uint32_t r, bool withRefs, Fn&& fn) const {
+  void forEachLiveLeaf(std::uint32_t r, bool withRefs, Fn&& fn, bool onlyShowing = false) const {
     LeafVisit v{r, r, 0, 0, 1, scheme::rootLattice(), {}};
     if (withRefs) v.refs = rootRefs(r);
-    walk(v, withRefs, fn);
+    walk(v, withRefs, fn, onlyShowing);
   }
 
   template <class Fn>
-  void walk(const LeafVisit& v, bool withRefs, Fn& fn) const {
+  void walk(const LeafVisit& v, bool withRefs, Fn& fn, bool onlyShowing) const {
     const std::uint32_t s = pool[v.slot];
     if (!isInternal(s)) {
       if (!(s & kErased)) fn(v);
       return;
     }
+    if (onlyShowing && !(s & kMayShow)) return;
     const std::uint64_t base = blockBase(s);
     for (int c = 0; c < 8; ++c) {
       LeafVisit cv;
@@ -897,7 +920,7 @@ struct HierarchicalMesh::Impl {
       if (withRefs) {
         for (int k = 0; k < 4; ++k) cv.refs[k] = childRef(v.refs, v.root, v.index, c, k);
       }
-      walk(cv, withRefs, fn);
+      walk(cv, withRefs, fn, onlyShowing);
     }
   }
 
@@ -965,7 +988,8 @@ struct HierarchicalMesh::Impl {
       out.triangles.push_back({merger.get(tet, a), merger.get(tet, b), merger.get(tet, c)});
       out.rootId.push_back(r);
     };
-    forEachLiveLeaf(r, true, [&](const LeafVisit& v) { emitVisible(v, emit); });
+    forEachLiveLeaf(
+        r, true, [&](const LeafVisit& v) { emitVisible(v, emit); }, true);
   }
 
   HierarchyStats stats() const {
@@ -1099,6 +1123,16 @@ struct HierarchicalMesh::Impl {
     return rep;
   }
 
+  bool hasVisible(std::uint64_t slot) const {
+    const std::uint32_t s = pool[slot];
+    if (!isInternal(s)) return isLiveLeaf(s) && (s & kVisMask) != 0;
+    if (!(s & kMayShow)) return false;
+    for (int c = 0; c < 8; ++c) {
+      if (hasVisible(blockBase(s) + c)) return true;
+    }
+    return false;
+  }
+
   double remaining() const {
     double sum = 0.0;
     for (std::uint32_t r = 0; r < nRoots(); ++r) {
@@ -1154,13 +1188,7 @@ double HierarchicalMesh::initialVolumeMm3() const { return impl_->initialVolume;
 double HierarchicalMesh::remainingVolumeMm3() const { return impl_->remaining(); }
 HierarchyStats HierarchicalMesh::stats() const { return impl_->stats(); }
 
-bool HierarchicalMesh::isBorderRoot(std::uint32_t root) const {
-  bool any = false;
-  impl_->forEachLiveLeaf(root, false, [&](const Impl::LeafVisit& v) {
-    if (impl_->pool[v.slot] & kVisMask) any = true;
-  });
-  return any;
-}
+bool HierarchicalMesh::isBorderRoot(std::uint32_t root) const { return impl_->hasVisible(root); }
 
 void HierarchicalMesh::appendVisibleTriangles(std::uint32_t root, SurfaceMesh& out) const {
   PointMerger merger(impl_->mesh, out.points);
@@ -1340,7 +1368,8 @@ HierarchicalMesh HierarchicalMesh::load(std::istream& in, const char* what) {
         continue;
       }
       const std::uint32_t b = s & kBlockMask;
-      if ((s & ~(kInternal | kBlockMask)) || b >= nBlocks || used[b] || it.depth >= params.dMax) {
+      if ((s & ~(kInternal | kMayShow | kBlockMask)) || b >= nBlocks || used[b] ||
+          it.depth >= params.dMax) {
         rd.fail("corrupt (node tree)");
       }
       used[b] = 1;

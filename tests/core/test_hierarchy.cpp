@@ -73,6 +73,18 @@ void expectConsistent(const HierarchicalMesh& h) {
   EXPECT_LE(st.leaves, st.nodes);
   EXPECT_GE(st.visibleFaces > 0, !s.triangles.empty());
   EXPECT_EQ(s.rootId.size(), s.triangles.size());
+  // Per-root surfaces (incremental rendering) add up to the whole one.
+  std::size_t perRoot = 0;
+  for (std::uint32_t r = 0; r < h.rootMesh().numTets(); ++r) {
+    SurfaceMesh one;
+    h.appendVisibleTriangles(r, one);
+    perRoot += one.triangles.size();
+    EXPECT_EQ(h.isBorderRoot(r), !one.triangles.empty()) << r;
+    for (std::uint32_t id : one.rootId) EXPECT_EQ(id, r);
+  }
+  EXPECT_EQ(perRoot, s.triangles.size());
+  // Every face with its visible bit set shows at least one triangle.
+  EXPECT_LE(st.visibleFaces, s.triangles.size());
 }
 
 TEST(Hierarchy, FreshCube12) {
