@@ -4,6 +4,10 @@ add_library(tetdrill_io STATIC
   src/atomic_file.cpp
   src/ct_volume.cpp
   src/segmentation.cpp
+  src/surface_extraction.cpp
+  src/tetgen_mesher.cpp
+  src/tet_density.cpp
+  src/bone_mesher.cpp
   src/mesh_files.cpp
   src/vtk_convert.cpp
 )

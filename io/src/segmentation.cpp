@@ -13,17 +13,14 @@
 #include "atomic_file.h"
 #include "itk_util.h"
 #include "tetdrill/core/error.h"
+#include "tetdrill/io/cancel.h"
 
 namespace tetdrill::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-void checkCancel(const std::atomic<bool>* cancel) {
-  if (cancel != nullptr && cancel->load(std::memory_order_relaxed)) {
-    throw ProcessingError("segmentation cancelled");
-  }
-}
+void checkCancel(const std::atomic<bool>* cancel) { throwIfCancelled(cancel, "segmentation"); }
 
 std::string boxText(const Box& b) {
   std::ostringstream s;

@@ -52,7 +52,7 @@ struct LabelMap : ImageGrid {
 
 /// Segments bone. Throws InputError when the ROI is empty/outside the volume or when nothing is
 /// selected (message names the threshold). Reentrant; `cancel` (may be null) is polled between
-/// steps and raises ProcessingError("cancelled").
+/// steps and raises io::Cancelled (cancel.h).
 LabelMap segmentBone(const CtVolume& volume, const SegmentationParams& params = {},
                      const std::atomic<bool>* cancel = nullptr);
 
