@@ -194,7 +194,13 @@ struct PointKeyHash {
       h = (h ^ k.id[i]) * 1099511628211ull;
       h = (h ^ k.w[i]) * 1099511628211ull;
     }
-    return static_cast<std::size_t>(h ^ (h >> 29));
+    // splitmix64 finaliser: good low bits for the power-of-two table.
+    h ^= h >> 30;
+    h *= 0xbf58476d1ce4e5b9ull;
+    h ^= h >> 27;
+    h *= 0x94d049bb133111ebull;
+    h ^= h >> 31;
+    return static_cast<std::size_t>(h);
   }
 };
 
@@ -221,25 +227,51 @@ PointKey makeKey(const std::array<std::uint32_t, 4>& tet, const Lattice& l) {
 // bit-identical coordinates from every root.
 class PointMerger {
  public:
-  PointMerger(const TetMesh& mesh, std::vector<double>& out) : mesh_(mesh), out_(out) {}
+  PointMerger(const TetMesh& mesh, std::vector<double>& out) : mesh_(mesh), out_(out) {
+    slots_.assign(1024, Entry{});
+  }
   std::uint32_t get(const std::array<std::uint32_t, 4>& tet, const Lattice& l) {
     const PointKey k = makeKey(tet, l);
-    auto [it, inserted] = map_.emplace(k, static_cast<std::uint32_t>(out_.size() / 3));
-    if (inserted) {
-      double x[3] = {0, 0, 0};
-      for (int i = 0; i < 4 && k.id[i] != kNoTet; ++i) {
-        const double w = static_cast<double>(k.w[i]) / static_cast<double>(scheme::kLatticeOne);
-        for (int j = 0; j < 3; ++j) x[j] += w * mesh_.points[3 * std::size_t{k.id[i]} + j];
-      }
-      out_.insert(out_.end(), {x[0], x[1], x[2]});
+    // Open addressing with linear probing (no allocation per point).
+    std::size_t mask = slots_.size() - 1;
+    std::size_t i = PointKeyHash{}(k)&mask;
+    while (slots_[i].value != kEmpty) {
+      if (slots_[i].key == k) return slots_[i].value;
+      i = (i + 1) & mask;
     }
-    return it->second;
+    const auto id = static_cast<std::uint32_t>(out_.size() / 3);
+    slots_[i] = {k, id};
+    double x[3] = {0, 0, 0};
+    for (int j = 0; j < 4 && k.id[j] != kNoTet; ++j) {
+      const double w = static_cast<double>(k.w[j]) / static_cast<double>(scheme::kLatticeOne);
+      for (int d = 0; d < 3; ++d) x[d] += w * mesh_.points[3 * std::size_t{k.id[j]} + d];
+    }
+    out_.insert(out_.end(), {x[0], x[1], x[2]});
+    if (++count_ * 2 > slots_.size()) grow();
+    return id;
   }
 
  private:
+  static constexpr std::uint32_t kEmpty = 0xFFFFFFFFu;
+  struct Entry {
+    PointKey key;
+    std::uint32_t value = kEmpty;
+  };
+  void grow() {
+    std::vector<Entry> old(slots_.size() * 2, Entry{});
+    old.swap(slots_);
+    const std::size_t mask = slots_.size() - 1;
+    for (const Entry& e : old) {
+      if (e.value == kEmpty) continue;
+      std::size_t i = PointKeyHash{}(e.key) & mask;
+      while (slots_[i].value != kEmpty) i = (i + 1) & mask;
+      slots_[i] = e;
+    }
+  }
   const TetMesh& mesh_;
   std::vector<double>& out_;
-  std::unordered_map<PointKey, std::uint32_t, PointKeyHash> map_;
+  std::vector<Entry> slots_;
+  std::size_t count_ = 0;
 };
 
 Lattice latticeMid(const Lattice& a, const Lattice& b) {
@@ -910,6 +942,11 @@ struct HierarchicalMesh::Impl {
     if (onlyShowing && !(s & kMayShow)) return;
     const std::uint64_t base = blockBase(s);
     for (int c = 0; c < 8; ++c) {
+      if (onlyShowing) {
+        // Only live leaves with a visible face, and the internal nodes that may hold them.
+        const std::uint32_t cs = pool[base + c];
+        if (isInternal(cs) ? !(cs & kMayShow) : !isLiveLeaf(cs) || !(cs & kVisMask)) continue;
+      }
       LeafVisit cv;
       cv.root = v.root;
       cv.slot = base + c;
