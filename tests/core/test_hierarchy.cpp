@@ -377,5 +377,24 @@ TEST(Hierarchy, MultiRootMeshStaysConsistent) {
   EXPECT_TRUE(h.verifyTreeTable());
 }
 
+TEST(Hierarchy, ArbitraryVertexOrderAcrossRootFaces) {
+  // Shuffle each root's vertex order: neighbouring roots then see their shared face through
+  // every kind of vertex permutation, and the sub-face mapping across roots must still match.
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 4; ++trial) {
+    TetMesh m = makeCube12();
+    for (auto& t : m.tets) std::shuffle(t.begin(), t.end(), rng);
+    validateAndOrient(m);
+    ErosionParams p;
+    p.dMax = 3;
+    HierarchicalMesh h(m, p);
+    std::uniform_real_distribution<double> u(-4.0, 4.0);
+    for (int i = 0; i < 5; ++i) h.erode({{u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}, 1.3});
+    EXPECT_LT(h.remainingVolumeMm3(), 1000.0);
+    expectConsistent(h);
+    EXPECT_TRUE(h.verifyTreeTable());
+  }
+}
+
 }  // namespace
 }  // namespace tetdrill::core
