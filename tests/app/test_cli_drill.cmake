@@ -1,0 +1,139 @@
+# SPDX-License-Identifier: AGPL-3.0-or-later
+# End-to-end test of `tetdrill drill` (issue 3, Command line), run as
+#   cmake -DTETDRILL=<exe> -DOUT=<writable folder> -P test_cli_drill.cmake
+# A good run on cube12 writes VTU/VTP/JSON whose removed volume lies within the bounds dMax allows;
+# every bad input exits with code 2 and leaves no output file.
+cmake_minimum_required(VERSION 3.25)
+if(NOT TETDRILL OR NOT OUT)
+  message(FATAL_ERROR "usage: cmake -DTETDRILL=exe -DOUT=dir -P test_cli_drill.cmake")
+endif()
+file(REMOVE_RECURSE "${OUT}")
+file(MAKE_DIRECTORY "${OUT}")
+
+function(fail msg)
+  message(SEND_ERROR "FAIL: ${msg}")
+endfunction()
+
+# ---- good run: a ball of radius 3 at the cube's corner (5,5,5) removes one octant --------------
+execute_process(COMMAND "${TETDRILL}" drill --mesh cube12 --at 5,5,5 --radius 3 --dmax 6
+                        -o "${OUT}/good.vtu" --surface "${OUT}/good.vtp" --stats "${OUT}/good.json"
+                RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 0)
+  fail("good run exited ${rc}: ${err}")
+endif()
+foreach(f good.vtu good.vtp good.json)
+  if(NOT EXISTS "${OUT}/${f}")
+    fail("good run did not write ${f}")
+  endif()
+endforeach()
+file(GLOB leftovers "${OUT}/.*tmp*")
+if(leftovers)
+  fail("temporary files left behind: ${leftovers}")
+endif()
+file(READ "${OUT}/good.vtu" vtu LIMIT 4000)
+if(NOT vtu MATCHES "<VTKFile[^>]*UnstructuredGrid" OR NOT vtu MATCHES "root_id")
+  fail("good.vtu is not a VTK unstructured grid with root_id")
+endif()
+file(READ "${OUT}/good.vtp" vtp LIMIT 4000)
+if(NOT vtp MATCHES "<VTKFile[^>]*PolyData")
+  fail("good.vtp is not VTK PolyData")
+endif()
+file(READ "${OUT}/good.json" json)
+foreach(key initial_volume_mm3 removed_volume_mm3 remaining_volume_mm3 nodes leaves
+            visible_faces bytes_per_node steps)
+  string(JSON v ERROR_VARIABLE jerr GET "${json}" ${key})
+  if(jerr)
+    fail("good.json lacks ${key}")
+  endif()
+  set(${key} "${v}")
+endforeach()
+string(JSON p99 GET "${json}" step_us p99)
+string(JSON median GET "${json}" step_us median)
+string(JSON fragments GET "${json}" fragments count)
+string(JSON units GET "${json}" units volume)
+# Exact octant: (1/8)(4/3) pi 3^3 = 14.137 mm^3. Any sub-tet at dMax 6 is shorter than
+# h = 1.5 * 14.14 mm / 2^6 = 0.33 mm, so (centroid rule) the removed set contains the octant of the
+# ball of radius 3 - h (9.97 mm^3) and lies in the octant of radius 3 + h (19.34 mm^3).
+if(removed_volume_mm3 LESS 9.97 OR removed_volume_mm3 GREATER 19.34)
+  fail("removed volume ${removed_volume_mm3} outside the dMax 6 bounds [9.97, 19.34]")
+endif()
+if(removed_volume_mm3 LESS 13.85 OR removed_volume_mm3 GREATER 14.42)
+  fail("removed volume ${removed_volume_mm3} not within 2 % of the octant 14.137")
+endif()
+if(initial_volume_mm3 LESS 999.999 OR initial_volume_mm3 GREATER 1000.001)
+  fail("initial volume ${initial_volume_mm3} != 1000")
+endif()
+if(NOT steps EQUAL 1 OR NOT fragments EQUAL 1 OR NOT units STREQUAL "mm3")
+  fail("steps ${steps} / fragments ${fragments} / units ${units} unexpected")
+endif()
+if(nodes LESS 12 OR visible_faces LESS 12 OR bytes_per_node LESS 0.5 OR p99 LESS median)
+  fail("implausible counters: nodes ${nodes} faces ${visible_faces} bpn ${bytes_per_node}")
+endif()
+
+# ---- a tool path CSV ---------------------------------------------------------------------------
+file(WRITE "${OUT}/path.csv" "t,x,y,z\n0,-3,0,4.5\n0.5,0,0,4.5\n1.0,3,0,4.5\n")
+execute_process(COMMAND "${TETDRILL}" drill --mesh cube12 --path "${OUT}/path.csv" --radius 1
+                        --dmax 4 --out "${OUT}/path.vtu" --stats "${OUT}/path.json"
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT EXISTS "${OUT}/path.vtu")
+  fail("path run exited ${rc}: ${err}")
+else()
+  file(READ "${OUT}/path.json" pjson)
+  string(JSON premoved GET "${pjson}" removed_volume_mm3)
+  # A groove 6 mm long, 1.5 mm deep under the top face: well above 0, well below the full capsule.
+  if(premoved LESS 3.0 OR premoved GREATER 23.0)
+    fail("path run removed ${premoved} mm^3")
+  endif()
+endif()
+
+# ---- bad input: exit 2, nothing written --------------------------------------------------------
+file(WRITE "${OUT}/bad.csv" "t,x,y,z\n0,1,2\n")
+file(WRITE "${OUT}/nan.csv" "t,x,y,z\n0,1,nan,3\n")
+file(WRITE "${OUT}/garbage.vtu" "this is not a VTK file\n")
+# name|arguments (split like a shell command line)
+set(cases
+  "radius_zero|--mesh cube12 --at 1,2,3 --radius 0"
+  "radius_negative|--mesh cube12 --at 1,2,3 --radius -1"
+  "radius_nan|--mesh cube12 --at 1,2,3 --radius nan"
+  "dmax_high|--mesh cube12 --at 1,2,3 --radius 1 --dmax 21"
+  "dmax_negative|--mesh cube12 --at 1,2,3 --radius 1 --dmax -1"
+  "dmax_nan|--mesh cube12 --at 1,2,3 --radius 1 --dmax nan"
+  "both_tools|--mesh cube12 --at 1,2,3 --path ${OUT}/path.csv --radius 1"
+  "no_tool|--mesh cube12 --radius 1"
+  "at_two_numbers|--mesh cube12 --at 1,2 --radius 1"
+  "at_nan|--mesh cube12 --at 1,nan,3 --radius 1"
+  "unknown_mesh|--mesh ${OUT}/missing.vtu --at 1,2,3 --radius 1"
+  "garbage_mesh|--mesh ${OUT}/garbage.vtu --at 1,2,3 --radius 1"
+  "malformed_csv|--mesh cube12 --path ${OUT}/bad.csv --radius 1"
+  "nan_csv|--mesh cube12 --path ${OUT}/nan.csv --radius 1"
+  "missing_csv|--mesh cube12 --path ${OUT}/none.csv --radius 1"
+  "amin_negative|--mesh cube12 --at 1,2,3 --radius 1 --amin -0.5"
+)
+foreach(c IN LISTS cases)
+  string(FIND "${c}" "|" bar)
+  string(SUBSTRING "${c}" 0 ${bar} name)
+  math(EXPR bar "${bar} + 1")
+  string(SUBSTRING "${c}" ${bar} -1 argline)
+  separate_arguments(parts UNIX_COMMAND "${argline}")
+  execute_process(COMMAND "${TETDRILL}" drill ${parts} -o "${OUT}/bad_${name}.vtu"
+                          --surface "${OUT}/bad_${name}.vtp" --stats "${OUT}/bad_${name}.json"
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 2)
+    fail("${name}: exit code ${rc} instead of 2 (${err})")
+  endif()
+  file(GLOB written "${OUT}/bad_${name}.*" "${OUT}/.bad_${name}*")
+  if(written)
+    fail("${name}: output written on bad input: ${written}")
+  endif()
+  string(STRIP "${err}" err)
+  string(FIND "${err}" "\n" nl)
+  if(NOT nl EQUAL -1 OR NOT err MATCHES "error")
+    fail("${name}: expected a one-line error, got '${err}'")
+  endif()
+endforeach()
+# A wrong output extension is bad input too.
+execute_process(COMMAND "${TETDRILL}" drill --mesh cube12 --at 1,2,3 --radius 1
+                        -o "${OUT}/bad_ext.txt" RESULT_VARIABLE rc ERROR_QUIET)
+if(NOT rc EQUAL 2 OR EXISTS "${OUT}/bad_ext.txt")
+  fail("bad output extension: exit ${rc}")
+endif()
