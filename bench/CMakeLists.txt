@@ -5,3 +5,10 @@
 add_executable(bench_erosion bench_erosion.cpp)
 target_include_directories(bench_erosion PRIVATE ${CMAKE_SOURCE_DIR}/tests/core)
 target_link_libraries(bench_erosion PRIVATE tetdrill_core tetdrill_build_options)
+
+# bench_haptics: the three-thread simulator in real time (issue 5, Performance): haptic loop
+# timing at 1 kHz and 4 kHz with erosion and a consumer running. Prints JSON.
+if(TARGET tetdrill_haptics)
+  add_executable(bench_haptics bench_haptics.cpp)
+  target_link_libraries(bench_haptics PRIVATE tetdrill_haptics tetdrill_core tetdrill_build_options)
+endif()
