@@ -177,15 +177,24 @@ void Simulator::hapticThread(std::int64_t startNs, double duration) {
   HapticState& hs = *haptic_;
   if (config_.realtimePriority) hs.realtime = tryRealtimePriority(80);
   const auto periodNs = static_cast<std::int64_t>(std::llround(1e9 / config_.hapticHz));
-  const auto spinNs = static_cast<std::int64_t>(config_.spinUs * 1000.0);
+  const auto minSpinNs = static_cast<std::int64_t>(config_.spinUs * 1000.0);
+  const std::int64_t maxSpinNs = std::max(minSpinNs, periodNs * 2 / 5);
+  std::int64_t spinNs = std::min(minSpinNs, maxSpinNs);
+  double overshootEstimate = 0.0;  // decaying maximum of the sleep's wake-up delay, ns
   const auto lateNs =
       static_cast<std::int64_t>(config_.lateFraction * static_cast<double>(periodNs));
   const auto endNs = startNs + static_cast<std::int64_t>(duration * 1e9);
   std::int64_t deadline = startNs;
   if (config_.onHapticLoopEnter) config_.onHapticLoopEnter();
   for (;;) {
-    sleepUntil(deadline, spinNs);
+    const std::int64_t overshoot = sleepUntil(deadline, spinNs);
     const std::int64_t wake = monotonicNs();
+    if (config_.adaptiveSpin) {
+      // Half-life of about 700 ticks: one bad wake-up keeps the spin long for a second or so.
+      overshootEstimate = std::max(overshootEstimate * 0.999, static_cast<double>(overshoot));
+      spinNs = std::clamp(static_cast<std::int64_t>(overshootEstimate * 1.25) + 20000, minSpinNs,
+                          maxSpinNs);
+    }
     if (wake >= endNs || stopRequested_.load(std::memory_order_acquire)) break;
     if (wake - deadline > lateNs) ++hs.late;
     if (hs.prevWakeNs >= 0) periodHist_.record(wake - hs.prevWakeNs);

@@ -16,8 +16,9 @@ std::int64_t monotonicNs() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
 }
 
-void sleepUntil(std::int64_t deadlineNs, std::int64_t spinNs) {
+std::int64_t sleepUntil(std::int64_t deadlineNs, std::int64_t spinNs) {
   const std::int64_t wake = deadlineNs - spinNs;
+  std::int64_t overshoot = 0;
   if (monotonicNs() < wake) {
     timespec ts{};
     ts.tv_sec = static_cast<time_t>(wake / 1000000000LL);
@@ -25,12 +26,14 @@ void sleepUntil(std::int64_t deadlineNs, std::int64_t spinNs) {
     // An absolute deadline does not drift with the time spent computing; EINTR just retries.
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
     }
+    overshoot = std::max<std::int64_t>(0, monotonicNs() - wake);
   }
   while (monotonicNs() < deadlineNs) {
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_ia32_pause();
 #endif
   }
+  return overshoot;
 }
 
 bool tryRealtimePriority(int priority) {

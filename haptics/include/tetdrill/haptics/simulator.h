@@ -33,8 +33,11 @@ struct SimulatorConfig {
   HapticParams haptic{};  ///< forceLimitN is lowered to the device's limit
   ErosionDriveParams erosion{};
   core::ErosionBudget budget{};
-  /// Sleep-then-spin: wake this long before each haptic deadline and spin the rest.
-  double spinUs = 150.0;
+  /// Sleep-then-spin: wake at least this long before each haptic deadline and spin the rest.
+  double spinUs = 100.0;
+  /// Lengthen the spin to cover the sleep's recent worst wake-up delay (a decaying maximum), up to
+  /// 40 % of the period, so a quiet machine spins little and a loaded one stays on time.
+  bool adaptiveSpin = true;
   bool realtimePriority = true;  ///< try SCHED_FIFO for the haptic thread (silently skipped)
   /// A tick that starts later than this after its deadline counts as late (fraction of a period).
   double lateFraction = 0.2;

@@ -11,8 +11,9 @@ namespace tetdrill::haptics {
 std::int64_t monotonicNs();
 
 /// Waits until the absolute monotonic time `deadlineNs`: sleeps until `spinNs` before it, then
-/// spins (a sleep alone wakes up 50-100 us late on a stock kernel).
-void sleepUntil(std::int64_t deadlineNs, std::int64_t spinNs);
+/// spins (a sleep alone wakes up 50-500 us late on a loaded virtual machine). Returns how late the
+/// sleep itself woke up (ns; 0 when it did not sleep), which the caller may use to adapt spinNs.
+std::int64_t sleepUntil(std::int64_t deadlineNs, std::int64_t spinNs);
 
 /// Tries to make the calling thread SCHED_FIFO with the given priority; returns false (and leaves
 /// the thread as it was) where that is not permitted.
