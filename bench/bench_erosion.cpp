@@ -7,6 +7,7 @@
 //
 //   bench_erosion [--mesh cube12|box|all] [--step-ms N] [--box-cells NX]
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -37,6 +38,13 @@ constexpr int kSampleHz = 1000;     // haptic loop rate
 
 double seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
+}
+
+/// CPU time of this process (the machine may be shared: wall time alone can mislead).
+double cpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 double peakRssMb() {
@@ -76,14 +84,14 @@ std::vector<Vec3> sampleStroke(Curve&& curve) {
 /// Distance from a point to a polyline, with a uniform grid of segment ids.
 class PolylineDistance {
  public:
-  PolylineDistance(std::vector<Vec3> pts, double reach) : pts_(std::move(pts)), reach_(reach) {
+  PolylineDistance(std::vector<Vec3> pts, double reach, double cell)
+      : pts_(std::move(pts)), reach_(reach), cell_(cell) {
     lo_ = hi_ = pts_.front();
     for (const auto& p : pts_)
       for (int d = 0; d < 3; ++d) {
         lo_[d] = std::min(lo_[d], p[d] - reach_);
         hi_[d] = std::max(hi_[d], p[d] + reach_);
       }
-    cell_ = reach_;
     for (int d = 0; d < 3; ++d) dims_[d] = static_cast<int>((hi_[d] - lo_[d]) / cell_) + 1;
     cells_.resize(static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2]);
     for (std::size_t i = 0; i + 1 < pts_.size(); ++i) {
@@ -255,7 +263,31 @@ void runCase(const Case& c, int stepMs, bool lastCase) {
     caps.push_back({c.stroke[k - stepMs], c.stroke[k], kRadius});
     chordPts.push_back(c.stroke[k]);
   }
-  const PolylineDistance dist(chordPts, kRadius + 0.6);
+  // Distances to the swept surface use chords of at most 25 um (every few step points): on these
+  // strokes (curvature radius >= 2 mm) that moves the surface by < 0.04 um.
+  const double chordLen = kSpeed * stepMs / kSampleHz;
+  const auto stride = static_cast<std::size_t>(std::max(1.0, std::floor(0.025 / chordLen)));
+  std::vector<Vec3> coarse;
+  for (std::size_t i = 0; i < chordPts.size(); i += stride) coarse.push_back(chordPts[i]);
+  if (coarse.back() != chordPts.back()) coarse.push_back(chordPts.back());
+  const PolylineDistance dist(coarse, kRadius + 0.2, 0.3);
+
+  // TetDrill.
+  tetdrill::core::ErosionParams params;
+  params.dMax = c.dMax;
+  tetdrill::core::HierarchicalMesh hm(c.mesh, params);
+  std::vector<double> us;
+  us.reserve(caps.size());
+  const double cpu0 = cpuSeconds();
+  const auto t0 = Clock::now();
+  for (const auto& cap : caps) {
+    const auto a = Clock::now();
+    hm.erode(cap);
+    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
+  }
+  const double tdSeconds = seconds(t0, Clock::now());
+  const double tdCpu = cpuSeconds() - cpu0;
+  const double rssAfterTetDrill = peakRssMb();
 
   // Exact reference: the swept volume inside the material box.
   const auto tr0 = Clock::now();
@@ -265,20 +297,6 @@ void runCase(const Case& c, int stepMs, bool lastCase) {
   const double reference = sweptVolumeInBox(dist, kRadius, c.lo, c.hi, qlo, ext, 0.012);
   const double refSeconds = seconds(tr0, Clock::now());
 
-  // TetDrill.
-  tetdrill::core::ErosionParams params;
-  params.dMax = c.dMax;
-  tetdrill::core::HierarchicalMesh hm(c.mesh, params);
-  std::vector<double> us;
-  us.reserve(caps.size());
-  const auto t0 = Clock::now();
-  for (const auto& cap : caps) {
-    const auto a = Clock::now();
-    hm.erode(cap);
-    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
-  }
-  const double tdSeconds = seconds(t0, Clock::now());
-  const double rssAfterTetDrill = peakRssMb();
   const auto st = hm.stats();
   const double tdRemoved = hm.initialVolumeMm3() - hm.remainingVolumeMm3();
   const auto surf = hm.visibleSurface();
@@ -428,13 +446,13 @@ void runCase(const Case& c, int stepMs, bool lastCase) {
       "\"adaptive octree, cells <= 12 um\", \"seconds\": %.2f},\n",
       reference, refSeconds);
   char extra[512];
-  std::snprintf(extra, sizeof extra,
-                ", \"nodes\": %llu, \"leaves\": %llu, \"visible_faces\": %llu, \"bytes\": %llu, "
-                "\"bytes_per_node\": %.3f, \"peak_rss_mb\": %.1f",
-                static_cast<unsigned long long>(st.nodes),
-                static_cast<unsigned long long>(st.leaves),
-                static_cast<unsigned long long>(st.visibleFaces),
-                static_cast<unsigned long long>(st.bytes), st.bytesPerNode, rssAfterTetDrill);
+  std::snprintf(
+      extra, sizeof extra,
+      ", \"nodes\": %llu, \"leaves\": %llu, \"visible_faces\": %llu, \"bytes\": %llu, "
+      "\"bytes_per_node\": %.3f, \"peak_rss_mb\": %.1f, \"erode_cpu_s\": %.3f",
+      static_cast<unsigned long long>(st.nodes), static_cast<unsigned long long>(st.leaves),
+      static_cast<unsigned long long>(st.visibleFaces), static_cast<unsigned long long>(st.bytes),
+      st.bytesPerNode, rssAfterTetDrill, tdCpu);
   printMethod("tetdrill", tdSeconds, caps.size(), percentiles(us), tdRemoved, reference, tdErr,
               extra, false);
   std::size_t goneCount = 0;

@@ -2,6 +2,8 @@
 // Fixed-seed erosion scenarios shared by the oracle tests (issue 3, Correctness (a)-(e)):
 // random tool paths on cube12 and on a random Delaunay-like (jittered Kuhn) mesh.
 #pragma once
+#include <algorithm>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -75,8 +77,25 @@ inline std::vector<Scenario> oracleScenarios() {
     s.path = randomCapsules(5, s.lo, s.hi, 0.5, 0.6, 1.5, 3.0, 313);
     out.push_back(std::move(s));
   }
+  {
+    // Root vertex orders shuffled: shared faces are seen through every vertex permutation.
+    Scenario s;
+    s.name = "kuhn3_shuffled_d3";
+    s.mesh = makeJitteredKuhnMesh(3, 3, 3, 3.0, {-4.5, -4.5, -4.5}, 0.2, 8);
+    std::mt19937_64 rng(88);
+    for (auto& t : s.mesh.tets) std::shuffle(t.begin(), t.end(), rng);
+    core::validateAndOrient(s.mesh, "shuffled Kuhn mesh");
+    s.lo = {-4.5, -4.5, -4.5};
+    s.hi = {4.5, 4.5, 4.5};
+    s.params.dMax = 3;
+    s.path = randomCapsules(7, s.lo, s.hi, 1.0, 0.8, 2.2, 4.0, 888);
+    out.push_back(std::move(s));
+  }
   return out;
 }
+
+/// Number of scenarios in oracleScenarios().
+inline constexpr int kScenarioCount = 6;
 
 /// Erodes the scenario's path; returns the sum of the steps' removed volumes.
 inline double runScenario(const Scenario& s, core::HierarchicalMesh& hm) {

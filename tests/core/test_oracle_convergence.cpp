@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-// Oracle (d) of issue 3: the erosion rule of §3.2 checked on every remaining leaves-tet, and the
+// Oracle (d) of issue 3: the erosion rule of §3.2 checked on every remaining sub-tet, and the
 // removed volume converging to the exact value as dMax grows (a ball inside cube12, a ball over
 // its corner against Monte Carlo, a straight stroke against the capsule volume).
 #include <gtest/gtest.h>
@@ -28,7 +28,7 @@ class OracleErosionRule : public ::testing::TestWithParam<int> {};
 
 // §3.2 as the issue states it: nodes crossing the tool are refined to dMax (or until their face
 // area is below aMin), nodes inside are erased, a crossing leaf at the limit is erased iff its
-// centroid is inside. So no remaining leaves-tet is inside a capsule, a remaining leaves-tet that
+// centroid is inside. So no remaining sub-tet is inside a capsule, a remaining sub-tet that
 // is not at the limit never crossed one, a remaining limit leaf has its centroid outside all of
 // them, and material far enough outside every capsule is still there.
 TEST_P(OracleErosionRule, EveryRemainingSubTetObeysTheRule) {
@@ -57,7 +57,7 @@ TEST_P(OracleErosionRule, EveryRemainingSubTetObeysTheRule) {
   EXPECT_EQ(unrefinedCrossing, 0U);
   EXPECT_EQ(limitCentroidInside, 0U);
 
-  // Material points farther than a finest leaves-tet from the tool's surface keep their state.
+  // Material points farther than a finest sub-tet from the tool's surface keep their state.
   // h: 1.5 x the longest edge of any remaining limit leaf (limit leaves of a root come in at
   // most 3 similarity classes, so the erased ones are no bigger than that).
   double h = 0.0;
@@ -110,7 +110,7 @@ TEST_P(OracleErosionRule, EveryRemainingSubTetObeysTheRule) {
   if (deepPointsExist) EXPECT_GT(farIn, 20);
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenarios, OracleErosionRule, ::testing::Range(0, 5),
+INSTANTIATE_TEST_SUITE_P(Scenarios, OracleErosionRule, ::testing::Range(0, kScenarioCount),
                          [](const ::testing::TestParamInfo<int>& i) {
                            return oracleScenarios()[i.param].name;
                          });

@@ -73,7 +73,7 @@ TEST_P(OracleDeterminism, SnapshotContinuesLikeTheOriginal) {
   expectIdentical(original, snapshot);
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenarios, OracleDeterminism, ::testing::Range(0, 5),
+INSTANTIATE_TEST_SUITE_P(Scenarios, OracleDeterminism, ::testing::Range(0, kScenarioCount),
                          [](const ::testing::TestParamInfo<int>& i) {
                            return oracleScenarios()[i.param].name;
                          });

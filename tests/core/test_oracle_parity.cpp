@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 // Oracle (c) of issue 3: a random point is inside remaining material iff a ray from it crosses
-// the visible surface an odd number of times; remaining leaves-tets never overlap.
+// the visible surface an odd number of times; remaining sub-tets never overlap.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -29,7 +29,7 @@ TEST_P(OracleParity, RayParityMatchesPointInSubTet) {
   for (int n = 0; n < 600; ++n) {
     Vec3 p{};
     for (int d = 0; d < 3; ++d) p[d] = s.lo[d] - 0.5 + u01(rng) * (s.hi[d] - s.lo[d] + 1.0);
-    // Points within a hair of a leaves-tet face are ambiguous: skip them.
+    // Points within a hair of a sub-tet face are ambiguous: skip them.
     const auto loose = idx.containing(p, 1e-9);
     const auto strict = idx.containing(p, -1e-9);
     if (loose.size() != strict.size()) {
@@ -60,7 +60,7 @@ TEST_P(OracleParity, RayParityMatchesPointInSubTet) {
   EXPECT_LT(skipped, 50);
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenarios, OracleParity, ::testing::Range(0, 5),
+INSTANTIATE_TEST_SUITE_P(Scenarios, OracleParity, ::testing::Range(0, kScenarioCount),
                          [](const ::testing::TestParamInfo<int>& i) {
                            return oracleScenarios()[i.param].name;
                          });

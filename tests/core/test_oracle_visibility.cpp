@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-// Oracle (b) of issue 3: a face of a remaining leaves-tet is visible iff the union of the other
-// remaining leaves-tets does not cover it (paper §2.1), checked by brute force against the engine's
+// Oracle (b) of issue 3: a face of a remaining sub-tet is visible iff the union of the other
+// remaining sub-tets does not cover it (paper §2.1), checked by brute force against the engine's
 // visible surface, stats().visibleFaces and isBorderRoot().
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -54,8 +55,9 @@ TEST_P(OracleVisibility, VisibleFacesAreExactlyTheUncoveredOnes) {
   EXPECT_EQ(hm.stats().visibleFaces, brute.facesWithExposure);
 
   // Every surface triangle is material on its inner side and empty space on its outer side.
-  std::size_t wrongInside = 0, wrongOutside = 0;
-  for (const auto& t : surf.triangles) {
+  std::size_t wrongInside = 0, wrongOutside = 0, wrongRoot = 0;
+  for (std::size_t i = 0; i < surf.triangles.size(); ++i) {
+    const auto& t = surf.triangles[i];
     const Vec3 a = surfacePoint(surf, t[0]), b = surfacePoint(surf, t[1]),
                c = surfacePoint(surf, t[2]);
     const Vec3 cen = scale(add(add(a, b), c), 1.0 / 3.0);
@@ -64,7 +66,17 @@ TEST_P(OracleVisibility, VisibleFacesAreExactlyTheUncoveredOnes) {
     const double nudge = 1e-4 * std::sqrt(triangleArea(a, b, c));
     if (idx.containing(add(cen, scale(n, -nudge))).size() != 1) ++wrongInside;
     if (!idx.containing(add(cen, scale(n, nudge))).empty()) ++wrongOutside;
+    // The triangle belongs to the root it names: its centroid lies in that root tet.
+    const auto& root = s.mesh.tets.at(surf.rootId.at(i));
+    const std::array<Vec3, 4> rv{s.mesh.point(root[0]), s.mesh.point(root[1]),
+                                 s.mesh.point(root[2]), s.mesh.point(root[3])};
+    const double vol = det3(sub(rv[1], rv[0]), sub(rv[2], rv[0]), sub(rv[3], rv[0]));
+    const double b1 = det3(sub(cen, rv[0]), sub(rv[2], rv[0]), sub(rv[3], rv[0])) / vol;
+    const double b2 = det3(sub(rv[1], rv[0]), sub(cen, rv[0]), sub(rv[3], rv[0])) / vol;
+    const double b3 = det3(sub(rv[1], rv[0]), sub(rv[2], rv[0]), sub(cen, rv[0])) / vol;
+    if (std::min({b1, b2, b3, 1 - b1 - b2 - b3}) < -1e-9) ++wrongRoot;
   }
+  EXPECT_EQ(wrongRoot, 0U);
   EXPECT_EQ(wrongInside, 0U);
   EXPECT_EQ(wrongOutside, 0U);
 
@@ -81,7 +93,7 @@ TEST_P(OracleVisibility, VisibleFacesAreExactlyTheUncoveredOnes) {
   EXPECT_EQ(borderMismatch, 0U);
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenarios, OracleVisibility, ::testing::Range(0, 5),
+INSTANTIATE_TEST_SUITE_P(Scenarios, OracleVisibility, ::testing::Range(0, kScenarioCount),
                          [](const ::testing::TestParamInfo<int>& i) {
                            return oracleScenarios()[i.param].name;
                          });
@@ -95,7 +107,7 @@ TEST(OracleVisibilitySelfTest, UnerodedMeshExposesItsBoundaryOnly) {
   const BruteVisibility brute = bruteForce(leaves, idx, 3);
   EXPECT_NEAR(brute.exposedArea, 6 * 4.0, 1e-9);
   EXPECT_EQ(brute.facesWithExposure, 2U * 6 * 4);  // 2 root faces per grid square, 4 squares/side
-  // Dropping one leaves-tet exposes new area: the oracle notices a wrong cover.
+  // Dropping one sub-tet exposes new area: the oracle notices a wrong cover.
   core::SubTetMesh fewer = leaves;
   fewer.tets.erase(fewer.tets.begin() + 20);
   fewer.depth.erase(fewer.depth.begin() + 20);

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-// Oracle (a) of issue 3: after random tool paths, remaining volume = sum of leaves-tet volumes =
+// Oracle (a) of issue 3: after random tool paths, remaining volume = sum of sub-tet volumes =
 // signed volume enclosed by the visible surface (divergence theorem), and that surface is closed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "oracle_geometry.h"
@@ -43,7 +44,7 @@ TEST_P(OracleVolume, RemainingVolumeAgreesThreeWaysAndSurfaceIsClosed) {
   ASSERT_EQ(leaves.nodeIndex.size(), leaves.tets.size());
   ASSERT_EQ(leaves.density.size(), leaves.tets.size());
 
-  // Red refinement halves every edge: a leaves-tet at depth d has 1/8^d of its root's volume, is
+  // Red refinement halves every edge: a sub-tet at depth d has 1/8^d of its root's volume, is
   // positively oriented and lies inside its root.
   std::size_t badVolume = 0, outsideRoot = 0, badDepth = 0;
   for (std::size_t t = 0; t < leaves.tets.size(); ++t) {
@@ -67,6 +68,13 @@ TEST_P(OracleVolume, RemainingVolumeAgreesThreeWaysAndSurfaceIsClosed) {
       if (std::min({b1, b2, b3, 1 - b1 - b2 - b3}) < -1e-12) ++outsideRoot;
     }
   }
+  std::size_t wrongDensity = 0;
+  for (std::size_t t = 0; t < leaves.tets.size(); ++t) {
+    if (!s.mesh.density.empty() && leaves.density[t] != s.mesh.density[leaves.rootId[t]]) {
+      ++wrongDensity;
+    }
+  }
+  EXPECT_EQ(wrongDensity, 0U);
   EXPECT_EQ(badVolume, 0U);
   EXPECT_EQ(outsideRoot, 0U);
   EXPECT_EQ(badDepth, 0U);
@@ -86,7 +94,61 @@ TEST_P(OracleVolume, RemainingVolumeAgreesThreeWaysAndSurfaceIsClosed) {
   RecordProperty("non_manifold_edges", static_cast<int>(nonManifold));
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenarios, OracleVolume, ::testing::Range(0, 5),
+/// Per root: its live leaves (node indices) and its exposed triangles (coordinates), sorted.
+struct RootState {
+  std::vector<std::uint64_t> leaves;
+  std::vector<std::array<double, 9>> triangles;
+  bool operator==(const RootState&) const = default;
+};
+
+std::vector<RootState> rootStates(const core::HierarchicalMesh& hm, std::size_t roots) {
+  std::vector<RootState> out(roots);
+  const core::SubTetMesh m = hm.remainingSubTets();
+  for (std::size_t t = 0; t < m.tets.size(); ++t) out[m.rootId[t]].leaves.push_back(m.nodeIndex[t]);
+  for (std::uint32_t r = 0; r < roots; ++r) {
+    std::sort(out[r].leaves.begin(), out[r].leaves.end());
+    core::SurfaceMesh piece;
+    hm.appendVisibleTriangles(r, piece);
+    for (const auto& tri : piece.triangles) {
+      std::array<double, 9> c{};
+      for (int k = 0; k < 3; ++k)
+        for (int d = 0; d < 3; ++d) c[3 * k + d] = piece.points[3 * tri[k] + d];
+      out[r].triangles.push_back(c);
+    }
+    std::sort(out[r].triangles.begin(), out[r].triangles.end());
+  }
+  return out;
+}
+
+// Incremental rendering relies on StepResult: every root whose leaves or exposed triangles
+// changed is reported, nothing else is, and the step's removed volume is the volume difference.
+TEST_P(OracleVolume, StepReportsExactlyTheChangedRoots) {
+  const Scenario s = oracleScenarios()[GetParam()];
+  SCOPED_TRACE(s.name);
+  core::HierarchicalMesh hm(s.mesh, s.params);
+  const std::size_t roots = s.mesh.numTets();
+  std::vector<RootState> before = rootStates(hm, roots);
+  std::size_t missed = 0, extra = 0, unsorted = 0;
+  for (const auto& c : s.path) {
+    const double v0 = hm.remainingVolumeMm3();
+    const core::StepResult r = hm.erode(c);
+    EXPECT_NEAR(v0 - hm.remainingVolumeMm3(), r.removedVolumeMm3, 1e-9 * hm.initialVolumeMm3());
+    if (!std::is_sorted(r.changedRoots.begin(), r.changedRoots.end())) ++unsorted;
+    std::vector<RootState> after = rootStates(hm, roots);
+    for (std::uint32_t k = 0; k < roots; ++k) {
+      const bool reported = std::binary_search(r.changedRoots.begin(), r.changedRoots.end(), k);
+      const bool changed = !(before[k] == after[k]);
+      if (changed && !reported) ++missed;
+      if (!changed && reported) ++extra;
+    }
+    before = std::move(after);
+  }
+  EXPECT_EQ(missed, 0U);
+  EXPECT_EQ(extra, 0U);
+  EXPECT_EQ(unsorted, 0U);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, OracleVolume, ::testing::Range(0, kScenarioCount),
                          [](const ::testing::TestParamInfo<int>& i) {
                            return oracleScenarios()[i.param].name;
                          });
