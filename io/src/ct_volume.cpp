@@ -6,6 +6,7 @@
 #include <gdcmReader.h>
 #include <gdcmScanner.h>
 #include <gdcmTag.h>
+#include <gdcmTrace.h>
 #include <itkGDCMImageIO.h>
 #include <itkImageFileReader.h>
 #include <itkMetaImageIO.h>
@@ -100,6 +101,10 @@ std::string itkMessage(const std::exception& e) {
   std::string text = e.what();
   if (const auto* itkE = dynamic_cast<const itk::ExceptionObject*>(&e)) {
     text = itkE->GetDescription();
+  }
+  // Drop ITK's "ITK ERROR: ClassName(0x...): " prefix.
+  if (const auto pos = text.find("): "); pos != std::string::npos && pos < 80) {
+    text = text.substr(pos + 3);
   }
   for (char& c : text) {
     if (c == '\n' || c == '\r' || c == '\t') c = ' ';
@@ -246,6 +251,9 @@ bool sampleSlice(const Slice& s, double u, double v, double& out) {
 }
 
 CtVolume loadDicomFolder(const fs::path& folder, const LoadOptions& options) {
+  // GDCM prints a warning per private tag it does not know (several per slice): keep quiet.
+  gdcm::Trace::WarningOff();
+  gdcm::Trace::DebugOff();
   std::vector<std::string> files;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
