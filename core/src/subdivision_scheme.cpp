@@ -43,7 +43,7 @@ Tables build() {
         for (int k = 0; k < 4; ++k) {
           if (k != f && pairTouches(kChildVertices[c][k], g)) on = false;
         }
-        if (on) cf.parentFace = static_cast<std::int8_t>(g);
+        if (on) cf.parentFace = g;
       }
       if (cf.parentFace >= 0) {
         cf.sub = kCentre;

@@ -48,9 +48,9 @@ inline constexpr std::uint8_t kCentre = 4;
 
 /// Where a child's face lies.
 struct ChildFace {
-  std::int8_t parentFace = -1;  ///< parent face it lies on, -1 for a face inside the parent
-  std::uint8_t sub = 0;         ///< on a parent face: corner vertex slot of the parent, or kCentre
-  std::uint8_t sibling = 0;     ///< inside: the sibling sharing the face
+  int parentFace = -1;       ///< parent face it lies on, -1 for a face inside the parent
+  std::uint8_t sub = 0;      ///< on a parent face: corner vertex slot of the parent, or kCentre
+  std::uint8_t sibling = 0;  ///< inside: the sibling sharing the face
   std::array<std::uint8_t, 4>
       siblingMap{};  ///< inside: our vertex slot -> sibling's slot; [face] = sibling's face
 };
