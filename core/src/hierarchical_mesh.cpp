@@ -841,6 +841,7 @@ struct HierarchicalMesh::Impl {
     for (int k = 0; k < 10; ++k) in[k] = segDist2(tool, pts[k]) <= tool.r2;
     bool allErased = true;
     for (int c = 0; c < 8; ++c) {
+      if (isErased(pool[base + c])) continue;  // nothing left to erode there
       std::array<Vec3, 4> cp;
       bool allIn = true;
       for (int k = 0; k < 4; ++k) {
@@ -1285,6 +1286,10 @@ FragmentReport HierarchicalMesh::fragments(double minVolumeMm3, StepResult* remo
 
 namespace {
 
+// Session format (little-endian, the host's layout): magic "TDRLSESS", u32 version, i32 dMax,
+// f64 aMin, i32 treeTableDepth, then arrays as u64 count + raw elements: points (f64), tets
+// (4 x u32), density (f32), material (i32), node pool (u32 states), free blocks (u32). load()
+// re-validates the mesh and the tree structure and recomputes the live volume counters.
 constexpr char kMagic[8] = {'T', 'D', 'R', 'L', 'S', 'E', 'S', 'S'};
 constexpr std::uint32_t kVersion = 1;
 
