@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <thread>
 
@@ -59,7 +60,7 @@ Simulator::Simulator(core::HierarchicalMesh mesh, Device& device, SimulatorConfi
     throw InputError("collision rate " + std::to_string(config_.collisionHz) +
                      " Hz is outside 1..5000");
   }
-  if (!(config_.durationS >= 0.0) || !std::isfinite(config_.durationS)) {
+  if (!(config_.durationS >= 0.0)) {  // +infinity: until stop()
     throw InputError("--duration must be a non-negative number of seconds");
   }
   if (!(config_.haptic.forceLimitN > 0.0)) throw InputError("force limit must be positive");
@@ -115,7 +116,8 @@ void Simulator::collisionStep(double t, CollisionState& cs) {
   const ToolState& ts = toolBuffer_.read();
   if (ts.sequence == 0 || !ts.valid) {
     cs.budget.energyJ = 0.0;
-    return;  // no device data: the haptic side fades the old contact out
+    cs.placed = false;  // when the device returns, place the tool afresh: no sweep across the gap
+    return;             // no device data: the haptic side fades the old contact out
   }
   const double dt = cs.placed ? std::max(0.0, t - cs.lastT) : 0.0;
   cs.lastT = t;
@@ -183,7 +185,8 @@ void Simulator::hapticThread(std::int64_t startNs, double duration) {
   double overshootEstimate = 0.0;  // decaying maximum of the sleep's wake-up delay, ns
   const auto lateNs =
       static_cast<std::int64_t>(config_.lateFraction * static_cast<double>(periodNs));
-  const auto endNs = startNs + static_cast<std::int64_t>(duration * 1e9);
+  const std::int64_t endNs = duration < 1e9 ? startNs + static_cast<std::int64_t>(duration * 1e9)
+                                            : std::numeric_limits<std::int64_t>::max();
   std::int64_t deadline = startNs;
   if (config_.onHapticLoopEnter) config_.onHapticLoopEnter();
   for (;;) {
@@ -243,7 +246,7 @@ SimulationStats Simulator::run() {
   collision_ = std::make_unique<CollisionState>();
   collision_->budget = config_.budget;
   periodHist_.clear(), tickHist_.clear(), latencyHist_.clear(), stepHist_.clear();
-  hapticDone_.store(false), collisionDone_.store(false), stopRequested_.store(false);
+  hapticDone_.store(false), collisionDone_.store(false);  // a stop() already asked for holds
   consumerReceived_ = consumerOverflows_ = 0;
   logForces_ = false;
   erosionSites_.reserve(4096);
@@ -260,6 +263,7 @@ SimulationStats Simulator::run() {
   collision.join();
   consumer.join();
   device_.stop();
+  stopRequested_.store(false, std::memory_order_release);
 
   SimulationStats s;
   const HapticState& hs = *haptic_;
@@ -307,6 +311,7 @@ SimulationStats Simulator::runDeterministic() {
   consumerReceived_ = consumerOverflows_ = 0;
   logForces_ = true;
   forceLog_.clear();
+  if (!(duration < 1e6)) throw InputError("deterministic run: the duration must be finite");
   const double dtH = 1.0 / config_.hapticHz;
   const double dtC = 1.0 / config_.collisionHz;
   forceLog_.reserve(static_cast<std::size_t>(duration / dtH) + 2);

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <thread>
 
 #include "alloc_counter.h"
@@ -262,6 +263,30 @@ TEST(SimulatorRealThreads, RecordingDecoratorInTheLoop) {
   EXPECT_EQ(dev.written() + dev.dropped(), s.ticks);
   ScriptedDevice replay(out);
   EXPECT_EQ(replay.rows().size(), dev.written());
+}
+
+}  // namespace
+}  // namespace tetdrill::haptics
+
+namespace tetdrill::haptics {
+namespace {
+
+TEST(SimulatorRealThreads, RunsUntilStoppedWithInfiniteDuration) {
+  VirtualDevice dev;
+  dev.setPose({0, 0, 4.5}, {0, 0, 1}, 0);
+  SimulatorConfig c = testConfig();
+  c.durationS = std::numeric_limits<double>::infinity();
+  Simulator sim(cube(3), dev, c);
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    sim.stop();
+  });
+  const SimulationStats s = sim.run();
+  stopper.join();
+  EXPECT_GT(s.ticks, 0u);
+  EXPECT_GT(s.maxForceN, 0.0);  // the burr sits 2 mm into the cube: it is pushed out
+  EXPECT_LE(s.maxForceN, 3.0 * (1 + 1e-12));
+  EXPECT_THROW(sim.runDeterministic(), InputError);
 }
 
 }  // namespace

@@ -27,7 +27,8 @@ namespace tetdrill::haptics {
 struct SimulatorConfig {
   double hapticHz = 1000.0;    ///< 100..10000
   double collisionHz = 250.0;  ///< upper bound; a step that takes longer just runs slower
-  double durationS = 0.0;      ///< 0: until the device's script ends (or stop())
+  /// 0: the device's script length (5 s for unbounded devices); +infinity: until stop() (GUI).
+  double durationS = 0.0;
   core::ToolParams tool{};
   core::ContactParams contact{};
   HapticParams haptic{};  ///< forceLimitN is lowered to the device's limit
@@ -97,7 +98,7 @@ class Simulator {
   /// 1/hapticHz, a collision step every 1/collisionHz, the consumer drained after each.
   /// Deterministic.
   SimulationStats runDeterministic();
-  /// Asks a running run() to finish (any thread).
+  /// Asks a running run() to finish (any thread); a stop() before run() makes it return at once.
   void stop() { stopRequested_.store(true, std::memory_order_release); }
 
   [[nodiscard]] const core::HierarchicalMesh& mesh() const { return mesh_; }
