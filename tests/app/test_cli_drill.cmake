@@ -70,6 +70,23 @@ if(nodes LESS 12 OR visible_faces LESS 12 OR bytes_per_node LESS 0.5 OR p99 LESS
   fail("implausible counters: nodes ${nodes} faces ${visible_faces} bpn ${bytes_per_node}")
 endif()
 
+# ---- the sub-tets written above read back as a root mesh (FILE.vtu) -----------------------------
+execute_process(COMMAND "${TETDRILL}" drill --mesh "${OUT}/good.vtu" --at 0,0,0 --radius 1 --dmax 1
+                        -o "${OUT}/again.vtu" --stats "${OUT}/again.json"
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  fail("re-drilling good.vtu exited ${rc}: ${err}")
+else()
+  file(READ "${OUT}/again.json" ajson)
+  string(JSON again_initial GET "${ajson}" initial_volume_mm3)
+  # Same material: the first 7 characters (e.g. 985.864) of both volumes agree.
+  string(SUBSTRING "${again_initial}" 0 7 a7)
+  string(SUBSTRING "${remaining_volume_mm3}" 0 7 r7)
+  if(NOT a7 STREQUAL r7)
+    fail("good.vtu holds ${again_initial} mm^3 but the run left ${remaining_volume_mm3}")
+  endif()
+endif()
+
 # ---- a tool path CSV ---------------------------------------------------------------------------
 file(WRITE "${OUT}/path.csv" "t,x,y,z\n0,-3,0,4.5\n0.5,0,0,4.5\n1.0,3,0,4.5\n")
 execute_process(COMMAND "${TETDRILL}" drill --mesh cube12 --path "${OUT}/path.csv" --radius 1

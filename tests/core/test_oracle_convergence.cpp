@@ -107,7 +107,9 @@ TEST_P(OracleErosionRule, EveryRemainingSubTetObeysTheRule) {
   // Coarse scenarios (dMax 2-3 with small burrs) have no point deeper than h inside a capsule.
   const bool deepPointsExist = std::any_of(
       s.path.begin(), s.path.end(), [h](const core::Capsule& c) { return c.radius > 1.5 * h; });
-  if (deepPointsExist) EXPECT_GT(farIn, 20);
+  if (deepPointsExist) {
+    EXPECT_GT(farIn, 20);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, OracleErosionRule, ::testing::Range(0, kScenarioCount),
