@@ -1,7 +1,67 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-// Placeholder registration, replaced by the module owner.
+// `tetdrill render INPUT --out SHOT.png`: the drilled bone rendered offscreen (needs an X display;
+// under CI: xvfb-run).
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
 #include "commands.h"
+#include "tetdrill/core/error.h"
+#include "tetdrill/render/bone_scene.h"
+#include "tetdrill/render/offscreen.h"
+#include "tetdrill/render/session.h"
 
 namespace tetdrill::cli {
-void addRenderCommand(CLI::App& app) { (void)app; }
+
+namespace {
+
+struct RenderOptions {
+  std::string input;
+  std::string camera = "iso";
+  std::string size = "1024x768";
+  std::string out;
+};
+
+void parseSize(const std::string& text, int& w, int& h) {
+  char x = 0;
+  char rest = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X'))
+    throw InputError("--size: '" + text + "' is not WIDTHxHEIGHT (e.g. 1024x768)");
+}
+
+void runRender(const RenderOptions& o) {
+  const render::CameraPreset preset = render::parseCameraPreset(o.camera);
+  int w = 0;
+  int h = 0;
+  parseSize(o.size, w, h);
+  render::SceneInput in = render::loadSceneInput(o.input);
+  render::BoneScene scene;
+  if (in.mesh) {
+    scene.setMesh(*in.mesh);
+  } else {
+    scene.setStaticSurface(in.surface);
+  }
+  if (scene.triangleCount() == 0) throw InputError(o.input + ": nothing visible to render");
+  scene.applyCamera(preset);
+  render::writePng(render::renderOffscreen(scene, w, h), o.out);
+  std::cout << "wrote " << o.out << " (" << w << "x" << h << ", " << scene.triangleCount()
+            << " triangles)\n";
+}
+
+}  // namespace
+
+void addRenderCommand(CLI::App& app) {
+  auto opts = std::make_shared<RenderOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "render", "Render a mesh, surface or session offscreen to a PNG (needs an X display)");
+  cmd->add_option("input", opts->input, "INPUT.vtu | INPUT.vtk | INPUT.vtp | SESSION | cube12")
+      ->required();
+  cmd->add_option("--camera", opts->camera,
+                  "View: " + std::string(render::cameraPresetNames()) + " (default iso)");
+  cmd->add_option("--size", opts->size, "Image size WIDTHxHEIGHT (default 1024x768)");
+  cmd->add_option("--out", opts->out, "PNG file to write")->required();
+  cmd->callback([opts] { runRender(*opts); });
+}
+
 }  // namespace tetdrill::cli

@@ -1,7 +1,13 @@
 # tetdrill_render: VTK scene of the drilled bone, shared by `tetdrill render` and the GUI.
 add_library(tetdrill_render STATIC
-  scene.cpp
+  bone_scene.cpp
+  drill_workspace.cpp
+  offscreen.cpp
+  session.cpp
 )
+add_library(TetDrill::render ALIAS tetdrill_render)
 target_include_directories(tetdrill_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(tetdrill_render PUBLIC tetdrill_core tetdrill_io ${VTK_LIBRARIES} PRIVATE tetdrill_build_options)
+target_link_libraries(tetdrill_render PUBLIC tetdrill_core tetdrill_io ${VTK_LIBRARIES}
+  PRIVATE nlohmann_json::nlohmann_json tetdrill_build_options)
+set_target_properties(tetdrill_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
 vtk_module_autoinit(TARGETS tetdrill_render MODULES ${VTK_LIBRARIES})

@@ -1,4 +1,29 @@
-# Tests of the app module.
+# Tests of the app module: the render library, `tetdrill render`, tetdrill-gui end to end, the CLI.
+# They need an X display (the test command wraps ctest in xvfb-run); without one they skip.
+set(TETDRILL_APP_TEST_SOURCES
+  image_compare.cpp
+  test_render.cpp
+  test_render_cli.cpp
+)
+set(TETDRILL_APP_TEST_LIBS tetdrill_render tetdrill_io tetdrill_core)
+if(TETDRILL_WITH_GUI)
+  list(APPEND TETDRILL_APP_TEST_SOURCES test_gui.cpp)
+endif()
+# Other engineers: append CLI tests (e.g. test_cli_drill.cpp) to TETDRILL_APP_TEST_SOURCES above.
+
+tetdrill_add_gtest(tetdrill_app_tests
+  SOURCES ${TETDRILL_APP_TEST_SOURCES}
+  LIBS ${TETDRILL_APP_TEST_LIBS}
+  LABELS "app;render"
+  TIMEOUT 300)
+target_compile_definitions(tetdrill_app_tests PRIVATE
+  TETDRILL_CLI_EXE="$<TARGET_FILE:tetdrill>"
+  TETDRILL_APP_BASELINES="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
+add_dependencies(tetdrill_app_tests tetdrill)
+if(TETDRILL_WITH_GUI)
+  target_compile_definitions(tetdrill_app_tests PRIVATE TETDRILL_GUI_EXE="$<TARGET_FILE:tetdrill-gui>")
+  add_dependencies(tetdrill_app_tests tetdrill-gui)
+endif()
 
 # `tetdrill drill` end to end (issue 3): a CMake script driving the built CLI; needs no display.
 add_test(NAME cli_drill

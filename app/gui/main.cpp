@@ -1,0 +1,174 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// tetdrill-gui: the desktop application. With arguments it also runs unattended (tests, demos,
+// the README's run command): open INPUT, replay a drill path, export, screenshot, quit.
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QDir>
+#include <QFileInfo>
+#include <QStyleFactory>
+#include <QTimer>
+
+#include <cstdio>
+#include <iostream>
+
+#include "main_window.h"
+#include "tetdrill/core/error.h"
+#include "tetdrill/versions.h"
+
+namespace {
+
+using tetdrill::gui::MainWindow;
+
+/// Exit codes as the CLI's: 2 bad input, 3 processing failure, 4 internal error.
+int exitCodeFor(const std::exception& e) {
+  if (dynamic_cast<const tetdrill::InputError*>(&e) != nullptr) return 2;
+  if (dynamic_cast<const tetdrill::Error*>(&e) != nullptr) return 3;
+  return 4;
+}
+
+void applyDarkPalette(QApplication& app) {
+  app.setStyle(QStyleFactory::create("Fusion"));
+  QPalette p;
+  p.setColor(QPalette::Window, QColor(37, 40, 46));
+  p.setColor(QPalette::WindowText, QColor(222, 226, 232));
+  p.setColor(QPalette::Base, QColor(25, 27, 31));
+  p.setColor(QPalette::AlternateBase, QColor(44, 47, 54));
+  p.setColor(QPalette::Text, QColor(222, 226, 232));
+  p.setColor(QPalette::Button, QColor(50, 54, 62));
+  p.setColor(QPalette::ButtonText, QColor(222, 226, 232));
+  p.setColor(QPalette::Highlight, QColor(64, 140, 200));
+  p.setColor(QPalette::HighlightedText, Qt::white);
+  p.setColor(QPalette::ToolTipBase, QColor(50, 54, 62));
+  p.setColor(QPalette::ToolTipText, QColor(222, 226, 232));
+  p.setColor(QPalette::Disabled, QPalette::Text, QColor(120, 124, 130));
+  p.setColor(QPalette::Disabled, QPalette::ButtonText, QColor(120, 124, 130));
+  app.setPalette(p);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // VTK draws into a native X11 window (../shared/PLATFORM.md trap 2): Qt must use xcb.
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "xcb");
+  for (int i = 1; i < argc; ++i) {
+    if (std::string_view(argv[i]) == "--version") {
+      std::cout << "tetdrill-gui " << tetdrill::kVersion << "\n  VTK " << tetdrill::kVtkVersion
+                << "\n  Qt " << tetdrill::kQtVersion << "\n  ITK " << tetdrill::kItkVersion << "\n";
+      return 0;
+    }
+  }
+  QApplication app(argc, argv);
+  QApplication::setApplicationName("tetdrill-gui");
+  QApplication::setOrganizationName("TetDrill");
+  QApplication::setApplicationVersion(tetdrill::kVersion);
+  applyDarkPalette(app);
+
+  QCommandLineParser parser;
+  parser.setApplicationDescription(
+      "TetDrill: surgical bone drilling on tetrahedral meshes (desktop application).");
+  parser.addHelpOption();
+  parser.addPositionalArgument("input",
+                               "cube12, a .vtu/.vtk mesh, a .vtp surface, a session, or "
+                               "a CT (.nii/.nrrd/.mhd file or DICOM folder)",
+                               "[INPUT]");
+  const QCommandLineOption drill("drill", "Replay a tool path CSV (t,x,y,z[,radius]).", "PATH.csv");
+  const QCommandLineOption screenshot("screenshot", "Write a PNG of the main window.", "OUT.png");
+  const QCommandLineOption exportOpt("export",
+                                     "Write the drilled mesh (.vtu), surface (.vtp/.stl) or "
+                                     "session (.tdsession); may be repeated.",
+                                     "FILE");
+  const QCommandLineOption quit("quit",
+                                "Quit when the steps above are done (exit code 0, or 2/3 "
+                                "on an error, which is printed instead of shown).");
+  const QCommandLineOption huOffset("hu-offset", "Add to every CT voxel (-1024 for HU+1024 data).",
+                                    "HU", "0");
+  const QCommandLineOption lower("lower-hu", "Bone threshold, lower end (HU).", "HU");
+  const QCommandLineOption upper("upper-hu", "Bone threshold, upper end (HU).", "HU");
+  const QCommandLineOption radius("burr-radius", "Burr radius (mm).", "MM", "1.5");
+  const QCommandLineOption dmax("dmax", "Deepest subdivision level d_max.", "N", "5");
+  const QCommandLineOption camera("camera", "Camera preset: iso|front|back|left|right|top|bottom.",
+                                  "NAME");
+  const QCommandLineOption size("size", "Main window size.", "WxH", "1280x800");
+  const QCommandLineOption bench(
+      "benchmark", "Drill N scripted steps across the view, print timings as JSON.", "N");
+  parser.addOptions({drill, screenshot, exportOpt, quit, huOffset, lower, upper, radius, dmax,
+                     camera, size, bench});
+  parser.addVersionOption();
+  parser.process(app);
+
+  tetdrill::gui::WindowOptions options;
+  bool ok = true;
+  auto number = [&](const QCommandLineOption& o, double& out) {
+    bool good = false;
+    const double v = parser.value(o).toDouble(&good);
+    if (!good) {
+      std::cerr << "tetdrill-gui: error: --" << o.names().first().toStdString() << ": '"
+                << parser.value(o).toStdString() << "' is not a number\n";
+      ok = false;
+    }
+    out = v;
+  };
+  number(huOffset, options.huOffset);
+  number(radius, options.burrRadiusMm);
+  double d = 5.0;
+  number(dmax, d);
+  options.dMax = static_cast<int>(d);
+  if (parser.isSet(lower)) {
+    double v = 0.0;
+    number(lower, v);
+    options.lowerHu = v;
+  }
+  if (parser.isSet(upper)) {
+    double v = 0.0;
+    number(upper, v);
+    options.upperHu = v;
+  }
+  int width = 1280, height = 800;
+  {
+    const QStringList wh = parser.value(size).split('x');
+    bool a = false, b = false;
+    if (wh.size() == 2) {
+      width = wh[0].toInt(&a);
+      height = wh[1].toInt(&b);
+    }
+    if (!a || !b || width < 320 || height < 240) {
+      std::cerr << "tetdrill-gui: error: --size: '" << parser.value(size).toStdString()
+                << "' is not WIDTHxHEIGHT (at least 320x240)\n";
+      ok = false;
+    }
+  }
+  if (!ok) return 2;
+  const bool automation = parser.isSet(quit);
+  options.automation = automation;
+
+  MainWindow window(options);
+  window.resize(width, height);
+  window.show();
+
+  const QStringList inputs = parser.positionalArguments();
+  int exitCode = 0;
+  // Run the scripted steps once the window is on screen (the VTK view needs its X window).
+  QTimer::singleShot(0, &window, [&] {
+    try {
+      if (!inputs.isEmpty()) window.openInput(inputs.first(), true);
+      if (parser.isSet(camera)) {
+        window.setCameraPreset(parser.value(camera));
+      }
+      if (parser.isSet(drill)) window.replayDrillPath(parser.value(drill));
+      if (parser.isSet(bench)) {
+        bool good = false;
+        const int n = parser.value(bench).toInt(&good);
+        if (!good || n <= 0) throw tetdrill::InputError("--benchmark: expected a step count > 0");
+        std::cout << window.runBenchmark(n).toStdString() << std::endl;
+      }
+      for (const QString& f : parser.values(exportOpt)) window.exportTo(f);
+      if (parser.isSet(screenshot)) window.saveWindowScreenshot(parser.value(screenshot));
+    } catch (const std::exception& e) {
+      exitCode = exitCodeFor(e);
+      window.showError(QObject::tr("Start-up"), e);
+    }
+    if (automation) QApplication::exit(exitCode);
+  });
+  const int rc = app.exec();
+  return automation ? exitCode : rc;
+}

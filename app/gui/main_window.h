@@ -1,0 +1,134 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// The main window of tetdrill-gui: the 3D drill view in the centre, the CT workflow (slices,
+// threshold, mesh) in a second tab, tool and stats docks, file actions, undo and sessions.
+#pragma once
+#include <QElapsedTimer>
+#include <QMainWindow>
+#include <QPointF>
+
+#include <memory>
+#include <optional>
+
+#include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/render/bone_scene.h"
+#include "tetdrill/render/drill_workspace.h"
+
+class QAction;
+class QCheckBox;
+class QDoubleSpinBox;
+class QLabel;
+class QMenu;
+class QSpinBox;
+class QTabWidget;
+class QTimer;
+class vtkCellPicker;
+
+namespace tetdrill::gui {
+
+class CtPanel;
+class StatsPanel;
+class VtkView;
+
+/// Start-up options given on the command line.
+struct WindowOptions {
+  double huOffset = 0.0;          ///< added to CT voxels (-1024 for data stored as HU+1024)
+  std::optional<double> lowerHu;  ///< CT bone threshold (default: io's SegmentationParams)
+  std::optional<double> upperHu;
+  double burrRadiusMm = 1.5;
+  int dMax = 5;
+  bool automation = false;  ///< errors go to stderr (no dialogs), no autosave
+};
+
+/// Main window. Public methods throw tetdrill::Error; the action handlers catch and show it.
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+
+ public:
+  explicit MainWindow(const WindowOptions& options, QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  /// Opens cube12, a .vtu/.vtk mesh, a .vtp surface, a session, or a CT (file or DICOM folder).
+  /// A CT is shown in the CT tab; with `meshNow` it is also segmented and meshed with the
+  /// current settings before returning (automation).
+  void openInput(const QString& input, bool meshNow);
+  /// Replays a tool path CSV (t,x,y,z[,radius]) as one stroke (core::sweepCapsules).
+  void replayDrillPath(const QString& csvFile);
+  /// Writes the remaining mesh (.vtu), the surface (.vtp/.stl), a session or a PNG of the window.
+  void exportTo(const QString& file);
+  /// Writes a PNG of the whole main window as X shows it (the native VTK view included).
+  void saveWindowScreenshot(const QString& file);
+  /// Runs a scripted stroke over the surface and returns timings as JSON (--benchmark).
+  QString runBenchmark(int steps);
+  /// Renders the 3D view now.
+  void renderView();
+  /// True once a mesh or surface is shown.
+  [[nodiscard]] bool hasScene() const;
+  /// Shows an error: a dialog (or stderr in automation mode).
+  void showError(const QString& what, const std::exception& e);
+  /// Sets the camera preset by name (iso, front, ...).
+  void setCameraPreset(const QString& name);
+
+ protected:
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
+  void closeEvent(QCloseEvent* event) override;
+
+ private:
+  void buildActions();
+  void buildDocks();
+  void showMesh(core::HierarchicalMesh mesh, const QString& source);
+  void showSurface(const QString& source);
+  void updateTitle();
+  void updateStats();
+  void addRecent(const QString& file);
+  void rebuildRecentMenu();
+  void onHover(QPointF display, bool left);
+  void onLeftPressed(QPointF display);
+  void onLeftReleased(QPointF display);
+  void drillTick();
+  bool pickSurface(QPointF display, core::Vec3& point, core::Vec3& normal);
+  void placeDrill(const core::Vec3& point, const core::Vec3& normal, bool drilling);
+  void drillTo(const core::Vec3& center);
+  [[nodiscard]] core::Vec3 handleAxis(const core::Vec3& normal) const;
+  void autosave();
+  void guarded(const QString& what, const std::function<void()>& action);
+  void openDialog();
+  void exportDialog(const QString& filter, const QString& suffix);
+  void undoStroke();
+  void resetMesh();
+  void applyDMax();
+
+  WindowOptions options_;
+  VtkView* view_ = nullptr;
+  QTabWidget* tabs_ = nullptr;
+  CtPanel* ctPanel_ = nullptr;
+  StatsPanel* stats_ = nullptr;
+  QDoubleSpinBox* burrRadius_ = nullptr;
+  QCheckBox* spin_ = nullptr;
+  QSpinBox* dMax_ = nullptr;
+  QAction* navigate_ = nullptr;
+  QAction* undo_ = nullptr;
+  QMenu* recentMenu_ = nullptr;
+  QLabel* statusMesh_ = nullptr;
+  QTimer* drillTimer_ = nullptr;
+  QTimer* statsTimer_ = nullptr;
+  QTimer* autosaveTimer_ = nullptr;
+
+  render::BoneScene scene_;
+  std::unique_ptr<render::DrillWorkspace> workspace_;
+  bool surfaceOnly_ = false;
+  QString source_;
+  bool modified_ = false;
+  vtkCellPicker* picker_ = nullptr;
+
+  // Drilling state of the current stroke.
+  bool stroking_ = false;
+  QPointF lastDisplay_;
+  std::optional<core::Vec3> lastCenter_;
+  double spinAngle_ = 0.0;
+  render::StepTiming lastStep_;
+  double lastFrameMs_ = 0.0;
+  QElapsedTimer clock_;
+};
+
+}  // namespace tetdrill::gui

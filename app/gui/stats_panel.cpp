@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "stats_panel.h"
+
+#include <QChart>
+#include <QChartView>
+#include <QFormLayout>
+#include <QLabel>
+#include <QLineSeries>
+#include <QMap>
+#include <QVBoxLayout>
+#include <QValueAxis>
+
+#include <algorithm>
+
+namespace tetdrill::gui {
+
+namespace {
+
+constexpr double kWindowS = 120.0;
+constexpr int kMaxPoints = 600;
+
+QChart* makeChart(const QString& title, QLineSeries* a, QLineSeries* b, QLineSeries* c,
+                  QValueAxis*& x, QValueAxis*& y, const QString& yTitle) {
+  auto* chart = new QChart();
+  chart->setTitle(title);
+  chart->setTheme(QChart::ChartThemeDark);
+  chart->setBackgroundRoundness(0);
+  chart->setMargins(QMargins(2, 2, 2, 2));
+  QFont f = chart->titleFont();
+  f.setPointSizeF(f.pointSizeF() * 0.9);
+  chart->setTitleFont(f);
+  x = new QValueAxis();
+  y = new QValueAxis();
+  x->setTitleText("time (s)");
+  y->setTitleText(yTitle);
+  x->setLabelFormat("%.0f");
+  y->setLabelFormat("%.3g");
+  chart->addAxis(x, Qt::AlignBottom);
+  chart->addAxis(y, Qt::AlignLeft);
+  for (QLineSeries* s : {a, b, c}) {
+    if (s == nullptr) continue;
+    chart->addSeries(s);
+    s->attachAxis(x);
+    s->attachAxis(y);
+  }
+  x->setRange(0, 10);
+  y->setRange(0, 1);
+  return chart;
+}
+
+void trim(QLineSeries* s) {
+  if (s->count() > kMaxPoints) s->removePoints(0, s->count() - kMaxPoints);
+}
+
+}  // namespace
+
+StatsPanel::StatsPanel(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  auto* form = new QFormLayout();
+  const std::pair<const char*, const char*> rows[] = {
+      {"roots", "Root tets"},        {"nodes", "Nodes"},
+      {"faces", "Visible faces"},    {"triangles", "Rendered triangles"},
+      {"removed", "Removed volume"}, {"frame", "Frame time"},
+      {"erode", "Erosion step"},     {"update", "Surface update"},
+  };
+  for (const auto& [key, text] : rows) {
+    auto* l = new QLabel("–");
+    l->setObjectName(QString("stat_") + key);
+    l->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    labels_.insert(key, l);
+    form->addRow(QString(text) + ":", l);
+  }
+  layout->addLayout(form);
+
+  nodes_ = new QLineSeries();
+  nodes_->setName("nodes");
+  faces_ = new QLineSeries();
+  faces_->setName("visible faces");
+  frame_ = new QLineSeries();
+  frame_->setName("frame (ms)");
+  erode_ = new QLineSeries();
+  erode_->setName("erosion (ms)");
+  update_ = new QLineSeries();
+  update_->setName("surface update (ms)");
+  auto* counts = new QChartView(
+      makeChart("Hierarchy (Fig. 4a)", nodes_, faces_, nullptr, countX_, countY_, "count"));
+  auto* times = new QChartView(
+      makeChart("Update times (Fig. 4b)", frame_, erode_, update_, timeX_, timeY_, "ms"));
+  for (QChartView* v : {counts, times}) {
+    v->setRenderHint(QPainter::Antialiasing);
+    v->setMinimumHeight(190);
+    layout->addWidget(v, 1);
+  }
+}
+
+QLabel* StatsPanel::label(const QString& key) { return labels_.value(key, nullptr); }
+
+void StatsPanel::setValue(const QString& key, const QString& text) {
+  if (QLabel* l = label(key)) l->setText(text);
+}
+
+void StatsPanel::addSample(const StatsSample& s) {
+  nodes_->append(s.timeS, s.nodes);
+  faces_->append(s.timeS, s.visibleFaces);
+  frame_->append(s.timeS, s.frameMs);
+  erode_->append(s.timeS, s.erodeMs);
+  update_->append(s.timeS, s.updateMs);
+  for (QLineSeries* l : {nodes_, faces_, frame_, erode_, update_}) trim(l);
+  maxCount_ = std::max({maxCount_, s.nodes, s.visibleFaces});
+  maxMs_ = std::max({maxMs_, s.frameMs, s.erodeMs, s.updateMs});
+  const double x0 = std::max(0.0, s.timeS - kWindowS);
+  const double x1 = std::max(10.0, s.timeS);
+  countX_->setRange(x0, x1);
+  timeX_->setRange(x0, x1);
+  countY_->setRange(0, maxCount_ * 1.1);
+  timeY_->setRange(0, maxMs_ * 1.1);
+}
+
+void StatsPanel::clearPlots() {
+  for (QLineSeries* l : {nodes_, faces_, frame_, erode_, update_}) l->clear();
+  maxCount_ = 1.0;
+  maxMs_ = 1.0;
+}
+
+}  // namespace tetdrill::gui

@@ -1,0 +1,62 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "tetdrill/render/drill_workspace.h"
+
+#include <chrono>
+
+namespace tetdrill::render {
+
+namespace {
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+DrillWorkspace::DrillWorkspace(core::HierarchicalMesh mesh, BoneScene& scene, std::size_t maxUndo)
+    : mesh_(std::move(mesh)), scene_(scene), maxUndo_(maxUndo) {
+  scene_.truncateErodedCapsules(0);
+  scene_.setMesh(mesh_);
+}
+
+void DrillWorkspace::beginStroke() {
+  if (maxUndo_ == 0) return;
+  undo_.push_back({mesh_, scene_.erodedCapsuleCount()});
+  while (undo_.size() > maxUndo_) undo_.pop_front();
+}
+
+StepTiming DrillWorkspace::drill(const core::Capsule& tool) {
+  StepTiming t;
+  auto t0 = std::chrono::steady_clock::now();
+  const core::StepResult r = mesh_.erode(tool);
+  if (!r.changedRoots.empty()) scene_.addErodedCapsule(tool);
+  t.erodeMs = msSince(t0);
+  t.changedRoots = r.changedRoots.size();
+  t.removedVolumeMm3 = r.removedVolumeMm3;
+  if (!r.changedRoots.empty()) {
+    t0 = std::chrono::steady_clock::now();
+    scene_.updateRoots(mesh_, r.changedRoots);
+    t.updateMs = msSince(t0);
+  }
+  return t;
+}
+
+bool DrillWorkspace::undo() {
+  if (undo_.empty()) return false;
+  mesh_ = std::move(undo_.back().mesh);
+  scene_.truncateErodedCapsules(undo_.back().capsules);
+  undo_.pop_back();
+  scene_.setMesh(mesh_);
+  return true;
+}
+
+void DrillWorkspace::reset(const core::ErosionParams& params) {
+  mesh_ = core::HierarchicalMesh(mesh_.rootMesh(), params);
+  undo_.clear();
+  scene_.truncateErodedCapsules(0);
+  scene_.setMesh(mesh_);
+}
+
+double DrillWorkspace::removedVolumeMm3() const {
+  return mesh_.initialVolumeMm3() - mesh_.remainingVolumeMm3();
+}
+
+}  // namespace tetdrill::render

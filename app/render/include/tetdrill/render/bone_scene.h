@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// The VTK scene of the drilled bone, shared by `tetdrill render` and tetdrill-gui: the visible
+// surface of a HierarchicalMesh (updated per changed root), the drill, lights and camera presets.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "tetdrill/core/hierarchical_mesh.h"
+
+class vtkRenderer;
+class vtkPolyData;
+class vtkProp;
+
+namespace tetdrill::render {
+
+/// Standard views. Directions are in the mesh frame (LPS for CT meshes: +x left, +y posterior,
+/// +z superior), so `front` looks at the patient's face and `left` at the left side.
+enum class CameraPreset { kIso, kFront, kBack, kLeft, kRight, kTop, kBottom };
+
+/// Parses "iso|front|back|left|right|top|bottom"; throws InputError naming `option` otherwise.
+CameraPreset parseCameraPreset(std::string_view name, std::string_view option = "--camera");
+
+/// Names accepted by parseCameraPreset, for help texts.
+std::string_view cameraPresetNames();
+
+/// Where the drill is: burr centre, the direction from the burr towards the handle, burr radius.
+struct DrillPose {
+  core::Vec3 center{};
+  core::Vec3 axis{0.0, 0.0, 1.0};
+  double burrRadius = 1.0;
+  bool spinning = false;
+  /// Angle of the fluted burr about its axis (degrees); the GUI advances it while spinning.
+  double spinAngleDeg = 0.0;
+};
+
+/// Timings and sizes of the last surface update (stats dock, benchmarks).
+struct SurfaceUpdateInfo {
+  double milliseconds = 0.0;      ///< wall time of the update
+  std::size_t rebuiltChunks = 0;  ///< chunks whose polydata was rebuilt
+  std::size_t triangles = 0;      ///< triangles of the whole surface after the update
+};
+
+/// The renderer and the actors of one view of the drilled bone.
+///
+/// The surface is split into spatial chunks of root tets (about `rootsPerChunk` each), one actor
+/// per chunk. After an erosion step only the chunks holding a changed root are rebuilt (STYLE.md:
+/// renderers rebuild only what changed), which keeps the update cost proportional to the burr's
+/// footprint. Each chunk's points are merged and given smoothed normals (feature angle 60
+/// degrees), which fixes the paper's drawback (§4: "each face is flat shaded ... the appearance
+/// is jagged") while sharp original edges of the mesh stay sharp.
+class BoneScene {
+ public:
+  BoneScene();
+  ~BoneScene();
+  BoneScene(const BoneScene&) = delete;
+  BoneScene& operator=(const BoneScene&) = delete;
+
+  /// The renderer to add to a render window (owned by the scene).
+  [[nodiscard]] vtkRenderer* renderer() const;
+
+  /// Shows the whole visible surface of `mesh` (rebuilds every chunk). rootsPerChunk 0 chooses
+  /// automatically (about 32, at least min(roots, 16) chunks). The mesh must outlive the
+  /// next updateRoots() call; the scene keeps no pointer to it.
+  void setMesh(const core::HierarchicalMesh& mesh, std::size_t rootsPerChunk = 0);
+  /// Rebuilds the chunks holding any of `changedRoots` (StepResult::changedRoots).
+  SurfaceUpdateInfo updateRoots(const core::HierarchicalMesh& mesh,
+                                std::span<const std::uint32_t> changedRoots);
+  /// Shows a fixed surface (a .vtp file) instead of a mesh; normals are smoothed the same way.
+  void setStaticSurface(vtkPolyData* surface);
+  /// Removes the surface.
+  void clearSurface();
+
+  /// Records a capsule that eroded the mesh, before the updateRoots() call that shows its cut:
+  /// vertices on its boundary are shaded with its normal (smooth craters, not jagged facets).
+  void addErodedCapsule(const core::Capsule& capsule);
+  /// Forgets all but the first `count` recorded capsules (undo, reset); call before setMesh().
+  void truncateErodedCapsules(std::size_t count);
+  [[nodiscard]] std::size_t erodedCapsuleCount() const;
+
+  /// Number of triangles shown.
+  [[nodiscard]] std::size_t triangleCount() const;
+  /// Bounds of the surface (xmin,xmax,ymin,ymax,zmin,zmax); all zero when empty.
+  [[nodiscard]] std::array<double, 6> bounds() const;
+  /// The surface actors, for picking.
+  [[nodiscard]] std::vector<vtkProp*> surfaceProps() const;
+
+  /// Places the drill (burr sphere, shaft and handle) and shows it.
+  void setDrill(const DrillPose& pose);
+  /// Shows or hides the drill.
+  void setDrillVisible(bool visible);
+  [[nodiscard]] bool drillVisible() const;
+
+  /// Frames the surface from a preset direction (the bounds of the surface, not of the drill).
+  void applyCamera(CameraPreset preset);
+
+  /// The last update's timing.
+  [[nodiscard]] const SurfaceUpdateInfo& lastUpdate() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace tetdrill::render

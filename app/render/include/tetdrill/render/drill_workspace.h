@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// The drilling state behind a view: the hierarchical mesh, its undo snapshots and the scene that
+// shows it. Used by tetdrill-gui (mouse strokes, replayed paths) and its benchmark.
+#pragma once
+#include <cstddef>
+#include <deque>
+#include <optional>
+
+#include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/render/bone_scene.h"
+
+namespace tetdrill::render {
+
+/// Timing of one erosion step and of the surface update that follows it.
+struct StepTiming {
+  double erodeMs = 0.0;   ///< HierarchicalMesh::erode
+  double updateMs = 0.0;  ///< BoneScene::updateRoots
+  std::size_t changedRoots = 0;
+  double removedVolumeMm3 = 0.0;
+};
+
+/// A mesh being drilled plus undo. Undo keeps a full copy of the HierarchicalMesh taken at the
+/// start of each stroke (value semantics, hierarchical_mesh.h), at most `maxUndo` of them.
+class DrillWorkspace {
+ public:
+  /// Shows `mesh` in `scene` (which must outlive the workspace).
+  DrillWorkspace(core::HierarchicalMesh mesh, BoneScene& scene, std::size_t maxUndo = 16);
+
+  [[nodiscard]] const core::HierarchicalMesh& mesh() const { return mesh_; }
+  [[nodiscard]] BoneScene& scene() { return scene_; }
+
+  /// Starts a stroke: remembers the current state for undo().
+  void beginStroke();
+  /// One erosion step with the capsule; the scene is updated for the changed roots.
+  StepTiming drill(const core::Capsule& tool);
+  /// Restores the state before the last stroke; false when there is none.
+  bool undo();
+  [[nodiscard]] std::size_t undoDepth() const { return undo_.size(); }
+  /// Back to the undrilled mesh with new parameters (d_max); clears undo.
+  void reset(const core::ErosionParams& params);
+  /// Back to the undrilled mesh with the current parameters.
+  void reset() { reset(mesh_.params()); }
+  /// Volume removed so far, mm^3.
+  [[nodiscard]] double removedVolumeMm3() const;
+
+ private:
+  core::HierarchicalMesh mesh_;
+  BoneScene& scene_;
+  std::size_t maxUndo_;
+  struct Snapshot {
+    core::HierarchicalMesh mesh;
+    std::size_t capsules = 0;  ///< BoneScene::erodedCapsuleCount() at the snapshot
+  };
+  std::deque<Snapshot> undo_;
+};
+
+}  // namespace tetdrill::render

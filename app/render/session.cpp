@@ -1,0 +1,137 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "tetdrill/render/session.h"
+
+#include <vtkNew.h>
+#include <vtkPolyData.h>
+#include <vtkXMLPolyDataReader.h>
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <system_error>
+
+#include "tetdrill/core/error.h"
+#include "tetdrill/io/mesh_files.h"
+
+namespace tetdrill::render {
+
+namespace {
+
+constexpr const char* kMagic = "TETDRILL-SESSION 1";
+
+std::string lowerExtension(const std::filesystem::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e;
+}
+
+bool startsWithMagic(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  return in && std::getline(in, line) && line == kMagic;
+}
+
+}  // namespace
+
+void saveSession(const std::filesystem::path& file, const core::HierarchicalMesh& mesh,
+                 const SessionSettings& settings) {
+  const nlohmann::json j = {{"burr_radius_mm", settings.burrRadiusMm},
+                            {"spinning", settings.spinning},
+                            {"camera", settings.camera},
+                            {"source", settings.source}};
+  const std::filesystem::path tmp = file.string() + ".tmp-tetdrill";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(file.string() + ": cannot write session");
+    out << kMagic << "\n" << j.dump() << "\n";
+    mesh.save(out);
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw InputError(file.string() + ": cannot write session (disk full?)");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw InputError(file.string() + ": cannot write session (" + ec.message() + ")");
+  }
+}
+
+Session loadSession(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string() + ": cannot open session");
+  SessionSettings settings;
+  std::string line;
+  const std::streampos start = in.tellg();
+  if (std::getline(in, line) && line == kMagic) {
+    if (!std::getline(in, line)) throw InputError(file.string() + ": session has no settings");
+    try {
+      const auto j = nlohmann::json::parse(line);
+      settings.burrRadiusMm = j.value("burr_radius_mm", settings.burrRadiusMm);
+      settings.spinning = j.value("spinning", settings.spinning);
+      settings.camera = j.value("camera", settings.camera);
+      settings.source = j.value("source", settings.source);
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(file.string() + ": session settings are not valid JSON");
+    }
+    if (!(settings.burrRadiusMm > 0.0 && settings.burrRadiusMm < 100.0))
+      throw InputError(file.string() + ": session burr radius out of range");
+  } else {
+    in.clear();
+    in.seekg(start);
+  }
+  const std::string what = file.string();
+  return Session{core::HierarchicalMesh::load(in, what.c_str()), settings};
+}
+
+SceneInput loadSceneInput(const std::string& input, const core::ErosionParams& params) {
+  SceneInput result;
+  if (input == "cube12") {
+    core::TetMesh cube = core::makeCube12();
+    core::validateAndOrient(cube, "cube12");
+    result.mesh.emplace(std::move(cube), params);
+    result.settings.source = "cube12";
+    return result;
+  }
+  const std::filesystem::path file(input);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec))
+    throw InputError(input + ": no such file (expected .vtu, .vtk, .vtp, " +
+                     std::string(kSessionExtension) + " or cube12)");
+  const std::string ext = lowerExtension(file);
+  if (ext == ".vtu" || ext == ".vtk") {
+    result.mesh.emplace(io::readTetMesh(file), params);
+    result.settings.source = input;
+    return result;
+  }
+  if (ext == ".vtp") {
+    vtkNew<vtkXMLPolyDataReader> reader;
+    if (!reader->CanReadFile(input.c_str()))
+      throw InputError(input + ": not a VTK XML PolyData file");
+    reader->SetFileName(input.c_str());
+    reader->Update();
+    vtkPolyData* pd = reader->GetOutput();
+    if (pd == nullptr || pd->GetNumberOfPolys() == 0)
+      throw InputError(input + ": the surface has no polygons");
+    result.surface = vtkSmartPointer<vtkPolyData>::New();
+    result.surface->DeepCopy(pd);
+    result.settings.source = input;
+    return result;
+  }
+  if (ext == kSessionExtension || startsWithMagic(file)) {
+    Session s = loadSession(file);
+    result.mesh.emplace(std::move(s.mesh));
+    result.settings = std::move(s.settings);
+    return result;
+  }
+  throw InputError(input + ": unknown file type '" + ext + "' (expected .vtu, .vtk, .vtp, " +
+                   std::string(kSessionExtension) + " or cube12)");
+}
+
+}  // namespace tetdrill::render

@@ -1,0 +1,173 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// tetdrill-gui end to end in automation mode (under xvfb-run): open, drill a scripted stroke,
+// export, screenshot, reopen; bad input gives a message and a non-zero exit, never a crash.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "image_compare.h"
+#include "tetdrill/core/tet_mesh.h"
+#include "tetdrill/io/mesh_files.h"
+#include "tetdrill/render/offscreen.h"
+
+namespace tetdrill {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int exitCode = -1;  ///< -1: killed by a signal (a crash)
+  std::string output;
+};
+
+fs::path outDir() { return fs::path(TETDRILL_TEST_OUTPUT) / "gui"; }
+
+fs::path fresh(const std::string& name) {
+  fs::create_directories(outDir());
+  const fs::path p = outDir() / name;
+  fs::remove(p);
+  return p;
+}
+
+/// Runs tetdrill-gui with its settings and autosave kept inside the test output folder.
+RunResult runGui(const std::string& args) {
+  const fs::path log = outDir() / "last_run.log";
+  fs::create_directories(outDir() / "config");
+  const std::string cmd = "XDG_CONFIG_HOME=" + (outDir() / "config").string() +
+                          " XDG_DATA_HOME=" + (outDir() / "config").string() +
+                          " QT_QPA_PLATFORM=xcb " + std::string(TETDRILL_GUI_EXE) + " " + args +
+                          " > " + log.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  RunResult r;
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.output = ss.str();
+  return r;
+}
+
+#define REQUIRE_DISPLAY()                                                            \
+  do {                                                                               \
+    if (!render::haveDisplay()) GTEST_SKIP() << "no X display (run under xvfb-run)"; \
+  } while (0)
+
+void writeCsv(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
+
+double meshVolume(const fs::path& vtu) { return core::totalVolume(io::readTetMesh(vtu)); }
+
+TEST(GuiApp, VersionNeedsNoDisplay) {
+  const RunResult r = runGui("--version");
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("tetdrill-gui"), std::string::npos) << r.output;
+}
+
+TEST(GuiApp, Cube12ScriptedStrokeExportAndReopen) {
+  REQUIRE_DISPLAY();
+  const fs::path before = fresh("cube_before.png");
+  const fs::path after = fresh("cube_after.png");
+  const fs::path vtu = fresh("cube_drilled.vtu");
+  const fs::path stl = fresh("cube_drilled.stl");
+  const fs::path session = fresh("cube_drilled.tdsession");
+  const fs::path csv = outDir() / "cube_path.csv";
+  // Across the top face (z = +5 mm) of the 10 mm cube, 1.5 mm into it.
+  writeCsv(csv, "t,x,y,z\n0,-3.5,-3.5,4.5\n1,0,0,4\n2,3.5,2,4.5\n");
+  RunResult r = runGui("cube12 --size 1000x700 --screenshot " + before.string() + " --quit");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  r = runGui("cube12 --size 1000x700 --burr-radius 1.5 --drill " + csv.string() + " --export " +
+             vtu.string() + " --export " + stl.string() + " --export " + session.string() +
+             " --screenshot " + after.string() + " --quit");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  ASSERT_TRUE(fs::exists(vtu));
+  ASSERT_TRUE(fs::exists(stl));
+  ASSERT_TRUE(fs::exists(session));
+  // The exported remaining material lost what the stroke removed (cube: 1000 mm^3).
+  const double v = meshVolume(vtu);
+  EXPECT_LT(v, 1000.0 - 5.0);
+  EXPECT_GT(v, 900.0);
+  // Screenshots: same window size, and the 3D view changed (burr drawn, crater cut).
+  const render::RgbImage a = render::readPng(before);
+  const render::RgbImage b = render::readPng(after);
+  ASSERT_EQ(a.width, b.width);
+  ASSERT_EQ(a.height, b.height);
+  EXPECT_GE(a.width, 1000);
+  // The 3D view is the left part of the window (docks on the right).
+  EXPECT_GT(test::changedFraction(a, b, a.width / 10, a.height / 5, a.width / 2, 4 * a.height / 5),
+            0.01);
+  // Reopen both exports: the drilled mesh and the session load and render.
+  const fs::path reopened = fresh("cube_reopened.png");
+  r = runGui(vtu.string() + " --screenshot " + reopened.string() + " --quit");
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_TRUE(fs::exists(reopened));
+  r = runGui(session.string() + " --export " + fresh("cube_session.vtu").string() + " --quit");
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NEAR(meshVolume(outDir() / "cube_session.vtu"), v, 1e-6 * v);
+}
+
+TEST(GuiApp, CorruptFileIsAnErrorNotACrash) {
+  REQUIRE_DISPLAY();
+  const fs::path bad = outDir() / "corrupt.vtu";
+  fs::create_directories(outDir());
+  std::ofstream(bad) << "<?xml version=\"1.0\"?><VTKFile type=\"UnstructuredGrid\">broken";
+  const fs::path shot = fresh("corrupt.png");
+  const RunResult r = runGui(bad.string() + " --screenshot " + shot.string() + " --quit");
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("corrupt.vtu"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(shot));
+  const RunResult missing = runGui("/nonexistent/bone.vtu --quit");
+  EXPECT_EQ(missing.exitCode, 2) << missing.output;
+  const RunResult badPath = runGui("cube12 --drill /nonexistent/path.csv --quit");
+  EXPECT_EQ(badPath.exitCode, 2) << badPath.output;
+}
+
+const fs::path kHeadSq = fs::path(TETDRILL_SHARED_DATA) / "ct/headsq-quarter/headsq_itk.mhd";
+
+TEST(GuiApp, CtThresholdSelectingNothingIsAnError) {
+  REQUIRE_DISPLAY();
+  if (!fs::exists(kHeadSq)) GTEST_SKIP() << "no " << kHeadSq;
+  const RunResult r =
+      runGui(kHeadSq.string() + " --hu-offset -1024 --lower-hu 20000 --upper-hu 30000 --quit");
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("error"), std::string::npos) << r.output;
+}
+
+TEST(GuiApp, CtEndToEndSegmentMeshDrillExportReopen) {
+  REQUIRE_DISPLAY();
+  if (!fs::exists(kHeadSq)) GTEST_SKIP() << "no " << kHeadSq;
+  const fs::path before = fresh("ct_before.png");
+  const fs::path after = fresh("ct_after.png");
+  const fs::path vtuBefore = fresh("ct_before.vtu");
+  const fs::path vtuAfter = fresh("ct_after.vtu");
+  const fs::path csv = outDir() / "ct_path.csv";
+  // Down through the skull vertex at the centre of the head (volume 0..201.6 x 0..201.6 x
+  // 0..138 mm), 4 mm burr.
+  writeCsv(csv, "t,x,y,z,radius\n0,101,101,145,4\n1,101,101,100,4\n");
+  const std::string common = kHeadSq.string() + " --hu-offset -1024 --size 1100x750 --camera top";
+  RunResult r = runGui(common + " --export " + vtuBefore.string() + " --screenshot " +
+                       before.string() + " --quit");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  r = runGui(common + " --drill " + csv.string() + " --export " + vtuAfter.string() +
+             " --screenshot " + after.string() + " --quit");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const double v0 = meshVolume(vtuBefore);
+  const double v1 = meshVolume(vtuAfter);
+  EXPECT_GT(v0, 1000.0);
+  EXPECT_LT(v1, v0 - 50.0) << "the stroke removed too little bone";
+  const render::RgbImage a = render::readPng(before);
+  const render::RgbImage b = render::readPng(after);
+  ASSERT_EQ(a.width, b.width);
+  ASSERT_EQ(a.height, b.height);
+  EXPECT_GT(test::changedFraction(a, b, a.width / 10, a.height / 5, a.width / 2, 4 * a.height / 5),
+            0.002);
+  r = runGui(vtuAfter.string() + " --screenshot " + fresh("ct_reopened.png").string() + " --quit");
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+}
+
+}  // namespace
+}  // namespace tetdrill

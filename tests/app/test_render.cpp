@@ -1,0 +1,233 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// tetdrill_render: baselines of the paper's cube before/after a known stroke, incremental update
+// against a full rebuild, the drill, sessions and input loading.
+#include <gtest/gtest.h>
+
+#include <vtkActor.h>
+#include <vtkDataArray.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "image_compare.h"
+#include "tetdrill/core/error.h"
+#include "tetdrill/io/mesh_files.h"
+#include "tetdrill/render/bone_scene.h"
+#include "tetdrill/render/offscreen.h"
+#include "tetdrill/render/session.h"
+
+namespace tetdrill {
+namespace {
+
+constexpr int kW = 400;
+constexpr int kH = 300;
+
+#define REQUIRE_DISPLAY()                                                            \
+  do {                                                                               \
+    if (!render::haveDisplay()) GTEST_SKIP() << "no X display (run under xvfb-run)"; \
+  } while (0)
+
+core::HierarchicalMesh cube() {
+  core::TetMesh m = core::makeCube12();
+  core::validateAndOrient(m, "cube12");
+  return core::HierarchicalMesh(std::move(m));
+}
+
+/// The known stroke: across the top face (z = 5) into the front-left corner region seen by the
+/// iso camera, 2 mm burr, in short capsules as the GUI produces them.
+std::vector<std::uint32_t> knownStroke(core::HierarchicalMesh& mesh,
+                                       std::vector<render::BoneScene*> scenes = {}) {
+  std::vector<std::uint32_t> changed;
+  const core::Vec3 a{-3.0, -3.0, 5.0};
+  const core::Vec3 b{3.5, 1.0, 4.0};
+  constexpr int kSteps = 8;
+  for (int i = 0; i < kSteps; ++i) {
+    core::Capsule c;
+    for (int k = 0; k < 3; ++k) {
+      c.a[k] = a[k] + (b[k] - a[k]) * i / kSteps;
+      c.b[k] = a[k] + (b[k] - a[k]) * (i + 1) / kSteps;
+    }
+    c.radius = 2.0;
+    const core::StepResult r = mesh.erode(c);
+    for (render::BoneScene* scene : scenes) scene->addErodedCapsule(c);
+    changed.insert(changed.end(), r.changedRoots.begin(), r.changedRoots.end());
+  }
+  return changed;
+}
+
+TEST(CameraPreset, ParsesNamesAndRejectsOthers) {
+  EXPECT_EQ(render::parseCameraPreset("iso"), render::CameraPreset::kIso);
+  EXPECT_EQ(render::parseCameraPreset("left"), render::CameraPreset::kLeft);
+  EXPECT_EQ(render::parseCameraPreset("bottom"), render::CameraPreset::kBottom);
+  try {
+    (void)render::parseCameraPreset("sideways");
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--camera"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("sideways"), std::string::npos);
+  }
+}
+
+TEST(BoneScene, CubeSurfaceHasTwelveTrianglesAndSmoothedNormals) {
+  core::HierarchicalMesh mesh = cube();
+  render::BoneScene scene;
+  scene.setMesh(mesh, 1000);  // one chunk
+  EXPECT_EQ(scene.triangleCount(), 12u);
+  const auto b = scene.bounds();
+  EXPECT_DOUBLE_EQ(b[0], -5.0);
+  EXPECT_DOUBLE_EQ(b[5], 5.0);
+  // Every chunk's poly data carries point normals; the cube's corners stay sharp (normals are
+  // split at the 90 degree edges: 6 faces x 4 corners = 24 points).
+  std::size_t points = 0;
+  for (vtkProp* p : scene.surfaceProps()) {
+    auto* actor = vtkActor::SafeDownCast(p);
+    ASSERT_NE(actor, nullptr);
+    vtkPolyData* pd = vtkPolyData::SafeDownCast(actor->GetMapper()->GetInput());
+    ASSERT_NE(pd, nullptr);
+    ASSERT_NE(pd->GetPointData()->GetNormals(), nullptr);
+    points += static_cast<std::size_t>(pd->GetNumberOfPoints());
+  }
+  EXPECT_EQ(points, 24u);
+}
+
+TEST(BoneScene, IncrementalUpdateMatchesFullRebuild) {
+  core::HierarchicalMesh mesh = cube();
+  render::BoneScene incremental;
+  incremental.setMesh(mesh, 2);  // several chunks, so that only some are rebuilt
+  render::BoneScene full;
+  const std::vector<std::uint32_t> changed = knownStroke(mesh, {&incremental, &full});
+  ASSERT_FALSE(changed.empty());
+  const render::SurfaceUpdateInfo info = incremental.updateRoots(mesh, changed);
+  EXPECT_GT(info.rebuiltChunks, 0u);
+  EXPECT_LT(info.rebuiltChunks, incremental.surfaceProps().size());
+  full.setMesh(mesh, 2);
+  EXPECT_EQ(incremental.triangleCount(), full.triangleCount());
+  EXPECT_EQ(incremental.triangleCount(), mesh.visibleSurface().triangles.size());
+  EXPECT_GT(incremental.triangleCount(), 12u);
+
+  REQUIRE_DISPLAY();
+  incremental.applyCamera(render::CameraPreset::kIso);
+  full.applyCamera(render::CameraPreset::kIso);
+  const auto a = render::renderOffscreen(incremental, kW, kH);
+  const auto f = render::renderOffscreen(full, kW, kH);
+  const test::ImageDiff d = test::diffImages(a, f);
+  ASSERT_TRUE(d.sameSize);
+  EXPECT_LT(d.meanAbs, 0.05);
+}
+
+TEST(BoneScene, UpdateWithoutChangesRebuildsNothing) {
+  core::HierarchicalMesh mesh = cube();
+  render::BoneScene scene;
+  scene.setMesh(mesh);
+  EXPECT_EQ(scene.updateRoots(mesh, {}).rebuiltChunks, 0u);
+  const std::uint32_t outOfRange[] = {999u};
+  EXPECT_EQ(scene.updateRoots(mesh, outOfRange).rebuiltChunks, 0u);
+}
+
+TEST(RenderBaseline, Cube12BeforeDrilling) {
+  REQUIRE_DISPLAY();
+  core::HierarchicalMesh mesh = cube();
+  render::BoneScene scene;
+  scene.setMesh(mesh);
+  scene.applyCamera(render::CameraPreset::kIso);
+  const auto img = render::renderOffscreen(scene, kW, kH);
+  EXPECT_TRUE(test::matchesBaseline(img, "cube12_iso_before"));
+}
+
+TEST(RenderBaseline, Cube12AfterKnownStroke) {
+  REQUIRE_DISPLAY();
+  core::HierarchicalMesh mesh = cube();
+  render::BoneScene scene;
+  scene.setMesh(mesh);
+  scene.applyCamera(render::CameraPreset::kIso);
+  const auto before = render::renderOffscreen(scene, kW, kH);
+  scene.updateRoots(mesh, knownStroke(mesh, {&scene}));
+  const auto after = render::renderOffscreen(scene, kW, kH);
+  EXPECT_TRUE(test::matchesBaseline(after, "cube12_iso_after_stroke"));
+  // The stroke is on the top face, in the upper half of the image: it must change there, and
+  // leave the lower half (the front faces below the stroke) essentially as it was.
+  EXPECT_GT(test::changedFraction(before, after, 0, kH / 2, kW, kH), 0.02);
+  EXPECT_LT(test::changedFraction(before, after, 0, 0, kW, kH / 4), 0.01);
+}
+
+TEST(RenderBaseline, Cube12FrontWithDrill) {
+  REQUIRE_DISPLAY();
+  core::HierarchicalMesh mesh = cube();
+  render::BoneScene scene;
+  scene.setMesh(mesh);
+  scene.applyCamera(render::CameraPreset::kFront);
+  const auto plain = render::renderOffscreen(scene, kW, kH);
+  render::DrillPose pose;
+  pose.center = {2.0, -6.0, 2.0};
+  pose.axis = {0.3, -1.0, 0.5};
+  pose.burrRadius = 1.5;
+  scene.setDrill(pose);
+  EXPECT_TRUE(scene.drillVisible());
+  const auto withDrill = render::renderOffscreen(scene, kW, kH);
+  EXPECT_TRUE(test::matchesBaseline(withDrill, "cube12_front_drill"));
+  EXPECT_GT(test::diffImages(plain, withDrill).fractionOver, 0.002);
+  scene.setDrillVisible(false);
+  EXPECT_LT(test::diffImages(plain, render::renderOffscreen(scene, kW, kH)).meanAbs, 0.05);
+}
+
+TEST(Session, RoundTripKeepsDrilledStateAndSettings) {
+  core::HierarchicalMesh mesh = cube();
+  knownStroke(mesh);
+  render::SessionSettings s;
+  s.burrRadiusMm = 2.25;
+  s.spinning = false;
+  s.camera = "top";
+  s.source = "cube12";
+  const auto file = std::filesystem::path(TETDRILL_TEST_OUTPUT) / "roundtrip.tdsession";
+  render::saveSession(file, mesh, s);
+  const render::SceneInput in = render::loadSceneInput(file.string());
+  ASSERT_TRUE(in.mesh.has_value());
+  EXPECT_DOUBLE_EQ(in.settings.burrRadiusMm, 2.25);
+  EXPECT_FALSE(in.settings.spinning);
+  EXPECT_EQ(in.settings.camera, "top");
+  EXPECT_NEAR(in.mesh->remainingVolumeMm3(), mesh.remainingVolumeMm3(), 1e-9);
+  EXPECT_EQ(in.mesh->visibleSurface().triangles.size(), mesh.visibleSurface().triangles.size());
+}
+
+TEST(SceneInput, RejectsMissingUnknownAndCorruptFiles) {
+  const std::filesystem::path out(TETDRILL_TEST_OUTPUT);
+  EXPECT_THROW(render::loadSceneInput((out / "missing.vtu").string()), InputError);
+  { std::ofstream(out / "notes.txt") << "hello\n"; }
+  EXPECT_THROW(render::loadSceneInput((out / "notes.txt").string()), InputError);
+  { std::ofstream(out / "corrupt.vtp") << "<VTKFile type=\"PolyData\"> garbage"; }
+  EXPECT_THROW(render::loadSceneInput((out / "corrupt.vtp").string()), InputError);
+  { std::ofstream(out / "corrupt.tdsession") << "TETDRILL-SESSION 1\n{}\nnot a mesh"; }
+  EXPECT_THROW(render::loadSceneInput((out / "corrupt.tdsession").string()), InputError);
+}
+
+TEST(SceneInput, SurfaceFileRendersLikeTheMesh) {
+  core::HierarchicalMesh mesh = cube();
+  const auto vtp = std::filesystem::path(TETDRILL_TEST_OUTPUT) / "cube_surface.vtp";
+  io::writeSurface(mesh.visibleSurface(), vtp);
+  const render::SceneInput in = render::loadSceneInput(vtp.string());
+  ASSERT_TRUE(in.surface);
+  EXPECT_FALSE(in.mesh.has_value());
+  render::BoneScene fromFile;
+  fromFile.setStaticSurface(in.surface);
+  EXPECT_EQ(fromFile.triangleCount(), 12u);
+  REQUIRE_DISPLAY();
+  render::BoneScene fromMesh;
+  fromMesh.setMesh(mesh);
+  fromMesh.applyCamera(render::CameraPreset::kIso);
+  fromFile.applyCamera(render::CameraPreset::kIso);
+  const test::ImageDiff d = test::diffImages(render::renderOffscreen(fromMesh, kW, kH),
+                                             render::renderOffscreen(fromFile, kW, kH));
+  EXPECT_LT(d.meanAbs, 0.5);
+}
+
+TEST(Offscreen, RejectsBadSizes) {
+  render::BoneScene scene;
+  EXPECT_THROW(render::renderOffscreen(scene, 0, 100), InputError);
+  EXPECT_THROW(render::renderOffscreen(scene, 100, 100000), InputError);
+}
+
+}  // namespace
+}  // namespace tetdrill
