@@ -5,6 +5,9 @@
 // renamed into place only after the run succeeded.
 #include <unistd.h>
 
+#include <atomic>
+#include <csignal>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -27,6 +30,13 @@ namespace tetdrill::cli {
 namespace {
 
 namespace fs = std::filesystem;
+
+/// The running simulator, for Ctrl-C: stop() is a lock-free atomic store, safe in a handler.
+std::atomic<haptics::Simulator*> gRunning{nullptr};
+
+extern "C" void onInterrupt(int) {
+  if (haptics::Simulator* s = gRunning.load()) s->stop();
+}
 
 struct SimulateOptions {
   std::string mesh;
@@ -198,7 +208,19 @@ void runSimulate(const SimulateOptions& o) {
   core::ErosionParams ep;
   ep.dMax = static_cast<int>(dmax);
   haptics::Simulator sim(core::HierarchicalMesh(std::move(mesh), ep), *device, cfg);
-  const haptics::SimulationStats s = sim.run();
+  // Ctrl-C ends the run early; the outputs are still written.
+  gRunning.store(&sim);
+  auto previous = std::signal(SIGINT, onInterrupt);
+  haptics::SimulationStats s;
+  try {
+    s = sim.run();
+  } catch (...) {
+    std::signal(SIGINT, previous);
+    gRunning.store(nullptr);
+    throw;
+  }
+  std::signal(SIGINT, previous);
+  gRunning.store(nullptr);
 
   if (s.deviceLostEvents > 0) {
     std::cerr << "tetdrill: warning: the device was lost " << s.deviceLostEvents
@@ -248,8 +270,9 @@ void addSimulateCommand(CLI::App& app) {
   cmd->add_option("--device", opts->device,
                   "scripted:PATH.csv (t,x,y,z[,dx,dy,dz][,buttons]), virtual, hid or hid:VID:PID")
       ->required();
-  cmd->add_option("--duration", opts->duration,
-                  "Seconds to run (default: the script's length; 5 s for other devices)");
+  cmd->add_option(
+      "--duration", opts->duration,
+      "Seconds to run (default: the script's length; 5 s for other devices); Ctrl-C ends early");
   cmd->add_option("--haptic-hz", opts->hapticHz, "Haptic loop rate, 100..10000 (default 1000)");
   cmd->add_option("--collision-hz", opts->collisionHz,
                   "Collision/erosion loop rate cap, 1..5000 (default 250)");
