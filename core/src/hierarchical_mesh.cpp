@@ -849,6 +849,11 @@ struct HierarchicalMesh::Impl {
         cp[k] = pts[q];
         allIn = allIn && in[q];
       }
+      if (childAtLimit && !allIn && isLiveLeaf(pool[base + c]) &&
+          segDist2(tool, centroid(cp)) > tool.r2) {
+        allErased = false;
+        continue;  // a limit leaf whose centroid is outside stays: no visit needed
+      }
       const Cls ccls = allIn          ? Cls::kInside
                        : childAtLimit ? Cls::kCrossing
                                       : classifyNotInside(tool, cp);
