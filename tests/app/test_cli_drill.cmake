@@ -103,6 +103,71 @@ else()
   endif()
 endif()
 
+# ---- fragments: a raster cut (radius 0.7) along the plane x+y+z = 10.5 frees the corner chip,
+# about (15 - 10.5 - 0.7*sqrt(3))^3 / 6 = 5.9 mm^3; --min-fragment deletes it ---------------------
+string(CONCAT chip_csv
+  "t,x,y,z\n"
+  "0.000,-1.519098,4.844863,7.174235\n"
+  "1.000,4.844863,-1.519098,7.174235\n"
+  "2.000,5.048987,-1.314974,6.765986\n"
+  "3.000,-1.314974,5.048987,6.765986\n"
+  "4.000,-1.110850,5.253111,6.357738\n"
+  "5.000,5.253111,-1.110850,6.357738\n"
+  "6.000,5.457236,-0.906725,5.949490\n"
+  "7.000,-0.906725,5.457236,5.949490\n"
+  "8.000,-0.702601,5.661360,5.541241\n"
+  "9.000,5.661360,-0.702601,5.541241\n"
+  "10.000,5.865484,-0.498477,5.132993\n"
+  "11.000,-0.498477,5.865484,5.132993\n"
+  "12.000,-0.294353,6.069608,4.724745\n"
+  "13.000,6.069608,-0.294353,4.724745\n"
+  "14.000,6.273732,-0.090229,4.316497\n"
+  "15.000,-0.090229,6.273732,4.316497\n"
+  "16.000,0.113895,6.477856,3.908248\n"
+  "17.000,6.477856,0.113895,3.908248\n"
+  "18.000,6.681981,0.318019,3.500000\n"
+  "19.000,0.318019,6.681981,3.500000\n"
+  "20.000,0.522144,6.886105,3.091752\n"
+  "21.000,6.886105,0.522144,3.091752\n"
+  "22.000,7.090229,0.726268,2.683503\n"
+  "23.000,0.726268,7.090229,2.683503\n"
+  "24.000,0.930392,7.294353,2.275255\n"
+  "25.000,7.294353,0.930392,2.275255\n"
+  "26.000,7.498477,1.134516,1.867007\n"
+  "27.000,1.134516,7.498477,1.867007\n"
+  "28.000,1.338640,7.702601,1.458759\n"
+  "29.000,7.702601,1.338640,1.458759\n"
+  "30.000,7.906725,1.542764,1.050510\n"
+  "31.000,1.542764,7.906725,1.050510\n"
+  "32.000,1.746889,8.110850,0.642262\n"
+  "33.000,8.110850,1.746889,0.642262\n"
+  "34.000,8.314974,1.951013,0.234014\n"
+  "35.000,1.951013,8.314974,0.234014\n"
+  "36.000,2.155137,8.519098,-0.174235\n"
+  "37.000,8.519098,2.155137,-0.174235\n")
+file(WRITE "${OUT}/chip.csv" "${chip_csv}")
+foreach(minfrag 0 10)
+  execute_process(COMMAND "${TETDRILL}" drill --mesh cube12 --path "${OUT}/chip.csv" --radius 0.7
+                          --dmax 5 --min-fragment ${minfrag} -o "${OUT}/chip${minfrag}.vtu"
+                          --stats "${OUT}/chip${minfrag}.json"
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    fail("chip run (--min-fragment ${minfrag}) exited ${rc}: ${err}")
+    continue()
+  endif()
+  file(READ "${OUT}/chip${minfrag}.json" cjson)
+  string(JSON count GET "${cjson}" fragments count)
+  string(JSON deleted GET "${cjson}" fragments deleted_volume_mm3)
+  if(minfrag EQUAL 0)
+    string(JSON chip GET "${cjson}" fragments volumes_mm3 1)
+    if(NOT count EQUAL 2 OR chip LESS 4.5 OR chip GREATER 7.5 OR NOT deleted EQUAL 0)
+      fail("chip: ${count} fragments, second ${chip} mm^3, deleted ${deleted}")
+    endif()
+  elseif(NOT count EQUAL 1 OR deleted LESS 4.5 OR deleted GREATER 7.5)
+    fail("chip with --min-fragment 10: ${count} fragments, deleted ${deleted} mm^3")
+  endif()
+endforeach()
+
 # ---- bad input: exit 2, nothing written --------------------------------------------------------
 file(WRITE "${OUT}/bad.csv" "t,x,y,z\n0,1,2\n")
 file(WRITE "${OUT}/nan.csv" "t,x,y,z\n0,1,nan,3\n")
@@ -124,6 +189,7 @@ set(cases
   "malformed_csv|--mesh cube12 --path ${OUT}/bad.csv --radius 1"
   "nan_csv|--mesh cube12 --path ${OUT}/nan.csv --radius 1"
   "missing_csv|--mesh cube12 --path ${OUT}/none.csv --radius 1"
+  "min_fragment_negative|--mesh cube12 --at 1,2,3 --radius 1 --min-fragment -1"
   "amin_negative|--mesh cube12 --at 1,2,3 --radius 1 --amin -0.5"
 )
 foreach(c IN LISTS cases)
