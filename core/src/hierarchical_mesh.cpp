@@ -95,7 +95,7 @@ enum class Cls { kOutside, kInside, kCrossing };
 // §3.2 classification against the capsule. Inside: all 4 vertices inside (the capsule is convex).
 // Outside: proven by a bounding sphere or a separating face plane (conservative: never wrong,
 // possibly "crossing" for a tet that just misses the tool).
-Cls classifyNotInside(const Tool& c, const std::array<Vec3, 4>& p);
+Cls classifyNotInside(const Tool& c, const std::array<Vec3, 4>& p, bool precise = true);
 
 Cls classify(const Tool& c, const std::array<Vec3, 4>& p) {
   const double r2 = c.r2;
@@ -111,7 +111,10 @@ Cls classify(const Tool& c, const std::array<Vec3, 4>& p) {
 }
 
 // Outside or crossing, for a tet known to have a vertex outside the capsule.
-Cls classifyNotInside(const Tool& c, const std::array<Vec3, 4>& p) {
+// precise: also try the 4 face planes as separating planes. Worth it for a leaf (a wrong
+// "crossing" would refine it for nothing); for an internal node a wrong "crossing" only costs a
+// visit of its children.
+Cls classifyNotInside(const Tool& c, const std::array<Vec3, 4>& p, bool precise) {
   const Vec3 g = {0.25 * (p[0][0] + p[1][0] + p[2][0] + p[3][0]),
                   0.25 * (p[0][1] + p[1][1] + p[2][1] + p[3][1]),
                   0.25 * (p[0][2] + p[1][2] + p[2][2] + p[3][2])};
@@ -119,6 +122,7 @@ Cls classifyNotInside(const Tool& c, const std::array<Vec3, 4>& p) {
   for (const Vec3& q : p) rr = std::max(rr, dot(sub(q, g), sub(q, g)));
   const double reach = c.radius + std::sqrt(rr);
   if (segDist2(c, g) > reach * reach) return Cls::kOutside;
+  if (!precise) return Cls::kCrossing;
   for (int f = 0; f < 4; ++f) {
     const Vec3& o = p[f];
     const Vec3& q0 = p[scheme::faceSlotToVertex(f, 0)];
@@ -856,7 +860,7 @@ struct HierarchicalMesh::Impl {
       }
       const Cls ccls = allIn          ? Cls::kInside
                        : childAtLimit ? Cls::kCrossing
-                                      : classifyNotInside(tool, cp);
+                                      : classifyNotInside(tool, cp, !isInternal(pool[base + c]));
       if (ccls != Cls::kOutside) {
         if (!myRefs) myRefs = &refsOf(r, lr);
         LazyRefs clr;
