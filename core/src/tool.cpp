@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "tetdrill/core/tool.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -40,8 +41,10 @@ Tool::Tool(ToolParams params) : params_(params) {
   // Passive rings start where the shaft leaves the burr sphere, evenly spaced along the shaft.
   const double start = std::sqrt(std::max(0.0, params_.burrRadiusMm * params_.burrRadiusMm -
                                                    params_.shaftRadiusMm * params_.shaftRadiusMm));
-  for (double s = start + 0.5 * params_.sampleSpacingMm; s <= params_.shaftLengthMm + 1e-9;
-       s += params_.sampleSpacingMm) {
+  const int rings =
+      static_cast<int>(std::floor((params_.shaftLengthMm - start) / params_.sampleSpacingMm + 0.5));
+  for (int ring = 0; ring < rings; ++ring) {
+    const double s = start + (ring + 0.5) * params_.sampleSpacingMm;
     for (int k = 0; k < params_.pointsPerRing; ++k) {
       const double phi = 2.0 * std::numbers::pi * k / params_.pointsPerRing;
       localOffsets_.push_back(
