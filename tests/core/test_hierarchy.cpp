@@ -396,5 +396,24 @@ TEST(Hierarchy, ArbitraryVertexOrderAcrossRootFaces) {
   }
 }
 
+TEST(Hierarchy, DeepestLevel) {
+  // dMax 20: 64-bit node indices and the 2^20 lattice at their limit.
+  ErosionParams p;
+  p.dMax = 20;
+  HierarchicalMesh h(makeCube12(), p);
+  const double r = 2e-5;
+  const StepResult s = h.erode({{1.2345, -0.5, 5.0 - 1e-5}, {1.2345, -0.5, 5.0 - 1e-5}, r});
+  EXPECT_GT(s.removedVolumeMm3, 0.0);
+  EXPECT_LT(s.removedVolumeMm3, 4.0 / 3.0 * M_PI * r * r * r);  // half a ball, cut by the cube
+  std::uint8_t deepest = 0;
+  for (std::uint8_t d : h.remainingSubTets().depth) deepest = std::max(deepest, d);
+  EXPECT_EQ(deepest, 20);
+  const SurfaceMesh surf = h.visibleSurface();
+  expectClosed(surf);
+  EXPECT_GT(surf.triangles.size(), 12u);
+  EXPECT_TRUE(h.verifyTreeTable());
+  EXPECT_LT(h.stats().nodes, 200000u);
+}
+
 }  // namespace
 }  // namespace tetdrill::core
