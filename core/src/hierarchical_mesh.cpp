@@ -110,8 +110,96 @@ Cls classify(const Tool& c, const std::array<Vec3, 4>& p) {
   return classifyNotInside(c, p);
 }
 
+// Squared distance from p to the segment [a, b].
+double pointSegDist2(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = sub(b, a);
+  const Vec3 ap = sub(p, a);
+  const double l2 = dot(ab, ab);
+  const double t = l2 > 0 ? std::clamp(dot(ap, ab) / l2, 0.0, 1.0) : 0.0;
+  const Vec3 q = {ap[0] - t * ab[0], ap[1] - t * ab[1], ap[2] - t * ab[2]};
+  return dot(q, q);
+}
+
+// Squared distance from p to the triangle (a, b, c): the plane distance when p projects inside,
+// else the nearest edge.
+double pointTriDist2(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 n = cross(sub(b, a), sub(c, a));
+  const double n2 = dot(n, n);
+  if (n2 > 0) {
+    const double h = dot(n, sub(p, a));
+    const Vec3 q = {p[0] - h / n2 * n[0], p[1] - h / n2 * n[1], p[2] - h / n2 * n[2]};
+    if (dot(n, cross(sub(b, a), sub(q, a))) >= 0 && dot(n, cross(sub(c, b), sub(q, b))) >= 0 &&
+        dot(n, cross(sub(a, c), sub(q, c))) >= 0) {
+      return h * h / n2;
+    }
+  }
+  return std::min({pointSegDist2(p, a, b), pointSegDist2(p, b, c), pointSegDist2(p, c, a)});
+}
+
+// Squared distance between the segments [p0, p1] and [q0, q1]: the minimum of a convex function
+// over [0,1]^2 is either the unconstrained minimum (when inside) or on the square's boundary,
+// where one segment is reduced to an endpoint.
+double segSegDist2(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
+  double best = std::min({pointSegDist2(p0, q0, q1), pointSegDist2(p1, q0, q1),
+                          pointSegDist2(q0, p0, p1), pointSegDist2(q1, p0, p1)});
+  const Vec3 d1 = sub(p1, p0);
+  const Vec3 d2 = sub(q1, q0);
+  const Vec3 r = sub(p0, q0);
+  const double a = dot(d1, d1), b = dot(d1, d2), e = dot(d2, d2);
+  const double cc = dot(d1, r), f = dot(d2, r);
+  const double den = a * e - b * b;
+  if (den > 1e-300 * a * e) {
+    const double sP = (b * f - cc * e) / den;
+    const double tQ = (a * f - b * cc) / den;
+    if (sP > 0 && sP < 1 && tQ > 0 && tQ < 1) {
+      const Vec3 x = {p0[0] + sP * d1[0] - q0[0] - tQ * d2[0],
+                      p0[1] + sP * d1[1] - q0[1] - tQ * d2[1],
+                      p0[2] + sP * d1[2] - q0[2] - tQ * d2[2]};
+      best = std::min(best, dot(x, x));
+    }
+  }
+  return best;
+}
+
+// Exact test "distance(capsule axis, tet) > radius": the axis misses the tet (clipped against
+// the 4 face planes) and every feature pair is farther than the radius.
+bool exactlyOutside(const Tool& c, const std::array<Vec3, 4>& p) {
+  double t0 = 0.0, t1 = 1.0;
+  bool misses = false;
+  for (int f = 0; f < 4 && !misses; ++f) {
+    const Vec3& q0 = p[scheme::faceSlotToVertex(f, 0)];
+    Vec3 n = cross(sub(p[scheme::faceSlotToVertex(f, 1)], q0),
+                   sub(p[scheme::faceSlotToVertex(f, 2)], q0));
+    if (dot(n, sub(p[f], q0)) > 0) n = {-n[0], -n[1], -n[2]};
+    const double num = dot(n, sub(c.a, q0));
+    const double den = dot(n, c.ab);
+    if (den == 0.0) {
+      misses = num > 0;
+    } else if (den > 0) {
+      t1 = std::min(t1, -num / den);
+    } else {
+      t0 = std::max(t0, -num / den);
+    }
+    misses = misses || t0 > t1;
+  }
+  if (!misses) return false;
+  double d2 = std::numeric_limits<double>::infinity();
+  for (int f = 0; f < 4; ++f) {
+    const Vec3& x = p[scheme::faceSlotToVertex(f, 0)];
+    const Vec3& y = p[scheme::faceSlotToVertex(f, 1)];
+    const Vec3& z = p[scheme::faceSlotToVertex(f, 2)];
+    d2 = std::min({d2, pointTriDist2(c.a, x, y, z), pointTriDist2(c.b, x, y, z)});
+  }
+  for (int e = 0; e < 6 && d2 > c.r2; ++e) {
+    static constexpr int kE[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+    d2 = std::min(d2, segSegDist2(c.a, c.b, p[kE[e][0]], p[kE[e][1]]));
+  }
+  return d2 > c.r2;
+}
+
 // Outside or crossing, for a tet known to have a vertex outside the capsule.
-// precise: also try the 4 face planes as separating planes. Worth it for a leaf (a wrong
+// precise: also try the 4 face planes as separating planes, then the exact distance. Worth it
+// for a leaf (a wrong
 // "crossing" would refine it for nothing); for an internal node a wrong "crossing" only costs a
 // visit of its children.
 Cls classifyNotInside(const Tool& c, const std::array<Vec3, 4>& p, bool precise) {
@@ -135,7 +223,7 @@ Cls classifyNotInside(const Tool& c, const std::array<Vec3, 4>& p, bool precise)
     const double db = dot(n, sub(c.b, q0)) / len;
     if (std::min(da, db) > c.radius) return Cls::kOutside;
   }
-  return Cls::kCrossing;
+  return exactlyOutside(c, p) ? Cls::kOutside : Cls::kCrossing;
 }
 
 Vec3 centroid(const std::array<Vec3, 4>& p) {
