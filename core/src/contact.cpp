@@ -157,7 +157,7 @@ bool firstSegmentHit(const Vec3& p, const Vec3& q, const std::vector<const Conta
 BorderSurface::BorderSurface(std::vector<Aabb> rootBoxes, double cellSizeMm)
     : boxes_(std::move(rootBoxes)),
       tris_(boxes_.size()),
-      // A prime table about twice the number of roots keeps buckets short ([THM*03] §4).
+      // An odd table about twice the number of roots keeps buckets short ([THM*03] §4).
       hash_(cellSizeMm, std::max<std::size_t>(1009, 2 * boxes_.size() + 1) | 1u,
             static_cast<std::uint32_t>(boxes_.size())) {}
 

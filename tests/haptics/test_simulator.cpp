@@ -291,3 +291,38 @@ TEST(SimulatorRealThreads, RunsUntilStoppedWithInfiniteDuration) {
 
 }  // namespace
 }  // namespace tetdrill::haptics
+
+namespace tetdrill::haptics {
+namespace {
+
+TEST(SimulatorDeterministic, ForceFollowsTheDeviceBetweenCollisionUpdates) {
+  // Not spinning, pushing into the top face at 2 mm/s with collision updates every 40 ms: the
+  // force must grow tick by tick (plane extrapolation), not step every 40 ms.
+  std::vector<DeviceSample> rows(2);
+  rows[0].t = 0.0;
+  rows[0].position = {0.3, -0.2, 6.4};
+  rows[0].buttons = 0;
+  rows[1] = rows[0];
+  rows[1].t = 1.0;
+  rows[1].position[2] = 4.4;
+  ScriptedDevice dev(rows);
+  SimulatorConfig c = testConfig();
+  c.collisionHz = 25;
+  c.haptic.dampingNsPerMm = 0.0;
+  Simulator sim(cube(3), dev, c);
+  sim.runDeterministic();
+  int increasing = 0, flat = 0;
+  const auto& log = sim.forceLog();
+  for (std::size_t i = 1; i < log.size(); ++i) {
+    if (log[i].t < 0.2 || log[i].t > 0.9) continue;  // in contact, never clamped (< 1.7 N)
+    const double a = norm(log[i - 1].force), b = norm(log[i].force);
+    ASSERT_GT(b, 0.0);
+    if (b > a + 1e-9) ++increasing;
+    if (std::abs(b - a) <= 1e-12) ++flat;
+  }
+  EXPECT_GT(increasing, 600);
+  EXPECT_LT(flat, 30);
+}
+
+}  // namespace
+}  // namespace tetdrill::haptics
