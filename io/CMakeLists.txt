@@ -12,9 +12,10 @@ add_library(tetdrill_io STATIC
   src/vtk_convert.cpp
 )
 add_library(TetDrill::io ALIAS tetdrill_io)
+find_package(ZLIB REQUIRED)  # completeness check of .nii.gz (ITK's reader does not check)
 target_include_directories(tetdrill_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tetdrill_io
   PUBLIC tetdrill_core ${VTK_LIBRARIES}
-  PRIVATE ${ITK_LIBRARIES} TetGen::tet tetdrill_build_options)
+  PRIVATE ${ITK_LIBRARIES} TetGen::tet ZLIB::ZLIB tetdrill_build_options)
 target_include_directories(tetdrill_io PRIVATE ${ITK_INCLUDE_DIRS})
 vtk_module_autoinit(TARGETS tetdrill_io MODULES ${VTK_LIBRARIES})

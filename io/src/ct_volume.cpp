@@ -1,22 +1,27 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-// CT loading. DICOM is read slice by slice (GDCM through ITK) so that the stack geometry can be
-// checked and, when the slices are not evenly spaced or are tilted, resampled explicitly.
+// CT loading. DICOM is read slice by slice with GDCM (which ITK ships) so that the stack geometry
+// can be checked and, when the slices are not evenly spaced or are tilted, resampled explicitly.
 #include "tetdrill/io/ct_volume.h"
 
+#include <gdcmImageReader.h>
 #include <gdcmReader.h>
 #include <gdcmScanner.h>
 #include <gdcmTag.h>
 #include <gdcmTrace.h>
-#include <itkGDCMImageIO.h>
 #include <itkImageFileReader.h>
 #include <itkMetaImageIO.h>
 #include <itkNiftiImageIO.h>
 #include <itkNrrdImageIO.h>
 
+#include <zlib.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -150,6 +155,32 @@ using Vec = Eigen::Vector3d;
 
 // ---- file formats read by ITK in one go ---------------------------------------------------------
 
+// ITK's NIfTI reader accepts files whose voxel data end early (it leaves the rest unset): check
+// that the file holds every byte the header announces.
+void checkNiftiComplete(const fs::path& file, const std::string& ext, const itk::ImageIOBase& io) {
+  const std::uintmax_t expected = io.GetImageSizeInBytes() + 348;  // header is at least 348 bytes
+  std::uintmax_t have = 0;
+  if (ext == ".nii.gz") {
+    gzFile gz = gzopen(file.c_str(), "rb");
+    if (gz == nullptr) throw InputError(file.string() + ": cannot open");
+    std::vector<char> buffer(1 << 20);
+    int n = 0;
+    while ((n = gzread(gz, buffer.data(), static_cast<unsigned>(buffer.size()))) > 0) have += n;
+    int err = Z_OK;
+    gzerror(gz, &err);
+    gzclose(gz);
+    if (n < 0 || (err != Z_OK && err != Z_STREAM_END)) {
+      throw InputError(file.string() + ": corrupt or truncated gzip stream");
+    }
+  } else {
+    have = fs::file_size(file);
+  }
+  if (have < expected) {
+    throw InputError(file.string() + ": truncated NIfTI file (" + std::to_string(have) +
+                     " bytes, the header announces at least " + std::to_string(expected) + ")");
+  }
+}
+
 CtVolume loadItkFile(const fs::path& file, const std::string& ext) {
   using Image = itk::Image<float, 3>;
   auto reader = itk::ImageFileReader<Image>::New();
@@ -172,6 +203,7 @@ CtVolume loadItkFile(const fs::path& file, const std::string& ext) {
                      detail::itkMessage(e) + ")");
   }
   const Image* image = reader->GetOutput();
+  if (volume.format == "NIfTI") checkNiftiComplete(file, ext, *reader->GetImageIO());
   if (image->GetNumberOfComponentsPerPixel() != 1) {
     throw InputError(file.string() + ": not a scalar image");
   }
@@ -201,33 +233,103 @@ struct Slice {
   std::vector<float> pixels;
 };
 
-std::string transferSyntaxOf(const std::string& file) {
-  gdcm::Reader reader;
-  reader.SetFileName(file.c_str());
-  if (!reader.Read()) return "unreadable header";
-  const gdcm::TransferSyntax& ts = reader.GetFile().GetHeader().GetDataSetTransferSyntax();
-  const char* uid = gdcm::TransferSyntax::GetTSString(ts);
-  return uid != nullptr ? uid : "unknown";
+// Start of the Pixel Data value (7FE0,0010) in the file bytes, or npos: the last occurrence of the
+// tag (it is the last element in practice), explicit VR (OB/OW/OD/OF + 2 reserved bytes + 4-byte
+// length) or implicit VR (4-byte length).
+std::size_t pixelDataStart(const std::string& bytes) {
+  static const std::string kTag("\xE0\x7F\x10\x00", 4);
+  const std::size_t pos = bytes.rfind(kTag);
+  if (pos == std::string::npos) return pos;
+  if (pos + 6 <= bytes.size()) {
+    const std::string vr = bytes.substr(pos + 4, 2);
+    if (vr == "OB" || vr == "OW" || vr == "OD" || vr == "OF") return pos + 12;
+  }
+  return pos + 8;
 }
 
+// Decodes one slice with GDCM (any transfer syntax GDCM supports, JPEG 2000 included) and applies
+// Rescale Slope/Intercept. GDCM accepts files whose pixel data end early, so uncompressed pixel
+// data are checked against the file size first.
 void readSlicePixels(Slice& slice) {
-  using Image2 = itk::Image<float, 2>;
-  auto reader = itk::ImageFileReader<Image2>::New();
-  reader->SetImageIO(itk::GDCMImageIO::New());
-  reader->SetFileName(slice.file);
-  try {
-    reader->Update();
-  } catch (const std::exception& e) {
-    throw InputError(slice.file + ": cannot decode pixel data (transfer syntax " +
-                     transferSyntaxOf(slice.file) + "): " + detail::itkMessage(e));
+  const auto fail = [&](const std::string& why) {
+    return InputError(slice.file + ": cannot decode pixel data (" + why + ")");
+  };
+  gdcm::ImageReader reader;
+  reader.SetFileName(slice.file.c_str());
+  if (!reader.Read()) throw fail("not a readable DICOM image: truncated or corrupt");
+  const gdcm::Image& image = reader.GetImage();
+  const gdcm::TransferSyntax& ts = image.GetTransferSyntax();
+  const char* tsName = gdcm::TransferSyntax::GetTSString(ts);
+  const std::string tsText = tsName != nullptr ? tsName : "unknown transfer syntax";
+  if (image.GetNumberOfDimensions() == 3 && image.GetDimension(2) > 1) {
+    throw InputError(slice.file + ": multi-frame images are not supported (" +
+                     std::to_string(image.GetDimension(2)) + " frames)");
   }
-  const Image2* image = reader->GetOutput();
-  const auto sz = image->GetLargestPossibleRegion().GetSize();
-  slice.nx = sz[0];
-  slice.ny = sz[1];
-  slice.dx = image->GetSpacing()[0];
-  slice.dy = image->GetSpacing()[1];
-  slice.pixels.assign(image->GetBufferPointer(), image->GetBufferPointer() + sz[0] * sz[1]);
+  const gdcm::PixelFormat& pf = image.GetPixelFormat();
+  if (pf.GetSamplesPerPixel() != 1) throw fail("not a greyscale image");
+  const unsigned long length = image.GetBufferLength();
+  if (const gdcm::ByteValue* bytes = image.GetDataElement().GetByteValue()) {
+    std::ifstream in(slice.file, std::ios::binary);
+    const std::string content((std::istreambuf_iterator<char>(in)),
+                              std::istreambuf_iterator<char>());
+    const std::size_t start = pixelDataStart(content);
+    const std::size_t available =
+        start == std::string::npos || start > content.size() ? 0 : content.size() - start;
+    if (available < length || bytes->GetLength() < length) {
+      throw fail("truncated: " + std::to_string(available) + " of " + std::to_string(length) +
+                 " pixel bytes");
+    }
+  } else if (image.GetDataElement().IsEmpty()) {
+    throw fail("no Pixel Data element");
+  }
+  std::vector<char> buffer(length);
+  if (!image.GetBuffer(buffer.data())) throw fail("transfer syntax " + tsText + " not decodable");
+  slice.nx = image.GetDimension(0);
+  slice.ny = image.GetDimension(1);
+  slice.dx = image.GetSpacing(0);
+  slice.dy = image.GetSpacing(1);
+  const std::size_t n = slice.nx * slice.ny;
+  const double slope = image.GetSlope(), intercept = image.GetIntercept();
+  slice.pixels.resize(n);
+  const auto convert = [&](auto tag) {
+    using T = decltype(tag);
+    if (buffer.size() < n * sizeof(T)) throw fail("pixel data shorter than the image");
+    for (std::size_t i = 0; i < n; ++i) {
+      T v;
+      std::memcpy(&v, buffer.data() + i * sizeof(T), sizeof(T));
+      slice.pixels[i] = static_cast<float>(double(v) * slope + intercept);
+    }
+  };
+  switch (pf.GetScalarType()) {
+    case gdcm::PixelFormat::UINT8:
+      convert(std::uint8_t{});
+      break;
+    case gdcm::PixelFormat::INT8:
+      convert(std::int8_t{});
+      break;
+    case gdcm::PixelFormat::UINT12:
+    case gdcm::PixelFormat::UINT16:
+      convert(std::uint16_t{});
+      break;
+    case gdcm::PixelFormat::INT12:
+    case gdcm::PixelFormat::INT16:
+      convert(std::int16_t{});
+      break;
+    case gdcm::PixelFormat::UINT32:
+      convert(std::uint32_t{});
+      break;
+    case gdcm::PixelFormat::INT32:
+      convert(std::int32_t{});
+      break;
+    case gdcm::PixelFormat::FLOAT32:
+      convert(float{});
+      break;
+    case gdcm::PixelFormat::FLOAT64:
+      convert(double{});
+      break;
+    default:
+      throw fail("unsupported pixel format");
+  }
 }
 
 // Bilinear sample of a slice at continuous pixel coordinates (u along rows, v along columns);

@@ -1,8 +1,20 @@
-# Tests of the io module (label io). Phantoms are written by the tests under TETDRILL_TEST_OUTPUT;
-# real data comes from ../shared/data.
+# Tests of the io module (label io). Phantoms are written by the tests under TETDRILL_TEST_OUTPUT
+# (NIfTI and DICOM through ITK, hence ITK here); real data comes from ../shared/data.
 tetdrill_add_gtest(tetdrill_io_tests
   SOURCES
+    phantoms.cpp
     test_mesh_files.cpp
-  LIBS tetdrill_io tetdrill_core
+    test_ct_pipeline.cpp
+    test_real_ct.cpp
+  LIBS tetdrill_io tetdrill_core ${ITK_LIBRARIES}
   LABELS io
-  TIMEOUT 300)
+  TIMEOUT 600)
+target_include_directories(tetdrill_io_tests PRIVATE ${ITK_INCLUDE_DIRS})
+
+# Exit codes and "nothing written" of the command line (the CLI exists when IO and HAPTICS are on).
+if(TARGET tetdrill)
+  add_test(NAME io_cli_ct_commands
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:tetdrill> ${TETDRILL_SHARED_DATA_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/io_cli_out)
+  set_tests_properties(io_cli_ct_commands PROPERTIES LABELS io TIMEOUT 300)
+endif()
