@@ -6,7 +6,8 @@
 // on timing; the README quotes its numbers.
 //
 //   bench_haptics [SECONDS_PER_RATE] [RATE_HZ ...]     (defaults: 10 s, 1000 and 4000 Hz)
-// TETDRILL_BENCH_SPIN_US overrides the spin before each deadline (default 150 us).
+// TETDRILL_BENCH_SPIN_US sets the shortest spin before each deadline (default 100 us; it adapts
+// upwards); TETDRILL_BENCH_NO_RT=1 keeps the haptic thread at normal priority.
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -98,6 +99,7 @@ int main(int argc, char** argv) {
       cfg.durationS = seconds;
       cfg.tool.burrRadiusMm = 1.5;
       if (const char* spin = std::getenv("TETDRILL_BENCH_SPIN_US")) cfg.spinUs = std::atof(spin);
+      if (std::getenv("TETDRILL_BENCH_NO_RT") != nullptr) cfg.realtimePriority = false;
       std::uint64_t consumed = 0;
       cfg.onChangedRoot = [&consumed](std::uint32_t) { ++consumed; };
       tetdrill::haptics::Simulator sim(
