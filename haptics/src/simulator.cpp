@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <string>
 #include <thread>
@@ -255,15 +256,52 @@ SimulationStats Simulator::run() {
 
   device_.start();
   const std::int64_t startNs = monotonicNs() + 2000000;  // 2 ms for the threads to get going
-  std::thread consumer([this] { consumerThread(); });
-  std::thread collision([this, startNs] { collisionThread(startNs); });
-  std::thread haptic([this, startNs, duration] { hapticThread(startNs, duration); });
+  // A thread that throws (e.g. out of memory while refining) stops the run; the error is
+  // rethrown here after every thread has finished, never left to std::terminate.
+  std::exception_ptr collisionError, consumerError, hapticError;
+  std::thread consumer([this, &consumerError] {
+    try {
+      consumerThread();
+    } catch (...) {
+      consumerError = std::current_exception();
+      stop();
+    }
+  });
+  std::thread collision([this, startNs, &collisionError] {
+    try {
+      collisionThread(startNs);
+    } catch (...) {
+      collisionError = std::current_exception();
+      stop();
+      // The haptic loop ends on stop(); wait for it so the consumer's exit condition holds.
+      while (!hapticDone_.load(std::memory_order_acquire)) std::this_thread::yield();
+      collisionDone_.store(true, std::memory_order_release);
+    }
+  });
+  std::thread haptic([this, startNs, duration, &hapticError] {
+    try {
+      hapticThread(startNs, duration);
+    } catch (...) {
+      hapticError = std::current_exception();
+      hapticDone_.store(true, std::memory_order_release);
+    }
+  });
   haptic.join();
   const std::int64_t endNs = monotonicNs();
   collision.join();
   consumer.join();
   device_.stop();
   stopRequested_.store(false, std::memory_order_release);
+  for (const std::exception_ptr& e : {hapticError, collisionError, consumerError}) {
+    if (!e) continue;
+    try {
+      std::rethrow_exception(e);
+    } catch (const Error&) {
+      throw;
+    } catch (const std::exception& x) {
+      throw ProcessingError(std::string("simulator: ") + x.what());
+    }
+  }
 
   SimulationStats s;
   const HapticState& hs = *haptic_;

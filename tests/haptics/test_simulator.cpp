@@ -326,3 +326,22 @@ TEST(SimulatorDeterministic, ForceFollowsTheDeviceBetweenCollisionUpdates) {
 
 }  // namespace
 }  // namespace tetdrill::haptics
+
+namespace tetdrill::haptics {
+namespace {
+
+TEST(SimulatorRealThreads, AnErrorInTheConsumerStopsTheRunCleanly) {
+  ScriptedDevice dev(drillDown(3.0, 0.3, 2.0));
+  SimulatorConfig c = testConfig();
+  c.onChangedRoot = [](std::uint32_t) { throw std::runtime_error("renderer failed"); };
+  Simulator sim(cube(3), dev, c);
+  try {
+    sim.run();
+    FAIL() << "expected an error";
+  } catch (const ProcessingError& e) {
+    EXPECT_NE(std::string(e.what()).find("renderer failed"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace tetdrill::haptics
