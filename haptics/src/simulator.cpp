@@ -50,6 +50,7 @@ Simulator::Simulator(core::HierarchicalMesh mesh, Device& device, SimulatorConfi
       surface_(core::BorderSurface::fromMesh(mesh_, config_.contact.cellSizeMm)),
       controller_(config_.haptic),
       changed_(mesh_.rootMesh().numTets(), config_.changedQueueCapacity),
+      surfaces_(config_.changedQueueCapacity),
       periodHist_(1000, 200 * 1000000LL),  // 1 us bins up to 200 ms
       tickHist_(100, 20 * 1000000LL),      // 0.1 us bins up to 20 ms
       latencyHist_(10000, 2 * kNsPerS),    // 10 us bins up to 2 s
@@ -68,7 +69,10 @@ Simulator::Simulator(core::HierarchicalMesh mesh, Device& device, SimulatorConfi
   config_.budget.energyJ = 0.0;
 }
 
-Simulator::~Simulator() = default;
+Simulator::~Simulator() {
+  RootSurface* rs = nullptr;
+  while (surfaces_.pop(rs)) delete rs;
+}
 
 double Simulator::effectiveDuration() const {
   if (config_.durationS > 0.0) return config_.durationS;
@@ -136,7 +140,20 @@ void Simulator::collisionStep(double t, CollisionState& cs) {
     const core::StepResult r = mesh_.erode(tool_.sweptBurr(), cs.budget);
     if (!r.changedRoots.empty()) {
       surface_.update(mesh_, r.changedRoots);
-      for (std::uint32_t root : r.changedRoots) changed_.publish(root);
+      for (std::uint32_t root : r.changedRoots) {
+        changed_.publish(root);
+        if (config_.onRootSurface) {
+          auto rs = std::make_unique<RootSurface>();
+          rs->root = root;
+          if (mesh_.isBorderRoot(root)) mesh_.appendVisibleTriangles(root, rs->surface);
+          rs->surface.rootId.assign(rs->surface.triangles.size(), root);
+          if (surfaces_.push(rs.get())) {
+            rs.release();  // the consumer owns it now
+          } else {
+            ++surfacesDropped_;  // the consumer is behind; the generation counters still tell
+          }
+        }
+      }
       if (config_.onErosion) config_.onErosion(mesh_, r);
     }
     if (r.removedVolumeMm3 > 0.0) {
@@ -174,6 +191,11 @@ void Simulator::consumeChanged(std::uint64_t& received) {
     if (config_.onChangedRoot) config_.onChangedRoot(root);
   }
   if (changed_.takeOverflow()) ++consumerOverflows_;
+  RootSurface* rs = nullptr;
+  while (surfaces_.pop(rs)) {
+    std::unique_ptr<RootSurface> owned(rs);
+    if (config_.onRootSurface) config_.onRootSurface(std::move(owned));
+  }
 }
 
 void Simulator::hapticThread(std::int64_t startNs, double duration) {

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <thread>
 
 #include "alloc_counter.h"
@@ -340,6 +341,33 @@ TEST(SimulatorRealThreads, AnErrorInTheConsumerStopsTheRunCleanly) {
     FAIL() << "expected an error";
   } catch (const ProcessingError& e) {
     EXPECT_NE(std::string(e.what()).find("renderer failed"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace tetdrill::haptics
+
+namespace tetdrill::haptics {
+namespace {
+
+TEST(SimulatorRealThreads, ConsumerReceivesTheSurfacesOfChangedRoots) {
+  ScriptedDevice dev(drillDown(3.0, 0.4, 0.8));
+  SimulatorConfig c = testConfig();
+  std::map<std::uint32_t, std::size_t> latest;  // consumer thread only, read after run()
+  std::uint64_t received = 0;
+  c.onRootSurface = [&](std::unique_ptr<RootSurface> rs) {
+    latest[rs->root] = rs->surface.triangles.size();
+    ++received;
+  };
+  Simulator sim(cube(3), dev, c);
+  const SimulationStats s = sim.run();
+  ASSERT_GT(s.erosionEvents, 0u);
+  EXPECT_EQ(received, s.changedRootsReceived);
+  ASSERT_FALSE(latest.empty());
+  for (const auto& [root, count] : latest) {
+    core::SurfaceMesh now;
+    if (sim.mesh().isBorderRoot(root)) sim.mesh().appendVisibleTriangles(root, now);
+    EXPECT_EQ(count, now.triangles.size()) << "root " << root;
   }
 }
 

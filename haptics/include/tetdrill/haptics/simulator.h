@@ -23,6 +23,13 @@
 
 namespace tetdrill::haptics {
 
+/// The visible triangles of one root tet after a change, handed to the consumer thread (the
+/// renderer rebuilds that root's display data from it; it never touches the live mesh).
+struct RootSurface {
+  std::uint32_t root = 0;
+  core::SurfaceMesh surface;  ///< appendVisibleTriangles(root); empty when the root is gone
+};
+
 /// Simulator settings. Defaults: 1 kHz haptics, 250 Hz collision, a 2 mm burr.
 struct SimulatorConfig {
   double hapticHz = 1000.0;    ///< 100..10000
@@ -45,6 +52,9 @@ struct SimulatorConfig {
   std::size_t changedQueueCapacity = 1u << 14;
   /// Called on the consumer thread for every changed root (a renderer rebuilds those roots).
   std::function<void(std::uint32_t root)> onChangedRoot;
+  /// Called on the consumer thread with the new triangles of every changed root (copied on the
+  /// collision thread, passed by pointer through a lock-free queue). Unset: nothing is copied.
+  std::function<void(std::unique_ptr<RootSurface>)> onRootSurface;
   /// Called on the collision thread after each erosion step that changed something, with the mesh
   /// (the only thread that may read it while running); e.g. to copy a surface for a renderer.
   std::function<void(const core::HierarchicalMesh&, const core::StepResult&)> onErosion;
@@ -135,6 +145,8 @@ class Simulator {
   TripleBuffer<ToolState> toolBuffer_;
   TripleBuffer<ContactSnapshot> contactBuffer_;
   ChangedRootChannel changed_;
+  SpscQueue<RootSurface*> surfaces_;  ///< collision -> consumer; ownership moves with the pointer
+  std::uint64_t surfacesDropped_ = 0;
   std::atomic<bool> stopRequested_{false};
   std::atomic<bool> hapticDone_{false};
   std::atomic<bool> collisionDone_{false};
