@@ -226,6 +226,12 @@ void runSimulate(const SimulateOptions& o) {
     std::cerr << "tetdrill: warning: the device was lost " << s.deviceLostEvents
               << " time(s) during the run; forces were zero meanwhile\n";
   }
+  if (auto* hid = dynamic_cast<haptics::HidDevice*>(recorder != nullptr ? &recorder->inner()
+                                                                        : device.get());
+      hid != nullptr && hid->openFailures() > 0 && !hid->connected()) {
+    std::cerr << "tetdrill: warning: a matching HID device was found but could not be opened "
+                 "(permissions? install packaging/60-tetdrill-haptics.rules)\n";
+  }
   if (s.deviceLostTicks == s.ticks && s.ticks > 0) {
     std::cerr << "tetdrill: warning: no data from device '" << o.device << "' during the run\n";
   }

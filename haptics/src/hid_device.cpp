@@ -73,7 +73,10 @@ void HidDevice::ioStep(double nowS) {
       for (std::size_t i = 0; i < profiles_.size(); ++i) {
         if (profiles_[i].vid != info.vid || profiles_[i].pid != info.pid) continue;
         auto c = transport_->open(info);
-        if (!c) continue;
+        if (!c) {
+          openFailures_.fetch_add(1);
+          continue;
+        }
         conn_ = std::move(c);
         profileIndex_ = static_cast<int>(i);
         ++connectionCount_;
@@ -108,6 +111,8 @@ void HidDevice::ioStep(double nowS) {
   if (prof.force == ForceOutputKind::kNone) return;
   bool fresh = false;
   const Vec3 f = force_.read(&fresh);
+  // A PID effect persists on the device: send only changes. The plain axes report is re-sent
+  // every I/O step as a keep-alive (such devices drop the force when reports stop).
   if (!fresh && pidStarted_) return;
   bool ok = true;
   if (prof.force == ForceOutputKind::kAxes) {

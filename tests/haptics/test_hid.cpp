@@ -144,6 +144,7 @@ class FakeTransport final : public HidTransport {
     std::deque<Bytes> reports;
     std::vector<Bytes> written;
     bool plugged = true;
+    bool refuseOpen = false;
     int opens = 0;
   };
   explicit FakeTransport(Shared& s, HidDeviceInfo info) : s_(s), info_(std::move(info)) {}
@@ -152,7 +153,7 @@ class FakeTransport final : public HidTransport {
     return {HidDeviceInfo{0x1234, 0x9999, "/dev/other", "other"}, info_};
   }
   std::unique_ptr<HidConnection> open(const HidDeviceInfo& info) override {
-    if (!s_.plugged || info.path != info_.path) return nullptr;
+    if (!s_.plugged || s_.refuseOpen || info.path != info_.path) return nullptr;
     ++s_.opens;
     return std::make_unique<Conn>(s_);
   }
@@ -198,36 +199,41 @@ TEST(HidDevice, HotPlugReportsForceAndUnplugDrivenStepByStep) {
   EXPECT_FALSE(dev.poll(0.0, s));
   EXPECT_DOUBLE_EQ(dev.forceLimitN(), 0.0);  // the SpaceNavigator (input only) could connect
   shared.plugged = true;
-  dev.ioStep(0.1);  // before the next enumeration: still nothing
+  shared.refuseOpen = true;  // found but not openable (permissions)
+  dev.ioStep(0.55);
   EXPECT_FALSE(dev.connected());
-  dev.ioStep(0.6);
+  EXPECT_EQ(dev.openFailures(), 1u);
+  shared.refuseOpen = false;
+  dev.ioStep(0.8);  // before the next enumeration: still nothing
+  EXPECT_FALSE(dev.connected());
+  dev.ioStep(1.1);
   ASSERT_TRUE(dev.connected());
-  EXPECT_EQ(dev.enumerations(), 2u);
+  EXPECT_EQ(dev.enumerations(), 3u);
   EXPECT_DOUBLE_EQ(dev.forceLimitN(), 3.3);
   // Position mode: full scale 32767 -> 40 mm.
   shared.reports.push_back(Bytes{0x01, 0xff, 0x3f, 0x00, 0x00, 0x00, 0xc0, 0, 0, 0, 0, 0, 0});
   shared.reports.push_back(Bytes{0x03, 0x01});
-  dev.ioStep(0.7);
+  dev.ioStep(1.7);
   EXPECT_EQ(dev.reportsParsed(), 2u);
-  ASSERT_TRUE(dev.poll(0.7, s));
+  ASSERT_TRUE(dev.poll(1.7, s));
   EXPECT_NEAR(s.position[0], 40.0 * 16383.0 / 32767.0, 1e-9);
   EXPECT_NEAR(s.position[2], 10.0 - 40.0 * 16384.0 / 32767.0, 1e-9);
   EXPECT_EQ(s.buttons, 1u);
-  dev.sendForce(0.7, {1.0, 0.0, 0.0});
-  dev.ioStep(0.71);
+  dev.sendForce(1.7, {1.0, 0.0, 0.0});
+  dev.ioStep(1.71);
   ASSERT_FALSE(shared.written.empty());
   EXPECT_EQ(shared.written.back(), (Bytes{0x02, 0xe8, 0x03, 0, 0, 0, 0}));
   // Unplug: the device is lost, poll fails, and it is found again after re-plugging.
   shared.plugged = false;
-  dev.ioStep(0.8);
+  dev.ioStep(1.8);
   EXPECT_FALSE(dev.connected());
   EXPECT_EQ(dev.lostEvents(), 1u);
-  EXPECT_FALSE(dev.poll(0.8, s));
+  EXPECT_FALSE(dev.poll(1.8, s));
   shared.plugged = true;
-  dev.ioStep(1.4);
+  dev.ioStep(2.4);
   EXPECT_TRUE(dev.connected());
   EXPECT_EQ(shared.opens, 2);
-  ASSERT_TRUE(dev.poll(1.4, s));
+  ASSERT_TRUE(dev.poll(2.4, s));
   EXPECT_NEAR(s.position[2], 10.0, 1e-12);  // fresh connection starts at home
 }
 

@@ -195,6 +195,9 @@ class HidDevice final : public Device {
   [[nodiscard]] bool connected() const { return connected_.load(std::memory_order_acquire); }
   [[nodiscard]] std::uint64_t enumerations() const { return enumerations_.load(); }
   [[nodiscard]] std::uint64_t reportsParsed() const { return reports_.load(); }
+  /// Matching devices that were found but could not be opened (usually permissions: see
+  /// packaging/60-tetdrill-haptics.rules).
+  [[nodiscard]] std::uint64_t openFailures() const { return openFailures_.load(); }
   /// Runs one iteration of the I/O loop on the calling thread (tests drive it step by step).
   void ioStep(double nowS);
 
@@ -226,6 +229,7 @@ class HidDevice final : public Device {
   std::atomic<std::uint64_t> lost_{0};
   std::atomic<std::uint64_t> enumerations_{0};
   std::atomic<std::uint64_t> reports_{0};
+  std::atomic<std::uint64_t> openFailures_{0};
   std::atomic<bool> stop_{false};
   std::thread io_;
   // haptic thread state
