@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 
 #include "tetdrill/core/error.h"
 #include "tetdrill/haptics/hid.h"
@@ -136,7 +137,13 @@ void HidDevice::ioStep(double nowS) {
 void HidDevice::ioLoop() {
   const std::int64_t t0 = monotonicNs();
   while (!stop_.load(std::memory_order_acquire)) {
-    ioStep(static_cast<double>(monotonicNs() - t0) * 1e-9);
+    try {
+      ioStep(static_cast<double>(monotonicNs() - t0) * 1e-9);
+    } catch (const std::exception&) {
+      // A transport failure (out of memory while enumerating, ...) is a lost device, not a crash.
+      if (conn_) disconnect();
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
     if (!conn_) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   if (conn_) {  // leave the device with no force on
