@@ -8,6 +8,7 @@
 #include <QStyleFactory>
 #include <QTimer>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -91,8 +92,11 @@ int main(int argc, char** argv) {
   const QCommandLineOption size("size", "Main window size.", "WxH", "1280x800");
   const QCommandLineOption bench(
       "benchmark", "Drill N scripted steps across the view, print timings as JSON.", "N");
+  const QCommandLineOption chunk(
+      "chunk-roots", "Root tets per render chunk (0: automatic; for benchmarks).", "N", "0");
+  const QCommandLineOption report("report", "Print the mesh counters as JSON at the end.");
   parser.addOptions({drill, screenshot, exportOpt, quit, huOffset, lower, upper, radius, dmax,
-                     camera, size, bench});
+                     camera, size, bench, report, chunk});
   parser.addVersionOption();
   parser.process(app);
 
@@ -113,6 +117,9 @@ int main(int argc, char** argv) {
   double d = 5.0;
   number(dmax, d);
   options.dMax = static_cast<int>(d);
+  double chunkRoots = 0.0;
+  number(chunk, chunkRoots);
+  options.rootsPerChunk = static_cast<std::size_t>(std::max(0.0, chunkRoots));
   if (parser.isSet(lower)) {
     double v = 0.0;
     number(lower, v);
@@ -163,6 +170,7 @@ int main(int argc, char** argv) {
       }
       for (const QString& f : parser.values(exportOpt)) window.exportTo(f);
       if (parser.isSet(screenshot)) window.saveWindowScreenshot(parser.value(screenshot));
+      if (parser.isSet(report)) std::cout << window.statsJson().toStdString() << std::endl;
     } catch (const std::exception& e) {
       exitCode = exitCodeFor(e);
       window.showError(QObject::tr("Start-up"), e);

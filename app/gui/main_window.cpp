@@ -335,11 +335,14 @@ void MainWindow::openInput(const QString& input, bool meshNow) {
   p.dMax = dMax_->value();
   render::SceneInput in = render::loadSceneInput(input.toStdString(), p);
   if (in.mesh) {
-    burrRadius_->setValue(in.settings.burrRadiusMm);
-    spin_->setChecked(in.settings.spinning);
-    dMax_->setValue(in.mesh->params().dMax);
+    const bool session = in.fromSession;
+    if (session) {
+      burrRadius_->setValue(in.settings.burrRadiusMm);
+      spin_->setChecked(in.settings.spinning);
+      dMax_->setValue(in.mesh->params().dMax);
+    }
     showMesh(std::move(*in.mesh), input);
-    setCameraPreset(QString::fromStdString(in.settings.camera));
+    if (session) setCameraPreset(QString::fromStdString(in.settings.camera));
   } else {
     workspace_.reset();
     scene_.setStaticSurface(in.surface);
@@ -352,7 +355,8 @@ void MainWindow::openInput(const QString& input, bool meshNow) {
 }
 
 void MainWindow::showMesh(core::HierarchicalMesh mesh, const QString& source) {
-  workspace_ = std::make_unique<render::DrillWorkspace>(std::move(mesh), scene_);
+  workspace_ =
+      std::make_unique<render::DrillWorkspace>(std::move(mesh), scene_, 16, options_.rootsPerChunk);
   surfaceOnly_ = false;
   source_ = source;
   modified_ = false;
@@ -722,6 +726,22 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     }
   }
   e->accept();
+}
+
+QString MainWindow::statsJson() const {
+  if (!workspace_)
+    return QString("{\"mesh\": false, \"triangles\": %1}").arg(scene_.triangleCount());
+  const core::HierarchicalMesh& m = workspace_->mesh();
+  const core::HierarchyStats s = m.stats();
+  return QString(
+             "{\"mesh\": true, \"roots\": %1, \"nodes\": %2, \"visible_faces\": %3, "
+             "\"triangles\": %4, \"initial_volume_mm3\": %5, \"removed_volume_mm3\": %6}")
+      .arg(m.rootMesh().numTets())
+      .arg(s.nodes)
+      .arg(s.visibleFaces)
+      .arg(scene_.triangleCount())
+      .arg(m.initialVolumeMm3(), 0, 'f', 4)
+      .arg(workspace_->removedVolumeMm3(), 0, 'f', 4);
 }
 
 // ---- benchmark ----------------------------------------------------------------------------------

@@ -36,7 +36,8 @@ struct WindowOptions {
   std::optional<double> upperHu;
   double burrRadiusMm = 1.5;
   int dMax = 5;
-  bool automation = false;  ///< errors go to stderr (no dialogs), no autosave
+  std::size_t rootsPerChunk = 0;  ///< BoneScene chunking (0: automatic)
+  bool automation = false;        ///< errors go to stderr (no dialogs), no autosave
 };
 
 /// Main window. Public methods throw tetdrill::Error; the action handlers catch and show it.
@@ -59,6 +60,8 @@ class MainWindow : public QMainWindow {
   void saveWindowScreenshot(const QString& file);
   /// Runs a scripted stroke over the surface and returns timings as JSON (--benchmark).
   QString runBenchmark(int steps);
+  /// Counters of the current mesh as one JSON line (--report).
+  [[nodiscard]] QString statsJson() const;
   /// Renders the 3D view now.
   void renderView();
   /// True once a mesh or surface is shown.

@@ -6,6 +6,7 @@
 #include <vtkCellArray.h>
 #include <vtkCylinderSource.h>
 #include <vtkDataArray.h>
+#include <vtkFloatArray.h>
 #include <vtkLightKit.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -24,6 +25,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <string>
 #include <unordered_map>
 
@@ -43,7 +45,7 @@ constexpr double kHandleColor[3] = {0.30, 0.33, 0.38};
 /// the small facets of an eroded crater are smoothed).
 constexpr double kFeatureAngleDeg = 60.0;
 /// Width of the band around a drilled capsule whose vertices take the capsule's normal: a
-/// fraction of its radius plus a fixed part (about a deep sub-tet), see applySphereNormals.
+/// fraction of its radius plus a fixed part (about a deep sub-tet), see capsuleNormal.
 constexpr double kSphereBand = 0.12;
 constexpr double kSphereBandMm = 0.05;
 
@@ -64,24 +66,113 @@ struct PointKeyHash {
   }
 };
 
-/// Merges points exactly (a sub-tet vertex shared by several roots appears once per root in
-/// appendVisibleTriangles' output; smoothing needs them shared) and converts via io.
-vtkSmartPointer<vtkPolyData> mergedPolyData(const core::SurfaceMesh& s) {
+/// Builds the chunk's poly data with smoothed, crease-preserving normals, faster than
+/// vtkPolyDataNormals on the small pieces rebuilt per erosion step. Points are merged exactly
+/// first (a sub-tet vertex shared by several roots appears once per root in
+/// appendVisibleTriangles' output). Every triangle corner then gets the area-weighted mean of the
+/// normals of the triangles around its vertex that lie within kFeatureAngleDeg of its own
+/// triangle (so the cube's edges stay sharp), and corners are emitted unshared (3 points per
+/// triangle) so that no splitting bookkeeping is needed.
+/// Per merged vertex: a normal to blend in and its weight (0: none), see capsuleNormal.
+using VertexNormalHook = std::function<double(const double* x, double* n)>;
+
+vtkSmartPointer<vtkPolyData> smoothedPolyData(const core::SurfaceMesh& s,
+                                              const VertexNormalHook& hook = {}) {
+  const std::size_t nIn = s.points.size() / 3;
   std::unordered_map<PointKey, std::uint32_t, PointKeyHash> ids;
-  ids.reserve(s.points.size() / 3);
-  std::vector<std::uint32_t> remap(s.points.size() / 3);
-  core::SurfaceMesh merged;
-  merged.points.reserve(s.points.size());
-  for (std::size_t i = 0; i < remap.size(); ++i) {
+  ids.reserve(nIn);
+  std::vector<std::uint32_t> remap(nIn);
+  for (std::size_t i = 0; i < nIn; ++i) {
     const PointKey k{s.points[3 * i], s.points[3 * i + 1], s.points[3 * i + 2]};
-    auto [it, inserted] = ids.try_emplace(k, static_cast<std::uint32_t>(ids.size()));
-    if (inserted) merged.points.insert(merged.points.end(), {k.x, k.y, k.z});
-    remap[i] = it->second;
+    remap[i] = ids.try_emplace(k, static_cast<std::uint32_t>(ids.size())).first->second;
   }
-  merged.triangles.reserve(s.triangles.size());
-  for (const auto& t : s.triangles)
-    merged.triangles.push_back({remap[t[0]], remap[t[1]], remap[t[2]]});
-  return io::toPolyData(merged);
+  const std::size_t nv = ids.size();
+  const std::size_t nt = s.triangles.size();
+  // Area-weighted face normals and their unit versions.
+  std::vector<std::array<double, 3>> fn(nt), un(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    const auto& tri = s.triangles[t];
+    const double* a = &s.points[3 * tri[0]];
+    const double* b = &s.points[3 * tri[1]];
+    const double* c = &s.points[3 * tri[2]];
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    fn[t] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const double l = std::sqrt(fn[t][0] * fn[t][0] + fn[t][1] * fn[t][1] + fn[t][2] * fn[t][2]);
+    un[t] = l > 0.0 ? std::array<double, 3>{fn[t][0] / l, fn[t][1] / l, fn[t][2] / l}
+                    : std::array<double, 3>{0.0, 0.0, 0.0};
+  }
+  // Triangles around each vertex (CSR).
+  std::vector<std::uint32_t> start(nv + 1, 0), around(3 * nt);
+  for (const auto& tri : s.triangles)
+    for (std::uint32_t v : tri) ++start[remap[v] + 1];
+  for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (std::uint32_t v : s.triangles[t]) around[fill[remap[v]]++] = static_cast<std::uint32_t>(t);
+
+  // Optional override per merged vertex (the eroding capsule's normal), computed once per vertex.
+  std::vector<float> hookWeight;
+  std::vector<std::array<double, 3>> hookNormal;
+  if (hook) {
+    hookWeight.assign(nv, 0.0f);
+    hookNormal.resize(nv);
+    std::vector<char> done(nv, 0);
+    for (std::size_t i = 0; i < nIn; ++i) {
+      const std::uint32_t v = remap[i];
+      if (done[v]) continue;
+      done[v] = 1;
+      hookWeight[v] = static_cast<float>(hook(&s.points[3 * i], hookNormal[v].data()));
+    }
+  }
+
+  const double cosFeature = std::cos(kFeatureAngleDeg * M_PI / 180.0);
+  core::SurfaceMesh corners;
+  corners.points.resize(9 * nt);
+  corners.triangles.resize(nt);
+  vtkNew<vtkFloatArray> normals;
+  normals->SetName("Normals");
+  normals->SetNumberOfComponents(3);
+  normals->SetNumberOfTuples(static_cast<vtkIdType>(3 * nt));
+  float* out = normals->GetPointer(0);
+  for (std::size_t t = 0; t < nt; ++t) {
+    const auto& tri = s.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t corner = 3 * t + k;
+      for (int d = 0; d < 3; ++d) corners.points[3 * corner + d] = s.points[3 * tri[k] + d];
+      const std::uint32_t v = remap[tri[k]];
+      double n[3] = {0.0, 0.0, 0.0};
+      for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) {
+        const std::uint32_t u = around[i];
+        if (un[u][0] * un[t][0] + un[u][1] * un[t][1] + un[u][2] * un[t][2] < cosFeature) continue;
+        for (int d = 0; d < 3; ++d) n[d] += fn[u][d];
+      }
+      double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      if (l <= 0.0) {
+        for (int d = 0; d < 3; ++d) n[d] = un[t][d];
+        l = 1.0;
+      }
+      for (double& x : n) x /= l;
+      if (!hookWeight.empty() && hookWeight[v] > 0.0f) {
+        const double w = hookWeight[v];
+        double m = 0.0;
+        for (int d = 0; d < 3; ++d) {
+          n[d] = (1.0 - w) * n[d] + w * hookNormal[v][d];
+          m += n[d] * n[d];
+        }
+        m = std::sqrt(m);
+        if (m > 1e-9)
+          for (double& x : n) x /= m;
+      }
+      for (int d = 0; d < 3; ++d) out[3 * corner + d] = static_cast<float>(n[d]);
+    }
+    corners.triangles[t] = {static_cast<std::uint32_t>(3 * t),
+                            static_cast<std::uint32_t>(3 * t + 1),
+                            static_cast<std::uint32_t>(3 * t + 2)};
+  }
+  vtkSmartPointer<vtkPolyData> pd = io::toPolyData(corners);
+  pd->GetPointData()->SetNormals(normals);
+  return pd;
 }
 
 /// Smoothed point normals with feature edges split (see kFeatureAngleDeg). Triangles already
@@ -120,6 +211,10 @@ double seconds() {
 }
 
 }  // namespace
+
+vtkSmartPointer<vtkPolyData> smoothedSurface(const core::SurfaceMesh& surface) {
+  return smoothedPolyData(surface);
+}
 
 CameraPreset parseCameraPreset(std::string_view name, std::string_view option) {
   if (name == "iso") return CameraPreset::kIso;
@@ -227,8 +322,10 @@ struct BoneScene::Impl {
     core::SurfaceMesh s;
     for (std::uint32_t r : c.roots) mesh.appendVisibleTriangles(r, s);
     c.triangles = s.triangles.size();
-    vtkSmartPointer<vtkPolyData> pd = withNormals(mergedPolyData(s), false);
-    applySphereNormals(pd);
+    vtkSmartPointer<vtkPolyData> pd =
+        eroded.empty() ? smoothedPolyData(s)
+                       : smoothedPolyData(
+                             s, [this](const double* x, double* n) { return capsuleNormal(x, n); });
     c.mapper->SetInputData(pd);
   }
 
@@ -259,63 +356,46 @@ struct BoneScene::Impl {
 
   /// Paper §4's drawback fixed: a vertex left by the erosion lies (up to a sub-tet) on the
   /// boundary of the capsule that cut it, so the capsule's own surface normal (towards its axis)
-  /// is the normal of the cut, however jagged the sub-tet faces are. Vertices in a thin band
-  /// around a capsule are blended towards that normal; others keep the smoothed mesh normal.
-  void applySphereNormals(vtkPolyData* pd) const {
-    if (eroded.empty() || pd->GetNumberOfPoints() == 0) return;
-    vtkDataArray* normals = pd->GetPointData()->GetNormals();
-    if (normals == nullptr) return;
-    for (vtkIdType p = 0; p < pd->GetNumberOfPoints(); ++p) {
-      double x[3];
-      pd->GetPoint(p, x);
-      const auto it = erodedGrid.find(cellKey(static_cast<long long>(std::floor(x[0] / gridCell)),
-                                              static_cast<long long>(std::floor(x[1] / gridCell)),
-                                              static_cast<long long>(std::floor(x[2] / gridCell))));
-      if (it == erodedGrid.end()) continue;
-      double best = -1.0;
-      double bestN[3] = {0, 0, 0};
-      for (std::uint32_t id : it->second) {
-        const core::Capsule& c = eroded[id];
-        double ab[3], ax[3];
-        double len2 = 0.0, t = 0.0;
-        for (int k = 0; k < 3; ++k) {
-          ab[k] = c.b[k] - c.a[k];
-          ax[k] = x[k] - c.a[k];
-          len2 += ab[k] * ab[k];
-          t += ab[k] * ax[k];
-        }
-        t = len2 > 0.0 ? std::clamp(t / len2, 0.0, 1.0) : 0.0;
-        double d[3], dist2 = 0.0;
-        for (int k = 0; k < 3; ++k) {
-          d[k] = c.a[k] + t * ab[k] - x[k];  // towards the axis: out of the material
-          dist2 += d[k] * d[k];
-        }
-        const double dist = std::sqrt(dist2);
-        const double band = c.radius * kSphereBand + kSphereBandMm;
-        if (dist > c.radius + band || dist < 1e-9) continue;
-        // Weight 1 on and inside the capsule's surface, fading to 0 at the band's outer edge.
-        const double w = std::clamp((c.radius + band - dist) / band, 0.0, 1.0);
-        // The capsule whose surface the vertex is closest to (largest dist/r) made the cut.
-        const double score = w + dist / c.radius;
-        if (score > best) {
-          best = score;
-          for (int k = 0; k < 3; ++k) bestN[k] = w * d[k] / dist;
-        }
-      }
-      if (best < 0.0) continue;
-      double n[3];
-      normals->GetTuple(p, n);
-      const double w = std::sqrt(bestN[0] * bestN[0] + bestN[1] * bestN[1] + bestN[2] * bestN[2]);
-      double m[3], len = 0.0;
+  /// is the normal of the cut, however jagged the sub-tet faces are. Returns the weight (1 on and
+  /// inside the capsule, fading to 0 across a thin band outside it; 0 far from every capsule)
+  /// and the normal in n.
+  double capsuleNormal(const double* x, double* n) const {
+    const auto it = erodedGrid.find(cellKey(static_cast<long long>(std::floor(x[0] / gridCell)),
+                                            static_cast<long long>(std::floor(x[1] / gridCell)),
+                                            static_cast<long long>(std::floor(x[2] / gridCell))));
+    if (it == erodedGrid.end()) return 0.0;
+    double best = -1.0;
+    double bestW = 0.0;
+    for (std::uint32_t id : it->second) {
+      const core::Capsule& c = eroded[id];
+      const double band = c.radius * kSphereBand + kSphereBandMm;
+      const double reach = c.radius + band;
+      double ab[3], ax[3];
+      double len2 = 0.0, t = 0.0;
       for (int k = 0; k < 3; ++k) {
-        m[k] = (1.0 - w) * n[k] + bestN[k];
-        len += m[k] * m[k];
+        ab[k] = c.b[k] - c.a[k];
+        ax[k] = x[k] - c.a[k];
+        len2 += ab[k] * ab[k];
+        t += ab[k] * ax[k];
       }
-      len = std::sqrt(len);
-      if (len < 1e-9) continue;
-      for (double& v : m) v /= len;
-      normals->SetTuple(p, m);
+      t = len2 > 0.0 ? std::clamp(t / len2, 0.0, 1.0) : 0.0;
+      double d[3], dist2 = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        d[k] = c.a[k] + t * ab[k] - x[k];  // towards the axis: out of the material
+        dist2 += d[k] * d[k];
+      }
+      if (dist2 > reach * reach || dist2 < 1e-18) continue;
+      const double dist = std::sqrt(dist2);
+      const double w = std::clamp((reach - dist) / band, 0.0, 1.0);
+      // The capsule whose surface the vertex is closest to (largest dist/r) made the cut.
+      const double score = w + dist / c.radius;
+      if (score > best) {
+        best = score;
+        bestW = w;
+        for (int k = 0; k < 3; ++k) n[k] = d[k] / dist;
+      }
     }
+    return best < 0.0 ? 0.0 : bestW;
   }
 
   std::size_t totalTriangles() const {

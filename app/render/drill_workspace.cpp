@@ -11,10 +11,11 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 }
 }  // namespace
 
-DrillWorkspace::DrillWorkspace(core::HierarchicalMesh mesh, BoneScene& scene, std::size_t maxUndo)
-    : mesh_(std::move(mesh)), scene_(scene), maxUndo_(maxUndo) {
+DrillWorkspace::DrillWorkspace(core::HierarchicalMesh mesh, BoneScene& scene, std::size_t maxUndo,
+                               std::size_t rootsPerChunk)
+    : mesh_(std::move(mesh)), scene_(scene), maxUndo_(maxUndo), rootsPerChunk_(rootsPerChunk) {
   scene_.truncateErodedCapsules(0);
-  scene_.setMesh(mesh_);
+  scene_.setMesh(mesh_, rootsPerChunk_);
 }
 
 void DrillWorkspace::beginStroke() {
@@ -44,7 +45,7 @@ bool DrillWorkspace::undo() {
   mesh_ = std::move(undo_.back().mesh);
   scene_.truncateErodedCapsules(undo_.back().capsules);
   undo_.pop_back();
-  scene_.setMesh(mesh_);
+  scene_.setMesh(mesh_, rootsPerChunk_);
   return true;
 }
 
@@ -52,7 +53,7 @@ void DrillWorkspace::reset(const core::ErosionParams& params) {
   mesh_ = core::HierarchicalMesh(mesh_.rootMesh(), params);
   undo_.clear();
   scene_.truncateErodedCapsules(0);
-  scene_.setMesh(mesh_);
+  scene_.setMesh(mesh_, rootsPerChunk_);
 }
 
 double DrillWorkspace::removedVolumeMm3() const {

@@ -128,6 +128,7 @@ SceneInput loadSceneInput(const std::string& input, const core::ErosionParams& p
     Session s = loadSession(file);
     result.mesh.emplace(std::move(s.mesh));
     result.settings = std::move(s.settings);
+    result.fromSession = true;
     return result;
   }
   throw InputError(input + ": unknown file type '" + ext + "' (expected .vtu, .vtk, .vtp, " +

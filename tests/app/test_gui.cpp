@@ -137,6 +137,13 @@ TEST(GuiApp, CtThresholdSelectingNothingIsAnError) {
   EXPECT_NE(r.output.find("error"), std::string::npos) << r.output;
 }
 
+/// Reads "key": number from a JSON line printed by --report.
+double jsonNumber(const std::string& text, const std::string& key) {
+  const auto at = text.find("\"" + key + "\":");
+  if (at == std::string::npos) return -1.0;
+  return std::stod(text.substr(at + key.size() + 3));
+}
+
 TEST(GuiApp, CtEndToEndSegmentMeshDrillExportReopen) {
   REQUIRE_DISPLAY();
   if (!fs::exists(kHeadSq)) GTEST_SKIP() << "no " << kHeadSq;
@@ -145,28 +152,51 @@ TEST(GuiApp, CtEndToEndSegmentMeshDrillExportReopen) {
   const fs::path vtuBefore = fresh("ct_before.vtu");
   const fs::path vtuAfter = fresh("ct_after.vtu");
   const fs::path csv = outDir() / "ct_path.csv";
-  // Down through the skull vertex at the centre of the head (volume 0..201.6 x 0..201.6 x
-  // 0..138 mm), 4 mm burr.
-  writeCsv(csv, "t,x,y,z,radius\n0,101,101,145,4\n1,101,101,100,4\n");
-  const std::string common = kHeadSq.string() + " --hu-offset -1024 --size 1100x750 --camera top";
+  const std::string common =
+      kHeadSq.string() + " --hu-offset -1024 --size 1100x750 --camera left --report";
   RunResult r = runGui(common + " --export " + vtuBefore.string() + " --screenshot " +
                        before.string() + " --quit");
   ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NEAR(jsonNumber(r.output, "removed_volume_mm3"), 0.0, 1e-9) << r.output;
+  // A stroke into the left side of the skull (+x in LPS, facing the `left` camera): from 5 mm
+  // outside the widest point inwards, at mid height and mid depth.
+  const core::TetMesh m = io::readTetMesh(vtuBefore);
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (std::size_t i = 0; i < m.numPoints(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], m.points[3 * i + k]);
+      hi[k] = std::max(hi[k], m.points[3 * i + k]);
+    }
+  const double y = 0.5 * (lo[1] + hi[1]);
+  const double z = 0.5 * (lo[2] + hi[2]);
+  {
+    std::ofstream out(csv);
+    out << "t,x,y,z,radius\n";
+    out << "0," << hi[0] + 5.0 << "," << y << "," << z << ",3\n";
+    out << "1," << hi[0] - 30.0 << "," << y << "," << z << ",3\n";
+  }
   r = runGui(common + " --drill " + csv.string() + " --export " + vtuAfter.string() +
              " --screenshot " + after.string() + " --quit");
   ASSERT_EQ(r.exitCode, 0) << r.output;
-  const double v0 = meshVolume(vtuBefore);
-  const double v1 = meshVolume(vtuAfter);
-  EXPECT_GT(v0, 1000.0);
-  EXPECT_LT(v1, v0 - 50.0) << "the stroke removed too little bone";
+  const double removed = jsonNumber(r.output, "removed_volume_mm3");
+  EXPECT_GT(removed, 50.0) << r.output;
+  // The exported remaining material is the initial volume less what was drilled.
+  const double initial = jsonNumber(r.output, "initial_volume_mm3");
+  EXPECT_NEAR(meshVolume(vtuAfter), initial - removed, 1e-6 * initial);
   const render::RgbImage a = render::readPng(before);
   const render::RgbImage b = render::readPng(after);
   ASSERT_EQ(a.width, b.width);
   ASSERT_EQ(a.height, b.height);
-  EXPECT_GT(test::changedFraction(a, b, a.width / 10, a.height / 5, a.width / 2, 4 * a.height / 5),
-            0.002);
-  r = runGui(vtuAfter.string() + " --screenshot " + fresh("ct_reopened.png").string() + " --quit");
+  EXPECT_GT(
+      test::changedFraction(a, b, a.width / 10, a.height / 5, 6 * a.width / 10, 4 * a.height / 5),
+      0.002);
+  // Reopen the export: it loads as a tet mesh with the drilled volume, and renders.
+  const fs::path reopened = fresh("ct_reopened.png");
+  r = runGui(vtuAfter.string() + " --camera left --report --screenshot " + reopened.string() +
+             " --quit");
   EXPECT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NEAR(jsonNumber(r.output, "initial_volume_mm3"), initial - removed, 1e-6 * initial);
+  EXPECT_TRUE(fs::exists(reopened));
 }
 
 }  // namespace

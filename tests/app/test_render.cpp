@@ -9,6 +9,8 @@
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -79,18 +81,50 @@ TEST(BoneScene, CubeSurfaceHasTwelveTrianglesAndSmoothedNormals) {
   const auto b = scene.bounds();
   EXPECT_DOUBLE_EQ(b[0], -5.0);
   EXPECT_DOUBLE_EQ(b[5], 5.0);
-  // Every chunk's poly data carries point normals; the cube's corners stay sharp (normals are
-  // split at the 90 degree edges: 6 faces x 4 corners = 24 points).
+  // Every chunk's poly data carries point normals, and the cube's 90 degree edges stay sharp:
+  // every normal is one of the six axis directions.
   std::size_t points = 0;
   for (vtkProp* p : scene.surfaceProps()) {
     auto* actor = vtkActor::SafeDownCast(p);
     ASSERT_NE(actor, nullptr);
     vtkPolyData* pd = vtkPolyData::SafeDownCast(actor->GetMapper()->GetInput());
     ASSERT_NE(pd, nullptr);
-    ASSERT_NE(pd->GetPointData()->GetNormals(), nullptr);
+    vtkDataArray* n = pd->GetPointData()->GetNormals();
+    ASSERT_NE(n, nullptr);
+    for (vtkIdType i = 0; i < pd->GetNumberOfPoints(); ++i) {
+      double v[3];
+      n->GetTuple(i, v);
+      EXPECT_NEAR(std::abs(v[0]) + std::abs(v[1]) + std::abs(v[2]), 1.0, 1e-6);
+    }
     points += static_cast<std::size_t>(pd->GetNumberOfPoints());
   }
-  EXPECT_EQ(points, 24u);
+  EXPECT_EQ(points, 36u);
+}
+
+TEST(SmoothedSurface, GentleFoldIsSmoothedSharpFoldIsKept) {
+  // Two triangles sharing the edge (0,0,0)-(1,0,0), folded by `angle` degrees.
+  auto fold = [](double angleDeg) {
+    const double a = angleDeg * M_PI / 180.0;
+    core::SurfaceMesh s;
+    s.points = {0, 0, 0, 1, 0, 0, 0.5, 1, 0, 0.5, -std::cos(a), std::sin(a)};
+    s.triangles = {{0, 1, 2}, {1, 0, 3}};
+    return render::smoothedSurface(s);
+  };
+  // Corner 0 (triangle 0) and corner 4 (triangle 1) are both the point (0,0,0).
+  auto normalAt = [](vtkPolyData* pd, vtkIdType i) {
+    double v[3];
+    pd->GetPointData()->GetNormals()->GetTuple(i, v);
+    return std::array<double, 3>{v[0], v[1], v[2]};
+  };
+  auto gentle = fold(30.0);
+  EXPECT_EQ(gentle->GetNumberOfPoints(), 6);
+  const auto g0 = normalAt(gentle, 0), g4 = normalAt(gentle, 4);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(g0[k], g4[k], 1e-6);
+  EXPECT_GT(std::abs(g0[1]), 0.1);  // tilted between the two faces, not either face's normal
+  auto sharp = fold(90.0);
+  const auto s0 = normalAt(sharp, 0), s4 = normalAt(sharp, 4);
+  EXPECT_NEAR(s0[2], 1.0, 1e-6);  // triangle 0 lies in z = 0: its own normal
+  EXPECT_LT(s0[0] * s4[0] + s0[1] * s4[1] + s0[2] * s4[2], 0.1);
 }
 
 TEST(BoneScene, IncrementalUpdateMatchesFullRebuild) {

@@ -10,8 +10,10 @@
 
 #include "tetdrill/core/hierarchical_mesh.h"
 
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+
 class vtkRenderer;
-class vtkPolyData;
 class vtkProp;
 
 namespace tetdrill::render {
@@ -25,6 +27,11 @@ CameraPreset parseCameraPreset(std::string_view name, std::string_view option = 
 
 /// Names accepted by parseCameraPreset, for help texts.
 std::string_view cameraPresetNames();
+
+/// The poly data BoneScene shows for a piece of surface: points merged exactly, then one point
+/// per triangle corner with the area-weighted normal of the triangles around the vertex that lie
+/// within 60 degrees of the corner's own triangle (smooth craters, sharp original edges).
+vtkSmartPointer<vtkPolyData> smoothedSurface(const core::SurfaceMesh& surface);
 
 /// Where the drill is: burr centre, the direction from the burr towards the handle, burr radius.
 struct DrillPose {

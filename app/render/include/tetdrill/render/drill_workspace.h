@@ -24,7 +24,8 @@ struct StepTiming {
 class DrillWorkspace {
  public:
   /// Shows `mesh` in `scene` (which must outlive the workspace).
-  DrillWorkspace(core::HierarchicalMesh mesh, BoneScene& scene, std::size_t maxUndo = 16);
+  DrillWorkspace(core::HierarchicalMesh mesh, BoneScene& scene, std::size_t maxUndo = 16,
+                 std::size_t rootsPerChunk = 0);
 
   [[nodiscard]] const core::HierarchicalMesh& mesh() const { return mesh_; }
   [[nodiscard]] BoneScene& scene() { return scene_; }
@@ -47,6 +48,7 @@ class DrillWorkspace {
   core::HierarchicalMesh mesh_;
   BoneScene& scene_;
   std::size_t maxUndo_;
+  std::size_t rootsPerChunk_;
   struct Snapshot {
     core::HierarchicalMesh mesh;
     std::size_t capsules = 0;  ///< BoneScene::erodedCapsuleCount() at the snapshot

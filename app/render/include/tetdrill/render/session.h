@@ -44,6 +44,7 @@ struct SceneInput {
   std::optional<core::HierarchicalMesh> mesh;  ///< .vtu/.vtk, session, cube12
   vtkSmartPointer<vtkPolyData> surface;        ///< .vtp
   SessionSettings settings;                    ///< from a session, defaults otherwise
+  bool fromSession = false;                    ///< true when `settings` came from a session
 };
 
 /// Opens INPUT: "cube12" (the paper's 10 mm cube, §4), .vtu/.vtk (io::readTetMesh), .vtp (a

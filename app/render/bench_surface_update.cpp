@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// tetdrill-render-bench MESH.vtu|cube12 [RADIUS_MM] [STEPS] [ROOTS_PER_CHUNK]: surface update time
+// per erosion step, without rendering. A straight stroke enters the mesh from its +x side at mid
+// height and depth in steps of 0.4 radius (as mouse drilling does). Prints one JSON line; never
+// fails on timing.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "tetdrill/core/error.h"
+#include "tetdrill/render/bone_scene.h"
+#include "tetdrill/render/drill_workspace.h"
+#include "tetdrill/render/session.h"
+
+int main(int argc, char** argv) {
+  using namespace tetdrill;
+  if (argc < 2) {
+    std::cerr << "usage: tetdrill-render-bench MESH.vtu|cube12 [RADIUS_MM] [STEPS] "
+                 "[ROOTS_PER_CHUNK]\n";
+    return 2;
+  }
+  try {
+    const double r = argc > 2 ? std::atof(argv[2]) : 2.0;
+    const int steps = argc > 3 ? std::atoi(argv[3]) : 80;
+    const std::size_t chunk = argc > 4 ? static_cast<std::size_t>(std::atoi(argv[4])) : 0;
+    render::SceneInput in = render::loadSceneInput(argv[1]);
+    if (!in.mesh) throw InputError(std::string(argv[1]) + ": not a tet mesh");
+    render::BoneScene scene;
+    const auto t0 = std::chrono::steady_clock::now();
+    render::DrillWorkspace ws(std::move(*in.mesh), scene, 0, chunk);
+    const double setMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const auto b = scene.bounds();
+    const double y = 0.5 * (b[2] + b[3]);
+    const double z = 0.5 * (b[4] + b[5]);
+    std::vector<double> erode, update, changed;
+    core::Vec3 prev{b[1] + r, y, z};
+    for (int i = 1; i <= steps; ++i) {
+      const core::Vec3 c{b[1] + r - 0.4 * r * i, y, z};
+      const render::StepTiming t = ws.drill({prev, c, r});
+      prev = c;
+      if (t.changedRoots == 0) continue;
+      erode.push_back(t.erodeMs);
+      update.push_back(t.updateMs);
+      changed.push_back(static_cast<double>(t.changedRoots));
+    }
+    auto pct = [](std::vector<double> v, double q) {
+      if (v.empty()) return 0.0;
+      std::sort(v.begin(), v.end());
+      return v[std::min(v.size() - 1, static_cast<std::size_t>(q * v.size()))];
+    };
+    std::printf(
+        "{\"input\": \"%s\", \"burr_radius_mm\": %.2f, \"steps\": %zu, \"chunks\": %zu, "
+        "\"set_mesh_ms\": %.1f, \"triangles\": %zu, \"changed_roots_median\": %.0f, "
+        "\"erode_ms_median\": %.3f, \"surface_update_ms_median\": %.3f, "
+        "\"surface_update_ms_p95\": %.3f, \"removed_mm3\": %.2f}\n",
+        argv[1], r, update.size(), scene.surfaceProps().size(), setMs, scene.triangleCount(),
+        pct(changed, 0.5), pct(erode, 0.5), pct(update, 0.5), pct(update, 0.95),
+        ws.removedVolumeMm3());
+  } catch (const std::exception& e) {
+    std::cerr << "tetdrill-render-bench: error: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}
