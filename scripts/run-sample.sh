@@ -9,7 +9,7 @@ cmake --preset release
 cmake --build --preset release -j "$(nproc)"
 gui=build/release/app/gui/tetdrill-gui
 if [ $# -eq 0 ]; then
-  set -- data/samples/headsq-quarter/headsq_itk.mhd --hu-offset 1024
+  set -- data/samples/headsq-quarter/headsq_itk.mhd --hu-offset -1024
 fi
 # VTK is embedded in a native X11 window (see doc/01-architecture.md): use the xcb platform
 # (XWayland on a Wayland desktop).
