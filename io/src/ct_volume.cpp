@@ -24,6 +24,7 @@
 #include <iterator>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <sstream>
 
 #include "itk_util.h"
@@ -354,8 +355,11 @@ bool sampleSlice(const Slice& s, double u, double v, double& out) {
 
 CtVolume loadDicomFolder(const fs::path& folder, const LoadOptions& options) {
   // GDCM prints a warning per private tag it does not know (several per slice): keep quiet.
-  gdcm::Trace::WarningOff();
-  gdcm::Trace::DebugOff();
+  static std::once_flag quiet;
+  std::call_once(quiet, [] {
+    gdcm::Trace::WarningOff();
+    gdcm::Trace::DebugOff();
+  });
   std::vector<std::string> files;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(folder, ec)) {

@@ -18,6 +18,12 @@
 #include "tetdrill/io/bone_mesher.h"
 #include "tetdrill/io/cancel.h"
 
+#if defined(__SANITIZE_THREAD__)
+// ThreadSanitizer kills children forked from a multithreaded process by default; the TetGen
+// child only runs TetGen and writes to its memory files, so let it live.
+extern "C" const char* __tsan_default_options() { return "die_after_fork=0"; }
+#endif
+
 namespace tetdrill::io {
 namespace {
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <thread>
 
 #include "phantoms.h"
 #include "tetdrill/core/error.h"
@@ -399,6 +400,24 @@ TEST(CtPipeline, MeshingIsCancellable) {
                    &cancel),
                io::Cancelled);
   EXPECT_EQ(stages.back(), "tetgen");
+}
+
+TEST(CtPipeline, ConcurrentMeshingOnWorkerThreadsIsReentrant) {
+  // The GUI meshes on a worker thread: two concurrent runs give the sequential result.
+  const io::CtVolume ct = test::makePhantom(shellGrid(2.0), test::shell({0, 0, 0}, kR0, kR1));
+  const io::LabelMap labels = io::segmentBone(ct, zeroHu());
+  const io::MeshingResult reference = io::meshBone(ct, labels, quickMesh());
+  std::vector<io::MeshingResult> results(2);
+  std::vector<std::thread> threads;
+  for (auto& r : results) {
+    threads.emplace_back([&] { r = io::meshBone(ct, io::segmentBone(ct, zeroHu()), quickMesh()); });
+  }
+  for (auto& t : threads) t.join();
+  for (const auto& r : results) {
+    EXPECT_EQ(r.mesh.tets, reference.mesh.tets);
+    EXPECT_EQ(r.mesh.points, reference.mesh.points);
+    EXPECT_EQ(r.mesh.density, reference.mesh.density);
+  }
 }
 
 TEST(CtPipeline, FemurSurfaceTetrahedralizes) {
