@@ -10,7 +10,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/60-tetdrill-haptics.rules)
   install(FILES 60-tetdrill-haptics.rules DESTINATION lib/udev/rules.d)
 endif()
 install(FILES ${CMAKE_SOURCE_DIR}/LICENSE THIRD_PARTY_LICENSES
-        DESTINATION ${CMAKE_INSTALL_DOCDIR})
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/tetdrill)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tetdrill)
 
 set(CPACK_PACKAGE_NAME "tetdrill")
