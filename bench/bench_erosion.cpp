@@ -5,7 +5,13 @@
 // same root mesh and stroke: whole-tet removal and a voxel grid of the same memory, each scored
 // against the exact swept volume. Prints one JSON document on stdout; never fails on timing.
 //
-//   bench_erosion [--mesh cube12|box|all] [--step-ms N] [--box-cells NX]
+// The erosion loop consumes the 1 kHz samples at its own rate, as the paper's collision thread
+// does (issue 3 allows it): each step erodes the capsule swept since its previous step, so a
+// longer step erodes the same material with fewer, larger capsules. --sweep times the erosion
+// alone at 2, 5, 10 and 20 ms steps (wall and CPU real-time factors), without the comparisons.
+//
+//   bench_erosion [--mesh cube12|box|all] [--step-ms N] [--box-cells NX] [--sweep]
+//                 [--stroke-s S]   (S < 10: erode only the first S seconds, for profiling)
 #include <sys/resource.h>
 #include <time.h>
 
@@ -16,6 +22,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <unordered_set>
 #include <vector>
@@ -470,6 +477,50 @@ void runCase(const Case& c, int stepMs, bool lastCase) {
   std::fflush(stdout);
 }
 
+/// Erosion alone, one capsule per stepMs samples over the first strokeS seconds: one JSON object.
+void runErosionOnly(const Case& c, int stepMs, double strokeS, bool last) {
+  const auto samples = static_cast<std::size_t>(std::min(kDuration, strokeS) * kSampleHz);
+  std::vector<Capsule> caps;
+  for (std::size_t k = stepMs; k <= samples && k < c.stroke.size(); k += stepMs) {
+    caps.push_back({c.stroke[k - stepMs], c.stroke[k], kRadius});
+  }
+  tetdrill::core::ErosionParams params;
+  params.dMax = c.dMax;
+  tetdrill::core::HierarchicalMesh hm(c.mesh, params);
+  std::vector<double> us;
+  us.reserve(caps.size());
+  const double cpu0 = cpuSeconds();
+  const auto t0 = Clock::now();
+  for (const auto& cap : caps) {
+    const auto a = Clock::now();
+    hm.erode(cap);
+    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
+  }
+  const double wall = seconds(t0, Clock::now());
+  const double cpu = cpuSeconds() - cpu0;
+  const double strokeSeconds = static_cast<double>(caps.size() * stepMs) / kSampleHz;
+  const Percentiles p = percentiles(us);
+  const auto st = hm.stats();
+  // FNV-1a of the saved session: equal hashes mean bit-identical hierarchies (optimisations of the
+  // engine must not change it).
+  std::ostringstream session;
+  hm.save(session);
+  std::uint64_t hash = 1469598103934665603ull;
+  for (const char ch : session.str())
+    hash = (hash ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
+  std::printf(
+      "  {\"mesh\": \"%s\", \"root_tets\": %zu, \"dmax\": %d, \"step_ms\": %d, \"steps\": %zu, "
+      "\"stroke_s\": %.3f, \"erode_wall_s\": %.4f, \"erode_cpu_s\": %.4f, "
+      "\"real_time_factor_wall\": %.3f, \"real_time_factor_cpu\": %.3f, "
+      "\"step_us\": {\"median\": %.2f, \"p99\": %.2f, \"max\": %.2f}, \"removed_mm3\": %.6f, "
+      "\"nodes\": %llu, \"state_hash\": \"%016llx\"}%s\n",
+      c.name.c_str(), c.mesh.numTets(), c.dMax, stepMs, caps.size(), strokeSeconds, wall, cpu,
+      strokeSeconds / wall, strokeSeconds / cpu, p.median, p.p99, p.max,
+      hm.initialVolumeMm3() - hm.remainingVolumeMm3(), static_cast<unsigned long long>(st.nodes),
+      static_cast<unsigned long long>(hash), last ? "" : ",");
+  std::fflush(stdout);
+}
+
 Case cube12Case() {
   Case c;
   c.name = "cube12";
@@ -517,19 +568,45 @@ int main(int argc, char** argv) {
   std::string which = "all";
   int stepMs = 2;
   int boxCells = 71;  // 71 x 16 x 16 cubes x 6 = 109k tets
+  bool sweep = false;
+  double strokeS = kDuration;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--mesh" && i + 1 < argc) {
       which = argv[++i];
     } else if (a == "--step-ms" && i + 1 < argc) {
       stepMs = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--sweep") {
+      sweep = true;
+    } else if (a == "--stroke-s" && i + 1 < argc) {
+      strokeS = std::clamp(std::atof(argv[++i]), 0.001, kDuration);
     } else if (a == "--box-cells" && i + 1 < argc) {
       boxCells = std::max(4, std::atoi(argv[++i]));
     } else {
       std::fprintf(stderr,
-                   "usage: bench_erosion [--mesh cube12|box|all] [--step-ms N] [--box-cells NX]\n");
+                   "usage: bench_erosion [--mesh cube12|box|all] [--step-ms N] [--box-cells NX] "
+                   "[--sweep] [--stroke-s S]\n");
       return 2;
     }
+  }
+  if (sweep || strokeS < kDuration) {
+    // Erosion only: the sweep's step lengths, or the one given.
+    std::vector<int> steps = sweep ? std::vector<int>{2, 5, 10, 20} : std::vector<int>{stepMs};
+    std::vector<Case> cases;
+    if (which == "cube12" || which == "all") cases.push_back(cube12Case());
+    if (which == "box" || which == "all") cases.push_back(boxCase(boxCells));
+    std::printf(
+        "{\"benchmark\": \"erosion_sweep\", \"note\": \"the erosion loop consumes the 1 kHz "
+        "samples at its own rate: one capsule per step_ms samples, the chord swept since its "
+        "previous step\", \"runs\": [\n");
+    for (std::size_t ci = 0; ci < cases.size(); ++ci) {
+      for (std::size_t si = 0; si < steps.size(); ++si) {
+        runErosionOnly(cases[ci], steps[si], strokeS,
+                       ci + 1 == cases.size() && si + 1 == steps.size());
+      }
+    }
+    std::printf("]}\n");
+    return 0;
   }
   std::printf("{\"benchmark\": \"erosion\", \"cases\": [\n");
   if (which == "cube12" || which == "all") runCase(cube12Case(), stepMs, which != "all");

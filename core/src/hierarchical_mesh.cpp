@@ -189,6 +189,7 @@ bool exactlyOutside(const Tool& c, const std::array<Vec3, 4>& p) {
     const Vec3& y = p[scheme::faceSlotToVertex(f, 1)];
     const Vec3& z = p[scheme::faceSlotToVertex(f, 2)];
     d2 = std::min({d2, pointTriDist2(c.a, x, y, z), pointTriDist2(c.b, x, y, z)});
+    if (d2 <= c.r2) return false;  // the minimum can only go down: the answer is known
   }
   for (int e = 0; e < 6 && d2 > c.r2; ++e) {
     static constexpr int kE[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
@@ -211,6 +212,24 @@ Cls classifyNotInside(const Tool& c, const std::array<Vec3, 4>& p, bool precise)
   const double reach = c.radius + std::sqrt(rr);
   if (segDist2(c, g) > reach * reach) return Cls::kOutside;
   if (!precise) return Cls::kCrossing;
+  // Separating plane normal to the direction from the nearest axis point to the centroid: 4 dot
+  // products, and it settles most leaves just outside the tool. It answers only with a margin far
+  // above rounding (1e-9 relative), where the exact test below is certain to say "outside" too, so
+  // the classification is unchanged (bit-identical results), only cheaper.
+  {
+    const Vec3 ag = sub(g, c.a);
+    const double t = std::clamp(dot(ag, c.ab) * c.invL2, 0.0, 1.0);
+    const Vec3 u = {ag[0] - t * c.ab[0], ag[1] - t * c.ab[1], ag[2] - t * c.ab[2]};
+    const double ul = std::sqrt(dot(u, u));
+    if (ul > 0) {
+      double minV = std::numeric_limits<double>::infinity();
+      for (const Vec3& q : p) minV = std::min(minV, dot(sub(q, c.a), u));
+      const double maxS = std::max(0.0, dot(c.ab, u));
+      const double scale = 1.0 + c.radius + std::abs(c.a[0]) + std::abs(c.a[1]) + std::abs(c.a[2]) +
+                           std::abs(g[0]) + std::abs(g[1]) + std::abs(g[2]);
+      if ((minV - maxS) / ul > c.radius + 1e-9 * scale) return Cls::kOutside;
+    }
+  }
   for (int f = 0; f < 4; ++f) {
     const Vec3& o = p[f];
     const Vec3& q0 = p[scheme::faceSlotToVertex(f, 0)];
@@ -930,7 +949,13 @@ struct HierarchicalMesh::Impl {
     std::array<bool, 10> in;
     for (int k = 0; k < 4; ++k) pts[k] = p[k];
     for (int e = 0; e < 6; ++e) pts[4 + e] = mid(p[kEdges[e][0]], p[kEdges[e][1]]);
-    for (int k = 0; k < 10; ++k) in[k] = segDist2(tool, pts[k]) <= tool.r2;
+    // Only the points of children with material left are tested (erased children are skipped).
+    std::uint32_t needed = 0;
+    for (int c = 0; c < 8; ++c) {
+      if (isErased(pool[base + c])) continue;
+      for (int k = 0; k < 4; ++k) needed |= 1u << kChildPoint[c][k];
+    }
+    for (int k = 0; k < 10; ++k) in[k] = (needed >> k & 1u) && segDist2(tool, pts[k]) <= tool.r2;
     bool allErased = true;
     for (int c = 0; c < 8; ++c) {
       if (isErased(pool[base + c])) continue;  // nothing left to erode there
