@@ -105,15 +105,30 @@ LabelMap segmentBone(const CtVolume& volume, const SegmentationParams& params,
     throw InputError("--threshold: lower bound " + std::to_string(params.lowerHu) +
                      " is above the upper bound " + std::to_string(params.upperHu));
   }
-  // 1. Crop: index range [i0, i1] (inclusive) per axis.
+  for (const auto* box :
+       {params.roiMm ? &*params.roiMm : nullptr, params.roiVoxels ? &*params.roiVoxels : nullptr}) {
+    if (box == nullptr) continue;
+    for (int a = 0; a < 3; ++a) {
+      if (!std::isfinite(box->lo[a]) || !std::isfinite(box->hi[a])) {
+        throw InputError("--roi: the box has a coordinate that is not a finite number");
+      }
+    }
+  }
+  if (!std::isfinite(params.isotropicSpacing) || !std::isfinite(params.lowerHu) ||
+      !std::isfinite(params.upperHu)) {
+    throw InputError("segmentation: threshold and spacing must be finite numbers");
+  }
+  // 1. Crop: index range [i0, i1] (inclusive) per axis. Indices are clamped before the integer
+  // conversion so that absurd boxes (1e30 mm) stay defined behaviour.
+  const auto toIndex = [](double x) { return static_cast<long long>(std::clamp(x, -1e12, 1e12)); };
   std::array<long long, 3> i0{0, 0, 0}, i1{};
   for (int a = 0; a < 3; ++a) i1[a] = static_cast<long long>(volume.size[a]) - 1;
   if (params.roiVoxels) {
     for (int a = 0; a < 3; ++a) {
-      const auto lo = static_cast<long long>(
-          std::ceil(std::min(params.roiVoxels->lo[a], params.roiVoxels->hi[a]) - 1e-9));
-      const auto hi = static_cast<long long>(
-          std::floor(std::max(params.roiVoxels->lo[a], params.roiVoxels->hi[a]) + 1e-9));
+      const auto lo =
+          toIndex(std::ceil(std::min(params.roiVoxels->lo[a], params.roiVoxels->hi[a]) - 1e-9));
+      const auto hi =
+          toIndex(std::floor(std::max(params.roiVoxels->lo[a], params.roiVoxels->hi[a]) + 1e-9));
       i0[a] = std::max(i0[a], lo);
       i1[a] = std::min(i1[a], hi);
     }
@@ -131,8 +146,8 @@ LabelMap segmentBone(const CtVolume& volume, const SegmentationParams& params,
       }
     }
     for (int a = 0; a < 3; ++a) {
-      i0[a] = std::max(i0[a], static_cast<long long>(std::ceil(lo[a] - 1e-6)));
-      i1[a] = std::min(i1[a], static_cast<long long>(std::floor(hi[a] + 1e-6)));
+      i0[a] = std::max(i0[a], toIndex(std::ceil(lo[a] - 1e-6)));
+      i1[a] = std::min(i1[a], toIndex(std::floor(hi[a] + 1e-6)));
     }
   }
   for (int a = 0; a < 3; ++a) {
