@@ -417,7 +417,28 @@ struct HierarchicalMesh::Impl {
 
   // Per-step scratch.
   StepResult* step = nullptr;
-  std::vector<std::uint32_t> changed;
+  std::vector<std::uint32_t> changed;     // roots changed this step, each once
+  std::vector<std::uint8_t> changedFlag;  // per root: listed in `changed`
+
+  // Lists a changed root once: erasing a cavity pushes the same few roots thousands of times,
+  // and sorting those duplicates cost more than the flags.
+  void markChanged(std::uint32_t r) {
+    if (changedFlag.size() != nRoots()) changedFlag.assign(nRoots(), 0);
+    if (changedFlag[r]) return;
+    changedFlag[r] = 1;
+    changed.push_back(r);
+  }
+  void clearChanged() {
+    for (const std::uint32_t r : changed) changedFlag[r] = 0;
+    changed.clear();
+  }
+  // The changed roots, sorted; the list is left empty.
+  std::vector<std::uint32_t> takeChanged() {
+    std::sort(changed.begin(), changed.end());
+    std::vector<std::uint32_t> out = changed;
+    clearChanged();
+    return out;
+  }
   std::vector<std::uint32_t> near;
 
   std::uint32_t nRoots() const { return static_cast<std::uint32_t>(mesh.tets.size()); }
@@ -667,7 +688,7 @@ struct HierarchicalMesh::Impl {
       any = setVisibleSub(slot, ref.face);
     }
     if (any) {
-      changed.push_back(ref.root);
+      markChanged(ref.root);
       std::uint64_t p = ref.root;
       for (int k = 0; k < reached; ++k) {
         pool[p] |= kMayShow;
@@ -723,7 +744,7 @@ struct HierarchicalMesh::Impl {
       step->removedVolumeMm3 += rootVolume[r] * static_cast<double>(unitsAt(depth)) * kUnitScale;
       ++step->erasedNodes;
     }
-    changed.push_back(r);
+    markChanged(r);
     for (int f = 0; f < 4; ++f) markVisible(refs[f]);
   }
 
@@ -751,7 +772,7 @@ struct HierarchicalMesh::Impl {
   void eraseSubtree(std::uint32_t r, std::uint64_t slot, int depth,
                     const std::array<NbRef, 4>& refs) {
     eraseBelow(r, slot, depth);
-    changed.push_back(r);
+    markChanged(r);
     for (int f = 0; f < 4; ++f) markVisible(refs[f]);
   }
 
@@ -874,7 +895,8 @@ struct HierarchicalMesh::Impl {
       return a.index < b.index;
     });
     step = &res;
-    changed.assign(res.changedRoots.begin(), res.changedRoots.end());
+    clearChanged();
+    for (const std::uint32_t r : res.changedRoots) markChanged(r);
     for (const Candidate& c : cands) {
       std::uint64_t slot = 0;
       int depth = 0;
@@ -895,10 +917,7 @@ struct HierarchicalMesh::Impl {
       }
     }
     step = nullptr;
-    std::sort(changed.begin(), changed.end());
-    changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
-    res.changedRoots = changed;
-    changed.clear();
+    res.changedRoots = takeChanged();
     return res;
   }
 
@@ -934,7 +953,7 @@ struct HierarchicalMesh::Impl {
         return;
       }
       refine(r, slot, idx, refsOf(r, lr));
-      changed.push_back(r);
+      markChanged(r);
     } else if (cls == Cls::kInside) {
       eraseOrCollect(tool, r, slot, idx, depth, p, refsOf(r, lr));
       return;
@@ -1011,7 +1030,7 @@ struct HierarchicalMesh::Impl {
     const Tool tool(capsule);
     StepResult res;
     step = &res;
-    changed.clear();
+    clearChanged();
     // A non-finite or empty tool erodes nothing (no exceptions in the haptic loop).
     bool finite = std::isfinite(tool.radius) && tool.radius > 0;
     for (int j = 0; j < 3; ++j)
@@ -1029,10 +1048,7 @@ struct HierarchicalMesh::Impl {
       }
     }
     step = nullptr;
-    std::sort(changed.begin(), changed.end());
-    changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
-    res.changedRoots = changed;
-    changed.clear();
+    res.changedRoots = takeChanged();
     return res;
   }
 
@@ -1263,7 +1279,7 @@ struct HierarchicalMesh::Impl {
       std::vector<std::uint8_t> drop(leaves.size(), 0);
       for (std::uint32_t c : small) drop[c] = 1;
       step = &res;
-      changed.clear();
+      clearChanged();
       for (std::uint32_t i = 0; i < leaves.size(); ++i) {
         if (!drop[find(i)]) continue;
         std::uint64_t slot = 0;
@@ -1274,10 +1290,7 @@ struct HierarchicalMesh::Impl {
         }
       }
       step = nullptr;
-      std::sort(changed.begin(), changed.end());
-      changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
-      res.changedRoots = changed;
-      changed.clear();
+      res.changedRoots = takeChanged();
     }
     if (removed) *removed = std::move(res);
     return rep;
