@@ -88,6 +88,8 @@ std::string diagnosisFromLog(int fd) {
   std::istringstream lines(text);
   std::string line;
   while (std::getline(lines, line)) {
+    // Sanitizer reports of the crashing child are not TetGen's diagnosis.
+    if (line.rfind("==", 0) == 0 || line.find("Sanitizer") != std::string::npos) continue;
     std::string lower = line;
     for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     for (const char* key : {"intersect", "error", "small", "too close", "duplicate", "invalid"}) {
@@ -208,17 +210,22 @@ core::TetMesh tetrahedralizeSurface(const core::SurfaceMesh& surface, const TetG
     ::usleep(2000);
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    // TetGen reports every problem it detects by throwing its exit code, and 1.5.0 then crashes
+    // while unwinding (see above), so the child rarely gets to exit with that code: a crash is
+    // TetGen rejecting this surface, and the message says what TetGen printed, if anything.
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 0;
-    std::string reason = diagnosisFromLog(logFd);
+    const std::string reason = diagnosisFromLog(logFd);
     std::string msg = std::string(what) + ": ";
-    if (code != 0 && code != 99) {
+    if (code >= 3 && code <= 10) {
       msg += tetgenReason(code);
     } else {
-      msg += "TetGen rejected the surface";
+      msg +=
+          "TetGen rejected the surface (typically a self-intersection or parts that nearly "
+          "touch)";
     }
     if (!reason.empty()) msg += " (TetGen: " + reason + ")";
     msg += " [switches -" + switches + "]";
-    if (code == 1 || code == 2 || code == 99) throw ProcessingError(msg);
+    if (code == 99) throw ProcessingError(msg);  // the child could not hand its result back
     throw InputError(msg);
   }
   ::lseek(dataFd, 0, SEEK_SET);

@@ -105,9 +105,9 @@ std::string checkClosedManifold(const core::SurfaceMesh& surface);
 /// Tetrahedralizes the volume bounded by a closed surface with TetGen (-p, quality/volume from
 /// params). Regions enclosed by inner shells get material = region number (TetGen -A, 1-based);
 /// the outermost region is material 1. Throws InputError when TetGen rejects the surface
-/// (self-intersection, tiny features: TetGen's own diagnosis in the message) and ProcessingError
-/// when TetGen fails otherwise. TetGen runs in a child process (it crashes on some failures);
-/// raising `cancel` kills it (io::Cancelled).
+/// (self-intersection, tiny features: TetGen's own diagnosis in the message, when it printed one)
+/// and ProcessingError when the TetGen process cannot be run or hand back its result. TetGen runs
+/// in a child process (it crashes on some failures); raising `cancel` kills it (io::Cancelled).
 core::TetMesh tetrahedralizeSurface(const core::SurfaceMesh& surface, const TetGenParams& params,
                                     const char* what = "surface",
                                     const std::atomic<bool>* cancel = nullptr);
