@@ -29,7 +29,8 @@ include(cmake/TetDrillOptions.cmake)
 # Where the shared test data lives (read-only; tests only write under the build folder).
 set(TETDRILL_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Real test data (../shared/data)")
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# No Eigen: Debian ITK 5.2 carries its own internal Eigen 3.3.9 in namespace Eigen, and mixing it with
+# Debian's Eigen 3.4 in one program violates the ODR (io/src/small_linalg.h has the little we need).
 find_package(Threads REQUIRED)
 
 if(TETDRILL_BUILD_TESTS)

@@ -1,4 +1,4 @@
-# tetdrill_core: the erosion engine. C++20 standard library and Eigen only (never VTK/Qt/ITK/TetGen).
+# tetdrill_core: the erosion engine. C++20 standard library only (never VTK/Qt/ITK/TetGen; no Eigen, see ../CMakeLists.txt).
 add_library(tetdrill_core STATIC
   src/tet_mesh.cpp
   src/hierarchical_mesh.cpp
@@ -11,5 +11,5 @@ add_library(tetdrill_core STATIC
 )
 add_library(TetDrill::core ALIAS tetdrill_core)
 target_include_directories(tetdrill_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(tetdrill_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE tetdrill_build_options)
+target_link_libraries(tetdrill_core PUBLIC Threads::Threads PRIVATE tetdrill_build_options)
 set_target_properties(tetdrill_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

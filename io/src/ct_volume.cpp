@@ -15,7 +15,6 @@
 
 #include <zlib.h>
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -28,6 +27,7 @@
 #include <sstream>
 
 #include "itk_util.h"
+#include "small_linalg.h"
 #include "tetdrill/core/error.h"
 
 namespace tetdrill::io {
@@ -45,12 +45,12 @@ core::Vec3 ImageGrid::toPhysical(const core::Vec3& ijk) const {
 }
 
 core::Vec3 ImageGrid::toIndex(const core::Vec3& p) const {
-  Eigen::Matrix3d m;
+  linalg::Mat3d m;
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) m(r, c) = direction[3 * r + c] * spacing[c];
   }
-  const Eigen::Vector3d d(p[0] - origin[0], p[1] - origin[1], p[2] - origin[2]);
-  const Eigen::Vector3d q = m.partialPivLu().solve(d);
+  const linalg::Vec3d d(p[0] - origin[0], p[1] - origin[1], p[2] - origin[2]);
+  const linalg::Vec3d q = m.inverse() * d;
   return {q[0], q[1], q[2]};
 }
 
@@ -152,7 +152,7 @@ std::vector<double> parseNumbers(const std::string& s) {
   return out;
 }
 
-using Vec = Eigen::Vector3d;
+using Vec = linalg::Vec3d;
 
 // ---- file formats read by ITK in one go ---------------------------------------------------------
 

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 // Per-tet CT density, dihedral angles and boundary faces (plain geometry, no third-party code).
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <unordered_map>
 
+#include "small_linalg.h"
 #include "tetdrill/io/bone_mesher.h"
 
 namespace tetdrill::io {
@@ -14,20 +14,20 @@ void assignDensity(core::TetMesh& mesh, const CtVolume& ct) {
   mesh.density.assign(mesh.numTets(), 0.f);
   if (ct.numVoxels() == 0) return;
   // Work in continuous index space: the affine map keeps "centre inside tet" unchanged.
-  std::vector<Eigen::Vector3d> q(mesh.numPoints());
+  std::vector<linalg::Vec3d> q(mesh.numPoints());
   for (std::uint32_t v = 0; v < mesh.numPoints(); ++v) {
     const core::Vec3 ijk = ct.toIndex(mesh.point(v));
-    q[v] = Eigen::Vector3d(ijk[0], ijk[1], ijk[2]);
+    q[v] = linalg::Vec3d(ijk[0], ijk[1], ijk[2]);
   }
   constexpr double kEps = 1e-9;
   for (std::size_t t = 0; t < mesh.numTets(); ++t) {
     const auto& tet = mesh.tets[t];
-    const Eigen::Vector3d& q0 = q[tet[0]];
-    Eigen::Matrix3d m;
-    m.col(0) = q[tet[1]] - q0;
-    m.col(1) = q[tet[2]] - q0;
-    m.col(2) = q[tet[3]] - q0;
-    Eigen::Vector3d lo = q0, hi = q0;
+    const linalg::Vec3d& q0 = q[tet[0]];
+    linalg::Mat3d m;
+    m.setCol(0, q[tet[1]] - q0);
+    m.setCol(1, q[tet[2]] - q0);
+    m.setCol(2, q[tet[3]] - q0);
+    linalg::Vec3d lo = q0, hi = q0;
     for (int k = 1; k < 4; ++k) {
       lo = lo.cwiseMin(q[tet[k]]);
       hi = hi.cwiseMax(q[tet[k]]);
@@ -36,7 +36,7 @@ void assignDensity(core::TetMesh& mesh, const CtVolume& ct) {
     std::size_t count = 0;
     const double det = m.determinant();
     if (std::abs(det) > 1e-300) {
-      const Eigen::Matrix3d inv = m.inverse();
+      const linalg::Mat3d inv = m.inverse();
       std::array<long long, 3> a{}, b{};
       for (int d = 0; d < 3; ++d) {
         a[d] = std::max(0LL, static_cast<long long>(std::ceil(lo[d] - kEps)));
@@ -46,7 +46,7 @@ void assignDensity(core::TetMesh& mesh, const CtVolume& ct) {
       for (long long k = a[2]; k <= b[2]; ++k) {
         for (long long j = a[1]; j <= b[1]; ++j) {
           for (long long i = a[0]; i <= b[0]; ++i) {
-            const Eigen::Vector3d l = inv * (Eigen::Vector3d(double(i), double(j), double(k)) - q0);
+            const linalg::Vec3d l = inv * (linalg::Vec3d(double(i), double(j), double(k)) - q0);
             if (l[0] >= -kEps && l[1] >= -kEps && l[2] >= -kEps && l.sum() <= 1.0 + kEps) {
               sum += ct.hu[ct.index(std::size_t(i), std::size_t(j), std::size_t(k))];
               ++count;
@@ -58,7 +58,7 @@ void assignDensity(core::TetMesh& mesh, const CtVolume& ct) {
     if (count > 0) {
       mesh.density[t] = static_cast<float>(sum / double(count));
     } else {
-      const Eigen::Vector3d c = 0.25 * (q[tet[0]] + q[tet[1]] + q[tet[2]] + q[tet[3]]);
+      const linalg::Vec3d c = 0.25 * (q[tet[0]] + q[tet[1]] + q[tet[2]] + q[tet[3]]);
       mesh.density[t] = ct.sampleIndex({c[0], c[1], c[2]});
     }
   }
@@ -67,18 +67,18 @@ void assignDensity(core::TetMesh& mesh, const CtVolume& ct) {
 double minDihedralAngleDeg(const core::TetMesh& mesh) {
   double best = 180.0;
   for (const auto& tet : mesh.tets) {
-    Eigen::Vector3d p[4];
+    linalg::Vec3d p[4];
     for (int k = 0; k < 4; ++k) {
       const auto v = mesh.point(tet[k]);
-      p[k] = Eigen::Vector3d(v[0], v[1], v[2]);
+      p[k] = linalg::Vec3d(v[0], v[1], v[2]);
     }
     // Outward unit normal of the face opposite vertex k.
-    Eigen::Vector3d n[4];
+    linalg::Vec3d n[4];
     for (int k = 0; k < 4; ++k) {
-      const Eigen::Vector3d& a = p[(k + 1) % 4];
-      const Eigen::Vector3d& b = p[(k + 2) % 4];
-      const Eigen::Vector3d& c = p[(k + 3) % 4];
-      Eigen::Vector3d nk = (b - a).cross(c - a);
+      const linalg::Vec3d& a = p[(k + 1) % 4];
+      const linalg::Vec3d& b = p[(k + 2) % 4];
+      const linalg::Vec3d& c = p[(k + 3) % 4];
+      linalg::Vec3d nk = (b - a).cross(c - a);
       if (nk.dot(p[k] - a) > 0) nk = -nk;
       const double len = nk.norm();
       if (len == 0.0) return 0.0;
@@ -141,9 +141,9 @@ core::SurfaceMesh boundarySurface(const core::TetMesh& mesh) {
     }
     const auto a = mesh.point(tri[0]), b = mesh.point(tri[1]), c = mesh.point(tri[2]),
                o = mesh.point(tet[f]);
-    const Eigen::Vector3d ea(b[0] - a[0], b[1] - a[1], b[2] - a[2]);
-    const Eigen::Vector3d eb(c[0] - a[0], c[1] - a[1], c[2] - a[2]);
-    const Eigen::Vector3d eo(o[0] - a[0], o[1] - a[1], o[2] - a[2]);
+    const linalg::Vec3d ea(b[0] - a[0], b[1] - a[1], b[2] - a[2]);
+    const linalg::Vec3d eb(c[0] - a[0], c[1] - a[1], c[2] - a[2]);
+    const linalg::Vec3d eo(o[0] - a[0], o[1] - a[1], o[2] - a[2]);
     if (ea.cross(eb).dot(eo) > 0) std::swap(tri[1], tri[2]);  // normal away from the tet
     s.triangles.push_back({use(tri[0]), use(tri[1]), use(tri[2])});
     s.rootId.push_back(t);
