@@ -54,7 +54,9 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::string_view(argv[i]) == "--version") {
       std::cout << "tetdrill-gui " << tetdrill::kVersion << "\n  VTK " << tetdrill::kVtkVersion
-                << "\n  Qt " << tetdrill::kQtVersion << "\n  ITK " << tetdrill::kItkVersion << "\n";
+                << "\n  Qt " << tetdrill::kQtVersion << "\n  ITK " << tetdrill::kItkVersion
+                << "\n  TetGen " << tetdrill::kTetGenVersion << "\n  hidapi "
+                << tetdrill::kHidapiVersion << "\n";
       return 0;
     }
   }
