@@ -360,8 +360,7 @@ void MainWindow::showMesh(core::HierarchicalMesh mesh, const QString& source) {
   surfaceOnly_ = false;
   source_ = source;
   modified_ = false;
-  picker_->InitializePickList();
-  for (vtkProp* p : scene_.surfaceProps()) picker_->AddPickList(p);
+  refreshPickList();
   scene_.applyCamera(render::CameraPreset::kIso);
   stats_->clearPlots();
   stats_->setValue("roots",
@@ -427,8 +426,17 @@ void MainWindow::setCameraPreset(const QString& name) {
 
 // ---- drilling with the mouse --------------------------------------------------------------------
 
+void MainWindow::refreshPickList() {
+  picker_->InitializePickList();
+  if (!workspace_) return;
+  for (vtkProp* p : scene_.surfaceProps()) picker_->AddPickList(p);
+  pickCount_ = scene_.surfaceProps().size();
+}
+
 bool MainWindow::pickSurface(QPointF display, core::Vec3& point, core::Vec3& normal) {
   if (!workspace_) return false;
+  // Chunk splits add surface actors (undo, reset and d_max refresh the list themselves).
+  if (scene_.surfaceProps().size() != pickCount_) refreshPickList();
   if (picker_->Pick(display.x(), display.y(), 0.0, scene_.renderer()) == 0) return false;
   double p[3], n[3];
   picker_->GetPickPosition(p);
@@ -527,6 +535,7 @@ void MainWindow::undoStroke() {
     statusBar()->showMessage(tr("Nothing to undo"), 3000);
     return;
   }
+  refreshPickList();
   modified_ = true;
   updateTitle();
   updateStats();
@@ -536,6 +545,7 @@ void MainWindow::undoStroke() {
 void MainWindow::resetMesh() {
   if (!workspace_) return;
   workspace_->reset();
+  refreshPickList();
   modified_ = false;
   updateTitle();
   updateStats();
@@ -548,6 +558,7 @@ void MainWindow::applyDMax() {
     core::ErosionParams p = workspace_->mesh().params();
     p.dMax = dMax_->value();
     workspace_->reset(p);
+    refreshPickList();
     updateTitle();
     updateStats();
     renderView();

@@ -90,6 +90,7 @@ class MainWindow : public QMainWindow {
   void onLeftReleased(QPointF display);
   void drillTick();
   bool pickSurface(QPointF display, core::Vec3& point, core::Vec3& normal);
+  void refreshPickList();
   void placeDrill(const core::Vec3& point, const core::Vec3& normal, bool drilling);
   void drillTo(const core::Vec3& center);
   [[nodiscard]] core::Vec3 handleAxis(const core::Vec3& normal) const;
@@ -123,6 +124,7 @@ class MainWindow : public QMainWindow {
   QString source_;
   bool modified_ = false;
   vtkCellPicker* picker_ = nullptr;
+  std::size_t pickCount_ = 0;
 
   // Drilling state of the current stroke.
   bool stroking_ = false;

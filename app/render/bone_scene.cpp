@@ -7,6 +7,7 @@
 #include <vtkCylinderSource.h>
 #include <vtkDataArray.h>
 #include <vtkFloatArray.h>
+#include <vtkIdTypeArray.h>
 #include <vtkLightKit.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -44,6 +45,8 @@ constexpr double kHandleColor[3] = {0.30, 0.33, 0.38};
 /// Faces meeting at more than this angle keep separate normals (the cube's edges stay sharp,
 /// the small facets of an eroded crater are smoothed).
 constexpr double kFeatureAngleDeg = 60.0;
+/// A chunk holding more triangles than this after an update is split in two (splitIfLarge).
+constexpr std::size_t kMaxChunkTriangles = 4000;
 /// Width of the band around a drilled capsule whose vertices take the capsule's normal: a
 /// fraction of its radius plus a fixed part (about a deep sub-tet), see capsuleNormal.
 constexpr double kSphereBand = 0.12;
@@ -129,7 +132,6 @@ vtkSmartPointer<vtkPolyData> smoothedPolyData(const core::SurfaceMesh& s,
   const double cosFeature = std::cos(kFeatureAngleDeg * M_PI / 180.0);
   core::SurfaceMesh corners;
   corners.points.resize(9 * nt);
-  corners.triangles.resize(nt);
   vtkNew<vtkFloatArray> normals;
   normals->SetName("Normals");
   normals->SetNumberOfComponents(3);
@@ -166,11 +168,27 @@ vtkSmartPointer<vtkPolyData> smoothedPolyData(const core::SurfaceMesh& s,
       }
       for (int d = 0; d < 3; ++d) out[3 * corner + d] = static_cast<float>(n[d]);
     }
-    corners.triangles[t] = {static_cast<std::uint32_t>(3 * t),
-                            static_cast<std::uint32_t>(3 * t + 1),
-                            static_cast<std::uint32_t>(3 * t + 2)};
   }
-  vtkSmartPointer<vtkPolyData> pd = io::toPolyData(corners);
+  // Built directly rather than through io::toPolyData: this runs on every erosion step and the
+  // corner layout is trivial (points 3t, 3t+1, 3t+2 form triangle t).
+  vtkNew<vtkFloatArray> coords;
+  coords->SetNumberOfComponents(3);
+  coords->SetNumberOfTuples(static_cast<vtkIdType>(3 * nt));
+  float* xyz = coords->GetPointer(0);
+  for (std::size_t i = 0; i < 9 * nt; ++i) xyz[i] = static_cast<float>(corners.points[i]);
+  vtkNew<vtkPoints> points;
+  points->SetData(coords);
+  vtkNew<vtkIdTypeArray> offsets;
+  vtkNew<vtkIdTypeArray> connectivity;
+  offsets->SetNumberOfValues(static_cast<vtkIdType>(nt + 1));
+  connectivity->SetNumberOfValues(static_cast<vtkIdType>(3 * nt));
+  for (vtkIdType t = 0; t <= static_cast<vtkIdType>(nt); ++t) offsets->SetValue(t, 3 * t);
+  for (vtkIdType i = 0; i < static_cast<vtkIdType>(3 * nt); ++i) connectivity->SetValue(i, i);
+  vtkNew<vtkCellArray> polys;
+  polys->SetData(offsets, connectivity);
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  pd->SetPoints(points);
+  pd->SetPolys(polys);
   pd->GetPointData()->SetNormals(normals);
   return pd;
 }
@@ -246,6 +264,7 @@ struct BoneScene::Impl {
   std::unordered_map<long long, std::vector<std::uint32_t>> erodedGrid;
   double gridCell = 0.0;
   std::vector<std::uint32_t> chunkOfRoot;
+  std::vector<core::Vec3> rootCentroid;
   SurfaceUpdateInfo last;
 
   // Drill: burr (sphere), shaft and handle (cylinders) in a local frame where the burr centre is
@@ -398,6 +417,36 @@ struct BoneScene::Impl {
     return best < 0.0 ? 0.0 : bestW;
   }
 
+  /// Halves a chunk whose surface grew past kMaxChunkTriangles (deep refinement under the burr)
+  /// along the longest extent of its roots' centroids, so that later strokes there rebuild
+  /// less. Recurses until the pieces are small enough or hold a single root.
+  void splitIfLarge(const core::HierarchicalMesh& mesh, std::size_t idx, std::size_t& rebuilt) {
+    if (chunks[idx].triangles <= kMaxChunkTriangles || chunks[idx].roots.size() < 2) return;
+    std::vector<std::uint32_t> roots = chunks[idx].roots;
+    core::Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+    for (std::uint32_t r : roots)
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], rootCentroid[r][k]);
+        hi[k] = std::max(hi[k], rootCentroid[r][k]);
+      }
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+      if (hi[k] - lo[k] > hi[axis] - lo[axis]) axis = k;
+    const auto mid = roots.begin() + static_cast<std::ptrdiff_t>(roots.size() / 2);
+    std::nth_element(roots.begin(), mid, roots.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return rootCentroid[a][axis] < rootCentroid[b][axis];
+    });
+    chunks[idx].roots.assign(roots.begin(), mid);
+    const std::size_t other = chunks.size();
+    addChunk().roots.assign(mid, roots.end());
+    for (std::uint32_t r : chunks[other].roots) chunkOfRoot[r] = static_cast<std::uint32_t>(other);
+    rebuild(mesh, chunks[idx]);
+    rebuild(mesh, chunks[other]);
+    rebuilt += 2;
+    splitIfLarge(mesh, idx, rebuilt);
+    splitIfLarge(mesh, other, rebuilt);
+  }
+
   std::size_t totalTriangles() const {
     std::size_t n = 0;
     for (const auto& c : chunks) n += c.triangles;
@@ -407,7 +456,8 @@ struct BoneScene::Impl {
   /// Groups roots into spatial cells of their centroids, about rootsPerChunk roots per cell.
   void assignChunks(const core::TetMesh& roots, std::size_t rootsPerChunk) {
     const std::size_t n = roots.numTets();
-    std::vector<core::Vec3> centroid(n);
+    rootCentroid.assign(n, core::Vec3{});
+    std::vector<core::Vec3>& centroid = rootCentroid;
     core::Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
     for (std::size_t t = 0; t < n; ++t) {
       core::Vec3 c{0, 0, 0};
@@ -498,8 +548,10 @@ SurfaceUpdateInfo BoneScene::updateRoots(const core::HierarchicalMesh& mesh,
   }
   std::sort(dirty.begin(), dirty.end());
   dirty.erase(std::unique(dirty.begin(), dirty.end()), dirty.end());
+  std::size_t rebuilt = dirty.size();
   for (std::uint32_t c : dirty) impl_->rebuild(mesh, impl_->chunks[c]);
-  impl_->last = {(seconds() - t0) * 1e3, dirty.size(), impl_->totalTriangles()};
+  for (std::uint32_t c : dirty) impl_->splitIfLarge(mesh, c, rebuilt);
+  impl_->last = {(seconds() - t0) * 1e3, rebuilt, impl_->totalTriangles()};
   return impl_->last;
 }
 

@@ -46,7 +46,7 @@ struct DrillPose {
 /// Timings and sizes of the last surface update (stats dock, benchmarks).
 struct SurfaceUpdateInfo {
   double milliseconds = 0.0;      ///< wall time of the update
-  std::size_t rebuiltChunks = 0;  ///< chunks whose polydata was rebuilt
+  std::size_t rebuiltChunks = 0;  ///< chunks whose polydata was rebuilt (splits included)
   std::size_t triangles = 0;      ///< triangles of the whole surface after the update
 };
 
@@ -91,7 +91,8 @@ class BoneScene {
   [[nodiscard]] std::size_t triangleCount() const;
   /// Bounds of the surface (xmin,xmax,ymin,ymax,zmin,zmax); all zero when empty.
   [[nodiscard]] std::array<double, 6> bounds() const;
-  /// The surface actors, for picking.
+  /// The surface actors, for picking. They change with setMesh() and when updateRoots() splits
+  /// a chunk that grew large: refresh pick lists after either.
   [[nodiscard]] std::vector<vtkProp*> surfaceProps() const;
 
   /// Places the drill (burr sphere, shaft and handle) and shows it.
