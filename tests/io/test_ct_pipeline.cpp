@@ -404,6 +404,12 @@ TEST(CtPipeline, MeshingIsCancellable) {
 
 TEST(CtPipeline, ConcurrentMeshingOnWorkerThreadsIsReentrant) {
   // The GUI meshes on a worker thread: two concurrent runs give the sequential result.
+#if defined(__SANITIZE_ADDRESS__)
+  // TetGen runs in a fork()ed child; ASan's allocator is not fork-safe while another thread
+  // allocates, so the child can deadlock under ASan (glibc's malloc is fork-safe: the normal
+  // build runs this test).
+  GTEST_SKIP() << "fork() from several threads is not supported under AddressSanitizer";
+#endif
   const io::CtVolume ct = test::makePhantom(shellGrid(2.0), test::shell({0, 0, 0}, kR0, kR1));
   const io::LabelMap labels = io::segmentBone(ct, zeroHu());
   const io::MeshingResult reference = io::meshBone(ct, labels, quickMesh());
