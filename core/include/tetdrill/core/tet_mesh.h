@@ -15,10 +15,10 @@ inline constexpr std::uint32_t kNoTet = 0xFFFFFFFFu;
 
 /// Plain tetrahedral mesh. Units: millimetres; density in Hounsfield units (HU).
 struct TetMesh {
-  std::vector<double> points;                       ///< x0,y0,z0,x1,... in mm
-  std::vector<std::array<std::uint32_t, 4>> tets;   ///< 4 vertex ids per tet
-  std::vector<float> density;                       ///< per-tet mean HU (side array); empty = unknown
-  std::vector<std::int32_t> material;               ///< per-tet material id (side array); empty = 0
+  std::vector<double> points;                      ///< x0,y0,z0,x1,... in mm
+  std::vector<std::array<std::uint32_t, 4>> tets;  ///< 4 vertex ids per tet
+  std::vector<float> density;          ///< per-tet mean HU (side array); empty = unknown
+  std::vector<std::int32_t> material;  ///< per-tet material id (side array); empty = 0
 
   [[nodiscard]] std::size_t numPoints() const { return points.size() / 3; }
   [[nodiscard]] std::size_t numTets() const { return tets.size(); }
@@ -38,8 +38,8 @@ struct FaceRef {
 /// slot k = k-th vertex of the tet after skipping vertex `face`) onto the neighbour's face slots.
 struct Adjacency {
   struct Entry {
-    std::uint32_t tet = kNoTet;        ///< neighbour tet, kNoTet on the boundary
-    std::uint8_t face = 0;             ///< neighbour's face index
+    std::uint32_t tet = kNoTet;          ///< neighbour tet, kNoTet on the boundary
+    std::uint8_t face = 0;               ///< neighbour's face index
     std::array<std::uint8_t, 3> perm{};  ///< our face slot k == neighbour face slot perm[k]
   };
   std::vector<std::array<Entry, 4>> faces;  ///< per tet, per face

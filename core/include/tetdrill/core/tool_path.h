@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-// Tool paths: timed burr placements read from CSV and turned into capsules that never skip material.
+// Tool paths: timed burr placements read from CSV and turned into capsules that never skip
+// material.
 #pragma once
 #include <string>
 #include <vector>
