@@ -60,6 +60,12 @@ int main(int argc, char** argv) {
       return 0;
     }
   }
+  // The 3D view needs an X11 connection (xcb); without one Qt would abort with a long message.
+  if (qgetenv("QT_QPA_PLATFORM") == "xcb" && qEnvironmentVariableIsEmpty("DISPLAY")) {
+    std::cerr << "tetdrill-gui: error: no X display (DISPLAY is not set): run it on an X11 or "
+                 "XWayland desktop, or under xvfb-run\n";
+    return 2;
+  }
   QApplication app(argc, argv);
   QApplication::setApplicationName("tetdrill-gui");
   QApplication::setOrganizationName("TetDrill");
