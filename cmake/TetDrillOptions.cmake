@@ -28,9 +28,10 @@ if(TETDRILL_SANITIZER)
   message(STATUS "TetDrill: sanitizer build (${TETDRILL_SANITIZER})")
 endif()
 
-# Helper: register a GoogleTest executable with labels and a timeout.
+# Helper: register a GoogleTest executable with labels, a timeout and optionally a RESOURCE_LOCK
+# (tests holding the same lock never run at the same time, e.g. those sharing one X server).
 function(tetdrill_add_gtest name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT;RESOURCE_LOCK" "SOURCES;LIBS;LABELS" ${ARGN})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
@@ -41,7 +42,16 @@ function(tetdrill_add_gtest name)
     TETDRILL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     TETDRILL_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/${name}_out")
   file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/${name}_out")
+  # gtest_discover_tests writes PROPERTIES unquoted: a list value would split the key/value pairs.
+  list(LENGTH ARG_LABELS _n)
+  if(_n GREATER 1)
+    message(FATAL_ERROR "tetdrill_add_gtest(${name}): one label per test executable")
+  endif()
+  set(_lock "")
+  if(ARG_RESOURCE_LOCK)
+    set(_lock RESOURCE_LOCK ${ARG_RESOURCE_LOCK})
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
-    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} ${_lock}
     WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
 endfunction()

@@ -14,8 +14,11 @@ endif()
 tetdrill_add_gtest(tetdrill_app_tests
   SOURCES ${TETDRILL_APP_TEST_SOURCES}
   LIBS ${TETDRILL_APP_TEST_LIBS}
-  LABELS "app;render"
-  TIMEOUT 300)
+  LABELS app
+  TIMEOUT 300
+  # One at a time on the X server: Xvfb renders GLX in-process (llvmpipe), and concurrent GL
+  # clients made connections fail ("bad X server connection") in a CI run.
+  RESOURCE_LOCK xdisplay)
 target_compile_definitions(tetdrill_app_tests PRIVATE
   TETDRILL_CLI_EXE="$<TARGET_FILE:tetdrill>"
   TETDRILL_APP_BASELINES="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
