@@ -263,6 +263,24 @@ void Simulator::consumerThread() {
   }
 }
 
+// The fields both run modes report the same way: forces, device, erosion, consumer.
+void Simulator::fillOutcome(SimulationStats& s, const HapticState& hs,
+                            const CollisionState& cs) const {
+  s.maxForceN = hs.maxForce;
+  s.forceLimitN = std::min(config_.haptic.forceLimitN, std::max(0.0, device_.forceLimitN()));
+  s.clampedTicks = hs.clamped;
+  s.staleTicks = hs.stale;
+  s.deviceLostTicks = hs.lostTicks;
+  s.deviceLostEvents = device_.lostEvents();
+  s.erosionEvents = cs.erosionEvents;
+  s.removedVolumeMm3 = cs.removed;
+  s.remainingVolumeMm3 = mesh_.remainingVolumeMm3();
+  s.changedRootsReceived = consumerReceived_;
+  s.consumerOverflows = consumerOverflows_;
+  s.allForcesFinite = hs.finite;
+  s.device = device_.name();
+}
+
 SimulationStats Simulator::run() {
   const double duration = effectiveDuration();
   haptic_ = std::make_unique<HapticState>();
@@ -346,19 +364,7 @@ SimulationStats Simulator::run() {
   s.collisionHz = static_cast<double>(stepHist_.count()) / elapsed;
   s.collisionStepUs = quantiles(stepHist_);
   s.contactToForceUs = quantiles(latencyHist_);
-  s.maxForceN = hs.maxForce;
-  s.forceLimitN = std::min(config_.haptic.forceLimitN, std::max(0.0, device_.forceLimitN()));
-  s.clampedTicks = hs.clamped;
-  s.staleTicks = hs.stale;
-  s.deviceLostTicks = hs.lostTicks;
-  s.deviceLostEvents = device_.lostEvents();
-  s.erosionEvents = cs.erosionEvents;
-  s.removedVolumeMm3 = cs.removed;
-  s.remainingVolumeMm3 = mesh_.remainingVolumeMm3();
-  s.changedRootsReceived = consumerReceived_;
-  s.consumerOverflows = consumerOverflows_;
-  s.allForcesFinite = hs.finite;
-  s.device = device_.name();
+  fillOutcome(s, hs, cs);
   return s;
 }
 
@@ -398,19 +404,7 @@ SimulationStats Simulator::runDeterministic() {
   s.collisionSteps = cs.steps;
   s.collisionHz = config_.collisionHz;
   s.contactToForceUs = quantiles(latencyHist_);
-  s.maxForceN = hs.maxForce;
-  s.forceLimitN = std::min(config_.haptic.forceLimitN, std::max(0.0, device_.forceLimitN()));
-  s.clampedTicks = hs.clamped;
-  s.staleTicks = hs.stale;
-  s.deviceLostTicks = hs.lostTicks;
-  s.deviceLostEvents = device_.lostEvents();
-  s.erosionEvents = cs.erosionEvents;
-  s.removedVolumeMm3 = cs.removed;
-  s.remainingVolumeMm3 = mesh_.remainingVolumeMm3();
-  s.changedRootsReceived = consumerReceived_;
-  s.consumerOverflows = consumerOverflows_;
-  s.allForcesFinite = hs.finite;
-  s.device = device_.name();
+  fillOutcome(s, hs, cs);
   return s;
 }
 

@@ -126,6 +126,7 @@ class Simulator {
  private:
   struct HapticState;
   struct CollisionState;
+  void fillOutcome(SimulationStats& s, const HapticState& hs, const CollisionState& cs) const;
   void hapticTick(double t, std::int64_t nowNs, HapticState& hs);
   void collisionStep(double t, CollisionState& cs);
   void consumeChanged(std::uint64_t& received);
