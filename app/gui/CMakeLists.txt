@@ -1,15 +1,23 @@
 # tetdrill-gui: Qt 6 Widgets front end with native-window VTK views (../shared/PLATFORM.md, trap 2).
 # VTK::GUISupportQt is built against Qt 5 and must never be linked here.
-add_executable(tetdrill-gui
-  main.cpp
+#
+# The windows live in a static library so the in-process GUI tests (tests/app, QtTest) drive the
+# same code as the program; main.cpp only parses the command line.
+add_library(tetdrill_gui_lib STATIC
   main_window.cpp
   vtk_view.cpp
   slice_view.cpp
   ct_panel.cpp
   stats_panel.cpp
 )
-set_target_properties(tetdrill-gui PROPERTIES AUTOMOC ON)
-target_link_libraries(tetdrill-gui PRIVATE tetdrill_render tetdrill_io tetdrill_core
-  tetdrill_versions Qt6::Widgets Qt6::Charts Qt6::Concurrent tetdrill_build_options)
+set_target_properties(tetdrill_gui_lib PROPERTIES AUTOMOC ON)
+target_include_directories(tetdrill_gui_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tetdrill_gui_lib
+  PUBLIC tetdrill_render tetdrill_io tetdrill_haptics tetdrill_core Qt6::Widgets Qt6::Charts
+         Qt6::Concurrent
+  PRIVATE tetdrill_versions tetdrill_build_options)
+
+add_executable(tetdrill-gui main.cpp)
+target_link_libraries(tetdrill-gui PRIVATE tetdrill_gui_lib tetdrill_versions tetdrill_build_options)
 vtk_module_autoinit(TARGETS tetdrill-gui MODULES ${VTK_LIBRARIES})
 install(TARGETS tetdrill-gui RUNTIME DESTINATION bin)
