@@ -340,6 +340,11 @@ struct BoneScene::Impl {
   void rebuild(const core::HierarchicalMesh& mesh, Chunk& c) {
     core::SurfaceMesh s;
     for (std::uint32_t r : c.roots) mesh.appendVisibleTriangles(r, s);
+    show(s, c);
+  }
+
+  /// Gives chunk c the poly data of its triangles s.
+  void show(const core::SurfaceMesh& s, Chunk& c) {
     c.triangles = s.triangles.size();
     vtkSmartPointer<vtkPolyData> pd =
         eroded.empty() ? smoothedPolyData(s)
@@ -552,6 +557,24 @@ SurfaceUpdateInfo BoneScene::updateRoots(const core::HierarchicalMesh& mesh,
   for (std::uint32_t c : dirty) impl_->rebuild(mesh, impl_->chunks[c]);
   for (std::uint32_t c : dirty) impl_->splitIfLarge(mesh, c, rebuilt);
   impl_->last = {(seconds() - t0) * 1e3, rebuilt, impl_->totalTriangles()};
+  return impl_->last;
+}
+
+SurfaceUpdateInfo BoneScene::updateRootsFrom(const RootTriangles& triangles,
+                                             std::span<const std::uint32_t> changedRoots) {
+  const double t0 = seconds();
+  std::vector<std::uint32_t> dirty;
+  for (std::uint32_t r : changedRoots) {
+    if (r < impl_->chunkOfRoot.size()) dirty.push_back(impl_->chunkOfRoot[r]);
+  }
+  std::sort(dirty.begin(), dirty.end());
+  dirty.erase(std::unique(dirty.begin(), dirty.end()), dirty.end());
+  for (std::uint32_t c : dirty) {
+    core::SurfaceMesh s;
+    for (std::uint32_t r : impl_->chunks[c].roots) triangles(r, s);
+    impl_->show(s, impl_->chunks[c]);
+  }
+  impl_->last = {(seconds() - t0) * 1e3, dirty.size(), impl_->totalTriangles()};
   return impl_->last;
 }
 

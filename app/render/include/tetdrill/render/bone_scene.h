@@ -3,6 +3,7 @@
 // surface of a HierarchicalMesh (updated per changed root), the drill, lights and camera presets.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string_view>
@@ -75,6 +76,15 @@ class BoneScene {
   /// Rebuilds the chunks holding any of `changedRoots` (StepResult::changedRoots).
   SurfaceUpdateInfo updateRoots(const core::HierarchicalMesh& mesh,
                                 std::span<const std::uint32_t> changedRoots);
+  /// Appends the visible triangles of one root tet to `out` as
+  /// HierarchicalMesh::appendVisibleTriangles does (points appended, rootId per triangle).
+  using RootTriangles = std::function<void(std::uint32_t root, core::SurfaceMesh& out)>;
+  /// updateRoots() for a mesh this thread may not read (a running haptics Simulator owns it):
+  /// the chunks holding any of `changedRoots` are rebuilt from `triangles`, which must give every
+  /// root of those chunks (the caller keeps a copy per root). Chunks are not split here; the
+  /// next setMesh() does that.
+  SurfaceUpdateInfo updateRootsFrom(const RootTriangles& triangles,
+                                    std::span<const std::uint32_t> changedRoots);
   /// Shows a fixed surface (a .vtp file) instead of a mesh; normals are smoothed the same way.
   void setStaticSurface(vtkPolyData* surface);
   /// Removes the surface.
