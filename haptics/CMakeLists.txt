@@ -9,6 +9,7 @@ add_library(tetdrill_haptics STATIC
   src/timing.cpp
   src/simulator.cpp
   src/stats_json.cpp
+  src/device_factory.cpp
 )
 add_library(TetDrill::haptics ALIAS tetdrill_haptics)
 target_include_directories(tetdrill_haptics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

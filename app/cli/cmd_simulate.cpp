@@ -22,6 +22,7 @@
 #include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/core/tet_mesh.h"
 #include "tetdrill/haptics/device.h"
+#include "tetdrill/haptics/device_factory.h"
 #include "tetdrill/haptics/hid.h"
 #include "tetdrill/haptics/simulator.h"
 #include "tetdrill/io/mesh_files.h"
@@ -83,74 +84,6 @@ fs::path tempBeside(const fs::path& final) {
   return t;
 }
 
-/// Folder of the device profiles: --profiles, $TETDRILL_DEVICE_PROFILES, next to the installed
-/// program (../share/tetdrill/devices), or the source tree's data/devices.
-std::string profileFolder(const std::string& given) {
-  if (!given.empty()) {
-    std::error_code ec;
-    if (!fs::is_directory(given, ec)) throw InputError("--profiles: '" + given + "' not found");
-    return given;
-  }
-  if (const char* env = std::getenv("TETDRILL_DEVICE_PROFILES"); env != nullptr && *env != 0) {
-    return env;
-  }
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path installed = exe.parent_path().parent_path() / "share" / "tetdrill" / "devices";
-    if (fs::is_directory(installed, ec)) return installed.string();
-  }
-  return haptics::defaultDeviceProfileFolder();
-}
-
-/// Top centre of the mesh's bounding box, lifted by `lift` mm along +z: where a device starts.
-core::Vec3 aboveMesh(const core::TetMesh& m, double lift) {
-  core::Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-  for (std::size_t i = 0; i < m.numPoints(); ++i)
-    for (int d = 0; d < 3; ++d) {
-      lo[d] = std::min(lo[d], m.points[3 * i + d]);
-      hi[d] = std::max(hi[d], m.points[3 * i + d]);
-    }
-  return {(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, hi[2] + lift};
-}
-
-std::unique_ptr<haptics::Device> makeDevice(const std::string& spec, const std::string& profiles,
-                                            const core::TetMesh& mesh, double radius,
-                                            double forceLimit) {
-  if (spec.rfind("scripted:", 0) == 0) {
-    const std::string file = spec.substr(9);
-    std::error_code ec;
-    if (file.empty()) throw InputError("--device: scripted:PATH.csv needs a file");
-    if (!fs::is_regular_file(file, ec)) throw InputError("--device: '" + file + "' not found");
-    return std::make_unique<haptics::ScriptedDevice>(file, forceLimit);
-  }
-  if (spec == "virtual") {
-    auto v = std::make_unique<haptics::VirtualDevice>(forceLimit);
-    v->setPose(aboveMesh(mesh, 2.0 * radius), {0, 0, 1}, 0);
-    return v;
-  }
-  if (spec == "hid" || spec.rfind("hid:", 0) == 0) {
-    haptics::HidDevice::Options opt;
-    if (spec.size() > 4) opt.vidPid = haptics::parseVidPid(spec.substr(4));
-    auto list = haptics::loadDeviceProfiles(profileFolder(profiles));
-    if (opt.vidPid) {
-      const bool known = std::any_of(list.begin(), list.end(), [&](const auto& p) {
-        return p.vid == opt.vidPid->first && p.pid == opt.vidPid->second;
-      });
-      if (!known) {
-        throw InputError("--device: no device profile for " + spec.substr(4) +
-                         " (see data/devices/*.json)");
-      }
-    }
-    if (list.empty()) throw InputError("--device: no device profiles found");
-    opt.home = aboveMesh(mesh, 2.0 * radius);
-    return std::make_unique<haptics::HidDevice>(haptics::makeHidapiTransport(), std::move(list),
-                                                opt);
-  }
-  throw InputError("--device: unknown device '" + spec +
-                   "' (use scripted:PATH.csv, virtual, hid or hid:VID:PID)");
-}
-
 void runSimulate(const SimulateOptions& o) {
   haptics::SimulatorConfig cfg;
   cfg.durationS = number(o.duration, "--duration");
@@ -196,7 +129,7 @@ void runSimulate(const SimulateOptions& o) {
     mesh = io::readTetMesh(o.mesh);
   }
   std::unique_ptr<haptics::Device> device =
-      makeDevice(o.device, o.profiles, mesh, cfg.tool.burrRadiusMm, forceLimit);
+      haptics::makeDevice(o.device, o.profiles, mesh, cfg.tool.burrRadiusMm, forceLimit);
   haptics::RecordingDevice* recorder = nullptr;
   fs::path recordTmp;
   if (!record.empty()) {

@@ -15,6 +15,8 @@ namespace tetdrill::haptics {
 namespace {
 
 constexpr std::int64_t kNsPerS = 1000000000LL;
+/// Window of the live rates (LiveTelemetry::hapticHz, collisionHz), s.
+constexpr double kLiveRateWindowS = 0.25;
 
 Quantiles quantiles(const DurationHistogram& h) {
   return Quantiles{h.quantileUs(0.5), h.quantileUs(0.99), h.quantileUs(0.999), h.maxUs()};
@@ -29,6 +31,10 @@ struct Simulator::HapticState {
   bool finite = true;
   bool realtime = false;
   std::int64_t prevWakeNs = -1;
+  // Live rate: ticks and time at the start of the current window.
+  double rateT0 = -1.0;
+  std::uint64_t rateTicks0 = 0;
+  double hz = 0.0;
 };
 
 struct Simulator::CollisionState {
@@ -39,7 +45,29 @@ struct Simulator::CollisionState {
   double lastT = 0.0;
   bool placed = false;
   core::ErosionBudget budget;
+  std::uint64_t loops = 0;  ///< steps with or without device data (the live rate)
+  double rateT0 = -1.0;
+  std::uint64_t rateSteps0 = 0;
+  double hz = 0.0;
 };
+
+namespace {
+
+/// Events per second over windows of kLiveRateWindowS: updates `hz` when a window closes.
+void updateRate(double t, std::uint64_t count, double& t0, std::uint64_t& count0, double& hz) {
+  if (t0 < 0.0) {
+    t0 = t;
+    count0 = count;
+    return;
+  }
+  if (t - t0 >= kLiveRateWindowS) {
+    hz = static_cast<double>(count - count0) / (t - t0);
+    t0 = t;
+    count0 = count;
+  }
+}
+
+}  // namespace
 
 Simulator::Simulator(core::HierarchicalMesh mesh, Device& device, SimulatorConfig config)
     : mesh_(std::move(mesh)),
@@ -115,6 +143,50 @@ void Simulator::hapticTick(double t, std::int64_t nowNs, HapticState& hs) {
   toolBuffer_.write(ts);
   if (logForces_) forceLog_.push_back(ForceSample{t, f.force, f.pressureN});
   ++hs.ticks;
+  if (hs.ticks % kLiveEveryTicks == 1) {  // the first tick too, so a reader sees data at once
+    updateRate(t, hs.ticks, hs.rateT0, hs.rateTicks0, hs.hz);
+    HapticLive live;
+    live.t = t;
+    live.position = s.position;
+    live.axis = s.axis;
+    live.force = f.force;
+    live.spinning = ts.spinning;
+    live.deviceOk = ok;
+    live.contact = c.active || c.passive;
+    live.hz = hs.hz;
+    live.ticks = hs.ticks;
+    hapticLive_.write(live);
+  }
+}
+
+void Simulator::publishCollisionLive(double t, CollisionState& cs) {
+  updateRate(t, ++cs.loops, cs.rateT0, cs.rateSteps0, cs.hz);
+  CollisionLive live;
+  live.hz = cs.hz;
+  live.steps = cs.steps;
+  live.erosionEvents = cs.erosionEvents;
+  live.removed = cs.removed;
+  collisionLive_.write(live);
+}
+
+LiveTelemetry Simulator::live() const {
+  const HapticLive& h = hapticLive_.read();
+  const CollisionLive& c = collisionLive_.read();
+  LiveTelemetry l;
+  l.t = h.t;
+  l.toolPosition = h.position;
+  l.toolAxis = h.axis;
+  l.spinning = h.spinning;
+  l.deviceOk = h.deviceOk;
+  l.forceN = h.force;
+  l.contact = h.contact;
+  l.hapticHz = h.hz;
+  l.ticks = h.ticks;
+  l.collisionHz = c.hz;
+  l.collisionSteps = c.steps;
+  l.erosionEvents = c.erosionEvents;
+  l.removedVolumeMm3 = c.removed;
+  return l;
 }
 
 void Simulator::collisionStep(double t, CollisionState& cs) {
@@ -122,7 +194,8 @@ void Simulator::collisionStep(double t, CollisionState& cs) {
   if (ts.sequence == 0 || !ts.valid) {
     cs.budget.energyJ = 0.0;
     cs.placed = false;  // when the device returns, place the tool afresh: no sweep across the gap
-    return;             // no device data: the haptic side fades the old contact out
+    publishCollisionLive(t, cs);
+    return;  // no device data: the haptic side fades the old contact out
   }
   const double dt = cs.placed ? std::max(0.0, t - cs.lastT) : 0.0;
   cs.lastT = t;
@@ -182,6 +255,7 @@ void Simulator::collisionStep(double t, CollisionState& cs) {
   }
   contactBuffer_.write(snap);
   ++cs.steps;
+  publishCollisionLive(t, cs);
 }
 
 void Simulator::consumeChanged(std::uint64_t& received) {
@@ -294,6 +368,8 @@ SimulationStats Simulator::run() {
   const double removedBefore = mesh_.initialVolumeMm3() - mesh_.remainingVolumeMm3();
   (void)removedBefore;
 
+  hapticLive_.write(HapticLive{});  // before the threads start: they take over as writers
+  collisionLive_.write(CollisionLive{});
   device_.start();
   const std::int64_t startNs = monotonicNs() + 2000000;  // 2 ms for the threads to get going
   // A thread that throws (e.g. out of memory while refining) stops the run; the error is
@@ -381,6 +457,8 @@ SimulationStats Simulator::runDeterministic() {
   const double dtH = 1.0 / config_.hapticHz;
   const double dtC = 1.0 / config_.collisionHz;
   forceLog_.reserve(static_cast<std::size_t>(duration / dtH) + 2);
+  hapticLive_.write(HapticLive{});
+  collisionLive_.write(CollisionLive{});
   device_.start();
   double nextCollision = 0.0;
   const auto n = static_cast<std::uint64_t>(std::floor(duration / dtH + 1e-9));

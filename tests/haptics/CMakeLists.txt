@@ -8,6 +8,7 @@ tetdrill_add_gtest(tetdrill_haptics_tests
     test_devices.cpp
     test_hid.cpp
     test_simulator.cpp
+    test_live_telemetry.cpp
   LIBS tetdrill_haptics tetdrill_core
   LABELS haptics
   TIMEOUT 240)

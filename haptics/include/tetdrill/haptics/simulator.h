@@ -92,6 +92,25 @@ struct SimulationStats {
   std::string device;
 };
 
+/// What the simulator is doing now, for a GUI's readouts and plots while run() runs. The haptic
+/// thread publishes its part every kLiveEveryTicks ticks, the collision thread its part after
+/// every step, each through a TripleBuffer (no locks, no waiting, no allocation).
+struct LiveTelemetry {
+  double t = 0.0;                ///< simulation time of the haptic part, s
+  Vec3 toolPosition{};           ///< burr centre from the device (mm, mesh frame)
+  Vec3 toolAxis{0.0, 0.0, 1.0};  ///< shaft axis, burr towards handle
+  bool spinning = false;
+  bool deviceOk = false;  ///< the device gave data at the last published tick
+  Vec3 forceN{};          ///< force commanded at that tick (already clamped)
+  bool contact = false;   ///< the collision result in use touched the bone
+  double hapticHz = 0.0;  ///< ticks per second over the last ~0.25 s
+  std::uint64_t ticks = 0;
+  double collisionHz = 0.0;  ///< collision steps per second over the last ~0.25 s
+  std::uint64_t collisionSteps = 0;
+  std::uint64_t erosionEvents = 0;
+  double removedVolumeMm3 = 0.0;  ///< removed by this run so far
+};
+
 /// Stats as the JSON of `tetdrill simulate --stats`.
 std::string statsToJson(const SimulationStats& s);
 
@@ -111,6 +130,14 @@ class Simulator {
   /// Asks a running run() to finish (any thread); a stop() before run() makes it return at once.
   void stop() { stopRequested_.store(true, std::memory_order_release); }
 
+  /// The newest LiveTelemetry (the haptic and collision parts as last published). Safe from one
+  /// other thread (a single reader, e.g. the GUI's timer) while run() runs, and before or after.
+  [[nodiscard]] LiveTelemetry live() const;
+  /// Haptic ticks between two publications of the live telemetry.
+  static constexpr std::uint64_t kLiveEveryTicks = 8;
+
+  /// Moves the mesh out (after run() returned; the simulator must not run again afterwards).
+  [[nodiscard]] core::HierarchicalMesh takeMesh() { return std::move(mesh_); }
   [[nodiscard]] const core::HierarchicalMesh& mesh() const { return mesh_; }
   [[nodiscard]] core::HierarchicalMesh& mesh() { return mesh_; }
   /// Per-tick force log of the last deterministic run (time, force) for tests.
@@ -126,6 +153,21 @@ class Simulator {
  private:
   struct HapticState;
   struct CollisionState;
+  /// The haptic thread's part of LiveTelemetry.
+  struct HapticLive {
+    double t = 0.0;
+    Vec3 position{}, axis{0.0, 0.0, 1.0}, force{};
+    bool spinning = false, deviceOk = false, contact = false;
+    double hz = 0.0;
+    std::uint64_t ticks = 0;
+  };
+  /// The collision thread's part.
+  struct CollisionLive {
+    double hz = 0.0;
+    std::uint64_t steps = 0, erosionEvents = 0;
+    double removed = 0.0;
+  };
+  void publishCollisionLive(double t, CollisionState& cs);
   void fillOutcome(SimulationStats& s, const HapticState& hs, const CollisionState& cs) const;
   void hapticTick(double t, std::int64_t nowNs, HapticState& hs);
   void collisionStep(double t, CollisionState& cs);
@@ -145,6 +187,9 @@ class Simulator {
 
   TripleBuffer<ToolState> toolBuffer_;
   TripleBuffer<ContactSnapshot> contactBuffer_;
+  // Written by the haptic / collision thread, read by live() (mutable: reading swaps slots).
+  mutable TripleBuffer<HapticLive> hapticLive_;
+  mutable TripleBuffer<CollisionLive> collisionLive_;
   ChangedRootChannel changed_;
   SpscQueue<RootSurface*> surfaces_;  ///< collision -> consumer; ownership moves with the pointer
   std::uint64_t surfacesDropped_ = 0;
