@@ -417,8 +417,9 @@ struct HierarchicalMesh::Impl {
 
   // Per-step scratch.
   StepResult* step = nullptr;
-  std::vector<std::uint32_t> changed;     // roots changed this step, each once
-  std::vector<std::uint8_t> changedFlag;  // per root: listed in `changed`
+  std::vector<std::uint32_t> changed;          // roots changed this step, each once
+  std::vector<std::uint8_t> changedFlag;       // per root: listed in `changed`
+  std::vector<std::uint64_t> changedCellBits;  // per root: render cells changed this step
 
   // Lists a changed root once: erasing a cavity pushes the same few roots thousands of times,
   // and sorting those duplicates cost more than the flags.
@@ -428,16 +429,49 @@ struct HierarchicalMesh::Impl {
     changedFlag[r] = 1;
     changed.push_back(r);
   }
+  // Marks root r changed in the render cells of `cells` (kRenderCellDepth).
+  void markCells(std::uint32_t r, std::uint64_t cells) {
+    markChanged(r);
+    if (changedCellBits.size() != nRoots()) changedCellBits.assign(nRoots(), 0);
+    changedCellBits[r] |= cells;
+  }
   void clearChanged() {
-    for (const std::uint32_t r : changed) changedFlag[r] = 0;
+    for (const std::uint32_t r : changed) {
+      changedFlag[r] = 0;
+      if (!changedCellBits.empty()) changedCellBits[r] = 0;
+    }
     changed.clear();
   }
-  // The changed roots, sorted; the list is left empty.
-  std::vector<std::uint32_t> takeChanged() {
+  // Moves the changed roots (sorted) and their cells into res; the lists are left empty.
+  void takeChanged(StepResult& res) {
     std::sort(changed.begin(), changed.end());
-    std::vector<std::uint32_t> out = changed;
+    res.changedRoots = changed;
+    res.changedCells.resize(changed.size());
+    for (std::size_t i = 0; i < changed.size(); ++i) {
+      res.changedCells[i] = changedCellBits.empty() ? kAllRenderCells : changedCellBits[changed[i]];
+    }
     clearChanged();
-    return out;
+  }
+  // The render cells covered by the node with path `digits[0..depth)`: all of them for the
+  // root, the 8 below a depth-1 node, else the one holding it.
+  static std::uint64_t cellsOfPath(const std::uint8_t* digits, int depth) {
+    static_assert(kRenderCellDepth == 2, "one bit per depth-2 node in a 64-bit mask");
+    if (depth <= 0) return kAllRenderCells;
+    if (depth == 1) return std::uint64_t{0xFF} << (8 * digits[0]);
+    return std::uint64_t{1} << (8 * digits[0] + digits[1]);
+  }
+  static std::uint64_t cellsOfIndex(std::uint64_t idx) {
+    int d = scheme::depthOf(idx);
+    while (d > kRenderCellDepth) {
+      idx = scheme::parentIndex(idx);
+      --d;
+    }
+    std::uint8_t digits[2] = {0, 0};
+    for (int k = d - 1; k >= 0; --k) {
+      digits[k] = static_cast<std::uint8_t>(scheme::childNumber(idx));
+      idx = scheme::parentIndex(idx);
+    }
+    return cellsOfPath(digits, d);
   }
   std::vector<std::uint32_t> near;
 
@@ -627,6 +661,19 @@ struct HierarchicalMesh::Impl {
     return slot;
   }
 
+  // True when some live leaf touches the face region (slot, face).
+  bool liveOnFace(std::uint64_t slot, int face) const {
+    const std::uint32_t s = pool[slot];
+    if (!isInternal(s)) return (s & kErased) == 0;
+    const std::uint64_t base = blockBase(s);
+    const auto& cof = kTab.childOnFace[face];
+    for (int q = 0; q < 5; ++q) {
+      if (q == face) continue;
+      if (liveOnFace(base + cof[q].child, cof[q].face)) return true;
+    }
+    return false;
+  }
+
   // True when the face region (slot, face) is entirely covered by live leaves.
   bool coveredSub(std::uint64_t slot, int face) const {
     const std::uint32_t s = pool[slot];
@@ -666,13 +713,16 @@ struct HierarchicalMesh::Impl {
     return any;
   }
 
-  // Erase rule (§2.1): the leaves of NTree(adj(t,i), j) become visible.
-  void markVisible(const NbRef& ref) {
+  // Erase rule (§2.1): the leaves of NTree(adj(t,i), j) become visible. `exposes`: material on
+  // our side of the face was live until now, so the neighbour's exposed part grows even where
+  // its visible bits were already set (a face partly exposed before): its render cells change.
+  void markVisible(const NbRef& ref, bool exposes) {
     if (ref.root == kNoTet) return;
     int reached = 0, depth = 0;
     std::array<std::uint8_t, kMaxDepth> digits{};
     const std::uint64_t slot = resolve(ref, reached, depth, digits);
     bool any = false;
+    bool grew = false;
     if (reached < depth) {
       // A coarser leaf covers the neighbour: find its face that contains ours.
       int face = ref.face;
@@ -680,15 +730,20 @@ struct HierarchicalMesh::Impl {
         face = kTab.childFace[digits[k]][face].parentFace;
       }
       const std::uint32_t s = pool[slot];
-      if (face >= 0 && isLiveLeaf(s) && !(s & (1u << face))) {
-        pool[slot] = s | (1u << face);
-        any = true;
+      if (face >= 0 && isLiveLeaf(s)) {
+        if (!(s & (1u << face))) {
+          pool[slot] = s | (1u << face);
+          any = true;
+        } else {
+          grew = exposes;
+        }
       }
     } else {
       any = setVisibleSub(slot, ref.face);
+      if (!any && exposes) grew = liveOnFace(slot, ref.face);
     }
+    if (any || grew) markCells(ref.root, cellsOfPath(digits.data(), std::min(reached, depth)));
     if (any) {
-      markChanged(ref.root);
       std::uint64_t p = ref.root;
       for (int k = 0; k < reached; ++k) {
         pool[p] |= kMayShow;
@@ -737,15 +792,16 @@ struct HierarchicalMesh::Impl {
     if (step) ++step->refinedNodes;
   }
 
-  void eraseLeaf(std::uint32_t r, std::uint64_t slot, int depth, const std::array<NbRef, 4>& refs) {
+  void eraseLeaf(std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
+                 const std::array<NbRef, 4>& refs) {
     pool[slot] = kErased;
     liveUnits[r] -= unitsAt(depth);
     if (step) {
       step->removedVolumeMm3 += rootVolume[r] * static_cast<double>(unitsAt(depth)) * kUnitScale;
       ++step->erasedNodes;
     }
-    markChanged(r);
-    for (int f = 0; f < 4; ++f) markVisible(refs[f]);
+    markCells(r, cellsOfIndex(idx));
+    for (int f = 0; f < 4; ++f) markVisible(refs[f], true);
   }
 
   // Erases every live leaf below slot, frees the blocks; slot becomes an erased leaf.
@@ -769,11 +825,13 @@ struct HierarchicalMesh::Impl {
     pool[slot] = kErased;
   }
 
-  void eraseSubtree(std::uint32_t r, std::uint64_t slot, int depth,
+  void eraseSubtree(std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
                     const std::array<NbRef, 4>& refs) {
+    bool exposes[4];
+    for (int f = 0; f < 4; ++f) exposes[f] = liveOnFace(slot, f);
     eraseBelow(r, slot, depth);
-    markChanged(r);
-    for (int f = 0; f < 4; ++f) markVisible(refs[f]);
+    markCells(r, cellsOfIndex(idx));
+    for (int f = 0; f < 4; ++f) markVisible(refs[f], exposes[f]);
   }
 
   bool refinable(int depth, const std::array<Vec3, 4>& p) const {
@@ -794,9 +852,9 @@ struct HierarchicalMesh::Impl {
     if (collect) {
       collect->push_back({segDist2(tool, centroid(p)), r, idx});
     } else if (isInternal(pool[slot])) {
-      eraseSubtree(r, slot, depth, refs);
+      eraseSubtree(r, slot, idx, depth, refs);
     } else {
-      eraseLeaf(r, slot, depth, refs);
+      eraseLeaf(r, slot, idx, depth, refs);
     }
   }
 
@@ -896,7 +954,9 @@ struct HierarchicalMesh::Impl {
     });
     step = &res;
     clearChanged();
-    for (const std::uint32_t r : res.changedRoots) markChanged(r);
+    for (std::size_t i = 0; i < res.changedRoots.size(); ++i) {
+      markCells(res.changedRoots[i], res.changedCells[i]);
+    }
     for (const Candidate& c : cands) {
       std::uint64_t slot = 0;
       int depth = 0;
@@ -911,13 +971,13 @@ struct HierarchicalMesh::Impl {
       if (cost > budget.energyJ) break;  // nearest first: the rest waits for more work
       budget.energyJ -= cost;
       if (isInternal(pool[slot])) {
-        eraseSubtree(c.root, slot, depth, refs);
+        eraseSubtree(c.root, slot, c.index, depth, refs);
       } else {
-        eraseLeaf(c.root, slot, depth, refs);
+        eraseLeaf(c.root, slot, c.index, depth, refs);
       }
     }
     step = nullptr;
-    res.changedRoots = takeChanged();
+    takeChanged(res);
     return res;
   }
 
@@ -953,7 +1013,7 @@ struct HierarchicalMesh::Impl {
         return;
       }
       refine(r, slot, idx, refsOf(r, lr));
-      markChanged(r);
+      markCells(r, cellsOfIndex(idx));
     } else if (cls == Cls::kInside) {
       eraseOrCollect(tool, r, slot, idx, depth, p, refsOf(r, lr));
       return;
@@ -1048,7 +1108,7 @@ struct HierarchicalMesh::Impl {
       }
     }
     step = nullptr;
-    res.changedRoots = takeChanged();
+    takeChanged(res);
     return res;
   }
 
@@ -1081,28 +1141,66 @@ struct HierarchicalMesh::Impl {
     if (onlyShowing && !(s & kMayShow)) return;
     const std::uint64_t base = blockBase(s);
     for (int c = 0; c < 8; ++c) {
-      if (onlyShowing) {
-        // Only live leaves with a visible face, and the internal nodes that may hold them.
-        const std::uint32_t cs = pool[base + c];
-        if (isInternal(cs) ? !(cs & kMayShow) : !isLiveLeaf(cs) || !(cs & kVisMask)) continue;
+      if (onlyShowing && !mayShowChild(pool[base + c])) continue;
+      walk(childVisit(v, base, c, withRefs), withRefs, fn, onlyShowing);
+    }
+  }
+
+  // Only live leaves with a visible face, and the internal nodes that may hold them, can show.
+  static bool mayShowChild(std::uint32_t cs) {
+    return isInternal(cs) ? (cs & kMayShow) != 0 : isLiveLeaf(cs) && (cs & kVisMask) != 0;
+  }
+
+  LeafVisit childVisit(const LeafVisit& v, std::uint64_t base, int c, bool withRefs) const {
+    LeafVisit cv;
+    cv.root = v.root;
+    cv.slot = base + c;
+    cv.index = scheme::childIndex(v.index, c);
+    cv.depth = v.depth + 1;
+    cv.sign = v.sign * kTab.childSign[c];
+    cv.lat = scheme::childLattice(v.lat, c);
+    if (withRefs) {
+      for (int k = 0; k < 4; ++k) cv.refs[k] = childRef(v.refs, v.root, v.index, c, k);
+    }
+    return cv;
+  }
+
+  // The live leaves that may show, of the render cells in `cells` (kRenderCellDepth), with
+  // their cell: the walk of appendVisible restricted to those cells.
+  template <class Fn>
+  void forEachShowingLeafInCells(std::uint32_t r, std::uint64_t cells, Fn&& fn) const {
+    if (cells == 0) return;
+    LeafVisit v0{r, r, 0, 0, 1, scheme::rootLattice(), rootRefs(r)};
+    const std::uint32_t s = pool[r];
+    if (!isInternal(s)) {
+      if (!(s & kErased)) fn(v0, 0);
+      return;
+    }
+    if (!(s & kMayShow)) return;
+    const std::uint64_t base = blockBase(s);
+    for (int c1 = 0; c1 < 8; ++c1) {
+      const std::uint64_t byte = (cells >> (8 * c1)) & 0xFFu;
+      if (byte == 0 || !mayShowChild(pool[base + c1])) continue;
+      const LeafVisit v1 = childVisit(v0, base, c1, true);
+      const std::uint32_t s1 = pool[v1.slot];
+      if (!isInternal(s1)) {
+        fn(v1, 8 * c1);  // a depth-1 leaf belongs to the first cell it covers
+        continue;
       }
-      LeafVisit cv;
-      cv.root = v.root;
-      cv.slot = base + c;
-      cv.index = scheme::childIndex(v.index, c);
-      cv.depth = v.depth + 1;
-      cv.sign = v.sign * kTab.childSign[c];
-      cv.lat = scheme::childLattice(v.lat, c);
-      if (withRefs) {
-        for (int k = 0; k < 4; ++k) cv.refs[k] = childRef(v.refs, v.root, v.index, c, k);
+      const std::uint64_t base1 = blockBase(s1);
+      for (int c2 = 0; c2 < 8; ++c2) {
+        if (!((byte >> c2) & 1u) || !mayShowChild(pool[base1 + c2])) continue;
+        const int cell = 8 * c1 + c2;
+        auto inCell = [&](const LeafVisit& leaf) { fn(leaf, cell); };
+        walk(childVisit(v1, base1, c2, true), true, inCell, true);
       }
-      walk(cv, withRefs, fn, onlyShowing);
     }
   }
 
   // Emits our face triangle `tri` (positions != f) oriented outward.
   template <class Emit>
-  static void emitTri(int f, int sign, const std::array<Lattice, 4>& tri, Emit& emit) {
+  static void emitTri(int f, int sign, const std::array<Lattice, 4>& tri, Emit& emit,
+                      bool onBoundary = false) {
     int k[3];
     int n = 0;
     for (int j = 0; j < 4; ++j) {
@@ -1111,7 +1209,7 @@ struct HierarchicalMesh::Impl {
     // For a positively oriented tet, faces 0 and 2 are outward in slot order, 1 and 3 reversed.
     const bool reverse = ((f & 1) != 0) != (sign < 0);
     if (reverse) std::swap(k[1], k[2]);
-    emit(tri[k[0]], tri[k[1]], tri[k[2]]);
+    emit(tri[k[0]], tri[k[1]], tri[k[2]], onBoundary);
   }
 
   // Exact surface (design note): recurse the face's quadtree along the other side's hierarchy and
@@ -1144,7 +1242,7 @@ struct HierarchicalMesh::Impl {
       if (!(s & (1u << f))) continue;
       const NbRef& ref = v.refs[f];
       if (ref.root == kNoTet) {
-        emitTri(f, v.sign, v.lat, emit);
+        emitTri(f, v.sign, v.lat, emit, true);
         continue;
       }
       int reached = 0, depth = 0;
@@ -1160,12 +1258,37 @@ struct HierarchicalMesh::Impl {
 
   void appendVisible(std::uint32_t r, SurfaceMesh& out, PointMerger& merger) const {
     const auto& tet = mesh.tets[r];
-    auto emit = [&](const Lattice& a, const Lattice& b, const Lattice& c) {
+    auto emit = [&](const Lattice& a, const Lattice& b, const Lattice& c, bool) {
       out.triangles.push_back({merger.get(tet, a), merger.get(tet, b), merger.get(tet, c)});
       out.rootId.push_back(r);
     };
     forEachLiveLeaf(
         r, true, [&](const LeafVisit& v) { emitVisible(v, emit); }, true);
+  }
+
+  void visibleInCells(std::uint32_t r, std::uint64_t cells, VisibleTriangleSink& sink) const {
+    const std::array<Vec3, 4> p = rootPoints(r);
+    VisibleTriangle vt;
+    vt.root = r;
+    auto emit = [&](const Lattice& a, const Lattice& b, const Lattice& c, bool onBoundary) {
+      const Lattice* l[3] = {&a, &b, &c};
+      for (int k = 0; k < 3; ++k) {
+        Vec3 x{0.0, 0.0, 0.0};
+        for (int j = 0; j < 4; ++j) {
+          const double w =
+              static_cast<double>((*l[k])[j]) / static_cast<double>(scheme::kLatticeOne);
+          vt.bary[k][j] = w;
+          for (int d = 0; d < 3; ++d) x[d] += w * p[j][d];
+        }
+        vt.corners[k] = x;
+      }
+      vt.onBoundary = onBoundary;
+      sink.add(vt);
+    };
+    forEachShowingLeafInCells(r, cells, [&](const LeafVisit& v, int cell) {
+      vt.cell = cell;
+      emitVisible(v, emit);
+    });
   }
 
   HierarchyStats stats() const {
@@ -1286,11 +1409,11 @@ struct HierarchicalMesh::Impl {
         int depth = 0;
         std::array<NbRef, 4> refs;
         if (locate(leaves[i].root, leaves[i].index, slot, depth, refs) && isLiveLeaf(pool[slot])) {
-          eraseLeaf(leaves[i].root, slot, depth, refs);
+          eraseLeaf(leaves[i].root, slot, leaves[i].index, depth, refs);
         }
       }
       step = nullptr;
-      res.changedRoots = takeChanged();
+      takeChanged(res);
     }
     if (removed) *removed = std::move(res);
     return rep;
@@ -1362,6 +1485,13 @@ double HierarchicalMesh::remainingVolumeMm3() const { return impl_->remaining();
 HierarchyStats HierarchicalMesh::stats() const { return impl_->stats(); }
 
 bool HierarchicalMesh::isBorderRoot(std::uint32_t root) const { return impl_->hasVisible(root); }
+
+void HierarchicalMesh::forEachVisibleTriangle(std::uint32_t root, std::uint64_t cells,
+                                              VisibleTriangleSink& sink) const {
+  if (root >= impl_->nRoots())
+    throw InputError("forEachVisibleTriangle: no root " + std::to_string(root));
+  impl_->visibleInCells(root, cells, sink);
+}
 
 void HierarchicalMesh::appendVisibleTriangles(std::uint32_t root, SurfaceMesh& out) const {
   PointMerger merger(impl_->mesh, out.points);

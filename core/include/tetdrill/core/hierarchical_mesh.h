@@ -2,6 +2,7 @@
 // The erosion engine: one subdivision Hierarchy per root tet, the frontier, the v_list, visible
 // faces kept up to date by the paper's Erase/Refine rules (§2.1), sphere/capsule erosion (§3.2).
 #pragma once
+#include <array>
 #include <cstdint>
 #include <iosfwd>
 #include <memory>
@@ -43,6 +44,9 @@ struct ErosionBudget {
 struct StepResult {
   std::vector<std::uint32_t>
       changedRoots;  ///< root tets whose frontier or visibility changed, sorted
+  /// Per changedRoots entry: the render cells of that root whose visible triangles may have
+  /// changed (bit c: cell c, see kRenderCellDepth). Renderers re-extract only those cells.
+  std::vector<std::uint64_t> changedCells;
   double removedVolumeMm3 = 0.0;
   std::uint64_t erasedNodes = 0;
   std::uint64_t refinedNodes = 0;
@@ -55,6 +59,33 @@ struct SurfaceMesh {
   std::vector<double> points;  ///< x,y,z,...
   std::vector<std::array<std::uint32_t, 3>> triangles;
   std::vector<std::uint32_t> rootId;  ///< per triangle: the root tet it belongs to
+};
+
+/// Render cells: the descendants of a root at this depth (8^2 = 64, one bit each in a 64-bit
+/// mask). A visible triangle belongs to the cell holding its leaf; a leaf shallower than this
+/// belongs to the first cell it covers (cell 0 for a root leaf, 8c for child c) and is visited
+/// when any cell it covers is asked for. Steps mark every cell a shallow leaf covers, so
+/// re-extracting the marked cells always replaces whole leaves.
+inline constexpr int kRenderCellDepth = 2;
+/// Every render cell of a root.
+inline constexpr std::uint64_t kAllRenderCells = ~std::uint64_t{0};
+
+/// One exposed visible triangle for renderers (forEachVisibleTriangle): corners in mm, oriented
+/// outward, with their barycentric coordinates in the root tet (exact dyadic values) so that a
+/// renderer can interpolate per-root-vertex data (normals of the original surface).
+struct VisibleTriangle {
+  std::array<Vec3, 3> corners{};
+  std::array<std::array<double, 4>, 3> bary{};  ///< weights of the root's vertices 0..3
+  std::uint32_t root = 0;
+  int cell = 0;             ///< 0..63, see kRenderCellDepth
+  bool onBoundary = false;  ///< lies on the mesh boundary (the original surface), not on a cut
+};
+
+/// Receives the triangles of forEachVisibleTriangle (a virtual call per triangle: no copies).
+class VisibleTriangleSink {
+ public:
+  virtual ~VisibleTriangleSink() = default;
+  virtual void add(const VisibleTriangle& triangle) = 0;
 };
 
 /// Remaining material: every non-erased leaf of every hierarchy, points merged exactly.
@@ -115,6 +146,11 @@ class HierarchicalMesh {
   /// Appends root r's exposed visible triangles to `out` (points not merged with other calls:
   /// each call appends its own points). For incremental rendering and collision.
   void appendVisibleTriangles(std::uint32_t root, SurfaceMesh& out) const;
+  /// Visits root r's exposed visible triangles in the render cells of `cells` (see
+  /// kRenderCellDepth), unmerged, with corner positions and barycentric coordinates. The
+  /// triangles of all 64 cells are exactly those of appendVisibleTriangles(root).
+  void forEachVisibleTriangle(std::uint32_t root, std::uint64_t cells,
+                              VisibleTriangleSink& sink) const;
   /// The whole visible surface, points merged.
   [[nodiscard]] SurfaceMesh visibleSurface() const;
   /// The remaining sub-tets, points merged.
