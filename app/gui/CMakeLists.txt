@@ -9,6 +9,7 @@ add_library(tetdrill_gui_lib STATIC
   slice_view.cpp
   ct_panel.cpp
   stats_panel.cpp
+  device_drill.cpp
 )
 set_target_properties(tetdrill_gui_lib PROPERTIES AUTOMOC ON)
 target_include_directories(tetdrill_gui_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -103,8 +103,16 @@ int main(int argc, char** argv) {
   const QCommandLineOption chunk(
       "chunk-roots", "Root tets per render chunk (0: automatic; for benchmarks).", "N", "0");
   const QCommandLineOption report("report", "Print the mesh counters as JSON at the end.");
+  const QCommandLineOption device(
+      "device",
+      "Drill with a device through the haptics simulator after opening: virtual, "
+      "scripted:PATH.csv (t,x,y,z[,dx,dy,dz][,buttons]), hid or hid:VID:PID.",
+      "SPEC");
+  const QCommandLineOption deviceSeconds(
+      "device-seconds", "Length of the --device session (default: the script's; 5 s otherwise).",
+      "S", "0");
   parser.addOptions({drill, screenshot, exportOpt, quit, huOffset, lower, upper, radius, dmax,
-                     camera, size, bench, report, chunk});
+                     camera, size, bench, report, chunk, device, deviceSeconds});
   parser.addVersionOption();
   parser.process(app);
 
@@ -128,6 +136,12 @@ int main(int argc, char** argv) {
   double chunkRoots = 0.0;
   number(chunk, chunkRoots);
   options.rootsPerChunk = static_cast<std::size_t>(std::max(0.0, chunkRoots));
+  double deviceS = 0.0;
+  number(deviceSeconds, deviceS);
+  if (ok && !(deviceS >= 0.0 && deviceS <= 24 * 3600)) {
+    std::cerr << "tetdrill-gui: error: --device-seconds: must be 0..86400\n";
+    ok = false;
+  }
   if (parser.isSet(lower)) {
     double v = 0.0;
     number(lower, v);
@@ -170,6 +184,7 @@ int main(int argc, char** argv) {
         window.setCameraPreset(parser.value(camera));
       }
       if (parser.isSet(drill)) window.replayDrillPath(parser.value(drill));
+      if (parser.isSet(device)) window.runDeviceSession(parser.value(device), deviceS);
       if (parser.isSet(bench)) {
         bool good = false;
         const int n = parser.value(bench).toInt(&good);

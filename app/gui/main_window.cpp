@@ -9,9 +9,12 @@
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QDragEnterEvent>
+#include <QEventLoop>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -41,9 +44,12 @@
 #include <numeric>
 
 #include "ct_panel.h"
+#include "device_drill.h"
 #include "stats_panel.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/tool_path.h"
+#include "tetdrill/haptics/device_factory.h"
+#include "tetdrill/haptics/hid.h"
 #include "tetdrill/io/mesh_files.h"
 #include "tetdrill/render/session.h"
 #include "tetdrill/versions.h"
@@ -114,7 +120,10 @@ MainWindow::MainWindow(const WindowOptions& options, QWidget* parent)
   connect(view_, &VtkView::hovered, this, &MainWindow::onHover);
   connect(view_, &VtkView::leftPressed, this, &MainWindow::onLeftPressed);
   connect(view_, &VtkView::leftReleased, this, &MainWindow::onLeftReleased);
-  connect(view_, &VtkView::rendered, this, [this](double ms) { lastFrameMs_ = ms; });
+  connect(view_, &VtkView::rendered, this, [this](double ms) {
+    lastFrameMs_ = ms;
+    ++renders_;
+  });
   connect(view_, &VtkView::left, this, [this] {
     if (!stroking_) {
       scene_.setDrillVisible(false);
@@ -150,6 +159,7 @@ MainWindow::MainWindow(const WindowOptions& options, QWidget* parent)
 }
 
 MainWindow::~MainWindow() {
+  if (device_ != nullptr) device_->stop();  // gives the mesh back before the workspace goes
   workspace_.reset();
   picker_->Delete();
 }
@@ -199,6 +209,8 @@ void MainWindow::buildActions() {
   for (const char* name : {"iso", "front", "back", "left", "right", "top", "bottom"}) {
     viewMenu->addAction(tr("Camera: %1").arg(name), this, [this, name] { setCameraPreset(name); });
   }
+
+  buildDeviceMenu();
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(tr("&Controls"), this, [this] {
@@ -314,6 +326,7 @@ void MainWindow::openDialog() {
 }
 
 void MainWindow::openInput(const QString& input, bool meshNow) {
+  stopDevice();
   QApplication::setOverrideCursor(Qt::WaitCursor);
   struct Restore {
     ~Restore() { QApplication::restoreOverrideCursor(); }
@@ -355,6 +368,7 @@ void MainWindow::openInput(const QString& input, bool meshNow) {
 }
 
 void MainWindow::showMesh(core::HierarchicalMesh mesh, const QString& source) {
+  stopDevice();
   workspace_ =
       std::make_unique<render::DrillWorkspace>(std::move(mesh), scene_, 16, options_.rootsPerChunk);
   surfaceOnly_ = false;
@@ -389,6 +403,7 @@ void MainWindow::updateTitle() {
 }
 
 void MainWindow::updateStats() {
+  if (deviceRunning()) return;  // the simulator owns the mesh: onDeviceTelemetry() reports
   if (!workspace_) {
     statusMesh_->setText(surfaceOnly_ ? tr("%1 triangles").arg(scene_.triangleCount())
                                       : tr("No mesh"));
@@ -494,6 +509,10 @@ void MainWindow::drillTo(const core::Vec3& center) {
 
 void MainWindow::onHover(QPointF display, bool leftDown) {
   lastDisplay_ = display;
+  if (deviceRunning()) {
+    moveVirtualDevice(display, leftDown && deviceLeftDown_);
+    return;
+  }
   core::Vec3 p, n;
   if (!pickSurface(display, p, n)) {
     if (!stroking_) scene_.setDrillVisible(false);
@@ -505,7 +524,14 @@ void MainWindow::onHover(QPointF display, bool leftDown) {
 }
 
 void MainWindow::onLeftPressed(QPointF display) {
+  if (deviceRunning()) {
+    deviceLeftDown_ = true;
+    lastDisplay_ = display;
+    moveVirtualDevice(display, true);
+    return;
+  }
   if (!workspace_) return;
+  stats_->setDeviceMode(false);
   lastDisplay_ = display;
   workspace_->beginStroke();
   stroking_ = true;
@@ -521,7 +547,12 @@ void MainWindow::drillTick() {
   renderView();
 }
 
-void MainWindow::onLeftReleased(QPointF) {
+void MainWindow::onLeftReleased(QPointF display) {
+  if (deviceRunning()) {
+    deviceLeftDown_ = false;
+    moveVirtualDevice(display, false);
+    return;
+  }
   stroking_ = false;
   drillTimer_->stop();
   lastCenter_.reset();
@@ -530,6 +561,7 @@ void MainWindow::onLeftReleased(QPointF) {
 }
 
 void MainWindow::undoStroke() {
+  stopDevice();
   if (!workspace_) return;
   if (!workspace_->undo()) {
     statusBar()->showMessage(tr("Nothing to undo"), 3000);
@@ -543,6 +575,7 @@ void MainWindow::undoStroke() {
 }
 
 void MainWindow::resetMesh() {
+  stopDevice();
   if (!workspace_) return;
   workspace_->reset();
   refreshPickList();
@@ -553,6 +586,7 @@ void MainWindow::resetMesh() {
 }
 
 void MainWindow::applyDMax() {
+  stopDevice();
   if (!workspace_) return;
   guarded(tr("Change d_max"), [&] {
     core::ErosionParams p = workspace_->mesh().params();
@@ -566,6 +600,7 @@ void MainWindow::applyDMax() {
 }
 
 void MainWindow::replayDrillPath(const QString& csvFile) {
+  stopDevice();
   if (!workspace_) throw InputError("--drill: no mesh is open to drill");
   const std::vector<core::ToolPlacement> path = core::readToolPathCsv(csvFile.toStdString());
   const double r = burrRadius_->value();
@@ -624,6 +659,7 @@ void MainWindow::exportTo(const QString& file) {
     saveWindowScreenshot(file);
     return;
   }
+  stopDevice();
   if (!workspace_) throw InputError(file.toStdString() + ": no drillable mesh is open to export");
   const core::HierarchicalMesh& mesh = workspace_->mesh();
   if (lower.endsWith(".vtu")) {
@@ -691,7 +727,7 @@ void MainWindow::rebuildRecentMenu() {
 }
 
 void MainWindow::autosave() {
-  if (!workspace_ || !modified_) return;
+  if (!workspace_ || !modified_ || deviceRunning()) return;
   const QString dir = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation);
   QDir().mkpath(dir);
   const QString file = dir + "/autosave" + render::kSessionExtension;
@@ -720,6 +756,7 @@ void MainWindow::dropEvent(QDropEvent* e) {
 }
 
 void MainWindow::closeEvent(QCloseEvent* e) {
+  stopDevice();
   if (!options_.automation && modified_ && workspace_) {
     const auto answer = QMessageBox::question(
         this, tr("TetDrill"), tr("Save the drilled mesh as a session before quitting?"),
@@ -740,19 +777,216 @@ void MainWindow::closeEvent(QCloseEvent* e) {
 }
 
 QString MainWindow::statsJson() const {
+  if (deviceRunning()) return "{\"mesh\": true, \"device_running\": true}";
   if (!workspace_)
     return QString("{\"mesh\": false, \"triangles\": %1}").arg(scene_.triangleCount());
   const core::HierarchicalMesh& m = workspace_->mesh();
   const core::HierarchyStats s = m.stats();
+  // The last device session's stats (--device), one flat object.
+  QString device;
+  if (device_ != nullptr && device_->lastStats()) {
+    const haptics::SimulationStats& d = *device_->lastStats();
+    QJsonObject o;
+    o["device"] = QString::fromStdString(d.device);
+    o["haptic_ticks"] = static_cast<qint64>(d.ticks);
+    o["haptic_target_hz"] = d.targetHz;
+    o["haptic_achieved_hz"] = d.achievedHz;
+    o["collision_steps"] = static_cast<qint64>(d.collisionSteps);
+    o["collision_hz"] = d.collisionHz;
+    o["max_force_n"] = d.maxForceN;
+    o["max_live_force_n"] = device_->maxLiveForceN();
+    o["force_limit_n"] = d.forceLimitN;
+    o["erosion_events"] = static_cast<qint64>(d.erosionEvents);
+    o["removed_volume_mm3"] = d.removedVolumeMm3;
+    o["device_lost_events"] = static_cast<qint64>(d.deviceLostEvents);
+    o["duration_s"] = d.durationS;
+    o["all_forces_finite"] = d.allForcesFinite;
+    device = ", \"device_session\": " +
+             QString::fromUtf8(QJsonDocument(o).toJson(QJsonDocument::Compact));
+  }
   return QString(
              "{\"mesh\": true, \"roots\": %1, \"nodes\": %2, \"visible_faces\": %3, "
-             "\"triangles\": %4, \"initial_volume_mm3\": %5, \"removed_volume_mm3\": %6}")
+             "\"triangles\": %4, \"initial_volume_mm3\": %5, \"removed_volume_mm3\": %6%7}")
       .arg(m.rootMesh().numTets())
       .arg(s.nodes)
       .arg(s.visibleFaces)
       .arg(scene_.triangleCount())
       .arg(m.initialVolumeMm3(), 0, 'f', 4)
-      .arg(workspace_->removedVolumeMm3(), 0, 'f', 4);
+      .arg(workspace_->removedVolumeMm3(), 0, 'f', 4)
+      .arg(device);
+}
+
+// ---- drilling with a device (haptics Simulator, device_drill.h) ---------------------------------
+
+void MainWindow::buildDeviceMenu() {
+  device_ = new DeviceDrill(this);
+  connect(device_, &DeviceDrill::telemetryUpdated, this, &MainWindow::onDeviceTelemetry);
+  connect(device_, &DeviceDrill::finished, this, &MainWindow::onDeviceFinished);
+  connect(device_, &DeviceDrill::deviceLost, this, [this](bool lost) {
+    if (lost) {
+      statusBar()->showMessage(
+          tr("Device lost: the force fades to zero. Plug it back in to carry on."));
+    } else {
+      statusBar()->showMessage(tr("Device back"), 3000);
+    }
+  });
+  QMenu* menu = menuBar()->addMenu(tr("&Device"));
+  menu->setObjectName("deviceMenu");
+  auto start = [this](const QString& spec) {
+    guarded(tr("Start the device"), [&] { startDevice(spec); });
+  };
+  menu->addAction(tr("Drill with &virtual device (mouse)"), this, [start] { start("virtual"); });
+  menu->addAction(tr("Drill with &HID device"), this, [start] { start("hid"); });
+  hidMenu_ = menu->addMenu(tr("HID devices &detected"));
+  connect(hidMenu_, &QMenu::aboutToShow, this, [this, start] {
+    hidMenu_->clear();
+    try {
+      const std::vector<haptics::HidDeviceInfo> found = haptics::connectedHidDevices("");
+      for (const haptics::HidDeviceInfo& d : found) {
+        const QString id =
+            QString("%1:%2").arg(d.vid, 4, 16, QChar('0')).arg(d.pid, 4, 16, QChar('0'));
+        hidMenu_->addAction(QString::fromStdString(d.product) + " (" + id + ")", this,
+                            [start, id] { start("hid:" + id); });
+      }
+      if (found.empty())
+        hidMenu_->addAction(tr("(none with a profile is connected)"))->setEnabled(false);
+    } catch (const std::exception& e) {
+      hidMenu_->addAction(QString::fromLocal8Bit(e.what()))->setEnabled(false);
+    }
+  });
+  menu->addAction(tr("Play scripted &trajectory…"), this, [this, start] {
+    QSettings settings;
+    const QString file = QFileDialog::getOpenFileName(
+        this, tr("Device trajectory"), settings.value("lastDir", QDir::homePath()).toString(),
+        tr("Device trajectory (t,x,y,z[,dx,dy,dz][,buttons]) (*.csv);;All files (*)"));
+    if (!file.isEmpty()) start("scripted:" + file);
+  });
+  menu->addSeparator();
+  stopDevice_ = menu->addAction(tr("&Stop device"), this, &MainWindow::stopDevice);
+  stopDevice_->setEnabled(false);
+}
+
+bool MainWindow::deviceRunning() const { return device_ != nullptr && device_->running(); }
+
+void MainWindow::startDevice(const QString& spec, double seconds) {
+  if (!workspace_) throw InputError("--device: open a mesh first (cube12, a .vtu mesh or a CT)");
+  stopDevice();
+  stroking_ = false;
+  drillTimer_->stop();
+  DeviceSessionSettings settings;
+  settings.spec = spec.toStdString();
+  settings.burrRadiusMm = burrRadius_->value();
+  settings.spinning = spin_->isChecked();
+  settings.durationS = seconds;
+  removedAtDeviceStart_ = workspace_->removedVolumeMm3();
+  device_->start(*workspace_, settings);
+  stats_->setDeviceMode(true);
+  deviceLeftDown_ = false;
+  rendersAtSample_ = renders_;
+  msAtSample_ = clock_.elapsed();
+  stopDevice_->setEnabled(true);
+  stats_->setValue("device", spec + tr(" (running)"));
+  statusBar()->showMessage(
+      device_->virtualDevice() != nullptr
+          ? tr("Virtual device: the mouse moves the burr; hold the left button to cut")
+          : tr("Drilling with %1 (Device > Stop device ends it)").arg(spec),
+      8000);
+}
+
+void MainWindow::stopDevice() {
+  if (deviceRunning()) device_->stop();
+}
+
+void MainWindow::runDeviceSession(const QString& spec, double seconds) {
+  const bool bounded = spec.startsWith("scripted:");
+  startDevice(spec, seconds > 0.0 ? seconds : (bounded ? 0.0 : 5.0));
+  if (deviceRunning()) {
+    QEventLoop loop;
+    connect(device_, &DeviceDrill::finished, &loop, &QEventLoop::quit);
+    loop.exec();
+  }
+  device_->rethrowError();
+}
+
+void MainWindow::moveVirtualDevice(QPointF display, bool cutting) {
+  haptics::VirtualDevice* v = device_->virtualDevice();
+  core::Vec3 p, n;
+  if (v == nullptr || !pickSurface(display, p, n)) return;
+  // Resting on the surface, or pressed kDeviceBite of the radius into it: the penalty spring
+  // then pushes back above the erosion threshold (haptics ErosionDriveParams).
+  constexpr double kDeviceBite = 0.6;
+  const double r = burrRadius_->value();
+  const double lift = cutting ? (1.0 - kDeviceBite) * r : r;
+  v->setPose({p[0] + lift * n[0], p[1] + lift * n[1], p[2] + lift * n[2]}, handleAxis(n),
+             cutting && spin_->isChecked() ? haptics::kButtonSpin : 0u);
+}
+
+void MainWindow::onDeviceTelemetry(const haptics::LiveTelemetry& live) {
+  // Held still, the mouse keeps cutting: pick again on the eroded surface (as drillTick does).
+  if (deviceLeftDown_) moveVirtualDevice(lastDisplay_, true);
+  if (live.ticks > 0) {
+    render::DrillPose pose;
+    pose.center = live.toolPosition;
+    pose.axis = normalized(live.toolAxis);
+    if (dot(pose.axis, pose.axis) < 0.5) pose.axis = {0.0, 0.0, 1.0};
+    pose.burrRadius = burrRadius_->value();
+    pose.spinning = live.spinning;
+    if (pose.spinning) spinAngle_ = std::fmod(spinAngle_ + 47.0, 360.0);
+    pose.spinAngleDeg = spinAngle_;
+    scene_.setDrill(pose);
+  }
+  const double force = std::sqrt(dot(live.forceN, live.forceN));
+  stats_->setValue("haptic",
+                   QString("%1 Hz (%2 ticks)").arg(live.hapticHz, 0, 'f', 0).arg(live.ticks));
+  stats_->setValue("collision", QString("%1 Hz").arg(live.collisionHz, 0, 'f', 0));
+  stats_->setValue("force",
+                   QString("%1 N%2").arg(force, 0, 'f', 2).arg(live.contact ? " (contact)" : ""));
+  stats_->setValue("removed",
+                   QString("%1 mm³").arg(removedAtDeviceStart_ + live.removedVolumeMm3, 0, 'f', 2));
+  stats_->setValue("triangles", humanCount(static_cast<double>(scene_.triangleCount())));
+  const qint64 now = clock_.elapsed();
+  if (now - msAtSample_ >= 250) {
+    LoopSample s;
+    s.timeS = now / 1000.0;
+    s.renderHz = static_cast<double>(renders_ - rendersAtSample_) * 1000.0 /
+                 static_cast<double>(now - msAtSample_);
+    s.collisionHz = live.collisionHz;
+    s.hapticHz = live.hapticHz;
+    s.forceN = force;
+    stats_->addLoopSample(s);
+    stats_->setValue("frame", QString("%1 ms").arg(lastFrameMs_, 0, 'f', 1));
+    rendersAtSample_ = renders_;
+    msAtSample_ = now;
+  }
+  renderView();
+}
+
+void MainWindow::onDeviceFinished(const QString& error) {
+  stopDevice_->setEnabled(false);
+  deviceLeftDown_ = false;
+  refreshPickList();
+  if (const auto& s = device_->lastStats()) {
+    if (s->removedVolumeMm3 > 0.0) modified_ = true;
+    stats_->setValue("haptic",
+                     QString("%1 Hz (%2 ticks)").arg(s->achievedHz, 0, 'f', 0).arg(s->ticks));
+    stats_->setValue(
+        "collision",
+        QString("%1 Hz (%2 steps)").arg(s->collisionHz, 0, 'f', 0).arg(s->collisionSteps));
+    stats_->setValue("device", tr("%1: %2 ticks at %3 Hz, max %4 N")
+                                   .arg(QString::fromStdString(s->device))
+                                   .arg(s->ticks)
+                                   .arg(s->achievedHz, 0, 'f', 0)
+                                   .arg(s->maxForceN, 0, 'f', 2));
+  } else {
+    stats_->setValue("device", tr("failed"));
+  }
+  statusBar()->showMessage(tr("Device session ended (Ctrl+Z undoes it)"), 5000);
+  updateTitle();
+  updateStats();
+  renderView();
+  if (!error.isEmpty() && !options_.automation) {
+    showError(tr("Device session"), ProcessingError(error.toStdString()));
+  }
 }
 
 // ---- benchmark ----------------------------------------------------------------------------------

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/haptics/simulator.h"
 #include "tetdrill/render/bone_scene.h"
 #include "tetdrill/render/drill_workspace.h"
 
@@ -26,6 +27,7 @@ class vtkCellPicker;
 namespace tetdrill::gui {
 
 class CtPanel;
+class DeviceDrill;
 class StatsPanel;
 class VtkView;
 
@@ -70,6 +72,15 @@ class MainWindow : public QMainWindow {
   void showError(const QString& what, const std::exception& e);
   /// Sets the camera preset by name (iso, front, ...).
   void setCameraPreset(const QString& name);
+  /// Starts drilling with a device ("virtual", "scripted:PATH.csv", "hid", "hid:VID:PID") through
+  /// the haptics Simulator; `seconds` 0: a script's length, else until stopDevice(). Throws
+  /// InputError for a bad spec or a missing device.
+  void startDevice(const QString& spec, double seconds = 0.0);
+  /// Ends the device session (the mesh comes back as one undoable stroke); nothing if none runs.
+  void stopDevice();
+  /// Automation (--device): startDevice(), waits for the end (a script's, or `seconds`; 5 s for
+  /// unbounded devices when 0), stops; rethrows an error of the session.
+  void runDeviceSession(const QString& spec, double seconds);
 
  protected:
   void dragEnterEvent(QDragEnterEvent* event) override;
@@ -101,6 +112,11 @@ class MainWindow : public QMainWindow {
   void undoStroke();
   void resetMesh();
   void applyDMax();
+  void buildDeviceMenu();
+  [[nodiscard]] bool deviceRunning() const;
+  void onDeviceTelemetry(const haptics::LiveTelemetry& live);
+  void onDeviceFinished(const QString& error);
+  void moveVirtualDevice(QPointF display, bool cutting);
 
   WindowOptions options_;
   VtkView* view_ = nullptr;
@@ -134,6 +150,16 @@ class MainWindow : public QMainWindow {
   render::StepTiming lastStep_;
   double lastFrameMs_ = 0.0;
   QElapsedTimer clock_;
+
+  // Device sessions (device_drill.h).
+  DeviceDrill* device_ = nullptr;
+  QAction* stopDevice_ = nullptr;
+  QMenu* hidMenu_ = nullptr;
+  bool deviceLeftDown_ = false;
+  std::uint64_t renders_ = 0;  ///< frames rendered (the render rate of the loop plot)
+  std::uint64_t rendersAtSample_ = 0;
+  qint64 msAtSample_ = 0;
+  double removedAtDeviceStart_ = 0.0;
 };
 
 }  // namespace tetdrill::gui

@@ -57,11 +57,20 @@ void trim(QLineSeries* s) {
 StatsPanel::StatsPanel(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
   auto* form = new QFormLayout();
+  form_ = form;
   const std::pair<const char*, const char*> rows[] = {
-      {"roots", "Root tets"},        {"nodes", "Nodes"},
-      {"faces", "Visible faces"},    {"triangles", "Rendered triangles"},
-      {"removed", "Removed volume"}, {"frame", "Frame time"},
-      {"erode", "Erosion step"},     {"update", "Surface update"},
+      {"roots", "Root tets"},
+      {"nodes", "Nodes"},
+      {"faces", "Visible faces"},
+      {"triangles", "Rendered triangles"},
+      {"removed", "Removed volume"},
+      {"frame", "Frame time"},
+      {"erode", "Erosion step"},
+      {"update", "Surface update"},
+      {"device", "Device"},
+      {"haptic", "Haptic loop"},
+      {"collision", "Collision loop"},
+      {"force", "Force"},
   };
   for (const auto& [key, text] : rows) {
     auto* l = new QLabel("–");
@@ -86,11 +95,29 @@ StatsPanel::StatsPanel(QWidget* parent) : QWidget(parent) {
       makeChart("Hierarchy (Fig. 4a)", nodes_, faces_, nullptr, countX_, countY_, "count"));
   auto* times = new QChartView(
       makeChart("Update times (Fig. 4b)", frame_, erode_, update_, timeX_, timeY_, "ms"));
-  for (QChartView* v : {counts, times}) {
+  renderHz_ = new QLineSeries();
+  renderHz_->setName("render (Hz)");
+  collisionHz_ = new QLineSeries();
+  collisionHz_->setName("collision (Hz)");
+  hapticHz_ = new QLineSeries();
+  hapticHz_->setName("haptic (Hz)");
+  force_ = new QLineSeries();
+  force_->setName("force (N)");
+  auto* rates = new QChartView(makeChart("Loop rates, device (Fig. 4)", renderHz_, collisionHz_,
+                                         hapticHz_, rateX_, rateY_, "Hz"));
+  rates->setObjectName("loopRatesChart");
+  auto* force = new QChartView(makeChart("Force", force_, nullptr, nullptr, forceX_, forceY_, "N"));
+  force->setObjectName("forceChart");
+  for (QChartView* v : {counts, times, rates, force}) {
     v->setRenderHint(QPainter::Antialiasing);
     v->setMinimumHeight(190);
     layout->addWidget(v, 1);
   }
+  countsView_ = counts;
+  timesView_ = times;
+  ratesView_ = rates;
+  forceView_ = force;
+  setDeviceMode(false);
 }
 
 QLabel* StatsPanel::label(const QString& key) { return labels_.value(key, nullptr); }
@@ -116,8 +143,41 @@ void StatsPanel::addSample(const StatsSample& s) {
   timeY_->setRange(0, maxMs_ * 1.1);
 }
 
+void StatsPanel::addLoopSample(const LoopSample& s) {
+  renderHz_->append(s.timeS, s.renderHz);
+  collisionHz_->append(s.timeS, s.collisionHz);
+  hapticHz_->append(s.timeS, s.hapticHz);
+  force_->append(s.timeS, s.forceN);
+  for (QLineSeries* l : {renderHz_, collisionHz_, hapticHz_, force_}) trim(l);
+  maxHz_ = std::max({maxHz_, s.renderHz, s.collisionHz, s.hapticHz});
+  maxForce_ = std::max(maxForce_, s.forceN);
+  const double x0 = std::max(0.0, s.timeS - kWindowS);
+  const double x1 = std::max(10.0, s.timeS);
+  rateX_->setRange(x0, x1);
+  forceX_->setRange(x0, x1);
+  rateY_->setRange(0, maxHz_ * 1.1);
+  forceY_->setRange(0, maxForce_ * 1.1);
+}
+
+void StatsPanel::setDeviceMode(bool on) {
+  if (on == deviceMode_) return;
+  deviceMode_ = on;
+  for (const char* key : {"nodes", "faces", "erode", "update"})
+    form_->setRowVisible(label(key), !on);
+  for (const char* key : {"device", "haptic", "collision", "force"})
+    form_->setRowVisible(label(key), on);
+  countsView_->setVisible(!on);
+  timesView_->setVisible(!on);
+  ratesView_->setVisible(on);
+  forceView_->setVisible(on);
+}
+
 void StatsPanel::clearPlots() {
+  setDeviceMode(false);
   for (QLineSeries* l : {nodes_, faces_, frame_, erode_, update_}) l->clear();
+  for (QLineSeries* l : {renderHz_, collisionHz_, hapticHz_, force_}) l->clear();
+  maxHz_ = 10.0;
+  maxForce_ = 0.5;
   maxCount_ = 1.0;
   maxMs_ = 1.0;
 }

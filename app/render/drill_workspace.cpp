@@ -3,6 +3,8 @@
 
 #include <chrono>
 
+#include "tetdrill/core/error.h"
+
 namespace tetdrill::render {
 
 namespace {
@@ -54,6 +56,27 @@ void DrillWorkspace::reset(const core::ErosionParams& params) {
   undo_.clear();
   scene_.truncateErodedCapsules(0);
   scene_.setMesh(mesh_, rootsPerChunk_);
+}
+
+core::HierarchicalMesh DrillWorkspace::lendMesh() {
+  if (lent_) throw ProcessingError("the mesh is already lent to a device session");
+  // Kept even without undo (maxUndo 0): cancelLend() restores from it.
+  undo_.push_back({mesh_, scene_.erodedCapsuleCount()});
+  lent_ = true;
+  return std::move(mesh_);
+}
+
+void DrillWorkspace::returnMesh(core::HierarchicalMesh mesh) {
+  mesh_ = std::move(mesh);
+  lent_ = false;
+  while (undo_.size() > maxUndo_) undo_.pop_front();
+  scene_.setMesh(mesh_, rootsPerChunk_);
+}
+
+void DrillWorkspace::cancelLend() {
+  if (!lent_) return;
+  lent_ = false;
+  undo();
 }
 
 double DrillWorkspace::removedVolumeMm3() const {

@@ -44,6 +44,17 @@ class DrillWorkspace {
   /// Volume removed so far, mm^3.
   [[nodiscard]] double removedVolumeMm3() const;
 
+  /// Lends the mesh to a device session (a haptics Simulator owns it while its threads run); the
+  /// session is one stroke, so the undo snapshot is taken first. Until returnMesh() or
+  /// cancelLend(), mesh(), drill(), undo(), reset() and removedVolumeMm3() must not be used.
+  [[nodiscard]] core::HierarchicalMesh lendMesh();
+  /// Takes the lent mesh back after the session and shows it (every chunk rebuilt).
+  void returnMesh(core::HierarchicalMesh mesh);
+  /// The lent mesh was lost (the session failed to start): restores the snapshot lendMesh() took.
+  void cancelLend();
+  /// True between lendMesh() and returnMesh()/cancelLend().
+  [[nodiscard]] bool lent() const { return lent_; }
+
  private:
   core::HierarchicalMesh mesh_;
   BoneScene& scene_;
@@ -54,6 +65,7 @@ class DrillWorkspace {
     std::size_t capsules = 0;  ///< BoneScene::erodedCapsuleCount() at the snapshot
   };
   std::deque<Snapshot> undo_;
+  bool lent_ = false;
 };
 
 }  // namespace tetdrill::render

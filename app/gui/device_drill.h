@@ -1,0 +1,111 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// Drilling with a device in tetdrill-gui: the haptics Simulator's three threads (paper §3) run on
+// a mesh lent by the DrillWorkspace; the GUI thread only reads the simulator's live telemetry and
+// the per-root surfaces its collision thread copies, and gets the mesh back when the session ends.
+#pragma once
+#include <QObject>
+#include <QString>
+
+#include <atomic>
+#include <cstdint>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "tetdrill/haptics/device.h"
+#include "tetdrill/haptics/simulator.h"
+#include "tetdrill/render/drill_workspace.h"
+
+class QTimer;
+
+namespace tetdrill::gui {
+
+/// What a device session is started with.
+struct DeviceSessionSettings {
+  /// As the CLI's --device: "virtual", "scripted:PATH.csv", "hid" or "hid:VID:PID".
+  std::string spec = "virtual";
+  std::string profiles;  ///< HID profile folder ("" searches as the CLI does)
+  double burrRadiusMm = 1.5;
+  /// Off: the burr never cuts (the device's spin button is masked; the virtual device never
+  /// sets it).
+  bool spinning = true;
+  double forceLimitN = 3.0;
+  /// 0: a script's length, until stop() for the other devices.
+  double durationS = 0.0;
+};
+
+/// One device session at a time: owns the Device and the Simulator (run() on a std::thread).
+/// A GUI timer (about 30 Hz) moves the changed roots' triangles into the BoneScene, emits the
+/// live telemetry and, when the run ends (script over, stop(), an error), joins the thread and
+/// returns the mesh to the workspace.
+class DeviceDrill : public QObject {
+  Q_OBJECT
+
+ public:
+  /// `workspace` must outlive the session (stop() before destroying or replacing it).
+  explicit DeviceDrill(QObject* parent = nullptr);
+  ~DeviceDrill() override;
+
+  /// Starts a session on the workspace's mesh. Throws InputError for a bad spec, a missing file
+  /// or profile, or a HID spec without a matching connected device; the workspace is unchanged
+  /// then.
+  void start(render::DrillWorkspace& workspace, const DeviceSessionSettings& settings);
+  /// Ends the session now (joins the threads, returns the mesh); nothing when none runs.
+  void stop();
+  [[nodiscard]] bool running() const { return sim_ != nullptr; }
+  /// The virtual device of a "virtual" session (the mouse sets its pose), else nullptr.
+  [[nodiscard]] haptics::VirtualDevice* virtualDevice() const { return virtual_; }
+  /// The last telemetry read (zero before the first tick).
+  [[nodiscard]] const haptics::LiveTelemetry& telemetry() const { return live_; }
+  /// Stats of the last finished session.
+  [[nodiscard]] const std::optional<haptics::SimulationStats>& lastStats() const {
+    return lastStats_;
+  }
+  /// Largest force magnitude seen through the telemetry of the current/last session, N.
+  [[nodiscard]] double maxLiveForceN() const { return maxLiveForce_; }
+  /// The error that ended the last session, if one did (rethrown by takeError()).
+  void rethrowError();
+
+ signals:
+  /// Every timer tick while running: the surface has been updated, the drill can be placed.
+  void telemetryUpdated(const tetdrill::haptics::LiveTelemetry& live);
+  /// The device stopped giving data (true) or came back (false).
+  void deviceLost(bool lost);
+  /// The session ended and the workspace has its mesh back; `error` is empty on success.
+  void finished(const QString& error);
+
+ private:
+  void tick();
+  void finish();
+  void drainSurfaces();
+
+  QTimer* timer_ = nullptr;
+  render::DrillWorkspace* workspace_ = nullptr;
+  std::unique_ptr<haptics::Device> device_;
+  haptics::VirtualDevice* virtual_ = nullptr;
+  std::unique_ptr<haptics::Simulator> sim_;
+  std::thread thread_;
+  std::atomic<bool> done_{false};
+  haptics::SimulationStats stats_;  // written by the run thread, read after join
+  std::exception_ptr error_;        // likewise
+  std::exception_ptr lastError_;
+  std::optional<haptics::SimulationStats> lastStats_;
+  haptics::LiveTelemetry live_;
+  double maxLiveForce_ = 0.0;
+  bool lost_ = false;
+  double burrRadius_ = 1.5;
+  std::optional<core::Vec3> lastCutCentre_;
+  double lastRemoved_ = 0.0;
+
+  // Surfaces of changed roots: the simulator's consumer thread pushes, the GUI timer drains.
+  std::mutex pendingMutex_;
+  std::vector<std::unique_ptr<haptics::RootSurface>> pending_;
+  /// The GUI's copy of every root's visible triangles (the scene rebuilds chunks from it).
+  std::vector<core::SurfaceMesh> rootTriangles_;
+};
+
+}  // namespace tetdrill::gui

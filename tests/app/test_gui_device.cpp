@@ -1,0 +1,181 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// tetdrill-gui --device end to end (under xvfb-run): a scripted trajectory drives the haptics
+// Simulator's three threads inside the GUI, the collision thread erodes, the exported mesh and the
+// --report agree; a missing HID device is a one-line error and exit 2, never a crash. Nothing
+// here asserts on timing: real-time runs vary, so the bounds follow from the trajectory alone.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "tetdrill/core/tet_mesh.h"
+#include "tetdrill/io/mesh_files.h"
+#include "tetdrill/render/offscreen.h"
+
+namespace tetdrill {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int exitCode = -1;  ///< -1: killed by a signal (a crash)
+  std::string output;
+};
+
+fs::path outDir() { return fs::path(TETDRILL_TEST_OUTPUT) / "gui_device"; }
+
+fs::path fresh(const std::string& name) {
+  fs::create_directories(outDir());
+  const fs::path p = outDir() / name;
+  fs::remove(p);
+  return p;
+}
+
+/// Runs tetdrill-gui with its settings, autosave and runtime folder inside the test output.
+RunResult runGui(const std::string& args) {
+  const fs::path log = outDir() / "last_run.log";
+  const fs::path config = outDir() / "config";
+  const fs::path runtime = outDir() / "runtime";
+  fs::create_directories(config);
+  fs::create_directories(runtime);
+  ::chmod(runtime.c_str(), 0700);
+  const std::string cmd =
+      "XDG_CONFIG_HOME=" + config.string() + " XDG_DATA_HOME=" + config.string() +
+      " XDG_RUNTIME_DIR=" + runtime.string() + " QT_QPA_PLATFORM=xcb " +
+      std::string(TETDRILL_GUI_EXE) + " " + args + " > " + log.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  RunResult r;
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.output = ss.str();
+  return r;
+}
+
+#define REQUIRE_DISPLAY()                                                            \
+  do {                                                                               \
+    if (!render::haveDisplay()) GTEST_SKIP() << "no X display (run under xvfb-run)"; \
+  } while (0)
+
+/// The --report line (the one JSON object tetdrill-gui prints).
+nlohmann::json reportOf(const std::string& output) {
+  std::istringstream lines(output);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.rfind("{\"mesh\"", 0) == 0) return nlohmann::json::parse(line);
+  }
+  ADD_FAILURE() << "no --report line in:\n" << output;
+  return nlohmann::json::object();
+}
+
+/// True when p lies in some tet of m (barycentric signs; a slow oracle, meshes here are small).
+bool inside(const core::TetMesh& m, const core::Vec3& p) {
+  auto det = [](const core::Vec3& a, const core::Vec3& b, const core::Vec3& c,
+                const core::Vec3& d) {
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+    return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
+           u[2] * (v[0] * w[1] - v[1] * w[0]);
+  };
+  for (const auto& t : m.tets) {
+    const core::Vec3 a = m.point(t[0]), b = m.point(t[1]), c = m.point(t[2]), d = m.point(t[3]);
+    const double whole = det(a, b, c, d);
+    const std::array<double, 4> part = {det(p, b, c, d), det(a, p, c, d), det(a, b, p, d),
+                                        det(a, b, c, p)};
+    bool in = true;
+    for (double x : part) in = in && x * whole >= -1e-12 * std::abs(whole);
+    if (in) return true;
+  }
+  return false;
+}
+
+constexpr double kPi = 3.14159265358979323846;
+
+TEST(GuiDevice, ScriptedTrajectoryErodesThroughTheSimulator) {
+  REQUIRE_DISPLAY();
+  const fs::path vtu = fresh("device_drilled.vtu");
+  const fs::path csv = outDir() / "plunge.csv";
+  // The spinning burr (radius 1.5 mm) plunges from 3 mm above the top face (z = 5) of the 10 mm
+  // cube to 2.5 mm below it in 1 s and stays there for 0.5 s.
+  std::ofstream(csv) << "t,x,y,z\n0,0.3,-0.2,8\n1,0.3,-0.2,2.5\n1.5,0.3,-0.2,2.5\n";
+  const RunResult r = runGui("cube12 --burr-radius 1.5 --device scripted:" + csv.string() +
+                             " --export " + vtu.string() + " --report --quit");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const nlohmann::json rep = reportOf(r.output);
+  ASSERT_TRUE(rep.contains("device_session")) << r.output;
+  const nlohmann::json& d = rep["device_session"];
+  EXPECT_GT(d["haptic_ticks"].get<double>(), 0.0) << r.output;
+  EXPECT_GT(d["collision_steps"].get<double>(), 0.0) << r.output;
+  EXPECT_DOUBLE_EQ(d["force_limit_n"].get<double>(), 3.0);
+  EXPECT_LE(d["max_force_n"].get<double>(), 3.0 * (1 + 1e-9)) << r.output;
+  EXPECT_GT(d["max_force_n"].get<double>(), 0.3) << r.output;  // it pressed into the bone
+  EXPECT_LE(d["max_live_force_n"].get<double>(), 3.0 * (1 + 1e-9)) << r.output;
+  EXPECT_TRUE(d["all_forces_finite"].get<bool>());
+  EXPECT_EQ(d["device_lost_events"].get<int>(), 0);
+  // Removed: some material, never more than the burr's path through the cube can reach: a
+  // cylinder and a half ball of the radius plus one level-5 sub-tet (<= 0.6 mm) from z = 5 down
+  // to z = 2.5.
+  const double removed = d["removed_volume_mm3"].get<double>();
+  const double reach = 1.5 + 0.6;
+  const double bound = kPi * reach * reach * 2.5 + 2.0 / 3.0 * kPi * reach * reach * reach;
+  EXPECT_GT(removed, 1.0) << r.output;
+  EXPECT_LT(removed, bound) << r.output;
+  EXPECT_NEAR(rep["removed_volume_mm3"].get<double>(), removed, 1e-3);
+  // The exported mesh is the simulator's: its volume dropped by exactly that much, the hole is
+  // on the burr's axis just under the top face, and a far corner is untouched.
+  const core::TetMesh out = io::readTetMesh(vtu);
+  const double volume = core::totalVolume(out);
+  EXPECT_LT(volume, 1000.0 - 1.0);
+  EXPECT_NEAR(volume, 1000.0 - removed, 1e-3);
+  EXPECT_FALSE(inside(out, {0.3, -0.2, 4.6})) << "no hole where the burr entered";
+  EXPECT_TRUE(inside(out, {-4.0, -4.0, 4.0}));
+  EXPECT_TRUE(inside(out, {0.3, -0.2, -3.0}));  // below the deepest burr reach (z = 1)
+}
+
+TEST(GuiDevice, VirtualDeviceRestingAboveRemovesNothing) {
+  REQUIRE_DISPLAY();
+  const RunResult r = runGui("cube12 --device virtual --device-seconds 0.5 --report --quit");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const nlohmann::json rep = reportOf(r.output);
+  ASSERT_TRUE(rep.contains("device_session")) << r.output;
+  EXPECT_GT(rep["device_session"]["haptic_ticks"].get<double>(), 0.0);
+  EXPECT_EQ(rep["device_session"]["max_force_n"].get<double>(), 0.0);  // never touched
+  EXPECT_EQ(rep["device_session"]["removed_volume_mm3"].get<double>(), 0.0);
+  EXPECT_EQ(rep["removed_volume_mm3"].get<double>(), 0.0);
+}
+
+TEST(GuiDevice, MissingHidDeviceIsAOneLineErrorAndExitTwo) {
+  REQUIRE_DISPLAY();
+  const RunResult r = runGui("cube12 --device hid:FFFF:FFFE --quit");
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  std::istringstream lines(r.output);
+  std::string line;
+  int errors = 0;
+  while (std::getline(lines, line)) {
+    if (line.find("error") == std::string::npos) continue;
+    ++errors;
+    EXPECT_NE(line.find("FFFF:FFFE"), std::string::npos) << line;
+  }
+  EXPECT_EQ(errors, 1) << r.output;
+}
+
+TEST(GuiDevice, MissingTrajectoryFileNamesIt) {
+  REQUIRE_DISPLAY();
+  const RunResult r =
+      runGui("cube12 --device scripted:" + (outDir() / "nope.csv").string() + " --quit");
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("nope.csv"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace tetdrill
