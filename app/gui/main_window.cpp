@@ -922,8 +922,6 @@ void MainWindow::moveVirtualDevice(QPointF display, bool cutting) {
 }
 
 void MainWindow::onDeviceTelemetry(const haptics::LiveTelemetry& live) {
-  // Held still, the mouse keeps cutting: pick again on the eroded surface (as drillTick does).
-  if (deviceLeftDown_) moveVirtualDevice(lastDisplay_, true);
   if (live.ticks > 0) {
     render::DrillPose pose;
     pose.center = live.toolPosition;
@@ -959,6 +957,9 @@ void MainWindow::onDeviceTelemetry(const haptics::LiveTelemetry& live) {
     msAtSample_ = now;
   }
   renderView();
+  // Held still, the mouse keeps cutting: pick again on the eroded surface (as drillTick does),
+  // after the render, as the mouse path picks between frames.
+  if (deviceLeftDown_) moveVirtualDevice(lastDisplay_, true);
 }
 
 void MainWindow::onDeviceFinished(const QString& error) {

@@ -34,3 +34,14 @@ add_test(NAME cli_drill
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_drill_out
           -P ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_drill.cmake)
 set_tests_properties(cli_drill PROPERTIES LABELS app TIMEOUT 120)
+
+# The Device menu in process (QtTest events on the real widgets; needs an X display, else skips).
+if(TETDRILL_WITH_GUI)
+  tetdrill_add_gtest(tetdrill_gui_device_tests
+    SOURCES test_gui_device_inprocess.cpp
+    LIBS tetdrill_gui_lib Qt6::Test
+    LABELS app
+    TIMEOUT 120
+    RESOURCE_LOCK xdisplay)
+  vtk_module_autoinit(TARGETS tetdrill_gui_device_tests MODULES ${VTK_LIBRARIES})
+endif()
