@@ -7,13 +7,13 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "tetdrill/core/error.h"
 #include "tetdrill/render/bone_scene.h"
-#include "tetdrill/render/drill_workspace.h"
 #include "tetdrill/render/session.h"
 
 int main(int argc, char** argv) {
@@ -30,23 +30,45 @@ int main(int argc, char** argv) {
     render::SceneInput in = render::loadSceneInput(argv[1]);
     if (!in.mesh) throw InputError(std::string(argv[1]) + ": not a tet mesh");
     render::BoneScene scene;
+    core::HierarchicalMesh mesh = std::move(*in.mesh);
     const auto t0 = std::chrono::steady_clock::now();
-    render::DrillWorkspace ws(std::move(*in.mesh), scene, 0, chunk);
+    scene.setMesh(mesh, chunk);
     const double setMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const auto b = scene.bounds();
     const double y = 0.5 * (b[2] + b[3]);
     const double z = 0.5 * (b[4] + b[5]);
-    std::vector<double> erode, update, changed;
+    // What DrillWorkspace::drill does, timed in wall and in this thread's CPU time: on a shared
+    // machine a few milliseconds of wall time mostly measure the other processes.
+    auto cpuMs = [] {
+      timespec ts{};
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+      return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+    };
+    auto wallMs = [] {
+      return std::chrono::duration<double, std::milli>(
+                 std::chrono::steady_clock::now().time_since_epoch())
+          .count();
+    };
+    std::vector<double> erode, erodeCpu, update, updateCpu, changed;
     core::Vec3 prev{b[1] + r, y, z};
     for (int i = 1; i <= steps; ++i) {
       const core::Vec3 c{b[1] + r - 0.4 * r * i, y, z};
-      const render::StepTiming t = ws.drill({prev, c, r});
+      const core::Capsule cap{prev, c, r};
       prev = c;
-      if (t.changedRoots == 0) continue;
-      erode.push_back(t.erodeMs);
-      update.push_back(t.updateMs);
-      changed.push_back(static_cast<double>(t.changedRoots));
+      double w0 = wallMs(), c0 = cpuMs();
+      const core::StepResult res = mesh.erode(cap);
+      const double ew = wallMs() - w0, ec = cpuMs() - c0;
+      if (res.changedRoots.empty()) continue;
+      w0 = wallMs();
+      c0 = cpuMs();
+      scene.addErodedCapsule(cap);
+      scene.updateRoots(mesh, res.changedRoots, res.changedCells);
+      update.push_back(wallMs() - w0);
+      updateCpu.push_back(cpuMs() - c0);
+      erode.push_back(ew);
+      erodeCpu.push_back(ec);
+      changed.push_back(static_cast<double>(res.changedRoots.size()));
     }
     auto pct = [](std::vector<double> v, double q) {
       if (v.empty()) return 0.0;
@@ -57,10 +79,13 @@ int main(int argc, char** argv) {
         "{\"input\": \"%s\", \"burr_radius_mm\": %.2f, \"steps\": %zu, \"chunks\": %zu, "
         "\"set_mesh_ms\": %.1f, \"triangles\": %zu, \"changed_roots_median\": %.0f, "
         "\"erode_ms_median\": %.3f, \"surface_update_ms_median\": %.3f, "
-        "\"surface_update_ms_p95\": %.3f, \"removed_mm3\": %.2f}\n",
+        "\"surface_update_ms_p95\": %.3f, \"erode_cpu_ms_median\": %.3f, "
+        "\"surface_update_cpu_ms_median\": %.3f, \"surface_update_cpu_ms_p95\": %.3f, "
+        "\"removed_mm3\": %.2f}\n",
         argv[1], r, update.size(), scene.surfaceProps().size(), setMs, scene.triangleCount(),
-        pct(changed, 0.5), pct(erode, 0.5), pct(update, 0.5), pct(update, 0.95),
-        ws.removedVolumeMm3());
+        pct(changed, 0.5), pct(erode, 0.5), pct(update, 0.5), pct(update, 0.95), pct(erodeCpu, 0.5),
+        pct(updateCpu, 0.5), pct(updateCpu, 0.95),
+        mesh.initialVolumeMm3() - mesh.remainingVolumeMm3());
   } catch (const std::exception& e) {
     std::cerr << "tetdrill-render-bench: error: " << e.what() << "\n";
     return 2;

@@ -46,7 +46,7 @@ constexpr double kHandleColor[3] = {0.30, 0.33, 0.38};
 /// the small facets of an eroded crater are smoothed).
 constexpr double kFeatureAngleDeg = 60.0;
 /// A chunk holding more triangles than this after an update is split in two (splitIfLarge).
-constexpr std::size_t kMaxChunkTriangles = 4000;
+constexpr std::size_t kMaxChunkTriangles = 1500;
 /// Width of the band around a drilled capsule whose vertices take the capsule's normal: a
 /// fraction of its radius plus a fixed part (about a deep sub-tet), see capsuleNormal.
 constexpr double kSphereBand = 0.12;
@@ -254,6 +254,13 @@ struct BoneScene::Impl {
     vtkSmartPointer<vtkPolyDataMapper> mapper;
     vtkSmartPointer<vtkActor> actor;
     std::size_t triangles = 0;
+    // The poly data the mapper shows and its arrays, reused by assemble().
+    vtkSmartPointer<vtkPolyData> polyData;
+    vtkSmartPointer<vtkFloatArray> coords, normals;
+    vtkSmartPointer<vtkIdTypeArray> offsets, connectivity;
+    vtkSmartPointer<vtkCellArray> polys;
+    vtkIdType capacity = -1;  ///< triangles the arrays hold without reallocating
+    vtkIdType filledIds = 0;  ///< triangles whose ids are written (identity, see assemble)
   };
 
   vtkNew<vtkRenderer> renderer;
@@ -323,6 +330,7 @@ struct BoneScene::Impl {
     for (auto& c : chunks) renderer->RemoveActor(c.actor);
     chunks.clear();
     chunkOfRoot.clear();
+    rootTris.clear();
   }
 
   Chunk& addChunk() {
@@ -337,20 +345,386 @@ struct BoneScene::Impl {
     return chunks.back();
   }
 
-  void rebuild(const core::HierarchicalMesh& mesh, Chunk& c) {
-    core::SurfaceMesh s;
-    for (std::uint32_t r : c.roots) mesh.appendVisibleTriangles(r, s);
-    show(s, c);
+  // ---- per-root triangle cache ------------------------------------------------------------
+  // Every root keeps its shaded triangles (3 corners x position and normal, float, as the mapper
+  // takes them) tagged with their render cell. An erosion step re-extracts only the flagged
+  // cells of the changed roots (StepResult::changedCells) and the chunks holding them are
+  // re-assembled by copying: the per-step cost follows the changed part of the surface, not the
+  // size of the roots or chunks.
+  //
+  // Normals are a function of each triangle alone, so no neighbourhood is needed:
+  // - a triangle on the original surface (mesh boundary) interpolates the smoothed normals of
+  //   its root face's corners (computed once per mesh, crease-preserving at kFeatureAngleDeg):
+  //   sub-triangles of a refined face shade exactly like the unrefined face;
+  // - a triangle exposed by erosion takes, per corner, the normal of the capsule that cut it
+  //   (capsuleNormal), blended with its own face normal across the band.
+  struct RootTris {
+    std::vector<float> pos;  ///< 9 per triangle
+    std::vector<float> nrm;  ///< 9 per triangle
+    std::vector<std::uint8_t> cell;
+    void clear() {
+      pos.clear();
+      nrm.clear();
+      cell.clear();
+    }
+    /// Drops the triangles of the cells in `cells`.
+    void drop(std::uint64_t cells) {
+      std::size_t w = 0;
+      for (std::size_t t = 0; t < cell.size(); ++t) {
+        if ((cells >> cell[t]) & 1u) continue;
+        if (w != t) {
+          std::memcpy(&pos[9 * w], &pos[9 * t], 9 * sizeof(float));
+          std::memcpy(&nrm[9 * w], &nrm[9 * t], 9 * sizeof(float));
+          cell[w] = cell[t];
+        }
+        ++w;
+      }
+      pos.resize(9 * w);
+      nrm.resize(9 * w);
+      cell.resize(w);
+    }
+  };
+  std::vector<RootTris> rootTris;
+  std::vector<std::array<core::Vec3, 4>> rootPts;
+  /// Per root face (4 r + f): index into boundaryNormals, -1 when the face has a neighbour.
+  std::vector<std::int32_t> boundaryFaceOf;
+  /// Per boundary face: the smoothed normal at each of the root's 4 vertex slots (the slot
+  /// opposite the face unused).
+  std::vector<std::array<std::array<float, 3>, 4>> boundaryNormals;
+
+  /// Root geometry and the smoothed corner normals of the original surface.
+  void prepareRoots(const core::HierarchicalMesh& mesh) {
+    const core::TetMesh& m = mesh.rootMesh();
+    const std::size_t n = m.numTets();
+    rootTris.assign(n, RootTris{});
+    rootPts.resize(n);
+    for (std::size_t r = 0; r < n; ++r)
+      for (int j = 0; j < 4; ++j) rootPts[r][j] = m.point(m.tets[r][j]);
+    leafSize.assign(n, 0.0);
+    double maxLeaf = 0.0;
+    const double levels = std::ldexp(1.0, std::clamp(mesh.params().dMax, 0, 30));
+    for (std::size_t r = 0; r < n; ++r) {
+      double longest = 0.0;
+      for (int a = 0; a < 4; ++a)
+        for (int b = a + 1; b < 4; ++b) {
+          double d2 = 0.0;
+          for (int k = 0; k < 3; ++k)
+            d2 += (rootPts[r][a][k] - rootPts[r][b][k]) * (rootPts[r][a][k] - rootPts[r][b][k]);
+          longest = std::max(longest, std::sqrt(d2));
+        }
+      leafSize[r] = longest / levels;
+      maxLeaf = std::max(maxLeaf, leafSize[r]);
+    }
+    if (maxLeaf != maxLeafSize) {
+      maxLeafSize = maxLeaf;
+      if (!eroded.empty()) rebuildGrid();
+    }
+    const core::Adjacency& adj = mesh.adjacency();
+    boundaryFaceOf.assign(4 * n, -1);
+    struct Face {
+      std::uint32_t root;
+      int f;
+      std::array<double, 3> areaNormal, unit;
+    };
+    std::vector<Face> faces;
+    for (std::size_t r = 0; r < n; ++r) {
+      for (int f = 0; f < 4; ++f) {
+        if (adj.faces[r][f].tet != core::kNoTet) continue;
+        // Outward: away from the vertex opposite the face (roots are positively oriented).
+        int k[3], c = 0;
+        for (int j = 0; j < 4; ++j)
+          if (j != f) k[c++] = j;
+        const core::Vec3& a = rootPts[r][k[0]];
+        const core::Vec3& b = rootPts[r][k[1]];
+        const core::Vec3& d = rootPts[r][k[2]];
+        const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+        const double v[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+        std::array<double, 3> nn = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                                    u[0] * v[1] - u[1] * v[0]};
+        const core::Vec3& o = rootPts[r][f];
+        if (nn[0] * (o[0] - a[0]) + nn[1] * (o[1] - a[1]) + nn[2] * (o[2] - a[2]) > 0.0)
+          for (double& x : nn) x = -x;
+        const double l = std::sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+        std::array<double, 3> un{0.0, 0.0, 0.0};
+        if (l > 0.0) un = {nn[0] / l, nn[1] / l, nn[2] / l};
+        boundaryFaceOf[4 * r + f] = static_cast<std::int32_t>(faces.size());
+        faces.push_back({static_cast<std::uint32_t>(r), f, nn, un});
+      }
+    }
+    // Boundary faces around each mesh vertex (CSR).
+    std::vector<std::uint32_t> start(m.numPoints() + 1, 0);
+    for (const Face& fc : faces)
+      for (int j = 0; j < 4; ++j)
+        if (j != fc.f) ++start[m.tets[fc.root][j] + 1];
+    for (std::size_t v = 0; v < m.numPoints(); ++v) start[v + 1] += start[v];
+    std::vector<std::uint32_t> around(start.back()), fill(start.begin(), start.end() - 1);
+    for (std::uint32_t i = 0; i < faces.size(); ++i)
+      for (int j = 0; j < 4; ++j)
+        if (j != faces[i].f) around[fill[m.tets[faces[i].root][j]]++] = i;
+    const double cosFeature = std::cos(kFeatureAngleDeg * M_PI / 180.0);
+    boundaryNormals.assign(faces.size(), {});
+    for (std::uint32_t i = 0; i < faces.size(); ++i) {
+      const Face& fc = faces[i];
+      for (int j = 0; j < 4; ++j) {
+        if (j == fc.f) continue;
+        const std::uint32_t v = m.tets[fc.root][j];
+        double sum[3] = {0.0, 0.0, 0.0};
+        for (std::uint32_t q = start[v]; q < start[v + 1]; ++q) {
+          const Face& o = faces[around[q]];
+          if (o.unit[0] * fc.unit[0] + o.unit[1] * fc.unit[1] + o.unit[2] * fc.unit[2] < cosFeature)
+            continue;
+          for (int d = 0; d < 3; ++d) sum[d] += o.areaNormal[d];
+        }
+        const double l = std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]);
+        for (int d = 0; d < 3; ++d)
+          boundaryNormals[i][j][d] = static_cast<float>(l > 0.0 ? sum[d] / l : fc.unit[d]);
+      }
+    }
   }
 
-  /// Gives chunk c the poly data of its triangles s.
-  void show(const core::SurfaceMesh& s, Chunk& c) {
-    c.triangles = s.triangles.size();
-    vtkSmartPointer<vtkPolyData> pd =
-        eroded.empty() ? smoothedPolyData(s)
-                       : smoothedPolyData(
-                             s, [this](const double* x, double* n) { return capsuleNormal(x, n); });
-    c.mapper->SetInputData(pd);
+  /// Shades one triangle and appends it to its root's cache.
+  void addTriangle(RootTris& rt, const core::VisibleTriangle& t) const {
+    const auto& c = t.corners;
+    const double u[3] = {c[1][0] - c[0][0], c[1][1] - c[0][1], c[1][2] - c[0][2]};
+    const double v[3] = {c[2][0] - c[0][0], c[2][1] - c[0][1], c[2][2] - c[0][2]};
+    double fn[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                    u[0] * v[1] - u[1] * v[0]};
+    const double fl = std::sqrt(fn[0] * fn[0] + fn[1] * fn[1] + fn[2] * fn[2]);
+    if (fl > 0.0)
+      for (double& x : fn) x /= fl;
+    float out[9];
+    int face = -1;
+    if (t.onBoundary) {
+      // The root face holding the triangle: the vertex slot with zero weight at all corners.
+      for (int j = 0; j < 4 && face < 0; ++j)
+        if (t.bary[0][j] == 0.0 && t.bary[1][j] == 0.0 && t.bary[2][j] == 0.0) face = j;
+    }
+    const std::int32_t bf = face >= 0 ? boundaryFaceOf[4 * std::size_t{t.root} + face] : -1;
+    for (int k = 0; k < 3; ++k) {
+      double n[3] = {fn[0], fn[1], fn[2]};
+      if (bf >= 0) {
+        const auto& bn = boundaryNormals[static_cast<std::size_t>(bf)];
+        n[0] = n[1] = n[2] = 0.0;
+        for (int j = 0; j < 4; ++j) {
+          if (j == face) continue;
+          for (int d = 0; d < 3; ++d) n[d] += t.bary[k][j] * bn[j][d];
+        }
+      } else if (!eroded.empty()) {
+        const CachedNormal& h = cachedCapsuleNormal(c[k]);
+        if (h.weight > 0.0)
+          for (int d = 0; d < 3; ++d) n[d] = (1.0 - h.weight) * fn[d] + h.weight * h.normal[d];
+      }
+      double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      if (l <= 1e-12) {
+        for (int d = 0; d < 3; ++d) n[d] = fn[d];
+        l = 1.0;
+      }
+      for (int d = 0; d < 3; ++d) out[3 * k + d] = static_cast<float>(n[d] / l);
+    }
+    for (int k = 0; k < 3; ++k)
+      for (int d = 0; d < 3; ++d) rt.pos.push_back(static_cast<float>(c[k][d]));
+    rt.nrm.insert(rt.nrm.end(), out, out + 9);
+    rt.cell.push_back(static_cast<std::uint8_t>(t.cell));
+  }
+
+  // capsuleNormal per distinct corner of one extraction (a vertex is shared by about six
+  // triangles): an open-addressing table keyed by the exact coordinates, emptied between
+  // extractions by a generation stamp rather than by clearing.
+  struct CachedNormal {
+    core::Vec3 x{};
+    double weight = 0.0;
+    double normal[3] = {0.0, 0.0, 0.0};
+  };
+  /// Per root: the size of its deepest sub-tets (longest root edge / 2^dMax). A vertex of a cut
+  /// lies within about that distance of the capsule that cut it (a limit leaf is erased by its
+  /// centroid), so the shading band is at least that wide; minBand is the current root's.
+  std::vector<double> leafSize;
+  double maxLeafSize = 0.0;
+  mutable double minBand = 0.0;
+  mutable std::vector<CachedNormal> normalSlots;
+  mutable std::vector<std::uint32_t> normalStamp;
+  mutable std::uint32_t normalGen = 0;
+  mutable std::size_t normalCount = 0;
+
+  void newNormalCache() const {
+    if (normalSlots.empty()) {
+      normalSlots.resize(4096);
+      normalStamp.assign(4096, 0);
+    }
+    if (++normalGen == 0) {  // wrapped: really clear once
+      std::fill(normalStamp.begin(), normalStamp.end(), 0);
+      normalGen = 1;
+    }
+    normalCount = 0;
+  }
+
+  const CachedNormal& cachedCapsuleNormal(const core::Vec3& x) const {
+    if (2 * (normalCount + 1) > normalSlots.size()) growNormalCache();
+    const std::size_t mask = normalSlots.size() - 1;
+    std::size_t i = PointKeyHash{}(PointKey{x[0], x[1], x[2]}) & mask;
+    while (normalStamp[i] == normalGen) {
+      if (normalSlots[i].x == x) return normalSlots[i];
+      i = (i + 1) & mask;
+    }
+    normalStamp[i] = normalGen;
+    CachedNormal& e = normalSlots[i];
+    e.x = x;
+    e.weight = capsuleNormal(x.data(), e.normal);
+    ++normalCount;
+    return e;
+  }
+
+  void growNormalCache() const {
+    std::vector<CachedNormal> old;
+    std::vector<std::uint32_t> oldStamp;
+    old.swap(normalSlots);
+    oldStamp.swap(normalStamp);
+    normalSlots.resize(2 * old.size());
+    normalStamp.assign(2 * old.size(), 0);
+    const std::uint32_t gen = normalGen;
+    newNormalCache();
+    const std::size_t mask = normalSlots.size() - 1;
+    for (std::size_t j = 0; j < old.size(); ++j) {
+      if (oldStamp[j] != gen) continue;
+      std::size_t i = PointKeyHash{}(PointKey{old[j].x[0], old[j].x[1], old[j].x[2]}) & mask;
+      while (normalStamp[i] == normalGen) i = (i + 1) & mask;
+      normalStamp[i] = normalGen;
+      normalSlots[i] = old[j];
+      ++normalCount;
+    }
+  }
+
+  struct CacheSink final : core::VisibleTriangleSink {
+    const Impl* impl;
+    RootTris* rt;
+    void add(const core::VisibleTriangle& t) override { impl->addTriangle(*rt, t); }
+  };
+
+  /// Re-extracts the cells `cells` of root r from the mesh.
+  void extract(const core::HierarchicalMesh& mesh, std::uint32_t r, std::uint64_t cells) {
+    RootTris& rt = rootTris[r];
+    if (cells == core::kAllRenderCells) {
+      rt.clear();
+    } else {
+      rt.drop(cells);
+    }
+    CacheSink sink;
+    sink.impl = this;
+    sink.rt = &rt;
+    newNormalCache();
+    minBand = leafSize[r];
+    mesh.forEachVisibleTriangle(r, cells, sink);
+  }
+
+  /// Replaces root r's triangles with those of `s` (a copy made elsewhere, points per
+  /// appendVisibleTriangles): barycentrics are recomputed from the root's vertices so that
+  /// original-surface triangles shade as extract() shades them.
+  void replaceFrom(std::uint32_t r, const core::SurfaceMesh& s) {
+    RootTris& rt = rootTris[r];
+    rt.clear();
+    const auto& p = rootPts[r];
+    const double e[3][3] = {{p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]},
+                            {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]},
+                            {p[3][0] - p[0][0], p[3][1] - p[0][1], p[3][2] - p[0][2]}};
+    auto det = [](const double* a, const double* b, const double* c) {
+      return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+             a[2] * (b[0] * c[1] - b[1] * c[0]);
+    };
+    const double vol = det(e[0], e[1], e[2]);
+    const double tol = 1e-9;
+    core::VisibleTriangle t;
+    t.root = r;
+    t.cell = 0;
+    newNormalCache();
+    minBand = leafSize[r];
+    for (const auto& tri : s.triangles) {
+      for (int k = 0; k < 3; ++k) {
+        const double* x = &s.points[3 * tri[k]];
+        for (int d = 0; d < 3; ++d) t.corners[k][d] = x[d];
+        const double q[3] = {x[0] - p[0][0], x[1] - p[0][1], x[2] - p[0][2]};
+        const double b1 = vol != 0.0 ? det(q, e[1], e[2]) / vol : 0.0;
+        const double b2 = vol != 0.0 ? det(e[0], q, e[2]) / vol : 0.0;
+        const double b3 = vol != 0.0 ? det(e[0], e[1], q) / vol : 0.0;
+        t.bary[k] = {1.0 - b1 - b2 - b3, b1, b2, b3};
+      }
+      t.onBoundary = false;
+      for (int j = 0; j < 4; ++j) {
+        if (std::abs(t.bary[0][j]) < tol && std::abs(t.bary[1][j]) < tol &&
+            std::abs(t.bary[2][j]) < tol && boundaryFaceOf[4 * std::size_t{r} + j] >= 0) {
+          for (auto& b : t.bary) b[j] = 0.0;
+          t.onBoundary = true;
+          break;
+        }
+      }
+      addTriangle(rt, t);
+    }
+  }
+
+  /// Gives chunk c the poly data of its roots' cached triangles. The chunk keeps its poly data
+  /// and arrays: they are resized and refilled (the corner layout makes the cells the identity,
+  /// so only a grown tail needs new ids), which avoids creating and collecting VTK objects on
+  /// every erosion step.
+  void assemble(Chunk& c) {
+    std::size_t nt = 0;
+    for (std::uint32_t r : c.roots) nt += rootTris[r].cell.size();
+    c.triangles = nt;
+    if (!c.polyData) {
+      c.polyData = vtkSmartPointer<vtkPolyData>::New();
+      c.coords = vtkSmartPointer<vtkFloatArray>::New();
+      c.coords->SetNumberOfComponents(3);
+      c.normals = vtkSmartPointer<vtkFloatArray>::New();
+      c.normals->SetName("Normals");
+      c.normals->SetNumberOfComponents(3);
+      c.offsets = vtkSmartPointer<vtkIdTypeArray>::New();
+      c.connectivity = vtkSmartPointer<vtkIdTypeArray>::New();
+      vtkNew<vtkPoints> points;
+      points->SetData(c.coords);
+      c.polyData->SetPoints(points);
+      c.polys = vtkSmartPointer<vtkCellArray>::New();
+      c.polyData->GetPointData()->SetNormals(c.normals);
+      c.mapper->SetInputData(c.polyData);
+    }
+    // Grow with headroom: VTK's SetNumberOfTuples reallocates (and drops the data) whenever the
+    // array grows past its allocation, and fresh pages cost page faults on every step.
+    const auto n = static_cast<vtkIdType>(nt);
+    bool refillIds = false;
+    if (n > c.capacity) {
+      c.capacity = n + n / 2 + 64;
+      c.coords->Allocate(9 * c.capacity);
+      c.normals->Allocate(9 * c.capacity);
+      c.offsets->Allocate(c.capacity + 1);
+      c.connectivity->Allocate(3 * c.capacity);
+      refillIds = true;
+    }
+    c.coords->SetNumberOfTuples(3 * n);
+    c.normals->SetNumberOfTuples(3 * n);
+    float* xyz = c.coords->GetPointer(0);
+    float* nrm = c.normals->GetPointer(0);
+    for (std::uint32_t r : c.roots) {
+      const RootTris& rt = rootTris[r];
+      if (rt.cell.empty()) continue;
+      std::memcpy(xyz, rt.pos.data(), rt.pos.size() * sizeof(float));
+      std::memcpy(nrm, rt.nrm.data(), rt.nrm.size() * sizeof(float));
+      xyz += rt.pos.size();
+      nrm += rt.nrm.size();
+    }
+    // The ids are the identity (corner 3t+k of triangle t): only a grown tail needs writing.
+    const vtkIdType from = refillIds ? 0 : std::min(c.filledIds, n);
+    c.offsets->SetNumberOfValues(n + 1);
+    c.connectivity->SetNumberOfValues(3 * n);
+    vtkIdType* off = c.offsets->GetPointer(0);
+    vtkIdType* con = c.connectivity->GetPointer(0);
+    for (vtkIdType t = from; t <= n; ++t) off[t] = 3 * t;
+    for (vtkIdType i = 3 * from; i < 3 * n; ++i) con[i] = i;
+    c.filledIds = n;  // a shrinking SetNumberOfValues drops the values past n
+    c.polys->SetData(c.offsets, c.connectivity);
+    c.polyData->SetPolys(c.polys);
+    c.coords->Modified();
+    c.normals->Modified();
+    c.offsets->Modified();
+    c.connectivity->Modified();
+    c.polyData->GetPoints()->Modified();
+    c.polyData->Modified();
   }
 
   static long long cellKey(long long i, long long j, long long k) {
@@ -367,7 +741,7 @@ struct BoneScene::Impl {
 
   void insertIntoGrid(std::uint32_t id) {
     const core::Capsule& c = eroded[id];
-    const double pad = c.radius * (1.0 + kSphereBand) + kSphereBandMm;
+    const double pad = c.radius * (1.0 + kSphereBand) + kSphereBandMm + maxLeafSize;
     long long lo[3], hi[3];
     for (int k = 0; k < 3; ++k) {
       lo[k] = static_cast<long long>(std::floor((std::min(c.a[k], c.b[k]) - pad) / gridCell));
@@ -392,7 +766,7 @@ struct BoneScene::Impl {
     double bestW = 0.0;
     for (std::uint32_t id : it->second) {
       const core::Capsule& c = eroded[id];
-      const double band = c.radius * kSphereBand + kSphereBandMm;
+      const double band = std::max(c.radius * kSphereBand + kSphereBandMm, minBand);
       const double reach = c.radius + band;
       double ab[3], ax[3];
       double len2 = 0.0, t = 0.0;
@@ -425,7 +799,7 @@ struct BoneScene::Impl {
   /// Halves a chunk whose surface grew past kMaxChunkTriangles (deep refinement under the burr)
   /// along the longest extent of its roots' centroids, so that later strokes there rebuild
   /// less. Recurses until the pieces are small enough or hold a single root.
-  void splitIfLarge(const core::HierarchicalMesh& mesh, std::size_t idx, std::size_t& rebuilt) {
+  void splitIfLarge(std::size_t idx, std::size_t& rebuilt) {
     if (chunks[idx].triangles <= kMaxChunkTriangles || chunks[idx].roots.size() < 2) return;
     std::vector<std::uint32_t> roots = chunks[idx].roots;
     core::Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
@@ -445,11 +819,11 @@ struct BoneScene::Impl {
     const std::size_t other = chunks.size();
     addChunk().roots.assign(mid, roots.end());
     for (std::uint32_t r : chunks[other].roots) chunkOfRoot[r] = static_cast<std::uint32_t>(other);
-    rebuild(mesh, chunks[idx]);
-    rebuild(mesh, chunks[other]);
+    assemble(chunks[idx]);
+    assemble(chunks[other]);
     rebuilt += 2;
-    splitIfLarge(mesh, idx, rebuilt);
-    splitIfLarge(mesh, other, rebuilt);
+    splitIfLarge(idx, rebuilt);
+    splitIfLarge(other, rebuilt);
   }
 
   std::size_t totalTriangles() const {
@@ -540,22 +914,31 @@ void BoneScene::setMesh(const core::HierarchicalMesh& mesh, std::size_t rootsPer
   const double t0 = seconds();
   impl_->removeChunks();
   impl_->assignChunks(mesh.rootMesh(), rootsPerChunk);
-  for (auto& c : impl_->chunks) impl_->rebuild(mesh, c);
+  impl_->prepareRoots(mesh);
+  for (std::uint32_t r = 0; r < impl_->rootTris.size(); ++r) {
+    if (mesh.isBorderRoot(r)) impl_->extract(mesh, r, core::kAllRenderCells);
+  }
+  for (auto& c : impl_->chunks) impl_->assemble(c);
   impl_->last = {(seconds() - t0) * 1e3, impl_->chunks.size(), impl_->totalTriangles()};
 }
 
 SurfaceUpdateInfo BoneScene::updateRoots(const core::HierarchicalMesh& mesh,
-                                         std::span<const std::uint32_t> changedRoots) {
+                                         std::span<const std::uint32_t> changedRoots,
+                                         std::span<const std::uint64_t> changedCells) {
   const double t0 = seconds();
   std::vector<std::uint32_t> dirty;
-  for (std::uint32_t r : changedRoots) {
-    if (r < impl_->chunkOfRoot.size()) dirty.push_back(impl_->chunkOfRoot[r]);
+  const bool withCells = changedCells.size() == changedRoots.size();
+  for (std::size_t i = 0; i < changedRoots.size(); ++i) {
+    const std::uint32_t r = changedRoots[i];
+    if (r >= impl_->chunkOfRoot.size() || r >= impl_->rootTris.size()) continue;
+    impl_->extract(mesh, r, withCells ? changedCells[i] : core::kAllRenderCells);
+    dirty.push_back(impl_->chunkOfRoot[r]);
   }
   std::sort(dirty.begin(), dirty.end());
   dirty.erase(std::unique(dirty.begin(), dirty.end()), dirty.end());
   std::size_t rebuilt = dirty.size();
-  for (std::uint32_t c : dirty) impl_->rebuild(mesh, impl_->chunks[c]);
-  for (std::uint32_t c : dirty) impl_->splitIfLarge(mesh, c, rebuilt);
+  for (std::uint32_t c : dirty) impl_->assemble(impl_->chunks[c]);
+  for (std::uint32_t c : dirty) impl_->splitIfLarge(c, rebuilt);
   impl_->last = {(seconds() - t0) * 1e3, rebuilt, impl_->totalTriangles()};
   return impl_->last;
 }
@@ -569,11 +952,13 @@ SurfaceUpdateInfo BoneScene::updateRootsFrom(const RootTriangles& triangles,
   }
   std::sort(dirty.begin(), dirty.end());
   dirty.erase(std::unique(dirty.begin(), dirty.end()), dirty.end());
-  for (std::uint32_t c : dirty) {
+  for (std::uint32_t r : changedRoots) {
+    if (r >= impl_->rootTris.size()) continue;
     core::SurfaceMesh s;
-    for (std::uint32_t r : impl_->chunks[c].roots) triangles(r, s);
-    impl_->show(s, impl_->chunks[c]);
+    triangles(r, s);
+    impl_->replaceFrom(r, s);
   }
+  for (std::uint32_t c : dirty) impl_->assemble(impl_->chunks[c]);
   impl_->last = {(seconds() - t0) * 1e3, dirty.size(), impl_->totalTriangles()};
   return impl_->last;
 }

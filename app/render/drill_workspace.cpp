@@ -36,7 +36,7 @@ StepTiming DrillWorkspace::drill(const core::Capsule& tool) {
   t.removedVolumeMm3 = r.removedVolumeMm3;
   if (!r.changedRoots.empty()) {
     t0 = std::chrono::steady_clock::now();
-    scene_.updateRoots(mesh_, r.changedRoots);
+    scene_.updateRoots(mesh_, r.changedRoots, r.changedCells);
     t.updateMs = msSince(t0);
   }
   return t;

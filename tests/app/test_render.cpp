@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../core/oracle_geometry.h"
 #include "image_compare.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/io/mesh_files.h"
@@ -150,6 +151,98 @@ TEST(BoneScene, IncrementalUpdateMatchesFullRebuild) {
   const test::ImageDiff d = test::diffImages(a, f);
   ASSERT_TRUE(d.sameSize);
   EXPECT_LT(d.meanAbs, 0.05);
+}
+
+/// Every triangle the scene's chunks hold (corner coordinates rounded to 1e-4 mm, sorted per
+/// triangle so that the comparison is about the surface, not the corner order), checking on the
+/// way that each chunk's poly data is well formed: ids in range, one unit normal per point.
+std::vector<std::array<double, 9>> sceneTriangles(const render::BoneScene& scene) {
+  std::vector<std::array<double, 9>> out;
+  for (vtkProp* prop : scene.surfaceProps()) {
+    auto* actor = vtkActor::SafeDownCast(prop);
+    vtkPolyData* pd = vtkPolyData::SafeDownCast(actor->GetMapper()->GetInputDataObject(0, 0));
+    if (pd == nullptr || pd->GetNumberOfPolys() == 0) continue;
+    const vtkIdType np = pd->GetNumberOfPoints();
+    vtkDataArray* normals = pd->GetPointData()->GetNormals();
+    EXPECT_NE(normals, nullptr);
+    if (normals == nullptr) return out;
+    EXPECT_EQ(normals->GetNumberOfTuples(), np);
+    for (vtkIdType i = 0; i < np; ++i) {
+      double n[3];
+      normals->GetTuple(i, n);
+      EXPECT_NEAR(std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]), 1.0, 1e-4);
+    }
+    vtkCellArray* polys = pd->GetPolys();
+    vtkIdType count = 0;
+    const vtkIdType* ids = nullptr;
+    for (polys->InitTraversal(); polys->GetNextCell(count, ids);) {
+      EXPECT_EQ(count, 3);
+      std::array<std::array<double, 3>, 3> c{};
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_GE(ids[k], 0);
+        EXPECT_LT(ids[k], np);
+        if (ids[k] < 0 || ids[k] >= np) return out;
+        pd->GetPoint(ids[k], c[static_cast<std::size_t>(k)].data());
+        for (double& x : c[static_cast<std::size_t>(k)]) x = std::round(x * 1e4) / 1e4;
+      }
+      std::sort(c.begin(), c.end());
+      std::array<double, 9> t{};
+      for (int k = 0; k < 3; ++k)
+        for (int d = 0; d < 3; ++d) t[3 * k + d] = c[k][d];
+      out.push_back(t);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<std::array<double, 9>> meshTriangles(const core::HierarchicalMesh& mesh) {
+  const core::SurfaceMesh s = mesh.visibleSurface();
+  std::vector<std::array<double, 9>> out;
+  for (const auto& tri : s.triangles) {
+    std::array<std::array<double, 3>, 3> c{};
+    for (int k = 0; k < 3; ++k)
+      for (int d = 0; d < 3; ++d)
+        c[k][d] = std::round(static_cast<float>(s.points[3 * tri[k] + d]) * 1e4) / 1e4;
+    std::sort(c.begin(), c.end());
+    std::array<double, 9> t{};
+    for (int k = 0; k < 3; ++k)
+      for (int d = 0; d < 3; ++d) t[3 * k + d] = c[k][d];
+    out.push_back(t);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The incremental path (changed cells of changed roots, chunks re-assembled in place, grown and
+// shrunk, split when large) against the slow truth after every step: the scene shows exactly
+// the mesh's visible surface (core::visibleSurface, checked by the core oracles).
+TEST(BoneScene, EveryStepShowsExactlyTheVisibleSurface) {
+  core::ErosionParams params;
+  params.dMax = 4;
+  core::HierarchicalMesh mesh(oracle::makeJitteredKuhnMesh(3, 3, 2, 4.0, {0, 0, 0}, 0.2, 11),
+                              params);
+  render::BoneScene scene;
+  scene.setMesh(mesh, 3);
+  ASSERT_EQ(sceneTriangles(scene), meshTriangles(mesh));
+  // Strokes across the top (z = 8), deeper and back: chunks grow (refinement) and shrink
+  // (material and refined faces removed), and large ones split.
+  const std::vector<core::Capsule> path =
+      oracle::randomCapsules(14, {0, 0, 6}, {12, 12, 8}, 0.5, 0.6, 1.6, 3.0, 2024);
+  std::size_t steps = 0;
+  for (const core::Capsule& c : path) {
+    const core::StepResult r = mesh.erode(c);
+    if (r.changedRoots.empty()) continue;
+    scene.addErodedCapsule(c);
+    scene.updateRoots(mesh, r.changedRoots, r.changedCells);
+    ++steps;
+    const auto shown = sceneTriangles(scene);
+    const auto truth = meshTriangles(mesh);
+    ASSERT_EQ(shown.size(), truth.size()) << "after step " << steps;
+    ASSERT_EQ(shown, truth) << "after step " << steps;
+  }
+  EXPECT_GE(steps, 8U);
+  EXPECT_EQ(scene.triangleCount(), mesh.visibleSurface().triangles.size());
 }
 
 TEST(BoneScene, UpdateWithoutChangesRebuildsNothing) {

@@ -73,16 +73,19 @@ class BoneScene {
   /// automatically (about 32, at least min(roots, 16) chunks). The mesh must outlive the
   /// next updateRoots() call; the scene keeps no pointer to it.
   void setMesh(const core::HierarchicalMesh& mesh, std::size_t rootsPerChunk = 0);
-  /// Rebuilds the chunks holding any of `changedRoots` (StepResult::changedRoots).
+  /// Re-extracts the changed parts of `changedRoots` (StepResult::changedRoots; with
+  /// `changedCells`, StepResult::changedCells, only those render cells, else the whole roots)
+  /// and re-assembles the chunks holding them.
   SurfaceUpdateInfo updateRoots(const core::HierarchicalMesh& mesh,
-                                std::span<const std::uint32_t> changedRoots);
+                                std::span<const std::uint32_t> changedRoots,
+                                std::span<const std::uint64_t> changedCells = {});
   /// Appends the visible triangles of one root tet to `out` as
   /// HierarchicalMesh::appendVisibleTriangles does (points appended, rootId per triangle).
   using RootTriangles = std::function<void(std::uint32_t root, core::SurfaceMesh& out)>;
   /// updateRoots() for a mesh this thread may not read (a running haptics Simulator owns it):
-  /// the chunks holding any of `changedRoots` are rebuilt from `triangles`, which must give every
-  /// root of those chunks (the caller keeps a copy per root). Chunks are not split here; the
-  /// next setMesh() does that.
+  /// the triangles of each of `changedRoots` are replaced by what `triangles` gives for it (the
+  /// caller keeps a copy per root) and the chunks holding them are re-assembled. Chunks are not
+  /// split here; the next setMesh() does that.
   SurfaceUpdateInfo updateRootsFrom(const RootTriangles& triangles,
                                     std::span<const std::uint32_t> changedRoots);
   /// Shows a fixed surface (a .vtp file) instead of a mesh; normals are smoothed the same way.
