@@ -8,6 +8,7 @@
 #include <QAction>
 #include <QApplication>
 #include <QMessageBox>
+#include <QStatusBar>
 #include <QTest>
 #include <QTimer>
 
@@ -15,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "device_drill.h"
 #include "main_window.h"
 #include "tetdrill/render/offscreen.h"
 #include "vtk_view.h"
@@ -90,6 +92,16 @@ TEST(GuiDeviceInProcess, MouseDrivesTheVirtualDeviceAndUndoRestores) {
   QTest::qWait(1500);  // the burr keeps cutting while the button is held
   QTest::mouseRelease(view, Qt::LeftButton, Qt::NoModifier, centre);
   QTest::qWait(100);
+  // Unplugged mid-session: a status-bar warning, the session goes on.
+  auto* drill = w.findChild<DeviceDrill*>();
+  ASSERT_NE(drill, nullptr);
+  ASSERT_NE(drill->virtualDevice(), nullptr);
+  drill->virtualDevice()->setConnected(false);
+  EXPECT_TRUE(
+      QTest::qWaitFor([&] { return w.statusBar()->currentMessage().contains("lost"); }, 20000))
+      << w.statusBar()->currentMessage().toStdString();
+  EXPECT_TRUE(drill->running());
+  drill->virtualDevice()->setConnected(true);
   stop->trigger();
   EXPECT_FALSE(stop->isEnabled());
   const nlohmann::json r = report(w);
