@@ -328,6 +328,8 @@ struct BoneScene::Impl {
 
   void removeChunks() {
     for (auto& c : chunks) renderer->RemoveActor(c.actor);
+    for (auto& sp : spares) renderer->RemoveActor(sp.actor);
+    spares.clear();
     chunks.clear();
     chunkOfRoot.clear();
     rootTris.clear();
@@ -335,14 +337,46 @@ struct BoneScene::Impl {
 
   Chunk& addChunk() {
     Chunk c;
-    c.mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-    c.mapper->ScalarVisibilityOff();
-    c.actor = vtkSmartPointer<vtkActor>::New();
-    c.actor->SetMapper(c.mapper);
-    styleBone(c.actor);
-    renderer->AddActor(c.actor);
+    if (!spares.empty()) {
+      // Made ahead by setMesh: adding an actor to a renderer with a thousand props costs a
+      // linear search of its collection, too slow for a split during an erosion step.
+      c.mapper = std::move(spares.back().mapper);
+      c.actor = std::move(spares.back().actor);
+      spares.pop_back();
+      c.actor->VisibilityOn();
+      c.actor->PickableOn();
+    } else {
+      c.mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+      c.mapper->ScalarVisibilityOff();
+      c.actor = vtkSmartPointer<vtkActor>::New();
+      c.actor->SetMapper(c.mapper);
+      styleBone(c.actor);
+      renderer->AddActor(c.actor);
+    }
     chunks.push_back(std::move(c));
     return chunks.back();
+  }
+
+  /// Hidden actors kept in the renderer for chunks that splits create while drilling.
+  struct Spare {
+    vtkSmartPointer<vtkPolyDataMapper> mapper;
+    vtkSmartPointer<vtkActor> actor;
+  };
+  std::vector<Spare> spares;
+
+  void makeSpares(std::size_t count) {
+    while (spares.size() < count) {
+      Spare sp;
+      sp.mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+      sp.mapper->ScalarVisibilityOff();
+      sp.actor = vtkSmartPointer<vtkActor>::New();
+      sp.actor->SetMapper(sp.mapper);
+      sp.actor->VisibilityOff();
+      sp.actor->PickableOff();
+      styleBone(sp.actor);
+      renderer->AddActor(sp.actor);
+      spares.push_back(std::move(sp));
+    }
   }
 
   // ---- per-root triangle cache ------------------------------------------------------------
@@ -521,9 +555,12 @@ struct BoneScene::Impl {
       }
       for (int d = 0; d < 3; ++d) out[3 * k + d] = static_cast<float>(n[d] / l);
     }
+    const std::size_t at = rt.pos.size();
+    rt.pos.resize(at + 9);
+    rt.nrm.resize(at + 9);
     for (int k = 0; k < 3; ++k)
-      for (int d = 0; d < 3; ++d) rt.pos.push_back(static_cast<float>(c[k][d]));
-    rt.nrm.insert(rt.nrm.end(), out, out + 9);
+      for (int d = 0; d < 3; ++d) rt.pos[at + 3 * k + d] = static_cast<float>(c[k][d]);
+    std::memcpy(&rt.nrm[at], out, sizeof out);
     rt.cell.push_back(static_cast<std::uint8_t>(t.cell));
   }
 
@@ -919,6 +956,8 @@ void BoneScene::setMesh(const core::HierarchicalMesh& mesh, std::size_t rootsPer
     if (mesh.isBorderRoot(r)) impl_->extract(mesh, r, core::kAllRenderCells);
   }
   for (auto& c : impl_->chunks) impl_->assemble(c);
+  // Splits while drilling take their actors from here (a quarter of the chunks, at most 512).
+  impl_->makeSpares(std::min<std::size_t>(512, impl_->chunks.size() / 4 + 8));
   impl_->last = {(seconds() - t0) * 1e3, impl_->chunks.size(), impl_->totalTriangles()};
 }
 
