@@ -761,6 +761,8 @@ struct BoneScene::Impl {
     c.offsets->Modified();
     c.connectivity->Modified();
     c.polyData->GetPoints()->Modified();
+    // The cell map a picker built (GetCell) indexes the old polys: drop it, it is rebuilt lazily.
+    c.polyData->DeleteCells();
     c.polyData->Modified();
   }
 
