@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 // The Device menu in process (under xvfb-run): the mouse drives the virtual device, so the burr
 // erodes in the simulator's collision thread; the session is one undoable stroke; a missing HID
-// device is an error dialog and the window carries on. Events go through QTest to the real
-// widgets; nothing asserts on timing (holding the button only has to erode something).
+// device is an error dialog and the window carries on; plain mouse strokes pick after updates.
+// Events go through QTest to the real widgets; nothing asserts on timing (holding the button only
+// has to erode something).
 #include <gtest/gtest.h>
 
 #include <QAction>
@@ -151,6 +152,29 @@ TEST(GuiDeviceInProcess, MissingHidDeviceIsAnErrorDialogAndTheWindowCarriesOn) {
   EXPECT_TRUE(r["mesh"].get<bool>());
   EXPECT_FALSE(action(w, "&Stop device")->isEnabled());
   EXPECT_TRUE(w.hasScene());
+}
+
+// Not a device: the mouse path picks the surface after every update too (a stale VTK cell map
+// once crashed it), and the burr must cut where the cursor is.
+TEST(GuiDeviceInProcess, MouseStrokeWithoutADevicePicksAfterUpdates) {
+  REQUIRE_DISPLAY();
+  app();
+  WindowOptions o;
+  o.automation = true;
+  MainWindow w(o);
+  w.resize(1100, 750);
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  w.openInput("cube12", false);
+  w.setCameraPreset("top");
+  auto* view = w.findChild<VtkView*>("drillView");
+  ASSERT_NE(view, nullptr);
+  const QPoint centre(view->width() / 2, view->height() / 2);
+  QTest::mouseMove(view, centre);
+  QTest::mousePress(view, Qt::LeftButton, Qt::NoModifier, centre);
+  QTest::qWait(1200);  // the drill timer keeps picking and cutting deeper
+  QTest::mouseRelease(view, Qt::LeftButton, Qt::NoModifier, centre);
+  EXPECT_GT(report(w)["removed_volume_mm3"].get<double>(), 0.0);
 }
 
 }  // namespace
