@@ -45,3 +45,14 @@ if(TETDRILL_WITH_GUI)
     RESOURCE_LOCK xdisplay)
   vtk_module_autoinit(TARGETS tetdrill_gui_device_tests MODULES ${VTK_LIBRARIES})
 endif()
+
+# Bad input through the interactive window: error dialogs, and the application carries on.
+if(TETDRILL_WITH_GUI)
+  tetdrill_add_gtest(tetdrill_gui_dialog_tests
+    SOURCES test_gui_dialogs.cpp
+    LIBS tetdrill_gui_lib Qt6::Test
+    LABELS app
+    TIMEOUT 300
+    RESOURCE_LOCK xdisplay)
+  vtk_module_autoinit(TARGETS tetdrill_gui_dialog_tests MODULES ${VTK_LIBRARIES})
+endif()

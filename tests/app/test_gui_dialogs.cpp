@@ -1,0 +1,171 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// Bad input through the interactive GUI (not automation mode), in process under xvfb-run: a
+// corrupt mesh file and a truncated NIfTI opened with File > Open, and a CT threshold that selects
+// nothing, each give the error dialog with the file and the problem, and the application keeps
+// running (it opens and shows a mesh afterwards). Nothing asserts on timing.
+#include <gtest/gtest.h>
+
+#include <QAction>
+#include <QApplication>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QTest>
+#include <QTimer>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+
+#include "main_window.h"
+#include "tetdrill/render/offscreen.h"
+
+namespace tetdrill::gui {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path outDir() { return fs::path(TETDRILL_TEST_OUTPUT) / "dialogs"; }
+
+/// The one QApplication of this process, with settings and autosave kept in the test output.
+QApplication& app() {
+  static int argc = 1;
+  static char name[] = "tetdrill_gui_dialog_tests";
+  static char* argv[] = {name, nullptr};
+  // Never destroyed: VTK's X window must not outlive the display connection at exit.
+  static QApplication* a = [] {
+    fs::create_directories(outDir() / "runtime");
+    fs::permissions(outDir() / "runtime", fs::perms::owner_all);
+    qputenv("XDG_CONFIG_HOME", (outDir() / "config").c_str());
+    qputenv("XDG_DATA_HOME", (outDir() / "config").c_str());
+    qputenv("XDG_RUNTIME_DIR", (outDir() / "runtime").c_str());
+    qputenv("QT_QPA_PLATFORM", "xcb");
+    return new QApplication(argc, argv);
+  }();
+  return *a;
+}
+
+#define REQUIRE_DISPLAY()                                                            \
+  do {                                                                               \
+    if (!render::haveDisplay()) GTEST_SKIP() << "no X display (run under xvfb-run)"; \
+  } while (0)
+
+/// What an error dialog said.
+struct Dialog {
+  bool shown = false;
+  std::string text;         ///< "<action> failed."
+  std::string information;  ///< the one-line error
+};
+
+/// Runs `trigger`, then waits (up to a minute: meshing runs on a worker) for the window's error
+/// dialog, reads it and presses OK, as a user would. A file dialog on the way is given `pick`.
+Dialog answerErrorDialog(const std::function<void()>& trigger, const std::string& pick = {}) {
+  Dialog d;
+  QTimer poll;
+  poll.setInterval(20);
+  QObject::connect(&poll, &QTimer::timeout, [&] {
+    QWidget* modal = QApplication::activeModalWidget();
+    if (auto* files = qobject_cast<QFileDialog*>(modal); files != nullptr && !pick.empty()) {
+      files->selectFile(QString::fromStdString(pick));
+      QMetaObject::invokeMethod(files, "accept", Qt::QueuedConnection);  // as the Open button
+      return;
+    }
+    auto* box = qobject_cast<QMessageBox*>(modal);
+    if (box == nullptr || box->objectName() != "errorDialog" || d.shown) return;
+    d.shown = true;
+    d.text = box->text().toStdString();
+    d.information = box->informativeText().toStdString();
+    QTest::mouseClick(box->button(QMessageBox::Ok), Qt::LeftButton);
+  });
+  poll.start();
+  trigger();
+  EXPECT_TRUE(QTest::qWaitFor(
+      [&] { return d.shown && QApplication::activeModalWidget() == nullptr; }, 60000));
+  return d;
+}
+
+/// File > Open…, then `file` chosen in the file dialog; returns the error dialog that follows.
+Dialog openThroughFileDialog(MainWindow& w, const fs::path& file) {
+  QAction* open = nullptr;
+  for (QAction* a : w.findChildren<QAction*>())
+    if (a->text() == QStringLiteral("&Open…")) open = a;
+  EXPECT_NE(open, nullptr) << "no File > Open action";
+  if (open == nullptr) return {};
+  return answerErrorDialog([&] { open->trigger(); }, file.string());
+}
+
+std::unique_ptr<MainWindow> openWindow(const WindowOptions& o) {
+  auto w = std::make_unique<MainWindow>(o);
+  w->resize(1000, 700);
+  w->show();
+  EXPECT_TRUE(QTest::qWaitForWindowExposed(w.get()));
+  return w;
+}
+
+TEST(GuiDialogs, CorruptFilesOpenedShowAnErrorAndTheAppCarriesOn) {
+  REQUIRE_DISPLAY();
+  app();
+  fs::create_directories(outDir());
+  const fs::path vtu = outDir() / "corrupt_bone.vtu";
+  std::ofstream(vtu) << "<?xml version=\"1.0\"?><VTKFile type=\"UnstructuredGrid\">broken";
+  // A NIfTI-1 header cut short: 40 of its 348 bytes.
+  const fs::path nii = outDir() / "truncated_scan.nii";
+  {
+    std::ofstream out(nii, std::ios::binary);
+    const int sizeofHdr = 348;
+    out.write(reinterpret_cast<const char*>(&sizeofHdr), 4);
+    out << std::string(36, '\0');
+  }
+  WindowOptions o;  // interactive: errors are dialogs
+  auto w = openWindow(o);
+
+  const Dialog a = openThroughFileDialog(*w, vtu);
+  ASSERT_TRUE(a.shown) << "no error dialog for a corrupt VTU";
+  EXPECT_NE(a.text.find("corrupt_bone.vtu"), std::string::npos) << a.text;
+  EXPECT_NE(a.information.find("corrupt_bone.vtu"), std::string::npos) << a.information;
+  EXPECT_FALSE(w->hasScene());
+
+  const Dialog b = openThroughFileDialog(*w, nii);
+  ASSERT_TRUE(b.shown) << "no error dialog for a truncated NIfTI";
+  EXPECT_NE(b.information.find("truncated_scan.nii"), std::string::npos) << b.information;
+
+  // Still running: the paper's cube opens and is shown.
+  EXPECT_TRUE(w->isVisible());
+  w->openInput("cube12", false);
+  EXPECT_TRUE(w->hasScene());
+}
+
+TEST(GuiDialogs, ThresholdSelectingNothingShowsAnErrorAndTheAppCarriesOn) {
+  REQUIRE_DISPLAY();
+  const fs::path ct = fs::path(TETDRILL_SHARED_DATA) / "ct/headsq-quarter/headsq_itk.mhd";
+  if (!fs::exists(ct)) GTEST_SKIP() << "no " << ct;
+  app();
+  WindowOptions o;
+  o.huOffset = -1024.0;
+  auto w = openWindow(o);
+  w->openInput(QString::fromStdString(ct.string()), false);
+  auto* lower = w->findChild<QDoubleSpinBox*>("lowerHu");
+  auto* upper = w->findChild<QDoubleSpinBox*>("upperHu");
+  auto* mesh = w->findChild<QPushButton*>("meshButton");
+  ASSERT_NE(lower, nullptr);
+  ASSERT_NE(upper, nullptr);
+  ASSERT_NE(mesh, nullptr);
+  // Far above any voxel of the scan (HU of dense bone are below 3000).
+  upper->setValue(10000.0);
+  lower->setValue(9000.0);
+  const Dialog d = answerErrorDialog([&] { QTest::mouseClick(mesh, Qt::LeftButton); });
+  ASSERT_TRUE(d.shown) << "no error dialog for an empty segmentation";
+  EXPECT_FALSE(d.information.empty());
+  EXPECT_EQ(d.information.find('\n'), std::string::npos) << "one line: " << d.information;
+  EXPECT_FALSE(w->hasScene());
+  // The user lowers the threshold and meshes again: now it works.
+  lower->setValue(300.0);
+  upper->setValue(3000.0);
+  QTest::mouseClick(mesh, Qt::LeftButton);
+  EXPECT_TRUE(QTest::qWaitFor([&] { return w->hasScene(); }, 120000));
+}
+
+}  // namespace
+}  // namespace tetdrill::gui
