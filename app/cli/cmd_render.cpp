@@ -38,6 +38,7 @@ void runRender(const RenderOptions& o) {
   render::SceneInput in = render::loadSceneInput(o.input);
   render::BoneScene scene;
   if (in.mesh) {
+    for (const core::Capsule& c : in.erodedCapsules) scene.addErodedCapsule(c);
     scene.setMesh(*in.mesh);
   } else {
     scene.setStaticSurface(in.surface);

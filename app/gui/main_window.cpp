@@ -354,7 +354,7 @@ void MainWindow::openInput(const QString& input, bool meshNow) {
       spin_->setChecked(in.settings.spinning);
       dMax_->setValue(in.mesh->params().dMax);
     }
-    showMesh(std::move(*in.mesh), input);
+    showMesh(std::move(*in.mesh), input, in.erodedCapsules);
     if (session) setCameraPreset(QString::fromStdString(in.settings.camera));
   } else {
     workspace_.reset();
@@ -367,10 +367,11 @@ void MainWindow::openInput(const QString& input, bool meshNow) {
   tabs_->setCurrentWidget(view_);
 }
 
-void MainWindow::showMesh(core::HierarchicalMesh mesh, const QString& source) {
+void MainWindow::showMesh(core::HierarchicalMesh mesh, const QString& source,
+                          std::span<const core::Capsule> erodedCapsules) {
   stopDevice();
-  workspace_ =
-      std::make_unique<render::DrillWorkspace>(std::move(mesh), scene_, 16, options_.rootsPerChunk);
+  workspace_ = std::make_unique<render::DrillWorkspace>(std::move(mesh), scene_, 16,
+                                                        options_.rootsPerChunk, erodedCapsules);
   surfaceOnly_ = false;
   source_ = source;
   modified_ = false;
@@ -671,7 +672,7 @@ void MainWindow::exportTo(const QString& file) {
     s.burrRadiusMm = burrRadius_->value();
     s.spinning = spin_->isChecked();
     s.source = source_.toStdString();
-    render::saveSession(path, mesh, s);
+    render::saveSession(path, mesh, s, scene_.erodedCapsules());
     modified_ = false;
     updateTitle();
   } else {
@@ -736,7 +737,7 @@ void MainWindow::autosave() {
     s.burrRadiusMm = burrRadius_->value();
     s.spinning = spin_->isChecked();
     s.source = source_.toStdString();
-    render::saveSession(file.toStdString(), workspace_->mesh(), s);
+    render::saveSession(file.toStdString(), workspace_->mesh(), s, scene_.erodedCapsules());
     statusBar()->showMessage(tr("Autosaved to %1").arg(file), 3000);
   } catch (const std::exception& e) {
     statusBar()->showMessage(tr("Autosave failed: %1").arg(e.what()), 5000);

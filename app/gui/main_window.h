@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 
 #include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/haptics/simulator.h"
@@ -90,7 +91,8 @@ class MainWindow : public QMainWindow {
  private:
   void buildActions();
   void buildDocks();
-  void showMesh(core::HierarchicalMesh mesh, const QString& source);
+  void showMesh(core::HierarchicalMesh mesh, const QString& source,
+                std::span<const core::Capsule> erodedCapsules = {});
   void showSurface(const QString& source);
   void updateTitle();
   void updateStats();

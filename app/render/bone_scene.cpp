@@ -1042,6 +1042,8 @@ void BoneScene::truncateErodedCapsules(std::size_t count) {
 
 std::size_t BoneScene::erodedCapsuleCount() const { return impl_->eroded.size(); }
 
+std::span<const core::Capsule> BoneScene::erodedCapsules() const { return impl_->eroded; }
+
 std::size_t BoneScene::triangleCount() const { return impl_->totalTriangles(); }
 
 std::array<double, 6> BoneScene::bounds() const { return impl_->surfaceBounds(); }

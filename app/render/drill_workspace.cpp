@@ -14,9 +14,11 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 DrillWorkspace::DrillWorkspace(core::HierarchicalMesh mesh, BoneScene& scene, std::size_t maxUndo,
-                               std::size_t rootsPerChunk)
+                               std::size_t rootsPerChunk,
+                               std::span<const core::Capsule> erodedCapsules)
     : mesh_(std::move(mesh)), scene_(scene), maxUndo_(maxUndo), rootsPerChunk_(rootsPerChunk) {
   scene_.truncateErodedCapsules(0);
+  for (const core::Capsule& c : erodedCapsules) scene_.addErodedCapsule(c);
   scene_.setMesh(mesh_, rootsPerChunk_);
 }
 

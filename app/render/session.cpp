@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -37,11 +38,16 @@ bool startsWithMagic(const std::filesystem::path& file) {
 }  // namespace
 
 void saveSession(const std::filesystem::path& file, const core::HierarchicalMesh& mesh,
-                 const SessionSettings& settings) {
+                 const SessionSettings& settings, std::span<const core::Capsule> erodedCapsules) {
+  nlohmann::json capsules = nlohmann::json::array();
+  for (const core::Capsule& c : erodedCapsules) {
+    capsules.push_back({c.a[0], c.a[1], c.a[2], c.b[0], c.b[1], c.b[2], c.radius});
+  }
   const nlohmann::json j = {{"burr_radius_mm", settings.burrRadiusMm},
                             {"spinning", settings.spinning},
                             {"camera", settings.camera},
-                            {"source", settings.source}};
+                            {"source", settings.source},
+                            {"eroded_capsules_mm", capsules}};
   const std::filesystem::path tmp = file.string() + ".tmp-tetdrill";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -67,6 +73,7 @@ Session loadSession(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string() + ": cannot open session");
   SessionSettings settings;
+  std::vector<core::Capsule> capsules;
   std::string line;
   const std::streampos start = in.tellg();
   if (std::getline(in, line) && line == kMagic) {
@@ -77,6 +84,15 @@ Session loadSession(const std::filesystem::path& file) {
       settings.spinning = j.value("spinning", settings.spinning);
       settings.camera = j.value("camera", settings.camera);
       settings.source = j.value("source", settings.source);
+      for (const auto& c : j.value("eroded_capsules_mm", nlohmann::json::array())) {
+        const auto v = c.get<std::vector<double>>();
+        const bool ok =
+            v.size() == 7 &&
+            std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); }) &&
+            v[6] > 0.0;
+        if (!ok) throw InputError(file.string() + ": session has a malformed eroded capsule");
+        capsules.push_back({{v[0], v[1], v[2]}, {v[3], v[4], v[5]}, v[6]});
+      }
     } catch (const nlohmann::json::exception& e) {
       throw InputError(file.string() + ": session settings are not valid JSON");
     }
@@ -87,7 +103,7 @@ Session loadSession(const std::filesystem::path& file) {
     in.seekg(start);
   }
   const std::string what = file.string();
-  return Session{core::HierarchicalMesh::load(in, what.c_str()), settings};
+  return Session{core::HierarchicalMesh::load(in, what.c_str()), settings, std::move(capsules)};
 }
 
 SceneInput loadSceneInput(const std::string& input, const core::ErosionParams& params) {
@@ -128,6 +144,7 @@ SceneInput loadSceneInput(const std::string& input, const core::ErosionParams& p
     Session s = loadSession(file);
     result.mesh.emplace(std::move(s.mesh));
     result.settings = std::move(s.settings);
+    result.erodedCapsules = std::move(s.erodedCapsules);
     result.fromSession = true;
     return result;
   }

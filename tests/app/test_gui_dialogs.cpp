@@ -8,7 +8,9 @@
 #include <QAction>
 #include <QApplication>
 #include <QDoubleSpinBox>
+#include <QElapsedTimer>
 #include <QFileDialog>
+#include <QLineEdit>
 #include <QMessageBox>
 #include <QPushButton>
 #include <QTest>
@@ -65,11 +67,20 @@ Dialog answerErrorDialog(const std::function<void()>& trigger, const std::string
   Dialog d;
   QTimer poll;
   poll.setInterval(20);
+  QElapsedTimer waited;
+  waited.start();
   QObject::connect(&poll, &QTimer::timeout, [&] {
     QWidget* modal = QApplication::activeModalWidget();
+    if (waited.elapsed() > 60000 && modal != nullptr) {
+      modal->close();  // never hang the suite on a dialog nobody answers: the test fails instead
+      return;
+    }
     if (auto* files = qobject_cast<QFileDialog*>(modal); files != nullptr && !pick.empty()) {
-      files->selectFile(QString::fromStdString(pick));
-      QMetaObject::invokeMethod(files, "accept", Qt::QueuedConnection);  // as the Open button
+      // Type the path into the file name field and press Enter, as a user would.
+      if (auto* name = files->findChild<QLineEdit*>("fileNameEdit"); name != nullptr) {
+        name->setText(QString::fromStdString(pick));
+        QTest::keyClick(name, Qt::Key_Return);
+      }
       return;
     }
     auto* box = qobject_cast<QMessageBox*>(modal);

@@ -319,6 +319,63 @@ TEST(Session, RoundTripKeepsDrilledStateAndSettings) {
   EXPECT_EQ(in.mesh->visibleSurface().triangles.size(), mesh.visibleSurface().triangles.size());
 }
 
+// The capsules that cut the mesh travel with the session, so a reopened session shades its cuts
+// as the live scene did (the cut normals come from them), and a damaged capsule list is refused.
+TEST(Session, ErodedCapsulesRoundTripAndShadeTheReopenedCuts) {
+  core::HierarchicalMesh mesh = cube();
+  render::BoneScene live;
+  live.setMesh(mesh);
+  live.updateRoots(mesh, knownStroke(mesh, {&live}));
+  ASSERT_EQ(live.erodedCapsuleCount(), 8U);
+  const auto file = std::filesystem::path(TETDRILL_TEST_OUTPUT) / "capsules.tdsession";
+  render::saveSession(file, mesh, {}, live.erodedCapsules());
+  const render::SceneInput in = render::loadSceneInput(file.string());
+  ASSERT_TRUE(in.mesh.has_value());
+  ASSERT_EQ(in.erodedCapsules.size(), 8U);
+  for (std::size_t i = 0; i < 8; ++i) {
+    const core::Capsule& a = live.erodedCapsules()[i];
+    const core::Capsule& b = in.erodedCapsules[i];
+    EXPECT_EQ(a.a, b.a);
+    EXPECT_EQ(a.b, b.b);
+    EXPECT_EQ(a.radius, b.radius);
+  }
+  // A corrupted list: a capsule with 6 numbers.
+  {
+    std::ifstream src(file, std::ios::binary);
+    std::string magic, json, rest;
+    std::getline(src, magic);
+    std::getline(src, json);
+    rest.assign(std::istreambuf_iterator<char>(src), {});
+    const std::size_t at = json.find(",2.0]");
+    ASSERT_NE(at, std::string::npos) << json;
+    json.erase(at, 4);  // drop the radius of the first capsule
+    const auto bad = std::filesystem::path(TETDRILL_TEST_OUTPUT) / "bad_capsules.tdsession";
+    std::ofstream(bad, std::ios::binary) << magic << "\n" << json << "\n" << rest;
+    try {
+      (void)render::loadSceneInput(bad.string());
+      ADD_FAILURE() << "a malformed capsule was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("bad_capsules.tdsession"), std::string::npos);
+    }
+  }
+  REQUIRE_DISPLAY();
+  render::BoneScene reopened, bare;
+  for (const core::Capsule& c : in.erodedCapsules) reopened.addErodedCapsule(c);
+  reopened.setMesh(*in.mesh);
+  bare.setMesh(*in.mesh);
+  for (render::BoneScene* sc : {&live, &reopened, &bare})
+    sc->applyCamera(render::CameraPreset::kIso);
+  const auto l = render::renderOffscreen(live, kW, kH);
+  const auto r = render::renderOffscreen(reopened, kW, kH);
+  const auto b = render::renderOffscreen(bare, kW, kH);
+  const test::ImageDiff same = test::diffImages(l, r);
+  const test::ImageDiff without = test::diffImages(l, b);
+  ASSERT_TRUE(same.sameSize);
+  EXPECT_LT(same.meanAbs, 0.05);
+  // Without the capsules the cut is shaded by its jagged sub-tet faces: visibly different.
+  EXPECT_GT(without.meanAbs, 4.0 * same.meanAbs + 0.05);
+}
+
 TEST(SceneInput, RejectsMissingUnknownAndCorruptFiles) {
   const std::filesystem::path out(TETDRILL_TEST_OUTPUT);
   EXPECT_THROW(render::loadSceneInput((out / "missing.vtu").string()), InputError);

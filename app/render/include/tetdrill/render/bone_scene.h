@@ -99,6 +99,8 @@ class BoneScene {
   /// Forgets all but the first `count` recorded capsules (undo, reset); call before setMesh().
   void truncateErodedCapsules(std::size_t count);
   [[nodiscard]] std::size_t erodedCapsuleCount() const;
+  /// The capsules recorded so far, oldest first (saved with sessions).
+  [[nodiscard]] std::span<const core::Capsule> erodedCapsules() const;
 
   /// Number of triangles shown.
   [[nodiscard]] std::size_t triangleCount() const;

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <deque>
 #include <optional>
+#include <span>
 
 #include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/render/bone_scene.h"
@@ -24,8 +25,10 @@ struct StepTiming {
 class DrillWorkspace {
  public:
   /// Shows `mesh` in `scene` (which must outlive the workspace).
+  /// `erodedCapsules`: the capsules that already cut `mesh` (a reopened session), recorded in
+  /// the scene before it is shown so that the cuts are shaded with their normals.
   DrillWorkspace(core::HierarchicalMesh mesh, BoneScene& scene, std::size_t maxUndo = 16,
-                 std::size_t rootsPerChunk = 0);
+                 std::size_t rootsPerChunk = 0, std::span<const core::Capsule> erodedCapsules = {});
 
   [[nodiscard]] const core::HierarchicalMesh& mesh() const { return mesh_; }
   [[nodiscard]] BoneScene& scene() { return scene_; }

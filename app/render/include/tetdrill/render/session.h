@@ -4,7 +4,9 @@
 #pragma once
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
+#include <vector>
 
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
@@ -21,19 +23,24 @@ struct SessionSettings {
   std::string source;          ///< the file (or "cube12") the mesh came from, for the title bar
 };
 
-/// A session: the hierarchical mesh in its drilled state and the settings.
+/// A session: the hierarchical mesh in its drilled state, the settings and the capsules that
+/// eroded it (mm, mesh frame), which shade the cuts when the session is shown again
+/// (BoneScene::addErodedCapsule).
 struct Session {
   core::HierarchicalMesh mesh;
   SessionSettings settings;
+  std::vector<core::Capsule> erodedCapsules;
 };
 
 /// File extension of sessions written by saveSession.
 inline constexpr const char* kSessionExtension = ".tdsession";
 
-/// Writes `TETDRILL-SESSION 1`, a JSON line of settings, then HierarchicalMesh::save's bytes,
-/// through a temporary file and a rename. Throws InputError when the file cannot be written.
+/// Writes `TETDRILL-SESSION 1`, a JSON line of settings (with "eroded_capsules_mm": one
+/// [ax, ay, az, bx, by, bz, radius] per capsule), then HierarchicalMesh::save's bytes, through a
+/// temporary file and a rename. Throws InputError when the file cannot be written.
 void saveSession(const std::filesystem::path& file, const core::HierarchicalMesh& mesh,
-                 const SessionSettings& settings);
+                 const SessionSettings& settings,
+                 std::span<const core::Capsule> erodedCapsules = {});
 
 /// Reads a file written by saveSession, or a bare HierarchicalMesh::save stream (as the CLI may
 /// write). Throws InputError naming the file on anything else.
@@ -45,6 +52,7 @@ struct SceneInput {
   vtkSmartPointer<vtkPolyData> surface;        ///< .vtp
   SessionSettings settings;                    ///< from a session, defaults otherwise
   bool fromSession = false;                    ///< true when `settings` came from a session
+  std::vector<core::Capsule> erodedCapsules;   ///< from a session (see Session)
 };
 
 /// Opens INPUT: "cube12" (the paper's 10 mm cube, §4), .vtu/.vtk (io::readTetMesh), .vtp (a
