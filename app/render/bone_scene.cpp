@@ -780,7 +780,7 @@ struct BoneScene::Impl {
 
   void insertIntoGrid(std::uint32_t id) {
     const core::Capsule& c = eroded[id];
-    const double pad = c.radius * (1.0 + kSphereBand) + kSphereBandMm + maxLeafSize;
+    const double pad = c.radius + 2.0 * (c.radius * kSphereBand + kSphereBandMm + maxLeafSize);
     long long lo[3], hi[3];
     for (int k = 0; k < 3; ++k) {
       lo[k] = static_cast<long long>(std::floor((std::min(c.a[k], c.b[k]) - pad) / gridCell));
@@ -793,9 +793,9 @@ struct BoneScene::Impl {
 
   /// Paper §4's drawback fixed: a vertex left by the erosion lies (up to a sub-tet) on the
   /// boundary of the capsule that cut it, so the capsule's own surface normal (towards its axis)
-  /// is the normal of the cut, however jagged the sub-tet faces are. Returns the weight (1 on and
-  /// inside the capsule, fading to 0 across a thin band outside it; 0 far from every capsule)
-  /// and the normal in n.
+  /// is the normal of the cut, however jagged the sub-tet faces are. Returns the weight (1 inside
+  /// the capsule and a band outside it, fading to 0 across a second band; 0 far from every
+  /// capsule) and the normal in n.
   double capsuleNormal(const double* x, double* n) const {
     const auto it = erodedGrid.find(cellKey(static_cast<long long>(std::floor(x[0] / gridCell)),
                                             static_cast<long long>(std::floor(x[1] / gridCell)),
@@ -805,8 +805,10 @@ struct BoneScene::Impl {
     double bestW = 0.0;
     for (std::uint32_t id : it->second) {
       const core::Capsule& c = eroded[id];
+      // Full weight up to one band outside the capsule (where the vertices of kept limit
+      // sub-tets lie), fading to 0 across a second band.
       const double band = std::max(c.radius * kSphereBand + kSphereBandMm, minBand);
-      const double reach = c.radius + band;
+      const double reach = c.radius + 2.0 * band;
       double ab[3], ax[3];
       double len2 = 0.0, t = 0.0;
       for (int k = 0; k < 3; ++k) {
