@@ -661,30 +661,23 @@ struct HierarchicalMesh::Impl {
     return slot;
   }
 
-  // True when some live leaf touches the face region (slot, face).
-  bool liveOnFace(std::uint64_t slot, int face) const {
+  // Live leaves on the face region (slot, face): kAny, true when some live leaf touches it;
+  // otherwise, true when live leaves cover all of it.
+  template <bool kAny>
+  bool liveOnFaceRegion(std::uint64_t slot, int face) const {
     const std::uint32_t s = pool[slot];
     if (!isInternal(s)) return (s & kErased) == 0;
     const std::uint64_t base = blockBase(s);
     const auto& cof = kTab.childOnFace[face];
     for (int q = 0; q < 5; ++q) {
       if (q == face) continue;
-      if (liveOnFace(base + cof[q].child, cof[q].face)) return true;
+      if (liveOnFaceRegion<kAny>(base + cof[q].child, cof[q].face) == kAny) return kAny;
     }
-    return false;
+    return !kAny;
   }
-
-  // True when the face region (slot, face) is entirely covered by live leaves.
+  bool liveOnFace(std::uint64_t slot, int face) const { return liveOnFaceRegion<true>(slot, face); }
   bool coveredSub(std::uint64_t slot, int face) const {
-    const std::uint32_t s = pool[slot];
-    if (!isInternal(s)) return (s & kErased) == 0;
-    const std::uint64_t base = blockBase(s);
-    const auto& cof = kTab.childOnFace[face];
-    for (int q = 0; q < 5; ++q) {
-      if (q == face) continue;
-      if (!coveredSub(base + cof[q].child, cof[q].face)) return false;
-    }
-    return true;
+    return liveOnFaceRegion<false>(slot, face);
   }
 
   bool covered(const NbRef& ref) const {

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "gui_test_support.h"
 #include "image_compare.h"
 #include "tetdrill/core/tet_mesh.h"
 #include "tetdrill/io/mesh_files.h"
@@ -21,10 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exitCode = -1;  ///< -1: killed by a signal (a crash)
-  std::string output;
-};
+using RunResult = test::GuiRun;
 
 fs::path outDir() { return fs::path(TETDRILL_TEST_OUTPUT) / "gui"; }
 
@@ -37,20 +35,7 @@ fs::path fresh(const std::string& name) {
 
 /// Runs tetdrill-gui with its settings and autosave kept inside the test output folder.
 RunResult runGui(const std::string& args) {
-  const fs::path log = outDir() / "last_run.log";
-  fs::create_directories(outDir() / "config");
-  const std::string cmd = "XDG_CONFIG_HOME=" + (outDir() / "config").string() +
-                          " XDG_DATA_HOME=" + (outDir() / "config").string() +
-                          " QT_QPA_PLATFORM=xcb " + std::string(TETDRILL_GUI_EXE) + " " + args +
-                          " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  RunResult r;
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.output = ss.str();
-  return r;
+  return test::runGuiIn(outDir(), TETDRILL_GUI_EXE, args);
 }
 
 #define REQUIRE_DISPLAY()                                                            \

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <string>
 
+#include "gui_test_support.h"
 #include "tetdrill/core/tet_mesh.h"
 #include "tetdrill/io/mesh_files.h"
 #include "tetdrill/render/offscreen.h"
@@ -25,10 +26,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exitCode = -1;  ///< -1: killed by a signal (a crash)
-  std::string output;
-};
+using RunResult = test::GuiRun;
 
 fs::path outDir() { return fs::path(TETDRILL_TEST_OUTPUT) / "gui_device"; }
 
@@ -41,24 +39,7 @@ fs::path fresh(const std::string& name) {
 
 /// Runs tetdrill-gui with its settings, autosave and runtime folder inside the test output.
 RunResult runGui(const std::string& args) {
-  const fs::path log = outDir() / "last_run.log";
-  const fs::path config = outDir() / "config";
-  const fs::path runtime = outDir() / "runtime";
-  fs::create_directories(config);
-  fs::create_directories(runtime);
-  ::chmod(runtime.c_str(), 0700);
-  const std::string cmd =
-      "XDG_CONFIG_HOME=" + config.string() + " XDG_DATA_HOME=" + config.string() +
-      " XDG_RUNTIME_DIR=" + runtime.string() + " QT_QPA_PLATFORM=xcb " +
-      std::string(TETDRILL_GUI_EXE) + " " + args + " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  RunResult r;
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.output = ss.str();
-  return r;
+  return test::runGuiIn(outDir(), TETDRILL_GUI_EXE, args);
 }
 
 #define REQUIRE_DISPLAY()                                                            \

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "device_drill.h"
+#include "gui_test_support.h"
 #include "main_window.h"
 #include "tetdrill/render/offscreen.h"
 #include "vtk_view.h"
@@ -35,13 +36,7 @@ QApplication& app() {
   // Never destroyed: tearing Qt down among the other statics at exit crashed (VTK's X window
   // outlives the display connection).
   static QApplication* a = [] {
-    const fs::path out = fs::path(TETDRILL_TEST_OUTPUT) / "inprocess";
-    fs::create_directories(out / "runtime");
-    fs::permissions(out / "runtime", fs::perms::owner_all);
-    qputenv("XDG_CONFIG_HOME", (out / "config").c_str());
-    qputenv("XDG_DATA_HOME", (out / "config").c_str());
-    qputenv("XDG_RUNTIME_DIR", (out / "runtime").c_str());
-    qputenv("QT_QPA_PLATFORM", "xcb");
+    test::prepareInProcessQt(fs::path(TETDRILL_TEST_OUTPUT) / "inprocess");
     return new QApplication(argc, argv);
   }();
   return *a;

@@ -21,6 +21,7 @@
 #include <functional>
 #include <string>
 
+#include "gui_test_support.h"
 #include "main_window.h"
 #include "tetdrill/render/offscreen.h"
 
@@ -38,12 +39,7 @@ QApplication& app() {
   static char* argv[] = {name, nullptr};
   // Never destroyed: VTK's X window must not outlive the display connection at exit.
   static QApplication* a = [] {
-    fs::create_directories(outDir() / "runtime");
-    fs::permissions(outDir() / "runtime", fs::perms::owner_all);
-    qputenv("XDG_CONFIG_HOME", (outDir() / "config").c_str());
-    qputenv("XDG_DATA_HOME", (outDir() / "config").c_str());
-    qputenv("XDG_RUNTIME_DIR", (outDir() / "runtime").c_str());
-    qputenv("QT_QPA_PLATFORM", "xcb");
+    test::prepareInProcessQt(outDir());
     return new QApplication(argc, argv);
   }();
   return *a;
