@@ -102,7 +102,13 @@ CtPanel::CtPanel(const WindowOptions& options, QWidget* parent)
   grid->addWidget(views_[0], 0, 0);
   grid->addWidget(views_[1], 0, 1);
   grid->addWidget(views_[2], 1, 0);
-  for (SliceView* v : views_) connect(v, &SliceView::crosshairMoved, this, &CtPanel::setCrosshair);
+  for (SliceView* v : views_) {
+    connect(v, &SliceView::crosshairMoved, this, &CtPanel::setCrosshair);
+    connect(v, &SliceView::roiDrawn, this, &CtPanel::applyDrawnRoi);
+  }
+  views_[0]->setObjectName("axialView");
+  views_[1]->setObjectName("coronalView");
+  views_[2]->setObjectName("sagittalView");
 
   // Histogram of HU (log counts) with the threshold marked.
   histogram_ = new QLineSeries();
@@ -165,7 +171,8 @@ CtPanel::CtPanel(const WindowOptions& options, QWidget* parent)
   for (QDoubleSpinBox* b : {lower_, upper_})
     connect(b, &QDoubleSpinBox::valueChanged, this, &CtPanel::updateOverlay);
   connect(overlay_, &QCheckBox::toggled, this, &CtPanel::updateOverlay);
-  roiOn_ = new QCheckBox(tr("Limit to box (mm, LPS)"));
+  roiOn_ = new QCheckBox(tr("Limit to box (mm, LPS; or Shift+drag on a slice)"));
+  roiOn_->setObjectName("roiOn");
   sf->addRow(roiOn_);
   auto* roiGrid = new QGridLayout();
   const char* axisNames[] = {"x", "y", "z"};
@@ -176,6 +183,7 @@ CtPanel::CtPanel(const WindowOptions& options, QWidget* parent)
       b->setRange(-5000.0, 5000.0);
       b->setDecimals(1);
       b->setSuffix(" mm");
+      b->setObjectName(QString("roi_%1_%2").arg(axisNames[k]).arg(s == 0 ? "min" : "max"));
       roi_[2 * k + s] = b;
       roiGrid->addWidget(b, k, 1 + s);
       connect(b, &QDoubleSpinBox::valueChanged, this, &CtPanel::updateRoiViews);
@@ -401,6 +409,52 @@ void CtPanel::updateHistogram() {
 
 void CtPanel::setCrosshair(const core::Vec3& ijk) {
   for (SliceView* v : views_) v->setCrosshair(ijk);
+}
+
+void CtPanel::applyDrawnRoi(const core::Vec3& a, const core::Vec3& b, int u, int v) {
+  if (!volume_) return;
+  // The current box in voxel indices (the whole volume when no box is set), with the drawn
+  // extent on u and v, back to a box in mm through its 8 corners (any direction matrix).
+  core::Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (int c = 0; c < 8; ++c) {
+    const core::Vec3 p{roi_[(c & 1) ? 1 : 0]->value(), roi_[(c & 2) ? 3 : 2]->value(),
+                       roi_[(c & 4) ? 5 : 4]->value()};
+    const core::Vec3 ijk = volume_->toIndex(p);
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], ijk[k]);
+      hi[k] = std::max(hi[k], ijk[k]);
+    }
+  }
+  if (!roiOn_->isChecked()) {
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = 0.0;
+      hi[k] = static_cast<double>(volume_->size[k]) - 1.0;
+    }
+  }
+  for (const int k : {u, v}) {
+    lo[k] = std::min(a[k], b[k]);
+    hi[k] = std::max(a[k], b[k]);
+  }
+  core::Vec3 mmLo{1e300, 1e300, 1e300}, mmHi{-1e300, -1e300, -1e300};
+  for (int c = 0; c < 8; ++c) {
+    const core::Vec3 ijk{(c & 1) ? hi[0] : lo[0], (c & 2) ? hi[1] : lo[1], (c & 4) ? hi[2] : lo[2]};
+    const core::Vec3 p = volume_->toPhysical(ijk);
+    for (int k = 0; k < 3; ++k) {
+      mmLo[k] = std::min(mmLo[k], p[k]);
+      mmHi[k] = std::max(mmHi[k], p[k]);
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    const QSignalBlocker b0(roi_[2 * k]);
+    const QSignalBlocker b1(roi_[2 * k + 1]);
+    roi_[2 * k]->setValue(mmLo[k]);
+    roi_[2 * k + 1]->setValue(mmHi[k]);
+  }
+  {
+    const QSignalBlocker block(roiOn_);
+    roiOn_->setChecked(true);
+  }
+  updateRoiViews();
 }
 
 void CtPanel::updateRoiViews() {

@@ -69,6 +69,8 @@ class CtPanel : public QWidget {
   void updateHistogram();
   void applyWindowPreset(int index);
   void setCrosshair(const core::Vec3& ijk);
+  /// A box drawn on a slice view: its extent on index axes u and v replaces the ROI's there.
+  void applyDrawnRoi(const core::Vec3& a, const core::Vec3& b, int u, int v);
   void updateRoiViews();
 
   double huOffset_ = 0.0;

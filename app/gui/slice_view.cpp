@@ -143,6 +143,15 @@ void SliceView::paintEvent(QPaintEvent*) {
     const QPointF b = toWidget(roiHi_[u] + 0.5, roiHi_[v] + 0.5);
     p.drawRect(QRectF(a, b).normalized());
   }
+  if (drawing_) {
+    p.setPen(QPen(QColor(80, 200, 255), 2.0));
+    const QPointF a = toWidget(std::min(drawFrom_[u], drawTo_[u]) - 0.5,
+                               std::min(drawFrom_[v], drawTo_[v]) - 0.5);
+    const QPointF b = toWidget(std::max(drawFrom_[u], drawTo_[u]) + 0.5,
+                               std::max(drawFrom_[v], drawTo_[v]) + 0.5);
+    p.fillRect(QRectF(a, b).normalized(), QColor(80, 200, 255, 40));
+    p.drawRect(QRectF(a, b).normalized());
+  }
   const QPointF c = toWidget(cross_[u], cross_[v]);
   p.setPen(QPen(QColor(255, 220, 60, 170), 1.0));
   p.drawLine(QPointF(r.left(), c.y()), QPointF(r.right(), c.y()));
@@ -171,27 +180,60 @@ void SliceView::paintEvent(QPaintEvent*) {
              right[static_cast<int>(axis_)]);
 }
 
-void SliceView::moveTo(const QPointF& pos) {
-  if (!volume_) return;
+bool SliceView::indexAt(const QPointF& pos, core::Vec3& ijk) const {
+  if (!volume_) return false;
   const QRectF r = imageRect();
-  if (r.width() <= 0 || r.height() <= 0) return;
+  if (r.width() <= 0 || r.height() <= 0) return false;
   int u, v, w;
   axes(u, v, w);
   const double nu = static_cast<double>(volume_->size[u]);
   const double nv = static_cast<double>(volume_->size[v]);
-  double iu = (pos.x() - r.left()) / r.width() * nu - 0.5;
-  double yy = (pos.y() - r.top()) / r.height() * nv - 0.5;
-  double iv = axis_ == SliceAxis::kAxial ? yy : nv - 1 - yy;
-  core::Vec3 ijk = cross_;
+  const double iu = (pos.x() - r.left()) / r.width() * nu - 0.5;
+  const double yy = (pos.y() - r.top()) / r.height() * nv - 0.5;
+  const double iv = axis_ == SliceAxis::kAxial ? yy : nv - 1 - yy;
+  ijk = cross_;
   ijk[u] = std::clamp(std::round(iu), 0.0, nu - 1);
   ijk[v] = std::clamp(std::round(iv), 0.0, nv - 1);
+  return true;
+}
+
+void SliceView::moveTo(const QPointF& pos) {
+  core::Vec3 ijk;
+  if (!indexAt(pos, ijk)) return;
   setCrosshair(ijk);
   emit crosshairMoved(ijk);
 }
 
-void SliceView::mousePressEvent(QMouseEvent* e) { moveTo(e->position()); }
+void SliceView::mousePressEvent(QMouseEvent* e) {
+  if ((e->modifiers() & Qt::ShiftModifier) && e->button() == Qt::LeftButton &&
+      indexAt(e->position(), drawFrom_)) {
+    drawing_ = true;
+    drawTo_ = drawFrom_;
+    update();
+    return;
+  }
+  moveTo(e->position());
+}
+
 void SliceView::mouseMoveEvent(QMouseEvent* e) {
-  if (e->buttons() & Qt::LeftButton) moveTo(e->position());
+  if (!(e->buttons() & Qt::LeftButton)) return;
+  if (drawing_) {
+    if (indexAt(e->position(), drawTo_)) update();
+    return;
+  }
+  moveTo(e->position());
+}
+
+void SliceView::mouseReleaseEvent(QMouseEvent* e) {
+  if (!drawing_ || e->button() != Qt::LeftButton) return;
+  drawing_ = false;
+  indexAt(e->position(), drawTo_);
+  update();
+  int u, v, w;
+  axes(u, v, w);
+  // A click without a drag is not a box.
+  if (drawFrom_[u] != drawTo_[u] && drawFrom_[v] != drawTo_[v])
+    emit roiDrawn(drawFrom_, drawTo_, u, v);
 }
 
 void SliceView::wheelEvent(QWheelEvent* e) {

@@ -14,7 +14,8 @@ namespace tetdrill::gui {
 /// Which index axis is constant in the view: k (axial), j (coronal) or i (sagittal).
 enum class SliceAxis { kAxial, kCoronal, kSagittal };
 
-/// A slice view. Clicking or dragging moves the crosshair; the wheel steps through slices.
+/// A slice view. Clicking or dragging moves the crosshair; Shift+drag draws the ROI box's extent
+/// in the view's two axes; the wheel steps through slices.
 class SliceView : public QWidget {
   Q_OBJECT
 
@@ -35,11 +36,15 @@ class SliceView : public QWidget {
  signals:
   /// The user moved the crosshair (voxel index).
   void crosshairMoved(core::Vec3 ijk);
+  /// The user drew a box (Shift+drag) between voxel indices a and b; only their components on
+  /// the view's axes u and v are meaningful (the third extent stays as it was).
+  void roiDrawn(core::Vec3 a, core::Vec3 b, int u, int v);
 
  protected:
   void paintEvent(QPaintEvent* event) override;
   void mousePressEvent(QMouseEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
   void wheelEvent(QWheelEvent* event) override;
 
  private:
@@ -48,6 +53,8 @@ class SliceView : public QWidget {
   /// Index axes shown horizontally and vertically, and the constant one.
   void axes(int& u, int& v, int& w) const;
   void moveTo(const QPointF& pos);
+  /// The voxel under a widget position (the constant axis at the crosshair); false off the image.
+  bool indexAt(const QPointF& pos, core::Vec3& ijk) const;
 
   SliceAxis axis_;
   std::shared_ptr<const io::CtVolume> volume_;
@@ -61,6 +68,8 @@ class SliceView : public QWidget {
   bool roiOn_ = false;
   core::Vec3 roiLo_{0, 0, 0};
   core::Vec3 roiHi_{0, 0, 0};
+  bool drawing_ = false;  ///< a Shift+drag is drawing a box
+  core::Vec3 drawFrom_{0, 0, 0}, drawTo_{0, 0, 0};
 };
 
 }  // namespace tetdrill::gui

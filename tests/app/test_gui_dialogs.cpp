@@ -2,11 +2,13 @@
 // Bad input through the interactive GUI (not automation mode), in process under xvfb-run: a
 // corrupt mesh file and a truncated NIfTI opened with File > Open, and a CT threshold that selects
 // nothing, each give the error dialog with the file and the problem, and the application keeps
-// running (it opens and shows a mesh afterwards). Nothing asserts on timing.
+// running (it opens and shows a mesh afterwards). Also in process: the ROI box drawn with
+// Shift+drag on a slice view limits what is meshed. Nothing asserts on timing.
 #include <gtest/gtest.h>
 
 #include <QAction>
 #include <QApplication>
+#include <QCheckBox>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QFileDialog>
@@ -172,6 +174,63 @@ TEST(GuiDialogs, ThresholdSelectingNothingShowsAnErrorAndTheAppCarriesOn) {
   upper->setValue(3000.0);
   QTest::mouseClick(mesh, Qt::LeftButton);
   EXPECT_TRUE(QTest::qWaitFor([&] { return w->hasScene(); }, 120000));
+}
+
+/// Initial volume (mm^3) of the mesh shown, from the window's --report line.
+double shownVolume(const MainWindow& w) {
+  const std::string j = w.statsJson().toStdString();
+  const std::string key = "\"initial_volume_mm3\":";
+  const std::size_t at = j.find(key);
+  return at == std::string::npos ? -1.0 : std::stod(j.substr(at + key.size()));
+}
+
+TEST(GuiCtPanel, RoiDrawnOnASliceLimitsTheMesh) {
+  REQUIRE_DISPLAY();
+  const fs::path ct = fs::path(TETDRILL_SHARED_DATA) / "ct/headsq-quarter/headsq_itk.mhd";
+  if (!fs::exists(ct)) GTEST_SKIP() << "no " << ct;
+  app();
+  WindowOptions o;
+  o.huOffset = -1024.0;
+  o.automation = true;  // errors to stderr: this test is about the box, not dialogs
+  auto w = openWindow(o);
+  w->openInput(QString::fromStdString(ct.string()), false);
+  auto* axial = w->findChild<QWidget*>("axialView");
+  auto* roiOn = w->findChild<QCheckBox*>("roiOn");
+  auto* xMin = w->findChild<QDoubleSpinBox*>("roi_x_min");
+  auto* xMax = w->findChild<QDoubleSpinBox*>("roi_x_max");
+  auto* zMin = w->findChild<QDoubleSpinBox*>("roi_z_min");
+  auto* zMax = w->findChild<QDoubleSpinBox*>("roi_z_max");
+  auto* mesh = w->findChild<QPushButton*>("meshButton");
+  for (QObject* p : std::initializer_list<QObject*>{axial, roiOn, xMin, xMax, zMin, zMax, mesh})
+    ASSERT_NE(p, nullptr);
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(axial->window()));
+  const double fullX = xMax->value() - xMin->value();
+  const double fullZ = zMax->value() - zMin->value();
+  ASSERT_GT(fullX, 10.0);
+  EXPECT_FALSE(roiOn->isChecked());
+  // Mesh everything first, for comparison.
+  QTest::mouseClick(mesh, Qt::LeftButton);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return w->hasScene(); }, 120000));
+  const double full = shownVolume(*w);
+  ASSERT_GT(full, 0.0);
+  // Shift+drag across the left half of the axial view (x from the left edge to the middle).
+  w->openInput(QString::fromStdString(ct.string()), false);
+  const QRect r = axial->rect();
+  const QPoint from(r.left() + 2, r.top() + 2);
+  const QPoint to(r.center().x(), r.bottom() - 2);
+  QTest::mousePress(axial, Qt::LeftButton, Qt::ShiftModifier, from);
+  QTest::mouseMove(axial, to);
+  QTest::mouseRelease(axial, Qt::LeftButton, Qt::ShiftModifier, to);
+  EXPECT_TRUE(roiOn->isChecked());
+  const double boxX = xMax->value() - xMin->value();
+  EXPECT_LT(boxX, 0.75 * fullX) << "the box should span about half of x";
+  EXPECT_GT(boxX, 0.25 * fullX);
+  EXPECT_NEAR(zMax->value() - zMin->value(), fullZ, 1e-6) << "z (not on the axial view) is kept";
+  QTest::mouseClick(mesh, Qt::LeftButton);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return w->hasScene() && shownVolume(*w) != full; }, 120000));
+  const double limited = shownVolume(*w);
+  EXPECT_GT(limited, 0.05 * full);
+  EXPECT_LT(limited, 0.85 * full);
 }
 
 }  // namespace
