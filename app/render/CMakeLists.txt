@@ -7,8 +7,10 @@ add_library(tetdrill_render STATIC
 )
 add_library(TetDrill::render ALIAS tetdrill_render)
 target_include_directories(tetdrill_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# Xlib: offscreen renders open their own X connection (with retries, see offscreen.cpp).
+find_package(X11 REQUIRED)
 target_link_libraries(tetdrill_render PUBLIC tetdrill_core tetdrill_io ${VTK_LIBRARIES}
-  PRIVATE nlohmann_json::nlohmann_json tetdrill_build_options)
+  PRIVATE X11::X11 nlohmann_json::nlohmann_json tetdrill_build_options)
 set_target_properties(tetdrill_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
 vtk_module_autoinit(TARGETS tetdrill_render MODULES ${VTK_LIBRARIES})
 

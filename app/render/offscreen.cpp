@@ -18,6 +18,13 @@
 #include "tetdrill/core/error.h"
 #include "tetdrill/render/bone_scene.h"
 
+// Last: Xlib's macros (None, Bool, Status...) must not reach the headers above.
+#include <X11/Xlib.h>
+
+#include <chrono>
+#include <memory>
+#include <thread>
+
 namespace tetdrill::render {
 
 bool haveDisplay() {
@@ -41,6 +48,29 @@ RgbImage grabWindow(vtkRenderWindow* window) {
   return img;
 }
 
+namespace {
+
+struct DisplayCloser {
+  void operator()(Display* d) const {
+    if (d != nullptr) XCloseDisplay(d);
+  }
+};
+
+/// The X connection for one offscreen render, opened with a few retries: under a loaded Xvfb a
+/// connection attempt now and then fails (VTK then reports "bad X server connection" and the
+/// image is lost), which made render tests flaky.
+std::unique_ptr<Display, DisplayCloser> openDisplay() {
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    if (Display* d = XOpenDisplay(nullptr)) return std::unique_ptr<Display, DisplayCloser>(d);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50 * (attempt + 1)));
+  }
+  const char* name = std::getenv("DISPLAY");
+  throw ProcessingError(std::string("render: cannot connect to the X display ") +
+                        (name != nullptr ? name : ""));
+}
+
+}  // namespace
+
 RgbImage renderOffscreen(BoneScene& scene, int width, int height) {
   if (width < 16 || height < 16 || width > 8192 || height > 8192)
     throw InputError("--size: " + std::to_string(width) + "x" + std::to_string(height) +
@@ -49,7 +79,10 @@ RgbImage renderOffscreen(BoneScene& scene, int width, int height) {
     throw ProcessingError(
         "render: no X display (DISPLAY is unset); run under xvfb-run -a -s \"-screen 0 "
         "1280x1024x24\"");
+  // Declared before the window so that it is closed after the window is gone.
+  const std::unique_ptr<Display, DisplayCloser> display = openDisplay();
   vtkNew<vtkRenderWindow> window;
+  window->SetDisplayId(display.get());
   window->SetOffScreenRendering(1);
   window->SetMultiSamples(0);
   window->SetSize(width, height);
