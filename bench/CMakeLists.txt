@@ -19,3 +19,9 @@ if(TARGET tetdrill_io)
   target_compile_definitions(bench_mesh PRIVATE TETDRILL_SHARED_DATA="${TETDRILL_SHARED_DATA_DIR}")
   target_link_libraries(bench_mesh PRIVATE tetdrill_io nlohmann_json::nlohmann_json tetdrill_build_options)
 endif()
+
+# tetdrill-render-bench: surface update time per erosion step, without rendering (issue 6). JSON.
+if(TARGET tetdrill_render)
+  add_executable(tetdrill-render-bench bench_surface_update.cpp)
+  target_link_libraries(tetdrill-render-bench PRIVATE tetdrill_render tetdrill_build_options)
+endif()

@@ -411,11 +411,9 @@ void CtPanel::setCrosshair(const core::Vec3& ijk) {
   for (SliceView* v : views_) v->setCrosshair(ijk);
 }
 
-void CtPanel::applyDrawnRoi(const core::Vec3& a, const core::Vec3& b, int u, int v) {
-  if (!volume_) return;
-  // The current box in voxel indices (the whole volume when no box is set), with the drawn
-  // extent on u and v, back to a box in mm through its 8 corners (any direction matrix).
-  core::Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+void CtPanel::roiIndexBox(core::Vec3& lo, core::Vec3& hi) const {
+  lo = {1e300, 1e300, 1e300};
+  hi = {-1e300, -1e300, -1e300};
   for (int c = 0; c < 8; ++c) {
     const core::Vec3 p{roi_[(c & 1) ? 1 : 0]->value(), roi_[(c & 2) ? 3 : 2]->value(),
                        roi_[(c & 4) ? 5 : 4]->value()};
@@ -425,6 +423,14 @@ void CtPanel::applyDrawnRoi(const core::Vec3& a, const core::Vec3& b, int u, int
       hi[k] = std::max(hi[k], ijk[k]);
     }
   }
+}
+
+void CtPanel::applyDrawnRoi(const core::Vec3& a, const core::Vec3& b, int u, int v) {
+  if (!volume_) return;
+  // The current box in voxel indices (the whole volume when no box is set), with the drawn
+  // extent on u and v, back to a box in mm through its 8 corners (any direction matrix).
+  core::Vec3 lo, hi;
+  roiIndexBox(lo, hi);
   if (!roiOn_->isChecked()) {
     for (int k = 0; k < 3; ++k) {
       lo[k] = 0.0;
@@ -459,16 +465,8 @@ void CtPanel::applyDrawnRoi(const core::Vec3& a, const core::Vec3& b, int u, int
 
 void CtPanel::updateRoiViews() {
   if (!volume_) return;
-  core::Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-  for (int c = 0; c < 8; ++c) {
-    const core::Vec3 p{roi_[(c & 1) ? 1 : 0]->value(), roi_[(c & 2) ? 3 : 2]->value(),
-                       roi_[(c & 4) ? 5 : 4]->value()};
-    const core::Vec3 ijk = volume_->toIndex(p);
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], ijk[k]);
-      hi[k] = std::max(hi[k], ijk[k]);
-    }
-  }
+  core::Vec3 lo, hi;
+  roiIndexBox(lo, hi);
   for (SliceView* v : views_) v->setRoi(roiOn_->isChecked(), lo, hi);
 }
 

@@ -71,6 +71,8 @@ class CtPanel : public QWidget {
   void setCrosshair(const core::Vec3& ijk);
   /// A box drawn on a slice view: its extent on index axes u and v replaces the ROI's there.
   void applyDrawnRoi(const core::Vec3& a, const core::Vec3& b, int u, int v);
+  /// The ROI spin boxes (mm) as a box of continuous voxel indices (through its 8 corners).
+  void roiIndexBox(core::Vec3& lo, core::Vec3& hi) const;
   void updateRoiViews();
 
   double huOffset_ = 0.0;

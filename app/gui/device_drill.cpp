@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <unordered_map>
 #include <utility>
 
 #include "tetdrill/core/error.h"
@@ -89,19 +90,12 @@ void DeviceDrill::start(render::DrillWorkspace& workspace, const DeviceSessionSe
     pending_.push_back(std::move(rs));
   };
 
-  // The GUI's copy of each root's triangles, from the mesh before it is lent.
-  rootTriangles_.assign(mesh.rootMesh().numTets(), core::SurfaceMesh{});
-  for (std::uint32_t r = 0; r < rootTriangles_.size(); ++r) {
-    if (mesh.isBorderRoot(r)) mesh.appendVisibleTriangles(r, rootTriangles_[r]);
-  }
-
   core::HierarchicalMesh lent = workspace.lendMesh();
   try {
     sim_ = std::make_unique<haptics::Simulator>(std::move(lent), *device, std::move(cfg));
   } catch (...) {
     workspace.cancelLend();  // the mesh went into the failed constructor: restore the snapshot
     virtual_ = nullptr;
-    rootTriangles_.clear();
     throw;
   }
   workspace_ = &workspace;
@@ -134,12 +128,13 @@ void DeviceDrill::drainSurfaces() {
     batch.swap(pending_);
   }
   if (batch.empty() || workspace_ == nullptr) return;
+  // The scene asks for the changed roots only: serve them from this batch (the newest copy of a
+  // root listed twice wins).
+  std::unordered_map<std::uint32_t, const core::SurfaceMesh*> latest;
   std::vector<std::uint32_t> roots;
   roots.reserve(batch.size());
-  for (auto& rs : batch) {
-    if (rs->root >= rootTriangles_.size()) continue;
-    rootTriangles_[rs->root] = std::move(rs->surface);
-    roots.push_back(rs->root);
+  for (const auto& rs : batch) {
+    if (latest.insert_or_assign(rs->root, &rs->surface).second) roots.push_back(rs->root);
   }
   // Shade the new cut with the burr's sphere (BoneScene's crater normals): the burr swept from
   // where it last cut to where it is now.
@@ -153,8 +148,8 @@ void DeviceDrill::drainSurfaces() {
     lastRemoved_ = live_.removedVolumeMm3;
   }
   workspace_->scene().updateRootsFrom(
-      [this](std::uint32_t root, core::SurfaceMesh& out) {
-        const core::SurfaceMesh& s = rootTriangles_[root];
+      [&latest](std::uint32_t root, core::SurfaceMesh& out) {
+        const core::SurfaceMesh& s = *latest.at(root);
         const auto base = static_cast<std::uint32_t>(out.points.size() / 3);
         out.points.insert(out.points.end(), s.points.begin(), s.points.end());
         for (const auto& t : s.triangles)
@@ -199,7 +194,6 @@ void DeviceDrill::finish() {
   sim_.reset();
   device_.reset();
   virtual_ = nullptr;
-  rootTriangles_.clear();
   workspace_ = nullptr;
   QString message;
   if (error_) {

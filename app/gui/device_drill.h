@@ -104,8 +104,6 @@ class DeviceDrill : public QObject {
   // Surfaces of changed roots: the simulator's consumer thread pushes, the GUI timer drains.
   std::mutex pendingMutex_;
   std::vector<std::unique_ptr<haptics::RootSurface>> pending_;
-  /// The GUI's copy of every root's visible triangles (the scene rebuilds chunks from it).
-  std::vector<core::SurfaceMesh> rootTriangles_;
 };
 
 }  // namespace tetdrill::gui

@@ -13,7 +13,3 @@ target_link_libraries(tetdrill_render PUBLIC tetdrill_core tetdrill_io ${VTK_LIB
   PRIVATE X11::X11 nlohmann_json::nlohmann_json tetdrill_build_options)
 set_target_properties(tetdrill_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
 vtk_module_autoinit(TARGETS tetdrill_render MODULES ${VTK_LIBRARIES})
-
-# Surface update time per erosion step (no rendering): numbers for the README, never a test.
-add_executable(tetdrill-render-bench bench_surface_update.cpp)
-target_link_libraries(tetdrill-render-bench PRIVATE tetdrill_render tetdrill_build_options)

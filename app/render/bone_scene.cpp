@@ -69,18 +69,14 @@ struct PointKeyHash {
   }
 };
 
-/// Builds the chunk's poly data with smoothed, crease-preserving normals, faster than
-/// vtkPolyDataNormals on the small pieces rebuilt per erosion step. Points are merged exactly
-/// first (a sub-tet vertex shared by several roots appears once per root in
-/// appendVisibleTriangles' output). Every triangle corner then gets the area-weighted mean of the
-/// normals of the triangles around its vertex that lie within kFeatureAngleDeg of its own
-/// triangle (so the cube's edges stay sharp), and corners are emitted unshared (3 points per
-/// triangle) so that no splitting bookkeeping is needed.
-/// Per merged vertex: a normal to blend in and its weight (0: none), see capsuleNormal.
-using VertexNormalHook = std::function<double(const double* x, double* n)>;
+}  // namespace
 
-vtkSmartPointer<vtkPolyData> smoothedPolyData(const core::SurfaceMesh& s,
-                                              const VertexNormalHook& hook = {}) {
+// Points are merged exactly first (a sub-tet vertex shared by several roots appears once per
+// root in appendVisibleTriangles' output). Every triangle corner then gets the area-weighted mean
+// of the normals of the triangles around its vertex that lie within kFeatureAngleDeg of its own
+// triangle (so the cube's edges stay sharp), and corners are emitted unshared (3 points per
+// triangle) so that no splitting bookkeeping is needed.
+vtkSmartPointer<vtkPolyData> smoothedSurface(const core::SurfaceMesh& s) {
   const std::size_t nIn = s.points.size() / 3;
   std::unordered_map<PointKey, std::uint32_t, PointKeyHash> ids;
   ids.reserve(nIn);
@@ -114,21 +110,6 @@ vtkSmartPointer<vtkPolyData> smoothedPolyData(const core::SurfaceMesh& s,
   for (std::size_t t = 0; t < nt; ++t)
     for (std::uint32_t v : s.triangles[t]) around[fill[remap[v]]++] = static_cast<std::uint32_t>(t);
 
-  // Optional override per merged vertex (the eroding capsule's normal), computed once per vertex.
-  std::vector<float> hookWeight;
-  std::vector<std::array<double, 3>> hookNormal;
-  if (hook) {
-    hookWeight.assign(nv, 0.0f);
-    hookNormal.resize(nv);
-    std::vector<char> done(nv, 0);
-    for (std::size_t i = 0; i < nIn; ++i) {
-      const std::uint32_t v = remap[i];
-      if (done[v]) continue;
-      done[v] = 1;
-      hookWeight[v] = static_cast<float>(hook(&s.points[3 * i], hookNormal[v].data()));
-    }
-  }
-
   const double cosFeature = std::cos(kFeatureAngleDeg * M_PI / 180.0);
   core::SurfaceMesh corners;
   corners.points.resize(9 * nt);
@@ -155,17 +136,6 @@ vtkSmartPointer<vtkPolyData> smoothedPolyData(const core::SurfaceMesh& s,
         l = 1.0;
       }
       for (double& x : n) x /= l;
-      if (!hookWeight.empty() && hookWeight[v] > 0.0f) {
-        const double w = hookWeight[v];
-        double m = 0.0;
-        for (int d = 0; d < 3; ++d) {
-          n[d] = (1.0 - w) * n[d] + w * hookNormal[v][d];
-          m += n[d] * n[d];
-        }
-        m = std::sqrt(m);
-        if (m > 1e-9)
-          for (double& x : n) x /= m;
-      }
       for (int d = 0; d < 3; ++d) out[3 * corner + d] = static_cast<float>(n[d]);
     }
   }
@@ -193,8 +163,10 @@ vtkSmartPointer<vtkPolyData> smoothedPolyData(const core::SurfaceMesh& s,
   return pd;
 }
 
-/// Smoothed point normals with feature edges split (see kFeatureAngleDeg). Triangles already
-/// face outward (core's SurfaceMesh contract), so no reorientation.
+namespace {
+
+/// Smoothed point normals with feature edges split (see kFeatureAngleDeg), for surfaces read
+/// from files (orientation made consistent on request).
 vtkSmartPointer<vtkPolyData> withNormals(vtkPolyData* in, bool consistent) {
   auto out = vtkSmartPointer<vtkPolyData>::New();
   if (in->GetNumberOfCells() == 0) {
@@ -229,10 +201,6 @@ double seconds() {
 }
 
 }  // namespace
-
-vtkSmartPointer<vtkPolyData> smoothedSurface(const core::SurfaceMesh& surface) {
-  return smoothedPolyData(surface);
-}
 
 CameraPreset parseCameraPreset(std::string_view name, std::string_view option) {
   if (name == "iso") return CameraPreset::kIso;

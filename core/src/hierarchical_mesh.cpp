@@ -460,8 +460,9 @@ struct HierarchicalMesh::Impl {
     if (depth == 1) return std::uint64_t{0xFF} << (8 * digits[0]);
     return std::uint64_t{1} << (8 * digits[0] + digits[1]);
   }
-  static std::uint64_t cellsOfIndex(std::uint64_t idx) {
-    int d = scheme::depthOf(idx);
+  // The same for node index idx at `depth` (known by every caller: no depth walk per erasure).
+  static std::uint64_t cellsOfIndex(std::uint64_t idx, int depth) {
+    int d = depth;
     while (d > kRenderCellDepth) {
       idx = scheme::parentIndex(idx);
       --d;
@@ -688,10 +689,14 @@ struct HierarchicalMesh::Impl {
     return coveredSub(slot, ref.face);
   }
 
-  bool setVisibleSub(std::uint64_t slot, int face) {
+  // Sets the visible bit of the live leaves on the face region (slot, face); returns whether a
+  // bit was new. `live` becomes true when the region has a live leaf at all.
+  bool setVisibleSub(std::uint64_t slot, int face, bool& live) {
     const std::uint32_t s = pool[slot];
     if (!isInternal(s)) {
-      if ((s & kErased) || (s & (1u << face))) return false;
+      if (s & kErased) return false;
+      live = true;
+      if (s & (1u << face)) return false;
       pool[slot] = s | (1u << face);
       return true;
     }
@@ -700,7 +705,7 @@ struct HierarchicalMesh::Impl {
     bool any = false;
     for (int q = 0; q < 5; ++q) {
       if (q == face) continue;
-      any = setVisibleSub(base + cof[q].child, cof[q].face) || any;
+      any = setVisibleSub(base + cof[q].child, cof[q].face, live) || any;
     }
     if (any) pool[slot] |= kMayShow;
     return any;
@@ -732,8 +737,9 @@ struct HierarchicalMesh::Impl {
         }
       }
     } else {
-      any = setVisibleSub(slot, ref.face);
-      if (!any && exposes) grew = liveOnFace(slot, ref.face);
+      bool live = false;
+      any = setVisibleSub(slot, ref.face, live);
+      grew = !any && exposes && live;
     }
     if (any || grew) markCells(ref.root, cellsOfPath(digits.data(), std::min(reached, depth)));
     if (any) {
@@ -793,7 +799,7 @@ struct HierarchicalMesh::Impl {
       step->removedVolumeMm3 += rootVolume[r] * static_cast<double>(unitsAt(depth)) * kUnitScale;
       ++step->erasedNodes;
     }
-    markCells(r, cellsOfIndex(idx));
+    markCells(r, cellsOfIndex(idx, depth));
     for (int f = 0; f < 4; ++f) markVisible(refs[f], true);
   }
 
@@ -823,7 +829,7 @@ struct HierarchicalMesh::Impl {
     bool exposes[4];
     for (int f = 0; f < 4; ++f) exposes[f] = liveOnFace(slot, f);
     eraseBelow(r, slot, depth);
-    markCells(r, cellsOfIndex(idx));
+    markCells(r, cellsOfIndex(idx, depth));
     for (int f = 0; f < 4; ++f) markVisible(refs[f], exposes[f]);
   }
 
@@ -1006,7 +1012,7 @@ struct HierarchicalMesh::Impl {
         return;
       }
       refine(r, slot, idx, refsOf(r, lr));
-      markCells(r, cellsOfIndex(idx));
+      markCells(r, cellsOfIndex(idx, depth));
     } else if (cls == Cls::kInside) {
       eraseOrCollect(tool, r, slot, idx, depth, p, refsOf(r, lr));
       return;

@@ -43,6 +43,14 @@ inline GuiRun runGuiIn(const std::filesystem::path& out, const std::string& exe,
   return r;
 }
 
+/// out/name with any earlier file of that name removed (out is created).
+inline std::filesystem::path freshPath(const std::filesystem::path& out, const std::string& name) {
+  std::filesystem::create_directories(out);
+  const std::filesystem::path p = out / name;
+  std::filesystem::remove(p);
+  return p;
+}
+
 /// Points Qt's settings, data and runtime folders into `out` and selects xcb (VTK draws into a
 /// native X11 window), before the in-process QApplication is made.
 inline void prepareInProcessQt(const std::filesystem::path& out) {

@@ -26,12 +26,7 @@ using RunResult = test::GuiRun;
 
 fs::path outDir() { return fs::path(TETDRILL_TEST_OUTPUT) / "gui"; }
 
-fs::path fresh(const std::string& name) {
-  fs::create_directories(outDir());
-  const fs::path p = outDir() / name;
-  fs::remove(p);
-  return p;
-}
+fs::path fresh(const std::string& name) { return test::freshPath(outDir(), name); }
 
 /// Runs tetdrill-gui with its settings and autosave kept inside the test output folder.
 RunResult runGui(const std::string& args) {

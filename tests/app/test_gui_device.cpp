@@ -30,12 +30,7 @@ using RunResult = test::GuiRun;
 
 fs::path outDir() { return fs::path(TETDRILL_TEST_OUTPUT) / "gui_device"; }
 
-fs::path fresh(const std::string& name) {
-  fs::create_directories(outDir());
-  const fs::path p = outDir() / name;
-  fs::remove(p);
-  return p;
-}
+fs::path fresh(const std::string& name) { return test::freshPath(outDir(), name); }
 
 /// Runs tetdrill-gui with its settings, autosave and runtime folder inside the test output.
 RunResult runGui(const std::string& args) {

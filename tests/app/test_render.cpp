@@ -156,6 +156,17 @@ TEST(BoneScene, IncrementalUpdateMatchesFullRebuild) {
 /// Every triangle the scene's chunks hold (corner coordinates rounded to 1e-4 mm, sorted per
 /// triangle so that the comparison is about the surface, not the corner order), checking on the
 /// way that each chunk's poly data is well formed: ids in range, one unit normal per point.
+/// A triangle as a comparable key: corners rounded to 1e-4 mm and sorted.
+std::array<double, 9> triangleKey(std::array<std::array<double, 3>, 3> c) {
+  for (auto& p : c)
+    for (double& x : p) x = std::round(x * 1e4) / 1e4;
+  std::sort(c.begin(), c.end());
+  std::array<double, 9> t{};
+  for (int k = 0; k < 3; ++k)
+    for (int d = 0; d < 3; ++d) t[3 * k + d] = c[k][d];
+  return t;
+}
+
 std::vector<std::array<double, 9>> sceneTriangles(const render::BoneScene& scene) {
   std::vector<std::array<double, 9>> out;
   for (vtkProp* prop : scene.surfaceProps()) {
@@ -183,13 +194,8 @@ std::vector<std::array<double, 9>> sceneTriangles(const render::BoneScene& scene
         EXPECT_LT(ids[k], np);
         if (ids[k] < 0 || ids[k] >= np) return out;
         pd->GetPoint(ids[k], c[static_cast<std::size_t>(k)].data());
-        for (double& x : c[static_cast<std::size_t>(k)]) x = std::round(x * 1e4) / 1e4;
       }
-      std::sort(c.begin(), c.end());
-      std::array<double, 9> t{};
-      for (int k = 0; k < 3; ++k)
-        for (int d = 0; d < 3; ++d) t[3 * k + d] = c[k][d];
-      out.push_back(t);
+      out.push_back(triangleKey(c));
     }
   }
   std::sort(out.begin(), out.end());
@@ -202,13 +208,8 @@ std::vector<std::array<double, 9>> meshTriangles(const core::HierarchicalMesh& m
   for (const auto& tri : s.triangles) {
     std::array<std::array<double, 3>, 3> c{};
     for (int k = 0; k < 3; ++k)
-      for (int d = 0; d < 3; ++d)
-        c[k][d] = std::round(static_cast<float>(s.points[3 * tri[k] + d]) * 1e4) / 1e4;
-    std::sort(c.begin(), c.end());
-    std::array<double, 9> t{};
-    for (int k = 0; k < 3; ++k)
-      for (int d = 0; d < 3; ++d) t[3 * k + d] = c[k][d];
-    out.push_back(t);
+      for (int d = 0; d < 3; ++d) c[k][d] = static_cast<float>(s.points[3 * tri[k] + d]);
+    out.push_back(triangleKey(c));
   }
   std::sort(out.begin(), out.end());
   return out;

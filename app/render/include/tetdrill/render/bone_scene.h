@@ -29,9 +29,11 @@ CameraPreset parseCameraPreset(std::string_view name, std::string_view option = 
 /// Names accepted by parseCameraPreset, for help texts.
 std::string_view cameraPresetNames();
 
-/// The poly data BoneScene shows for a piece of surface: points merged exactly, then one point
-/// per triangle corner with the area-weighted normal of the triangles around the vertex that lie
-/// within 60 degrees of the corner's own triangle (smooth craters, sharp original edges).
+/// Smoothed poly data for a triangle surface whose normals depend on its neighbourhood: points
+/// merged exactly, then one point per triangle corner with the area-weighted normal of the
+/// triangles around the vertex that lie within 60 degrees of the corner's own triangle. (The
+/// scene itself shades per triangle, see doc/01-architecture.md, so that it can re-extract
+/// parts of roots.)
 vtkSmartPointer<vtkPolyData> smoothedSurface(const core::SurfaceMesh& surface);
 
 /// Where the drill is: burr centre, the direction from the burr towards the handle, burr radius.
