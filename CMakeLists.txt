@@ -58,6 +58,22 @@ if(TETDRILL_WITH_IO OR TETDRILL_WITH_GUI)
     ITKCommon ITKIOImageBase ITKIOGDCM ITKIONIFTI ITKIONRRD ITKIOMeta ITKImageGrid ITKImageFunction
     ITKThresholding ITKConnectedComponents ITKBinaryMathematicalMorphology ITKMathematicalMorphology
     ITKLabelMap ITKImageIntensity ITKImageFilterBase ITKDistanceMap ITKGDCM ITKImageStatistics)
+  # Headless rendering without an X server (issue 17): an EGL context on Mesa's surfaceless
+  # platform (libEGL from libglvnd, headers in libegl-dev; doc/01-architecture.md).
+  find_package(OpenGL REQUIRED COMPONENTS EGL)
+  # A VTK built with OSMesa renders offscreen by itself; Debian's is not (VTK_USE_X only).
+  # Detected from VTK's configuration header rather than assumed.
+  get_target_property(_vtk_gl_includes VTK::RenderingOpenGL2 INTERFACE_INCLUDE_DIRECTORIES)
+  find_file(TETDRILL_VTK_GL_CONFIGURE_H vtkRenderingOpenGLConfigure.h
+    HINTS ${_vtk_gl_includes} NO_DEFAULT_PATH NO_CACHE)
+  set(TETDRILL_VTK_HAS_OSMESA OFF)
+  if(TETDRILL_VTK_GL_CONFIGURE_H)
+    file(STRINGS "${TETDRILL_VTK_GL_CONFIGURE_H}" _vtk_osmesa REGEX "^#define VTK_OPENGL_HAS_OSMESA")
+    if(_vtk_osmesa)
+      set(TETDRILL_VTK_HAS_OSMESA ON)
+    endif()
+  endif()
+  message(STATUS "VTK with OSMesa (VTK_OPENGL_HAS_OSMESA): ${TETDRILL_VTK_HAS_OSMESA}")
   find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
   find_library(TETGEN_LIBRARY NAMES tet REQUIRED)
   add_library(TetGen::tet UNKNOWN IMPORTED)

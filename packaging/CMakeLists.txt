@@ -30,6 +30,8 @@ set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
  built from CT, with sub-tetrahedral erosion (Turini, Ganovelli, Montani 2006), VTK rendering,\n\
  haptic devices and a headless command line.")
 set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "${PROJECT_HOMEPAGE_URL}")
-# Qt's xcb platform plugin is loaded at run time (dlopen), so dpkg-shlibdeps cannot see it.
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "qt6-qpa-plugins")
+# Loaded at run time (dlopen), so dpkg-shlibdeps cannot see them: Qt's xcb platform plugin, and
+# for headless rendering (issue 17) Mesa's EGL vendor library, which libglvnd's libEGL (libegl1,
+# found by dpkg-shlibdeps) loads, and Mesa's software rasterizer (llvmpipe) that it drives.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "qt6-qpa-plugins, libegl-mesa0, libgl1-mesa-dri")
 include(CPack)

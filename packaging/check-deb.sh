@@ -6,7 +6,16 @@ build="${1:?usage: check-deb.sh BUILD_DIR}"
 (cd "$build" && rm -f tetdrill_*.deb tetdrill-*.tar.gz && cpack -G "DEB;TGZ")
 deb="$(ls "$build"/tetdrill_*.deb)"
 echo "package: $deb"
-dpkg-deb -I "$deb" | sed -n '/Depends/p'
+depends="$(dpkg-deb -f "$deb" Depends)"
+echo "Depends: $depends"
+# The EGL runtime of the headless renderer: libglvnd's libEGL (from dpkg-shlibdeps), Mesa's EGL
+# vendor library and its software rasterizer (declared in packaging/CMakeLists.txt).
+for p in libegl1 libegl-mesa0 libgl1-mesa-dri; do
+  if ! grep -Eq "(^|, )$p( |,|$)" <<<"$depends"; then
+    echo "check-deb: $deb does not depend on $p" >&2
+    exit 1
+  fi
+done
 contents="$(dpkg-deb -c "$deb")"
 for f in ./usr/bin/tetdrill ./usr/bin/tetdrill-gui \
          ./usr/share/applications/org.tetdrill.TetDrill.desktop \
@@ -26,5 +35,9 @@ desktop-file-validate packaging/tetdrill.desktop
 export DEBIAN_FRONTEND=noninteractive
 apt-get install -y -qq "$(realpath "$deb")"
 /usr/bin/tetdrill --version
+# The installed program renders with no X server (EGL), using only what the package pulled in.
+shot="$(mktemp -d)/shot.png"
+env -u DISPLAY /usr/bin/tetdrill render cube12 --size 320x240 --out "$shot"
+test -s "$shot"
 xvfb-run -a /usr/bin/tetdrill-gui --version
 echo "check-deb: OK"

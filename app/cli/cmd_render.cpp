@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-// `tetdrill render INPUT --out SHOT.png`: the drilled bone rendered offscreen (needs an X display;
-// under CI: xvfb-run).
+// `tetdrill render INPUT --out SHOT.png`: the drilled bone rendered offscreen, with no X server
+// (EGL on Mesa's surfaceless platform) or on an X display (`--backend`, offscreen.h).
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -20,6 +20,7 @@ struct RenderOptions {
   std::string input;
   std::string camera = "iso";
   std::string size = "1024x768";
+  std::string backend = "auto";
   std::string out;
 };
 
@@ -30,8 +31,17 @@ void parseSize(const std::string& text, int& w, int& h) {
     throw InputError("--size: '" + text + "' is not WIDTHxHEIGHT (e.g. 1024x768)");
 }
 
+render::RenderBackend parseBackend(const std::string& name) {
+  try {
+    return render::parseRenderBackend(name);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--backend: ") + e.what());
+  }
+}
+
 void runRender(const RenderOptions& o) {
   const render::CameraPreset preset = render::parseCameraPreset(o.camera);
+  const render::RenderBackend backend = parseBackend(o.backend);
   int w = 0;
   int h = 0;
   parseSize(o.size, w, h);
@@ -45,9 +55,10 @@ void runRender(const RenderOptions& o) {
   }
   if (scene.triangleCount() == 0) throw InputError(o.input + ": nothing visible to render");
   scene.applyCamera(preset);
-  render::writePng(render::renderOffscreen(scene, w, h), o.out);
+  render::RenderBackend used = backend;
+  render::writePng(render::renderOffscreen(scene, w, h, backend, &used), o.out);
   std::cout << "wrote " << o.out << " (" << w << "x" << h << ", " << scene.triangleCount()
-            << " triangles)\n";
+            << " triangles, " << render::renderBackendName(used) << ")\n";
 }
 
 }  // namespace
@@ -55,12 +66,16 @@ void runRender(const RenderOptions& o) {
 void addRenderCommand(CLI::App& app) {
   auto opts = std::make_shared<RenderOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "render", "Render a mesh, surface or session offscreen to a PNG (needs an X display)");
+      "render", "Render a mesh, surface or session offscreen to a PNG (no X server needed)");
   cmd->add_option("input", opts->input, "INPUT.vtu | INPUT.vtk | INPUT.vtp | SESSION | cube12")
       ->required();
   cmd->add_option("--camera", opts->camera,
                   "View: " + std::string(render::cameraPresetNames()) + " (default iso)");
   cmd->add_option("--size", opts->size, "Image size WIDTHxHEIGHT (default 1024x768)");
+  cmd->add_option("--backend", opts->backend,
+                  "OpenGL context: " + render::renderBackendNames() +
+                      " (default auto: EGL without a display server when it initialises, else "
+                      "X11 on DISPLAY)");
   cmd->add_option("--out", opts->out, "PNG file to write")->required();
   cmd->callback([opts] { runRender(*opts); });
 }

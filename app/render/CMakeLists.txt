@@ -2,14 +2,21 @@
 add_library(tetdrill_render STATIC
   bone_scene.cpp
   drill_workspace.cpp
+  egl_context.cpp
   offscreen.cpp
+  offscreen_egl.cpp
+  offscreen_x11.cpp
   session.cpp
+  vtk_error_filter.cpp
 )
 add_library(TetDrill::render ALIAS tetdrill_render)
 target_include_directories(tetdrill_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# Xlib: offscreen renders open their own X connection (with retries, see offscreen.cpp).
+# Xlib: offscreen renders open their own X connection (with retries, see offscreen_x11.cpp).
 find_package(X11 REQUIRED)
 target_link_libraries(tetdrill_render PUBLIC tetdrill_core tetdrill_io ${VTK_LIBRARIES}
-  PRIVATE X11::X11 nlohmann_json::nlohmann_json tetdrill_build_options)
+  PRIVATE X11::X11 OpenGL::EGL nlohmann_json::nlohmann_json tetdrill_build_options)
+# Offscreen backends (offscreen.h): EGL always; OSMesa when the VTK found has it.
+target_compile_definitions(tetdrill_render PRIVATE
+  TETDRILL_VTK_HAS_OSMESA=$<BOOL:${TETDRILL_VTK_HAS_OSMESA}>)
 set_target_properties(tetdrill_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
 vtk_module_autoinit(TARGETS tetdrill_render MODULES ${VTK_LIBRARIES})

@@ -12,18 +12,14 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <system_error>
 
+#include "offscreen_backends.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/render/bone_scene.h"
-
-// Last: Xlib's macros (None, Bool, Status...) must not reach the headers above.
-#include <X11/Xlib.h>
-
-#include <chrono>
-#include <memory>
-#include <thread>
+#include "tetdrill/render/egl_context.h"
 
 namespace tetdrill::render {
 
@@ -33,76 +29,90 @@ bool haveDisplay() {
 }
 
 RgbImage grabWindow(vtkRenderWindow* window) {
-  RgbImage img;
   const int* size = window->GetSize();
-  img.width = size[0];
-  img.height = size[1];
-  img.rgb.resize(static_cast<std::size_t>(img.width) * img.height * 3);
-  vtkNew<vtkUnsignedCharArray> data;
   // Read the buffer that was just rendered (front when swapped, back otherwise).
-  window->GetPixelData(0, 0, img.width - 1, img.height - 1, window->GetDoubleBuffer() ? 0 : 1, data,
-                       0);
-  if (data->GetNumberOfValues() != static_cast<vtkIdType>(img.rgb.size()))
-    throw ProcessingError("render: could not read back the rendered image");
-  std::memcpy(img.rgb.data(), data->GetPointer(0), img.rgb.size());
-  return img;
+  return readPixels(window, size[0], size[1], window->GetDoubleBuffer() ? 0 : 1);
 }
 
 namespace {
 
-struct DisplayCloser {
-  void operator()(Display* d) const {
-    if (d != nullptr) XCloseDisplay(d);
-  }
-};
+constexpr bool kHaveOsMesa = TETDRILL_VTK_HAS_OSMESA != 0;
 
-/// The X connection for one offscreen render, opened with a few retries: under a loaded Xvfb a
-/// connection attempt now and then fails (VTK then reports "bad X server connection" and the
-/// image is lost), which made render tests flaky.
-std::unique_ptr<Display, DisplayCloser> openDisplay() {
-  for (int attempt = 0; attempt < 8; ++attempt) {
-    if (Display* d = XOpenDisplay(nullptr)) return std::unique_ptr<Display, DisplayCloser>(d);
-    std::this_thread::sleep_for(std::chrono::milliseconds(50 * (attempt + 1)));
+/// The EGL context, or nullptr and why there is none (the EglContext error, one line).
+std::unique_ptr<EglContext> tryEgl(std::string& why) {
+  try {
+    return std::make_unique<EglContext>();
+  } catch (const ProcessingError& e) {
+    why = e.what();
+    return nullptr;
   }
-  const char* name = std::getenv("DISPLAY");
-  throw ProcessingError(std::string("render: cannot connect to the X display ") +
-                        (name != nullptr ? name : ""));
+}
+
+RgbImage renderX11OrExplain(vtkRenderer* renderer, int width, int height,
+                            const std::string& prefix) {
+  if (!haveDisplay()) throw InputError(prefix + "DISPLAY is unset (no X display)");
+  return renderWithX11(renderer, width, height);
 }
 
 }  // namespace
 
-RgbImage renderOffscreen(BoneScene& scene, int width, int height) {
+RenderBackend parseRenderBackend(std::string_view name) {
+  if (name == "auto") return RenderBackend::kAuto;
+  if (name == "egl") return RenderBackend::kEgl;
+  if (name == "x11") return RenderBackend::kX11;
+  if (kHaveOsMesa && name == "osmesa") return RenderBackend::kOsMesa;
+  throw InputError("render backend '" + std::string(name) + "' is not one of " +
+                   renderBackendNames());
+}
+
+std::string renderBackendNames() {
+  return kHaveOsMesa ? "auto, egl, x11, osmesa" : "auto, egl, x11";
+}
+
+const char* renderBackendName(RenderBackend backend) {
+  switch (backend) {
+    case RenderBackend::kAuto:
+      return "auto";
+    case RenderBackend::kEgl:
+      return "egl";
+    case RenderBackend::kX11:
+      return "x11";
+    case RenderBackend::kOsMesa:
+      return "osmesa";
+  }
+  return "?";
+}
+
+RgbImage renderOffscreen(BoneScene& scene, int width, int height, RenderBackend backend,
+                         RenderBackend* used) {
   if (width < 16 || height < 16 || width > 8192 || height > 8192)
     throw InputError("--size: " + std::to_string(width) + "x" + std::to_string(height) +
                      " is out of range (16..8192 per side)");
-  if (!haveDisplay())
-    throw ProcessingError(
-        "render: no X display (DISPLAY is unset); run under xvfb-run -a -s \"-screen 0 "
-        "1280x1024x24\"");
-  // Declared before the window so that it is closed after the window is gone.
-  const std::unique_ptr<Display, DisplayCloser> display = openDisplay();
-  vtkNew<vtkRenderWindow> window;
-  window->SetDisplayId(display.get());
-  window->SetOffScreenRendering(1);
-  window->SetMultiSamples(0);
-  window->SetSize(width, height);
-  window->AddRenderer(scene.renderer());
-  window->Render();
-  window->Render();  // the first frame after creating the context can come back blank
-  RgbImage img;
-  img.width = width;
-  img.height = height;
-  img.rgb.resize(static_cast<std::size_t>(width) * height * 3);
-  vtkNew<vtkUnsignedCharArray> data;
-  window->GetPixelData(0, 0, width - 1, height - 1, 0, data, 0);
-  if (data->GetNumberOfValues() != static_cast<vtkIdType>(img.rgb.size())) {
-    window->RemoveRenderer(scene.renderer());
-    throw ProcessingError("render: could not read back the offscreen image");
+  vtkRenderer* renderer = scene.renderer();
+  if (backend == RenderBackend::kAuto && kHaveOsMesa) backend = RenderBackend::kOsMesa;
+  if (used != nullptr) *used = backend;
+  switch (backend) {
+    case RenderBackend::kOsMesa:
+      return renderWithOsMesa(renderer, width, height);
+    case RenderBackend::kX11:
+      return renderX11OrExplain(renderer, width, height, "render backend x11: ");
+    case RenderBackend::kEgl: {
+      std::string why;
+      const std::unique_ptr<EglContext> ctx = tryEgl(why);
+      if (!ctx) throw InputError("render backend egl: cannot initialise " + why);
+      return renderWithEgl(*ctx, renderer, width, height);
+    }
+    case RenderBackend::kAuto:
+      break;
   }
-  std::memcpy(img.rgb.data(), data->GetPointer(0), img.rgb.size());
-  window->RemoveRenderer(scene.renderer());
-  window->Finalize();
-  return img;
+  std::string why;
+  if (const std::unique_ptr<EglContext> ctx = tryEgl(why)) {
+    if (used != nullptr) *used = RenderBackend::kEgl;
+    return renderWithEgl(*ctx, renderer, width, height);
+  }
+  if (used != nullptr) *used = RenderBackend::kX11;
+  return renderX11OrExplain(renderer, width, height,
+                            "no render backend: cannot initialise " + why + ", and ");
 }
 
 void writePng(const RgbImage& image, const std::filesystem::path& file) {
@@ -111,16 +121,34 @@ void writePng(const RgbImage& image, const std::filesystem::path& file) {
   data->SetDimensions(image.width, image.height, 1);
   data->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
   std::memcpy(data->GetScalarPointer(), image.rgb.data(), image.rgb.size());
-  const std::filesystem::path tmp = file.string() + ".tmp-tetdrill";
+  // Encoded in memory, written by us: a file VTK cannot open would print several lines of VTK
+  // error text, where one line naming the file is wanted.
   vtkNew<vtkPNGWriter> writer;
-  writer->SetFileName(tmp.string().c_str());
+  writer->WriteToMemoryOn();
   writer->SetInputData(data);
   writer->Write();
+  vtkUnsignedCharArray* png = writer->GetResult();
+  if (writer->GetErrorCode() != 0 || png == nullptr || png->GetNumberOfValues() == 0)
+    throw ProcessingError(file.string() + ": cannot encode PNG");
   std::error_code ec;
-  if (writer->GetErrorCode() != 0 || !std::filesystem::exists(tmp, ec) ||
-      std::filesystem::file_size(tmp, ec) == 0) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(file.string() + ": cannot write PNG");
+  if (std::filesystem::is_directory(file, ec))
+    throw InputError(file.string() + ": cannot write PNG (it is a folder)");
+  const std::filesystem::path tmp = file.string() + ".tmp-tetdrill";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      const std::filesystem::path dir = file.has_parent_path() ? file.parent_path() : ".";
+      throw InputError(
+          file.string() + ": cannot write PNG (" +
+          (std::filesystem::is_directory(dir, ec) ? "folder not writable" : "no such folder") +
+          ")");
+    }
+    out.write(reinterpret_cast<const char*>(png->GetPointer(0)), png->GetNumberOfValues());
+    out.close();
+    if (!out) {
+      std::filesystem::remove(tmp, ec);
+      throw InputError(file.string() + ": cannot write PNG (write failed; disk full?)");
+    }
   }
   std::filesystem::rename(tmp, file, ec);
   if (ec) {

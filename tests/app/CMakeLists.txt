@@ -1,9 +1,28 @@
 # Tests of the app module: the render library, `tetdrill render`, tetdrill-gui end to end, the CLI.
-# They need an X display (the test command wraps ctest in xvfb-run); without one they skip.
+
+# Rendering with no display server (issue 17), label `render`: the image baselines, the render
+# library and `tetdrill render`, all through the EGL backend. no_display.cpp unsets DISPLAY for
+# the whole executable, and scripts/test.sh runs this label outside xvfb-run, with no retry.
+tetdrill_add_gtest(tetdrill_render_tests
+  SOURCES
+    no_display.cpp
+    image_compare.cpp
+    test_render.cpp
+    test_render_backend.cpp
+    test_render_cli.cpp
+  LIBS tetdrill_render tetdrill_io tetdrill_core
+  LABELS render
+  TIMEOUT 300)
+target_compile_definitions(tetdrill_render_tests PRIVATE
+  TETDRILL_CLI_EXE="$<TARGET_FILE:tetdrill>"
+  TETDRILL_APP_BASELINES="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
+add_dependencies(tetdrill_render_tests tetdrill)
+
+# Tests that need an X display (label app; the test command wraps them in xvfb-run, without one
+# they skip): EGL against X11 on the same scenes, tetdrill-gui end to end.
 set(TETDRILL_APP_TEST_SOURCES
   image_compare.cpp
-  test_render.cpp
-  test_render_cli.cpp
+  test_render_x11.cpp
 )
 set(TETDRILL_APP_TEST_LIBS tetdrill_render tetdrill_io tetdrill_core)
 if(TETDRILL_WITH_GUI)

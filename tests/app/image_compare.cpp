@@ -40,18 +40,24 @@ ImageDiff diffImages(const render::RgbImage& a, const render::RgbImage& b) {
            << " (look at it, then copy it there)";
   }
   const render::RgbImage expected = render::readPng(base);
-  const ImageDiff d = diffImages(image, expected);
+  ::testing::AssertionResult same = sameWithinBaselineThreshold(image, expected);
+  if (!same) return same << " (baseline " << base << ", got " << got << ")";
+  return same;
+}
+
+::testing::AssertionResult sameWithinBaselineThreshold(const render::RgbImage& a,
+                                                       const render::RgbImage& b) {
+  const ImageDiff d = diffImages(a, b);
   if (!d.sameSize) {
-    return ::testing::AssertionFailure()
-           << "size " << image.width << "x" << image.height << " differs from baseline "
-           << expected.width << "x" << expected.height << " (" << got << ")";
+    return ::testing::AssertionFailure() << "size " << a.width << "x" << a.height
+                                         << " differs from " << b.width << "x" << b.height;
   }
   if (d.meanAbs > 2.5 || d.fractionOver > 0.005) {
-    return ::testing::AssertionFailure()
-           << "differs from " << base << ": mean " << d.meanAbs
-           << ", pixels over 40: " << 100.0 * d.fractionOver << " % (got " << got << ")";
+    return ::testing::AssertionFailure() << "images differ: mean " << d.meanAbs
+                                         << ", pixels over 40: " << 100.0 * d.fractionOver << " %";
   }
-  return ::testing::AssertionSuccess();
+  return ::testing::AssertionSuccess()
+         << "mean " << d.meanAbs << ", pixels over 40: " << 100.0 * d.fractionOver << " %";
 }
 
 double changedFraction(const render::RgbImage& a, const render::RgbImage& b, int x0, int y0, int x1,

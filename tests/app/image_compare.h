@@ -26,6 +26,11 @@ ImageDiff diffImages(const render::RgbImage& a, const render::RgbImage& b);
 /// the baseline is missing.
 ::testing::AssertionResult matchesBaseline(const render::RgbImage& image, const std::string& name);
 
+/// Whether two renders of the same scene agree within the baseline threshold above (mean
+/// difference below 2.5 levels, at most 0.5 % of the pixels over 40 levels).
+::testing::AssertionResult sameWithinBaselineThreshold(const render::RgbImage& a,
+                                                       const render::RgbImage& b);
+
 /// Fraction of pixels inside the rectangle [x0,x1) x [y0,y1) (rows bottom-up) that differ by more
 /// than `threshold` in some channel.
 double changedFraction(const render::RgbImage& a, const render::RgbImage& b, int x0, int y0, int x1,

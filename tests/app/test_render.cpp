@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 // tetdrill_render: baselines of the paper's cube before/after a known stroke, incremental update
-// against a full rebuild, the drill, sessions and input loading.
+// against a full rebuild, the drill, sessions and input loading. Label `render`: these run with
+// DISPLAY unset (no_display.cpp), so every picture comes from the headless backend.
 #include <gtest/gtest.h>
 
 #include <vtkActor.h>
@@ -16,6 +17,7 @@
 
 #include "../core/oracle_geometry.h"
 #include "image_compare.h"
+#include "render_scenes.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/io/mesh_files.h"
 #include "tetdrill/render/bone_scene.h"
@@ -28,38 +30,8 @@ namespace {
 constexpr int kW = 400;
 constexpr int kH = 300;
 
-#define REQUIRE_DISPLAY()                                                            \
-  do {                                                                               \
-    if (!render::haveDisplay()) GTEST_SKIP() << "no X display (run under xvfb-run)"; \
-  } while (0)
-
-core::HierarchicalMesh cube() {
-  core::TetMesh m = core::makeCube12();
-  core::validateAndOrient(m, "cube12");
-  return core::HierarchicalMesh(std::move(m));
-}
-
-/// The known stroke: across the top face (z = 5) into the front-left corner region seen by the
-/// iso camera, 2 mm burr, in short capsules as the GUI produces them.
-std::vector<std::uint32_t> knownStroke(core::HierarchicalMesh& mesh,
-                                       std::vector<render::BoneScene*> scenes = {}) {
-  std::vector<std::uint32_t> changed;
-  const core::Vec3 a{-3.0, -3.0, 5.0};
-  const core::Vec3 b{3.5, 1.0, 4.0};
-  constexpr int kSteps = 8;
-  for (int i = 0; i < kSteps; ++i) {
-    core::Capsule c;
-    for (int k = 0; k < 3; ++k) {
-      c.a[k] = a[k] + (b[k] - a[k]) * i / kSteps;
-      c.b[k] = a[k] + (b[k] - a[k]) * (i + 1) / kSteps;
-    }
-    c.radius = 2.0;
-    const core::StepResult r = mesh.erode(c);
-    for (render::BoneScene* scene : scenes) scene->addErodedCapsule(c);
-    changed.insert(changed.end(), r.changedRoots.begin(), r.changedRoots.end());
-  }
-  return changed;
-}
+using test::cube;
+using test::knownStroke;
 
 TEST(CameraPreset, ParsesNamesAndRejectsOthers) {
   EXPECT_EQ(render::parseCameraPreset("iso"), render::CameraPreset::kIso);
@@ -143,7 +115,6 @@ TEST(BoneScene, IncrementalUpdateMatchesFullRebuild) {
   EXPECT_EQ(incremental.triangleCount(), mesh.visibleSurface().triangles.size());
   EXPECT_GT(incremental.triangleCount(), 12u);
 
-  REQUIRE_DISPLAY();
   incremental.applyCamera(render::CameraPreset::kIso);
   full.applyCamera(render::CameraPreset::kIso);
   const auto a = render::renderOffscreen(incremental, kW, kH);
@@ -256,7 +227,6 @@ TEST(BoneScene, UpdateWithoutChangesRebuildsNothing) {
 }
 
 TEST(RenderBaseline, Cube12BeforeDrilling) {
-  REQUIRE_DISPLAY();
   core::HierarchicalMesh mesh = cube();
   render::BoneScene scene;
   scene.setMesh(mesh);
@@ -266,7 +236,6 @@ TEST(RenderBaseline, Cube12BeforeDrilling) {
 }
 
 TEST(RenderBaseline, Cube12AfterKnownStroke) {
-  REQUIRE_DISPLAY();
   core::HierarchicalMesh mesh = cube();
   render::BoneScene scene;
   scene.setMesh(mesh);
@@ -282,7 +251,6 @@ TEST(RenderBaseline, Cube12AfterKnownStroke) {
 }
 
 TEST(RenderBaseline, Cube12FrontWithDrill) {
-  REQUIRE_DISPLAY();
   core::HierarchicalMesh mesh = cube();
   render::BoneScene scene;
   scene.setMesh(mesh);
@@ -359,7 +327,6 @@ TEST(Session, ErodedCapsulesRoundTripAndShadeTheReopenedCuts) {
       EXPECT_NE(std::string(e.what()).find("bad_capsules.tdsession"), std::string::npos);
     }
   }
-  REQUIRE_DISPLAY();
   render::BoneScene reopened, bare;
   for (const core::Capsule& c : in.erodedCapsules) reopened.addErodedCapsule(c);
   reopened.setMesh(*in.mesh);
@@ -398,7 +365,6 @@ TEST(SceneInput, SurfaceFileRendersLikeTheMesh) {
   render::BoneScene fromFile;
   fromFile.setStaticSurface(in.surface);
   EXPECT_EQ(fromFile.triangleCount(), 12u);
-  REQUIRE_DISPLAY();
   render::BoneScene fromMesh;
   fromMesh.setMesh(mesh);
   fromMesh.applyCamera(render::CameraPreset::kIso);

@@ -1,10 +1,15 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-// `tetdrill render`: exit codes, the PNG it writes, nothing written on bad input.
+// `tetdrill render`: exit codes, the PNG it writes, nothing written on bad input, one line on
+// stderr when a backend cannot start or the output cannot be written. Runs with DISPLAY unset
+// (no_display.cpp): the pictures come from the EGL backend.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "image_compare.h"
@@ -13,10 +18,22 @@
 namespace tetdrill {
 namespace {
 
-int run(const std::string& args) {
-  const std::string cmd = std::string(TETDRILL_CLI_EXE) + " " + args + " > /dev/null 2>&1";
+struct CliRun {
+  int rc = -1;
+  std::string err;  ///< what the command printed on stderr
+};
+
+/// Runs `tetdrill ARGS` with `env` prepended (e.g. "VAR=value"), stdout dropped, stderr kept.
+CliRun run(const std::string& args, const std::string& env = "") {
+  const auto errFile = std::filesystem::path(TETDRILL_TEST_OUTPUT) / "cli_stderr.txt";
+  const std::string cmd = "env " + env + " " + std::string(TETDRILL_CLI_EXE) + " " + args +
+                          " > /dev/null 2> " + errFile.string();
   const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  CliRun r;
+  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(errFile);
+  r.err.assign(std::istreambuf_iterator<char>(in), {});
+  return r;
 }
 
 std::filesystem::path out(const std::string& name) {
@@ -25,10 +42,19 @@ std::filesystem::path out(const std::string& name) {
   return p;
 }
 
-TEST(RenderCommand, WritesPngOfRequestedSize) {
-  if (!render::haveDisplay()) GTEST_SKIP() << "no X display (run under xvfb-run)";
+long lines(const std::string& text) { return std::count(text.begin(), text.end(), '\n'); }
+
+// libglvnd reads its list of EGL vendors from this variable: pointing it at nothing is how a
+// machine without libegl-mesa0 looks to us (doc/01-architecture.md, "Offscreen rendering").
+constexpr const char* kNoEglVendor = "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/egl_vendor.json";
+
+TEST(RenderCommand, WritesPngOfRequestedSizeWithoutADisplay) {
+  ASSERT_EQ(std::getenv("DISPLAY"), nullptr);
   const auto png = out("cli_cube_front.png");
-  ASSERT_EQ(run("render cube12 --camera front --size 320x240 --out " + png.string()), 0);
+  const CliRun r = run("render cube12 --camera front --size 320x240 --out " + png.string());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  // Nothing on stderr: in particular not VTK's harmless GLEW line (vtk_error_filter.cpp).
+  EXPECT_EQ(r.err, "");
   const render::RgbImage img = render::readPng(png);
   EXPECT_EQ(img.width, 320);
   EXPECT_EQ(img.height, 240);
@@ -42,10 +68,49 @@ TEST(RenderCommand, WritesPngOfRequestedSize) {
 
 TEST(RenderCommand, BadInputExitsTwoAndWritesNothing) {
   const auto png = out("cli_bad.png");
-  EXPECT_EQ(run("render cube12 --camera sideways --out " + png.string()), 2);
-  EXPECT_EQ(run("render /nonexistent/mesh.vtu --out " + png.string()), 2);
-  EXPECT_EQ(run("render cube12 --size 12by7 --out " + png.string()), 2);
+  EXPECT_EQ(run("render cube12 --camera sideways --out " + png.string()).rc, 2);
+  EXPECT_EQ(run("render /nonexistent/mesh.vtu --out " + png.string()).rc, 2);
+  EXPECT_EQ(run("render cube12 --size 12by7 --out " + png.string()).rc, 2);
+  const CliRun badBackend = run("render cube12 --backend vulkan --out " + png.string());
+  EXPECT_EQ(badBackend.rc, 2);
+  EXPECT_NE(badBackend.err.find("--backend"), std::string::npos) << badBackend.err;
   EXPECT_FALSE(std::filesystem::exists(png));
+}
+
+TEST(RenderCommand, EglThatCannotInitialiseIsOneLineAndExitTwo) {
+  const auto png = out("cli_no_egl.png");
+  const CliRun egl = run("render cube12 --backend egl --out " + png.string(), kNoEglVendor);
+  EXPECT_EQ(egl.rc, 2);
+  EXPECT_EQ(lines(egl.err), 1) << egl.err;
+  EXPECT_NE(egl.err.find("render backend egl: cannot initialise EGL"), std::string::npos)
+      << egl.err;
+  // auto, with no EGL and no display: one line naming both reasons.
+  const CliRun none = run("render cube12 --out " + png.string(), kNoEglVendor);
+  EXPECT_EQ(none.rc, 2);
+  EXPECT_EQ(lines(none.err), 1) << none.err;
+  EXPECT_NE(none.err.find("no render backend"), std::string::npos) << none.err;
+  EXPECT_NE(none.err.find("DISPLAY is unset"), std::string::npos) << none.err;
+  // x11 with no display.
+  const CliRun x11 = run("render cube12 --backend x11 --out " + png.string());
+  EXPECT_EQ(x11.rc, 2);
+  EXPECT_EQ(lines(x11.err), 1) << x11.err;
+  EXPECT_NE(x11.err.find("render backend x11"), std::string::npos) << x11.err;
+  EXPECT_FALSE(std::filesystem::exists(png));
+}
+
+TEST(RenderCommand, UnwritableOutputIsOneLineAndExitTwo) {
+  // A folder that does not exist, a folder nobody may create files in (even root: /proc), and
+  // an output that is a folder.
+  const std::string dir = TETDRILL_TEST_OUTPUT;
+  for (const std::string& target :
+       {std::string("/nonexistent-tetdrill/shot.png"), std::string("/proc/shot.png"), dir}) {
+    const CliRun r = run("render cube12 --size 64x64 --out " + target);
+    EXPECT_EQ(r.rc, 2) << target << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << target << ": " << r.err;
+    EXPECT_NE(r.err.find(target + ": cannot write PNG"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists("/nonexistent-tetdrill"));
+  EXPECT_FALSE(std::filesystem::exists(dir + ".tmp-tetdrill"));
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <string>
+#include <string_view>
 #include <vector>
 
 class vtkRenderWindow;
@@ -18,10 +20,31 @@ struct RgbImage {
   std::vector<std::uint8_t> rgb;  ///< 3 bytes per pixel
 };
 
-/// Renders the scene offscreen at width x height. Needs an X display (VTK here is built with
-/// VTK_USE_X only, ../shared/PLATFORM.md trap 3). Throws ProcessingError when the window cannot
-/// be created; InputError when the size is out of 16..8192.
-RgbImage renderOffscreen(BoneScene& scene, int width, int height);
+/// How an offscreen picture gets its OpenGL context (doc/01-architecture.md, "Offscreen
+/// rendering").
+enum class RenderBackend {
+  kAuto,    ///< OSMesa when VTK has it, else EGL when it initialises, else X11 when DISPLAY is set
+  kEgl,     ///< an EGL context on Mesa's surfaceless platform: no X server (egl_context.h)
+  kX11,     ///< VTK's offscreen X window on DISPLAY (Xvfb or a desktop)
+  kOsMesa,  ///< VTK's own OSMesa window; only with a VTK built with VTK_OPENGL_HAS_OSMESA
+};
+
+/// Parses "auto", "egl", "x11" (and "osmesa" when this build has it); InputError names the value.
+RenderBackend parseRenderBackend(std::string_view name);
+
+/// The names parseRenderBackend accepts, for help texts: "auto, egl, x11".
+std::string renderBackendNames();
+
+/// The name of a backend ("egl").
+const char* renderBackendName(RenderBackend backend);
+
+/// Renders the scene offscreen at width x height through `backend`; `used`, when given, receives
+/// the backend that rendered. Throws InputError when the size is out of 16..8192 or the backend
+/// cannot start (EGL does not initialise, no X display): one line saying why; ProcessingError
+/// when rendering itself fails (a VTK or OpenGL error).
+RgbImage renderOffscreen(BoneScene& scene, int width, int height,
+                         RenderBackend backend = RenderBackend::kAuto,
+                         RenderBackend* used = nullptr);
 
 /// Reads back the current contents of `window` (rendered before the call).
 RgbImage grabWindow(vtkRenderWindow* window);
@@ -32,7 +55,7 @@ void writePng(const RgbImage& image, const std::filesystem::path& file);
 /// Reads a PNG (for tests and baselines); throws InputError on a missing or corrupt file.
 RgbImage readPng(const std::filesystem::path& file);
 
-/// True when an X display can be opened (DISPLAY set); rendering needs one here.
+/// True when DISPLAY is set (the X11 backend and the GUI need an X display; EGL does not).
 bool haveDisplay();
 
 }  // namespace tetdrill::render

@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// The EGL backend: VTK renders into its own framebuffer objects inside an EGL context that we made
+// (issue 17), so no X server is involved at any point.
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkNew.h>
+#include <vtkRenderer.h>
+
+#include <string>
+
+#include "offscreen_backends.h"
+#include "tetdrill/core/error.h"
+#include "tetdrill/render/egl_context.h"
+#include "tetdrill/render/vtk_error_filter.h"
+
+namespace tetdrill::render {
+
+RgbImage renderWithEgl(const EglContext& context, vtkRenderer* renderer, int width, int height) {
+  vtkNew<vtkGenericOpenGLRenderWindow> window;
+  // Before anything touches GL: the window's own errors come to the filter, which drops the
+  // harmless GLEW line and forwards the rest (vtk_error_filter.cpp).
+  const VtkErrorFilter errors(window);
+  // The context is ours and stays current: tell VTK it is current, usable and ready, and that
+  // there is no window system framebuffer to blit to (a surfaceless context has none); VTK then
+  // renders into its render framebuffer object and we read the pixels back from its display
+  // framebuffer object.
+  // Not owning the context makes VTK initialise its OpenGL state cache at the start of every
+  // frame. That matters here: after the GLEW failure (vtk_error_filter.cpp) VTK 9.1 leaves its
+  // one-time initialisation undone, and with an uninitialised state cache it rendered black and
+  // warned "Hardware does not support the number of textures defined".
+  window->SetOwnContext(0);
+  window->SetIsCurrent(true);
+  window->SetSupportsOpenGL(1);
+  window->SetReadyForRendering(true);
+  window->SetFrameBlitModeToNoBlit();
+  window->SetMultiSamples(0);
+  window->SetSize(width, height);
+  window->AddRenderer(renderer);
+  const std::string before = context.takeGlErrors();
+  window->Render();
+  window->Render();  // as the X11 backend: the first frame after a context is made can be blank
+  RgbImage img;
+  std::string problem;
+  try {
+    img = readPixels(window, width, height, 1);
+  } catch (const ProcessingError& e) {
+    problem = e.what();
+  }
+  const std::string glErrors = context.takeGlErrors();
+  window->RemoveRenderer(renderer);
+  window->Finalize();
+  if (!before.empty()) problem = "OpenGL errors before rendering: " + before;
+  if (!glErrors.empty()) problem = "OpenGL errors while rendering: " + glErrors;
+  if (!errors.firstError().empty()) {
+    std::string first = errors.firstError();
+    // VTK's messages are "ERROR: In file, line N\nvtkClass (0x...): text"; keep the text.
+    const std::size_t colon = first.find("): ");
+    if (colon != std::string::npos) first = first.substr(colon + 3);
+    while (!first.empty() && (first.back() == '\n' || first.back() == ' ')) first.pop_back();
+    problem = "VTK reported: " + first.substr(0, first.find('\n'));
+  }
+  if (!problem.empty()) throw ProcessingError("render (EGL): " + problem);
+  return img;
+}
+
+}  // namespace tetdrill::render

@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// The scenes the rendering tests draw: the paper's cube before and after a known stroke.
+#pragma once
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/core/tet_mesh.h"
+#include "tetdrill/render/bone_scene.h"
+
+namespace tetdrill::test {
+
+inline core::HierarchicalMesh cube() {
+  core::TetMesh m = core::makeCube12();
+  core::validateAndOrient(m, "cube12");
+  return core::HierarchicalMesh(std::move(m));
+}
+
+/// The known stroke: across the top face (z = 5) into the front-left corner region seen by the
+/// iso camera, 2 mm burr, in short capsules as the GUI produces them.
+inline std::vector<std::uint32_t> knownStroke(core::HierarchicalMesh& mesh,
+                                              std::vector<render::BoneScene*> scenes = {}) {
+  std::vector<std::uint32_t> changed;
+  const core::Vec3 a{-3.0, -3.0, 5.0};
+  const core::Vec3 b{3.5, 1.0, 4.0};
+  constexpr int kSteps = 8;
+  for (int i = 0; i < kSteps; ++i) {
+    core::Capsule c;
+    for (int k = 0; k < 3; ++k) {
+      c.a[k] = a[k] + (b[k] - a[k]) * i / kSteps;
+      c.b[k] = a[k] + (b[k] - a[k]) * (i + 1) / kSteps;
+    }
+    c.radius = 2.0;
+    const core::StepResult r = mesh.erode(c);
+    for (render::BoneScene* scene : scenes) scene->addErodedCapsule(c);
+    changed.insert(changed.end(), r.changedRoots.begin(), r.changedRoots.end());
+  }
+  return changed;
+}
+
+}  // namespace tetdrill::test
