@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <string>
 
 #include "image_compare.h"
@@ -32,7 +33,9 @@ void expectSameThroughBothBackends(render::BoneScene& scene, const std::string& 
   const std::filesystem::path dir(TETDRILL_TEST_OUTPUT);
   render::writePng(egl, dir / (name + "_egl.png"));
   render::writePng(x11, dir / (name + "_x11.png"));
-  EXPECT_TRUE(test::sameWithinBaselineThreshold(egl, x11)) << name;
+  const ::testing::AssertionResult same = test::sameWithinBaselineThreshold(egl, x11);
+  EXPECT_TRUE(same) << name;
+  std::cout << "egl vs x11, " << name << ": " << same.message() << "\n";
   // Both also match the committed baseline where there is one.
   if (std::filesystem::exists(std::filesystem::path(TETDRILL_APP_BASELINES) / (name + ".png"))) {
     EXPECT_TRUE(test::matchesBaseline(egl, name)) << "egl";
@@ -86,7 +89,9 @@ TEST(RenderBackends, RenderCommandWithoutDisplayMatchesXvfb) {
   const render::RgbImage a = render::readPng(headless);
   const render::RgbImage b = render::readPng(onX);
   EXPECT_EQ(a.width, 1024);
-  EXPECT_TRUE(test::sameWithinBaselineThreshold(a, b));
+  const ::testing::AssertionResult same = test::sameWithinBaselineThreshold(a, b);
+  EXPECT_TRUE(same);
+  std::cout << "tetdrill render, no display vs Xvfb: " << same.message() << "\n";
   // And not trivially: the drilled cube differs from the undrilled one beyond that threshold.
   const std::filesystem::path plain = dir / "shot_cube12.png";
   ASSERT_EQ(
