@@ -157,7 +157,7 @@ EglContext::~EglContext() {
   eglReleaseThread();
 }
 
-void* EglContext::glFunction(const char* name) const {
+void* EglContext::glFunction(const char* name) {
   return reinterpret_cast<void*>(eglGetProcAddress(name));
 }
 

@@ -35,9 +35,16 @@ RgbImage renderWithEgl(const EglContext& context, vtkRenderer* renderer, int wid
   window->SetMultiSamples(0);
   window->SetSize(width, height);
   window->AddRenderer(renderer);
-  const std::string before = context.takeGlErrors();
+  // OpenGL errors are collected after each step: VTK drains the error flags itself before some
+  // of its own queries (e.g. before reading pixels), so one check at the end could miss them.
+  std::string glErrors = context.takeGlErrors();
+  auto note = [&glErrors](const std::string& more) {
+    if (!more.empty()) glErrors += (glErrors.empty() ? "" : ", ") + more;
+  };
   window->Render();
+  note(context.takeGlErrors());
   window->Render();  // as the X11 backend: the first frame after a context is made can be blank
+  note(context.takeGlErrors());
   RgbImage img;
   std::string problem;
   try {
@@ -45,11 +52,10 @@ RgbImage renderWithEgl(const EglContext& context, vtkRenderer* renderer, int wid
   } catch (const ProcessingError& e) {
     problem = e.what();
   }
-  const std::string glErrors = context.takeGlErrors();
+  note(context.takeGlErrors());
   window->RemoveRenderer(renderer);
   window->Finalize();
-  if (!before.empty()) problem = "OpenGL errors before rendering: " + before;
-  if (!glErrors.empty()) problem = "OpenGL errors while rendering: " + glErrors;
+  if (!glErrors.empty()) problem = "OpenGL errors: " + glErrors;
   if (!errors.firstError().empty()) {
     std::string first = errors.firstError();
     // VTK's messages are "ERROR: In file, line N\nvtkClass (0x...): text"; keep the text.

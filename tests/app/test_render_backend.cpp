@@ -3,7 +3,10 @@
 // the reporting of real OpenGL and VTK errors. Runs with DISPLAY unset (no_display.cpp).
 #include <gtest/gtest.h>
 
+#include <vtkCallbackCommand.h>
+#include <vtkCommand.h>
 #include <vtkObject.h>
+#include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 #include <vtkTransform.h>
 
@@ -47,7 +50,7 @@ TEST(EglContext, ReportsRealOpenGlErrors) {
   const render::EglContext ctx;
   // glEnable of a capability that does not exist: GL_INVALID_ENUM, a real GL error.
   using EnableFn = void (*)(unsigned);
-  auto glEnable = reinterpret_cast<EnableFn>(ctx.glFunction("glEnable"));
+  auto glEnable = reinterpret_cast<EnableFn>(render::EglContext::glFunction("glEnable"));
   ASSERT_NE(glEnable, nullptr);
   glEnable(0xFFFFu);
   EXPECT_EQ(ctx.takeGlErrors(), "GL_INVALID_ENUM");
@@ -88,6 +91,31 @@ TEST(RenderBackend, AutoUsesEglWithoutADisplayAndPrintsNothing) {
   EXPECT_GT(img.rgb[mid], 100);
   EXPECT_GT(img.rgb[mid], img.rgb[mid + 2]);
   EXPECT_LT(img.rgb[0], 60);
+}
+
+// A real OpenGL error in the middle of a frame (injected when the renderer finishes drawing)
+// fails the render with one line naming it: the GLEW filter hides nothing else.
+TEST(RenderBackend, OpenGlErrorDuringAFrameFailsTheRender) {
+  core::HierarchicalMesh mesh = test::cube();
+  render::BoneScene scene;
+  scene.setMesh(mesh);
+  auto inject = vtkSmartPointer<vtkCallbackCommand>::New();
+  inject->SetCallback([](vtkObject*, unsigned long, void*, void*) {
+    using EnableFn = void (*)(unsigned);
+    reinterpret_cast<EnableFn>(render::EglContext::glFunction("glEnable"))(0xFFFFu);
+  });
+  const unsigned long tag = scene.renderer()->AddObserver(vtkCommand::EndEvent, inject);
+  try {
+    (void)render::renderOffscreen(scene, 64, 64, render::RenderBackend::kEgl);
+    ADD_FAILURE() << "no exception";
+  } catch (const ProcessingError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("GL_INVALID_ENUM"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+  scene.renderer()->RemoveObserver(tag);
+  // Without the injected error the same scene renders.
+  EXPECT_NO_THROW((void)render::renderOffscreen(scene, 64, 64, render::RenderBackend::kEgl));
 }
 
 TEST(RenderBackend, X11WithoutADisplayIsOneClearInputError) {

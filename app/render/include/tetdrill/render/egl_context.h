@@ -24,8 +24,9 @@ class EglContext {
   /// ("GL_INVALID_ENUM, GL_INVALID_OPERATION").
   [[nodiscard]] std::string takeGlErrors() const;
 
-  /// Looks up an OpenGL function of this context (for tests and readback); nullptr when unknown.
-  [[nodiscard]] void* glFunction(const char* name) const;
+  /// Looks up an OpenGL function (eglGetProcAddress; it dispatches to the current context);
+  /// nullptr when unknown.
+  [[nodiscard]] static void* glFunction(const char* name);
 
  private:
   void* display_ = nullptr;  ///< EGLDisplay
