@@ -25,7 +25,12 @@ struct CliRun {
 
 /// Runs `tetdrill ARGS` with `env` prepended (e.g. "VAR=value"), stdout dropped, stderr kept.
 CliRun run(const std::string& args, const std::string& env = "") {
-  const auto errFile = std::filesystem::path(TETDRILL_TEST_OUTPUT) / "cli_stderr.txt";
+  // One file per test and call: ctest runs these tests in parallel processes.
+  static int calls = 0;
+  const auto errFile =
+      std::filesystem::path(TETDRILL_TEST_OUTPUT) /
+      (std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+       std::to_string(++calls) + ".stderr.txt");
   const std::string cmd = "env " + env + " " + std::string(TETDRILL_CLI_EXE) + " " + args +
                           " > /dev/null 2> " + errFile.string();
   const int status = std::system(cmd.c_str());
