@@ -95,7 +95,7 @@ RgbImage renderWithOsMesa(vtkRenderer* renderer, int width, int height) {
   (void)renderer;
   (void)width;
   (void)height;
-  throw ProcessingError("render (OSMesa): the VTK this program was built with has no OSMesa");
+  throw InputError("render backend osmesa: the VTK this program was built with has no OSMesa");
 #endif
 }
 
