@@ -2,6 +2,16 @@
 add_library(tetdrill_core STATIC
   src/tet_mesh.cpp
   src/hierarchical_mesh.cpp
+  src/hierarchy_state.cpp
+  src/root_grid.cpp
+  src/capsule_classify.cpp
+  src/neighbours.cpp
+  src/visibility.cpp
+  src/erosion.cpp
+  src/erosion_budget.cpp
+  src/surface_walk.cpp
+  src/fragments.cpp
+  src/hierarchy_io.cpp
   src/tool_path.cpp
   src/subdivision_scheme.cpp
   src/tree_table.cpp

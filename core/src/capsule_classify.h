@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// Internal to core: classification of a tet against the eroding capsule (paper §3.2: a node is
+// inside, outside, or crosses the border of the tool and is refined).
+#pragma once
+#include <algorithm>
+#include <array>
+
+#include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/core/vec3.h"
+
+namespace tetdrill::core::hierarchy {
+
+// The capsule with the quantities every distance query needs, computed once per step.
+struct CapsuleQuery {
+  Vec3 a{};
+  Vec3 b{};
+  double radius = 0.0;
+  Vec3 ab{};
+  double invL2 = 0.0;  // 1 / |ab|^2, 0 for a sphere
+  double r2 = 0.0;
+  explicit CapsuleQuery(const Capsule& c)
+      : a(c.a), b(c.b), radius(c.radius), r2(c.radius * c.radius) {
+    ab = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double l2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
+    invL2 = l2 > 0 ? 1.0 / l2 : 0.0;
+  }
+};
+
+// Squared distance from p to the capsule's axis [a, b].
+inline double segDist2(const CapsuleQuery& c, const Vec3& p) {
+  const Vec3 ap = {p[0] - c.a[0], p[1] - c.a[1], p[2] - c.a[2]};
+  const double t = std::clamp(dot(ap, c.ab) * c.invL2, 0.0, 1.0);
+  const Vec3 q = {ap[0] - t * c.ab[0], ap[1] - t * c.ab[1], ap[2] - t * c.ab[2]};
+  return dot(q, q);
+}
+
+inline Vec3 centroid(const std::array<Vec3, 4>& p) {
+  return {0.25 * (p[0][0] + p[1][0] + p[2][0] + p[3][0]),
+          0.25 * (p[0][1] + p[1][1] + p[2][1] + p[3][1]),
+          0.25 * (p[0][2] + p[1][2] + p[2][2] + p[3][2])};
+}
+
+enum class Classification { kOutside, kInside, kCrossing };
+
+// §3.2 classification against the capsule. Inside: all 4 vertices inside (the capsule is convex).
+// Outside: proven by a bounding sphere or a separating plane (conservative: never wrong,
+// possibly "crossing" for a tet that just misses the tool).
+Classification classify(const CapsuleQuery& c, const std::array<Vec3, 4>& p);
+
+// Outside or crossing, for a tet known to have a vertex outside the capsule.
+// precise: also try separating planes, then the exact distance. Worth it for a leaf (a wrong
+// "crossing" would refine it for nothing); for an internal node a wrong "crossing" only costs a
+// visit of its children.
+Classification classifyNotInside(const CapsuleQuery& c, const std::array<Vec3, 4>& p,
+                                 bool precise = true);
+
+// At the limit depth only "inside" matters (else the centroid decides): kCrossing stands for
+// "not inside".
+Classification classifyAtLimit(const CapsuleQuery& c, const std::array<Vec3, 4>& p);
+
+}  // namespace tetdrill::core::hierarchy

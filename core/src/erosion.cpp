@@ -1,0 +1,188 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// The frontier walk of one erosion step (erosion.h, paper §3.2) and the plain step.
+#include "erosion.h"
+
+#include <cmath>
+
+namespace tetdrill::core::hierarchy {
+
+namespace {
+
+// Edges of a tet in the order of the midpoints 4..9 of a node's 10 points, and each child
+// vertex's point among them.
+constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+constexpr int pointOf(scheme::VertexPair v) {
+  if (v.a == v.b) return v.a;
+  for (int e = 0; e < 6; ++e) {
+    if (kEdges[e][0] == v.a && kEdges[e][1] == v.b) return 4 + e;
+  }
+  return -1;
+}
+constexpr std::array<std::array<int, 4>, 8> makeChildPoints() {
+  std::array<std::array<int, 4>, 8> t{};
+  for (int c = 0; c < 8; ++c) {
+    for (int k = 0; k < 4; ++k) t[c][k] = pointOf(scheme::kChildVertices[c][k]);
+  }
+  return t;
+}
+constexpr std::array<std::array<int, 4>, 8> kChildPoint = makeChildPoints();
+
+double maxFaceArea(const std::array<Vec3, 4>& p) {
+  double m = 0.0;
+  for (int f = 0; f < 4; ++f) {
+    const Vec3& q0 = p[scheme::faceSlotToVertex(f, 0)];
+    const Vec3 n = cross(sub(p[scheme::faceSlotToVertex(f, 1)], q0),
+                         sub(p[scheme::faceSlotToVertex(f, 2)], q0));
+    m = std::max(m, 0.5 * std::sqrt(dot(n, n)));
+  }
+  return m;
+}
+
+// §3.2: "the refinement ends when ... d_max has been reached or when their surface area is
+// lower than a given threshold a_min" (the largest face area here).
+bool refinable(const ErosionParams& params, int depth, const std::array<Vec3, 4>& p) {
+  if (depth >= params.dMax) return false;
+  return params.aMin <= 0.0 || maxFaceArea(p) >= params.aMin;
+}
+
+template <class Strategy>
+class FrontierWalk {
+ public:
+  FrontierWalk(HierarchyState& h, const CapsuleQuery& tool, Strategy& strategy)
+      : h_(h), tool_(tool), strategy_(strategy) {}
+
+  // One node already classified as not outside (§3.2): erode it when inside, else refine a
+  // crossing leaf and recur into the children that are not outside.
+  void visit(Classification cls, std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
+             const std::array<Vec3, 4>& p, LazyRefs& lr) {
+    const std::uint32_t s = h_.pool[slot];
+    if (!isInternal(s)) {
+      if (s & kErased) return;
+      if (cls == Classification::kInside) {
+        strategy_.take(h_, tool_, ErodeHit{r, slot, idx, depth, p, lr});
+        return;
+      }
+      if (!refinable(h_.params, depth, p)) {
+        // A crossing leaf at the limit is eroded iff its centroid is inside the capsule.
+        if (segDist2(tool_, centroid(p)) <= tool_.radius * tool_.radius) {
+          strategy_.take(h_, tool_, ErodeHit{r, slot, idx, depth, p, lr});
+        }
+        return;
+      }
+      refine(h_, r, slot, idx, lr.get(r));
+      h_.markCells(r, cellsOfIndex(idx, depth));
+    } else if (cls == Classification::kInside) {
+      strategy_.take(h_, tool_, ErodeHit{r, slot, idx, depth, p, lr});
+      return;
+    }
+    visitChildren(r, slot, idx, depth, p, lr);
+  }
+
+ private:
+  void visitChildren(std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
+                     const std::array<Vec3, 4>& p, LazyRefs& lr) {
+    std::vector<std::uint32_t>& pool = h_.pool;
+    const std::array<NbRef, 4>* myRefs = nullptr;
+    const std::uint64_t base = h_.blockBase(pool[slot]);
+    // At the limit depth "outside" and "crossing" lead to the same centroid test, so the cheap
+    // classification is enough there.
+    const bool childAtLimit = depth + 1 >= h_.params.dMax && h_.params.aMin <= 0.0;
+    // The 8 children share 10 points (4 vertices, 6 edge midpoints): test each point once.
+    std::array<Vec3, 10> pts;
+    std::array<bool, 10> in;
+    for (int k = 0; k < 4; ++k) pts[k] = p[k];
+    for (int e = 0; e < 6; ++e) pts[4 + e] = mid(p[kEdges[e][0]], p[kEdges[e][1]]);
+    // Only the points of children with material left are tested (erased children are skipped).
+    std::uint32_t needed = 0;
+    for (int c = 0; c < 8; ++c) {
+      if (isErased(pool[base + c])) continue;
+      for (int k = 0; k < 4; ++k) needed |= 1u << kChildPoint[c][k];
+    }
+    for (int k = 0; k < 10; ++k) in[k] = (needed >> k & 1u) && segDist2(tool_, pts[k]) <= tool_.r2;
+    bool allErased = true;
+    for (int c = 0; c < 8; ++c) {
+      if (isErased(pool[base + c])) continue;  // nothing left to erode there
+      std::array<Vec3, 4> cp;
+      bool allIn = true;
+      for (int k = 0; k < 4; ++k) {
+        const int q = kChildPoint[c][k];
+        cp[k] = pts[q];
+        allIn = allIn && in[q];
+      }
+      if (childAtLimit && !allIn && isLiveLeaf(pool[base + c]) &&
+          segDist2(tool_, centroid(cp)) > tool_.r2) {
+        allErased = false;
+        continue;  // a limit leaf whose centroid is outside stays: no visit needed
+      }
+      const Classification ccls = allIn ? Classification::kInside
+                                  : childAtLimit
+                                      ? Classification::kCrossing
+                                      : classifyNotInside(tool_, cp, !isInternal(pool[base + c]));
+      if (ccls != Classification::kOutside) {
+        if (!myRefs) myRefs = &lr.get(r);
+        LazyRefs clr;
+        clr.parent = myRefs;
+        clr.parentIdx = idx;
+        clr.child = c;
+        visit(ccls, r, base + c, scheme::childIndex(idx, c), depth + 1, cp, clr);
+      }
+      allErased = allErased && isErased(pool[base + c]);
+    }
+    if (allErased && Strategy::kCollapsesErasedBlocks) {
+      // Collapse a fully erased subtree: same region, less memory.
+      h_.freeBlocks.push_back(pool[slot] & kBlockMask);
+      pool[slot] = kErased;
+    } else if (!(pool[slot] & kMayShow)) {
+      for (int c = 0; c < 8; ++c) {
+        if (mayShow(pool[base + c])) {
+          pool[slot] |= kMayShow;
+          break;
+        }
+      }
+    }
+  }
+
+  HierarchyState& h_;
+  const CapsuleQuery& tool_;
+  Strategy& strategy_;
+};
+
+}  // namespace
+
+template <class Strategy>
+void walkFrontier(HierarchyState& h, const CapsuleQuery& tool, Strategy& strategy) {
+  // A non-finite or empty tool erodes nothing (no exceptions in the haptic loop).
+  bool finite = std::isfinite(tool.radius) && tool.radius > 0;
+  for (int j = 0; j < 3; ++j)
+    finite = finite && std::isfinite(tool.a[j]) && std::isfinite(tool.b[j]);
+  if (!finite) return;
+  FrontierWalk<Strategy> walk(h, tool, strategy);
+  h.grid.near(tool.a, tool.b, tool.radius, h.near);
+  for (const std::uint32_t r : h.near) {
+    const auto p = h.rootPoints(r);
+    const Classification cls =
+        h.params.dMax == 0 && h.params.aMin <= 0.0 ? classifyAtLimit(tool, p) : classify(tool, p);
+    if (cls == Classification::kOutside) continue;
+    LazyRefs lr;
+    lr.own = rootRefs(h, r);
+    walk.visit(cls, r, r, 0, 0, p, lr);
+  }
+}
+
+template void walkFrontier<EraseOnContact>(HierarchyState&, const CapsuleQuery&, EraseOnContact&);
+template void walkFrontier<CollectForBudget>(HierarchyState&, const CapsuleQuery&,
+                                             CollectForBudget&);
+
+StepResult erode(HierarchyState& h, const Capsule& capsule) {
+  const CapsuleQuery tool(capsule);
+  StepResult res;
+  h.step = &res;
+  h.clearChanged();
+  EraseOnContact strategy;
+  walkFrontier(h, tool, strategy);
+  h.step = nullptr;
+  h.takeChanged(res);
+  return res;
+}
+
+}  // namespace tetdrill::core::hierarchy

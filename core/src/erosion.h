@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// Internal to core: one erosion step (paper §3.2). The frontier walk refines every node that
+// crosses the capsule's border down to d_max / a_min, and hands each node found inside the
+// capsule (or, at the limit, whose centroid is inside) to a strategy:
+//  - EraseOnContact (`tetdrill drill`, erosion.cpp): Erase at once;
+//  - CollectForBudget (material resistance, erosion_budget.cpp): nothing is erased during the
+//    walk; the candidates are erased afterwards, nearest the tool axis first, while the step's
+//    energy lasts.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "capsule_classify.h"
+#include "hierarchy_state.h"
+#include "neighbours.h"
+#include "visibility.h"
+
+namespace tetdrill::core::hierarchy {
+
+// A node's same-level neighbours, computed from the parent's only when asked (most visited nodes
+// never need them).
+struct LazyRefs {
+  const std::array<NbRef, 4>* parent = nullptr;  // null: `own` is set (a root)
+  std::uint64_t parentIdx = 0;
+  int child = 0;
+  std::array<NbRef, 4> own{};
+  const std::array<NbRef, 4>& get(std::uint32_t r) {
+    if (parent) {
+      for (int k = 0; k < 4; ++k) own[k] = childRef(*parent, r, parentIdx, child, k);
+      parent = nullptr;
+    }
+    return own;
+  }
+};
+
+// A node the walk found to erode: node `idx` of root r at `depth`, in `slot`, with corners p.
+struct ErodeHit {
+  std::uint32_t root;
+  std::uint64_t slot;
+  std::uint64_t index;
+  int depth;
+  const std::array<Vec3, 4>& p;
+  LazyRefs& refs;
+};
+
+// Strategy of the plain step: the paper's Erase, applied as soon as the walk finds the node.
+struct EraseOnContact {
+  // A node whose 8 children end up erased collapses into one erased leaf (less memory).
+  static constexpr bool kCollapsesErasedBlocks = true;
+  void take(HierarchyState& h, const CapsuleQuery& /*tool*/, const ErodeHit& n) const {
+    const std::array<NbRef, 4>& refs = n.refs.get(n.root);
+    if (isInternal(h.pool[n.slot])) {
+      eraseSubtree(h, n.root, n.slot, n.index, n.depth, refs);
+    } else {
+      eraseLeaf(h, n.root, n.slot, n.index, n.depth, refs);
+    }
+  }
+};
+
+// Strategy of the budget step: remember the node and its distance from the tool axis.
+struct CollectForBudget {
+  struct Candidate {
+    double dist2;  // squared distance of the node's centroid from the capsule axis, mm^2
+    std::uint32_t root;
+    std::uint64_t index;
+  };
+  // Nothing is erased during the walk, so there is nothing to collapse.
+  static constexpr bool kCollapsesErasedBlocks = false;
+  std::vector<Candidate> candidates;
+  void take(HierarchyState& /*h*/, const CapsuleQuery& tool, const ErodeHit& n) {
+    candidates.push_back({segDist2(tool, centroid(n.p)), n.root, n.index});
+  }
+};
+
+// The frontier walk of one step over the roots near the tool (explicitly instantiated for the
+// two strategies in erosion.cpp). A non-finite or empty tool erodes nothing.
+template <class Strategy>
+void walkFrontier(HierarchyState& h, const CapsuleQuery& tool, Strategy& strategy);
+
+// A plain step (EraseOnContact).
+StepResult erode(HierarchyState& h, const Capsule& capsule);
+
+// A step under ErosionBudget (CollectForBudget, then the nearest candidates while energy lasts).
+StepResult erodeWithBudget(HierarchyState& h, const Capsule& capsule, ErosionBudget& budget);
+
+}  // namespace tetdrill::core::hierarchy

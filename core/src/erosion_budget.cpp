@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// Material resistance (ErosionBudget, the simulator's mode; not in the paper): one step with the
+// CollectForBudget strategy (erosion.h). The walk refines the frontier as the plain step does but
+// erases nothing; then the candidates are erased nearest the tool axis first, each costing
+// V * specificEnergy * max(rho, minDensityHu) / 1000 J, until the next one costs more than the
+// energy left (which carries over to the next step).
+#include <algorithm>
+
+#include "erosion.h"
+
+namespace tetdrill::core::hierarchy {
+
+namespace {
+
+using Candidate = CollectForBudget::Candidate;
+
+// Nearest first; ties by root, then node index (a total order: the result is deterministic).
+bool nearerFirst(const Candidate& a, const Candidate& b) {
+  if (a.dist2 != b.dist2) return a.dist2 < b.dist2;
+  if (a.root != b.root) return a.root < b.root;
+  return a.index < b.index;
+}
+
+// Erases the candidates in order while the energy lasts; one that was erased with an earlier,
+// larger candidate (no live volume left) costs nothing.
+void spendBudget(HierarchyState& h, const std::vector<Candidate>& cands, ErosionBudget& budget) {
+  for (const Candidate& c : cands) {
+    std::uint64_t slot = 0;
+    int depth = 0;
+    std::array<NbRef, 4> refs;
+    if (!locate(h, c.root, c.index, slot, depth, refs)) continue;
+    const std::uint64_t units = h.liveUnitsBelow(slot, depth);
+    if (units == 0) continue;
+    const double vol = h.rootVolume[c.root] * static_cast<double>(units) * kUnitScale;
+    const double rho =
+        h.mesh.density.empty() ? 1000.0 : static_cast<double>(h.mesh.density[c.root]);
+    const double cost =
+        vol * budget.specificEnergyJPerMm3 * std::max(rho, budget.minDensityHu) / 1000.0;
+    if (cost > budget.energyJ) break;  // nearest first: the rest waits for more work
+    budget.energyJ -= cost;
+    if (isInternal(h.pool[slot])) {
+      eraseSubtree(h, c.root, slot, c.index, depth, refs);
+    } else {
+      eraseLeaf(h, c.root, slot, c.index, depth, refs);
+    }
+  }
+}
+
+}  // namespace
+
+StepResult erodeWithBudget(HierarchyState& h, const Capsule& capsule, ErosionBudget& budget) {
+  const CapsuleQuery tool(capsule);
+  StepResult res;
+  h.step = &res;
+  h.clearChanged();
+  CollectForBudget collect;
+  walkFrontier(h, tool, collect);
+  std::sort(collect.candidates.begin(), collect.candidates.end(), nearerFirst);
+  spendBudget(h, collect.candidates, budget);
+  h.step = nullptr;
+  h.takeChanged(res);
+  return res;
+}
+
+}  // namespace tetdrill::core::hierarchy

@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// Internal to core: same-level neighbours across a face (paper §2.1: adj(t, i), the node at the
+// same level sharing face i, and its face j on the shared triangle). The erosion walk and the
+// surface walks take them from the parent's (childRef, one table lookup per face); locate() finds
+// them for a node given by index, through the Tree Table (see doc/02-erosion.md, "Tree Table").
+#pragma once
+#include <array>
+#include <cstdint>
+
+#include "hierarchy_state.h"
+
+namespace tetdrill::core::hierarchy {
+
+// The neighbour of root r across its face g (in the adjacent root), or a boundary ref.
+inline NbRef rootRef(const HierarchyState& h, std::uint32_t r, int g) {
+  const Adjacency::Entry& e = h.adj.faces[r][g];
+  NbRef ref;
+  if (e.tet == kNoTet) return ref;
+  ref.root = e.tet;
+  ref.face = e.face;
+  ref.index = 0;
+  for (int k = 0; k < 3; ++k) {
+    ref.vmap[scheme::faceSlotToVertex(g, k)] =
+        static_cast<std::uint8_t>(scheme::faceSlotToVertex(e.face, e.perm[k]));
+  }
+  ref.vmap[g] = e.face;
+  return ref;
+}
+
+inline std::array<NbRef, 4> rootRefs(const HierarchyState& h, std::uint32_t r) {
+  return {rootRef(h, r, 0), rootRef(h, r, 1), rootRef(h, r, 2), rootRef(h, r, 3)};
+}
+
+// Same-level neighbour of child c across its face f, from the parent's neighbours: a sibling for
+// a face inside the parent, else a child of the parent's neighbour.
+inline NbRef childRef(const std::array<NbRef, 4>& parentRefs, std::uint32_t ourRoot,
+                      std::uint64_t parentIdx, int c, int f) {
+  const scheme::ChildFace& cf = kTab.childFace[c][f];
+  NbRef ref;
+  if (cf.parentFace < 0) {
+    ref.root = ourRoot;
+    ref.index = scheme::childIndex(parentIdx, cf.sibling);
+    ref.vmap = cf.siblingMap;
+    ref.face = cf.siblingMap[f];
+    return ref;
+  }
+  const NbRef& p = parentRefs[cf.parentFace];
+  if (p.root == kNoTet) return ref;
+  const scheme::CrossLink& link = scheme::crossChildTabled(scheme::vmapCode(p.vmap), c, f);
+  ref.root = p.root;
+  ref.index = scheme::childIndex(p.index, link.child);
+  ref.vmap = link.vmap;
+  ref.face = link.vmap[f];
+  return ref;
+}
+
+// Walks root -> ref.index as far as instantiated (the first part of NTree(ref): the path from
+// the root). Returns the slot reached and sets `reached` to its depth and `depth` to the depth
+// of ref.index; digits[k] is the child number taken below depth k.
+inline std::uint64_t resolve(const HierarchyState& h, const NbRef& ref, int& reached, int& depth,
+                             std::array<std::uint8_t, kMaxDepth>& digits) {
+  depth = 0;
+  std::uint64_t i = ref.index;
+  std::array<std::uint8_t, kMaxDepth> rev{};
+  while (i > 0) {
+    rev[depth++] = static_cast<std::uint8_t>(scheme::childNumber(i));
+    i = scheme::parentIndex(i);
+  }
+  for (int k = 0; k < depth; ++k) digits[k] = rev[depth - 1 - k];
+  std::uint64_t slot = ref.root;
+  for (int k = 0; k < depth; ++k) {
+    const std::uint32_t s = h.pool[slot];
+    if (!isInternal(s)) {
+      reached = k;
+      return slot;
+    }
+    slot = h.blockBase(s) + digits[k];
+  }
+  reached = depth;
+  return slot;
+}
+
+// Slot and same-level neighbours of node `index` of root r; false when the node is not
+// instantiated. useTable: inside the root the neighbours come from the Tree Table's row (up to
+// its depth); otherwise, and for the faces on the root's boundary, from the path.
+bool locate(const HierarchyState& h, std::uint32_t r, std::uint64_t index, std::uint64_t& slot,
+            int& depth, std::array<NbRef, 4>& refs, bool useTable = true);
+
+// Self-check: locate() through the Tree Table and through the path agree for the node.
+bool refsAgree(const HierarchyState& h, std::uint32_t r, std::uint64_t index);
+
+}  // namespace tetdrill::core::hierarchy

@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// Internal to core: the paper's two operations on the frontier, Refine and Erase (§2.1), with
+// the visibility rules that keep the visible bits of the frontier exact:
+//  - Refine rule: a child face on a visible face of the parent is visible iff the NTree visit on
+//    the other side meets an erased leaf (or the face is on the mesh boundary);
+//  - Erase rule: when a node is erased, the leaves of NTree(adj(t, i), j) become visible.
+// NTree(t, i) (§2.1) is the path from the root to t plus t's subtree restricted to the nodes with
+// a face on (t, i); it is never built, only visited (resolve() walks the path, the ntree*
+// functions of visibility.cpp the subtree).
+#pragma once
+#include <array>
+#include <cstdint>
+
+#include "hierarchy_state.h"
+
+namespace tetdrill::core::hierarchy {
+
+// Refine (§2.1): leaf `slot` (node idx of root r, same-level neighbours refs) gets 8 children,
+// whose visible bits follow the Refine rule.
+void refine(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
+            const std::array<NbRef, 4>& refs);
+
+// Erase (§2.1) of a live leaf: it is marked erased and the Erase rule updates its neighbours.
+void eraseLeaf(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
+               const std::array<NbRef, 4>& refs);
+
+// Erase of an internal node: every live leaf below it at once (the blocks are freed and the node
+// becomes one erased leaf), then the Erase rule on its 4 faces.
+void eraseSubtree(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
+                  int depth, const std::array<NbRef, 4>& refs);
+
+}  // namespace tetdrill::core::hierarchy
