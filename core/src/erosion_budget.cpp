@@ -21,8 +21,9 @@ bool nearerFirst(const Candidate& a, const Candidate& b) {
   return a.index < b.index;
 }
 
-// Erases the candidates in order while the energy lasts; one that was erased with an earlier,
-// larger candidate (no live volume left) costs nothing.
+// Erases the candidates in order while the energy lasts. A candidate found again by index
+// (locate, with the Tree Table) that an earlier one already erased (no longer instantiated, or
+// no live volume left) is skipped and costs nothing.
 void spendBudget(HierarchyState& h, const std::vector<Candidate>& cands, ErosionBudget& budget) {
   for (const Candidate& c : cands) {
     std::uint64_t slot = 0;
