@@ -13,3 +13,11 @@ target_link_libraries(tetdrill_render PUBLIC tetdrill_core tetdrill_io ${VTK_LIB
   PRIVATE X11::X11 nlohmann_json::nlohmann_json tetdrill_build_options)
 set_target_properties(tetdrill_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
 vtk_module_autoinit(TARGETS tetdrill_render MODULES ${VTK_LIBRARIES})
+# BoneScene's parts (issue 15: one concern per file) and the surface picker of the GUI.
+target_sources(tetdrill_render PRIVATE
+  camera_presets.cpp
+  chunked_surface.cpp
+  drill_actor.cpp
+  surface_picker.cpp
+  surface_shading.cpp
+)

@@ -4,6 +4,7 @@ set(TETDRILL_APP_TEST_SOURCES
   image_compare.cpp
   test_render.cpp
   test_render_cli.cpp
+  test_surface_shading.cpp
 )
 set(TETDRILL_APP_TEST_LIBS tetdrill_render tetdrill_io tetdrill_core)
 if(TETDRILL_WITH_GUI)

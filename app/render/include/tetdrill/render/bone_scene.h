@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 // The VTK scene of the drilled bone, shared by `tetdrill render` and tetdrill-gui: the visible
 // surface of a HierarchicalMesh (updated per changed root), the drill, lights and camera presets.
+// BoneScene owns the parts; each lives in its own file: surface_shading (the normals, no VTK),
+// chunked_surface (the chunk actors and their per-root triangle cache), drill_actor and
+// camera_presets.
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -10,6 +13,8 @@
 #include <vector>
 
 #include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/render/camera_presets.h"
+#include "tetdrill/render/drill_actor.h"
 
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
@@ -19,32 +24,12 @@ class vtkProp;
 
 namespace tetdrill::render {
 
-/// Standard views. Directions are in the mesh frame (LPS for CT meshes: +x left, +y posterior,
-/// +z superior), so `front` looks at the patient's face and `left` at the left side.
-enum class CameraPreset { kIso, kFront, kBack, kLeft, kRight, kTop, kBottom };
-
-/// Parses "iso|front|back|left|right|top|bottom"; throws InputError naming `option` otherwise.
-CameraPreset parseCameraPreset(std::string_view name, std::string_view option = "--camera");
-
-/// Names accepted by parseCameraPreset, for help texts.
-std::string_view cameraPresetNames();
-
 /// Smoothed poly data for a triangle surface whose normals depend on its neighbourhood: points
 /// merged exactly, then one point per triangle corner with the area-weighted normal of the
 /// triangles around the vertex that lie within 60 degrees of the corner's own triangle. (The
 /// scene itself shades per triangle, see doc/01-architecture.md, so that it can re-extract
 /// parts of roots.)
 vtkSmartPointer<vtkPolyData> smoothedSurface(const core::SurfaceMesh& surface);
-
-/// Where the drill is: burr centre, the direction from the burr towards the handle, burr radius.
-struct DrillPose {
-  core::Vec3 center{};
-  core::Vec3 axis{0.0, 0.0, 1.0};
-  double burrRadius = 1.0;
-  bool spinning = false;
-  /// Angle of the fluted burr about its axis (degrees); the GUI advances it while spinning.
-  double spinAngleDeg = 0.0;
-};
 
 /// Timings and sizes of the last surface update (stats dock, benchmarks).
 struct SurfaceUpdateInfo {
@@ -58,9 +43,11 @@ struct SurfaceUpdateInfo {
 /// The surface is split into spatial chunks of root tets (about `rootsPerChunk` each), one actor
 /// per chunk. After an erosion step only the chunks holding a changed root are rebuilt (STYLE.md:
 /// renderers rebuild only what changed), which keeps the update cost proportional to the burr's
-/// footprint. Each chunk's points are merged and given smoothed normals (feature angle 60
-/// degrees), which fixes the paper's drawback (§4: "each face is flat shaded ... the appearance
-/// is jagged") while sharp original edges of the mesh stay sharp.
+/// footprint. Points are not merged: every triangle has its own 3 corners, and their normals
+/// depend on the triangle alone (surface_shading.h). Triangles of the original surface
+/// interpolate the smoothed normals of their root face's corners (creases above 60 degrees kept
+/// sharp); triangles exposed by erosion take the normal of the capsule that cut them, which fixes
+/// the paper's drawback (§4: "each face is flat shaded ... the appearance is jagged").
 class BoneScene {
  public:
   BoneScene();
@@ -90,7 +77,8 @@ class BoneScene {
   /// split here; the next setMesh() does that.
   SurfaceUpdateInfo updateRootsFrom(const RootTriangles& triangles,
                                     std::span<const std::uint32_t> changedRoots);
-  /// Shows a fixed surface (a .vtp file) instead of a mesh; normals are smoothed the same way.
+  /// Shows a fixed surface (a .vtp file) instead of a mesh, one chunk, with point normals from
+  /// vtkPolyDataNormals (same feature angle, orientation made consistent).
   void setStaticSurface(vtkPolyData* surface);
   /// Removes the surface.
   void clearSurface();
@@ -120,6 +108,8 @@ class BoneScene {
 
   /// Frames the surface from a preset direction (the bounds of the surface, not of the drill).
   void applyCamera(CameraPreset preset);
+  /// Where the camera is and how it is turned (to place the handpiece, pick the front side).
+  [[nodiscard]] CameraFrame cameraFrame() const;
 
   /// The last update's timing.
   [[nodiscard]] const SurfaceUpdateInfo& lastUpdate() const;

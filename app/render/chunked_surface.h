@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// Internal to tetdrill_render (BoneScene): the visible surface as spatial chunks of root tets, one
+// VTK actor per chunk, assembled from a per-root cache of shaded triangles.
+#pragma once
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/render/surface_shading.h"
+
+#include <vtkCellArray.h>
+#include <vtkFloatArray.h>
+#include <vtkIdTypeArray.h>
+#include <vtkSmartPointer.h>
+
+class vtkActor;
+class vtkPolyData;
+class vtkPolyDataMapper;
+class vtkProp;
+class vtkRenderer;
+
+namespace tetdrill::render {
+
+/// The surface actors of a BoneScene. Every root keeps its shaded triangles (3 corners x position
+/// and normal, float, as the mapper takes them) tagged with their render cell. An erosion step
+/// re-extracts only the flagged cells of the changed roots (StepResult::changedCells) and the
+/// chunks holding them are re-assembled by copying: the per-step cost follows the changed part of
+/// the surface, not the size of the roots or chunks. Normals come from SurfaceShading, a function
+/// of each triangle alone, so no neighbourhood is needed.
+class ChunkedSurface {
+ public:
+  /// Chunks add their actors to `renderer`, which must outlive the surface.
+  explicit ChunkedSurface(vtkRenderer* renderer);
+  ~ChunkedSurface();
+  ChunkedSurface(const ChunkedSurface&) = delete;
+  ChunkedSurface& operator=(const ChunkedSurface&) = delete;
+
+  /// Removes every chunk (and the spare actors) and forgets the roots.
+  void clear();
+  /// Groups the roots of `roots` into spatial cells of their centroids, about rootsPerChunk
+  /// roots per cell (0: about 32, and at least min(roots, 16) chunks), and gives every root an
+  /// empty triangle cache. Call after clear().
+  void assignChunks(const core::TetMesh& roots, std::size_t rootsPerChunk);
+  /// Number of roots with a triangle cache (0 for a static surface).
+  [[nodiscard]] std::size_t rootCount() const { return rootTris_.size(); }
+  /// Number of roots with a chunk (0 for a static surface).
+  [[nodiscard]] std::size_t chunkedRootCount() const { return chunkOfRoot_.size(); }
+  /// The chunk holding root r (r < chunkedRootCount()).
+  [[nodiscard]] std::uint32_t chunkOf(std::uint32_t r) const { return chunkOfRoot_[r]; }
+  [[nodiscard]] std::size_t chunkCount() const { return chunks_.size(); }
+
+  /// Re-extracts the cells `cells` of root r from the mesh (core::kAllRenderCells: all of it),
+  /// shaded by `shading`. The chunk is not re-assembled.
+  void extract(const core::HierarchicalMesh& mesh, std::uint32_t r, std::uint64_t cells,
+               const SurfaceShading& shading);
+  /// Replaces root r's triangles with those of `s` (a copy made elsewhere, points per
+  /// appendVisibleTriangles), shaded as extract() shades them. The chunk is not re-assembled.
+  void replaceFrom(std::uint32_t r, const core::SurfaceMesh& s, const SurfaceShading& shading);
+  /// Gives chunk `idx` the poly data of its roots' cached triangles.
+  void assemble(std::size_t idx);
+  /// Halves chunk `idx` while it holds more than kMaxChunkTriangles (counting the chunks
+  /// re-assembled in `rebuilt`).
+  void splitIfLarge(std::size_t idx, std::size_t& rebuilt);
+  /// Keeps `count` hidden actors in the renderer for the chunks that splits create while
+  /// drilling (adding an actor to a renderer with a thousand props is a linear search).
+  void makeSpares(std::size_t count);
+  /// Shows a fixed poly data (with normals) as one chunk of no roots. Call after clear().
+  void setStatic(vtkPolyData* surface, std::size_t triangles);
+
+  /// Triangles of all chunks.
+  [[nodiscard]] std::size_t totalTriangles() const;
+  /// Bounds of the chunks' poly data (xmin,xmax,ymin,ymax,zmin,zmax); all zero when empty.
+  [[nodiscard]] std::array<double, 6> bounds() const;
+  /// The chunks' actors.
+  [[nodiscard]] std::vector<vtkProp*> props() const;
+
+ private:
+  struct Chunk {
+    std::vector<std::uint32_t> roots;
+    vtkSmartPointer<vtkPolyDataMapper> mapper;
+    vtkSmartPointer<vtkActor> actor;
+    std::size_t triangles = 0;
+    // The poly data the mapper shows and its arrays, reused by assemble().
+    vtkSmartPointer<vtkPolyData> polyData;
+    vtkSmartPointer<vtkFloatArray> coords, normals;
+    vtkSmartPointer<vtkIdTypeArray> offsets, connectivity;
+    vtkSmartPointer<vtkCellArray> polys;
+    vtkIdType capacity = -1;  ///< triangles the arrays hold without reallocating
+    vtkIdType filledIds = 0;  ///< triangles whose ids are written (identity, see assemble)
+  };
+  /// Hidden actors kept in the renderer for chunks that splits create while drilling.
+  struct Spare {
+    vtkSmartPointer<vtkPolyDataMapper> mapper;
+    vtkSmartPointer<vtkActor> actor;
+  };
+  /// One root's shaded triangles.
+  struct RootTris {
+    std::vector<float> pos;  ///< 9 per triangle
+    std::vector<float> nrm;  ///< 9 per triangle
+    std::vector<std::uint8_t> cell;
+    void clear();
+    /// Drops the triangles of the cells in `cells`.
+    void drop(std::uint64_t cells);
+    /// Shades `t` and appends it.
+    void add(const core::VisibleTriangle& t, const SurfaceShading& shading);
+  };
+
+  Chunk& addChunk();
+
+  vtkRenderer* renderer_;
+  std::vector<Chunk> chunks_;
+  std::vector<Spare> spares_;
+  std::vector<RootTris> rootTris_;
+  std::vector<std::uint32_t> chunkOfRoot_;
+  std::vector<core::Vec3> rootCentroid_;
+};
+
+}  // namespace tetdrill::render

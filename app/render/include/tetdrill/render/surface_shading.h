@@ -1,0 +1,116 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// Normals of the drilled bone's surface: the shading math of BoneScene in plain C++ (no VTK), so
+// it can be checked against hand-computed values. Each triangle's corner normals depend on the
+// triangle alone (doc/01-architecture.md, "Incremental rendering"):
+// - a triangle on the original surface (mesh boundary) interpolates the smoothed normals of its
+//   root face's corners (area-weighted, creases above kFeatureAngleDeg kept), so sub-triangles of
+//   a refined face shade exactly like the unrefined face;
+// - a triangle exposed by erosion takes, per corner, the normal of the capsule that cut it
+//   (paper §4's drawback fixed: no jagged facets), blended with its own face normal across a band.
+#pragma once
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include "tetdrill/core/hierarchical_mesh.h"
+
+namespace tetdrill::render {
+
+/// Faces meeting at more than this angle keep separate normals (the cube's edges stay sharp,
+/// the small facets of an eroded crater are smoothed).
+inline constexpr double kFeatureAngleDeg = 60.0;
+/// Width of the band around a drilled capsule whose vertices take the capsule's normal: this
+/// fraction of its radius plus kSphereBandMm (about a deep sub-tet), and at least the size of the
+/// root's deepest sub-tets (SurfaceShading::capsuleNormal).
+inline constexpr double kSphereBand = 0.12;
+inline constexpr double kSphereBandMm = 0.05;
+
+/// Corner normals of a triangle surface whose normals depend on its neighbourhood: points merged
+/// exactly, then every triangle corner gets the area-weighted mean of the normals of the
+/// triangles around its vertex that lie within kFeatureAngleDeg of the corner's own triangle
+/// (its own unit normal when that sum vanishes). Returns 9 values per triangle (corner k of
+/// triangle t at 9t + 3k), unit length.
+std::vector<float> smoothedCornerNormals(const core::SurfaceMesh& surface);
+
+/// What shades the visible triangles of one HierarchicalMesh: per-root geometry, the smoothed
+/// normals of the original surface, and the capsules that eroded the mesh (with a uniform grid
+/// over them and a per-extraction cache of the normal at each distinct corner).
+class SurfaceShading {
+ public:
+  /// Takes the root geometry and the smoothed corner normals of the mesh boundary from `mesh`
+  /// (computed once per mesh). The recorded capsules stay.
+  void setRoots(const core::HierarchicalMesh& mesh);
+  /// Number of roots of the last setRoots() mesh.
+  [[nodiscard]] std::size_t rootCount() const { return rootPts_.size(); }
+
+  /// Records a capsule that eroded the mesh: corners on its boundary take its normal.
+  void addCapsule(const core::Capsule& capsule);
+  /// Forgets all but the first `count` capsules.
+  void truncateCapsules(std::size_t count);
+  /// The capsules recorded so far, oldest first.
+  [[nodiscard]] std::span<const core::Capsule> capsules() const { return eroded_; }
+
+  /// Starts shading the triangles of root `root` (one extraction): empties the corner cache and
+  /// takes the root's deepest sub-tet size as the least band width. Call before cornerNormals().
+  void beginRoot(std::uint32_t root) const;
+  /// The unit normals of the 3 corners of `t` (9 values, corner k at 3k), per the rules above.
+  void cornerNormals(const core::VisibleTriangle& t, float out[9]) const;
+  /// The VisibleTriangle (cell 0) of a triangle of root `root` given by its corners (a copy made
+  /// elsewhere, as appendVisibleTriangles writes them): barycentrics are recomputed from the
+  /// root's vertices, and a triangle lying (to 1e-9) on a boundary face of the root is marked
+  /// onBoundary with that face's weights set to exactly 0, so that it shades as the mesh's own.
+  [[nodiscard]] core::VisibleTriangle triangleOfRoot(
+      std::uint32_t root, const std::array<const double*, 3>& corners) const;
+
+  /// Paper §4's drawback fixed: a vertex left by the erosion lies (up to a sub-tet) on the
+  /// boundary of the capsule that cut it, so the capsule's own surface normal (towards its axis)
+  /// is the normal of the cut, however jagged the sub-tet faces are. Returns the weight (1 inside
+  /// the capsule and one band outside it, fading to 0 across a second band; 0 far from every
+  /// capsule) and the unit normal in `n` (unchanged when the weight is 0 for lack of a capsule).
+  /// The band is at least the size of the current root's deepest sub-tets (beginRoot()).
+  double capsuleNormal(const double* x, double* n) const;
+
+ private:
+  struct CachedNormal {
+    core::Vec3 x{};
+    double weight = 0.0;
+    double normal[3] = {0.0, 0.0, 0.0};
+  };
+  static long long cellKey(long long i, long long j, long long k);
+  void rebuildGrid();
+  void insertIntoGrid(std::uint32_t id);
+  void newNormalCache() const;
+  const CachedNormal& cachedCapsuleNormal(const core::Vec3& x) const;
+  void growNormalCache() const;
+
+  /// Capsules drilled so far and a uniform grid over them (cell -> capsule ids).
+  std::vector<core::Capsule> eroded_;
+  std::unordered_map<long long, std::vector<std::uint32_t>> erodedGrid_;
+  double gridCell_ = 0.0;
+
+  std::vector<std::array<core::Vec3, 4>> rootPts_;
+  /// Per root face (4 r + f): index into boundaryNormals_, -1 when the face has a neighbour.
+  std::vector<std::int32_t> boundaryFaceOf_;
+  /// Per boundary face: the smoothed normal at each of the root's 4 vertex slots (the slot
+  /// opposite the face unused).
+  std::vector<std::array<std::array<float, 3>, 4>> boundaryNormals_;
+  /// Per root: the size of its deepest sub-tets (longest root edge / 2^dMax). A vertex of a cut
+  /// lies within about that distance of the capsule that cut it (a limit leaf is erased by its
+  /// centroid), so the shading band is at least that wide; minBand_ is the current root's.
+  std::vector<double> leafSize_;
+  double maxLeafSize_ = 0.0;
+  mutable double minBand_ = 0.0;
+
+  // capsuleNormal per distinct corner of one extraction (a vertex is shared by about six
+  // triangles): an open-addressing table keyed by the exact coordinates, emptied between
+  // extractions by a generation stamp rather than by clearing.
+  mutable std::vector<CachedNormal> normalSlots_;
+  mutable std::vector<std::uint32_t> normalStamp_;
+  mutable std::uint32_t normalGen_ = 0;
+  mutable std::size_t normalCount_ = 0;
+};
+
+}  // namespace tetdrill::render

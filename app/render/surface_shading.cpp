@@ -1,0 +1,391 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "tetdrill/render/surface_shading.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace tetdrill::render {
+
+namespace {
+
+struct PointKey {
+  double x, y, z;
+  bool operator==(const PointKey& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+struct PointKeyHash {
+  std::size_t operator()(const PointKey& k) const {
+    // Adding +0.0 turns -0.0 into +0.0: equal keys must hash equally.
+    const double c[3] = {k.x + 0.0, k.y + 0.0, k.z + 0.0};
+    std::uint64_t h[3];
+    std::memcpy(h, c, sizeof h);
+    std::uint64_t v = h[0] * 0x9E3779B97F4A7C15ull;
+    v ^= h[1] + 0x7F4A7C159E3779B9ull + (v << 6) + (v >> 2);
+    v ^= h[2] + 0x94D049BB133111EBull + (v << 6) + (v >> 2);
+    return static_cast<std::size_t>(v);
+  }
+};
+
+}  // namespace
+
+// Points are merged exactly first (a sub-tet vertex shared by several roots appears once per
+// root in appendVisibleTriangles' output). Every triangle corner then gets the area-weighted mean
+// of the normals of the triangles around its vertex that lie within kFeatureAngleDeg of its own
+// triangle (so the cube's edges stay sharp); corners are unshared (3 per triangle) so that no
+// splitting bookkeeping is needed.
+std::vector<float> smoothedCornerNormals(const core::SurfaceMesh& s) {
+  const std::size_t nIn = s.points.size() / 3;
+  std::unordered_map<PointKey, std::uint32_t, PointKeyHash> ids;
+  ids.reserve(nIn);
+  std::vector<std::uint32_t> remap(nIn);
+  for (std::size_t i = 0; i < nIn; ++i) {
+    const PointKey k{s.points[3 * i], s.points[3 * i + 1], s.points[3 * i + 2]};
+    remap[i] = ids.try_emplace(k, static_cast<std::uint32_t>(ids.size())).first->second;
+  }
+  const std::size_t nv = ids.size();
+  const std::size_t nt = s.triangles.size();
+  // Area-weighted face normals and their unit versions.
+  std::vector<std::array<double, 3>> fn(nt), un(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    const auto& tri = s.triangles[t];
+    const double* a = &s.points[3 * tri[0]];
+    const double* b = &s.points[3 * tri[1]];
+    const double* c = &s.points[3 * tri[2]];
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    fn[t] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const double l = std::sqrt(fn[t][0] * fn[t][0] + fn[t][1] * fn[t][1] + fn[t][2] * fn[t][2]);
+    un[t] = l > 0.0 ? std::array<double, 3>{fn[t][0] / l, fn[t][1] / l, fn[t][2] / l}
+                    : std::array<double, 3>{0.0, 0.0, 0.0};
+  }
+  // Triangles around each vertex (CSR).
+  std::vector<std::uint32_t> start(nv + 1, 0), around(3 * nt);
+  for (const auto& tri : s.triangles)
+    for (std::uint32_t v : tri) ++start[remap[v] + 1];
+  for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (std::uint32_t v : s.triangles[t]) around[fill[remap[v]]++] = static_cast<std::uint32_t>(t);
+
+  const double cosFeature = std::cos(kFeatureAngleDeg * M_PI / 180.0);
+  std::vector<float> out(9 * nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    const auto& tri = s.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t corner = 3 * t + k;
+      const std::uint32_t v = remap[tri[k]];
+      double n[3] = {0.0, 0.0, 0.0};
+      for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) {
+        const std::uint32_t u = around[i];
+        if (un[u][0] * un[t][0] + un[u][1] * un[t][1] + un[u][2] * un[t][2] < cosFeature) continue;
+        for (int d = 0; d < 3; ++d) n[d] += fn[u][d];
+      }
+      double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      if (l <= 0.0) {
+        for (int d = 0; d < 3; ++d) n[d] = un[t][d];
+        l = 1.0;
+      }
+      for (double& x : n) x /= l;
+      for (int d = 0; d < 3; ++d) out[3 * corner + d] = static_cast<float>(n[d]);
+    }
+  }
+  return out;
+}
+
+void SurfaceShading::setRoots(const core::HierarchicalMesh& mesh) {
+  const core::TetMesh& m = mesh.rootMesh();
+  const std::size_t n = m.numTets();
+  rootPts_.resize(n);
+  for (std::size_t r = 0; r < n; ++r)
+    for (int j = 0; j < 4; ++j) rootPts_[r][j] = m.point(m.tets[r][j]);
+  leafSize_.assign(n, 0.0);
+  double maxLeaf = 0.0;
+  const double levels = std::ldexp(1.0, std::clamp(mesh.params().dMax, 0, 30));
+  for (std::size_t r = 0; r < n; ++r) {
+    double longest = 0.0;
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b) {
+        double d2 = 0.0;
+        for (int k = 0; k < 3; ++k)
+          d2 += (rootPts_[r][a][k] - rootPts_[r][b][k]) * (rootPts_[r][a][k] - rootPts_[r][b][k]);
+        longest = std::max(longest, std::sqrt(d2));
+      }
+    leafSize_[r] = longest / levels;
+    maxLeaf = std::max(maxLeaf, leafSize_[r]);
+  }
+  if (maxLeaf != maxLeafSize_) {
+    maxLeafSize_ = maxLeaf;
+    if (!eroded_.empty()) rebuildGrid();
+  }
+  const core::Adjacency& adj = mesh.adjacency();
+  boundaryFaceOf_.assign(4 * n, -1);
+  struct Face {
+    std::uint32_t root;
+    int f;
+    std::array<double, 3> areaNormal, unit;
+  };
+  std::vector<Face> faces;
+  for (std::size_t r = 0; r < n; ++r) {
+    for (int f = 0; f < 4; ++f) {
+      if (adj.faces[r][f].tet != core::kNoTet) continue;
+      // Outward: away from the vertex opposite the face (roots are positively oriented).
+      int k[3], c = 0;
+      for (int j = 0; j < 4; ++j)
+        if (j != f) k[c++] = j;
+      const core::Vec3& a = rootPts_[r][k[0]];
+      const core::Vec3& b = rootPts_[r][k[1]];
+      const core::Vec3& d = rootPts_[r][k[2]];
+      const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+      const double v[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+      std::array<double, 3> nn = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                                  u[0] * v[1] - u[1] * v[0]};
+      const core::Vec3& o = rootPts_[r][f];
+      if (nn[0] * (o[0] - a[0]) + nn[1] * (o[1] - a[1]) + nn[2] * (o[2] - a[2]) > 0.0)
+        for (double& x : nn) x = -x;
+      const double l = std::sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+      std::array<double, 3> un{0.0, 0.0, 0.0};
+      if (l > 0.0) un = {nn[0] / l, nn[1] / l, nn[2] / l};
+      boundaryFaceOf_[4 * r + f] = static_cast<std::int32_t>(faces.size());
+      faces.push_back({static_cast<std::uint32_t>(r), f, nn, un});
+    }
+  }
+  // Boundary faces around each mesh vertex (CSR).
+  std::vector<std::uint32_t> start(m.numPoints() + 1, 0);
+  for (const Face& fc : faces)
+    for (int j = 0; j < 4; ++j)
+      if (j != fc.f) ++start[m.tets[fc.root][j] + 1];
+  for (std::size_t v = 0; v < m.numPoints(); ++v) start[v + 1] += start[v];
+  std::vector<std::uint32_t> around(start.back()), fill(start.begin(), start.end() - 1);
+  for (std::uint32_t i = 0; i < faces.size(); ++i)
+    for (int j = 0; j < 4; ++j)
+      if (j != faces[i].f) around[fill[m.tets[faces[i].root][j]]++] = i;
+  const double cosFeature = std::cos(kFeatureAngleDeg * M_PI / 180.0);
+  boundaryNormals_.assign(faces.size(), {});
+  for (std::uint32_t i = 0; i < faces.size(); ++i) {
+    const Face& fc = faces[i];
+    for (int j = 0; j < 4; ++j) {
+      if (j == fc.f) continue;
+      const std::uint32_t v = m.tets[fc.root][j];
+      double sum[3] = {0.0, 0.0, 0.0};
+      for (std::uint32_t q = start[v]; q < start[v + 1]; ++q) {
+        const Face& o = faces[around[q]];
+        if (o.unit[0] * fc.unit[0] + o.unit[1] * fc.unit[1] + o.unit[2] * fc.unit[2] < cosFeature)
+          continue;
+        for (int d = 0; d < 3; ++d) sum[d] += o.areaNormal[d];
+      }
+      const double l = std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]);
+      for (int d = 0; d < 3; ++d)
+        boundaryNormals_[i][j][d] = static_cast<float>(l > 0.0 ? sum[d] / l : fc.unit[d]);
+    }
+  }
+}
+
+void SurfaceShading::addCapsule(const core::Capsule& capsule) {
+  eroded_.push_back(capsule);
+  if (eroded_.size() == 1 || 2.0 * capsule.radius > gridCell_) {
+    rebuildGrid();
+  } else {
+    insertIntoGrid(static_cast<std::uint32_t>(eroded_.size() - 1));
+  }
+}
+
+void SurfaceShading::truncateCapsules(std::size_t count) {
+  if (count >= eroded_.size()) return;
+  eroded_.resize(count);
+  rebuildGrid();
+}
+
+void SurfaceShading::beginRoot(std::uint32_t root) const {
+  newNormalCache();
+  minBand_ = leafSize_[root];
+}
+
+void SurfaceShading::cornerNormals(const core::VisibleTriangle& t, float out[9]) const {
+  const auto& c = t.corners;
+  const double u[3] = {c[1][0] - c[0][0], c[1][1] - c[0][1], c[1][2] - c[0][2]};
+  const double v[3] = {c[2][0] - c[0][0], c[2][1] - c[0][1], c[2][2] - c[0][2]};
+  double fn[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  const double fl = std::sqrt(fn[0] * fn[0] + fn[1] * fn[1] + fn[2] * fn[2]);
+  if (fl > 0.0)
+    for (double& x : fn) x /= fl;
+  int face = -1;
+  if (t.onBoundary) {
+    // The root face holding the triangle: the vertex slot with zero weight at all corners.
+    for (int j = 0; j < 4 && face < 0; ++j)
+      if (t.bary[0][j] == 0.0 && t.bary[1][j] == 0.0 && t.bary[2][j] == 0.0) face = j;
+  }
+  const std::int32_t bf = face >= 0 ? boundaryFaceOf_[4 * std::size_t{t.root} + face] : -1;
+  for (int k = 0; k < 3; ++k) {
+    double n[3] = {fn[0], fn[1], fn[2]};
+    if (bf >= 0) {
+      const auto& bn = boundaryNormals_[static_cast<std::size_t>(bf)];
+      n[0] = n[1] = n[2] = 0.0;
+      for (int j = 0; j < 4; ++j) {
+        if (j == face) continue;
+        for (int d = 0; d < 3; ++d) n[d] += t.bary[k][j] * bn[j][d];
+      }
+    } else if (!eroded_.empty()) {
+      const CachedNormal& h = cachedCapsuleNormal(c[k]);
+      if (h.weight > 0.0)
+        for (int d = 0; d < 3; ++d) n[d] = (1.0 - h.weight) * fn[d] + h.weight * h.normal[d];
+    }
+    double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (l <= 1e-12) {
+      for (int d = 0; d < 3; ++d) n[d] = fn[d];
+      l = 1.0;
+    }
+    for (int d = 0; d < 3; ++d) out[3 * k + d] = static_cast<float>(n[d] / l);
+  }
+}
+
+core::VisibleTriangle SurfaceShading::triangleOfRoot(
+    std::uint32_t r, const std::array<const double*, 3>& corners) const {
+  const auto& p = rootPts_[r];
+  const double e[3][3] = {{p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]},
+                          {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]},
+                          {p[3][0] - p[0][0], p[3][1] - p[0][1], p[3][2] - p[0][2]}};
+  auto det = [](const double* a, const double* b, const double* c) {
+    return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+           a[2] * (b[0] * c[1] - b[1] * c[0]);
+  };
+  const double vol = det(e[0], e[1], e[2]);
+  const double tol = 1e-9;
+  core::VisibleTriangle t;
+  t.root = r;
+  t.cell = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double* x = corners[k];
+    for (int d = 0; d < 3; ++d) t.corners[k][d] = x[d];
+    const double q[3] = {x[0] - p[0][0], x[1] - p[0][1], x[2] - p[0][2]};
+    const double b1 = vol != 0.0 ? det(q, e[1], e[2]) / vol : 0.0;
+    const double b2 = vol != 0.0 ? det(e[0], q, e[2]) / vol : 0.0;
+    const double b3 = vol != 0.0 ? det(e[0], e[1], q) / vol : 0.0;
+    t.bary[k] = {1.0 - b1 - b2 - b3, b1, b2, b3};
+  }
+  t.onBoundary = false;
+  for (int j = 0; j < 4; ++j) {
+    if (std::abs(t.bary[0][j]) < tol && std::abs(t.bary[1][j]) < tol &&
+        std::abs(t.bary[2][j]) < tol && boundaryFaceOf_[4 * std::size_t{r} + j] >= 0) {
+      for (auto& b : t.bary) b[j] = 0.0;
+      t.onBoundary = true;
+      break;
+    }
+  }
+  return t;
+}
+
+long long SurfaceShading::cellKey(long long i, long long j, long long k) {
+  return (i * 73856093LL) ^ (j * 19349663LL) ^ (k * 83492791LL);
+}
+
+void SurfaceShading::rebuildGrid() {
+  erodedGrid_.clear();
+  double rMax = 0.0;
+  for (const auto& c : eroded_) rMax = std::max(rMax, c.radius);
+  gridCell_ = std::max(2.0 * rMax, 1e-3);
+  for (std::uint32_t i = 0; i < eroded_.size(); ++i) insertIntoGrid(i);
+}
+
+void SurfaceShading::insertIntoGrid(std::uint32_t id) {
+  const core::Capsule& c = eroded_[id];
+  const double pad = c.radius + 2.0 * (c.radius * kSphereBand + kSphereBandMm + maxLeafSize_);
+  long long lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = static_cast<long long>(std::floor((std::min(c.a[k], c.b[k]) - pad) / gridCell_));
+    hi[k] = static_cast<long long>(std::floor((std::max(c.a[k], c.b[k]) + pad) / gridCell_));
+  }
+  for (long long i = lo[0]; i <= hi[0]; ++i)
+    for (long long j = lo[1]; j <= hi[1]; ++j)
+      for (long long k = lo[2]; k <= hi[2]; ++k) erodedGrid_[cellKey(i, j, k)].push_back(id);
+}
+
+double SurfaceShading::capsuleNormal(const double* x, double* n) const {
+  const auto it = erodedGrid_.find(cellKey(static_cast<long long>(std::floor(x[0] / gridCell_)),
+                                           static_cast<long long>(std::floor(x[1] / gridCell_)),
+                                           static_cast<long long>(std::floor(x[2] / gridCell_))));
+  if (it == erodedGrid_.end()) return 0.0;
+  double best = -1.0;
+  double bestW = 0.0;
+  for (std::uint32_t id : it->second) {
+    const core::Capsule& c = eroded_[id];
+    // Full weight up to one band outside the capsule (where the vertices of kept limit
+    // sub-tets lie), fading to 0 across a second band.
+    const double band = std::max(c.radius * kSphereBand + kSphereBandMm, minBand_);
+    const double reach = c.radius + 2.0 * band;
+    double ab[3], ax[3];
+    double len2 = 0.0, t = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      ab[k] = c.b[k] - c.a[k];
+      ax[k] = x[k] - c.a[k];
+      len2 += ab[k] * ab[k];
+      t += ab[k] * ax[k];
+    }
+    t = len2 > 0.0 ? std::clamp(t / len2, 0.0, 1.0) : 0.0;
+    double d[3], dist2 = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      d[k] = c.a[k] + t * ab[k] - x[k];  // towards the axis: out of the material
+      dist2 += d[k] * d[k];
+    }
+    if (dist2 > reach * reach || dist2 < 1e-18) continue;
+    const double dist = std::sqrt(dist2);
+    const double w = std::clamp((reach - dist) / band, 0.0, 1.0);
+    // The capsule whose surface the vertex is closest to (largest dist/r) made the cut.
+    const double score = w + dist / c.radius;
+    if (score > best) {
+      best = score;
+      bestW = w;
+      for (int k = 0; k < 3; ++k) n[k] = d[k] / dist;
+    }
+  }
+  return best < 0.0 ? 0.0 : bestW;
+}
+
+void SurfaceShading::newNormalCache() const {
+  if (normalSlots_.empty()) {
+    normalSlots_.resize(4096);
+    normalStamp_.assign(4096, 0);
+  }
+  if (++normalGen_ == 0) {  // wrapped: really clear once
+    std::fill(normalStamp_.begin(), normalStamp_.end(), 0);
+    normalGen_ = 1;
+  }
+  normalCount_ = 0;
+}
+
+const SurfaceShading::CachedNormal& SurfaceShading::cachedCapsuleNormal(const core::Vec3& x) const {
+  if (2 * (normalCount_ + 1) > normalSlots_.size()) growNormalCache();
+  const std::size_t mask = normalSlots_.size() - 1;
+  std::size_t i = PointKeyHash{}(PointKey{x[0], x[1], x[2]}) & mask;
+  while (normalStamp_[i] == normalGen_) {
+    if (normalSlots_[i].x == x) return normalSlots_[i];
+    i = (i + 1) & mask;
+  }
+  normalStamp_[i] = normalGen_;
+  CachedNormal& e = normalSlots_[i];
+  e.x = x;
+  e.weight = capsuleNormal(x.data(), e.normal);
+  ++normalCount_;
+  return e;
+}
+
+void SurfaceShading::growNormalCache() const {
+  std::vector<CachedNormal> old;
+  std::vector<std::uint32_t> oldStamp;
+  old.swap(normalSlots_);
+  oldStamp.swap(normalStamp_);
+  normalSlots_.resize(2 * old.size());
+  normalStamp_.assign(2 * old.size(), 0);
+  const std::uint32_t gen = normalGen_;
+  newNormalCache();
+  const std::size_t mask = normalSlots_.size() - 1;
+  for (std::size_t j = 0; j < old.size(); ++j) {
+    if (oldStamp[j] != gen) continue;
+    std::size_t i = PointKeyHash{}(PointKey{old[j].x[0], old[j].x[1], old[j].x[2]}) & mask;
+    while (normalStamp_[i] == normalGen_) i = (i + 1) & mask;
+    normalStamp_[i] = normalGen_;
+    normalSlots_[i] = old[j];
+    ++normalCount_;
+  }
+}
+
+}  // namespace tetdrill::render
