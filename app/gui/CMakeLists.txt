@@ -3,16 +3,28 @@
 #
 # The windows live in a static library so the in-process GUI tests (tests/app, QtTest) drive the
 # same code as the program; main.cpp only parses the command line.
+# The headers sit under include/tetdrill/gui/ like every module's; they are listed so that AUTOMOC
+# finds their Q_OBJECTs (it only looks next to the sources by itself).
 add_library(tetdrill_gui_lib STATIC
   main_window.cpp
+  mouse_drill.cpp
+  file_actions.cpp
+  device_menu.cpp
+  automation.cpp
   vtk_view.cpp
   slice_view.cpp
   ct_panel.cpp
   stats_panel.cpp
   device_drill.cpp
+  include/tetdrill/gui/main_window.h
+  include/tetdrill/gui/vtk_view.h
+  include/tetdrill/gui/slice_view.h
+  include/tetdrill/gui/ct_panel.h
+  include/tetdrill/gui/stats_panel.h
+  include/tetdrill/gui/device_drill.h
 )
 set_target_properties(tetdrill_gui_lib PROPERTIES AUTOMOC ON)
-target_include_directories(tetdrill_gui_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(tetdrill_gui_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tetdrill_gui_lib
   PUBLIC tetdrill_render tetdrill_io tetdrill_haptics tetdrill_core Qt6::Widgets Qt6::Charts
          Qt6::Concurrent

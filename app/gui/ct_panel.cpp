@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-#include "ct_panel.h"
+#include "tetdrill/gui/ct_panel.h"
 
 #include <QChart>
 #include <QChartView>
@@ -24,9 +24,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "main_window.h"
-#include "slice_view.h"
 #include "tetdrill/core/error.h"
+#include "tetdrill/gui/main_window.h"
+#include "tetdrill/gui/slice_view.h"
 
 namespace tetdrill::gui {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-#include "device_drill.h"
+#include "tetdrill/gui/device_drill.h"
 
 #include <QTimer>
 

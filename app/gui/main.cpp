@@ -12,8 +12,8 @@
 #include <cstdio>
 #include <iostream>
 
-#include "main_window.h"
 #include "tetdrill/core/error.h"
+#include "tetdrill/gui/main_window.h"
 #include "tetdrill/versions.h"
 
 namespace {

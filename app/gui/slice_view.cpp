@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-#include "slice_view.h"
+#include "tetdrill/gui/slice_view.h"
 
 #include <QMouseEvent>
 #include <QPainter>

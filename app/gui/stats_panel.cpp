@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-#include "stats_panel.h"
+#include "tetdrill/gui/stats_panel.h"
 
 #include <QChart>
 #include <QChartView>

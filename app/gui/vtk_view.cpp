@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-#include "vtk_view.h"
+#include "tetdrill/gui/vtk_view.h"
 
 #include <QtGui/qguiapplication_platform.h>
 #include <QGuiApplication>

@@ -17,11 +17,11 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "device_drill.h"
 #include "gui_test_support.h"
-#include "main_window.h"
+#include "tetdrill/gui/device_drill.h"
+#include "tetdrill/gui/main_window.h"
+#include "tetdrill/gui/vtk_view.h"
 #include "tetdrill/render/offscreen.h"
-#include "vtk_view.h"
 
 namespace tetdrill::gui {
 namespace {

@@ -24,7 +24,7 @@
 #include <string>
 
 #include "gui_test_support.h"
-#include "main_window.h"
+#include "tetdrill/gui/main_window.h"
 #include "tetdrill/render/offscreen.h"
 
 namespace tetdrill::gui {

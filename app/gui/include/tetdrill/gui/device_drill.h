@@ -46,13 +46,12 @@ class DeviceDrill : public QObject {
   Q_OBJECT
 
  public:
-  /// `workspace` must outlive the session (stop() before destroying or replacing it).
   explicit DeviceDrill(QObject* parent = nullptr);
   ~DeviceDrill() override;
 
-  /// Starts a session on the workspace's mesh. Throws InputError for a bad spec, a missing file
-  /// or profile, or a HID spec without a matching connected device; the workspace is unchanged
-  /// then.
+  /// Starts a session on the workspace's mesh. `workspace` must outlive the session (stop()
+  /// before destroying or replacing it). Throws InputError for a bad spec, a missing file or
+  /// profile, or a HID spec without a matching connected device; the workspace is unchanged then.
   void start(render::DrillWorkspace& workspace, const DeviceSessionSettings& settings);
   /// Ends the session now (joins the threads, returns the mesh); nothing when none runs.
   void stop();
@@ -67,7 +66,8 @@ class DeviceDrill : public QObject {
   }
   /// Largest force magnitude seen through the telemetry of the current/last session, N.
   [[nodiscard]] double maxLiveForceN() const { return maxLiveForce_; }
-  /// The error that ended the last session, if one did (rethrown by takeError()).
+  /// Rethrows the error that ended the last session, if one did (once: it is forgotten then);
+  /// nothing otherwise.
   void rethrowError();
 
  signals:

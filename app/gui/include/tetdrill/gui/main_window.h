@@ -1,11 +1,15 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 // The main window of tetdrill-gui: the 3D drill view in the centre, the CT workflow (slices,
 // threshold, mesh) in a second tab, tool and stats docks, file actions, undo and sessions.
+// Implemented in main_window.cpp (construction), mouse_drill.cpp, file_actions.cpp,
+// device_menu.cpp and automation.cpp. No VTK here: the surface is picked by render::SurfacePicker
+// and only vtk_view.cpp (the native window widget) touches VTK in the GUI.
 #pragma once
 #include <QElapsedTimer>
 #include <QMainWindow>
 #include <QPointF>
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -23,7 +27,10 @@ class QMenu;
 class QSpinBox;
 class QTabWidget;
 class QTimer;
-class vtkCellPicker;
+
+namespace tetdrill::render {
+class SurfacePicker;
+}
 
 namespace tetdrill::gui {
 
@@ -89,6 +96,7 @@ class MainWindow : public QMainWindow {
   void closeEvent(QCloseEvent* event) override;
 
  private:
+  // main_window.cpp
   void buildActions();
   void buildDocks();
   void showMesh(core::HierarchicalMesh mesh, const QString& source,
@@ -96,8 +104,11 @@ class MainWindow : public QMainWindow {
   void showSurface(const QString& source);
   void updateTitle();
   void updateStats();
-  void addRecent(const QString& file);
-  void rebuildRecentMenu();
+  void guarded(const QString& what, const std::function<void()>& action);
+  void undoStroke();
+  void resetMesh();
+  void applyDMax();
+  // mouse_drill.cpp
   void onHover(QPointF display, bool left);
   void onLeftPressed(QPointF display);
   void onLeftReleased(QPointF display);
@@ -107,13 +118,13 @@ class MainWindow : public QMainWindow {
   void placeDrill(const core::Vec3& point, const core::Vec3& normal, bool drilling);
   void drillTo(const core::Vec3& center);
   [[nodiscard]] core::Vec3 handleAxis(const core::Vec3& normal) const;
+  // file_actions.cpp
+  void addRecent(const QString& file);
+  void rebuildRecentMenu();
   void autosave();
-  void guarded(const QString& what, const std::function<void()>& action);
   void openDialog();
   void exportDialog(const QString& filter, const QString& suffix);
-  void undoStroke();
-  void resetMesh();
-  void applyDMax();
+  // device_menu.cpp
   void buildDeviceMenu();
   [[nodiscard]] bool deviceRunning() const;
   void onDeviceTelemetry(const haptics::LiveTelemetry& live);
@@ -141,8 +152,7 @@ class MainWindow : public QMainWindow {
   bool surfaceOnly_ = false;
   QString source_;
   bool modified_ = false;
-  vtkCellPicker* picker_ = nullptr;
-  std::size_t pickCount_ = 0;
+  std::unique_ptr<render::SurfacePicker> picker_;
 
   // Drilling state of the current stroke.
   bool stroking_ = false;

@@ -2,6 +2,8 @@
 // A Qt 6 widget hosting a VTK render window in its own native X11 window. VTK's Qt module is built
 // against Qt 5 and cannot be loaded next to Qt 6 (../shared/PLATFORM.md, trap 2), so the widget
 // hands its X window to a vtkXOpenGLRenderWindow and forwards Qt's input as signals.
+// This widget (vtk_view.h/.cpp) is the one place in app/gui that uses VTK directly: the scene,
+// picking and camera are reached through tetdrill_render (bone_scene.h, surface_picker.h).
 #pragma once
 #include <QWidget>
 

@@ -1,0 +1,155 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// MainWindow's unattended steps (main.cpp's --drill, --device, --benchmark and --report).
+#include <QApplication>
+#include <QDoubleSpinBox>
+#include <QEventLoop>
+#include <QJsonDocument>
+#include <QJsonObject>
+
+#include <algorithm>
+
+#include "tetdrill/core/error.h"
+#include "tetdrill/core/tool_path.h"
+#include "tetdrill/gui/device_drill.h"
+#include "tetdrill/gui/main_window.h"
+#include "tetdrill/gui/vtk_view.h"
+#include "window_support.h"
+
+namespace tetdrill::gui {
+
+using detail::normalized;
+using detail::sub;
+
+void MainWindow::replayDrillPath(const QString& csvFile) {
+  stopDevice();
+  if (!workspace_) throw InputError("--drill: no mesh is open to drill");
+  const std::vector<core::ToolPlacement> path = core::readToolPathCsv(csvFile.toStdString());
+  const double r = burrRadius_->value();
+  const std::vector<core::Capsule> capsules = core::sweepCapsules(path, r, 0.5 * r);
+  workspace_->beginStroke();
+  lastCenter_.reset();
+  std::size_t i = 0;
+  for (const core::Capsule& c : capsules) {
+    lastStep_ = workspace_->drill(c);
+    // Show progress now and then without letting rendering dominate a long path.
+    if (++i % 16 == 0) {
+      renderView();
+      QApplication::processEvents();
+    }
+  }
+  if (!capsules.empty()) {
+    const core::Capsule& last = capsules.back();
+    render::DrillPose pose;
+    pose.center = last.b;
+    pose.axis = handleAxis(normalized(sub(last.b, last.a)));
+    pose.burrRadius = last.radius;
+    pose.spinning = true;
+    scene_.setDrill(pose);
+  }
+  modified_ = true;
+  updateTitle();
+  updateStats();
+  renderView();
+}
+
+void MainWindow::runDeviceSession(const QString& spec, double seconds) {
+  const bool bounded = spec.startsWith("scripted:");
+  startDevice(spec, seconds > 0.0 ? seconds : (bounded ? 0.0 : 5.0));
+  if (deviceRunning()) {
+    QEventLoop loop;
+    connect(device_, &DeviceDrill::finished, &loop, &QEventLoop::quit);
+    loop.exec();
+  }
+  device_->rethrowError();
+}
+
+QString MainWindow::runBenchmark(int steps) {
+  if (!workspace_) throw InputError("--benchmark: no mesh is open");
+  // A stroke across the visible surface as seen from the camera: pick along a horizontal line
+  // through the middle of the view and drill there, rendering after every step as the GUI does.
+  const int w = view_->width();
+  const int h = view_->height();
+  std::vector<double> frame, erode, update;
+  workspace_->beginStroke();
+  lastCenter_.reset();
+  for (int i = 0; i < steps; ++i) {
+    const double u = 0.3 + 0.4 * (i % 100) / 100.0;
+    const QPointF display(u * w, 0.5 * h);
+    core::Vec3 p, n;
+    if (!pickSurface(display, p, n)) continue;
+    placeDrill(p, n, true);
+    erode.push_back(lastStep_.erodeMs);
+    update.push_back(lastStep_.updateMs);
+    frame.push_back(view_->renderNow());
+  }
+  auto median = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  auto p95 = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, static_cast<std::size_t>(0.95 * v.size()))];
+  };
+  const core::HierarchyStats s = workspace_->mesh().stats();
+  return QString(
+             "{\"steps\": %1, \"burr_radius_mm\": %2, \"roots\": %3, \"nodes\": %4, "
+             "\"triangles\": %5, \"frame_ms_median\": %6, \"frame_ms_p95\": %7, "
+             "\"erode_ms_median\": %8, \"surface_update_ms_median\": %9, "
+             "\"surface_update_ms_p95\": %10, \"view\": \"%11x%12\"}")
+      .arg(frame.size())
+      .arg(burrRadius_->value())
+      .arg(workspace_->mesh().rootMesh().numTets())
+      .arg(s.nodes)
+      .arg(scene_.triangleCount())
+      .arg(median(frame), 0, 'f', 2)
+      .arg(p95(frame), 0, 'f', 2)
+      .arg(median(erode), 0, 'f', 3)
+      .arg(median(update), 0, 'f', 3)
+      .arg(p95(update), 0, 'f', 3)
+      .arg(w)
+      .arg(h);
+}
+
+QString MainWindow::statsJson() const {
+  if (deviceRunning()) return "{\"mesh\": true, \"device_running\": true}";
+  if (!workspace_)
+    return QString("{\"mesh\": false, \"triangles\": %1}").arg(scene_.triangleCount());
+  const core::HierarchicalMesh& m = workspace_->mesh();
+  const core::HierarchyStats s = m.stats();
+  // The last device session's stats (--device), one flat object.
+  QString device;
+  if (device_ != nullptr && device_->lastStats()) {
+    const haptics::SimulationStats& d = *device_->lastStats();
+    QJsonObject o;
+    o["device"] = QString::fromStdString(d.device);
+    o["haptic_ticks"] = static_cast<qint64>(d.ticks);
+    o["haptic_target_hz"] = d.targetHz;
+    o["haptic_achieved_hz"] = d.achievedHz;
+    o["collision_steps"] = static_cast<qint64>(d.collisionSteps);
+    o["collision_hz"] = d.collisionHz;
+    o["max_force_n"] = d.maxForceN;
+    o["max_live_force_n"] = device_->maxLiveForceN();
+    o["force_limit_n"] = d.forceLimitN;
+    o["erosion_events"] = static_cast<qint64>(d.erosionEvents);
+    o["removed_volume_mm3"] = d.removedVolumeMm3;
+    o["device_lost_events"] = static_cast<qint64>(d.deviceLostEvents);
+    o["duration_s"] = d.durationS;
+    o["all_forces_finite"] = d.allForcesFinite;
+    device = ", \"device_session\": " +
+             QString::fromUtf8(QJsonDocument(o).toJson(QJsonDocument::Compact));
+  }
+  return QString(
+             "{\"mesh\": true, \"roots\": %1, \"nodes\": %2, \"visible_faces\": %3, "
+             "\"triangles\": %4, \"initial_volume_mm3\": %5, \"removed_volume_mm3\": %6%7}")
+      .arg(m.rootMesh().numTets())
+      .arg(s.nodes)
+      .arg(s.visibleFaces)
+      .arg(scene_.triangleCount())
+      .arg(m.initialVolumeMm3(), 0, 'f', 4)
+      .arg(workspace_->removedVolumeMm3(), 0, 'f', 4)
+      .arg(device);
+}
+
+}  // namespace tetdrill::gui
