@@ -20,3 +20,11 @@ target_compile_definitions(tetdrill_render PRIVATE
   TETDRILL_VTK_HAS_OSMESA=$<BOOL:${TETDRILL_VTK_HAS_OSMESA}>)
 set_target_properties(tetdrill_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
 vtk_module_autoinit(TARGETS tetdrill_render MODULES ${VTK_LIBRARIES})
+# BoneScene's parts (issue 15: one concern per file) and the surface picker of the GUI.
+target_sources(tetdrill_render PRIVATE
+  camera_presets.cpp
+  chunked_surface.cpp
+  drill_actor.cpp
+  surface_picker.cpp
+  surface_shading.cpp
+)
