@@ -8,6 +8,10 @@ add_library(tetdrill_core STATIC
   src/tool.cpp
   src/spatial_hash.cpp
   src/contact.cpp
+  src/csv.cpp
+  src/atomic_file.cpp
+  src/percentile.cpp
+  src/file_names.cpp
 )
 add_library(TetDrill::core ALIAS tetdrill_core)
 target_include_directories(tetdrill_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

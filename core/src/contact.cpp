@@ -6,18 +6,10 @@
 #include <limits>
 
 #include "tetdrill/core/error.h"
+#include "tetdrill/core/vec3.h"
 
 namespace tetdrill::core {
 namespace {
-
-inline Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-inline Vec3 add(const Vec3& a, const Vec3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-inline Vec3 mul(const Vec3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
-inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-inline Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
 
 Aabb boxAround(const Vec3& c, double r) {
   return Aabb{{c[0] - r, c[1] - r, c[2] - r}, {c[0] + r, c[1] + r, c[2] + r}};
@@ -37,7 +29,7 @@ bool makeTriangle(const Vec3& a, const Vec3& b, const Vec3& c, std::uint32_t roo
   const Vec3 n = cross(sub(b, a), sub(c, a));
   const double len = norm(n);
   if (!(len > 1e-18)) return false;
-  t = ContactTriangle{a, b, c, mul(n, 1.0 / len), root};
+  t = ContactTriangle{a, b, c, scale(n, 1.0 / len), root};
   return true;
 }
 
@@ -52,18 +44,18 @@ Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const V
   const double d3 = dot(ab, bp), d4 = dot(ac, bp);
   if (d3 >= 0.0 && d4 <= d3) return b;
   const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return add(a, mul(ab, d1 / (d1 - d3)));
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return add(a, scale(ab, d1 / (d1 - d3)));
   const Vec3 cp = sub(p, c);
   const double d5 = dot(ab, cp), d6 = dot(ac, cp);
   if (d6 >= 0.0 && d5 <= d6) return c;
   const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return add(a, mul(ac, d2 / (d2 - d6)));
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return add(a, scale(ac, d2 / (d2 - d6)));
   const double va = d3 * d6 - d5 * d4;
   if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) {
-    return add(b, mul(sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6))));
+    return add(b, scale(sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6))));
   }
   const double denom = 1.0 / (va + vb + vc);
-  return add(a, add(mul(ab, vb * denom), mul(ac, vc * denom)));
+  return add(a, add(scale(ab, vb * denom), scale(ac, vc * denom)));
 }
 
 bool segmentHitsTriangle(const Vec3& p, const Vec3& q, const ContactTriangle& tri, double& s) {
@@ -74,7 +66,7 @@ bool segmentHitsTriangle(const Vec3& p, const Vec3& q, const ContactTriangle& tr
   if ((dp > 0.0 && dq > 0.0) || (dp < 0.0 && dq < 0.0)) return false;
   if (dp == dq) return false;  // in the plane: a grazing motion is not a crossing
   const double t = dp / (dp - dq);
-  const Vec3 x = add(p, mul(sub(q, p), t));
+  const Vec3 x = add(p, scale(sub(q, p), t));
   const Vec3& n = tri.normal;
   const double w0 = dot(cross(sub(tri.b, tri.a), sub(x, tri.a)), n);
   const double w1 = dot(cross(sub(tri.c, tri.b), sub(x, tri.b)), n);
@@ -130,9 +122,9 @@ ActiveContact activeContactAgainst(const Vec3& centre, double radius, double sea
   }
   const Vec3 toSurface = sub(best.closestPoint, centre);
   if (bestD > 1e-12) {
-    best.direction = mul(toSurface, (best.centreInside ? -1.0 : 1.0) / bestD);
+    best.direction = scale(toSurface, (best.centreInside ? -1.0 : 1.0) / bestD);
   } else {
-    best.direction = mul(bestTri->normal, -1.0);
+    best.direction = scale(bestTri->normal, -1.0);
   }
   return best;
 }
@@ -266,7 +258,7 @@ const ContactResult& ContactDetector::query(const BorderSurface& surface, Tool& 
         const Vec3 motion = sub(sp.position, sp.previousPosition);
         if (dot(motion, hit->normal) < 0.0) {  // entering the material
           st.on = true;
-          st.point = add(sp.previousPosition, mul(motion, s));
+          st.point = add(sp.previousPosition, scale(motion, s));
           st.normal = hit->normal;
           st.root = hit->root;
           const double depth = -dot(sub(sp.position, st.point), st.normal);

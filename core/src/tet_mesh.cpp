@@ -8,14 +8,11 @@
 #include <unordered_map>
 
 #include "tetdrill/core/error.h"
+#include "tetdrill/core/vec3.h"
 
 namespace tetdrill::core {
 
 namespace {
-
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-
-double norm2(const Vec3& a) { return a[0] * a[0] + a[1] * a[1] + a[2] * a[2]; }
 
 // Sorted vertex triple of a face, packed for hashing.
 struct FaceKey {

@@ -7,19 +7,16 @@
 #include <string>
 
 #include "tetdrill/core/error.h"
+#include "tetdrill/core/vec3.h"
 
 namespace tetdrill::core {
 namespace {
 
 Vec3 normalised(const Vec3& v, bool& ok) {
-  const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  const double n = norm(v);
   ok = n > 1e-12 && std::isfinite(n);
   if (!ok) return v;
   return {v[0] / n, v[1] / n, v[2] / n};
-}
-
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
 
 }  // namespace

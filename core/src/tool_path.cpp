@@ -8,37 +8,18 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <sstream>
 
+#include "tetdrill/core/csv.h"
 #include "tetdrill/core/error.h"
+#include "tetdrill/core/file_names.h"
+#include "tetdrill/core/vec3.h"
 
 namespace tetdrill::core {
-
-namespace {
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> splitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream ss(line);
-  while (std::getline(ss, cell, ',')) out.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
-}  // namespace
 
 std::vector<ToolPlacement> readToolPathCsv(const std::string& file) {
   std::ifstream in(file);
   if (!in) throw InputError(file + ": cannot open");
-  std::string line;
-  int lineNo = 0;
+  std::size_t lineNo = 0;
   auto fail = [&](const std::string& msg) {
     throw InputError(file + ":" + std::to_string(lineNo) + ": " + msg);
   };
@@ -47,16 +28,12 @@ std::vector<ToolPlacement> readToolPathCsv(const std::string& file) {
   bool haveHeader = false;
   std::size_t headerCols = 0;
   std::vector<ToolPlacement> path;
-  while (std::getline(in, line)) {
-    ++lineNo;
-    const std::string t = trim(line);
-    if (t.empty()) continue;
-    const auto cells = splitCsv(t);
+  csv::Row row;
+  while (csv::nextRow(in, lineNo, row, /*skipComments=*/false)) {
+    const auto& cells = row.cells;
     if (!haveHeader) {
       for (std::size_t i = 0; i < cells.size(); ++i) {
-        std::string name = cells[i];
-        std::transform(name.begin(), name.end(), name.begin(),
-                       [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+        const std::string name = toLower(cells[i]);
         for (int k = 0; k < 5; ++k) {
           if (name == names[k]) {
             if (col[k] >= 0) fail("duplicate column '" + name + "'");
@@ -111,8 +88,7 @@ std::vector<Capsule> sweepCapsules(const std::vector<ToolPlacement>& path, doubl
     const Vec3& b = path[i].center;
     // A capsule with a changing radius is approximated by the larger radius.
     const double r = std::max(radiusOf(path[i - 1]), radiusOf(path[i]));
-    const double len = std::sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) +
-                                 (b[2] - a[2]) * (b[2] - a[2]));
+    const double len = dist(b, a);
     std::size_t n = 1;
     if (maxSegmentMm > 0 && len > maxSegmentMm) {
       n = static_cast<std::size_t>(std::ceil(len / maxSegmentMm));

@@ -4,12 +4,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tetdrill/core/vec3.h"
+
 namespace tetdrill::haptics {
-namespace {
-
-inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
-}  // namespace
+using core::dot;
 
 ForceOutput HapticController::tick(double t, const Vec3& position, bool deviceValid,
                                    const ContactSnapshot& contact) {
