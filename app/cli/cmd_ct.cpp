@@ -2,8 +2,6 @@
 // `tetdrill info` (what a CT is, never who) and `tetdrill mesh` (CT -> bone -> tets, or a closed
 // surface -> tets). Options are validated before any work; outputs are first written under
 // temporary names in their folders and renamed into place only when all of them were written.
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -21,8 +19,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_support.h"
 #include "commands.h"
 #include "tetdrill/core/error.h"
+#include "tetdrill/core/file_names.h"
 #include "tetdrill/core/tet_mesh.h"
 #include "tetdrill/io/bone_mesher.h"
 #include "tetdrill/io/ct_volume.h"
@@ -34,83 +34,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-double parseNumber(const std::string& text, const std::string& option) {
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  const double v = std::strtod(begin, &end);
-  if (text.empty() || end == begin || *end != '\0' || !std::isfinite(v)) {
-    throw InputError(option + ": '" + text + "' is not a number");
-  }
-  return v;
-}
-
-std::vector<double> parseList(const std::string& text, const std::string& option, char sep) {
-  std::vector<double> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, sep)) out.push_back(parseNumber(item, option));
-  if (!text.empty() && text.back() == sep)
-    throw InputError(option + ": '" + text + "' ends with '" + std::string(1, sep) + "'");
-  return out;
-}
-
-std::string lowerName(const fs::path& p) {
-  std::string s = p.filename().string();
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
-bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-void requireOutputFolder(const fs::path& file, const std::string& option) {
-  const fs::path folder = file.has_parent_path() ? file.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(folder, ec)) {
-    throw InputError(option + ": folder " + folder.string() + " does not exist");
-  }
-}
-
-/// Outputs written under temporary names, renamed together by commit(); removed otherwise.
-class StagedOutputs {
- public:
-  fs::path stage(const fs::path& final) {
-    const fs::path folder = final.has_parent_path() ? final.parent_path() : fs::path(".");
-    const fs::path temp =
-        folder / (".tetdrill-mesh-" + std::to_string(::getpid()) + "-" +
-                  std::to_string(items_.size()) + "." + final.filename().string());
-    items_.push_back({temp, final});
-    return temp;
-  }
-  void commit() {
-    for (const auto& [temp, final] : items_) {
-      std::error_code ec;
-      fs::rename(temp, final, ec);
-      if (ec) throw InputError(final.string() + ": cannot write (" + ec.message() + ")");
-    }
-    items_.clear();
-  }
-  ~StagedOutputs() {
-    for (const auto& item : items_) {
-      std::error_code ec;
-      fs::remove(item.first, ec);
-    }
-  }
-
- private:
-  std::vector<std::pair<fs::path, fs::path>> items_;
-};
-
-void writeText(const fs::path& file, const std::string& text) {
-  std::ofstream out(file, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw InputError(file.string() + ": cannot write");
-}
 
 std::string fmt3(const std::array<double, 3>& v, int precision = 6) {
   std::ostringstream s;
@@ -133,7 +56,7 @@ void runInfo(const InfoOptions& o) {
   load.seriesUid = o.series;
   load.huOffset = parseNumber(o.huOffset, "--hu-offset");
   const io::CtVolume v = io::loadCt(o.input, load);
-  for (const auto& note : v.notes) std::cerr << "tetdrill: note: " << note << "\n";
+  for (const auto& note : v.notes) std::cerr << "tetdrill: note: " << cliWording(note) << "\n";
   const auto range = v.huRange();
   if (o.json) {
     nlohmann::json j;
@@ -146,7 +69,9 @@ void runInfo(const InfoOptions& o) {
     j["series_description"] = v.seriesDescription;
     j["series_uid"] = v.seriesUid;
     j["hu_range"] = {range[0], range[1]};
-    j["notes"] = v.notes;
+    nlohmann::json notes = nlohmann::json::array();
+    for (const auto& note : v.notes) notes.push_back(cliWording(note));
+    j["notes"] = notes;
     std::cout << j.dump(2) << "\n";
     return;
   }
@@ -199,10 +124,9 @@ MeshJob validate(const MeshOptions& o) {
   job.input = o.input;
   std::error_code ec;
   if (!fs::exists(job.input, ec)) throw InputError(o.input + ": no such file or folder");
-  const std::string in = lowerName(job.input);
-  job.surfaceInput =
-      !fs::is_directory(job.input, ec) && (endsWith(in, ".off") || endsWith(in, ".stl") ||
-                                           endsWith(in, ".obj") || endsWith(in, ".vtp"));
+  const std::string ext = core::lowerExtension(job.input);
+  job.surfaceInput = !fs::is_directory(job.input, ec) &&
+                     (ext == ".off" || ext == ".stl" || ext == ".obj" || ext == ".vtp");
   job.load.seriesUid = o.series;
   job.load.huOffset = parseNumber(o.huOffset, "--hu-offset");
 
@@ -245,34 +169,14 @@ MeshJob validate(const MeshOptions& o) {
     throw InputError("--quality: the radius-edge bound must be >= 1.0 (or 0 to turn it off)");
   }
 
-  job.out = o.out;
-  if (!endsWith(lowerName(job.out), ".vtu"))
-    throw InputError("--out: '" + o.out + "' must end in .vtu");
-  requireOutputFolder(job.out, "--out");
-  if (!o.surface.empty()) {
-    job.surface = o.surface;
-    const std::string s = lowerName(job.surface);
-    if (!endsWith(s, ".vtp") && !endsWith(s, ".stl")) {
-      throw InputError("--surface: '" + o.surface + "' must end in .vtp or .stl");
-    }
-    requireOutputFolder(job.surface, "--surface");
-  }
+  job.out = checkOutput(o.out, "--out", {".vtu"});
+  if (!o.surface.empty()) job.surface = checkOutput(o.surface, "--surface", {".vtp", ".stl"});
   if (!o.labels.empty()) {
-    job.labels = o.labels;
-    const std::string s = lowerName(job.labels);
-    if (!endsWith(s, ".nrrd") && !endsWith(s, ".nii") && !endsWith(s, ".nii.gz")) {
-      throw InputError("--labels: '" + o.labels + "' must end in .nrrd, .nii or .nii.gz");
-    }
+    job.labels = checkOutput(o.labels, "--labels", {".nrrd", ".nii", ".nii.gz"});
     if (job.surfaceInput)
       throw InputError("--labels: the input is a surface, there is no label map");
-    requireOutputFolder(job.labels, "--labels");
   }
-  if (!o.stats.empty()) {
-    job.stats = o.stats;
-    if (!endsWith(lowerName(job.stats), ".json"))
-      throw InputError("--stats: '" + o.stats + "' must end in .json");
-    requireOutputFolder(job.stats, "--stats");
-  }
+  if (!o.stats.empty()) job.stats = checkOutput(o.stats, "--stats", {".json"});
   return job;
 }
 
@@ -309,8 +213,10 @@ void runMesh(const MeshOptions& o) {
   } else {
     report("loading " + job.input.string());
     const io::CtVolume ct = io::loadCt(job.input, job.load);
-    for (const auto& n : ct.notes) report("note: " + n);
-    notes.insert(notes.end(), ct.notes.begin(), ct.notes.end());
+    for (const auto& n : ct.notes) {
+      report("note: " + cliWording(n));
+      notes.push_back(cliWording(n));
+    }
     seconds["load"] = lap();
     report("loaded " + std::to_string(ct.size[0]) + "x" + std::to_string(ct.size[1]) + "x" +
            std::to_string(ct.size[2]) + " voxels (" +
@@ -328,8 +234,10 @@ void runMesh(const MeshOptions& o) {
     });
     for (const auto& st : result.stats.stages) seconds[st.stage] = st.seconds;
     lap();
-    for (const auto& n : result.stats.notes) report("note: " + n);
-    notes.insert(notes.end(), result.stats.notes.begin(), result.stats.notes.end());
+    for (const auto& n : result.stats.notes) {
+      report("note: " + cliWording(n));
+      notes.push_back(cliWording(n));
+    }
   }
   const double minDihedral = io::minDihedralAngleDeg(result.mesh);
   const double volume = core::totalVolume(result.mesh);
@@ -357,7 +265,7 @@ void runMesh(const MeshOptions& o) {
     stats["seconds"] = seconds;
     stats["total_seconds"] = std::chrono::duration<double>(Clock::now() - t0).count();
     stats["notes"] = notes;
-    writeText(staged.stage(job.stats), stats.dump(2) + "\n");
+    staged.writeText(job.stats, stats.dump(2) + "\n");
   }
   staged.commit();
   std::ostringstream done;

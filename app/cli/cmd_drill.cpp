@@ -2,8 +2,6 @@
 // `tetdrill drill`: kinematic erosion of a tet mesh by a spherical burr (paper §3.2), headless.
 // Every input is validated before any work; outputs go to temporary files that are renamed into
 // place only when all of them were written, so a failure leaves no output file behind.
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,9 +16,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_support.h"
 #include "commands.h"
 #include "tetdrill/core/error.h"
+#include "tetdrill/core/file_names.h"
 #include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/core/percentile.h"
 #include "tetdrill/core/tet_mesh.h"
 #include "tetdrill/core/tool_path.h"
 #include "tetdrill/io/mesh_files.h"
@@ -56,55 +57,6 @@ struct DrillJob {
   fs::path out, surface, stats;
 };
 
-double parseNumber(const std::string& text, const std::string& option) {
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  const double v = std::strtod(begin, &end);
-  if (text.empty() || end == begin || *end != '\0') {
-    throw InputError(option + ": '" + text + "' is not a number");
-  }
-  if (!std::isfinite(v)) throw InputError(option + ": '" + text + "' is not a finite number");
-  return v;
-}
-
-core::Vec3 parsePoint(const std::string& text) {
-  core::Vec3 p{};
-  std::size_t start = 0;
-  for (int k = 0; k < 3; ++k) {
-    const std::size_t comma = text.find(',', start);
-    const bool last = k == 2;
-    if (last != (comma == std::string::npos)) {
-      throw InputError("--at: '" + text + "' is not X,Y,Z (three comma-separated numbers)");
-    }
-    p[k] = parseNumber(text.substr(start, last ? std::string::npos : comma - start), "--at");
-    start = comma + 1;
-  }
-  return p;
-}
-
-std::string lowerExtension(const fs::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e;
-}
-
-fs::path checkOutput(const std::string& file, const std::string& option,
-                     const std::vector<std::string>& extensions) {
-  const fs::path p(file);
-  const std::string ext = lowerExtension(p);
-  if (std::find(extensions.begin(), extensions.end(), ext) == extensions.end()) {
-    std::string list;
-    for (const auto& e : extensions) list += (list.empty() ? "" : " or ") + e;
-    throw InputError(option + ": '" + file + "' must end in " + list);
-  }
-  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) {
-    throw InputError(option + ": folder '" + dir.string() + "' does not exist");
-  }
-  return p;
-}
-
 DrillJob validate(const DrillOptions& o) {
   DrillJob job;
   job.radius = parseNumber(o.radius, "--radius");
@@ -126,16 +78,11 @@ DrillJob validate(const DrillOptions& o) {
   job.out = checkOutput(o.out, "--out", {".vtu"});
   if (!o.surface.empty()) job.surface = checkOutput(o.surface, "--surface", {".vtp", ".stl"});
   if (!o.stats.empty()) job.stats = checkOutput(o.stats, "--stats", {".json"});
-  const std::vector<fs::path> outs{job.out, job.surface, job.stats};
-  for (std::size_t i = 0; i < outs.size(); ++i)
-    for (std::size_t j = i + 1; j < outs.size(); ++j)
-      if (!outs[i].empty() && outs[i] == outs[j]) {
-        throw InputError("output '" + outs[i].string() + "' is given twice");
-      }
+  requireDistinct({job.out, job.surface, job.stats});
 
   // The tool first (cheap), then the mesh.
   if (!o.at.empty()) {
-    const core::Vec3 c = parsePoint(o.at);
+    const core::Vec3 c = parsePoint(o.at, "--at");
     job.capsules.push_back({c, c, job.radius});
   } else {
     std::error_code ec;
@@ -152,28 +99,13 @@ DrillJob validate(const DrillOptions& o) {
     if (!fs::is_regular_file(o.mesh, ec)) {
       throw InputError("--mesh: '" + o.mesh + "' is neither cube12 nor an existing file");
     }
-    const std::string ext = lowerExtension(o.mesh);
+    const std::string ext = core::lowerExtension(o.mesh);
     if (ext != ".vtu" && ext != ".vtk") {
       throw InputError("--mesh: '" + o.mesh + "' must be cube12, a .vtu or a .vtk file");
     }
     job.mesh = io::readTetMesh(o.mesh);  // validated and oriented
   }
   return job;
-}
-
-/// Percentile by the nearest-rank method (p in 0..1) of sorted values.
-double percentile(const std::vector<double>& sorted, double p) {
-  if (sorted.empty()) return 0.0;
-  const auto rank = static_cast<std::size_t>(std::ceil(p * static_cast<double>(sorted.size())));
-  return sorted[std::clamp<std::size_t>(rank, 1, sorted.size()) - 1];
-}
-
-/// A temporary name beside `final` keeping its extension (the writers pick the format by it).
-fs::path temporaryFor(const fs::path& final) {
-  fs::path t = final;
-  t.replace_filename("." + final.stem().string() + ".tmp-" + std::to_string(::getpid()) +
-                     final.extension().string());
-  return t;
 }
 
 void runDrill(const DrillOptions& o) {
@@ -227,45 +159,25 @@ void runDrill(const DrillOptions& o) {
   j["bytes"] = st.bytes;
   j["bytes_per_node"] = st.bytesPerNode;
   j["steps"] = stepUs.size();
-  j["step_us"] = {{"median", percentile(sorted, 0.5)},
-                  {"p99", percentile(sorted, 0.99)},
-                  {"max", sorted.empty() ? 0.0 : sorted.back()}};
+  // "median" is the old spelling of p50, kept as an alias for one release (doc/03-formats.md).
+  const double p50 = core::percentileOfSorted(sorted, 0.5);
+  j["step_us"] = {{core::percentileKey(0.5), p50},
+                  {core::percentileKey(0.99), core::percentileOfSorted(sorted, 0.99)},
+                  {"max", sorted.empty() ? 0.0 : sorted.back()},
+                  {"median", p50}};
   j["fragments"] = {{"count", frags.volumesMm3.size()},
                     {"volumes_mm3", frags.volumesMm3},
                     {"deleted_volume_mm3", chips.removedVolumeMm3}};
 
-  // Write everything to temporaries, then rename: no half-written set of outputs on failure.
-  std::vector<std::pair<fs::path, fs::path>> written;
-  auto cleanup = [&written] {
-    std::error_code ec;
-    for (const auto& w : written) fs::remove(w.first, ec);
-  };
-  try {
-    written.emplace_back(temporaryFor(job.out), job.out);
-    io::writeSubTetsVtu(hm.remainingSubTets(), written.back().first);
-    if (!job.surface.empty()) {
-      written.emplace_back(temporaryFor(job.surface), job.surface);
-      io::writeSurface(hm.visibleSurface(), written.back().first);
-    }
-    if (!job.stats.empty()) {
-      written.emplace_back(temporaryFor(job.stats), job.stats);
-      std::ofstream f(written.back().first, std::ios::binary | std::ios::trunc);
-      f << j.dump(2) << "\n";
-      f.close();
-      if (!f) throw InputError("--stats: cannot write '" + job.stats.string() + "'");
-    }
-    for (const auto& w : written) fs::rename(w.first, w.second);
-  } catch (const fs::filesystem_error& e) {
-    cleanup();
-    throw ProcessingError(std::string("cannot move output into place: ") + e.what());
-  } catch (...) {
-    cleanup();
-    throw;
-  }
+  // Everything to temporaries, then renamed: no half-written set of outputs on failure.
+  StagedOutputs staged;
+  io::writeSubTetsVtu(hm.remainingSubTets(), staged.stage(job.out));
+  if (!job.surface.empty()) io::writeSurface(hm.visibleSurface(), staged.stage(job.surface));
+  if (!job.stats.empty()) staged.writeText(job.stats, j.dump(2) + "\n");
+  staged.commit();
   std::cerr << "tetdrill drill: removed " << (initial - remaining) << " of " << initial << " mm3; "
             << st.nodes << " nodes, " << st.visibleFaces << " visible faces, "
-            << frags.volumesMm3.size() << " fragment(s); median step " << percentile(sorted, 0.5)
-            << " us\n";
+            << frags.volumesMm3.size() << " fragment(s); median step " << p50 << " us\n";
   std::cerr << "tetdrill drill: wrote " << job.out.string()
             << (job.surface.empty() ? "" : ", " + job.surface.string())
             << (job.stats.empty() ? "" : ", " + job.stats.string()) << "\n";

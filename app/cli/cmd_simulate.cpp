@@ -3,8 +3,6 @@
 // of the changed root tets) in real time, driven by a scripted, virtual or HID device.
 // Every input is checked before the threads start; outputs are written to temporary files and
 // renamed into place only after the run succeeded.
-#include <unistd.h>
-
 #include <atomic>
 #include <csignal>
 
@@ -15,8 +13,10 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "cli_support.h"
 #include "commands.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/hierarchical_mesh.h"
@@ -54,70 +54,40 @@ struct SimulateOptions {
   std::string stats;
 };
 
-double number(const std::string& text, const std::string& option) {
-  const char* b = text.c_str();
-  char* e = nullptr;
-  const double v = std::strtod(b, &e);
-  if (text.empty() || e == b || *e != '\0') {
-    throw InputError(option + ": '" + text + "' is not a number");
-  }
-  if (!std::isfinite(v)) throw InputError(option + ": '" + text + "' is not a finite number");
-  return v;
-}
-
-fs::path outputPath(const std::string& file, const std::string& option, const std::string& ext) {
-  const fs::path p(file);
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (e != ext) throw InputError(option + ": '" + file + "' must end in " + ext);
-  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) {
-    throw InputError(option + ": folder '" + dir.string() + "' does not exist");
-  }
-  return p;
-}
-
-fs::path tempBeside(const fs::path& final) {
-  fs::path t = final;
-  t.replace_filename("." + final.filename().string() + ".tmp-" + std::to_string(::getpid()));
-  return t;
-}
-
 void runSimulate(const SimulateOptions& o) {
   haptics::SimulatorConfig cfg;
-  cfg.durationS = number(o.duration, "--duration");
+  cfg.durationS = parseNumber(o.duration, "--duration");
   if (cfg.durationS < 0 || cfg.durationS > 24 * 3600) {
     throw InputError("--duration: must be 0..86400 s, got " + o.duration);
   }
-  cfg.hapticHz = number(o.hapticHz, "--haptic-hz");
+  cfg.hapticHz = parseNumber(o.hapticHz, "--haptic-hz");
   if (cfg.hapticHz < 100 || cfg.hapticHz > 10000) {
     throw InputError("--haptic-hz: must be 100..10000, got " + o.hapticHz);
   }
-  cfg.collisionHz = number(o.collisionHz, "--collision-hz");
+  cfg.collisionHz = parseNumber(o.collisionHz, "--collision-hz");
   if (cfg.collisionHz < 1 || cfg.collisionHz > 5000) {
     throw InputError("--collision-hz: must be 1..5000, got " + o.collisionHz);
   }
-  cfg.tool.burrRadiusMm = number(o.radius, "--radius");
+  cfg.tool.burrRadiusMm = parseNumber(o.radius, "--radius");
   if (cfg.tool.burrRadiusMm < 0.5 || cfg.tool.burrRadiusMm > 5) {
     throw InputError("--radius: must be 0.5..5 mm, got " + o.radius);
   }
-  const double dmax = number(o.dmax, "--dmax");
+  const double dmax = parseNumber(o.dmax, "--dmax");
   if (dmax != std::floor(dmax) || dmax < 0 || dmax > 20) {
     throw InputError("--dmax: must be an integer in 0..20, got " + o.dmax);
   }
   double forceLimit = cfg.haptic.forceLimitN;
   if (!o.forceLimit.empty()) {
-    forceLimit = number(o.forceLimit, "--force-limit");
+    forceLimit = parseNumber(o.forceLimit, "--force-limit");
     if (forceLimit <= 0 || forceLimit > 50) {
       throw InputError("--force-limit: must be in (0, 50] N, got " + o.forceLimit);
     }
     cfg.haptic.forceLimitN = forceLimit;
   }
   fs::path out, stats, record;
-  if (!o.out.empty()) out = outputPath(o.out, "--out", ".vtu");
-  if (!o.stats.empty()) stats = outputPath(o.stats, "--stats", ".json");
-  if (!o.record.empty()) record = outputPath(o.record, "--record", ".csv");
+  if (!o.out.empty()) out = checkOutput(o.out, "--out", {".vtu"});
+  if (!o.stats.empty()) stats = checkOutput(o.stats, "--stats", {".json"});
+  if (!o.record.empty()) record = checkOutput(o.record, "--record", {".csv"});
 
   core::TetMesh mesh;
   if (o.mesh == "cube12") {
@@ -128,19 +98,25 @@ void runSimulate(const SimulateOptions& o) {
     if (!fs::is_regular_file(o.mesh, ec)) throw InputError("--mesh: '" + o.mesh + "' not found");
     mesh = io::readTetMesh(o.mesh);
   }
-  std::unique_ptr<haptics::Device> device =
-      haptics::makeDevice(o.device, o.profiles, mesh, cfg.tool.burrRadiusMm, forceLimit);
+  std::unique_ptr<haptics::Device> device;
+  withCliWording([&] {
+    device = haptics::makeDevice(o.device, o.profiles, mesh, cfg.tool.burrRadiusMm, forceLimit);
+  });
+  // Outputs: staged under temporary names, renamed together after the run.
+  StagedOutputs staged;
   haptics::RecordingDevice* recorder = nullptr;
-  fs::path recordTmp;
   if (!record.empty()) {
-    recordTmp = tempBeside(record);
+    const fs::path recordTmp = staged.stage(record);
     auto rec = std::make_unique<haptics::RecordingDevice>(std::move(device), recordTmp.string());
     recorder = rec.get();
     device = std::move(rec);
   }
   core::ErosionParams ep;
   ep.dMax = static_cast<int>(dmax);
-  haptics::Simulator sim(core::HierarchicalMesh(std::move(mesh), ep), *device, cfg);
+  std::optional<haptics::Simulator> simulator;
+  withCliWording(
+      [&] { simulator.emplace(core::HierarchicalMesh(std::move(mesh), ep), *device, cfg); });
+  haptics::Simulator& sim = *simulator;
   // Ctrl-C ends the run early; the outputs are still written.
   gRunning.store(&sim);
   auto previous = std::signal(SIGINT, onInterrupt);
@@ -168,29 +144,9 @@ void runSimulate(const SimulateOptions& o) {
   if (s.deviceLostTicks == s.ticks && s.ticks > 0) {
     std::cerr << "tetdrill: warning: no data from device '" << o.device << "' during the run\n";
   }
-  // Outputs: temporaries first, renamed together at the end.
-  std::vector<std::pair<fs::path, fs::path>> done;
-  try {
-    if (!out.empty()) {
-      const fs::path t = tempBeside(out);
-      io::writeSubTetsVtu(sim.mesh().remainingSubTets(), t);
-      done.emplace_back(t, out);
-    }
-    if (!stats.empty()) {
-      const fs::path t = tempBeside(stats);
-      std::ofstream f(t);
-      f << haptics::statsToJson(s);
-      f.close();
-      if (!f) throw ProcessingError("--stats: cannot write '" + stats.string() + "'");
-      done.emplace_back(t, stats);
-    }
-    if (recorder != nullptr) done.emplace_back(recordTmp, record);
-    for (const auto& [from, to] : done) fs::rename(from, to);
-  } catch (...) {
-    std::error_code ec;
-    for (const auto& d : done) fs::remove(d.first, ec);
-    throw;
-  }
+  if (!out.empty()) io::writeSubTetsVtu(sim.mesh().remainingSubTets(), staged.stage(out));
+  if (!stats.empty()) staged.writeText(stats, haptics::statsToJson(s));
+  staged.commit();
   std::cout << "simulate: " << s.ticks << " haptic ticks at " << s.achievedHz << " Hz (target "
             << s.targetHz << "), period p99 " << s.periodUs.p99 << " us, tick p99 " << s.tickUs.p99
             << " us; " << s.collisionSteps << " collision steps; max force " << s.maxForceN

@@ -49,6 +49,10 @@ foreach(key initial_volume_mm3 removed_volume_mm3 remaining_volume_mm3 nodes lea
 endforeach()
 string(JSON p99 GET "${json}" step_us p99)
 string(JSON median GET "${json}" step_us median)
+string(JSON p50 GET "${json}" step_us p50)
+if(NOT p50 EQUAL median)  # "median" is the old spelling of p50, kept as an alias (doc/03)
+  fail("step_us.p50 ${p50} differs from its alias step_us.median ${median}")
+endif()
 string(JSON fragments GET "${json}" fragments count)
 string(JSON units GET "${json}" units volume)
 # Exact octant: (1/8)(4/3) pi 3^3 = 14.137 mm^3. Any sub-tet at dMax 6 is shorter than
