@@ -1,7 +1,6 @@
 # tetdrill_io: the outside world. ITK (CT loading, segmentation), VTK (surfaces, files), TetGen.
 # VTK is PUBLIC because vtk_convert.h hands out VTK data sets; ITK and TetGen stay PRIVATE.
 add_library(tetdrill_io STATIC
-  src/atomic_file.cpp
   src/ct_volume.cpp
   src/segmentation.cpp
   src/surface_extraction.cpp

@@ -10,10 +10,13 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <system_error>
 
+#include "tetdrill/core/atomic_file.h"
 #include "tetdrill/core/error.h"
+#include "tetdrill/core/file_names.h"
 #include "tetdrill/io/mesh_files.h"
 
 namespace tetdrill::render {
@@ -21,13 +24,6 @@ namespace tetdrill::render {
 namespace {
 
 constexpr const char* kMagic = "TETDRILL-SESSION 1";
-
-std::string lowerExtension(const std::filesystem::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return e;
-}
 
 bool startsWithMagic(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -48,23 +44,22 @@ void saveSession(const std::filesystem::path& file, const core::HierarchicalMesh
                             {"camera", settings.camera},
                             {"source", settings.source},
                             {"eroded_capsules_mm", capsules}};
-  const std::filesystem::path tmp = file.string() + ".tmp-tetdrill";
+  // A missing folder is reported as before ("cannot write session"), not as the writer's words.
+  std::optional<core::StagedFile> staged;
+  try {
+    staged.emplace(file);
+  } catch (const InputError&) {
+    throw InputError(file.string() + ": cannot write session");
+  }
   {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    std::ofstream out(staged->temp(), std::ios::binary | std::ios::trunc);
     if (!out) throw InputError(file.string() + ": cannot write session");
     out << kMagic << "\n" << j.dump() << "\n";
     mesh.save(out);
     out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw InputError(file.string() + ": cannot write session (disk full?)");
-    }
+    if (!out) throw InputError(file.string() + ": cannot write session (disk full?)");
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
+  if (const std::error_code ec = staged->tryCommit()) {
     throw InputError(file.string() + ": cannot write session (" + ec.message() + ")");
   }
 }
@@ -120,7 +115,7 @@ SceneInput loadSceneInput(const std::string& input, const core::ErosionParams& p
   if (!std::filesystem::is_regular_file(file, ec))
     throw InputError(input + ": no such file (expected .vtu, .vtk, .vtp, " +
                      std::string(kSessionExtension) + " or cube12)");
-  const std::string ext = lowerExtension(file);
+  const std::string ext = core::lowerExtension(file);
   if (ext == ".vtu" || ext == ".vtk") {
     result.mesh.emplace(io::readTetMesh(file), params);
     result.settings.source = input;

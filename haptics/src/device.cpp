@@ -4,9 +4,10 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
-#include <sstream>
 
+#include "tetdrill/core/csv.h"
 #include "tetdrill/core/error.h"
+#include "tetdrill/core/vec3.h"
 
 namespace tetdrill::haptics {
 
@@ -38,22 +39,6 @@ void VirtualDevice::sendForce(double t, const Vec3& forceN) { force_.write(force
 
 namespace {
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> splitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) out.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
 bool parseDouble(const std::string& s, double& v) {
   if (s.empty()) return false;
   const char* b = s.data();
@@ -78,13 +63,10 @@ std::vector<DeviceSample> readDeviceCsv(const std::string& csvPath) {
   bool haveLayout = false;
   std::size_t expectCols = 0;  // headerless: fixed number of columns
   std::vector<DeviceSample> rows;
-  std::string line;
   std::size_t lineNo = 0;
-  while (std::getline(in, line)) {
-    ++lineNo;
-    const std::string tl = trim(line);
-    if (tl.empty() || tl[0] == '#') continue;
-    const auto cells = splitCsv(tl);
+  core::csv::Row row;
+  while (core::csv::nextRow(in, lineNo, row, /*skipComments=*/true)) {
+    const auto& cells = row.cells;
     if (!haveLayout) {
       double probe = 0;
       if (!parseDouble(cells[0], probe)) {  // a header
@@ -169,10 +151,8 @@ bool ScriptedDevice::poll(double t, DeviceSample& out) {
     const DeviceSample& b = rows_[cursor_ + 1];
     const double span = b.t - a.t;
     const double w = span > 0 ? std::min(1.0, (t - a.t) / span) : 1.0;
-    for (int d = 0; d < 3; ++d) {
-      out.position[d] = a.position[d] + w * (b.position[d] - a.position[d]);
-      out.axis[d] = a.axis[d] + w * (b.axis[d] - a.axis[d]);
-    }
+    out.position = core::lerp(a.position, b.position, w);
+    out.axis = core::lerp(a.axis, b.axis, w);
   }
   return true;
 }

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 std::string profileFolder(const std::string& given) {
   if (!given.empty()) {
     std::error_code ec;
-    if (!fs::is_directory(given, ec)) throw InputError("--profiles: '" + given + "' not found");
+    if (!fs::is_directory(given, ec)) throw InputError("profile folder: '" + given + "' not found");
     return given;
   }
   if (const char* env = std::getenv("TETDRILL_DEVICE_PROFILES"); env != nullptr && *env != 0) {
@@ -46,8 +46,8 @@ std::unique_ptr<Device> makeDevice(const std::string& spec, const std::string& p
   if (spec.rfind("scripted:", 0) == 0) {
     const std::string file = spec.substr(9);
     std::error_code ec;
-    if (file.empty()) throw InputError("--device: scripted:PATH.csv needs a file");
-    if (!fs::is_regular_file(file, ec)) throw InputError("--device: '" + file + "' not found");
+    if (file.empty()) throw InputError("device spec: scripted:PATH.csv needs a file");
+    if (!fs::is_regular_file(file, ec)) throw InputError("device spec: '" + file + "' not found");
     return std::make_unique<ScriptedDevice>(file, forceLimitN);
   }
   if (spec == "virtual") {
@@ -64,15 +64,15 @@ std::unique_ptr<Device> makeDevice(const std::string& spec, const std::string& p
         return p.vid == opt.vidPid->first && p.pid == opt.vidPid->second;
       });
       if (!known) {
-        throw InputError("--device: no device profile for " + spec.substr(4) +
+        throw InputError("device spec: no device profile for " + spec.substr(4) +
                          " (see data/devices/*.json)");
       }
     }
-    if (list.empty()) throw InputError("--device: no device profiles found");
+    if (list.empty()) throw InputError("device spec: no device profiles found");
     opt.home = aboveMesh(mesh, 2.0 * burrRadiusMm);
     return std::make_unique<HidDevice>(makeHidapiTransport(), std::move(list), opt);
   }
-  throw InputError("--device: unknown device '" + spec +
+  throw InputError("device spec: unknown device '" + spec +
                    "' (use scripted:PATH.csv, virtual, hid or hid:VID:PID)");
 }
 

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 
 #include "tetdrill/core/error.h"
@@ -10,17 +9,13 @@
 namespace tetdrill::haptics {
 
 RecordingDevice::RecordingDevice(std::unique_ptr<Device> inner, std::string csvPath)
-    : inner_(std::move(inner)),
-      path_(std::move(csvPath)),
-      tmpPath_(path_ + ".part"),
-      ring_(1u << 16) {}
+    : inner_(std::move(inner)), path_(std::move(csvPath)), ring_(1u << 16) {}
 
 RecordingDevice::~RecordingDevice() {
   if (started_) {
     stopWriter_.store(true);
     if (writer_.joinable()) writer_.join();
-    std::error_code ec;
-    std::filesystem::remove(tmpPath_, ec);  // not stopped properly: leave nothing half-written
+    staged_.reset();  // not stopped properly: leave nothing half-written
   }
 }
 
@@ -49,9 +44,17 @@ void RecordingDevice::sendForce(double t, const Vec3& forceN) {
 void RecordingDevice::start() {
   inner_->start();
   if (started_) return;
+  try {
+    staged_.emplace(path_);
+  } catch (const InputError&) {
+    throw InputError(path_ + ": cannot write the recording");
+  }
   {
-    std::ofstream probe(tmpPath_, std::ios::trunc);
-    if (!probe) throw InputError(path_ + ": cannot write the recording");
+    std::ofstream probe(staged_->temp(), std::ios::trunc);
+    if (!probe) {
+      staged_.reset();
+      throw InputError(path_ + ": cannot write the recording");
+    }
   }
   started_ = true;
   stopWriter_.store(false);
@@ -59,7 +62,7 @@ void RecordingDevice::start() {
 }
 
 void RecordingDevice::writerLoop() {
-  std::FILE* f = std::fopen(tmpPath_.c_str(), "w");
+  std::FILE* f = std::fopen(staged_->temp().c_str(), "w");
   if (f == nullptr) {
     writeFailed_.store(true);
     return;
@@ -95,16 +98,13 @@ void RecordingDevice::stop() {
   stopWriter_.store(true, std::memory_order_release);
   if (writer_.joinable()) writer_.join();
   started_ = false;
-  std::error_code ec;
   if (writeFailed_.load()) {
-    std::filesystem::remove(tmpPath_, ec);
+    staged_.reset();
     throw InputError(path_ + ": writing the recording failed");
   }
-  std::filesystem::rename(tmpPath_, path_, ec);
-  if (ec) {
-    std::filesystem::remove(tmpPath_, ec);
-    throw InputError(path_ + ": cannot write the recording");
-  }
+  const std::error_code ec = staged_->tryCommit();  // removes the temporary when it fails
+  staged_.reset();
+  if (ec) throw InputError(path_ + ": cannot write the recording");
 }
 
 }  // namespace tetdrill::haptics

@@ -84,14 +84,14 @@ Simulator::Simulator(core::HierarchicalMesh mesh, Device& device, SimulatorConfi
       latencyHist_(10000, 2 * kNsPerS),    // 10 us bins up to 2 s
       stepHist_(10000, 2 * kNsPerS) {
   if (!(config_.hapticHz >= 100.0 && config_.hapticHz <= 10000.0)) {
-    throw InputError("--haptic-hz: " + std::to_string(config_.hapticHz) + " is outside 100..10000");
+    throw InputError("hapticHz: " + std::to_string(config_.hapticHz) + " is outside 100..10000");
   }
   if (!(config_.collisionHz >= 1.0 && config_.collisionHz <= 5000.0)) {
     throw InputError("collision rate " + std::to_string(config_.collisionHz) +
                      " Hz is outside 1..5000");
   }
   if (!(config_.durationS >= 0.0)) {  // +infinity: until stop()
-    throw InputError("--duration must be a non-negative number of seconds");
+    throw InputError("durationS: must be a non-negative number of seconds");
   }
   if (!(config_.haptic.forceLimitN > 0.0)) throw InputError("force limit must be positive");
   config_.budget.energyJ = 0.0;

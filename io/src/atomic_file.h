@@ -1,16 +1,11 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-// Internal: atomic file output. Writers write a temporary file in the destination's folder and
-// rename it over the destination only when writing succeeded, so no half-written file is ever seen.
+// Internal: the atomic writer now lives in core (tetdrill/core/atomic_file.h, issue 15). This alias
+// remains only for io/src/segmentation.cpp until that file includes the core header itself.
 #pragma once
-#include <filesystem>
-#include <functional>
+#include "tetdrill/core/atomic_file.h"
 
 namespace tetdrill::io::detail {
 
-/// Calls write(tempPath), then renames tempPath to `file`. On any exception (or rename failure)
-/// the temporary file is removed and the error is rethrown (rename failure -> InputError).
-/// The destination's folder must exist (InputError otherwise).
-void writeAtomically(const std::filesystem::path& file,
-                     const std::function<void(const std::filesystem::path&)>& write);
+using core::writeAtomically;
 
 }  // namespace tetdrill::io::detail

@@ -124,12 +124,6 @@ std::string itkMessage(const std::exception& e) {
 
 namespace {
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
 std::string trim(const char* value) {
   std::string s = value != nullptr ? value : "";
   while (!s.empty() && (s.back() == ' ' || s.back() == '\0')) s.pop_back();
@@ -403,7 +397,7 @@ CtVolume loadDicomFolder(const fs::path& folder, const LoadOptions& options) {
       volume.notes.push_back(std::to_string(bySeries.size()) +
                              " series in the folder; using the one with the most slices (" +
                              std::to_string(best) + "), Series Instance UID " + uid +
-                             " (choose another with --series)");
+                             " (another can be chosen by its Series Instance UID)");
     }
   }
   const auto& seriesFiles = bySeries[uid];
@@ -563,7 +557,7 @@ CtVolume loadCt(const fs::path& input, const LoadOptions& options) {
   if (fs::is_directory(input, ec)) {
     volume = loadDicomFolder(input, options);
   } else {
-    const std::string name = lower(input.filename().string());
+    const std::string name = core::toLower(input.filename().string());
     const auto endsWith = [&](const char* suffix) {
       const std::string s = suffix;
       return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;

@@ -21,8 +21,9 @@
 #include <sstream>
 #include <string>
 
-#include "atomic_file.h"
+#include "tetdrill/core/atomic_file.h"
 #include "tetdrill/core/error.h"
+#include "tetdrill/core/file_names.h"
 #include "tetdrill/io/vtk_convert.h"
 #include "vtk_errors.h"
 
@@ -30,13 +31,6 @@ namespace tetdrill::io {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string lowerExtension(const fs::path& file) {
-  std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
 
 void requireReadableFile(const fs::path& file) {
   std::error_code ec;
@@ -59,7 +53,7 @@ void runWriter(Writer* writer, const fs::path& temp, const fs::path& file) {
 }
 
 void writeGridVtu(vtkUnstructuredGrid* grid, const fs::path& file) {
-  detail::writeAtomically(file, [&](const fs::path& temp) {
+  core::writeAtomically(file, [&](const fs::path& temp) {
     auto writer = vtkSmartPointer<vtkXMLUnstructuredGridWriter>::New();
     writer->SetInputData(grid);
     writer->SetDataModeToAppended();
@@ -113,7 +107,7 @@ core::SurfaceMesh readOff(const fs::path& file) {
 
 core::TetMesh readTetMesh(const fs::path& file) {
   requireReadableFile(file);
-  const std::string ext = lowerExtension(file);
+  const std::string ext = core::lowerExtension(file);
   auto catcher = vtkSmartPointer<detail::VtkErrorCatcher>::New();
   vtkSmartPointer<vtkUnstructuredGrid> grid;
   if (ext == ".vtu") {
@@ -164,10 +158,10 @@ void writeSubTetsVtu(const core::SubTetMesh& mesh, const fs::path& file) {
 }
 
 void writeSurface(const core::SurfaceMesh& surface, const fs::path& file) {
-  const std::string ext = lowerExtension(file);
+  const std::string ext = core::lowerExtension(file);
   auto poly = toPolyData(surface);
   if (ext == ".vtp") {
-    detail::writeAtomically(file, [&](const fs::path& temp) {
+    core::writeAtomically(file, [&](const fs::path& temp) {
       auto writer = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
       writer->SetInputData(poly);
       writer->SetDataModeToAppended();
@@ -176,7 +170,7 @@ void writeSurface(const core::SurfaceMesh& surface, const fs::path& file) {
       runWriter(writer.Get(), temp, file);
     });
   } else if (ext == ".stl") {
-    detail::writeAtomically(file, [&](const fs::path& temp) {
+    core::writeAtomically(file, [&](const fs::path& temp) {
       auto writer = vtkSmartPointer<vtkSTLWriter>::New();
       writer->SetInputData(poly);
       writer->SetFileTypeToBinary();
@@ -190,7 +184,7 @@ void writeSurface(const core::SurfaceMesh& surface, const fs::path& file) {
 
 core::SurfaceMesh readSurface(const fs::path& file) {
   requireReadableFile(file);
-  const std::string ext = lowerExtension(file);
+  const std::string ext = core::lowerExtension(file);
   if (ext == ".off") return readOff(file);
   auto catcher = vtkSmartPointer<detail::VtkErrorCatcher>::New();
   vtkSmartPointer<vtkPolyData> poly;

@@ -5,10 +5,12 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "tetdrill/core/atomic_file.h"
 #include "tetdrill/core/tet_mesh.h"
 #include "tetdrill/haptics/lockfree.h"
 
@@ -150,7 +152,7 @@ class RecordingDevice final : public Device {
 
   std::unique_ptr<Device> inner_;
   std::string path_;
-  std::string tmpPath_;
+  std::optional<core::StagedFile> staged_;  // the temporary being written, from start() to stop()
   SpscQueue<Row> ring_;
   Row pending_{};  // haptic thread: sample waiting for its force
   bool havePending_ = false;

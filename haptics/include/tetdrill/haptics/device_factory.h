@@ -16,7 +16,7 @@
 
 namespace tetdrill::haptics {
 
-/// Folder of the HID device profiles: `given` (must exist; InputError naming --profiles),
+/// Folder of the HID device profiles: `given` (must exist; InputError "profile folder: …"),
 /// $TETDRILL_DEVICE_PROFILES, next to the installed program (../share/tetdrill/devices), or
 /// defaultDeviceProfileFolder().
 std::string profileFolder(const std::string& given);
@@ -27,8 +27,9 @@ Vec3 aboveMesh(const core::TetMesh& mesh, double liftMm);
 /// Builds the device named by `spec`: "virtual" (a VirtualDevice resting 2 radii above the mesh,
 /// not spinning), "scripted:PATH.csv" (ScriptedDevice), "hid" (the first connected device that
 /// matches a profile) or "hid:VID:PID" (only that one; it needs a profile). `profiles` is the
-/// --profiles folder ("" searches as profileFolder() does). Throws InputError naming --device
-/// (or --profiles, or the CSV file and line) on bad input.
+/// profile folder ("" searches as profileFolder() does). Throws InputError on bad input, worded
+/// for any caller: "device spec: …" (or "profile folder: …", or the CSV file and line); the CLI
+/// rewrites those parameter names into its options (app/cli/cli_support.h).
 std::unique_ptr<Device> makeDevice(const std::string& spec, const std::string& profiles,
                                    const core::TetMesh& mesh, double burrRadiusMm,
                                    double forceLimitN);
