@@ -29,6 +29,7 @@
 
 #include "oracle_geometry.h"
 #include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/core/percentile.h"
 #include "tetdrill/core/tet_mesh.h"
 
 namespace {
@@ -226,18 +227,14 @@ std::vector<Vec3> uniquePoints(std::vector<Vec3> v) {
 }
 
 struct Percentiles {
-  double median = 0, p99 = 0, max = 0;
+  double p50 = 0, p99 = 0, max = 0;
 };
 Percentiles percentiles(std::vector<double> us) {
   Percentiles p;
   if (us.empty()) return p;
   std::sort(us.begin(), us.end());
-  auto at = [&](double q) {
-    const auto k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(us.size())));
-    return us[std::clamp<std::size_t>(k, 1, us.size()) - 1];
-  };
-  p.median = at(0.5);
-  p.p99 = at(0.99);
+  p.p50 = tetdrill::core::percentileOfSorted(us, 0.5);
+  p.p99 = tetdrill::core::percentileOfSorted(us, 0.99);
   p.max = us.back();
   return p;
 }
@@ -255,10 +252,11 @@ void printMethod(const char* name, double seconds, std::size_t steps, const Perc
                  bool last) {
   std::printf(
       "    \"%s\": {\"erode_s\": %.4f, \"steps_per_s\": %.1f, \"real_time_factor\": %.3f, "
-      "\"step_us\": {\"median\": %.2f, \"p99\": %.2f, \"max\": %.2f}, \"removed_mm3\": %.5f, "
+      "\"step_us\": {\"p50\": %.2f, \"p99\": %.2f, \"max\": %.2f, \"median\": %.2f}, "
+      "\"removed_mm3\": %.5f, "
       "\"volume_error_rel\": %.6f, \"surface_rms_mm\": %.6f, \"surface_max_mm\": %.6f, "
       "\"cavity_vertices\": %zu%s}%s\n",
-      name, seconds, steps / seconds, kDuration / seconds, p.median, p.p99, p.max, removed,
+      name, seconds, steps / seconds, kDuration / seconds, p.p50, p.p99, p.max, p.p50, removed,
       (removed - reference) / reference, se.rms, se.max, se.vertices, extra, last ? "" : ",");
 }
 
@@ -512,10 +510,11 @@ void runErosionOnly(const Case& c, int stepMs, double strokeS, bool last) {
       "  {\"mesh\": \"%s\", \"root_tets\": %zu, \"dmax\": %d, \"step_ms\": %d, \"steps\": %zu, "
       "\"stroke_s\": %.3f, \"erode_wall_s\": %.4f, \"erode_cpu_s\": %.4f, "
       "\"real_time_factor_wall\": %.3f, \"real_time_factor_cpu\": %.3f, "
-      "\"step_us\": {\"median\": %.2f, \"p99\": %.2f, \"max\": %.2f}, \"removed_mm3\": %.6f, "
+      "\"step_us\": {\"p50\": %.2f, \"p99\": %.2f, \"max\": %.2f, \"median\": %.2f}, "
+      "\"removed_mm3\": %.6f, "
       "\"nodes\": %llu, \"state_hash\": \"%016llx\"}%s\n",
       c.name.c_str(), c.mesh.numTets(), c.dMax, stepMs, caps.size(), strokeSeconds, wall, cpu,
-      strokeSeconds / wall, strokeSeconds / cpu, p.median, p.p99, p.max,
+      strokeSeconds / wall, strokeSeconds / cpu, p.p50, p.p99, p.max, p.p50,
       hm.initialVolumeMm3() - hm.remainingVolumeMm3(), static_cast<unsigned long long>(st.nodes),
       static_cast<unsigned long long>(hash), last ? "" : ",");
   std::fflush(stdout);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "tetdrill/core/error.h"
+#include "tetdrill/core/percentile.h"
 #include "tetdrill/render/bone_scene.h"
 #include "tetdrill/render/session.h"
 
@@ -70,22 +71,24 @@ int main(int argc, char** argv) {
       erodeCpu.push_back(ec);
       changed.push_back(static_cast<double>(res.changedRoots.size()));
     }
-    auto pct = [](std::vector<double> v, double q) {
-      if (v.empty()) return 0.0;
-      std::sort(v.begin(), v.end());
-      return v[std::min(v.size() - 1, static_cast<std::size_t>(q * v.size()))];
-    };
+    using core::percentile;
+    const double updateP50 = percentile(update, 0.5), updateCpuP50 = percentile(updateCpu, 0.5);
+    const double erodeP50 = percentile(erode, 0.5), erodeCpuP50 = percentile(erodeCpu, 0.5);
+    const double changedP50 = percentile(changed, 0.5);
+    // Keys ending in _median are the old spelling of _p50, kept for one release (doc/03).
     std::printf(
         "{\"input\": \"%s\", \"burr_radius_mm\": %.2f, \"steps\": %zu, \"chunks\": %zu, "
-        "\"set_mesh_ms\": %.1f, \"triangles\": %zu, \"changed_roots_median\": %.0f, "
-        "\"erode_ms_median\": %.3f, \"surface_update_ms_median\": %.3f, "
-        "\"surface_update_ms_p95\": %.3f, \"erode_cpu_ms_median\": %.3f, "
-        "\"surface_update_cpu_ms_median\": %.3f, \"surface_update_cpu_ms_p95\": %.3f, "
-        "\"removed_mm3\": %.2f}\n",
+        "\"set_mesh_ms\": %.1f, \"triangles\": %zu, \"changed_roots_p50\": %.0f, "
+        "\"erode_ms_p50\": %.3f, \"surface_update_ms_p50\": %.3f, "
+        "\"surface_update_ms_p95\": %.3f, \"erode_cpu_ms_p50\": %.3f, "
+        "\"surface_update_cpu_ms_p50\": %.3f, \"surface_update_cpu_ms_p95\": %.3f, "
+        "\"removed_mm3\": %.2f, \"changed_roots_median\": %.0f, \"erode_ms_median\": %.3f, "
+        "\"surface_update_ms_median\": %.3f, \"erode_cpu_ms_median\": %.3f, "
+        "\"surface_update_cpu_ms_median\": %.3f}\n",
         argv[1], r, update.size(), scene.surfaceProps().size(), setMs, scene.triangleCount(),
-        pct(changed, 0.5), pct(erode, 0.5), pct(update, 0.5), pct(update, 0.95), pct(erodeCpu, 0.5),
-        pct(updateCpu, 0.5), pct(updateCpu, 0.95),
-        mesh.initialVolumeMm3() - mesh.remainingVolumeMm3());
+        changedP50, erodeP50, updateP50, percentile(update, 0.95), erodeCpuP50, updateCpuP50,
+        percentile(updateCpu, 0.95), mesh.initialVolumeMm3() - mesh.remainingVolumeMm3(),
+        changedP50, erodeP50, updateP50, erodeCpuP50, updateCpuP50);
   } catch (const std::exception& e) {
     std::cerr << "tetdrill-render-bench: error: " << e.what() << "\n";
     return 2;
