@@ -247,6 +247,30 @@ struct Case {
   std::vector<Vec3> stroke;
 };
 
+/// The case's mesh eroded by `caps` one step each, timed per step (us), in wall and CPU seconds.
+struct TimedErosion {
+  tetdrill::core::HierarchicalMesh hm;
+  std::vector<double> us;
+  double wallS = 0, cpuS = 0;
+  TimedErosion(const Case& c, const std::vector<Capsule>& caps)
+      : hm(c.mesh, [&] {
+          tetdrill::core::ErosionParams params;
+          params.dMax = c.dMax;
+          return params;
+        }()) {
+    us.reserve(caps.size());
+    const double cpu0 = cpuSeconds();
+    const auto t0 = Clock::now();
+    for (const auto& cap : caps) {
+      const auto a = Clock::now();
+      hm.erode(cap);
+      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
+    }
+    wallS = seconds(t0, Clock::now());
+    cpuS = cpuSeconds() - cpu0;
+  }
+};
+
 void printMethod(const char* name, double seconds, std::size_t steps, const Percentiles& p,
                  double removed, double reference, const SurfaceError& se, const char* extra,
                  bool last) {
@@ -278,20 +302,11 @@ void runCase(const Case& c, int stepMs, bool lastCase) {
   const PolylineDistance dist(coarse, kRadius + 0.2, 0.3);
 
   // TetDrill.
-  tetdrill::core::ErosionParams params;
-  params.dMax = c.dMax;
-  tetdrill::core::HierarchicalMesh hm(c.mesh, params);
-  std::vector<double> us;
-  us.reserve(caps.size());
-  const double cpu0 = cpuSeconds();
-  const auto t0 = Clock::now();
-  for (const auto& cap : caps) {
-    const auto a = Clock::now();
-    hm.erode(cap);
-    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
-  }
-  const double tdSeconds = seconds(t0, Clock::now());
-  const double tdCpu = cpuSeconds() - cpu0;
+  TimedErosion td(c, caps);
+  auto& hm = td.hm;
+  const std::vector<double>& us = td.us;
+  const double tdSeconds = td.wallS;
+  const double tdCpu = td.cpuS;
   const double rssAfterTetDrill = peakRssMb();
 
   // Exact reference: the swept volume inside the material box.
@@ -482,20 +497,11 @@ void runErosionOnly(const Case& c, int stepMs, double strokeS, bool last) {
   for (std::size_t k = stepMs; k <= samples && k < c.stroke.size(); k += stepMs) {
     caps.push_back({c.stroke[k - stepMs], c.stroke[k], kRadius});
   }
-  tetdrill::core::ErosionParams params;
-  params.dMax = c.dMax;
-  tetdrill::core::HierarchicalMesh hm(c.mesh, params);
-  std::vector<double> us;
-  us.reserve(caps.size());
-  const double cpu0 = cpuSeconds();
-  const auto t0 = Clock::now();
-  for (const auto& cap : caps) {
-    const auto a = Clock::now();
-    hm.erode(cap);
-    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
-  }
-  const double wall = seconds(t0, Clock::now());
-  const double cpu = cpuSeconds() - cpu0;
+  TimedErosion td(c, caps);
+  auto& hm = td.hm;
+  const std::vector<double>& us = td.us;
+  const double wall = td.wallS;
+  const double cpu = td.cpuS;
   const double strokeSeconds = static_cast<double>(caps.size() * stepMs) / kSampleHz;
   const Percentiles p = percentiles(us);
   const auto st = hm.stats();
