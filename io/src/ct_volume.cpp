@@ -29,6 +29,7 @@
 #include "itk_util.h"
 #include "small_linalg.h"
 #include "tetdrill/core/error.h"
+#include "tetdrill/core/file_names.h"
 
 namespace tetdrill::io {
 
