@@ -101,11 +101,12 @@ void StagedOutputs::commit() {
 namespace {
 
 /// Library parameter names (at the start of a message) and the options that set them.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 4> kOptionOf{{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 5> kOptionOf{{
     {"device spec: ", "--device: "},
     {"profile folder: ", "--profiles: "},
     {"hapticHz: ", "--haptic-hz: "},
     {"durationS: ", "--duration: "},
+    {"image size: ", "--size: "},
 }};
 
 /// Library phrases (anywhere in a message or note) and how this program says them.

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "cli_support.h"
 #include "commands.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/render/bone_scene.h"
@@ -40,7 +41,7 @@ render::RenderBackend parseBackend(const std::string& name) {
 }
 
 void runRender(const RenderOptions& o) {
-  const render::CameraPreset preset = render::parseCameraPreset(o.camera);
+  const render::CameraPreset preset = render::parseCameraPreset(o.camera, "--camera");
   const render::RenderBackend backend = parseBackend(o.backend);
   int w = 0;
   int h = 0;
@@ -77,7 +78,9 @@ void addRenderCommand(CLI::App& app) {
                       " (default auto: EGL without a display server when it initialises, else "
                       "X11 on DISPLAY)");
   cmd->add_option("--out", opts->out, "PNG file to write")->required();
-  cmd->callback([opts] { runRender(*opts); });
+  // Library errors name parameters ("image size"); withCliWording says them as this program's
+  // flags.
+  cmd->callback([opts] { withCliWording([&] { runRender(*opts); }); });
 }
 
 }  // namespace tetdrill::cli

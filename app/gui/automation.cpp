@@ -9,6 +9,7 @@
 #include <algorithm>
 
 #include "tetdrill/core/error.h"
+#include "tetdrill/core/percentile.h"
 #include "tetdrill/core/tool_path.h"
 #include "tetdrill/gui/device_drill.h"
 #include "tetdrill/gui/main_window.h"
@@ -82,32 +83,28 @@ QString MainWindow::runBenchmark(int steps) {
     update.push_back(lastStep_.updateMs);
     frame.push_back(view_->renderNow());
   }
-  auto median = [](std::vector<double> v) {
-    if (v.empty()) return 0.0;
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-  };
-  auto p95 = [](std::vector<double> v) {
-    if (v.empty()) return 0.0;
-    std::sort(v.begin(), v.end());
-    return v[std::min(v.size() - 1, static_cast<std::size_t>(0.95 * v.size()))];
-  };
+  // The project's one percentile rule; `*_median` keys are aliases of `*_p50` for one release
+  // (doc/03-formats.md).
+  const double frameP50 = core::percentile(frame, 0.5);
+  const double erodeP50 = core::percentile(erode, 0.5);
+  const double updateP50 = core::percentile(update, 0.5);
   const core::HierarchyStats s = workspace_->mesh().stats();
   return QString(
              "{\"steps\": %1, \"burr_radius_mm\": %2, \"roots\": %3, \"nodes\": %4, "
-             "\"triangles\": %5, \"frame_ms_median\": %6, \"frame_ms_p95\": %7, "
-             "\"erode_ms_median\": %8, \"surface_update_ms_median\": %9, "
+             "\"triangles\": %5, \"frame_ms_p50\": %6, \"frame_ms_median\": %6, "
+             "\"frame_ms_p95\": %7, \"erode_ms_p50\": %8, \"erode_ms_median\": %8, "
+             "\"surface_update_ms_p50\": %9, \"surface_update_ms_median\": %9, "
              "\"surface_update_ms_p95\": %10, \"view\": \"%11x%12\"}")
       .arg(frame.size())
       .arg(burrRadius_->value())
       .arg(workspace_->mesh().rootMesh().numTets())
       .arg(s.nodes)
       .arg(scene_.triangleCount())
-      .arg(median(frame), 0, 'f', 2)
-      .arg(p95(frame), 0, 'f', 2)
-      .arg(median(erode), 0, 'f', 3)
-      .arg(median(update), 0, 'f', 3)
-      .arg(p95(update), 0, 'f', 3)
+      .arg(frameP50, 0, 'f', 2)
+      .arg(core::percentile(frame, 0.95), 0, 'f', 2)
+      .arg(erodeP50, 0, 'f', 3)
+      .arg(updateP50, 0, 'f', 3)
+      .arg(core::percentile(update, 0.95), 0, 'f', 3)
       .arg(w)
       .arg(h);
 }

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "tetdrill/core/error.h"
+#include "tetdrill/core/vec3.h"
 #include "tetdrill/haptics/device_factory.h"
 #include "tetdrill/haptics/hid.h"
 
@@ -43,8 +44,6 @@ class SpinMaskedDevice final : public haptics::Device {
   std::unique_ptr<haptics::Device> inner_;
 };
 
-double norm(const core::Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
-
 }  // namespace
 
 DeviceDrill::DeviceDrill(QObject* parent) : QObject(parent) {
@@ -70,7 +69,7 @@ void DeviceDrill::start(render::DrillWorkspace& workspace, const DeviceSessionSe
     std::optional<std::pair<std::uint16_t, std::uint16_t>> vidPid;
     if (settings.spec.size() > 4) vidPid = haptics::parseVidPid(settings.spec.substr(4));
     if (haptics::connectedHidDevices(settings.profiles, vidPid).empty()) {
-      throw InputError("--device: no HID device matching '" + settings.spec +
+      throw InputError("device spec: no HID device matching '" + settings.spec +
                        "' and a profile is connected (plugged in? permissions?)");
     }
   }
@@ -162,7 +161,7 @@ void DeviceDrill::drainSurfaces() {
 void DeviceDrill::tick() {
   if (!sim_) return;
   live_ = sim_->live();
-  maxLiveForce_ = std::max(maxLiveForce_, norm(live_.forceN));
+  maxLiveForce_ = std::max(maxLiveForce_, core::norm(live_.forceN));
   if (live_.removedVolumeMm3 <= lastRemoved_ && !live_.spinning) lastCutCentre_.reset();
   drainSurfaces();
   const bool lostNow = live_.ticks > 0 && !live_.deviceOk;

@@ -80,7 +80,7 @@ void MainWindow::buildDeviceMenu() {
 bool MainWindow::deviceRunning() const { return device_ != nullptr && device_->running(); }
 
 void MainWindow::startDevice(const QString& spec, double seconds) {
-  if (!workspace_) throw InputError("--device: open a mesh first (cube12, a .vtu mesh or a CT)");
+  if (!workspace_) throw InputError("device: open a mesh first (cube12, a .vtu mesh or a CT)");
   stopDevice();
   stroking_ = false;
   drillTimer_->stop();

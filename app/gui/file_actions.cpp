@@ -26,6 +26,7 @@
 
 #include <filesystem>
 
+#include "tetdrill/core/atomic_file.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/gui/ct_panel.h"
 #include "tetdrill/gui/main_window.h"
@@ -164,16 +165,10 @@ void MainWindow::saveWindowScreenshot(const QString& file) {
       windowHandle() != nullptr ? windowHandle()->screen() : QGuiApplication::primaryScreen();
   const QPixmap shot = screen->grabWindow(winId());
   if (shot.isNull()) throw ProcessingError("screenshot: could not read the window from X");
-  const QString tmp = file + ".tmp-tetdrill";
-  if (!shot.save(tmp, "PNG")) {
-    QFile::remove(tmp);
+  core::StagedFile staged(std::filesystem::path(file.toStdString()));
+  if (!shot.save(QString::fromStdString(staged.temp().string()), "PNG"))
     throw InputError(file.toStdString() + ": cannot write PNG");
-  }
-  QFile::remove(file);
-  if (!QFile::rename(tmp, file)) {
-    QFile::remove(tmp);
-    throw InputError(file.toStdString() + ": cannot write PNG");
-  }
+  if (staged.tryCommit()) throw InputError(file.toStdString() + ": cannot write PNG");
 }
 
 void MainWindow::addRecent(const QString& file) {

@@ -17,6 +17,7 @@
 #include <system_error>
 
 #include "offscreen_backends.h"
+#include "tetdrill/core/atomic_file.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/render/bone_scene.h"
 #include "tetdrill/render/egl_context.h"
@@ -86,7 +87,7 @@ const char* renderBackendName(RenderBackend backend) {
 RgbImage renderOffscreen(BoneScene& scene, int width, int height, RenderBackend backend,
                          RenderBackend* used) {
   if (width < 16 || height < 16 || width > 8192 || height > 8192)
-    throw InputError("--size: " + std::to_string(width) + "x" + std::to_string(height) +
+    throw InputError("image size: " + std::to_string(width) + "x" + std::to_string(height) +
                      " is out of range (16..8192 per side)");
   vtkRenderer* renderer = scene.renderer();
   if (backend == RenderBackend::kAuto && kHaveOsMesa) backend = RenderBackend::kOsMesa;
@@ -133,28 +134,19 @@ void writePng(const RgbImage& image, const std::filesystem::path& file) {
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec))
     throw InputError(file.string() + ": cannot write PNG (it is a folder)");
-  const std::filesystem::path tmp = file.string() + ".tmp-tetdrill";
+  const std::filesystem::path dir = file.has_parent_path() ? file.parent_path() : ".";
+  if (!std::filesystem::is_directory(dir, ec))
+    throw InputError(file.string() + ": cannot write PNG (no such folder)");
+  core::StagedFile staged(file);
   {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      const std::filesystem::path dir = file.has_parent_path() ? file.parent_path() : ".";
-      throw InputError(
-          file.string() + ": cannot write PNG (" +
-          (std::filesystem::is_directory(dir, ec) ? "folder not writable" : "no such folder") +
-          ")");
-    }
+    std::ofstream out(staged.temp(), std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(file.string() + ": cannot write PNG (folder not writable)");
     out.write(reinterpret_cast<const char*>(png->GetPointer(0)), png->GetNumberOfValues());
     out.close();
-    if (!out) {
-      std::filesystem::remove(tmp, ec);
-      throw InputError(file.string() + ": cannot write PNG (write failed; disk full?)");
-    }
+    if (!out) throw InputError(file.string() + ": cannot write PNG (write failed; disk full?)");
   }
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(file.string() + ": cannot write PNG (" + ec.message() + ")");
-  }
+  if (const std::error_code renameError = staged.tryCommit())
+    throw InputError(file.string() + ": cannot write PNG (" + renameError.message() + ")");
 }
 
 RgbImage readPng(const std::filesystem::path& file) {

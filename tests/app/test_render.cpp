@@ -41,8 +41,15 @@ TEST(CameraPreset, ParsesNamesAndRejectsOthers) {
     (void)render::parseCameraPreset("sideways");
     FAIL() << "no exception";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("--camera"), std::string::npos);
+    // The library names its parameter, not a command-line flag (issue 15).
+    EXPECT_EQ(std::string(e.what()).rfind("camera", 0), 0u) << e.what();
     EXPECT_NE(std::string(e.what()).find("sideways"), std::string::npos);
+  }
+  try {
+    (void)render::parseCameraPreset("sideways", "--camera");
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--camera", 0), 0u) << e.what();
   }
 }
 

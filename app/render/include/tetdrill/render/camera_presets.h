@@ -15,8 +15,9 @@ namespace tetdrill::render {
 /// +z superior), so `front` looks at the patient's face and `left` at the left side.
 enum class CameraPreset { kIso, kFront, kBack, kLeft, kRight, kTop, kBottom };
 
-/// Parses "iso|front|back|left|right|top|bottom"; throws InputError naming `option` otherwise.
-CameraPreset parseCameraPreset(std::string_view name, std::string_view option = "--camera");
+/// Parses "iso|front|back|left|right|top|bottom"; throws InputError naming `option` otherwise (the
+/// parameter's name by default; the CLI passes its flag, the GUI its own word).
+CameraPreset parseCameraPreset(std::string_view name, std::string_view option = "camera");
 
 /// Names accepted by parseCameraPreset, for help texts.
 std::string_view cameraPresetNames();
