@@ -101,12 +101,20 @@ void StagedOutputs::commit() {
 namespace {
 
 /// Library parameter names (at the start of a message) and the options that set them.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 5> kOptionOf{{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 13> kOptionOf{{
     {"device spec: ", "--device: "},
     {"profile folder: ", "--profiles: "},
     {"hapticHz: ", "--haptic-hz: "},
     {"durationS: ", "--duration: "},
     {"image size: ", "--size: "},
+    {"threshold: ", "--threshold: "},
+    {"threshold ", "--threshold "},
+    {"roiVoxels ", "--roi-voxels "},
+    {"roi: ", "--roi: "},
+    {"roi ", "--roi "},
+    {"isotropicSpacing: ", "--spacing: "},
+    {"minComponentVolume ", "--min-volume "},
+    {"targetTriangles: ", "--target-triangles: "},
 }};
 
 /// Library phrases (anywhere in a message or note) and how this program says them.

@@ -313,7 +313,8 @@ void addCtCommands(CLI::App& app) {
   m->add_option("--surface", mesh->surface, "Output boundary surface (.vtp or .stl)");
   m->add_option("--labels", mesh->labels, "Output label map (.nrrd, .nii, .nii.gz)");
   m->add_option("--stats", mesh->stats, "Output numbers (.json)");
-  m->callback([mesh] { runMesh(*mesh); });
+  // Library errors name parameters (threshold, roi, ...); withCliWording says them as flags.
+  m->callback([mesh] { withCliWording([&] { runMesh(*mesh); }); });
 }
 
 }  // namespace tetdrill::cli

@@ -10,8 +10,8 @@
 #include <deque>
 #include <sstream>
 
-#include "atomic_file.h"
 #include "itk_util.h"
+#include "tetdrill/core/atomic_file.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/io/cancel.h"
 
@@ -102,7 +102,7 @@ LabelMap segmentBone(const CtVolume& volume, const SegmentationParams& params,
     throw InputError("segmentation: empty CT volume");
   }
   if (!(params.lowerHu <= params.upperHu)) {
-    throw InputError("--threshold: lower bound " + std::to_string(params.lowerHu) +
+    throw InputError("threshold: lower bound " + std::to_string(params.lowerHu) +
                      " is above the upper bound " + std::to_string(params.upperHu));
   }
   for (const auto* box :
@@ -110,7 +110,7 @@ LabelMap segmentBone(const CtVolume& volume, const SegmentationParams& params,
     if (box == nullptr) continue;
     for (int a = 0; a < 3; ++a) {
       if (!std::isfinite(box->lo[a]) || !std::isfinite(box->hi[a])) {
-        throw InputError("--roi: the box has a coordinate that is not a finite number");
+        throw InputError("roi: the box has a coordinate that is not a finite number");
       }
     }
   }
@@ -152,8 +152,8 @@ LabelMap segmentBone(const CtVolume& volume, const SegmentationParams& params,
   }
   for (int a = 0; a < 3; ++a) {
     if (i1[a] < i0[a]) {
-      throw InputError(std::string(params.roiMm ? "--roi " + boxText(*params.roiMm)
-                                                : "--roi-voxels " + boxText(*params.roiVoxels)) +
+      throw InputError(std::string(params.roiMm ? "roi " + boxText(*params.roiMm)
+                                                : "roiVoxels " + boxText(*params.roiVoxels)) +
                        ": the box does not overlap the CT volume");
     }
   }
@@ -173,7 +173,7 @@ LabelMap segmentBone(const CtVolume& volume, const SegmentationParams& params,
           static_cast<std::size_t>(std::floor(double(i1[a] - i0[a]) / step[a] + 1e-9)) + 1;
     }
   } else if (params.isotropicSpacing < 0) {
-    throw InputError("--spacing: must be positive");
+    throw InputError("isotropicSpacing: must be positive");
   }
   out.hu.resize(out.numVoxels());
   for (std::size_t k = 0; k < out.size[2]; ++k) {
@@ -222,7 +222,7 @@ LabelMap segmentBone(const CtVolume& volume, const SegmentationParams& params,
   if (selected == 0) {
     const auto r = volume.huRange();
     std::ostringstream msg;
-    msg << "--threshold " << range.str() << " HU selects no voxel (the CT spans " << r[0] << ".."
+    msg << "threshold " << range.str() << " HU selects no voxel (the CT spans " << r[0] << ".."
         << r[1] << " HU" << (params.roiMm || params.roiVoxels ? " before the ROI" : "") << ")";
     throw InputError(msg.str());
   }
@@ -266,7 +266,8 @@ LabelMap segmentBone(const CtVolume& volume, const SegmentationParams& params,
   out.components = static_cast<std::size_t>(std::count(keep.begin(), keep.end(), 1));
   if (out.components == 0) {
     std::ostringstream msg;
-    msg << "--min-volume " << params.minComponentVolumeMm3 << " mm3: no bone component is that "
+    msg << "minComponentVolume " << params.minComponentVolumeMm3
+        << " mm3: no bone component is that "
         << "large (largest "
         << double(*std::max_element(counts.begin(), counts.end())) * out.voxelVolume() << " mm3)";
     throw InputError(msg.str());
@@ -317,7 +318,7 @@ void writeLabelMap(const LabelMap& labels, const fs::path& file) {
   auto image = Image::New();
   detail::allocateLike(labels, image.GetPointer());
   std::copy(labels.labels.begin(), labels.labels.end(), image->GetBufferPointer());
-  detail::writeAtomically(file, [&](const fs::path& temp) {
+  core::writeAtomically(file, [&](const fs::path& temp) {
     auto writer = itk::ImageFileWriter<Image>::New();
     if (nrrd) {
       writer->SetImageIO(itk::NrrdImageIO::New());

@@ -54,7 +54,7 @@ float trilinear(const std::vector<float>& img, const std::array<long long, 3>& n
 
 core::SurfaceMesh extractBoneSurface(const LabelMap& labels, const MeshingParams& params,
                                      double* gridSpacing) {
-  if (params.targetTriangles < 100) throw InputError("--target-triangles: must be at least 100");
+  if (params.targetTriangles < 100) throw InputError("targetTriangles: must be at least 100");
   // 1. Bounding box of the bone and its staircase surface area (to choose the grid).
   std::array<long long, 3> lo{LLONG_MAX, LLONG_MAX, LLONG_MAX}, hi{-1, -1, -1};
   double area = 0.0;

@@ -37,6 +37,8 @@ done
 expect 2 "threshold selecting nothing" -- "$TETDRILL" mesh "$HEADSQ/quarter_itk.nhdr" \
   --threshold 5000:6000 -o "$OUT/w/m.vtu" --stats "$OUT/w/s.json"
 nothing_written "threshold"
+# The library names its parameter ("threshold ..."); the CLI says it as its own flag (issue 15).
+grep -q "^tetdrill: error: --threshold 5000:6000 HU selects no voxel" "$OUT/stderr" || { echo "FAIL: threshold error not in CLI wording"; cat "$OUT/stderr"; fail=1; }
 expect 2 "bad threshold text" -- "$TETDRILL" mesh "$HEADSQ/quarter_itk.nhdr" --threshold 3x -o "$OUT/w/m.vtu"
 expect 2 "bad output extension" -- "$TETDRILL" mesh "$HEADSQ/quarter_itk.nhdr" -o "$OUT/w/m.obj"
 expect 2 "missing output folder" -- "$TETDRILL" mesh "$HEADSQ/quarter_itk.nhdr" -o "$OUT/none/m.vtu"
