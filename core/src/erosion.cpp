@@ -48,8 +48,11 @@ bool refinable(const ErosionParams& params, int depth, const std::array<Vec3, 4>
 template <class Strategy>
 class FrontierWalk {
  public:
-  FrontierWalk(HierarchyState& h, const CapsuleQuery& tool, Strategy& strategy)
-      : h_(h), tool_(tool), strategy_(strategy) {}
+  FrontierWalk(HierarchyState& h, const CapsuleQuery& tool, Strategy& strategy,
+               const SweepSkip& skip)
+      : h_(h), tool_(tool), strategy_(strategy), skip_(skip) {}
+
+  std::uint64_t visited = 0;  // nodes classified or tested (StepResult::visitedNodes)
 
   // One node already classified as not outside (§3.2): erode it when inside, else refine a
   // crossing leaf and recur into the children that are not outside.
@@ -92,16 +95,34 @@ class FrontierWalk {
     std::array<bool, 10> in;
     for (int k = 0; k < 4; ++k) pts[k] = p[k];
     for (int e = 0; e < 6; ++e) pts[4 + e] = mid(p[kEdges[e][0]], p[kEdges[e][1]]);
+    // Children the last step decided (erosion_sweep.h) are skipped like erased ones: nothing in
+    // them can change.
+    std::uint32_t skipped = 0;
+    if (skip_.mode == SweepSkip::Mode::kHalfSpace) {
+      std::uint32_t low = 0;  // points in the skip half-space
+      for (int k = 0; k < 10; ++k)
+        low |= static_cast<std::uint32_t>(skip_.height(pts[k]) <= skip_.h) << k;
+      for (int c = 0; c < 8; ++c) {
+        bool all = true;
+        for (int k = 0; k < 4; ++k) all = all && (low >> kChildPoint[c][k] & 1u);
+        skipped |= static_cast<std::uint32_t>(all) << c;
+      }
+    }
     // Only the points of children with material left are tested (erased children are skipped).
     std::uint32_t needed = 0;
     for (int c = 0; c < 8; ++c) {
-      if (isErased(pool[base + c])) continue;
+      if (isErased(pool[base + c]) || (skipped >> c & 1u)) continue;
       for (int k = 0; k < 4; ++k) needed |= 1u << kChildPoint[c][k];
     }
     for (int k = 0; k < 10; ++k) in[k] = (needed >> k & 1u) && segDist2(tool_, pts[k]) <= tool_.r2;
     bool allErased = true;
     for (int c = 0; c < 8; ++c) {
       if (isErased(pool[base + c])) continue;  // nothing left to erode there
+      if (skipped >> c & 1u) {
+        allErased = false;  // not erased, and stays so
+        continue;
+      }
+      ++visited;
       std::array<Vec3, 4> cp;
       bool allIn = true;
       for (int k = 0; k < 4; ++k) {
@@ -145,21 +166,26 @@ class FrontierWalk {
   HierarchyState& h_;
   const CapsuleQuery& tool_;
   Strategy& strategy_;
+  const SweepSkip& skip_;
 };
 
 }  // namespace
 
 template <class Strategy>
-void walkFrontier(HierarchyState& h, const CapsuleQuery& tool, Strategy& strategy) {
+bool walkFrontier(HierarchyState& h, const CapsuleQuery& tool, Strategy& strategy,
+                  const SweepSkip& skip) {
   // A non-finite or empty tool erodes nothing (no exceptions in the haptic loop).
   bool finite = std::isfinite(tool.radius) && tool.radius > 0;
   for (int j = 0; j < 3; ++j)
     finite = finite && std::isfinite(tool.a[j]) && std::isfinite(tool.b[j]);
-  if (!finite) return;
-  FrontierWalk<Strategy> walk(h, tool, strategy);
+  if (!finite) return false;
+  if (skip.mode == SweepSkip::Mode::kAll) return true;
+  FrontierWalk<Strategy> walk(h, tool, strategy, skip);
   h.grid.near(tool.a, tool.b, tool.radius, h.near);
   for (const std::uint32_t r : h.near) {
     const auto p = h.rootPoints(r);
+    if (skip.mode == SweepSkip::Mode::kHalfSpace && skip.skips(p)) continue;
+    ++walk.visited;
     const Classification cls =
         h.params.dMax == 0 && h.params.aMin <= 0.0 ? classifyAtLimit(tool, p) : classify(tool, p);
     if (cls == Classification::kOutside) continue;
@@ -167,11 +193,37 @@ void walkFrontier(HierarchyState& h, const CapsuleQuery& tool, Strategy& strateg
     lr.own = rootRefs(h, r);
     walk.visit(cls, r, r, 0, 0, p, lr);
   }
+  if (h.step) h.step->visitedNodes += walk.visited;
+  return true;
 }
 
-template void walkFrontier<EraseOnContact>(HierarchyState&, const CapsuleQuery&, EraseOnContact&);
-template void walkFrontier<CollectForBudget>(HierarchyState&, const CapsuleQuery&,
-                                             CollectForBudget&);
+template bool walkFrontier<EraseOnContact>(HierarchyState&, const CapsuleQuery&, EraseOnContact&,
+                                           const SweepSkip&);
+template bool walkFrontier<CollectForBudget>(HierarchyState&, const CapsuleQuery&,
+                                             CollectForBudget&, const SweepSkip&);
+
+namespace {
+
+// What this plain step may skip (erosion_sweep.h): nothing unless the last change to the
+// hierarchies was a plain step and every internal node still holds a live leaf.
+SweepSkip skipFor(HierarchyState& h, const CapsuleQuery& tool) {
+  if (!h.params.incremental || !h.sweptValid) return {};
+  if (h.collapsedUnknown) {
+    // A scan costs one pass over the hierarchies: after a failed one, wait a while.
+    if (h.collapseScanWait > 0) {
+      --h.collapseScanWait;
+      return {};
+    }
+    if (h.hasUncollapsedErased()) {
+      h.collapseScanWait = 255;
+      return {};
+    }
+    h.collapsedUnknown = false;
+  }
+  return sweepSkip(CapsuleQuery(h.swept), tool);
+}
+
+}  // namespace
 
 StepResult erode(HierarchyState& h, const Capsule& capsule) {
   const CapsuleQuery tool(capsule);
@@ -179,7 +231,9 @@ StepResult erode(HierarchyState& h, const Capsule& capsule) {
   h.step = &res;
   h.clearChanged();
   EraseOnContact strategy;
-  walkFrontier(h, tool, strategy);
+  const SweepSkip skip = skipFor(h, tool);
+  h.sweptValid = walkFrontier(h, tool, strategy, skip);
+  h.swept = capsule;
   h.step = nullptr;
   h.takeChanged(res);
   return res;

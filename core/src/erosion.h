@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "capsule_classify.h"
+#include "erosion_sweep.h"
 #include "hierarchy_state.h"
 #include "neighbours.h"
 #include "visibility.h"
@@ -74,9 +75,11 @@ struct CollectForBudget {
 };
 
 // The frontier walk of one step over the roots near the tool (explicitly instantiated for the
-// two strategies in erosion.cpp). A non-finite or empty tool erodes nothing.
+// two strategies in erosion.cpp), skipping the nodes `skip` says the last step decided. A
+// non-finite or empty tool erodes nothing; returns false then.
 template <class Strategy>
-void walkFrontier(HierarchyState& h, const CapsuleQuery& tool, Strategy& strategy);
+bool walkFrontier(HierarchyState& h, const CapsuleQuery& tool, Strategy& strategy,
+                  const SweepSkip& skip = {});
 
 // A plain step (EraseOnContact).
 StepResult erode(HierarchyState& h, const Capsule& capsule);

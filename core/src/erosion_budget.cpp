@@ -54,6 +54,8 @@ StepResult erodeWithBudget(HierarchyState& h, const Capsule& capsule, ErosionBud
   StepResult res;
   h.step = &res;
   h.clearChanged();
+  // Not all of the capsule is erased: the next plain step cannot skip what it holds.
+  h.forgetSweep();
   CollectForBudget collect;
   walkFrontier(h, tool, collect);
   std::sort(collect.candidates.begin(), collect.candidates.end(), nearerFirst);

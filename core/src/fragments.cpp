@@ -114,6 +114,7 @@ FragmentReport fragments(HierarchyState& h, double minVolume, StepResult* remove
     }
     h.step = nullptr;
     h.takeChanged(res);
+    h.forgetSweep();  // erased by index: blocks may be left uncollapsed (erosion_sweep.h)
   }
   if (removed) *removed = std::move(res);
   return rep;

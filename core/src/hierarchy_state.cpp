@@ -45,6 +45,26 @@ bool HierarchyState::hasVisible(std::uint64_t slot) const {
   return false;
 }
 
+bool HierarchyState::hasUncollapsedErased() const {
+  // An internal node whose leaves are all erased has such a node with 8 erased leaves below it.
+  std::vector<std::uint64_t> stack;
+  for (std::uint32_t r = 0; r < nRoots(); ++r) {
+    if (isInternal(pool[r])) stack.push_back(r);
+  }
+  while (!stack.empty()) {
+    const std::uint64_t base = blockBase(pool[stack.back()]);
+    stack.pop_back();
+    bool allErased = true;
+    for (int c = 0; c < 8; ++c) {
+      const std::uint32_t s = pool[base + c];
+      if (isInternal(s)) stack.push_back(base + c);
+      allErased = allErased && isErased(s);
+    }
+    if (allErased) return true;
+  }
+  return false;
+}
+
 double HierarchyState::remaining() const {
   double sum = 0.0;
   for (std::uint32_t r = 0; r < nRoots(); ++r) {

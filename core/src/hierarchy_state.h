@@ -117,6 +117,21 @@ struct HierarchyState {
   std::vector<std::uint8_t> changedFlag;       // per root: listed in `changed`
   std::vector<std::uint64_t> changedCellBits;  // per root: render cells changed this step
 
+  // Incremental erosion (erosion_sweep.h): the capsule of the last plain step, while nothing
+  // else has changed the hierarchies since (the budget step and fragment removal reset it).
+  bool sweptValid = false;
+  Capsule swept{};
+  // The skip also needs every internal node to keep a live leaf, which the plain walk ensures
+  // (it collapses erased blocks) but erasing by index does not: unknown until a scan says so.
+  bool collapsedUnknown = true;
+  std::uint32_t collapseScanWait = 0;  // plain steps until the next scan after a failed one
+  // The state changed outside the plain walk.
+  void forgetSweep() {
+    sweptValid = false;
+    collapsedUnknown = true;
+    collapseScanWait = 0;
+  }
+
   // Builds adjacency, root states (boundary faces visible), volumes and the root grid.
   void init();
 
@@ -192,6 +207,8 @@ struct HierarchyState {
   [[nodiscard]] std::uint64_t liveUnitsBelow(std::uint64_t slot, int depth) const;
   // Whether a live leaf below slot has a visible face (isBorderRoot).
   [[nodiscard]] bool hasVisible(std::uint64_t slot) const;
+  // Whether an internal node has only erased leaves below it (not collapsed).
+  [[nodiscard]] bool hasUncollapsedErased() const;
   [[nodiscard]] double remaining() const;
   [[nodiscard]] HierarchyStats stats() const;
 

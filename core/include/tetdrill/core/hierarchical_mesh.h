@@ -29,6 +29,10 @@ struct ErosionParams {
   /// Depth up to which the Tree Table is precomputed; deeper nodes compute the same data from
   /// their path.
   int treeTableDepth = 4;
+  /// Incremental erosion: a plain step skips the nodes that the previous step's capsule already
+  /// decided (doc/02-erosion.md). Same result either way, byte for byte; false walks every node
+  /// again (the reference that tests compare against).
+  bool incremental = true;
 };
 
 /// Material resistance (haptics issue, off for the kinematic `drill` command): the energy an
@@ -50,6 +54,9 @@ struct StepResult {
   double removedVolumeMm3 = 0.0;
   std::uint64_t erasedNodes = 0;
   std::uint64_t refinedNodes = 0;
+  /// Work, not result: nodes the walk classified or tested (roots and children). Incremental
+  /// erosion lowers it; everything above is the same with and without it.
+  std::uint64_t visitedNodes = 0;
 };
 
 /// Visible surface: the exposed parts of the visible faces of the frontier, as triangles oriented
