@@ -184,12 +184,15 @@ void runDrill(const DrillOptions& o) {
 
   std::vector<double> stepUs;
   stepUs.reserve(job.capsules.size());
+  std::vector<double> visited;  // per step: nodes the walk tested (incremental erosion skips)
+  visited.reserve(job.capsules.size());
   const std::size_t report = std::max<std::size_t>(1, job.capsules.size() / 10);
   for (std::size_t i = 0; i < job.capsules.size(); ++i) {
     const auto t0 = std::chrono::steady_clock::now();
-    hm.erode(job.capsules[i]);
+    const core::StepResult step = hm.erode(job.capsules[i]);
     const auto t1 = std::chrono::steady_clock::now();
     stepUs.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    visited.push_back(static_cast<double>(step.visitedNodes));
     if (job.capsules.size() > 20 && (i + 1) % report == 0) {
       std::cerr << "  step " << (i + 1) << "/" << job.capsules.size() << "\n";
     }
@@ -230,6 +233,8 @@ void runDrill(const DrillOptions& o) {
   j["step_us"] = {{"median", percentile(sorted, 0.5)},
                   {"p99", percentile(sorted, 0.99)},
                   {"max", sorted.empty() ? 0.0 : sorted.back()}};
+  std::sort(visited.begin(), visited.end());
+  j["visited_nodes"] = {{"median", percentile(visited, 0.5)}, {"p99", percentile(visited, 0.99)}};
   j["fragments"] = {{"count", frags.volumesMm3.size()},
                     {"volumes_mm3", frags.volumesMm3},
                     {"deleted_volume_mm3", chips.removedVolumeMm3}};

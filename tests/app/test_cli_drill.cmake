@@ -50,6 +50,12 @@ endforeach()
 string(JSON p99 GET "${json}" step_us p99)
 string(JSON median GET "${json}" step_us median)
 string(JSON fragments GET "${json}" fragments count)
+# Incremental erosion's work per step (issue 10): a single sphere visits some nodes.
+string(JSON visitedMedian ERROR_VARIABLE jerr GET "${json}" visited_nodes median)
+string(JSON visitedP99 ERROR_VARIABLE jerr2 GET "${json}" visited_nodes p99)
+if(jerr OR jerr2 OR visitedP99 LESS 1 OR visitedP99 LESS visitedMedian)
+  fail("good.json: visited_nodes median ${visitedMedian} / p99 ${visitedP99} missing or wrong")
+endif()
 string(JSON units GET "${json}" units volume)
 # Exact octant: (1/8)(4/3) pi 3^3 = 14.137 mm^3. Any sub-tet at dMax 6 is shorter than
 # h = 1.5 * 14.14 mm / 2^6 = 0.33 mm, so (centroid rule) the removed set contains the octant of the
