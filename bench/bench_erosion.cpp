@@ -487,13 +487,13 @@ void runErosionOnly(const Case& c, int stepMs, double strokeS, bool last) {
   tetdrill::core::ErosionParams params;
   params.dMax = c.dMax;
   tetdrill::core::HierarchicalMesh hm(c.mesh, params);
-  std::vector<double> us;
+  std::vector<double> us, visited;
   us.reserve(caps.size());
   const double cpu0 = cpuSeconds();
   const auto t0 = Clock::now();
   for (const auto& cap : caps) {
     const auto a = Clock::now();
-    hm.erode(cap);
+    visited.push_back(static_cast<double>(hm.erode(cap).visitedNodes));  // incremental erosion
     us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
   }
   const double wall = seconds(t0, Clock::now());
@@ -513,11 +513,12 @@ void runErosionOnly(const Case& c, int stepMs, double strokeS, bool last) {
       "\"stroke_s\": %.3f, \"erode_wall_s\": %.4f, \"erode_cpu_s\": %.4f, "
       "\"real_time_factor_wall\": %.3f, \"real_time_factor_cpu\": %.3f, "
       "\"step_us\": {\"median\": %.2f, \"p99\": %.2f, \"max\": %.2f}, \"removed_mm3\": %.6f, "
-      "\"nodes\": %llu, \"state_hash\": \"%016llx\"}%s\n",
+      "\"visited_nodes_median\": %.0f, \"nodes\": %llu, \"state_hash\": \"%016llx\"}%s\n",
       c.name.c_str(), c.mesh.numTets(), c.dMax, stepMs, caps.size(), strokeSeconds, wall, cpu,
       strokeSeconds / wall, strokeSeconds / cpu, p.median, p.p99, p.max,
-      hm.initialVolumeMm3() - hm.remainingVolumeMm3(), static_cast<unsigned long long>(st.nodes),
-      static_cast<unsigned long long>(hash), last ? "" : ",");
+      hm.initialVolumeMm3() - hm.remainingVolumeMm3(), percentiles(visited).median,
+      static_cast<unsigned long long>(st.nodes), static_cast<unsigned long long>(hash),
+      last ? "" : ",");
   std::fflush(stdout);
 }
 
