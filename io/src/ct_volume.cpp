@@ -29,6 +29,7 @@
 #include "itk_util.h"
 #include "small_linalg.h"
 #include "tetdrill/core/error.h"
+#include "tetdrill/core/file_names.h"
 
 namespace tetdrill::io {
 
@@ -123,12 +124,6 @@ std::string itkMessage(const std::exception& e) {
 }  // namespace detail
 
 namespace {
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
 
 std::string trim(const char* value) {
   std::string s = value != nullptr ? value : "";
@@ -403,7 +398,7 @@ CtVolume loadDicomFolder(const fs::path& folder, const LoadOptions& options) {
       volume.notes.push_back(std::to_string(bySeries.size()) +
                              " series in the folder; using the one with the most slices (" +
                              std::to_string(best) + "), Series Instance UID " + uid +
-                             " (choose another with --series)");
+                             " (another can be chosen by its Series Instance UID)");
     }
   }
   const auto& seriesFiles = bySeries[uid];
@@ -563,7 +558,7 @@ CtVolume loadCt(const fs::path& input, const LoadOptions& options) {
   if (fs::is_directory(input, ec)) {
     volume = loadDicomFolder(input, options);
   } else {
-    const std::string name = lower(input.filename().string());
+    const std::string name = core::toLower(input.filename().string());
     const auto endsWith = [&](const char* suffix) {
       const std::string s = suffix;
       return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;

@@ -10,6 +10,7 @@ tetdrill_add_gtest(tetdrill_render_tests
     test_render.cpp
     test_render_backend.cpp
     test_render_cli.cpp
+    test_surface_shading.cpp
   LIBS tetdrill_render tetdrill_io tetdrill_core
   LABELS render
   TIMEOUT 300)

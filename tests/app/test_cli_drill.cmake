@@ -49,6 +49,10 @@ foreach(key initial_volume_mm3 removed_volume_mm3 remaining_volume_mm3 nodes lea
 endforeach()
 string(JSON p99 GET "${json}" step_us p99)
 string(JSON median GET "${json}" step_us median)
+string(JSON p50 GET "${json}" step_us p50)
+if(NOT p50 EQUAL median)  # "median" is the old spelling of p50, kept as an alias (doc/03)
+  fail("step_us.p50 ${p50} differs from its alias step_us.median ${median}")
+endif()
 string(JSON fragments GET "${json}" fragments count)
 # Incremental erosion's work per step (issue 10): a single sphere visits some nodes.
 string(JSON visitedMedian ERROR_VARIABLE jerr GET "${json}" visited_nodes median)
