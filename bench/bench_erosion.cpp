@@ -250,7 +250,7 @@ struct Case {
 /// The case's mesh eroded by `caps` one step each, timed per step (us), in wall and CPU seconds.
 struct TimedErosion {
   tetdrill::core::HierarchicalMesh hm;
-  std::vector<double> us;
+  std::vector<double> us, visited;  // visited: nodes each step tested (incremental erosion)
   double wallS = 0, cpuS = 0;
   TimedErosion(const Case& c, const std::vector<Capsule>& caps)
       : hm(c.mesh, [&] {
@@ -263,7 +263,7 @@ struct TimedErosion {
     const auto t0 = Clock::now();
     for (const auto& cap : caps) {
       const auto a = Clock::now();
-      hm.erode(cap);
+      visited.push_back(static_cast<double>(hm.erode(cap).visitedNodes));
       us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
     }
     wallS = seconds(t0, Clock::now());
@@ -518,11 +518,12 @@ void runErosionOnly(const Case& c, int stepMs, double strokeS, bool last) {
       "\"real_time_factor_wall\": %.3f, \"real_time_factor_cpu\": %.3f, "
       "\"step_us\": {\"p50\": %.2f, \"p99\": %.2f, \"max\": %.2f, \"median\": %.2f}, "
       "\"removed_mm3\": %.6f, "
-      "\"nodes\": %llu, \"state_hash\": \"%016llx\"}%s\n",
+      "\"visited_nodes_p50\": %.0f, \"nodes\": %llu, \"state_hash\": \"%016llx\"}%s\n",
       c.name.c_str(), c.mesh.numTets(), c.dMax, stepMs, caps.size(), strokeSeconds, wall, cpu,
       strokeSeconds / wall, strokeSeconds / cpu, p.p50, p.p99, p.max, p.p50,
-      hm.initialVolumeMm3() - hm.remainingVolumeMm3(), static_cast<unsigned long long>(st.nodes),
-      static_cast<unsigned long long>(hash), last ? "" : ",");
+      hm.initialVolumeMm3() - hm.remainingVolumeMm3(), percentiles(td.visited).p50,
+      static_cast<unsigned long long>(st.nodes), static_cast<unsigned long long>(hash),
+      last ? "" : ",");
   std::fflush(stdout);
 }
 
