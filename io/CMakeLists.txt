@@ -3,6 +3,9 @@
 add_library(tetdrill_io STATIC
   src/atomic_file.cpp
   src/ct_volume.cpp
+  src/image_grid.cpp
+  src/itk_image_file.cpp
+  src/library_messages.cpp
   src/segmentation.cpp
   src/surface_extraction.cpp
   src/tetgen_mesher.cpp

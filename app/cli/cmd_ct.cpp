@@ -26,6 +26,7 @@
 #include "tetdrill/core/tet_mesh.h"
 #include "tetdrill/io/bone_mesher.h"
 #include "tetdrill/io/ct_volume.h"
+#include "tetdrill/io/library_messages.h"
 #include "tetdrill/io/mesh_files.h"
 #include "tetdrill/io/segmentation.h"
 
@@ -118,6 +119,10 @@ std::string fmt3(const std::array<double, 3>& v, int precision = 6) {
   return s.str();
 }
 
+constexpr const char* kSkipHelp =
+    "DICOM: skip unreadable files named like the series' slices (each is named in a warning, "
+    "with the gap it leaves) instead of stopping";
+
 // ---- info
 // ----------------------------------------------------------------------------------------
 
@@ -126,13 +131,17 @@ struct InfoOptions {
   std::string series;
   std::string huOffset = "0";
   bool json = false;
+  bool skipUnreadable = false;
 };
 
 void runInfo(const InfoOptions& o) {
   io::LoadOptions load;
   load.seriesUid = o.series;
   load.huOffset = parseNumber(o.huOffset, "--hu-offset");
+  load.skipUnreadable = o.skipUnreadable;
+  // The whole volume is read and checked, exactly as `mesh` reads it (not the headers only).
   const io::CtVolume v = io::loadCt(o.input, load);
+  for (const auto& w : v.warnings) std::cerr << "tetdrill: warning: " << w << "\n";
   for (const auto& note : v.notes) std::cerr << "tetdrill: note: " << note << "\n";
   const auto range = v.huRange();
   if (o.json) {
@@ -147,6 +156,7 @@ void runInfo(const InfoOptions& o) {
     j["series_uid"] = v.seriesUid;
     j["hu_range"] = {range[0], range[1]};
     j["notes"] = v.notes;
+    j["warnings"] = v.warnings;
     std::cout << j.dump(2) << "\n";
     return;
   }
@@ -180,6 +190,7 @@ struct MeshOptions {
   std::string minVolume = "0";
   std::string closing = "0";
   bool fillCavities = false;
+  bool skipUnreadable = false;
   std::string huOffset = "0";
   std::string series;
   std::string out, surface, labels, stats;
@@ -205,6 +216,7 @@ MeshJob validate(const MeshOptions& o) {
                                            endsWith(in, ".obj") || endsWith(in, ".vtp"));
   job.load.seriesUid = o.series;
   job.load.huOffset = parseNumber(o.huOffset, "--hu-offset");
+  job.load.skipUnreadable = o.skipUnreadable;
 
   const auto t = parseList(o.threshold, "--threshold", ':');
   if (t.empty() || t.size() > 2)
@@ -309,7 +321,9 @@ void runMesh(const MeshOptions& o) {
   } else {
     report("loading " + job.input.string());
     const io::CtVolume ct = io::loadCt(job.input, job.load);
+    for (const auto& w : ct.warnings) report("warning: " + w);
     for (const auto& n : ct.notes) report("note: " + n);
+    notes.insert(notes.end(), ct.warnings.begin(), ct.warnings.end());
     notes.insert(notes.end(), ct.notes.begin(), ct.notes.end());
     seconds["load"] = lap();
     report("loaded " + std::to_string(ct.size[0]) + "x" + std::to_string(ct.size[1]) + "x" +
@@ -370,6 +384,7 @@ void runMesh(const MeshOptions& o) {
 }  // namespace
 
 void addCtCommands(CLI::App& app) {
+  io::routeLibraryMessages();  // ITK/VTK text never reaches the terminal raw
   auto info = std::make_shared<InfoOptions>();
   CLI::App* i = app.add_subcommand("info",
                                    "Describe a CT (DICOM folder, NIfTI, NRRD, MetaImage): "
@@ -380,6 +395,7 @@ void addCtCommands(CLI::App& app) {
   i->add_option("--hu-offset", info->huOffset,
                 "Added to every voxel (-1024 for data stored as HU+1024)");
   i->add_flag("--json", info->json, "Print JSON instead of text");
+  i->add_flag("--skip-unreadable", info->skipUnreadable, kSkipHelp);
   i->callback([info] { runInfo(*info); });
 
   auto mesh = std::make_shared<MeshOptions>();
@@ -401,6 +417,7 @@ void addCtCommands(CLI::App& app) {
   m->add_option("--quality", mesh->quality, "TetGen -q radius-edge bound (default 1.5; 0: off)");
   m->add_option("--hu-offset", mesh->huOffset, "Added to every voxel (-1024 for HU+1024 data)");
   m->add_option("--series", mesh->series, "DICOM Series Instance UID (default: most slices)");
+  m->add_flag("--skip-unreadable", mesh->skipUnreadable, kSkipHelp);
   m->add_option("-o,--out", mesh->out, "Output tet mesh (.vtu, cell data density)")->required();
   m->add_option("--surface", mesh->surface, "Output boundary surface (.vtp or .stl)");
   m->add_option("--labels", mesh->labels, "Output label map (.nrrd, .nii, .nii.gz)");

@@ -8,12 +8,7 @@
 #include <gdcmScanner.h>
 #include <gdcmTag.h>
 #include <gdcmTrace.h>
-#include <itkImageFileReader.h>
-#include <itkMetaImageIO.h>
-#include <itkNiftiImageIO.h>
-#include <itkNrrdImageIO.h>
-
-#include <zlib.h>
+#include <itkMacro.h>
 
 #include <algorithm>
 #include <cctype>
@@ -24,6 +19,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 #include "itk_util.h"
@@ -33,73 +29,6 @@
 namespace tetdrill::io {
 
 namespace fs = std::filesystem;
-
-// ---- ImageGrid / CtVolume ---------------------------------------------------------------------
-
-core::Vec3 ImageGrid::toPhysical(const core::Vec3& ijk) const {
-  core::Vec3 p = origin;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) p[r] += direction[3 * r + c] * spacing[c] * ijk[c];
-  }
-  return p;
-}
-
-core::Vec3 ImageGrid::toIndex(const core::Vec3& p) const {
-  linalg::Mat3d m;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) m(r, c) = direction[3 * r + c] * spacing[c];
-  }
-  const linalg::Vec3d d(p[0] - origin[0], p[1] - origin[1], p[2] - origin[2]);
-  const linalg::Vec3d q = m.inverse() * d;
-  return {q[0], q[1], q[2]};
-}
-
-bool ImageGrid::sameGeometry(const ImageGrid& o) const {
-  if (size != o.size) return false;
-  for (int a = 0; a < 3; ++a) {
-    if (std::abs(spacing[a] - o.spacing[a]) > 1e-6 || std::abs(origin[a] - o.origin[a]) > 1e-6) {
-      return false;
-    }
-  }
-  for (int a = 0; a < 9; ++a) {
-    if (std::abs(direction[a] - o.direction[a]) > 1e-6) return false;
-  }
-  return true;
-}
-
-float CtVolume::sampleIndex(const core::Vec3& ijk) const {
-  std::array<std::size_t, 3> i0{};
-  std::array<double, 3> t{};
-  for (int a = 0; a < 3; ++a) {
-    const double maxIndex = static_cast<double>(size[a] - 1);
-    const double x = std::clamp(ijk[a], 0.0, maxIndex);
-    const double f = std::min(std::floor(x), std::max(maxIndex - 1.0, 0.0));
-    i0[a] = static_cast<std::size_t>(f);
-    t[a] = size[a] > 1 ? x - f : 0.0;
-  }
-  double value = 0.0;
-  for (int corner = 0; corner < 8; ++corner) {
-    double w = 1.0;
-    std::array<std::size_t, 3> c{};
-    for (int a = 0; a < 3; ++a) {
-      const bool hi = ((corner >> a) & 1) != 0;
-      if (hi && size[a] == 1) {
-        w = 0.0;
-        break;
-      }
-      c[a] = i0[a] + (hi ? 1 : 0);
-      w *= hi ? t[a] : 1.0 - t[a];
-    }
-    if (w != 0.0) value += w * hu[index(c[0], c[1], c[2])];
-  }
-  return static_cast<float>(value);
-}
-
-std::array<float, 2> CtVolume::huRange() const {
-  if (hu.empty()) return {0.f, 0.f};
-  const auto [lo, hi] = std::minmax_element(hu.begin(), hu.end());
-  return {*lo, *hi};
-}
 
 namespace detail {
 
@@ -153,67 +82,6 @@ std::vector<double> parseNumbers(const std::string& s) {
 }
 
 using Vec = linalg::Vec3d;
-
-// ---- file formats read by ITK in one go ---------------------------------------------------------
-
-// ITK's NIfTI reader accepts files whose voxel data end early (it leaves the rest unset): check
-// that the file holds every byte the header announces.
-void checkNiftiComplete(const fs::path& file, const std::string& ext, const itk::ImageIOBase& io) {
-  const std::uintmax_t expected = io.GetImageSizeInBytes() + 348;  // header is at least 348 bytes
-  std::uintmax_t have = 0;
-  if (ext == ".nii.gz") {
-    gzFile gz = gzopen(file.c_str(), "rb");
-    if (gz == nullptr) throw InputError(file.string() + ": cannot open");
-    std::vector<char> buffer(1 << 20);
-    int n = 0;
-    while ((n = gzread(gz, buffer.data(), static_cast<unsigned>(buffer.size()))) > 0) have += n;
-    int err = Z_OK;
-    gzerror(gz, &err);
-    gzclose(gz);
-    if (n < 0 || (err != Z_OK && err != Z_STREAM_END)) {
-      throw InputError(file.string() + ": corrupt or truncated gzip stream");
-    }
-  } else {
-    have = fs::file_size(file);
-  }
-  if (have < expected) {
-    throw InputError(file.string() + ": truncated NIfTI file (" + std::to_string(have) +
-                     " bytes, the header announces at least " + std::to_string(expected) + ")");
-  }
-}
-
-CtVolume loadItkFile(const fs::path& file, const std::string& ext) {
-  using Image = itk::Image<float, 3>;
-  auto reader = itk::ImageFileReader<Image>::New();
-  CtVolume volume;
-  if (ext == ".nii" || ext == ".nii.gz") {
-    reader->SetImageIO(itk::NiftiImageIO::New());
-    volume.format = "NIfTI";
-  } else if (ext == ".nrrd" || ext == ".nhdr") {
-    reader->SetImageIO(itk::NrrdImageIO::New());
-    volume.format = "NRRD";
-  } else {
-    reader->SetImageIO(itk::MetaImageIO::New());
-    volume.format = "MetaImage";
-  }
-  reader->SetFileName(file.string());
-  try {
-    reader->Update();
-  } catch (const std::exception& e) {
-    throw InputError(file.string() + ": cannot read " + volume.format + " image (" +
-                     detail::itkMessage(e) + ")");
-  }
-  const Image* image = reader->GetOutput();
-  if (volume.format == "NIfTI") checkNiftiComplete(file, ext, *reader->GetImageIO());
-  if (image->GetNumberOfComponentsPerPixel() != 1) {
-    throw InputError(file.string() + ": not a scalar image");
-  }
-  detail::gridFromItk(image, volume);
-  if (volume.numVoxels() == 0) throw InputError(file.string() + ": empty image");
-  if (volume.size[2] < 2) throw InputError(file.string() + ": a single slice is not a volume");
-  volume.hu.assign(image->GetBufferPointer(), image->GetBufferPointer() + volume.numVoxels());
-  return volume;
-}
 
 // ---- DICOM series
 // --------------------------------------------------------------------------------
@@ -353,12 +221,39 @@ bool sampleSlice(const Slice& s, double u, double v, double& out) {
   return true;
 }
 
+// A file name with each run of digits replaced by '#': the slices of a series share it.
+std::string namePattern(const std::string& file) {
+  std::string out;
+  for (const char c : fs::path(file).filename().string()) {
+    if (std::isdigit(static_cast<unsigned char>(c)) == 0) {
+      out += c;
+    } else if (out.empty() || out.back() != '#') {
+      out += '#';
+    }
+  }
+  return out;
+}
+
+// Why GDCM could not read a file, in a user's words.
+std::string unreadableReason(const std::string& file) {
+  std::error_code ec;
+  if (fs::file_size(file, ec) == 0 && !ec) return "empty file";
+  std::ifstream in(file, std::ios::binary);
+  char preamble[132] = {};
+  in.read(preamble, sizeof preamble);
+  if (in.gcount() == 132 && std::memcmp(preamble + 128, "DICM", 4) == 0) {
+    return "corrupt DICOM header";
+  }
+  return "not a DICOM file";
+}
+
 CtVolume loadDicomFolder(const fs::path& folder, const LoadOptions& options) {
   // GDCM prints a warning per private tag it does not know (several per slice): keep quiet.
   static std::once_flag quiet;
   std::call_once(quiet, [] {
     gdcm::Trace::WarningOff();
     gdcm::Trace::DebugOff();
+    gdcm::Trace::ErrorOff();  // failures become our own messages below
   });
   std::vector<std::string> files;
   std::error_code ec;
@@ -412,6 +307,25 @@ CtVolume loadDicomFolder(const fs::path& folder, const LoadOptions& options) {
                      " has a single slice; a volume needs at least two");
   }
   volume.seriesUid = uid;
+  // Unreadable files named like the series' slices: probably lost slices of this patient.
+  std::size_t skipped = 0;
+  const auto unreadable = [&](const std::string& file, const std::string& why) {
+    if (!options.skipUnreadable) {
+      throw InputError(file + ": unreadable file among the slices of series " + uid + " (" + why +
+                       "): a slice would be missing (--skip-unreadable skips such files)");
+    }
+    volume.warnings.push_back("skipped unreadable file " + file + " (" + why + ")");
+    ++skipped;
+  };
+  {
+    std::set<std::string> patterns;
+    for (const auto& f : seriesFiles) patterns.insert(namePattern(f));
+    for (const auto& f : files) {
+      if (!scanner.IsKey(f.c_str()) && patterns.count(namePattern(f)) != 0) {
+        unreadable(f, unreadableReason(f));
+      }
+    }
+  }
   volume.modality = trim(scanner.GetValue(seriesFiles.front().c_str(), kModality));
   volume.seriesDescription = trim(scanner.GetValue(seriesFiles.front().c_str(), kDescription));
 
@@ -448,17 +362,31 @@ CtVolume loadDicomFolder(const fs::path& folder, const LoadOptions& options) {
   }
 
   // Pixels (HU: GDCM applies Rescale Slope/Intercept of each file).
+  std::vector<Slice> decoded;
   for (auto& s : slices) {
-    readSlicePixels(s);
-    const Slice& first = slices.front();
-    if (s.nx != first.nx || s.ny != first.ny) {
-      throw InputError(s.file + ": mixed sizes in series " + uid + " (" + std::to_string(s.nx) +
-                       "x" + std::to_string(s.ny) + " vs " + std::to_string(first.nx) + "x" +
+    try {
+      readSlicePixels(s);
+    } catch (const InputError& e) {
+      if (!options.skipUnreadable) throw;
+      const std::string what = e.what();
+      unreadable(s.file, what.substr(std::min(what.size(), s.file.size() + 2)));
+      continue;
+    }
+    decoded.push_back(std::move(s));
+    const Slice& first = decoded.front();
+    const Slice& d = decoded.back();
+    if (d.nx != first.nx || d.ny != first.ny) {
+      throw InputError(d.file + ": mixed sizes in series " + uid + " (" + std::to_string(d.nx) +
+                       "x" + std::to_string(d.ny) + " vs " + std::to_string(first.nx) + "x" +
                        std::to_string(first.ny) + ")");
     }
-    if (std::abs(s.dx - first.dx) > 1e-4 || std::abs(s.dy - first.dy) > 1e-4) {
-      throw InputError(s.file + ": mixed pixel spacing in series " + uid);
+    if (std::abs(d.dx - first.dx) > 1e-4 || std::abs(d.dy - first.dy) > 1e-4) {
+      throw InputError(d.file + ": mixed pixel spacing in series " + uid);
     }
+  }
+  slices = std::move(decoded);
+  if (slices.size() < 2) {
+    throw InputError(folder.string() + ": series " + uid + " has fewer than two readable slices");
   }
 
   // Stack geometry: gaps along the normal and in-plane drift (gantry tilt).
@@ -484,6 +412,21 @@ CtVolume loadDicomFolder(const fs::path& folder, const LoadOptions& options) {
   const bool uneven = (largestGap - median) > options.gapTolerance * median ||
                       (median - smallestGap) > options.gapTolerance * median;
   const bool tilted = drift > options.gapTolerance * std::min(first.dx, first.dy);
+  if (skipped > 0) {
+    std::ostringstream gap;
+    gap.precision(4);
+    gap << skipped << " unreadable file(s) skipped; ";
+    if (uneven) {
+      gap << "the stack has a gap of " << largestGap << " mm between "
+          << fs::path(slices[largestAt - 1].file).filename().string() << " and "
+          << fs::path(slices[largestAt].file).filename().string() << " (median " << median
+          << " mm), filled by interpolation";
+    } else {
+      gap << "no gap in the stack (" << slices.size() << " slices evenly " << median
+          << " mm apart): the skipped files were not slices inside it";
+    }
+    volume.warnings.push_back(gap.str());
+  }
 
   volume.spacing = {first.dx, first.dy, median};
   volume.origin = {first.position[0], first.position[1], first.position[2]};
@@ -581,7 +524,7 @@ CtVolume loadCt(const fs::path& input, const LoadOptions& options) {
                        ".nhdr, .mha or .mhd)");
     }
     if (fs::file_size(input, ec) == 0) throw InputError(input.string() + ": empty file");
-    volume = loadItkFile(input, ext);
+    volume = detail::loadItkFile(input, ext, options.maxVoxels);
   }
   for (float v : volume.hu) {
     if (!std::isfinite(v)) throw InputError(input.string() + ": voxel values are not finite");

@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-// Internal: ITK exceptions to one-line messages, and CtVolume/ImageGrid <-> itk::Image copies.
+// Internal: ITK exceptions to one-line messages, the ITK file loader, and CtVolume/ImageGrid <->
+// itk::Image copies.
 #pragma once
 #include <itkImage.h>
 
+#include <cstdint>
+#include <filesystem>
 #include <string>
 
 #include "tetdrill/io/ct_volume.h"
@@ -11,6 +14,11 @@ namespace tetdrill::io::detail {
 
 /// The description of an ITK exception on one line, without ITK's file/line prefix.
 std::string itkMessage(const std::exception& e);
+
+/// Reads a NIfTI (.nii/.nii.gz), NRRD (.nrrd/.nhdr) or MetaImage (.mha/.mhd) file, `ext` being
+/// the lower-case extension; headers and data sizes are checked first (itk_image_file.cpp).
+CtVolume loadItkFile(const std::filesystem::path& file, const std::string& ext,
+                     std::uint64_t maxVoxels);
 
 /// Copies the geometry of an ITK image into a grid.
 template <typename ImageT>

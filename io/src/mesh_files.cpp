@@ -22,6 +22,7 @@
 #include <string>
 
 #include "atomic_file.h"
+#include "library_capture.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/io/vtk_convert.h"
 #include "vtk_errors.h"
@@ -115,6 +116,12 @@ core::TetMesh readTetMesh(const fs::path& file) {
   requireReadableFile(file);
   const std::string ext = lowerExtension(file);
   auto catcher = vtkSmartPointer<detail::VtkErrorCatcher>::New();
+  const detail::LibraryMessages captured;  // the inner XML parser reports the first cause
+  const auto why = [&] {
+    return !captured.lines().empty() ? captured.lines().front()
+           : catcher->failed()       ? catcher->message()
+                                     : std::string("corrupt file");
+  };
   vtkSmartPointer<vtkUnstructuredGrid> grid;
   if (ext == ".vtu") {
     auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
@@ -125,8 +132,7 @@ core::TetMesh readTetMesh(const fs::path& file) {
     }
     reader->Update();
     if (catcher->failed() || reader->GetErrorCode() != 0) {
-      throw InputError(file.string() + ": cannot read (" +
-                       (catcher->failed() ? catcher->message() : "corrupt file") + ")");
+      throw InputError(file.string() + ": cannot read (" + why() + ")");
     }
     grid = reader->GetOutput();
   } else if (ext == ".vtk") {
@@ -138,8 +144,7 @@ core::TetMesh readTetMesh(const fs::path& file) {
     }
     reader->Update();
     if (catcher->failed() || reader->GetErrorCode() != 0) {
-      throw InputError(file.string() + ": cannot read (" +
-                       (catcher->failed() ? catcher->message() : "corrupt file") + ")");
+      throw InputError(file.string() + ": cannot read (" + why() + ")");
     }
     grid = reader->GetOutput();
   } else {
@@ -193,11 +198,16 @@ core::SurfaceMesh readSurface(const fs::path& file) {
   const std::string ext = lowerExtension(file);
   if (ext == ".off") return readOff(file);
   auto catcher = vtkSmartPointer<detail::VtkErrorCatcher>::New();
+  const detail::LibraryMessages captured;
+  const auto why = [&] {
+    return !captured.lines().empty() ? captured.lines().front()
+           : catcher->failed()       ? catcher->message()
+                                     : std::string("corrupt file");
+  };
   vtkSmartPointer<vtkPolyData> poly;
   auto check = [&](vtkAlgorithm* reader) {
     if (catcher->failed() || reader->GetErrorCode() != 0) {
-      throw InputError(file.string() + ": cannot read (" +
-                       (catcher->failed() ? catcher->message() : "corrupt file") + ")");
+      throw InputError(file.string() + ": cannot read (" + why() + ")");
     }
   };
   if (ext == ".stl") {

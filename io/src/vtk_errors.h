@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 // Internal: collects VTK error/warning events of one algorithm so that failures become our own
-// exceptions (one line) instead of text on VTK's output window.
+// exceptions (one line) instead of text on VTK's output window, which is ours too.
 #pragma once
 #include <vtkCommand.h>
 #include <vtkObject.h>
 #include <vtkSmartPointer.h>
 
 #include <string>
+
+#include "tetdrill/io/library_messages.h"
 
 namespace tetdrill::io::detail {
 
@@ -21,7 +23,10 @@ class VtkErrorCatcher : public vtkCommand {
     }
   }
   /// Watches errors and warnings of `object` (warnings are swallowed: they are noise here).
+  /// Text of objects not watched (a reader's inner parser) goes to our output window instead
+  /// of the terminal (see library_messages.h).
   void watch(vtkObject* object) {
+    routeLibraryMessages();
     object->AddObserver(vtkCommand::ErrorEvent, this);
     object->AddObserver(vtkCommand::WarningEvent, this);
   }

@@ -1,12 +1,14 @@
 # Tests of the io module (label io). Phantoms are written by the tests under TETDRILL_TEST_OUTPUT
 # (NIfTI and DICOM through ITK, hence ITK here); real data comes from ../shared/data.
+find_package(ZLIB REQUIRED)  # the corrupt-input tests write gzip and zlib data
 tetdrill_add_gtest(tetdrill_io_tests
   SOURCES
     phantoms.cpp
     test_mesh_files.cpp
     test_ct_pipeline.cpp
     test_real_ct.cpp
-  LIBS tetdrill_io tetdrill_core ${ITK_LIBRARIES}
+    test_corrupt_inputs.cpp
+  LIBS tetdrill_io tetdrill_core ${ITK_LIBRARIES} ZLIB::ZLIB
   LABELS io
   TIMEOUT 600)
 target_include_directories(tetdrill_io_tests PRIVATE ${ITK_INCLUDE_DIRS})
@@ -17,4 +19,8 @@ if(TARGET tetdrill)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:tetdrill> ${TETDRILL_SHARED_DATA_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/io_cli_out)
   set_tests_properties(io_cli_ct_commands PROPERTIES LABELS io TIMEOUT 300)
+  add_test(NAME io_cli_corrupt_inputs
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_corrupt_test.sh $<TARGET_FILE:tetdrill>
+            ${TETDRILL_SHARED_DATA_DIR} ${CMAKE_CURRENT_BINARY_DIR}/io_cli_corrupt_out)
+  set_tests_properties(io_cli_corrupt_inputs PROPERTIES LABELS io TIMEOUT 120)
 endif()

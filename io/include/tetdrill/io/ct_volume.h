@@ -46,6 +46,9 @@ struct CtVolume : ImageGrid {
   std::string format;             ///< "DICOM", "NIfTI", "NRRD" or "MetaImage"
   std::vector<std::string>
       notes;  ///< what the loader chose or repaired (series, resampling), one line each
+  /// What the loader had to leave out (skipped unreadable DICOM files and the gap they left),
+  /// one line each; empty unless LoadOptions::skipUnreadable allowed it.
+  std::vector<std::string> warnings;
 
   /// Trilinear HU at a continuous index; points outside the grid take the nearest edge voxel.
   [[nodiscard]] float sampleIndex(const core::Vec3& ijk) const;
@@ -63,6 +66,15 @@ struct LoadOptions {
   /// shifting slices in-plane by more than this fraction of a pixel) make the loader resample the
   /// stack onto a regular grid (spacing = median gap) instead of stacking it. Default 1 %.
   double gapTolerance = 0.01;
+  /// DICOM: a file in the folder that is named like the series' slices (same name with the
+  /// digits ignored, e.g. IM0007 among IM0001..IM0099) but is not a readable DICOM image (empty,
+  /// another format, undecodable pixels) is an error by default, since a slice of the patient
+  /// would be missing. When true, such files are skipped, each named in CtVolume::warnings
+  /// together with the gap left in the stack.
+  bool skipUnreadable = false;
+  /// NIfTI/NRRD/MetaImage: a header announcing more voxels than this is refused before anything
+  /// is allocated (default 2^30, 4 GiB of float HU; a large clinical CT has about 2^28).
+  std::uint64_t maxVoxels = std::uint64_t{1} << 30;
 };
 
 /// Loads a CT: a folder of DICOM files (one series, see LoadOptions), or a .nii/.nii.gz, .nrrd/
