@@ -6,6 +6,7 @@ add_library(tetdrill_haptics STATIC
   src/hid_device.cpp
   src/hidapi_transport.cpp
   src/force_model.cpp
+  src/sample_guard.cpp
   src/timing.cpp
   src/simulator.cpp
   src/stats_json.cpp

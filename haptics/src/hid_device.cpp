@@ -83,6 +83,8 @@ void HidDevice::ioStep(double nowS) {
         ++connectionCount_;
         state_ = SixDofState{};
         pidStarted_ = false;
+        forceAtS_ = nowS;
+        sentFade_ = 1.0;
         activeProfile_.store(profileIndex_, std::memory_order_release);
         connected_.store(true, std::memory_order_release);
         publishInput();
@@ -111,10 +113,24 @@ void HidDevice::ioStep(double nowS) {
   if (changed) publishInput();
   if (prof.force == ForceOutputKind::kNone) return;
   bool fresh = false;
-  const Vec3 f = force_.read(&fresh);
+  const Vec3 commanded = force_.read(&fresh);
+  if (fresh) {
+    lastForce_ = commanded;
+    forceAtS_ = nowS;
+  }
+  // No new command for a while (the haptic loop stalled): fade the held force out.
+  const double age = nowS - forceAtS_;
+  double fade = 1.0;
+  if (age > options_.forceStaleS) {
+    fade = options_.forceFadeS > 0.0
+               ? std::clamp(1.0 - (age - options_.forceStaleS) / options_.forceFadeS, 0.0, 1.0)
+               : 0.0;
+  }
+  const Vec3 f{lastForce_[0] * fade, lastForce_[1] * fade, lastForce_[2] * fade};
   // A PID effect persists on the device: send only changes. The plain axes report is re-sent
   // every I/O step as a keep-alive (such devices drop the force when reports stop).
-  if (!fresh && pidStarted_) return;
+  if (!fresh && pidStarted_ && fade == sentFade_) return;
+  sentFade_ = fade;
   bool ok = true;
   if (prof.force == ForceOutputKind::kAxes) {
     const HidReport r = encodeAxesForce(prof, f);

@@ -27,6 +27,7 @@ Quantiles quantiles(const DurationHistogram& h) {
 struct Simulator::HapticState {
   std::uint64_t ticks = 0, late = 0, skipped = 0, clamped = 0, stale = 0, lostTicks = 0;
   std::uint64_t toolSeq = 0;
+  Vec3 lastGoodPosition{}, lastGoodAxis{0.0, 0.0, 1.0};  ///< shown while samples are refused
   double maxForce = 0.0;
   bool finite = true;
   bool realtime = false;
@@ -41,6 +42,7 @@ struct Simulator::CollisionState {
   std::uint64_t steps = 0;
   std::uint64_t contactSeq = 0;
   std::uint64_t erosionEvents = 0;
+  std::uint64_t rejectedSweeps = 0;
   double removed = 0.0;
   double lastT = 0.0;
   bool placed = false;
@@ -77,6 +79,7 @@ Simulator::Simulator(core::HierarchicalMesh mesh, Device& device, SimulatorConfi
       detector_(config_.contact),
       surface_(core::BorderSurface::fromMesh(mesh_, config_.contact.cellSizeMm)),
       controller_(config_.haptic),
+      guard_(config_.guard),
       changed_(mesh_.rootMesh().numTets(), config_.changedQueueCapacity),
       surfaces_(config_.changedQueueCapacity),
       periodHist_(1000, 200 * 1000000LL),  // 1 us bins up to 200 ms
@@ -111,7 +114,17 @@ double Simulator::effectiveDuration() const {
 void Simulator::hapticTick(double t, std::int64_t nowNs, HapticState& hs) {
   (void)nowNs;
   DeviceSample s;
-  const bool ok = device_.poll(t, s);
+  const bool polled = device_.poll(t, s);
+  // A faulty sample (NaN, beyond 10 m, a jump, time backwards, stalled) counts as no data.
+  const GuardedSample g = guard_.check(t, polled, s);
+  const bool ok = g.usable;
+  if (ok) {
+    hs.lastGoodPosition = s.position;
+    hs.lastGoodAxis = s.axis;
+  } else {
+    s.position = hs.lastGoodPosition;
+    s.axis = hs.lastGoodAxis;
+  }
   bool fresh = false;
   const ContactSnapshot& c = contactBuffer_.read(&fresh);
   if (fresh && c.sequence != 0) {
@@ -120,13 +133,15 @@ void Simulator::hapticTick(double t, std::int64_t nowNs, HapticState& hs) {
   // The device's limit can change on hot-plug (another profile); never exceed either limit.
   const double limit = std::min(config_.haptic.forceLimitN, std::max(0.0, device_.forceLimitN()));
   controller_.setForceLimit(limit);
-  const ForceOutput f = controller_.tick(t, s.position, ok, c);
+  ForceOutput f = controller_.tick(t, s.position, ok, c);
+  for (double& component : f.force) component *= g.fade;  // a stalling device fades out
   const double mag =
       std::sqrt(f.force[0] * f.force[0] + f.force[1] * f.force[1] + f.force[2] * f.force[2]);
   if (!std::isfinite(mag)) hs.finite = false;
   if (ok) {
     device_.sendForce(t, f.force);
   } else {
+    if (polled) device_.sendForce(t, Vec3{0.0, 0.0, 0.0});  // there, but its data is unusable
     ++hs.lostTicks;
   }
   hs.maxForce = std::max(hs.maxForce, mag);
@@ -199,15 +214,22 @@ void Simulator::collisionStep(double t, CollisionState& cs) {
   }
   const double dt = cs.placed ? std::max(0.0, t - cs.lastT) : 0.0;
   cs.lastT = t;
+  bool jumped = false;
   if (!cs.placed) {
     tool_.resetPose(ts.position, ts.axis);
     cs.placed = true;
+  } else if (!sweepAllowed(config_.guard, tool_.burrCentre(), ts.position, dt)) {
+    // A teleporting burr is re-placed, not swept: it must not carve a trench along the jump.
+    tool_.resetPose(ts.position, ts.axis);
+    ++cs.rejectedSweeps;
+    cs.budget.energyJ = 0.0;
+    jumped = true;
   } else {
     tool_.setPose(ts.position, ts.axis);
   }
   // Erosion (§3.2) only while the burr spins and is pressed hard enough; the mesh charges each
   // erased node by its root's density.
-  const double e = erosionEnergy(config_.erosion, ts.spinning, ts.pressureN, dt);
+  const double e = jumped ? 0.0 : erosionEnergy(config_.erosion, ts.spinning, ts.pressureN, dt);
   if (e > 0.0) {
     cs.budget.energyJ = std::min(cs.budget.energyJ + e, config_.erosion.maxStoredJ);
     const core::StepResult r = mesh_.erode(tool_.sweptBurr(), cs.budget);
@@ -346,6 +368,8 @@ void Simulator::fillOutcome(SimulationStats& s, const HapticState& hs,
   s.staleTicks = hs.stale;
   s.deviceLostTicks = hs.lostTicks;
   s.deviceLostEvents = device_.lostEvents();
+  s.rejectedSamples = guard_.rejected();
+  s.rejectedSweeps = cs.rejectedSweeps;
   s.erosionEvents = cs.erosionEvents;
   s.removedVolumeMm3 = cs.removed;
   s.remainingVolumeMm3 = mesh_.remainingVolumeMm3();
@@ -358,6 +382,7 @@ void Simulator::fillOutcome(SimulationStats& s, const HapticState& hs,
 SimulationStats Simulator::run() {
   const double duration = effectiveDuration();
   haptic_ = std::make_unique<HapticState>();
+  guard_ = SampleGuard(config_.guard);
   collision_ = std::make_unique<CollisionState>();
   collision_->budget = config_.budget;
   periodHist_.clear(), tickHist_.clear(), latencyHist_.clear(), stepHist_.clear();
@@ -447,6 +472,7 @@ SimulationStats Simulator::run() {
 SimulationStats Simulator::runDeterministic() {
   const double duration = effectiveDuration();
   haptic_ = std::make_unique<HapticState>();
+  guard_ = SampleGuard(config_.guard);
   collision_ = std::make_unique<CollisionState>();
   collision_->budget = config_.budget;
   periodHist_.clear(), tickHist_.clear(), latencyHist_.clear(), stepHist_.clear();

@@ -39,6 +39,8 @@ std::string statsToJson(const SimulationStats& s) {
   j["device"] = {
       {"name", s.device}, {"lost_events", s.deviceLostEvents}, {"lost_ticks", s.deviceLostTicks}};
   j["erosion_events"] = s.erosionEvents;
+  j["rejected_device_samples"] = s.rejectedSamples;
+  j["rejected_sweeps"] = s.rejectedSweeps;
   j["removed_volume_mm3"] = s.removedVolumeMm3;
   j["remaining_volume_mm3"] = s.remainingVolumeMm3;
   j["consumer"] = {{"changed_roots_received", s.changedRootsReceived},

@@ -22,7 +22,9 @@ inline constexpr std::uint32_t kButtonSpin = 0x1;
 /// One reading of a device: the burr centre (mm, mesh frame), the shaft axis (unit, from the burr
 /// towards the handle) and the buttons.
 struct DeviceSample {
-  double t = 0.0;  ///< seconds since the simulation started
+  /// Seconds since the simulation started, when the device measured the sample; a device that
+  /// keeps returning an older t is stalled and faded out (SampleGuard).
+  double t = 0.0;
   Vec3 position{};
   Vec3 axis{0.0, 0.0, 1.0};
   std::uint32_t buttons = kButtonSpin;

@@ -178,6 +178,11 @@ class HidDevice final : public Device {
     Vec3 axis{0.0, 0.0, 1.0};   ///< shaft axis (the 6-DoF rotation is not used for it yet)
     double hotplugPollS = 0.5;  ///< enumeration interval while disconnected
     int readTimeoutMs = 2;
+    /// The I/O thread re-sends the last force as a keep-alive; when the haptic loop stops
+    /// commanding (stalled, crashed), that force fades to zero over forceFadeS once it is
+    /// forceStaleS old, so a device is never left pushing.
+    double forceStaleS = 0.050;
+    double forceFadeS = 0.020;
   };
   HidDevice(std::unique_ptr<HidTransport> transport, std::vector<DeviceProfile> profiles,
             Options options);
@@ -221,6 +226,9 @@ class HidDevice final : public Device {
   SixDofState state_{};
   double nextEnumerateS_ = 0.0;
   bool pidStarted_ = false;
+  double forceAtS_ = 0.0;  ///< I/O time of the newest force from the haptic loop
+  double sentFade_ = 1.0;  ///< fade of the last force written
+  Vec3 lastForce_{};       ///< newest force from the haptic loop
   // shared
   TripleBuffer<InputSnapshot> input_;
   TripleBuffer<Vec3> force_;

@@ -19,6 +19,7 @@
 #include "tetdrill/haptics/device.h"
 #include "tetdrill/haptics/force_model.h"
 #include "tetdrill/haptics/lockfree.h"
+#include "tetdrill/haptics/sample_guard.h"
 #include "tetdrill/haptics/timing.h"
 
 namespace tetdrill::haptics {
@@ -40,6 +41,8 @@ struct SimulatorConfig {
   core::ContactParams contact{};
   HapticParams haptic{};  ///< forceLimitN is lowered to the device's limit
   ErosionDriveParams erosion{};
+  /// Plausibility of device samples (NaN, 10 m, jumps, time backwards, stalls) and of sweeps.
+  SampleGuardParams guard{};
   core::ErosionBudget budget{};
   /// Sleep-then-spin: wake at least this long before each haptic deadline and spin the rest.
   double spinUs = 100.0;
@@ -83,7 +86,9 @@ struct SimulationStats {
   Quantiles contactToForceUs;  ///< collision result computed -> first haptic tick using it
   double maxForceN = 0, forceLimitN = 0;
   std::uint64_t clampedTicks = 0, staleTicks = 0, deviceLostTicks = 0, deviceLostEvents = 0;
-  std::uint64_t erosionEvents = 0;  ///< erosion steps that removed material
+  std::uint64_t rejectedSamples = 0;  ///< device samples SampleGuard refused (zero force)
+  std::uint64_t rejectedSweeps = 0;  ///< collision steps where the burr jumped: re-placed, uneroded
+  std::uint64_t erosionEvents = 0;   ///< erosion steps that removed material
   double removedVolumeMm3 = 0;
   double remainingVolumeMm3 = 0;
   std::uint64_t changedRootsReceived = 0, consumerOverflows = 0;
@@ -184,6 +189,7 @@ class Simulator {
   core::ContactDetector detector_;
   core::BorderSurface surface_;
   HapticController controller_;
+  SampleGuard guard_;
 
   TripleBuffer<ToolState> toolBuffer_;
   TripleBuffer<ContactSnapshot> contactBuffer_;
