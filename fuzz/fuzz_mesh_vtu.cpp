@@ -1,0 +1,9 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// VTK XML unstructured grid (.vtu) reader: io::readTetMesh.
+#include "fuzz_input.h"
+#include "tetdrill/io/mesh_files.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const auto file = tetdrill::fuzz::asFile(data, size, ".vtu");
+  return tetdrill::fuzz::expectOnlyOurErrors([&] { (void)tetdrill::io::readTetMesh(file); });
+}

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer harnesses (preset fuzz) and runs each for SECONDS (default 30) from its
+# seed corpus (fuzz/corpus/<harness>, our own small files) plus every regression file of
+# tests/corpus/<harness>. Fails on any crash, leak, sanitizer report, timeout (10 s per input)
+# or out-of-memory (2 GiB). Findings are kept in build/fuzz/findings/<harness>-*; the corpus
+# grown by a run is kept in build/fuzz/corpus/<harness> (not committed).
+# Usage: fuzz/run.sh [SECONDS] [HARNESS...]
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+seconds=${1:-30}
+shift || true
+bin=build/fuzz/fuzz
+harnesses=("$@")
+if [ ${#harnesses[@]} = 0 ]; then
+  harnesses=(fuzz_tool_path fuzz_device_csv fuzz_device_profile fuzz_hid_reports fuzz_mesh_vtu
+             fuzz_mesh_vtk fuzz_ct_nifti fuzz_ct_nrrd fuzz_ct_mha fuzz_session)
+fi
+targets=("${harnesses[@]}")
+[[ " ${harnesses[*]} " == *" fuzz_session "* ]] && targets+=(make_session_seed)
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz -j "$(nproc)" --target "${targets[@]}"
+mkdir -p build/fuzz/findings build/fuzz/logs
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=0
+export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+fail=0
+total=0
+for h in "${harnesses[@]}"; do
+  [ -x "$bin/$h" ] || { echo "fuzz: $h was not built" >&2; fail=1; continue; }
+  work=build/fuzz/corpus/$h
+  mkdir -p "$work"
+  seeds=(fuzz/corpus/$h)
+  if [ "$h" = fuzz_session ]; then
+    mkdir -p build/fuzz/seeds/fuzz_session
+    "$bin/make_session_seed" build/fuzz/seeds/fuzz_session/cube.tdsession
+    seeds+=(build/fuzz/seeds/fuzz_session)
+  fi
+  [ -d tests/corpus/$h ] && seeds+=(tests/corpus/$h)
+  # The regression files first, each once: a fixed crash must stay fixed.
+  if [ -d tests/corpus/$h ] && ls tests/corpus/$h/* >/dev/null 2>&1; then
+    if ! "$bin/$h" -runs=0 tests/corpus/$h/* >build/fuzz/logs/$h.regress.log 2>&1; then
+      echo "fuzz: $h: a regression file of tests/corpus/$h fails again:" >&2
+      tail -n 30 build/fuzz/logs/$h.regress.log >&2
+      fail=1
+    fi
+  fi
+  start=$SECONDS
+  if "$bin/$h" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+      -print_final_stats=1 -artifact_prefix="build/fuzz/findings/$h-" "$work" "${seeds[@]}" \
+      >build/fuzz/logs/$h.log 2>&1; then
+    execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' build/fuzz/logs/$h.log | grep -o '[0-9]*$' || echo "?")
+    echo "fuzz: $h: $((SECONDS - start)) s, $execs inputs, no finding"
+  else
+    echo "fuzz: $h: FINDING (log build/fuzz/logs/$h.log):" >&2
+    grep -E "ERROR|SUMMARY|escaped|Test unit written|runtime error" build/fuzz/logs/$h.log | head -n 20 >&2
+    fail=1
+  fi
+  total=$((total + SECONDS - start))
+done
+echo "fuzz: ${#harnesses[@]} harnesses, ${total} s of fuzzing in all"
+exit $fail
