@@ -6,8 +6,11 @@
 #include <vtkXMLPolyDataReader.h>
 
 #include <algorithm>
+#include <bit>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -21,6 +24,19 @@ namespace tetdrill::render {
 namespace {
 
 constexpr const char* kMagic = "TETDRILL-SESSION 1";
+constexpr const char* kMagicPrefix = "TETDRILL-SESSION ";
+// Byte order of the binary part (HierarchicalMesh::save writes the host's layout).
+constexpr const char* kByteOrder = std::endian::native == std::endian::little ? "little" : "big";
+
+// A session of another format version or byte order gets one clear line, not a parse error.
+void requireReadable(const std::filesystem::path& file, const std::string& firstLine) {
+  if (firstLine.rfind(kMagicPrefix, 0) == 0 && firstLine != kMagic) {
+    std::string version = firstLine.substr(std::strlen(kMagicPrefix));
+    if (version.size() > 20) version = version.substr(0, 20) + "...";
+    throw InputError(file.string() + ": session format version " + version +
+                     " (this TetDrill reads version 1); open it with the TetDrill that wrote it");
+  }
+}
 
 std::string lowerExtension(const std::filesystem::path& p) {
   std::string e = p.extension().string();
@@ -35,6 +51,25 @@ bool startsWithMagic(const std::filesystem::path& file) {
   return in && std::getline(in, line) && line == kMagic;
 }
 
+// The binary part starts "TDRLSESS" + u32 version 1 in the writer's byte order: a version read
+// byte-swapped means a file from a machine of the other byte order.
+void requireHostByteOrder(std::istream& in, const std::filesystem::path& file) {
+  const std::streampos at = in.tellg();
+  char head[12] = {};
+  const bool got = static_cast<bool>(in.read(head, sizeof head));
+  in.clear();
+  in.seekg(at);
+  if (!got || std::memcmp(head, "TDRLSESS", 8) != 0) return;  // HierarchicalMesh::load reports
+  std::uint32_t version = 0;
+  std::memcpy(&version, head + 8, 4);
+  if (version != 1 && ((version >> 24) | ((version >> 8) & 0xff00) | ((version << 8) & 0xff0000) |
+                       (version << 24)) == 1) {
+    throw InputError(file.string() + ": session written on a machine of the other byte order (" +
+                     (std::endian::native == std::endian::little ? "big" : "little") +
+                     "-endian); this one is " + kByteOrder + "-endian");
+  }
+}
+
 }  // namespace
 
 void saveSession(const std::filesystem::path& file, const core::HierarchicalMesh& mesh,
@@ -47,6 +82,7 @@ void saveSession(const std::filesystem::path& file, const core::HierarchicalMesh
                             {"spinning", settings.spinning},
                             {"camera", settings.camera},
                             {"source", settings.source},
+                            {"byte_order", kByteOrder},
                             {"eroded_capsules_mm", capsules}};
   const std::filesystem::path tmp = file.string() + ".tmp-tetdrill";
   {
@@ -76,7 +112,8 @@ Session loadSession(const std::filesystem::path& file) {
   std::vector<core::Capsule> capsules;
   std::string line;
   const std::streampos start = in.tellg();
-  if (std::getline(in, line) && line == kMagic) {
+  if (std::getline(in, line)) requireReadable(file, line);
+  if (line == kMagic) {
     if (!std::getline(in, line)) throw InputError(file.string() + ": session has no settings");
     try {
       const auto j = nlohmann::json::parse(line);
@@ -84,6 +121,11 @@ Session loadSession(const std::filesystem::path& file) {
       settings.spinning = j.value("spinning", settings.spinning);
       settings.camera = j.value("camera", settings.camera);
       settings.source = j.value("source", settings.source);
+      const std::string order = j.value("byte_order", std::string(kByteOrder));
+      if (order != kByteOrder) {
+        throw InputError(file.string() + ": session written on a " + order +
+                         "-endian machine; this one is " + kByteOrder + "-endian");
+      }
       for (const auto& c : j.value("eroded_capsules_mm", nlohmann::json::array())) {
         const auto v = c.get<std::vector<double>>();
         const bool ok =
@@ -102,6 +144,7 @@ Session loadSession(const std::filesystem::path& file) {
     in.clear();
     in.seekg(start);
   }
+  requireHostByteOrder(in, file);
   const std::string what = file.string();
   return Session{core::HierarchicalMesh::load(in, what.c_str()), settings, std::move(capsules)};
 }

@@ -320,6 +320,44 @@ TEST(Session, RoundTripKeepsDrilledStateAndSettings) {
   EXPECT_EQ(in.mesh->visibleSurface().triangles.size(), mesh.visibleSurface().triangles.size());
 }
 
+// Sessions from another format version or byte order get one clear line (issue 14).
+TEST(Session, OtherVersionOrByteOrderIsRefusedWithAClearLine) {
+  const auto dir = std::filesystem::path(TETDRILL_TEST_OUTPUT);
+  const auto good = dir / "versions.tdsession";
+  render::saveSession(good, cube(), {});
+  std::ifstream src(good, std::ios::binary);
+  std::string magic, json, rest;
+  std::getline(src, magic);
+  std::getline(src, json);
+  rest.assign(std::istreambuf_iterator<char>(src), {});
+  ASSERT_EQ(magic, "TETDRILL-SESSION 1");
+  ASSERT_NE(json.find("\"byte_order\":\"little\""), std::string::npos) << json;
+  ASSERT_EQ(rest.substr(0, 8), "TDRLSESS");
+  const auto expectRefused = [&](const std::string& name, const std::string& bytes,
+                                 const std::string& fragment) {
+    const auto f = dir / name;
+    std::ofstream(f, std::ios::binary) << bytes;
+    try {
+      (void)render::loadSession(f);
+      ADD_FAILURE() << name << " was accepted";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(name), std::string::npos) << what;
+      EXPECT_NE(what.find(fragment), std::string::npos) << what;
+    }
+  };
+  expectRefused("v2.tdsession", "TETDRILL-SESSION 2\n" + json + "\n" + rest,
+                "session format version 2 (this TetDrill reads version 1)");
+  std::string bigJson = json;
+  bigJson.replace(bigJson.find("\"little\""), 8, "\"big\"");
+  expectRefused("big_json.tdsession", magic + "\n" + bigJson + "\n" + rest, "big-endian machine");
+  std::string swapped = rest;
+  std::swap(swapped[8], swapped[11]);  // version 1 as a big-endian writer stores it
+  std::swap(swapped[9], swapped[10]);
+  expectRefused("big_binary.tdsession", swapped, "other byte order");
+  EXPECT_NO_THROW((void)render::loadSession(good));  // the control
+}
+
 // The capsules that cut the mesh travel with the session, so a reopened session shades its cuts
 // as the live scene did (the cut normals come from them), and a damaged capsule list is refused.
 TEST(Session, ErodedCapsulesRoundTripAndShadeTheReopenedCuts) {
