@@ -1,6 +1,25 @@
 # libFuzzer harnesses (preset `fuzz`: clang-14, -fsanitize=fuzzer,address,undefined; the libraries
 # are built with -fsanitize=fuzzer-no-link for coverage). fuzz/run.sh SECONDS builds and runs them.
 add_custom_target(fuzz_all)
+
+# Debian's ITK 5.2 headers accept only GCC (itk_compiler_detection.h: "Unsupported compiler"),
+# and libFuzzer needs clang: the harnesses of io (which includes ITK) and render are built only
+# where the ITK found accepts clang. TODO: move the ITK-free readers (VTU/VTK, our NIfTI and
+# MetaImage header checks) out of the ITK translation units so that they fuzz here too.
+set(_io_fuzzable ON)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  foreach(_dir IN LISTS ITK_INCLUDE_DIRS)
+    if(EXISTS "${_dir}/itk_compiler_detection.h")
+      file(STRINGS "${_dir}/itk_compiler_detection.h" _clang REGEX "ITK_COMPILER_INFO_Clang")
+      if(NOT _clang)
+        set(_io_fuzzable OFF)
+      endif()
+    endif()
+  endforeach()
+endif()
+if(NOT _io_fuzzable)
+  message(STATUS "fuzz: this ITK's headers reject clang: io and session harnesses are not built")
+endif()
 function(tetdrill_add_fuzzer name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   add_executable(${name} ${name}.cpp)
@@ -11,7 +30,7 @@ function(tetdrill_add_fuzzer name)
 endfunction()
 
 tetdrill_add_fuzzer(fuzz_tool_path LIBS tetdrill_core)
-if(TARGET tetdrill_io)
+if(TARGET tetdrill_io AND _io_fuzzable)
   tetdrill_add_fuzzer(fuzz_mesh_vtu LIBS tetdrill_io)
   tetdrill_add_fuzzer(fuzz_mesh_vtk LIBS tetdrill_io)
   tetdrill_add_fuzzer(fuzz_ct_nifti LIBS tetdrill_io)
@@ -25,10 +44,10 @@ if(TARGET tetdrill_haptics)
   target_compile_definitions(fuzz_hid_reports PRIVATE
     TETDRILL_PROFILES_DIR="${CMAKE_SOURCE_DIR}/data/devices")
 endif()
-if(TARGET tetdrill_render)
+if(TARGET tetdrill_render AND _io_fuzzable)
   tetdrill_add_fuzzer(fuzz_session LIBS tetdrill_render)
 endif()
-if(TARGET tetdrill_render)
+if(TARGET tetdrill_render AND _io_fuzzable)
   add_executable(make_session_seed make_session_seed.cpp)
   target_link_libraries(make_session_seed PRIVATE tetdrill_render tetdrill_build_options)
   add_dependencies(fuzz_all make_session_seed)

@@ -11,14 +11,18 @@ seconds=${1:-30}
 shift || true
 bin=build/fuzz/fuzz
 harnesses=("$@")
+cmake --preset fuzz | grep '^-- fuzz:' || true
 if [ ${#harnesses[@]} = 0 ]; then
-  harnesses=(fuzz_tool_path fuzz_device_csv fuzz_device_profile fuzz_hid_reports fuzz_mesh_vtu
-             fuzz_mesh_vtk fuzz_ct_nifti fuzz_ct_nrrd fuzz_ct_mha fuzz_session)
+  cmake --build --preset fuzz -j "$(nproc)"  # fuzz_all: every harness this toolchain can build
+  for h in fuzz_tool_path fuzz_device_csv fuzz_device_profile fuzz_hid_reports fuzz_mesh_vtu \
+           fuzz_mesh_vtk fuzz_ct_nifti fuzz_ct_nrrd fuzz_ct_mha fuzz_session; do
+    if [ -x "$bin/$h" ]; then harnesses+=("$h"); else echo "fuzz: $h not built here (see fuzz/CMakeLists.txt)"; fi
+  done
+else
+  targets=("${harnesses[@]}")
+  [[ " ${harnesses[*]} " == *" fuzz_session "* ]] && targets+=(make_session_seed)
+  cmake --build --preset fuzz -j "$(nproc)" --target "${targets[@]}"
 fi
-targets=("${harnesses[@]}")
-[[ " ${harnesses[*]} " == *" fuzz_session "* ]] && targets+=(make_session_seed)
-cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz -j "$(nproc)" --target "${targets[@]}"
 mkdir -p build/fuzz/findings build/fuzz/logs
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=0
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
