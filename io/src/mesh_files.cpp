@@ -21,9 +21,10 @@
 #include <sstream>
 #include <string>
 
-#include "atomic_file.h"
 #include "library_capture.h"
+#include "tetdrill/core/atomic_file.h"
 #include "tetdrill/core/error.h"
+#include "tetdrill/core/file_names.h"
 #include "tetdrill/io/vtk_convert.h"
 #include "vtk_errors.h"
 
@@ -31,13 +32,6 @@ namespace tetdrill::io {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string lowerExtension(const fs::path& file) {
-  std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
 
 void requireReadableFile(const fs::path& file) {
   std::error_code ec;
@@ -60,7 +54,7 @@ void runWriter(Writer* writer, const fs::path& temp, const fs::path& file) {
 }
 
 void writeGridVtu(vtkUnstructuredGrid* grid, const fs::path& file) {
-  detail::writeAtomically(file, [&](const fs::path& temp) {
+  core::writeAtomically(file, [&](const fs::path& temp) {
     auto writer = vtkSmartPointer<vtkXMLUnstructuredGridWriter>::New();
     writer->SetInputData(grid);
     writer->SetDataModeToAppended();
@@ -114,7 +108,7 @@ core::SurfaceMesh readOff(const fs::path& file) {
 
 core::TetMesh readTetMesh(const fs::path& file) {
   requireReadableFile(file);
-  const std::string ext = lowerExtension(file);
+  const std::string ext = core::lowerExtension(file);
   auto catcher = vtkSmartPointer<detail::VtkErrorCatcher>::New();
   const detail::LibraryMessages captured;  // the inner XML parser reports the first cause
   const auto why = [&] {
@@ -169,10 +163,10 @@ void writeSubTetsVtu(const core::SubTetMesh& mesh, const fs::path& file) {
 }
 
 void writeSurface(const core::SurfaceMesh& surface, const fs::path& file) {
-  const std::string ext = lowerExtension(file);
+  const std::string ext = core::lowerExtension(file);
   auto poly = toPolyData(surface);
   if (ext == ".vtp") {
-    detail::writeAtomically(file, [&](const fs::path& temp) {
+    core::writeAtomically(file, [&](const fs::path& temp) {
       auto writer = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
       writer->SetInputData(poly);
       writer->SetDataModeToAppended();
@@ -181,7 +175,7 @@ void writeSurface(const core::SurfaceMesh& surface, const fs::path& file) {
       runWriter(writer.Get(), temp, file);
     });
   } else if (ext == ".stl") {
-    detail::writeAtomically(file, [&](const fs::path& temp) {
+    core::writeAtomically(file, [&](const fs::path& temp) {
       auto writer = vtkSmartPointer<vtkSTLWriter>::New();
       writer->SetInputData(poly);
       writer->SetFileTypeToBinary();
@@ -195,7 +189,7 @@ void writeSurface(const core::SurfaceMesh& surface, const fs::path& file) {
 
 core::SurfaceMesh readSurface(const fs::path& file) {
   requireReadableFile(file);
-  const std::string ext = lowerExtension(file);
+  const std::string ext = core::lowerExtension(file);
   if (ext == ".off") return readOff(file);
   auto catcher = vtkSmartPointer<detail::VtkErrorCatcher>::New();
   const detail::LibraryMessages captured;
