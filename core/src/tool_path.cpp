@@ -63,6 +63,11 @@ std::vector<ToolPlacement> readToolPathCsv(const std::string& file) {
       if (end == c.c_str() || *end != '\0')
         fail(std::string(names[k]) + " is not a number: '" + c + "'");
       if (!std::isfinite(x)) fail(std::string(names[k]) + " is not finite");
+      // Coordinates (and radii) beyond 10 m are garbage, not a bone: refuse, naming the column.
+      if (k > 0 && std::abs(x) > 1e4) {
+        fail("column " + std::to_string(col[k] + 1) + " (" + names[k] + ") is " + c +
+             " mm, beyond the 10 m range");
+      }
       v[k] = x;
     }
     if (col[4] >= 0 && v[4] < 0) fail("radius is negative");

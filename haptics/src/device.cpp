@@ -111,6 +111,11 @@ std::vector<DeviceSample> readDeviceCsv(const std::string& csvPath) {
         fail(csvPath, lineNo, std::string(kNames[k]) + " is not a number: '" + cells[col[k]] + "'");
       }
       if (!std::isfinite(v[k])) fail(csvPath, lineNo, std::string(kNames[k]) + " is not finite");
+      if (k >= 1 && k <= 3 && std::abs(v[k]) > 1e4) {  // beyond 10 m: garbage, not a pose
+        fail(csvPath, lineNo,
+             "column " + std::to_string(col[k] + 1) + " (" + kNames[k] + ") is " + cells[col[k]] +
+                 " mm, beyond the 10 m range");
+      }
     }
     DeviceSample s;
     s.t = v[0];

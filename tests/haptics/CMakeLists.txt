@@ -11,6 +11,7 @@ tetdrill_add_gtest(tetdrill_haptics_tests
     test_live_telemetry.cpp
     test_fault_injection.cpp
     test_timing_guards.cpp
+    test_csv_ranges.cpp
   LIBS tetdrill_haptics tetdrill_core
   LABELS haptics
   TIMEOUT 240)
