@@ -2,6 +2,9 @@
 # VTK is PUBLIC because vtk_convert.h hands out VTK data sets; ITK and TetGen stay PRIVATE.
 add_library(tetdrill_io STATIC
   src/ct_volume.cpp
+  src/image_grid.cpp
+  src/itk_image_file.cpp
+  src/library_messages.cpp
   src/segmentation.cpp
   src/surface_extraction.cpp
   src/tetgen_mesher.cpp

@@ -21,6 +21,7 @@
 #include <sstream>
 #include <string>
 
+#include "library_capture.h"
 #include "tetdrill/core/atomic_file.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/file_names.h"
@@ -109,6 +110,12 @@ core::TetMesh readTetMesh(const fs::path& file) {
   requireReadableFile(file);
   const std::string ext = core::lowerExtension(file);
   auto catcher = vtkSmartPointer<detail::VtkErrorCatcher>::New();
+  const detail::LibraryMessages captured;  // the inner XML parser reports the first cause
+  const auto why = [&] {
+    return !captured.lines().empty() ? captured.lines().front()
+           : catcher->failed()       ? catcher->message()
+                                     : std::string("corrupt file");
+  };
   vtkSmartPointer<vtkUnstructuredGrid> grid;
   if (ext == ".vtu") {
     auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
@@ -119,8 +126,7 @@ core::TetMesh readTetMesh(const fs::path& file) {
     }
     reader->Update();
     if (catcher->failed() || reader->GetErrorCode() != 0) {
-      throw InputError(file.string() + ": cannot read (" +
-                       (catcher->failed() ? catcher->message() : "corrupt file") + ")");
+      throw InputError(file.string() + ": cannot read (" + why() + ")");
     }
     grid = reader->GetOutput();
   } else if (ext == ".vtk") {
@@ -132,8 +138,7 @@ core::TetMesh readTetMesh(const fs::path& file) {
     }
     reader->Update();
     if (catcher->failed() || reader->GetErrorCode() != 0) {
-      throw InputError(file.string() + ": cannot read (" +
-                       (catcher->failed() ? catcher->message() : "corrupt file") + ")");
+      throw InputError(file.string() + ": cannot read (" + why() + ")");
     }
     grid = reader->GetOutput();
   } else {
@@ -187,11 +192,16 @@ core::SurfaceMesh readSurface(const fs::path& file) {
   const std::string ext = core::lowerExtension(file);
   if (ext == ".off") return readOff(file);
   auto catcher = vtkSmartPointer<detail::VtkErrorCatcher>::New();
+  const detail::LibraryMessages captured;
+  const auto why = [&] {
+    return !captured.lines().empty() ? captured.lines().front()
+           : catcher->failed()       ? catcher->message()
+                                     : std::string("corrupt file");
+  };
   vtkSmartPointer<vtkPolyData> poly;
   auto check = [&](vtkAlgorithm* reader) {
     if (catcher->failed() || reader->GetErrorCode() != 0) {
-      throw InputError(file.string() + ": cannot read (" +
-                       (catcher->failed() ? catcher->message() : "corrupt file") + ")");
+      throw InputError(file.string() + ": cannot read (" + why() + ")");
     }
   };
   if (ext == ".stl") {
