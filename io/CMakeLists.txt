@@ -4,6 +4,8 @@ add_library(tetdrill_io STATIC
   src/ct_volume.cpp
   src/segmentation.cpp
   src/surface_extraction.cpp
+  src/tet_quality.cpp
+  src/mesh_fidelity.cpp
   src/tetgen_mesher.cpp
   src/tet_density.cpp
   src/bone_mesher.cpp

@@ -260,6 +260,8 @@ void runMesh(const MeshOptions& o) {
     stats["tets"] = result.mesh.numTets();
     stats["points"] = result.mesh.numPoints();
     stats["min_dihedral_deg"] = minDihedral;
+    stats["max_radius_edge"] = io::maxRadiusEdgeRatio(result.mesh);
+    stats["dihedral_histogram_5deg"] = io::dihedralHistogram(result.mesh);
     stats["volume_mm3"] = volume;
     stats["attempts"] = result.stats.attempts;
     stats["seconds"] = seconds;

@@ -119,6 +119,14 @@ void assignDensity(core::TetMesh& mesh, const CtVolume& ct);
 /// Smallest dihedral angle of all tets, degrees.
 double minDihedralAngleDeg(const core::TetMesh& mesh);
 
+/// Histogram of the dihedral angles of all tets (6 per tet): bin b counts angles in
+/// [b * binDeg, (b + 1) * binDeg), the last bin includes 180.
+std::vector<std::size_t> dihedralHistogram(const core::TetMesh& mesh, double binDeg = 5.0);
+
+/// Largest ratio of circumradius to shortest edge over all tets (TetGen -q bounds it; the
+/// regular tet has sqrt(6)/4 = 0.612). Infinity for a flat tet; 0 for a mesh without tets.
+double maxRadiusEdgeRatio(const core::TetMesh& mesh);
+
 /// Boundary faces of a tet mesh (faces used by one tet), oriented outward; rootId = tet.
 core::SurfaceMesh boundarySurface(const core::TetMesh& mesh);
 
