@@ -8,7 +8,7 @@
 //   --mesh FILE.vtu               measure this mesh instead of meshing (implies --fidelity)
 //   --target-triangles N, --smoothing N, --pass-band X, --quality Q (0: off), --no-preserve
 //                                 MeshingParams for experiments (defaults: those of meshBone)
-// Usage: bench_mesh [options] [CT] [OUT_FOLDER]
+// Usage: bench_mesh [options] [CT] [OUT_FOLDER]   (exit 2: bad input, one line on stderr)
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -21,6 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tetdrill/core/error.h"
 #include "tetdrill/io/bone_mesher.h"
 #include "tetdrill/io/ct_volume.h"
 #include "tetdrill/io/mesh_fidelity.h"
@@ -155,6 +156,9 @@ int main(int argc, char** argv) {
       j["seconds"]["fidelity"] = lap();
     }
     std::cout << j.dump(2) << std::endl;
+  } catch (const tetdrill::InputError& e) {  // bad input: exit code 2
+    std::cerr << "bench_mesh: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "bench_mesh: " << e.what() << "\n";
     return 1;
