@@ -7,6 +7,8 @@ add_library(tetdrill_io STATIC
   src/library_messages.cpp
   src/segmentation.cpp
   src/surface_extraction.cpp
+  src/tet_quality.cpp
+  src/mesh_fidelity.cpp
   src/tetgen_mesher.cpp
   src/tet_density.cpp
   src/bone_mesher.cpp

@@ -8,6 +8,8 @@ tetdrill_add_gtest(tetdrill_io_tests
     test_ct_pipeline.cpp
     test_real_ct.cpp
     test_corrupt_inputs.cpp
+    test_mesh_quality.cpp
+    test_mesh_fidelity.cpp
   LIBS tetdrill_io tetdrill_core ${ITK_LIBRARIES} ZLIB::ZLIB
   LABELS io
   TIMEOUT 600)
