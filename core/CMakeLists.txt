@@ -8,6 +8,8 @@ add_library(tetdrill_core STATIC
   src/tool.cpp
   src/spatial_hash.cpp
   src/contact.cpp
+  src/distance_field.cpp
+  src/structure_monitor.cpp
 )
 add_library(TetDrill::core ALIAS tetdrill_core)
 target_include_directories(tetdrill_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -15,6 +15,7 @@ tetdrill_add_gtest(tetdrill_core_tests
     test_oracle_convergence.cpp
     test_oracle_determinism.cpp
     test_render_cells.cpp
+    test_distance_field.cpp
   LIBS tetdrill_core
   LABELS core
   TIMEOUT 300)
