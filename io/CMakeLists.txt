@@ -10,12 +10,17 @@ add_library(tetdrill_io STATIC
   src/bone_mesher.cpp
   src/mesh_files.cpp
   src/vtk_convert.cpp
+  src/label_map.cpp
+  src/label_table.cpp
+  src/structure_field.cpp
+  src/structure_surfaces.cpp
+  src/structure_mesh.cpp
 )
 add_library(TetDrill::io ALIAS tetdrill_io)
 find_package(ZLIB REQUIRED)  # completeness check of .nii.gz (ITK's reader does not check)
 target_include_directories(tetdrill_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tetdrill_io
   PUBLIC tetdrill_core ${VTK_LIBRARIES}
-  PRIVATE ${ITK_LIBRARIES} TetGen::tet ZLIB::ZLIB tetdrill_build_options)
+  PRIVATE ${ITK_LIBRARIES} TetGen::tet ZLIB::ZLIB nlohmann_json::nlohmann_json tetdrill_build_options)
 target_include_directories(tetdrill_io PRIVATE ${ITK_INCLUDE_DIRS})
 vtk_module_autoinit(TARGETS tetdrill_io MODULES ${VTK_LIBRARIES})

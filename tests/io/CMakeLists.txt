@@ -6,6 +6,8 @@ tetdrill_add_gtest(tetdrill_io_tests
     test_mesh_files.cpp
     test_ct_pipeline.cpp
     test_real_ct.cpp
+    structure_phantom.cpp
+    test_label_map.cpp
   LIBS tetdrill_io tetdrill_core ${ITK_LIBRARIES}
   LABELS io
   TIMEOUT 600)
