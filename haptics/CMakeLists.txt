@@ -10,6 +10,7 @@ add_library(tetdrill_haptics STATIC
   src/simulator.cpp
   src/stats_json.cpp
   src/device_factory.cpp
+  src/virtual_fixture.cpp
 )
 add_library(TetDrill::haptics ALIAS tetdrill_haptics)
 target_include_directories(tetdrill_haptics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

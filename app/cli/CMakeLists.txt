@@ -5,6 +5,7 @@ add_executable(tetdrill
   cmd_ct.cpp
   cmd_simulate.cpp
   cmd_render.cpp
+  structure_cli.cpp
 )
 target_link_libraries(tetdrill PRIVATE tetdrill_core tetdrill_io tetdrill_haptics tetdrill_render
   tetdrill_versions CLI11::CLI11 nlohmann_json::nlohmann_json tetdrill_build_options)

@@ -22,12 +22,14 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "structure_cli.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/tet_mesh.h"
 #include "tetdrill/io/bone_mesher.h"
 #include "tetdrill/io/ct_volume.h"
 #include "tetdrill/io/mesh_files.h"
 #include "tetdrill/io/segmentation.h"
+#include "tetdrill/io/structures.h"
 
 namespace tetdrill::cli {
 namespace {
@@ -183,6 +185,8 @@ struct MeshOptions {
   std::string huOffset = "0";
   std::string series;
   std::string out, surface, labels, stats;
+  StructureCliOptions structures;
+  std::string structureSurfaces;
 };
 
 struct MeshJob {
@@ -192,6 +196,8 @@ struct MeshJob {
   io::SegmentationParams seg;
   io::MeshingParams mesh;
   fs::path out, surface, labels, stats;
+  io::StructureInputs structures;
+  fs::path structureSurfaces;  ///< protected structures' surfaces (VTP)
 };
 
 MeshJob validate(const MeshOptions& o) {
@@ -273,6 +279,19 @@ MeshJob validate(const MeshOptions& o) {
       throw InputError("--stats: '" + o.stats + "' must end in .json");
     requireOutputFolder(job.stats, "--stats");
   }
+  job.structures = parseStructureInputs(o.structures);
+  if (!job.structures.labelMap.empty()) {
+    if (job.surfaceInput) throw InputError("--structures: the input is a surface, not a CT");
+    job.structureSurfaces =
+        o.structureSurfaces.empty()
+            ? job.out.parent_path() / (job.out.stem().string() + "-structures.vtp")
+            : fs::path(o.structureSurfaces);
+    if (!endsWith(lowerName(job.structureSurfaces), ".vtp")) {
+      throw InputError("--structure-surfaces: '" + job.structureSurfaces.string() +
+                       "' must end in .vtp");
+    }
+    requireOutputFolder(job.structureSurfaces, "--structure-surfaces");
+  }
   return job;
 }
 
@@ -290,6 +309,8 @@ void runMesh(const MeshOptions& o) {
   io::MeshingResult result;
   std::optional<io::LabelMap> labels;
   std::vector<std::string> notes;
+  std::optional<io::CtStructures> structures;
+  std::vector<io::NamedSurface> protectedSurfaces;
   const auto report = [](const std::string& text) {
     std::cerr << "tetdrill mesh: " << text << std::endl;
   };
@@ -317,7 +338,16 @@ void runMesh(const MeshOptions& o) {
            std::to_string(seconds["load"].get<double>()) + " s)");
     stats["voxels"] = ct.numVoxels();
     report("segmentation");
+    if (!job.structures.labelMap.empty()) {
+      structures = io::prepareCtStructures(job.structures, ct);
+      for (const auto& n : structures->onCt.notes) report("note: " + n);
+      notes.insert(notes.end(), structures->onCt.notes.begin(), structures->onCt.notes.end());
+    }
     labels = io::segmentBone(ct, job.seg);
+    if (structures) {
+      report("bone labels: " + std::to_string(io::joinBoneLabels(*structures, *labels)) +
+             " voxels joined the bone");
+    }
     seconds["segmentation"] = lap();
     report("segmentation: " + std::to_string(labels->boneVoxels) + " bone voxels of " +
            std::to_string(labels->numVoxels()));
@@ -328,6 +358,13 @@ void runMesh(const MeshOptions& o) {
     });
     for (const auto& st : result.stats.stages) seconds[st.stage] = st.seconds;
     lap();
+    if (structures) {
+      io::labelTets(*structures, result.mesh);
+      io::MeshingParams sp = job.mesh;
+      sp.targetTriangles = 5000;
+      protectedSurfaces = io::protectedSurfaces(*structures, sp);
+      seconds["structures"] = lap();
+    }
     for (const auto& n : result.stats.notes) report("note: " + n);
     notes.insert(notes.end(), result.stats.notes.begin(), result.stats.notes.end());
   }
@@ -340,6 +377,9 @@ void runMesh(const MeshOptions& o) {
   }
   io::writeTetMeshVtu(result.mesh, staged.stage(job.out));
   if (!job.surface.empty()) io::writeSurface(result.surface, staged.stage(job.surface));
+  if (structures) {
+    io::writeStructureSurfaces(protectedSurfaces, staged.stage(job.structureSurfaces));
+  }
   seconds["write"] = lap();
   if (!job.stats.empty()) {
     if (labels) {
@@ -357,6 +397,29 @@ void runMesh(const MeshOptions& o) {
     stats["seconds"] = seconds;
     stats["total_seconds"] = std::chrono::duration<double>(Clock::now() - t0).count();
     stats["notes"] = notes;
+    if (structures) {
+      nlohmann::json list = nlohmann::json::array();
+      for (const auto& sp : structures->specs) {
+        nlohmann::json e;
+        e["name"] = sp.segment.name;
+        e["label"] = sp.segment.label;
+        e["rgb"] = sp.segment.rgb;
+        e["voxels"] = structures->onCt.count(sp.segment.label, sp.segment.layer);
+        e["bone"] = sp.bone;
+        if (sp.bone) {
+          e["tets"] = std::count(result.mesh.material.begin(), result.mesh.material.end(),
+                                 sp.segment.label);
+        } else {
+          for (const auto& ps : protectedSurfaces) {
+            if (ps.segment.label == sp.segment.label)
+              e["surface_triangles"] = ps.surface.triangles.size();
+          }
+        }
+        list.push_back(e);
+      }
+      stats["structures"] = list;
+      stats["structure_surfaces"] = job.structureSurfaces.filename().string();
+    }
     writeText(staged.stage(job.stats), stats.dump(2) + "\n");
   }
   staged.commit();
@@ -405,6 +468,9 @@ void addCtCommands(CLI::App& app) {
   m->add_option("--surface", mesh->surface, "Output boundary surface (.vtp or .stl)");
   m->add_option("--labels", mesh->labels, "Output label map (.nrrd, .nii, .nii.gz)");
   m->add_option("--stats", mesh->stats, "Output numbers (.json)");
+  addStructureOptions(m, mesh->structures);
+  m->add_option("--structure-surfaces", mesh->structureSurfaces,
+                "Protected structures' surfaces (.vtp; default OUT-structures.vtp beside --out)");
   m->callback([mesh] { runMesh(*mesh); });
 }
 

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "structure_cli.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/core/tet_mesh.h"
@@ -43,6 +44,7 @@ struct DrillOptions {
   std::string surface;
   std::string stats;
   std::string minFragment = "0";
+  StructureCliOptions structures;
 };
 
 /// Validated parameters of one run.
@@ -54,6 +56,7 @@ struct DrillJob {
   core::ErosionParams params;
   double minFragment = 0.0;
   fs::path out, surface, stats;
+  io::StructureInputs structures;
 };
 
 double parseNumber(const std::string& text, const std::string& option) {
@@ -133,6 +136,7 @@ DrillJob validate(const DrillOptions& o) {
         throw InputError("output '" + outs[i].string() + "' is given twice");
       }
 
+  job.structures = parseStructureInputs(o.structures);
   // The tool first (cheap), then the mesh.
   if (!o.at.empty()) {
     const core::Vec3 c = parsePoint(o.at);
@@ -181,11 +185,18 @@ void runDrill(const DrillOptions& o) {
   std::cerr << "tetdrill drill: " << job.mesh.numTets() << " root tets, " << job.capsules.size()
             << " tool step(s), radius " << job.radius << " mm, dMax " << job.params.dMax << "\n";
   core::HierarchicalMesh hm(std::move(job.mesh), job.params);
+  // Structures at risk: distance fields built once, each step measured before it erodes.
+  std::optional<core::StructureMonitor> monitor;
+  if (!job.structures.labelMap.empty()) {
+    monitor.emplace(io::loadStructures(job.structures));
+    std::cerr << "tetdrill drill: " << monitor->structures().size() << " structure(s) at risk\n";
+  }
 
   std::vector<double> stepUs;
   stepUs.reserve(job.capsules.size());
   const std::size_t report = std::max<std::size_t>(1, job.capsules.size() / 10);
   for (std::size_t i = 0; i < job.capsules.size(); ++i) {
+    if (monitor) monitor->observe(i, job.capsules[i]);
     const auto t0 = std::chrono::steady_clock::now();
     hm.erode(job.capsules[i]);
     const auto t1 = std::chrono::steady_clock::now();
@@ -234,6 +245,13 @@ void runDrill(const DrillOptions& o) {
                     {"volumes_mm3", frags.volumesMm3},
                     {"deleted_volume_mm3", chips.removedVolumeMm3}};
 
+  if (monitor) {
+    const auto sj = structuresJson(*monitor);
+    j["frame"] = sj["frame"];
+    j["structures"] = sj["structures"];
+    j["warning_events"] = sj["warning_events"];
+  }
+
   // Write everything to temporaries, then rename: no half-written set of outputs on failure.
   std::vector<std::pair<fs::path, fs::path>> written;
   auto cleanup = [&written] {
@@ -266,6 +284,7 @@ void runDrill(const DrillOptions& o) {
             << st.nodes << " nodes, " << st.visibleFaces << " visible faces, "
             << frags.volumesMm3.size() << " fragment(s); median step " << percentile(sorted, 0.5)
             << " us\n";
+  if (monitor) printStructureSummary(*monitor, "drill");
   std::cerr << "tetdrill drill: wrote " << job.out.string()
             << (job.surface.empty() ? "" : ", " + job.surface.string())
             << (job.stats.empty() ? "" : ", " + job.stats.string()) << "\n";
@@ -289,6 +308,7 @@ void addDrillCommand(CLI::App& app) {
   cmd->add_option("--stats", opts->stats, "Statistics (.json)");
   cmd->add_option("--min-fragment", opts->minFragment,
                   "Delete loose fragments smaller than this (mm^3; default 0: keep all)");
+  addStructureOptions(cmd, opts->structures);
   cmd->callback([opts] { runDrill(*opts); });
 }
 

@@ -15,9 +15,11 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "commands.h"
+#include "structure_cli.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/core/tet_mesh.h"
@@ -52,6 +54,8 @@ struct SimulateOptions {
   std::string record;
   std::string out;
   std::string stats;
+  StructureCliOptions structures;
+  bool noFixture = false;
 };
 
 double number(const std::string& text, const std::string& option) {
@@ -119,6 +123,7 @@ void runSimulate(const SimulateOptions& o) {
   if (!o.stats.empty()) stats = outputPath(o.stats, "--stats", ".json");
   if (!o.record.empty()) record = outputPath(o.record, "--record", ".csv");
 
+  const io::StructureInputs structureInputs = parseStructureInputs(o.structures);
   core::TetMesh mesh;
   if (o.mesh == "cube12") {
     mesh = core::makeCube12(10.0);
@@ -137,6 +142,18 @@ void runSimulate(const SimulateOptions& o) {
     auto rec = std::make_unique<haptics::RecordingDevice>(std::move(device), recordTmp.string());
     recorder = rec.get();
     device = std::move(rec);
+  }
+  // Structures at risk: the haptic loop reads one monitor (const, lock-free) for the virtual
+  // fixture; the collision thread records distances and events in another.
+  std::optional<core::StructureMonitor> monitor;
+  std::size_t burrSteps = 0;
+  if (!structureInputs.labelMap.empty()) {
+    const auto list = io::loadStructures(structureInputs);
+    monitor.emplace(list);
+    if (!o.noFixture) cfg.structures = std::make_shared<const core::StructureMonitor>(list);
+    cfg.onBurrStep = [&monitor, &burrSteps](const core::Capsule& burr) {
+      monitor->observe(burrSteps++, burr);
+    };
   }
   core::ErosionParams ep;
   ep.dMax = static_cast<int>(dmax);
@@ -179,7 +196,17 @@ void runSimulate(const SimulateOptions& o) {
     if (!stats.empty()) {
       const fs::path t = tempBeside(stats);
       std::ofstream f(t);
-      f << haptics::statsToJson(s);
+      if (monitor) {
+        auto j = nlohmann::ordered_json::parse(haptics::statsToJson(s));
+        j["virtual_fixture"] = !o.noFixture;
+        const auto sj = structuresJson(*monitor);
+        j["frame"] = sj["frame"];
+        j["structures"] = sj["structures"];
+        j["warning_events"] = sj["warning_events"];
+        f << j.dump(2) << "\n";
+      } else {
+        f << haptics::statsToJson(s);
+      }
       f.close();
       if (!f) throw ProcessingError("--stats: cannot write '" + stats.string() + "'");
       done.emplace_back(t, stats);
@@ -196,6 +223,7 @@ void runSimulate(const SimulateOptions& o) {
             << " us; " << s.collisionSteps << " collision steps; max force " << s.maxForceN
             << " N (limit " << s.forceLimitN << " N); " << s.erosionEvents << " erosion events, "
             << s.removedVolumeMm3 << " mm^3 removed\n";
+  if (monitor) printStructureSummary(*monitor, "simulate");
 }
 
 }  // namespace
@@ -223,6 +251,9 @@ void addSimulateCommand(CLI::App& app) {
   cmd->add_option("--record", opts->record, "Write every device sample to this CSV");
   cmd->add_option("-o,--out", opts->out, "Remaining sub-tets after the run (.vtu)");
   cmd->add_option("--stats", opts->stats, "Loop timing and erosion statistics (.json)");
+  addStructureOptions(cmd, opts->structures);
+  cmd->add_flag("--no-fixture", opts->noFixture,
+                "With --structures: no repulsive force inside the margins (distances only)");
   cmd->callback([opts] { runSimulate(*opts); });
 }
 

@@ -139,6 +139,24 @@ bool StructureMonitor::withinAnyMargin(const Vec3& p) const {
 }
 
 WarningLevel StructureMonitor::observe(std::size_t step, const Capsule& burr) {
+  // A step longer than a quarter of the smallest margin is watched in pieces, in order, so that
+  // no level is skipped between two steps (the events keep the step's index).
+  double minMargin = std::numeric_limits<double>::infinity();
+  for (const auto& s : structures_) minMargin = std::min(minMargin, s.marginMm);
+  const double len = std::sqrt((burr.b[0] - burr.a[0]) * (burr.b[0] - burr.a[0]) +
+                               (burr.b[1] - burr.a[1]) * (burr.b[1] - burr.a[1]) +
+                               (burr.b[2] - burr.a[2]) * (burr.b[2] - burr.a[2]));
+  const int pieces = std::clamp(static_cast<int>(std::ceil(len / (0.25 * minMargin))), 1, 256);
+  WarningLevel highest = WarningLevel::Clear;
+  for (int k = 0; k < pieces; ++k) {
+    const Capsule piece{along(burr, static_cast<double>(k) / pieces),
+                        along(burr, static_cast<double>(k + 1) / pieces), burr.radius};
+    highest = std::max(highest, observePiece(step, piece));
+  }
+  return highest;
+}
+
+WarningLevel StructureMonitor::observePiece(std::size_t step, const Capsule& burr) {
   measure(burr, scratch_);
   WarningLevel highest = WarningLevel::Clear;
   for (std::size_t i = 0; i < structures_.size(); ++i) {

@@ -12,7 +12,7 @@ inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[
 }  // namespace
 
 ForceOutput HapticController::tick(double t, const Vec3& position, bool deviceValid,
-                                   const ContactSnapshot& contact) {
+                                   const ContactSnapshot& contact, const Vec3& extraForceN) {
   ForceOutput out;
   if (!deviceValid) {
     haveLast_ = false;
@@ -34,7 +34,8 @@ ForceOutput HapticController::tick(double t, const Vec3& position, bool deviceVa
   lastT_ = t;
   lastPosition_ = position;
 
-  if (contact.sequence == 0) return out;
+  Vec3 f{};
+  if (contact.sequence == 0 && dot(extraForceN, extraForceN) == 0.0) return out;
   // Stale contact data (the collision thread stalled): fade out rather than keep pushing.
   const double age = t - contact.computedAtS;
   if (age > params_.staleAfterS) {
@@ -43,12 +44,11 @@ ForceOutput HapticController::tick(double t, const Vec3& position, bool deviceVa
                    : 0.0;
   }
 
-  Vec3 f{};
   // Extrapolation (§3.3): the contact plane stays where the collision thread found it; the depth
   // follows the device along its normal until the next collision update.
   const Vec3 moved{position[0] - contact.toolPosition[0], position[1] - contact.toolPosition[1],
                    position[2] - contact.toolPosition[2]};
-  if (contact.active) {
+  if (contact.sequence != 0 && contact.active) {
     const double depth = contact.depthMm - dot(moved, contact.normal);
     if (depth > 0.0) {
       out.depthMm = depth;
@@ -61,14 +61,14 @@ ForceOutput HapticController::tick(double t, const Vec3& position, bool deviceVa
       for (int d = 0; d < 3; ++d) f[d] += mag * contact.normal[d];
     }
   }
-  if (contact.passive) {
+  if (contact.sequence != 0 && contact.passive) {
     const double depth = contact.passiveDepthMm - dot(moved, contact.passiveNormal);
     if (depth > 0.0) {
       const double spring = params_.stiffnessNPerMm * depth;
       for (int d = 0; d < 3; ++d) f[d] += spring * contact.passiveNormal[d];
     }
   }
-  double mag = std::sqrt(dot(f, f));
+  const double mag = std::sqrt(dot(f, f));
   if (!std::isfinite(mag)) {  // never command garbage
     return ForceOutput{};
   }
@@ -80,6 +80,18 @@ ForceOutput HapticController::tick(double t, const Vec3& position, bool deviceVa
     scale *= limit / mag;
   }
   for (int d = 0; d < 3; ++d) out.force[d] = f[d] * scale;
+  // The extra force (virtual fixture) is computed fresh every tick: it does not fade with stale
+  // contact data; the sum is clamped to the same limit.
+  if (dot(extraForceN, extraForceN) > 0.0) {
+    for (int d = 0; d < 3; ++d) out.force[d] += extraForceN[d];
+    const double total = std::sqrt(dot(out.force, out.force));
+    if (!std::isfinite(total)) return ForceOutput{};
+    out.unclampedN = std::max(out.unclampedN, total);
+    if (total > limit) {
+      out.clamped = true;
+      for (double& c : out.force) c *= limit / total;
+    }
+  }
   return out;
 }
 

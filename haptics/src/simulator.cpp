@@ -120,7 +120,12 @@ void Simulator::hapticTick(double t, std::int64_t nowNs, HapticState& hs) {
   // The device's limit can change on hot-plug (another profile); never exceed either limit.
   const double limit = std::min(config_.haptic.forceLimitN, std::max(0.0, device_.forceLimitN()));
   controller_.setForceLimit(limit);
-  const ForceOutput f = controller_.tick(t, s.position, ok, c);
+  Vec3 fixture{};
+  if (ok && config_.structures) {
+    fixture = fixtureForce(*config_.structures, s.position, config_.tool.burrRadiusMm,
+                           config_.fixture, limit);
+  }
+  const ForceOutput f = controller_.tick(t, s.position, ok, c, fixture);
   const double mag =
       std::sqrt(f.force[0] * f.force[0] + f.force[1] * f.force[1] + f.force[2] * f.force[2]);
   if (!std::isfinite(mag)) hs.finite = false;
@@ -205,6 +210,7 @@ void Simulator::collisionStep(double t, CollisionState& cs) {
   } else {
     tool_.setPose(ts.position, ts.axis);
   }
+  if (config_.onBurrStep) config_.onBurrStep(tool_.sweptBurr());
   // Erosion (§3.2) only while the burr spins and is pressed hard enough; the mesh charges each
   // erased node by its root's density.
   const double e = erosionEnergy(config_.erosion, ts.spinning, ts.pressureN, dt);

@@ -28,6 +28,20 @@ if(TETDRILL_WITH_GUI)
   add_dependencies(tetdrill_app_tests tetdrill-gui)
 endif()
 
+# Structures at risk through the CLI (issue 12): no display needed, so an executable of its own
+# (no X lock); it shares the phantom writers of the io tests.
+tetdrill_add_gtest(tetdrill_structures_cli_tests
+  SOURCES test_cli_structures.cpp ${CMAKE_SOURCE_DIR}/tests/io/phantoms.cpp
+          ${CMAKE_SOURCE_DIR}/tests/io/structure_phantom.cpp
+  LIBS tetdrill_io tetdrill_core ${ITK_LIBRARIES} nlohmann_json::nlohmann_json
+  LABELS app
+  TIMEOUT 600)
+target_include_directories(tetdrill_structures_cli_tests PRIVATE ${ITK_INCLUDE_DIRS}
+  ${CMAKE_SOURCE_DIR}/tests/io)
+target_compile_definitions(tetdrill_structures_cli_tests PRIVATE
+  TETDRILL_CLI_EXE="$<TARGET_FILE:tetdrill>")
+add_dependencies(tetdrill_structures_cli_tests tetdrill)
+
 # `tetdrill drill` end to end (issue 3): a CMake script driving the built CLI; needs no display.
 add_test(NAME cli_drill
   COMMAND ${CMAKE_COMMAND} -DTETDRILL=$<TARGET_FILE:tetdrill>

@@ -9,6 +9,7 @@ tetdrill_add_gtest(tetdrill_haptics_tests
     test_hid.cpp
     test_simulator.cpp
     test_live_telemetry.cpp
+    test_virtual_fixture.cpp
   LIBS tetdrill_haptics tetdrill_core
   LABELS haptics
   TIMEOUT 240)

@@ -91,13 +91,15 @@ class StructureMonitor {
   /// True when the point lies within the margin of any structure (field < margin).
   [[nodiscard]] bool withinAnyMargin(const Vec3& p) const;
 
-  /// Measures step `step` and records it; returns the highest level over all structures.
+  /// Measures step `step` and records it; returns the highest level over all structures. A long
+  /// step is measured in pieces of a quarter margin, so each level change is an event in order.
   WarningLevel observe(std::size_t step, const Capsule& burr);
   [[nodiscard]] const std::vector<ClosestApproach>& closest() const { return closest_; }
   [[nodiscard]] const std::vector<WarningEvent>& events() const { return events_; }
   [[nodiscard]] WarningLevel level(std::size_t structure) const { return levels_[structure]; }
 
  private:
+  WarningLevel observePiece(std::size_t step, const Capsule& burr);
   std::vector<Structure> structures_;
   std::vector<ClosestApproach> closest_;
   std::vector<WarningLevel> levels_;

@@ -65,8 +65,9 @@ class HapticController {
 
   /// The force at time t for the device at `position`, from the latest contact snapshot.
   /// `deviceValid` false (device lost): zero force, and the velocity filter restarts.
-  ForceOutput tick(double t, const Vec3& position, bool deviceValid,
-                   const ContactSnapshot& contact);
+  /// `extraForceN` (e.g. a virtual fixture) is added before the clamp to the force limit.
+  ForceOutput tick(double t, const Vec3& position, bool deviceValid, const ContactSnapshot& contact,
+                   const Vec3& extraForceN = {});
   [[nodiscard]] const HapticParams& params() const { return params_; }
   void setForceLimit(double n) { params_.forceLimitN = n; }
 

@@ -15,11 +15,13 @@
 
 #include "tetdrill/core/contact.h"
 #include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/core/structure_monitor.h"
 #include "tetdrill/core/tool.h"
 #include "tetdrill/haptics/device.h"
 #include "tetdrill/haptics/force_model.h"
 #include "tetdrill/haptics/lockfree.h"
 #include "tetdrill/haptics/timing.h"
+#include "tetdrill/haptics/virtual_fixture.h"
 
 namespace tetdrill::haptics {
 
@@ -58,6 +60,13 @@ struct SimulatorConfig {
   /// Called on the collision thread after each erosion step that changed something, with the mesh
   /// (the only thread that may read it while running); e.g. to copy a surface for a renderer.
   std::function<void(const core::HierarchicalMesh&, const core::StepResult&)> onErosion;
+  /// Structures at risk (may be null): the haptic loop adds the virtual fixture's force inside
+  /// their margins (read-only, lock-free; the total stays within the force limit).
+  std::shared_ptr<const core::StructureMonitor> structures;
+  FixtureParams fixture{};
+  /// Called on the collision thread every step with the burr swept since the previous step
+  /// (e.g. to record distances to structures).
+  std::function<void(const core::Capsule& burr)> onBurrStep;
   /// Test hooks, called on the haptic thread just before the first and after the last tick (to
   /// count allocations inside the loop).
   std::function<void()> onHapticLoopEnter;

@@ -1,0 +1,264 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// Structures at risk through the command line (issue 12): `tetdrill mesh --structures` on the
+// temporal-bone phantom and on the real TotalSegmentator CT, `tetdrill drill --structures --stats`
+// against brute-force distances to the structure's voxels, warning events in order, and bad
+// input (one line, exit 2, nothing written).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "phantoms.h"
+#include "structure_phantom.h"
+#include "tetdrill/io/ct_volume.h"
+#include "tetdrill/io/label_map.h"
+
+namespace fs = std::filesystem;
+
+namespace tetdrill::test {
+namespace {
+
+struct CliRun {
+  int code = -1;
+  std::string err;
+};
+
+CliRun run(const std::string& args, const fs::path& dir) {
+  const fs::path errFile = dir / "stderr.txt";
+  const std::string cmd = std::string("\"") + TETDRILL_CLI_EXE + "\" " + args + " >/dev/null 2>\"" +
+                          errFile.string() + "\"";
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(errFile);
+  std::stringstream s;
+  s << in.rdbuf();
+  r.err = s.str();
+  return r;
+}
+
+nlohmann::json readJson(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+std::string q(const fs::path& p) { return "\"" + p.string() + "\""; }
+
+fs::path writeCsv(const fs::path& file, const std::vector<core::Vec3>& pts, double dt) {
+  std::ofstream out(file);
+  out.precision(10);
+  out << "t,x,y,z\n";
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    out << dt * double(i) << "," << pts[i][0] << "," << pts[i][1] << "," << pts[i][2] << "\n";
+  }
+  return file;
+}
+
+// Brute force: burr-surface distance along the polyline (sampled every 0.05 mm) to the voxels of
+// `label` (their centres), and where it is smallest.
+double bruteClosest(const io::LabelVolume& labels, std::int32_t label,
+                    const std::vector<core::Vec3>& path, double radius) {
+  std::vector<core::Vec3> voxels;
+  for (std::size_t k = 0; k < labels.size[2]; ++k)
+    for (std::size_t j = 0; j < labels.size[1]; ++j)
+      for (std::size_t i = 0; i < labels.size[0]; ++i)
+        if (labels.layers[0][labels.index(i, j, k)] == label) {
+          voxels.push_back(labels.toPhysical({double(i), double(j), double(k)}));
+        }
+  double best = 1e300;
+  for (std::size_t s = 0; s + 1 < path.size(); ++s) {
+    const core::Vec3 a = path[s], b = path[s + 1];
+    const double len = std::hypot(b[0] - a[0], b[1] - a[1], b[2] - a[2]);
+    const int n = std::max(1, static_cast<int>(std::ceil(len / 0.05)));
+    for (int t = 0; t <= n; ++t) {
+      const double u = double(t) / n;
+      const core::Vec3 p{a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1]),
+                         a[2] + u * (b[2] - a[2])};
+      for (const auto& v : voxels) {
+        best = std::min(best, std::hypot(p[0] - v[0], p[1] - v[1], p[2] - v[2]));
+      }
+    }
+  }
+  return best - radius;
+}
+
+void expectEventsInOrder(const nlohmann::json& events, const std::string& structure) {
+  std::size_t lastStep = 0;
+  int lastLevel = 0;
+  const std::vector<std::string> names{"clear", "approaching", "inside_margin", "touching"};
+  std::vector<std::string> seen;
+  for (const auto& e : events) {
+    if (e["structure"] != structure) continue;
+    EXPECT_GE(e["step"].get<std::size_t>(), lastStep);
+    lastStep = e["step"].get<std::size_t>();
+    const auto level = std::find(names.begin(), names.end(), e["level"].get<std::string>());
+    ASSERT_NE(level, names.end());
+    EXPECT_EQ(e["previous"].get<std::string>(), names[static_cast<std::size_t>(lastLevel)]);
+    lastLevel = static_cast<int>(level - names.begin());
+    seen.push_back(*level);
+  }
+  // Straight in: each level once, in order of severity.
+  ASSERT_GE(seen.size(), 3u);
+  EXPECT_EQ(seen[0], "approaching");
+  EXPECT_EQ(seen[1], "inside_margin");
+  EXPECT_EQ(seen[2], "touching");
+}
+
+const nlohmann::json& structureEntry(const nlohmann::json& stats, const std::string& name) {
+  for (const auto& s : stats["structures"]) {
+    if (s["name"] == name) return s;
+  }
+  static const nlohmann::json none;
+  ADD_FAILURE() << "no structure " << name;
+  return none;
+}
+
+// ---- the temporal-bone phantom ---------------------------------------------------------------
+
+class PhantomCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(freshDir("cli_structures_phantom"));
+    const TemporalBonePhantom p = makeTemporalBonePhantom();
+    writeNifti(p.ct, *dir_ / "ct.nii.gz");
+    writeSegNrrd(p.labels, *dir_ / "temporal.seg.nrrd");
+    labels_ = new io::LabelVolume(p.labels);
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    delete labels_;
+  }
+  static fs::path* dir_;
+  static io::LabelVolume* labels_;
+};
+fs::path* PhantomCli::dir_ = nullptr;
+io::LabelVolume* PhantomCli::labels_ = nullptr;
+
+TEST_F(PhantomCli, MeshWritesProtectedSurfacesAndDrillReportsTheClosestApproach) {
+  const fs::path& d = *dir_;
+  CliRun r = run("mesh " + q(d / "ct.nii.gz") + " --threshold 0 --structures " +
+                     q(d / "temporal.seg.nrrd") + " --target-triangles 4000 -o " +
+                     q(d / "bone.vtu") + " --stats " + q(d / "mesh.json"),
+                 d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(d / "bone-structures.vtp"));
+  const auto mesh = readJson(d / "mesh.json");
+  ASSERT_EQ(mesh["structures"].size(), 2u);
+  for (const auto& s : mesh["structures"]) {
+    EXPECT_FALSE(s["bone"].get<bool>());
+    EXPECT_GT(s["surface_triangles"].get<int>(), 100) << s["name"];
+  }
+  // A 1 mm burr from outside the block (y = 0) toward the facial nerve canal (axis y = 8).
+  const std::vector<core::Vec3> path{{15, 0, 12}, {15, 4, 12}, {15, 7.2, 12}};
+  writeCsv(d / "path.csv", path, 0.5);
+  r = run("drill --mesh " + q(d / "bone.vtu") + " --path " + q(d / "path.csv") +
+              " --radius 1 --dmax 3 --structures " + q(d / "temporal.seg.nrrd") + " -o " +
+              q(d / "drilled.vtu") + " --stats " + q(d / "drill.json"),
+          d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("facial_nerve: closest approach"), std::string::npos) << r.err;
+  const auto stats = readJson(d / "drill.json");
+  const auto& nerve = structureEntry(stats, "facial_nerve");
+  const double got = nerve["closest_approach"]["distance_mm"].get<double>();
+  const double brute = bruteClosest(*labels_, 1, path, 1.0);
+  EXPECT_NEAR(got, brute, 0.5) << "more than one voxel (0.5 mm) from the brute force";
+  EXPECT_NEAR(got, 8 - 7.2 - 1 - 1, 0.5);  // analytic: the canal's surface at y = 7
+  expectEventsInOrder(stats["warning_events"], "facial_nerve");
+  const auto& sinus = structureEntry(stats, "sigmoid_sinus");
+  EXPECT_NEAR(sinus["closest_approach"]["distance_mm"].get<double>(),
+              bruteClosest(*labels_, 2, path, 1.0), 0.5);
+  EXPECT_GT(stats["removed_volume_mm3"].get<double>(), 0.0);
+}
+
+TEST_F(PhantomCli, BadInputIsOneLineExitTwoAndNothingWritten) {
+  const fs::path& d = *dir_;
+  // A label map in another frame: the phantom's map moved by 20 mm.
+  io::LabelVolume moved = *labels_;
+  moved.origin[0] += 20.0;
+  writeSegNrrd(moved, d / "moved.seg.nrrd");
+  // Label values not in the table.
+  writeLabelImage(*labels_, d / "plain.nii.gz");
+  std::ofstream(d / "table.json") << R"({"1": "facial_nerve"})";
+  // A corrupt Slicer header.
+  writeSegNrrd(*labels_, d / "corrupt.seg.nrrd", {"Segment2_Name:=x", "Segment2_Layer:=-4"});
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"--structures " + q(d / "moved.seg.nrrd"), "frames disagree"},
+      {"--structures " + q(d / "plain.nii.gz") + " --label-table " + q(d / "table.json"),
+       "label values not in the table: 2"},
+      {"--structures " + q(d / "temporal.seg.nrrd") + " --structure 9=dura",
+       "empty structure 'dura'"},
+      {"--structures " + q(d / "corrupt.seg.nrrd"), "corrupt segmentation header"},
+      {"--structures " + q(d / "temporal.seg.nrrd") + " --margin -1", "--margin"},
+  };
+  for (const auto& [opts, what] : cases) {
+    fs::remove(d / "bad.vtu");
+    fs::remove(d / "bad-structures.vtp");
+    const CliRun r = run("mesh " + q(d / "ct.nii.gz") + " --threshold 0 " + opts + " -o " +
+                             q(d / "bad.vtu") + " --stats " + q(d / "bad.json"),
+                         d);
+    EXPECT_EQ(r.code, 2) << opts << ": " << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << opts << ": " << r.err;
+    EXPECT_FALSE(fs::exists(d / "bad.vtu")) << opts;
+    EXPECT_FALSE(fs::exists(d / "bad-structures.vtp")) << opts;
+    EXPECT_FALSE(fs::exists(d / "bad.json")) << opts;
+    // The drill command refuses the same input the same way (it has no CT: its frame is the
+    // label map's own, so a map in another frame is the mesh command's to find).
+    if (what == "frames disagree") continue;
+    const CliRun rd =
+        run("drill --mesh cube12 --at 0,0,0 --radius 1 " + opts + " -o " + q(d / "bad.vtu"), d);
+    EXPECT_EQ(rd.code, 2) << opts << ": " << rd.err;
+    EXPECT_NE(rd.err.find(what), std::string::npos) << opts << ": " << rd.err;
+    EXPECT_FALSE(fs::exists(d / "bad.vtu")) << opts;
+  }
+}
+
+// ---- the real TotalSegmentator CT (DICOM) with its segmentation: a pedicle-like path into T12
+// toward the spinal cord ----------------------------------------------------------------------
+
+TEST(TotalSegmentatorCli, PedicleLikePathIntoT12TowardTheCord) {
+  const fs::path data = fs::path(TETDRILL_SHARED_DATA) / "ct/totalsegmentator-example";
+  if (!fs::exists(data)) GTEST_SKIP() << "no shared data";
+  const fs::path d = freshDir("cli_structures_t12");
+  const fs::path seg = data / "example_seg_dicom.nii.gz";
+  const fs::path table =
+      fs::path(TETDRILL_SOURCE_DIR) / "data/structures/totalsegmentator-total-v2.tsv";
+  const std::string structures =
+      "--structures " + q(seg) + " --label-table " + q(table) + " --structure 79 --bone-labels 32";
+  CliRun r = run("mesh " + q(data / "example_ct_dicom") + " --roi -40,-155,-805,30,-45,-772 " +
+                     structures + " --target-triangles 6000 -o " + q(d / "t12.vtu") + " --stats " +
+                     q(d / "mesh.json"),
+                 d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto mesh = readJson(d / "mesh.json");
+  ASSERT_EQ(mesh["structures"].size(), 2u);
+  EXPECT_EQ(mesh["structures"][0]["name"], "spinal_cord");
+  EXPECT_EQ(mesh["structures"][1]["name"], "vertebrae_T12");
+  EXPECT_GT(mesh["structures"][1]["tets"].get<int>(), 100);  // tets keep the T12 label
+  ASSERT_TRUE(fs::exists(d / "t12-structures.vtp"));
+  // Posterolateral entry, anteromedially toward the canal (the cord's right edge is at x = 4.4).
+  const std::vector<core::Vec3> path{{16, -66, -790}, {10, -78, -790}, {3.0, -91, -790}};
+  writeCsv(d / "pedicle.csv", path, 1.0);
+  r = run("drill --mesh " + q(d / "t12.vtu") + " --path " + q(d / "pedicle.csv") +
+              " --radius 1.5 --dmax 3 " + structures + " -o " + q(d / "drilled.vtu") + " --stats " +
+              q(d / "drill.json"),
+          d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto stats = readJson(d / "drill.json");
+  ASSERT_EQ(stats["structures"].size(), 1u);  // T12 is bone, not a structure at risk
+  const auto& cord = structureEntry(stats, "spinal_cord");
+  const io::LabelVolume labels = io::loadLabelVolume(seg);
+  const double brute = bruteClosest(labels, 79, path, 1.5);
+  const double got = cord["closest_approach"]["distance_mm"].get<double>();
+  EXPECT_NEAR(got, brute, 0.977) << "more than one voxel from the brute force";
+  std::cerr << "[ t12 ] closest approach to the cord " << got << " mm, brute force " << brute
+            << " mm\n";
+  expectEventsInOrder(stats["warning_events"], "spinal_cord");
+  EXPECT_GT(stats["removed_volume_mm3"].get<double>(), 0.0);
+}
+
+}  // namespace
+}  // namespace tetdrill::test
