@@ -258,6 +258,21 @@ TEST(TotalSegmentatorCli, PedicleLikePathIntoT12TowardTheCord) {
             << " mm\n";
   expectEventsInOrder(stats["warning_events"], "spinal_cord");
   EXPECT_GT(stats["removed_volume_mm3"].get<double>(), 0.0);
+
+  // The same path through the real-time simulator (scripted device, 2 s): the same closest
+  // approach, the same events, and the force (contact + virtual fixture) within the limit.
+  writeCsv(d / "hand.csv", path, 1.0);
+  r = run("simulate --mesh " + q(d / "t12.vtu") +
+              " --device scripted:" + (d / "hand.csv").string() + " --radius 1.5 --dmax 3 " +
+              structures + " --stats " + q(d / "sim.json"),
+          d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto sim = readJson(d / "sim.json");
+  const double simClosest =
+      structureEntry(sim, "spinal_cord")["closest_approach"]["distance_mm"].get<double>();
+  EXPECT_NEAR(simClosest, got, 0.1);
+  expectEventsInOrder(sim["warning_events"], "spinal_cord");
+  EXPECT_LE(sim["max_force_n"].get<double>(), sim["force_limit_n"].get<double>() * (1 + 1e-12));
 }
 
 }  // namespace
