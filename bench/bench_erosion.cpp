@@ -29,6 +29,7 @@
 
 #include "oracle_geometry.h"
 #include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/core/percentile.h"
 #include "tetdrill/core/tet_mesh.h"
 
 namespace {
@@ -226,18 +227,14 @@ std::vector<Vec3> uniquePoints(std::vector<Vec3> v) {
 }
 
 struct Percentiles {
-  double median = 0, p99 = 0, max = 0;
+  double p50 = 0, p99 = 0, max = 0;
 };
 Percentiles percentiles(std::vector<double> us) {
   Percentiles p;
   if (us.empty()) return p;
   std::sort(us.begin(), us.end());
-  auto at = [&](double q) {
-    const auto k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(us.size())));
-    return us[std::clamp<std::size_t>(k, 1, us.size()) - 1];
-  };
-  p.median = at(0.5);
-  p.p99 = at(0.99);
+  p.p50 = tetdrill::core::percentileOfSorted(us, 0.5);
+  p.p99 = tetdrill::core::percentileOfSorted(us, 0.99);
   p.max = us.back();
   return p;
 }
@@ -250,15 +247,40 @@ struct Case {
   std::vector<Vec3> stroke;
 };
 
+/// The case's mesh eroded by `caps` one step each, timed per step (us), in wall and CPU seconds.
+struct TimedErosion {
+  tetdrill::core::HierarchicalMesh hm;
+  std::vector<double> us;
+  double wallS = 0, cpuS = 0;
+  TimedErosion(const Case& c, const std::vector<Capsule>& caps)
+      : hm(c.mesh, [&] {
+          tetdrill::core::ErosionParams params;
+          params.dMax = c.dMax;
+          return params;
+        }()) {
+    us.reserve(caps.size());
+    const double cpu0 = cpuSeconds();
+    const auto t0 = Clock::now();
+    for (const auto& cap : caps) {
+      const auto a = Clock::now();
+      hm.erode(cap);
+      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
+    }
+    wallS = seconds(t0, Clock::now());
+    cpuS = cpuSeconds() - cpu0;
+  }
+};
+
 void printMethod(const char* name, double seconds, std::size_t steps, const Percentiles& p,
                  double removed, double reference, const SurfaceError& se, const char* extra,
                  bool last) {
   std::printf(
       "    \"%s\": {\"erode_s\": %.4f, \"steps_per_s\": %.1f, \"real_time_factor\": %.3f, "
-      "\"step_us\": {\"median\": %.2f, \"p99\": %.2f, \"max\": %.2f}, \"removed_mm3\": %.5f, "
+      "\"step_us\": {\"p50\": %.2f, \"p99\": %.2f, \"max\": %.2f, \"median\": %.2f}, "
+      "\"removed_mm3\": %.5f, "
       "\"volume_error_rel\": %.6f, \"surface_rms_mm\": %.6f, \"surface_max_mm\": %.6f, "
       "\"cavity_vertices\": %zu%s}%s\n",
-      name, seconds, steps / seconds, kDuration / seconds, p.median, p.p99, p.max, removed,
+      name, seconds, steps / seconds, kDuration / seconds, p.p50, p.p99, p.max, p.p50, removed,
       (removed - reference) / reference, se.rms, se.max, se.vertices, extra, last ? "" : ",");
 }
 
@@ -280,20 +302,11 @@ void runCase(const Case& c, int stepMs, bool lastCase) {
   const PolylineDistance dist(coarse, kRadius + 0.2, 0.3);
 
   // TetDrill.
-  tetdrill::core::ErosionParams params;
-  params.dMax = c.dMax;
-  tetdrill::core::HierarchicalMesh hm(c.mesh, params);
-  std::vector<double> us;
-  us.reserve(caps.size());
-  const double cpu0 = cpuSeconds();
-  const auto t0 = Clock::now();
-  for (const auto& cap : caps) {
-    const auto a = Clock::now();
-    hm.erode(cap);
-    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
-  }
-  const double tdSeconds = seconds(t0, Clock::now());
-  const double tdCpu = cpuSeconds() - cpu0;
+  TimedErosion td(c, caps);
+  auto& hm = td.hm;
+  const std::vector<double>& us = td.us;
+  const double tdSeconds = td.wallS;
+  const double tdCpu = td.cpuS;
   const double rssAfterTetDrill = peakRssMb();
 
   // Exact reference: the swept volume inside the material box.
@@ -484,20 +497,11 @@ void runErosionOnly(const Case& c, int stepMs, double strokeS, bool last) {
   for (std::size_t k = stepMs; k <= samples && k < c.stroke.size(); k += stepMs) {
     caps.push_back({c.stroke[k - stepMs], c.stroke[k], kRadius});
   }
-  tetdrill::core::ErosionParams params;
-  params.dMax = c.dMax;
-  tetdrill::core::HierarchicalMesh hm(c.mesh, params);
-  std::vector<double> us;
-  us.reserve(caps.size());
-  const double cpu0 = cpuSeconds();
-  const auto t0 = Clock::now();
-  for (const auto& cap : caps) {
-    const auto a = Clock::now();
-    hm.erode(cap);
-    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
-  }
-  const double wall = seconds(t0, Clock::now());
-  const double cpu = cpuSeconds() - cpu0;
+  TimedErosion td(c, caps);
+  auto& hm = td.hm;
+  const std::vector<double>& us = td.us;
+  const double wall = td.wallS;
+  const double cpu = td.cpuS;
   const double strokeSeconds = static_cast<double>(caps.size() * stepMs) / kSampleHz;
   const Percentiles p = percentiles(us);
   const auto st = hm.stats();
@@ -512,10 +516,11 @@ void runErosionOnly(const Case& c, int stepMs, double strokeS, bool last) {
       "  {\"mesh\": \"%s\", \"root_tets\": %zu, \"dmax\": %d, \"step_ms\": %d, \"steps\": %zu, "
       "\"stroke_s\": %.3f, \"erode_wall_s\": %.4f, \"erode_cpu_s\": %.4f, "
       "\"real_time_factor_wall\": %.3f, \"real_time_factor_cpu\": %.3f, "
-      "\"step_us\": {\"median\": %.2f, \"p99\": %.2f, \"max\": %.2f}, \"removed_mm3\": %.6f, "
+      "\"step_us\": {\"p50\": %.2f, \"p99\": %.2f, \"max\": %.2f, \"median\": %.2f}, "
+      "\"removed_mm3\": %.6f, "
       "\"nodes\": %llu, \"state_hash\": \"%016llx\"}%s\n",
       c.name.c_str(), c.mesh.numTets(), c.dMax, stepMs, caps.size(), strokeSeconds, wall, cpu,
-      strokeSeconds / wall, strokeSeconds / cpu, p.median, p.p99, p.max,
+      strokeSeconds / wall, strokeSeconds / cpu, p.p50, p.p99, p.max, p.p50,
       hm.initialVolumeMm3() - hm.remainingVolumeMm3(), static_cast<unsigned long long>(st.nodes),
       static_cast<unsigned long long>(hash), last ? "" : ",");
   std::fflush(stdout);

@@ -5,6 +5,7 @@ add_executable(tetdrill
   cmd_ct.cpp
   cmd_simulate.cpp
   cmd_render.cpp
+  cli_support.cpp
   structure_cli.cpp
 )
 target_link_libraries(tetdrill PRIVATE tetdrill_core tetdrill_io tetdrill_haptics tetdrill_render

@@ -13,7 +13,7 @@
 #include <algorithm>
 #include <climits>
 
-#include "atomic_file.h"
+#include "tetdrill/core/atomic_file.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/io/structures.h"
 #include "tetdrill/io/vtk_convert.h"
@@ -125,7 +125,7 @@ void writeStructureSurfaces(const std::vector<NamedSurface>& surfaces,
         static_cast<vtkAbstractArray*>(units)}) {
     poly->GetFieldData()->AddArray(a);
   }
-  detail::writeAtomically(file, [&](const std::filesystem::path& temp) {
+  core::writeAtomically(file, [&](const std::filesystem::path& temp) {
     auto writer = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
     auto catcher = vtkSmartPointer<detail::VtkErrorCatcher>::New();
     catcher->watch(writer);
