@@ -22,6 +22,8 @@ add_library(tetdrill_core STATIC
   src/atomic_file.cpp
   src/percentile.cpp
   src/file_names.cpp
+  src/distance_field.cpp
+  src/structure_monitor.cpp
 )
 add_library(TetDrill::core ALIAS tetdrill_core)
 target_include_directories(tetdrill_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -18,6 +18,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "structure_cli.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/file_names.h"
 #include "tetdrill/core/hierarchical_mesh.h"
@@ -44,6 +45,7 @@ struct DrillOptions {
   std::string surface;
   std::string stats;
   std::string minFragment = "0";
+  StructureCliOptions structures;
 };
 
 /// Validated parameters of one run.
@@ -55,6 +57,7 @@ struct DrillJob {
   core::ErosionParams params;
   double minFragment = 0.0;
   fs::path out, surface, stats;
+  io::StructureInputs structures;
 };
 
 DrillJob validate(const DrillOptions& o) {
@@ -80,6 +83,7 @@ DrillJob validate(const DrillOptions& o) {
   if (!o.stats.empty()) job.stats = checkOutput(o.stats, "--stats", {".json"});
   requireDistinct({job.out, job.surface, job.stats});
 
+  job.structures = parseStructureInputs(o.structures);
   // The tool first (cheap), then the mesh.
   if (!o.at.empty()) {
     const core::Vec3 c = parsePoint(o.at, "--at");
@@ -113,6 +117,12 @@ void runDrill(const DrillOptions& o) {
   std::cerr << "tetdrill drill: " << job.mesh.numTets() << " root tets, " << job.capsules.size()
             << " tool step(s), radius " << job.radius << " mm, dMax " << job.params.dMax << "\n";
   core::HierarchicalMesh hm(std::move(job.mesh), job.params);
+  // Structures at risk: distance fields built once, each step measured before it erodes.
+  std::optional<core::StructureMonitor> monitor;
+  if (!job.structures.labelMap.empty()) {
+    monitor.emplace(io::loadStructures(job.structures));
+    std::cerr << "tetdrill drill: " << monitor->structures().size() << " structure(s) at risk\n";
+  }
 
   std::vector<double> stepUs;
   stepUs.reserve(job.capsules.size());
@@ -120,6 +130,7 @@ void runDrill(const DrillOptions& o) {
   visited.reserve(job.capsules.size());
   const std::size_t report = std::max<std::size_t>(1, job.capsules.size() / 10);
   for (std::size_t i = 0; i < job.capsules.size(); ++i) {
+    if (monitor) monitor->observe(i, job.capsules[i]);
     const auto t0 = std::chrono::steady_clock::now();
     const core::StepResult step = hm.erode(job.capsules[i]);
     const auto t1 = std::chrono::steady_clock::now();
@@ -176,6 +187,13 @@ void runDrill(const DrillOptions& o) {
                     {"volumes_mm3", frags.volumesMm3},
                     {"deleted_volume_mm3", chips.removedVolumeMm3}};
 
+  if (monitor) {
+    const auto sj = structuresJson(*monitor);
+    j["frame"] = sj["frame"];
+    j["structures"] = sj["structures"];
+    j["warning_events"] = sj["warning_events"];
+  }
+
   // Everything to temporaries, then renamed: no half-written set of outputs on failure.
   StagedOutputs staged;
   io::writeSubTetsVtu(hm.remainingSubTets(), staged.stage(job.out));
@@ -185,6 +203,7 @@ void runDrill(const DrillOptions& o) {
   std::cerr << "tetdrill drill: removed " << (initial - remaining) << " of " << initial << " mm3; "
             << st.nodes << " nodes, " << st.visibleFaces << " visible faces, "
             << frags.volumesMm3.size() << " fragment(s); median step " << p50 << " us\n";
+  if (monitor) printStructureSummary(*monitor, "drill");
   std::cerr << "tetdrill drill: wrote " << job.out.string()
             << (job.surface.empty() ? "" : ", " + job.surface.string())
             << (job.stats.empty() ? "" : ", " + job.stats.string()) << "\n";
@@ -208,6 +227,7 @@ void addDrillCommand(CLI::App& app) {
   cmd->add_option("--stats", opts->stats, "Statistics (.json)");
   cmd->add_option("--min-fragment", opts->minFragment,
                   "Delete loose fragments smaller than this (mm^3; default 0: keep all)");
+  addStructureOptions(cmd, opts->structures);
   cmd->callback([opts] { runDrill(*opts); });
 }
 

@@ -18,6 +18,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "structure_cli.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/core/tet_mesh.h"
@@ -52,6 +53,8 @@ struct SimulateOptions {
   std::string record;
   std::string out;
   std::string stats;
+  StructureCliOptions structures;
+  bool noFixture = false;
 };
 
 void runSimulate(const SimulateOptions& o) {
@@ -89,6 +92,7 @@ void runSimulate(const SimulateOptions& o) {
   if (!o.stats.empty()) stats = checkOutput(o.stats, "--stats", {".json"});
   if (!o.record.empty()) record = checkOutput(o.record, "--record", {".csv"});
 
+  const io::StructureInputs structureInputs = parseStructureInputs(o.structures);
   core::TetMesh mesh;
   if (o.mesh == "cube12") {
     mesh = core::makeCube12(10.0);
@@ -110,6 +114,18 @@ void runSimulate(const SimulateOptions& o) {
     auto rec = std::make_unique<haptics::RecordingDevice>(std::move(device), recordTmp.string());
     recorder = rec.get();
     device = std::move(rec);
+  }
+  // Structures at risk: the haptic loop reads one monitor (const, lock-free) for the virtual
+  // fixture; the collision thread records distances and events in another.
+  std::optional<core::StructureMonitor> monitor;
+  std::size_t burrSteps = 0;
+  if (!structureInputs.labelMap.empty()) {
+    const auto list = io::loadStructures(structureInputs);
+    monitor.emplace(list);
+    if (!o.noFixture) cfg.structures = std::make_shared<const core::StructureMonitor>(list);
+    cfg.onBurrStep = [&monitor, &burrSteps](const core::Capsule& burr) {
+      monitor->observe(burrSteps++, burr);
+    };
   }
   core::ErosionParams ep;
   ep.dMax = static_cast<int>(dmax);
@@ -145,13 +161,26 @@ void runSimulate(const SimulateOptions& o) {
     std::cerr << "tetdrill: warning: no data from device '" << o.device << "' during the run\n";
   }
   if (!out.empty()) io::writeSubTetsVtu(sim.mesh().remainingSubTets(), staged.stage(out));
-  if (!stats.empty()) staged.writeText(stats, haptics::statsToJson(s));
+  if (!stats.empty()) {
+    if (monitor) {
+      auto j = nlohmann::ordered_json::parse(haptics::statsToJson(s));
+      j["virtual_fixture"] = !o.noFixture;
+      const auto sj = structuresJson(*monitor);
+      j["frame"] = sj["frame"];
+      j["structures"] = sj["structures"];
+      j["warning_events"] = sj["warning_events"];
+      staged.writeText(stats, j.dump(2) + "\n");
+    } else {
+      staged.writeText(stats, haptics::statsToJson(s));
+    }
+  }
   staged.commit();
   std::cout << "simulate: " << s.ticks << " haptic ticks at " << s.achievedHz << " Hz (target "
             << s.targetHz << "), period p99 " << s.periodUs.p99 << " us, tick p99 " << s.tickUs.p99
             << " us; " << s.collisionSteps << " collision steps; max force " << s.maxForceN
             << " N (limit " << s.forceLimitN << " N); " << s.erosionEvents << " erosion events, "
             << s.removedVolumeMm3 << " mm^3 removed\n";
+  if (monitor) printStructureSummary(*monitor, "simulate");
 }
 
 }  // namespace
@@ -179,6 +208,9 @@ void addSimulateCommand(CLI::App& app) {
   cmd->add_option("--record", opts->record, "Write every device sample to this CSV");
   cmd->add_option("-o,--out", opts->out, "Remaining sub-tets after the run (.vtu)");
   cmd->add_option("--stats", opts->stats, "Loop timing and erosion statistics (.json)");
+  addStructureOptions(cmd, opts->structures);
+  cmd->add_flag("--no-fixture", opts->noFixture,
+                "With --structures: no repulsive force inside the margins (distances only)");
   cmd->callback([opts] { runSimulate(*opts); });
 }
 

@@ -12,6 +12,7 @@ tetdrill_add_gtest(tetdrill_haptics_tests
     test_fault_injection.cpp
     test_timing_guards.cpp
     test_csv_ranges.cpp
+    test_virtual_fixture.cpp
   LIBS tetdrill_haptics tetdrill_core
   LABELS haptics
   TIMEOUT 240)
