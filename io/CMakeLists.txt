@@ -21,6 +21,14 @@ add_library(tetdrill_io STATIC
   src/structure_mesh.cpp
 )
 add_library(TetDrill::io ALIAS tetdrill_io)
+# ITK 5.2's BinaryContourImageFilter (run by SignedMaurerDistanceMap) offsets a null pointer in
+# ConstNeighborhoodIterator::SetPixelPointers while setting up its line offsets: undefined
+# behaviour inside ITK's header, never dereferenced. UBSan's pointer-overflow check alone is off
+# for the one file that instantiates it; every other check stays on there and everywhere else.
+if(TETDRILL_SANITIZER MATCHES "undefined")
+  set_source_files_properties(src/structure_field.cpp PROPERTIES
+    COMPILE_OPTIONS -fno-sanitize=pointer-overflow)
+endif()
 find_package(ZLIB REQUIRED)  # completeness check of .nii.gz (ITK's reader does not check)
 target_include_directories(tetdrill_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tetdrill_io
