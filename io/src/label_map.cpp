@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <climits>
 #include <cmath>
 #include <cstdlib>
 #include <set>
@@ -28,6 +29,31 @@ std::size_t LabelVolume::count(std::int32_t label, int layer) const {
   if (layer < 0 || static_cast<std::size_t>(layer) >= layers.size()) return 0;
   const auto& l = layers[static_cast<std::size_t>(layer)];
   return static_cast<std::size_t>(std::count(l.begin(), l.end(), label));
+}
+
+std::array<std::array<long long, 3>, 2> LabelVolume::voxelBox(const SegmentInfo& segment) const {
+  if (segment.layer < 0 || static_cast<std::size_t>(segment.layer) >= layers.size()) {
+    throw InputError(file + ": structure '" + segment.name + "' refers to layer " +
+                     std::to_string(segment.layer));
+  }
+  const auto& layer = layers[static_cast<std::size_t>(segment.layer)];
+  std::array<long long, 3> lo{LLONG_MAX, LLONG_MAX, LLONG_MAX}, hi{LLONG_MIN, LLONG_MIN, LLONG_MIN};
+  for (std::size_t k = 0; k < size[2]; ++k)
+    for (std::size_t j = 0; j < size[1]; ++j)
+      for (std::size_t i = 0; i < size[0]; ++i) {
+        if (layer[index(i, j, k)] != segment.label) continue;
+        const long long q[3] = {static_cast<long long>(i), static_cast<long long>(j),
+                                static_cast<long long>(k)};
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = std::min(lo[a], q[a]);
+          hi[a] = std::max(hi[a], q[a]);
+        }
+      }
+  if (hi[0] < lo[0]) {
+    throw InputError(file + ": empty structure '" + segment.name + "' (label " +
+                     std::to_string(segment.label) + " has no voxel)");
+  }
+  return {lo, hi};
 }
 
 std::vector<std::int32_t> LabelVolume::labelsPresent(int layer) const {

@@ -5,7 +5,6 @@
 #include <itkSignedMaurerDistanceMapImageFilter.h>
 
 #include <algorithm>
-#include <climits>
 #include <cmath>
 
 #include "itk_util.h"
@@ -16,27 +15,8 @@ namespace tetdrill::io {
 
 std::shared_ptr<const core::DistanceField> structureDistanceField(
     const LabelVolume& labels, const SegmentInfo& segment, const DistanceFieldParams& params) {
-  if (segment.layer < 0 || static_cast<std::size_t>(segment.layer) >= labels.layers.size()) {
-    throw InputError(labels.file + ": structure '" + segment.name + "' refers to layer " +
-                     std::to_string(segment.layer));
-  }
+  const auto [lo, hi] = labels.voxelBox(segment);  // checks the layer and emptiness
   const auto& layer = labels.layers[static_cast<std::size_t>(segment.layer)];
-  std::array<long long, 3> lo{LLONG_MAX, LLONG_MAX, LLONG_MAX}, hi{LLONG_MIN, LLONG_MIN, LLONG_MIN};
-  for (std::size_t k = 0; k < labels.size[2]; ++k)
-    for (std::size_t j = 0; j < labels.size[1]; ++j)
-      for (std::size_t i = 0; i < labels.size[0]; ++i) {
-        if (layer[labels.index(i, j, k)] != segment.label) continue;
-        const long long q[3] = {static_cast<long long>(i), static_cast<long long>(j),
-                                static_cast<long long>(k)};
-        for (int a = 0; a < 3; ++a) {
-          lo[a] = std::min(lo[a], q[a]);
-          hi[a] = std::max(hi[a], q[a]);
-        }
-      }
-  if (hi[0] < lo[0]) {
-    throw InputError(labels.file + ": empty structure '" + segment.name + "' (label " +
-                     std::to_string(segment.label) + " has no voxel)");
-  }
   // Padded box, possibly beyond the label map (background there).
   using Mask = itk::Image<unsigned char, 3>;
   using Field = itk::Image<float, 3>;

@@ -11,7 +11,6 @@
 #include <vtkXMLPolyDataWriter.h>
 
 #include <algorithm>
-#include <climits>
 
 #include "tetdrill/core/atomic_file.h"
 #include "tetdrill/core/error.h"
@@ -23,23 +22,8 @@ namespace tetdrill::io {
 
 core::SurfaceMesh structureSurface(const LabelVolume& labels, const SegmentInfo& segment,
                                    const MeshingParams& params) {
-  const auto& layer = labels.layers.at(static_cast<std::size_t>(segment.layer));
-  std::array<long long, 3> lo{LLONG_MAX, LLONG_MAX, LLONG_MAX}, hi{-1, -1, -1};
-  for (std::size_t k = 0; k < labels.size[2]; ++k)
-    for (std::size_t j = 0; j < labels.size[1]; ++j)
-      for (std::size_t i = 0; i < labels.size[0]; ++i) {
-        if (layer[labels.index(i, j, k)] != segment.label) continue;
-        const long long q[3] = {static_cast<long long>(i), static_cast<long long>(j),
-                                static_cast<long long>(k)};
-        for (int a = 0; a < 3; ++a) {
-          lo[a] = std::min(lo[a], q[a]);
-          hi[a] = std::max(hi[a], q[a]);
-        }
-      }
-  if (hi[0] < 0) {
-    throw InputError(labels.file + ": empty structure '" + segment.name + "' (label " +
-                     std::to_string(segment.label) + " has no voxel)");
-  }
+  const auto [lo, hi] = labels.voxelBox(segment);  // checks the layer and emptiness
+  const auto& layer = labels.layers[static_cast<std::size_t>(segment.layer)];
   // A binary map of the structure on its box grown by 3 voxels (background beyond the map), so
   // that the level set closes.
   LabelMap mask;

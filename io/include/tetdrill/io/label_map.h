@@ -38,6 +38,9 @@ struct LabelVolume : ImageGrid {
   [[nodiscard]] std::size_t count(std::int32_t label, int layer = 0) const;
   /// Non-zero labels present in `layer`, sorted.
   [[nodiscard]] std::vector<std::int32_t> labelsPresent(int layer = 0) const;
+  /// Voxel index box (inclusive, per axis lo/hi) of the segment's voxels. Throws InputError
+  /// naming the file when the segment's layer does not exist or the segment has no voxel.
+  [[nodiscard]] std::array<std::array<long long, 3>, 2> voxelBox(const SegmentInfo& segment) const;
 };
 
 /// Loads a label map: .nrrd/.nhdr (a 3D Slicer .seg.nrrd gives segment names, colours, label
