@@ -122,7 +122,9 @@ void runDrill(const DrillOptions& o) {
   if (!job.structures.labelMap.empty()) {
     monitor.emplace(io::loadStructures(job.structures));
     std::cerr << "tetdrill drill: " << monitor->structures().size() << " structure(s) at risk\n";
+    hm.setProtection(protectionFor(o.structures, *monitor));
   }
+  std::uint64_t keptLeaves = 0;  // --protect: leaves the margins kept, summed over steps
 
   std::vector<double> stepUs;
   stepUs.reserve(job.capsules.size());
@@ -136,6 +138,7 @@ void runDrill(const DrillOptions& o) {
     const auto t1 = std::chrono::steady_clock::now();
     stepUs.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     visited.push_back(static_cast<double>(step.visitedNodes));
+    keptLeaves += step.protectedLeaves;
     if (job.capsules.size() > 20 && (i + 1) % report == 0) {
       std::cerr << "  step " << (i + 1) << "/" << job.capsules.size() << "\n";
     }
@@ -192,6 +195,8 @@ void runDrill(const DrillOptions& o) {
     j["frame"] = sj["frame"];
     j["structures"] = sj["structures"];
     j["warning_events"] = sj["warning_events"];
+    j["protect"] = o.structures.protect;
+    addRemovedWithinMargin(j["structures"], hm, *monitor);
   }
 
   // Everything to temporaries, then renamed: no half-written set of outputs on failure.
@@ -204,6 +209,9 @@ void runDrill(const DrillOptions& o) {
             << st.nodes << " nodes, " << st.visibleFaces << " visible faces, "
             << frags.volumesMm3.size() << " fragment(s); median step " << p50 << " us\n";
   if (monitor) printStructureSummary(*monitor, "drill");
+  if (monitor && o.structures.protect) {
+    printProtectionSummary(*monitor, "drill", static_cast<long long>(keptLeaves));
+  }
   std::cerr << "tetdrill drill: wrote " << job.out.string()
             << (job.surface.empty() ? "" : ", " + job.surface.string())
             << (job.stats.empty() ? "" : ", " + job.stats.string()) << "\n";

@@ -130,8 +130,11 @@ void runSimulate(const SimulateOptions& o) {
   core::ErosionParams ep;
   ep.dMax = static_cast<int>(dmax);
   std::optional<haptics::Simulator> simulator;
-  withCliWording(
-      [&] { simulator.emplace(core::HierarchicalMesh(std::move(mesh), ep), *device, cfg); });
+  withCliWording([&] {
+    core::HierarchicalMesh hm(std::move(mesh), ep);
+    if (monitor) hm.setProtection(protectionFor(o.structures, *monitor));
+    simulator.emplace(std::move(hm), *device, cfg);
+  });
   haptics::Simulator& sim = *simulator;
   // Ctrl-C ends the run early; the outputs are still written.
   gRunning.store(&sim);
@@ -169,6 +172,8 @@ void runSimulate(const SimulateOptions& o) {
       j["frame"] = sj["frame"];
       j["structures"] = sj["structures"];
       j["warning_events"] = sj["warning_events"];
+      j["protect"] = o.structures.protect;
+      addRemovedWithinMargin(j["structures"], sim.mesh(), *monitor);
       staged.writeText(stats, j.dump(2) + "\n");
     } else {
       staged.writeText(stats, haptics::statsToJson(s));
@@ -181,6 +186,7 @@ void runSimulate(const SimulateOptions& o) {
             << " N (limit " << s.forceLimitN << " N); " << s.erosionEvents << " erosion events, "
             << s.removedVolumeMm3 << " mm^3 removed\n";
   if (monitor) printStructureSummary(*monitor, "simulate");
+  if (monitor && o.structures.protect) printProtectionSummary(*monitor, "simulate");
 }
 
 }  // namespace

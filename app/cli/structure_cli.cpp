@@ -23,6 +23,8 @@ void addStructureOptions(CLI::App* cmd, StructureCliOptions& o) {
                   "LABEL[=NAME]: only these structures (repeatable; default every label present)");
   cmd->add_option("--bone-labels", o.boneLabels, "Labels that are drillable bone, e.g. 25,26,32");
   cmd->add_option("--margin", o.margin, "Safety margin of every structure, mm (default 1.0)");
+  cmd->add_flag("--protect", o.protect,
+                "Safe planning: sub-tets within a structure's margin are undrillable");
 }
 
 std::vector<std::int32_t> parseLabelList(const std::string& text, const std::string& option) {
@@ -45,10 +47,12 @@ std::vector<std::int32_t> parseLabelList(const std::string& text, const std::str
 io::StructureInputs parseStructureInputs(const StructureCliOptions& o) {
   io::StructureInputs in;
   std::error_code ec;
-  const bool any = !o.labelTable.empty() || !o.structure.empty() || !o.boneLabels.empty();
+  const bool any =
+      !o.labelTable.empty() || !o.structure.empty() || !o.boneLabels.empty() || o.protect;
   if (o.labelMap.empty()) {
     if (any) {
-      throw InputError("--label-table/--structure/--bone-labels need --structures LABELMAP");
+      throw InputError(
+          "--label-table/--structure/--bone-labels/--protect need --structures LABELMAP");
     }
     return in;
   }
@@ -70,6 +74,38 @@ io::StructureInputs parseStructureInputs(const StructureCliOptions& o) {
     throw InputError("--margin: '" + o.margin + "' is not a distance > 0 mm");
   }
   return in;
+}
+
+std::shared_ptr<const core::Protection> protectionFor(const StructureCliOptions& o,
+                                                      const core::StructureMonitor& monitor) {
+  if (!o.protect) return nullptr;
+  return std::make_shared<const core::Protection>(monitor.structures());
+}
+
+void addRemovedWithinMargin(nlohmann::ordered_json& structures, const core::HierarchicalMesh& mesh,
+                            const core::StructureMonitor& monitor) {
+  const core::SubTetMesh removed = mesh.removedSubTets();
+  const core::Protection zones(monitor.structures());
+  for (std::size_t i = 0; i < monitor.structures().size() && i < structures.size(); ++i) {
+    structures[i]["removed_within_margin_mm3"] =
+        core::volumeWithinMarginMm3(zones, i, removed.points, removed.tets);
+  }
+}
+
+void printProtectionSummary(const core::StructureMonitor& m, const std::string& command,
+                            long long keptLeaves) {
+  std::string names;
+  for (std::size_t i = 0; i < m.structures().size(); ++i) {
+    const auto& c = m.closest()[i];
+    if (!c.measured || c.distanceMm >= m.structures()[i].marginMm) continue;
+    names += (names.empty() ? "" : ", ") + m.structures()[i].name;
+  }
+  if (names.empty() && keptLeaves <= 0) return;
+  std::ostringstream s;
+  s << "tetdrill " << command << ": --protect stopped the cut at the margin of "
+    << (names.empty() ? std::string("a structure") : names);
+  if (keptLeaves >= 0) s << " (" << keptLeaves << " sub-tet visits kept)";
+  std::cerr << s.str() << "\n";
 }
 
 nlohmann::ordered_json structuresJson(const core::StructureMonitor& m,

@@ -5,11 +5,14 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/core/protection.h"
 #include "tetdrill/core/structure_monitor.h"
 #include "tetdrill/io/structures.h"
 
@@ -22,6 +25,7 @@ struct StructureCliOptions {
   std::vector<std::string> structure;
   std::string boneLabels;
   std::string margin = "1.0";
+  bool protect = false;  ///< --protect: sub-tets within a margin are undrillable
 };
 
 /// Registers the options on a subcommand.
@@ -35,6 +39,21 @@ io::StructureInputs parseStructureInputs(const StructureCliOptions& o);
 
 /// Parses "25,26,27" (label values > 0); throws InputError naming `option`.
 std::vector<std::int32_t> parseLabelList(const std::string& text, const std::string& option);
+
+/// --protect: the Protection of the monitor's structures, given to the mesh; null without
+/// --protect.
+std::shared_ptr<const core::Protection> protectionFor(const StructureCliOptions& o,
+                                                      const core::StructureMonitor& monitor);
+
+/// Adds to each entry of structuresJson(...)["structures"] the volume removed within that
+/// structure's margin (`removed_within_margin_mm3`, from the erased sub-tets of `mesh`).
+void addRemovedWithinMargin(nlohmann::ordered_json& structures, const core::HierarchicalMesh& mesh,
+                            const core::StructureMonitor& monitor);
+
+/// With --protect, one stderr line naming the structures whose margin stopped the cut (those
+/// the burr entered); `keptLeaves` (when known) counts the sub-tets kept for it.
+void printProtectionSummary(const core::StructureMonitor& monitor, const std::string& command,
+                            long long keptLeaves = -1);
 
 /// The stats JSON of a run: per structure the closest approach and the ordered warning events.
 /// `stepTimes` (may be empty) gives the time (s) of each step.

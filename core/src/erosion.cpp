@@ -62,19 +62,29 @@ class FrontierWalk {
     if (!isInternal(s)) {
       if (s & kErased) return;
       if (cls == Classification::kInside) {
-        strategy_.take(h_, tool_, ErodeHit{r, slot, idx, depth, p, lr});
-        return;
-      }
-      if (!refinable(h_.params, depth, p)) {
+        if (free(p)) {
+          strategy_.take(h_, tool_, ErodeHit{r, slot, idx, depth, p, lr});
+          return;
+        }
+        // Protected (protection.h): refined like a crossing leaf, kept at the limit.
+        if (!refinable(h_.params, depth, p)) {
+          keep();
+          return;
+        }
+      } else if (!refinable(h_.params, depth, p)) {
         // A crossing leaf at the limit is eroded iff its centroid is inside the capsule.
         if (segDist2(tool_, centroid(p)) <= tool_.radius * tool_.radius) {
-          strategy_.take(h_, tool_, ErodeHit{r, slot, idx, depth, p, lr});
+          if (free(p)) {
+            strategy_.take(h_, tool_, ErodeHit{r, slot, idx, depth, p, lr});
+          } else {
+            keep();
+          }
         }
         return;
       }
       refine(h_, r, slot, idx, lr.get(r));
       h_.markCells(r, cellsOfIndex(idx, depth));
-    } else if (cls == Classification::kInside) {
+    } else if (cls == Classification::kInside && free(p)) {
       strategy_.take(h_, tool_, ErodeHit{r, slot, idx, depth, p, lr});
       return;
     }
@@ -82,6 +92,14 @@ class FrontierWalk {
   }
 
  private:
+  // Without a Protection every node may be eroded (and nothing else is evaluated).
+  bool free(const std::array<Vec3, 4>& p) const {
+    return h_.protection == nullptr || h_.protection->isFree(p);
+  }
+  void keep() const {
+    if (h_.step) ++h_.step->protectedLeaves;
+  }
+
   void visitChildren(std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
                      const std::array<Vec3, 4>& p, LazyRefs& lr) {
     std::vector<std::uint32_t>& pool = h_.pool;

@@ -8,6 +8,7 @@
 #include <functional>
 
 #include "neighbours.h"
+#include "protection_walk.h"
 #include "surface_walk.h"
 #include "visibility.h"
 
@@ -85,11 +86,23 @@ FragmentReport fragments(HierarchyState& h, double minVolume, StepResult* remove
     const LeafRef& l = leaves[i];
     vol[find(i)] += h.rootVolume[l.root] * static_cast<double>(unitsAt(l.depth)) * kUnitScale;
   }
+  // Safe planning: a chip with a leaf that may lie within a margin stays (protection.h).
+  std::vector<std::uint8_t> keep;
+  if (h.protection && minVolume > 0) {
+    keep.assign(leaves.size(), 0);
+    for (std::uint32_t r = 0; r < h.nRoots(); ++r) {
+      forEachLiveLeaf(h, r, false, [&](const LeafVisit& v) {
+        const std::uint32_t c = find(leafOfSlot[v.slot]);
+        if (vol[c] < minVolume && !keep[c] && !h.protection->isFree(leafCorners(h, r, v.lat)))
+          keep[c] = 1;
+      });
+    }
+  }
   FragmentReport rep;
   std::vector<std::uint32_t> small;
   for (std::uint32_t i = 0; i < leaves.size(); ++i) {
     if (find(i) != i) continue;
-    if (minVolume > 0 && vol[i] < minVolume) {
+    if (minVolume > 0 && vol[i] < minVolume && (keep.empty() || !keep[i])) {
       small.push_back(i);
     } else {
       rep.volumesMm3.push_back(vol[i]);

@@ -12,6 +12,7 @@
 #include "hierarchy_state.h"
 #include "neighbours.h"
 #include "point_merger.h"
+#include "protection_walk.h"
 #include "surface_walk.h"
 
 namespace tetdrill::core {
@@ -84,14 +85,18 @@ SurfaceMesh HierarchicalMesh::visibleSurface() const {
   return out;
 }
 
-SubTetMesh HierarchicalMesh::remainingSubTets() const {
+namespace {
+
+// The leaves of every root that `walk(h, r, fn)` visits, as a SubTetMesh.
+template <class Walk>
+SubTetMesh collectLeaves(const hierarchy::HierarchyState& h, Walk walk) {
   SubTetMesh out;
-  hierarchy::PointMerger merger(impl_->mesh, out.points);
-  const auto& m = impl_->mesh;
-  for (std::uint32_t r = 0; r < impl_->nRoots(); ++r) {
+  hierarchy::PointMerger merger(h.mesh, out.points);
+  const auto& m = h.mesh;
+  for (std::uint32_t r = 0; r < h.nRoots(); ++r) {
     const auto& tet = m.tets[r];
     const float rho = m.density.empty() ? 0.0f : m.density[r];
-    hierarchy::forEachLiveLeaf(*impl_, r, false, [&](const hierarchy::LeafVisit& v) {
+    walk(h, r, [&](const hierarchy::LeafVisit& v) {
       std::array<std::uint32_t, 4> t{};
       for (int k = 0; k < 4; ++k) t[k] = merger.get(tet, v.lat[k]);
       if (v.sign < 0) std::swap(t[2], t[3]);
@@ -104,6 +109,28 @@ SubTetMesh HierarchicalMesh::remainingSubTets() const {
   }
   return out;
 }
+
+}  // namespace
+
+SubTetMesh HierarchicalMesh::remainingSubTets() const {
+  return collectLeaves(*impl_, [](const hierarchy::HierarchyState& h, std::uint32_t r, auto&& fn) {
+    hierarchy::forEachLiveLeaf(h, r, false, fn);
+  });
+}
+
+SubTetMesh HierarchicalMesh::removedSubTets() const {
+  return collectLeaves(*impl_, [](const hierarchy::HierarchyState& h, std::uint32_t r, auto&& fn) {
+    hierarchy::forEachErasedLeaf(h, r, fn);
+  });
+}
+
+void HierarchicalMesh::setProtection(std::shared_ptr<const Protection> protection) {
+  impl_->protection = std::move(protection);
+  // Protected leaves stay live inside the last capsule: the incremental skip must start afresh.
+  impl_->forgetSweep();
+}
+
+const Protection* HierarchicalMesh::protection() const { return impl_->protection.get(); }
 
 bool HierarchicalMesh::verifyTreeTable() const {
   bool ok = true;

@@ -28,6 +28,7 @@
 #include "root_grid.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/core/protection.h"
 #include "tetdrill/core/subdivision_scheme.h"
 #include "tetdrill/core/tree_table.h"
 
@@ -107,6 +108,8 @@ struct HierarchyState {
   std::vector<std::uint64_t> liveUnits;  // per root, in units of rootVolume / 8^kMaxDepth
   std::vector<double> rootVolume;
   double initialVolume = 0.0;
+  // Safe planning (protection.h): nodes it cannot prove outside every margin are not eroded.
+  std::shared_ptr<const Protection> protection;
   RootGrid grid;  // an acceleration structure like the Tree Table: not counted in stats().bytes
   std::vector<std::uint32_t> near;  // scratch: the roots near this step's tool
 

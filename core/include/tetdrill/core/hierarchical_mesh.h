@@ -12,6 +12,8 @@
 
 namespace tetdrill::core {
 
+class Protection;  // protection.h
+
 /// The eroding part of the tool swept over one step: the segment [a, b] dilated by `radius`
 /// (a sphere when a == b). Millimetres, same frame as the mesh.
 struct Capsule {
@@ -57,6 +59,9 @@ struct StepResult {
   /// Work, not result: nodes the walk classified or tested (roots and children). Incremental
   /// erosion lowers it; everything above is the same with and without it.
   std::uint64_t visitedNodes = 0;
+  /// With a Protection: leaves at the deepest level that the step would have eroded but kept
+  /// because they may lie within a structure's margin (0 without one).
+  std::uint64_t protectedLeaves = 0;
 };
 
 /// Visible surface: the exposed parts of the visible faces of the frontier, as triangles oriented
@@ -144,6 +149,12 @@ class HierarchicalMesh {
   /// the nodes nearest the tool axis go first; budget->energyJ is left with what was not spent.
   StepResult erode(const Capsule& tool, ErosionBudget& budget);
 
+  /// Safe planning (`--protect`, protection.h): from now on erode() and fragments() remove only
+  /// sub-tets proven outside every margin of `protection` (null: no protection, the default).
+  /// Not part of save(): a loaded session starts unprotected.
+  void setProtection(std::shared_ptr<const Protection> protection);
+  [[nodiscard]] const Protection* protection() const;
+
   [[nodiscard]] double initialVolumeMm3() const;
   [[nodiscard]] double remainingVolumeMm3() const;
   [[nodiscard]] HierarchyStats stats() const;
@@ -162,6 +173,8 @@ class HierarchicalMesh {
   [[nodiscard]] SurfaceMesh visibleSurface() const;
   /// The remaining sub-tets, points merged.
   [[nodiscard]] SubTetMesh remainingSubTets() const;
+  /// The removed sub-tets (erased leaves: the cavity), points merged, same fields.
+  [[nodiscard]] SubTetMesh removedSubTets() const;
 
   /// Fragments of remaining material; with minVolumeMm3 > 0, fragments smaller than that are
   /// erased (bone chips that came loose) and the erased volume is reported in `removed`.
