@@ -19,6 +19,7 @@ add_library(tetdrill_io STATIC
   src/structure_field.cpp
   src/structure_surfaces.cpp
   src/structure_mesh.cpp
+  src/cavity_compare.cpp
 )
 add_library(TetDrill::io ALIAS tetdrill_io)
 # ITK 5.2's BinaryContourImageFilter (run by SignedMaurerDistanceMap) offsets a null pointer in

@@ -5,6 +5,7 @@ add_executable(tetdrill
   cmd_ct.cpp
   cmd_simulate.cpp
   cmd_render.cpp
+  cmd_compare.cpp
   cli_support.cpp
   structure_cli.cpp
 )

@@ -10,5 +10,6 @@ void addDrillCommand(CLI::App& app);     ///< `tetdrill drill` (cmd_drill.cpp)
 void addCtCommands(CLI::App& app);       ///< `tetdrill info`, `tetdrill mesh` (cmd_ct.cpp)
 void addSimulateCommand(CLI::App& app);  ///< `tetdrill simulate` (cmd_simulate.cpp)
 void addRenderCommand(CLI::App& app);    ///< `tetdrill render` (cmd_render.cpp)
+void addCompareCommand(CLI::App& app);   ///< `tetdrill compare` (cmd_compare.cpp)
 
 }  // namespace tetdrill::cli

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   tetdrill::cli::addCtCommands(app);
   tetdrill::cli::addSimulateCommand(app);
   tetdrill::cli::addRenderCommand(app);
+  tetdrill::cli::addCompareCommand(app);
   try {
     app.parse(argc, argv);
     if (version) {

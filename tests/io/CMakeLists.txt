@@ -12,6 +12,7 @@ tetdrill_add_gtest(tetdrill_io_tests
     test_mesh_fidelity.cpp
     structure_phantom.cpp
     test_label_map.cpp
+    test_cavity_compare.cpp
   LIBS tetdrill_io tetdrill_core ${ITK_LIBRARIES} ZLIB::ZLIB
   LABELS io
   TIMEOUT 600)
