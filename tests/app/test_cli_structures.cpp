@@ -10,6 +10,14 @@
 #include <fstream>
 #include <sstream>
 
+#include <vtkSmartPointer.h>
+#include <vtkStaticCellLocator.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridReader.h>
+
+#include <algorithm>
+#include <utility>
+
 #include <nlohmann/json.hpp>
 
 #include "phantoms.h"
@@ -84,6 +92,76 @@ double bruteClosest(const io::LabelVolume& labels, std::int32_t label,
     }
   }
   return best - radius;
+}
+
+// Brute force on the output mesh: points on a 0.2 mm grid around the path (within `reach` of
+// it) that lie in the original mesh, within `near` mm of a voxel centre of `label`, and in no
+// remaining sub-tet of `drilled`.
+std::size_t pointsLostNearLabel(const fs::path& original, const fs::path& drilled,
+                                const io::LabelVolume& labels, std::int32_t label,
+                                const std::vector<core::Vec3>& path, double reach, double near) {
+  std::vector<core::Vec3> voxels;
+  for (std::size_t k = 0; k < labels.size[2]; ++k)
+    for (std::size_t j = 0; j < labels.size[1]; ++j)
+      for (std::size_t i = 0; i < labels.size[0]; ++i)
+        if (labels.layers[0][labels.index(i, j, k)] == label) {
+          voxels.push_back(labels.toPhysical({double(i), double(j), double(k)}));
+        }
+  const auto locator = [](const fs::path& file) {
+    auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
+    reader->SetFileName(file.c_str());
+    reader->Update();
+    auto loc = vtkSmartPointer<vtkStaticCellLocator>::New();
+    loc->SetDataSet(reader->GetOutput());
+    loc->BuildLocator();
+    return std::make_pair(loc, vtkSmartPointer<vtkUnstructuredGrid>(reader->GetOutput()));
+  };
+  const auto [inOriginal, og] = locator(original);
+  const auto [inDrilled, dg] = locator(drilled);
+  core::Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (const auto& p : path)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], p[a] - reach);
+      hi[a] = std::max(hi[a], p[a] + reach);
+    }
+  // Only the voxels that can be near a tested point.
+  std::erase_if(voxels, [&](const core::Vec3& v) {
+    for (int a = 0; a < 3; ++a) {
+      if (v[a] < lo[a] - near || v[a] > hi[a] + near) return true;
+    }
+    return false;
+  });
+  std::size_t lost = 0;
+  const double h = 0.2;
+  for (double z = lo[2]; z <= hi[2]; z += h)
+    for (double y = lo[1]; y <= hi[1]; y += h)
+      for (double x = lo[0]; x <= hi[0]; x += h) {
+        double p[3] = {x + 0.0123, y + 0.0234, z + 0.0345};
+        double dPath = 1e300;
+        for (std::size_t s = 0; s + 1 < path.size(); ++s) {
+          const core::Vec3 a = path[s], b = path[s + 1];
+          double t = 0, l2 = 0;
+          for (int c = 0; c < 3; ++c) {
+            t += (p[c] - a[c]) * (b[c] - a[c]);
+            l2 += (b[c] - a[c]) * (b[c] - a[c]);
+          }
+          t = std::clamp(t / l2, 0.0, 1.0);
+          dPath = std::min(
+              dPath, std::hypot(p[0] - a[0] - t * (b[0] - a[0]), p[1] - a[1] - t * (b[1] - a[1]),
+                                p[2] - a[2] - t * (b[2] - a[2])));
+        }
+        if (dPath > reach) continue;
+        bool isNear = false;
+        for (const auto& v : voxels) {
+          if (std::hypot(p[0] - v[0], p[1] - v[1], p[2] - v[2]) < near) {
+            isNear = true;
+            break;
+          }
+        }
+        if (!isNear || inOriginal->FindCell(p) < 0) continue;
+        if (inDrilled->FindCell(p) < 0) ++lost;
+      }
+  return lost;
 }
 
 void expectEventsInOrder(const nlohmann::json& events, const std::string& structure) {
@@ -273,6 +351,42 @@ TEST(TotalSegmentatorCli, PedicleLikePathIntoT12TowardTheCord) {
   EXPECT_NEAR(simClosest, got, 0.1);
   expectEventsInOrder(sim["warning_events"], "spinal_cord");
   EXPECT_LE(sim["max_force_n"].get<double>(), sim["force_limit_n"].get<double>() * (1 + 1e-12));
+
+  // Safe planning: the same path with --protect and a 2 mm margin. Oracle on the output mesh:
+  // every point of the original bone whose brute-force distance to the cord's voxel centres is
+  // below 1 mm (a voxel inside the 2 mm margin, whatever the field's interpolation) is still in
+  // a remaining sub-tet; without --protect some of them are drilled away (positive control).
+  const std::string margin2 = structures + " --margin 2";
+  for (const bool protect : {false, true}) {
+    const std::string tag = protect ? "protected" : "open";
+    r = run("drill --mesh " + q(d / "t12.vtu") + " --path " + q(d / "pedicle.csv") +
+                " --radius 1.5 --dmax 3 " + margin2 + (protect ? " --protect" : "") + " -o " +
+                q(d / (tag + ".vtu")) + " --stats " + q(d / (tag + ".json")),
+            d);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto ps = readJson(d / (tag + ".json"));
+    EXPECT_EQ(ps["protect"].get<bool>(), protect);
+    const double within =
+        structureEntry(ps, "spinal_cord")["removed_within_margin_mm3"].get<double>();
+    std::cerr << "[ t12 ] " << tag << ": removed " << ps["removed_volume_mm3"].get<double>()
+              << " mm3, " << within << " mm3 of it within the cord's 2 mm margin\n";
+    EXPECT_GT(ps["removed_volume_mm3"].get<double>(), 1.0);
+    if (protect) {
+      EXPECT_EQ(within, 0.0);
+      EXPECT_NE(r.err.find("--protect stopped the cut at the margin of spinal_cord"),
+                std::string::npos)
+          << r.err;
+    } else {
+      EXPECT_GT(within, 0.1);
+    }
+    const std::size_t lost =
+        pointsLostNearLabel(d / "t12.vtu", d / (tag + ".vtu"), labels, 79, path, 1.5, 1.0);
+    if (protect) {
+      EXPECT_EQ(lost, 0u) << "points within 1 mm of the cord were drilled despite --protect";
+    } else {
+      EXPECT_GT(lost, 0u) << "the path does not reach the margin: no control";
+    }
+  }
 }
 
 }  // namespace
