@@ -9,6 +9,7 @@
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
+#include <vtkTextActor.h>
 #include <vtkTextProperty.h>
 
 #include <algorithm>
@@ -63,6 +64,7 @@ render::RgbImage picture(const io::CavityComparison& c, const CompareOptions& o,
     throw InputError(std::string("--backend: ") + e.what());
   }
   render::BoneScene scene;
+  scene.setDrillVisible(false);
   vtkRenderer* ren = scene.renderer();
   auto lut = vtkSmartPointer<vtkLookupTable>::New();
   lut->SetHueRange(0.667, 0.0);  // blue (on B's surface) to red (far from it)
@@ -87,20 +89,35 @@ render::RgbImage picture(const io::CavityComparison& c, const CompareOptions& o,
   ghost->GetProperty()->SetColor(0.85, 0.85, 0.85);
   ghost->GetProperty()->SetOpacity(0.25);
   ren->AddActor(ghost);
+  // Depth peeling for the translucent ghost: VTK's default order-independent translucency pass
+  // raises GL_INVALID_OPERATION in Mesa's surfaceless EGL context.
+  ren->UseDepthPeelingOn();
   auto bar = vtkSmartPointer<vtkScalarBarActor>::New();
   bar->SetLookupTable(lut);
   bar->SetTitle("distance to B (mm)");
   bar->SetNumberOfLabels(5);
   bar->SetLabelFormat("%.2f");
-  bar->SetPosition(0.86, 0.1);
-  bar->SetWidth(0.12);
-  bar->SetHeight(0.8);
+  bar->SetPosition(0.8, 0.12);
+  bar->SetWidth(0.16);
+  bar->SetHeight(0.78);
   bar->UnconstrainedFontSizeOn();
   bar->GetTitleTextProperty()->SetFontSize(std::max(14, h / 40));
   bar->GetLabelTextProperty()->SetFontSize(std::max(12, h / 48));
   bar->GetTitleTextProperty()->SetColor(1, 1, 1);
   bar->GetLabelTextProperty()->SetColor(1, 1, 1);
   ren->AddViewProp(bar);
+  auto caption = vtkSmartPointer<vtkTextActor>::New();
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(3) << "A: " << fs::path(o.a).filename().string()
+       << " coloured by the distance to B: " << fs::path(o.b).filename().string() << " (grey)\n"
+       << "Dice " << c.dice << "   HD95 " << c.hausdorff95Mm << " mm   volume B - A "
+       << std::setprecision(2) << c.volumeDifferenceMm3 << " mm3 (" << std::setprecision(1)
+       << c.volumeDifferencePercent << " %)";
+  caption->SetInput(text.str().c_str());
+  caption->GetTextProperty()->SetFontSize(std::max(12, h / 48));
+  caption->GetTextProperty()->SetColor(1, 1, 1);
+  caption->SetPosition(12, 12);
+  ren->AddViewProp(caption);
   double b[6];
   c.surfaceA->GetBounds(b);
   render::applyCameraPreset(ren, preset, {b[0], b[1], b[2], b[3], b[4], b[5]});
