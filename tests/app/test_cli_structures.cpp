@@ -387,6 +387,16 @@ TEST(TotalSegmentatorCli, PedicleLikePathIntoT12TowardTheCord) {
       EXPECT_GT(lost, 0u) << "the path does not reach the margin: no control";
     }
   }
+  // The simulator honours --protect too (its budget steps erase only what the margin allows).
+  r = run("simulate --mesh " + q(d / "t12.vtu") +
+              " --device scripted:" + (d / "hand.csv").string() + " --radius 1.5 --dmax 3 " +
+              margin2 + " --protect --stats " + q(d / "sim-protected.json"),
+          d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto sp = readJson(d / "sim-protected.json");
+  EXPECT_TRUE(sp["protect"].get<bool>());
+  EXPECT_GT(sp["removed_volume_mm3"].get<double>(), 1.0);
+  EXPECT_EQ(structureEntry(sp, "spinal_cord")["removed_within_margin_mm3"].get<double>(), 0.0);
 }
 
 }  // namespace
