@@ -381,6 +381,8 @@ TEST(TotalSegmentatorCli, PedicleLikePathIntoT12TowardTheCord) {
     }
     const std::size_t lost =
         pointsLostNearLabel(d / "t12.vtu", d / (tag + ".vtu"), labels, 79, path, 1.5, 1.0);
+    std::cerr << "[ t12 ] " << tag << ": " << lost
+              << " grid points within 1 mm of the cord's voxels drilled away\n";
     if (protect) {
       EXPECT_EQ(lost, 0u) << "points within 1 mm of the cord were drilled despite --protect";
     } else {
