@@ -2,7 +2,7 @@
 // Structures at risk through the command line (issue 12): `tetdrill mesh --structures` on the
 // temporal-bone phantom and on the real TotalSegmentator CT, `tetdrill drill --structures --stats`
 // against brute-force distances to the structure's voxels, warning events in order, and bad
-// input (one line, exit 2, nothing written).
+// input (one line, exit 2, nothing written); `--protect` and `tetdrill compare`.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -399,6 +399,58 @@ TEST(TotalSegmentatorCli, PedicleLikePathIntoT12TowardTheCord) {
   EXPECT_TRUE(sp["protect"].get<bool>());
   EXPECT_GT(sp["removed_volume_mm3"].get<double>(), 1.0);
   EXPECT_EQ(structureEntry(sp, "spinal_cord")["removed_within_margin_mm3"].get<double>(), 0.0);
+}
+
+}  // namespace
+}  // namespace tetdrill::test
+
+namespace tetdrill::test {
+namespace {
+
+// ---- `tetdrill compare` (issue 12, for educators): two drilled cavities of cube12 ------------
+
+TEST(CompareCli, WritesJsonAndPictureAndRejectsBadInputWithNothingWritten) {
+  const fs::path d = freshDir("cli_compare");
+  writeCsv(d / "a.csv", {{-3, 0, 0}, {3, 0, 0}}, 1.0);
+  writeCsv(d / "b.csv", {{-3, 0.6, 0.3}, {3.5, 0.8, 0.3}}, 1.0);
+  for (const char* n : {"a", "b"}) {
+    const CliRun r = run("drill --mesh cube12 --path " + q(d / (std::string(n) + ".csv")) +
+                             " --radius 2 --dmax 4 -o " + q(d / (std::string(n) + ".vtu")),
+                         d);
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  CliRun r =
+      run("compare " + q(d / "a.vtu") + " " + q(d / "b.vtu") + " --original cube12 --stats " +
+              q(d / "c.json") + " --png " + q(d / "c.png") + " --size 640x480",
+          d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto c = readJson(d / "c.json");
+  EXPECT_GT(c["dice"].get<double>(), 0.5);
+  EXPECT_LT(c["dice"].get<double>(), 1.0);
+  EXPECT_GT(c["hausdorff95_mm"].get<double>(), 0.1);
+  EXPECT_LT(c["hausdorff95_mm"].get<double>(), 2.0);
+  EXPECT_NEAR(c["volume_difference_mm3"].get<double>(),
+              c["volume_b_mm3"].get<double>() - c["volume_a_mm3"].get<double>(), 1e-9);
+  ASSERT_TRUE(fs::exists(d / "c.png"));
+  EXPECT_GT(fs::file_size(d / "c.png"), 20000u);  // a picture, not an empty frame
+  // Bad input: one line, exit 2, neither output written.
+  std::ofstream(d / "text.vtu") << "not a mesh\n";
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {q(d / "a.vtu") + " " + q(d / "a.csv") + " --original cube12", "not a .vtu"},
+      {q(d / "a.vtu") + " " + q(d / "text.vtu") + " --original cube12", "text.vtu"},
+      {q(d / "a.vtu") + " " + q(d / "b.vtu") + " --original " + q(d / "a.vtu"),
+       "different original mesh"},
+  };
+  for (const auto& [args, what] : cases) {
+    fs::remove(d / "bad.json");
+    fs::remove(d / "bad.png");
+    r = run("compare " + args + " --stats " + q(d / "bad.json") + " --png " + q(d / "bad.png"), d);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(d / "bad.json"));
+    EXPECT_FALSE(fs::exists(d / "bad.png"));
+  }
 }
 
 }  // namespace
