@@ -4,7 +4,9 @@
 //
 // Why skipping changes nothing. After a plain step with P, every live leaf is outside P: a
 // refinable one was proven outside (by itself or an ancestor, or its root was not near P), a leaf
-// at the limit has its centroid outside P. A step with capsule C changes a leaf only when some
+// at the limit has its centroid outside P (with a Protection, also the limit leaves inside P that
+// it cannot prove outside every margin: a later step keeps them again, the test depends on the
+// leaf alone). A step with capsule C changes a leaf only when some
 // point of it (a vertex, its centroid, or a point the exact test finds) lies in C. So a node N
 // with N ∩ C ⊆ P holds no leaf the step would change, and the old walk would only have re-tested
 // it. Both capsules are taken with a margin eps far above rounding (C dilated, P shrunk by eps),
