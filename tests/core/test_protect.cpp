@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <functional>
+#include <iostream>
 #include <memory>
 #include <random>
 #include <sstream>
@@ -185,6 +186,8 @@ TEST(Protect, PlaneNoRemovedSubTetWithinTheMarginAndTheCutReachesIt) {
   EXPECT_GT(leaf, 0.2);
   EXPECT_LT(leaf, 0.6);
   const double closest = closestRemoved(safe.removed, planeDistance);
+  std::cout << "[ protect ] closest removed point " << closest - kMargin
+            << " mm beyond the margin, leaf " << leaf << " mm\n";
   EXPECT_GE(closest, kMargin);
   EXPECT_LE(closest, kMargin + 2.0 * leaf) << "leaf " << leaf;
   // The volume within the margin: none with protection, some without (Protection's estimate
@@ -280,6 +283,59 @@ TEST(Protect, BoundsHoldOverRandomTets) {
   EXPECT_GT(tested, 100);
   EXPECT_GT(pr.lipschitz(0), 0.9);
   EXPECT_LT(pr.lipschitz(0), 1.8);
+}
+
+TEST(Protect, BoundsHoldOnARotatedAnisotropicGridAndOutsideIt) {
+  // A sphere's distance (radius 2 at c) on a grid turned 30 degrees about z and 20 about x, with
+  // spacings 0.3/0.5/0.7 mm; tets partly or wholly outside the grid's box.
+  const Vec3 c{0.4, -0.3, 0.2};
+  const Analytic sphere = [&](const Vec3& p) { return oracle::norm(oracle::sub(p, c)) - 2.0; };
+  core::FieldGrid g;
+  g.size = {30, 22, 16};
+  g.spacing = {0.3, 0.5, 0.7};
+  const double a = M_PI / 6, b = M_PI / 9;
+  // Rz(a) * Rx(b): orthonormal columns.
+  g.direction = {std::cos(a),
+                 -std::sin(a) * std::cos(b),
+                 std::sin(a) * std::sin(b),
+                 std::sin(a),
+                 std::cos(a) * std::cos(b),
+                 -std::cos(a) * std::sin(b),
+                 0,
+                 std::sin(b),
+                 std::cos(b)};
+  g.origin = {-4, -5, -5};
+  std::vector<float> v(g.size[0] * g.size[1] * g.size[2]);
+  const core::DistanceField probe(g, std::vector<float>(v.size(), 0.f));
+  for (std::size_t k = 0; k < g.size[2]; ++k)
+    for (std::size_t j = 0; j < g.size[1]; ++j)
+      for (std::size_t i = 0; i < g.size[0]; ++i)
+        v[i + g.size[0] * (j + g.size[1] * k)] =
+            static_cast<float>(sphere(probe.toPhysical({double(i), double(j), double(k)})));
+  core::Structure s;
+  s.name = "sphere";
+  s.marginMm = kMargin;
+  s.field = std::make_shared<const core::DistanceField>(g, std::move(v));
+  const core::Protection pr({s});
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-9, 9), sz(0.05, 4.0), o(-1, 1);
+  const Analytic field = [&](const Vec3& x) { return s.field->distance(x); };
+  int freeCount = 0;
+  for (int n = 0; n < 3000; ++n) {
+    const Vec3 q{u(rng), u(rng), u(rng)};
+    const double size = sz(rng);
+    std::array<Vec3, 4> p;
+    for (auto& x : p) x = {q[0] + size * o(rng), q[1] + size * o(rng), q[2] + size * o(rng)};
+    const double mn = densestMinimum(p, field);
+    const double mx = -densestMinimum(p, [&](const Vec3& x) { return -field(x); });
+    EXPECT_LE(pr.fieldLowerBound(0, p), mn + 1e-6) << n;
+    EXPECT_GE(pr.fieldUpperBound(0, p), mx - 1e-6) << n;
+    if (pr.isFree(p)) {
+      ++freeCount;
+      EXPECT_GE(mn, kMargin) << n;
+    }
+  }
+  EXPECT_GT(freeCount, 1000);
 }
 
 TEST(Protect, RejectsAStructureWithoutField) {
