@@ -104,7 +104,9 @@ void printProtectionSummary(const core::StructureMonitor& m, const std::string& 
   std::ostringstream s;
   s << "tetdrill " << command << ": --protect stopped the cut at the margin of "
     << (names.empty() ? std::string("a structure") : names);
-  if (keptLeaves >= 0) s << " (" << keptLeaves << " sub-tet visits kept)";
+  if (keptLeaves >= 0) {
+    s << " (" << keptLeaves << " deepest sub-tet(s) kept, counted once per step)";
+  }
   std::cerr << s.str() << "\n";
 }
 
