@@ -4,8 +4,9 @@
 //     names (exact barycentric lattice of the 1:8 subdivision, core/subdivision_scheme.h);
 //  2. removed volumes exactly: the original's volume minus the sub-tets' (a depth-d node has
 //     1/8^d of its root's volume);
-//  3. the roots either run touched bound the cavities; over their box, a voxel centre is in a
-//     cavity when it lies in the original (vtkStaticCellLocator) but in no remaining sub-tet;
+//  3. each cavity as tets: the nodes that hold no remaining sub-tet below a node that does;
+//     over the box of the roots either run touched, a voxel centre is in a cavity when it lies
+//     in one of those (vtkStaticCellLocator);
 //  4. each cavity's voxel surface (vtkFlyingEdges3D at 0.5) and the distance of every point of
 //     one surface to the other (vtkCellLocator::FindClosestPoint).
 #include "tetdrill/io/cavity_compare.h"
@@ -51,6 +52,8 @@ struct Drilled {
   vtkSmartPointer<vtkUnstructuredGrid> grid;
   std::vector<double> removedFraction;  // per root: 1 - remaining fraction
   double removedMm3 = 0.0;
+  std::set<std::pair<std::uint32_t, std::uint64_t>> leaves;  // (root, node index) remaining
+  vtkSmartPointer<vtkUnstructuredGrid> removed;              // the cavity's nodes as tets
 };
 
 vtkSmartPointer<vtkUnstructuredGrid> readVtu(const fs::path& file) {
@@ -114,7 +117,7 @@ Drilled readDrilled(const core::TetMesh& original, const std::string& originalNa
   const double tol = 1e-6 * extent;
   const std::size_t nRoots = original.tets.size();
   std::vector<double> remaining(nRoots, 0.0);
-  std::set<std::pair<std::uint32_t, std::uint64_t>> seen;
+  std::set<std::pair<std::uint32_t, std::uint64_t>>& seen = d.leaves;
   auto ids = vtkSmartPointer<vtkIdList>::New();
   for (vtkIdType c = 0; c < nc; ++c) {
     const auto mismatch = [&](const std::string& why) {
@@ -168,6 +171,51 @@ Drilled readDrilled(const core::TetMesh& original, const std::string& originalNa
     d.removedMm3 += d.removedFraction[r] * rootVolume(original, r);
   }
   return d;
+}
+
+// The removed region of a drilled run as tets: the nodes of the touched roots that hold no
+// remaining sub-tet and whose parent does (the complement of the remaining leaves in each
+// hierarchy), at the positions the original gives them.
+void buildRemoved(const core::TetMesh& original, Drilled& d) {
+  std::set<std::pair<std::uint32_t, std::uint64_t>> ancestors;  // nodes above a remaining leaf
+  for (const auto& [root, index] : d.leaves) {
+    for (std::uint64_t i = index; i > 0;) {
+      i = core::scheme::parentIndex(i);
+      if (!ancestors.insert({root, i}).second) break;
+    }
+  }
+  core::TetMesh cavity;
+  std::vector<std::pair<std::uint64_t, int>> stack;
+  for (std::uint32_t r = 0; r < original.tets.size(); ++r) {
+    if (d.removedFraction[r] <= 0.0) continue;
+    stack.assign(1, {0, 0});
+    while (!stack.empty()) {
+      const auto [index, depth] = stack.back();
+      stack.pop_back();
+      if (d.leaves.count({r, index})) continue;  // remaining material
+      if (ancestors.count({r, index}) && depth < core::scheme::kMaxDepth) {
+        for (int c = 0; c < 8; ++c)
+          stack.push_back({core::scheme::childIndex(index, c), depth + 1});
+        continue;
+      }
+      const auto lat = latticeOf(index);
+      const auto& t = original.tets[r];
+      std::array<std::uint32_t, 4> ids{};
+      for (int q = 0; q < 4; ++q) {
+        ids[q] = static_cast<std::uint32_t>(cavity.points.size() / 3);
+        for (int a = 0; a < 3; ++a) {
+          double x = 0.0;
+          for (int j = 0; j < 4; ++j) {
+            x += static_cast<double>(lat[q][j]) / core::scheme::kLatticeOne *
+                 original.points[3 * std::size_t{t[j]} + a];
+          }
+          cavity.points.push_back(x);
+        }
+      }
+      cavity.tets.push_back(ids);
+    }
+  }
+  d.removed = toUnstructuredGrid(cavity);
 }
 
 vtkSmartPointer<vtkPolyData> voxelSurface(const std::vector<std::uint8_t>& mask,
@@ -234,12 +282,13 @@ CavityComparison compareCavities(const core::TetMesh& original, const std::strin
   if (!(params.voxelMm >= 0) || !std::isfinite(params.voxelMm)) {
     throw InputError("voxel size: must be a finite number >= 0 mm");
   }
-  const Drilled da = readDrilled(original, originalName, a);
-  const Drilled db = readDrilled(original, originalName, b);
-  for (const Drilled* d : {&da, &db}) {
+  Drilled da = readDrilled(original, originalName, a);
+  Drilled db = readDrilled(original, originalName, b);
+  for (Drilled* d : {&da, &db}) {
     if (d->removedMm3 <= 1e-12) {
       throw InputError(d->name + ": empty cavity (nothing was removed from " + originalName + ")");
     }
+    buildRemoved(original, *d);
   }
   CavityComparison out;
   out.volumeAMm3 = da.removedMm3;
@@ -275,18 +324,16 @@ CavityComparison compareCavities(const core::TetMesh& original, const std::strin
   const Vec3 origin{lo[0] - 0.5 * h + 0.0123457 * h, lo[1] - 0.5 * h + 0.0234561 * h,
                     lo[2] - 0.5 * h + 0.0345679 * h};
 
-  const auto originalGrid = toUnstructuredGrid(original);
-  auto inOriginal = vtkSmartPointer<vtkStaticCellLocator>::New();
-  inOriginal->SetDataSet(originalGrid);
-  inOriginal->BuildLocator();
-  const auto locatorOf = [](vtkUnstructuredGrid* g) -> vtkSmartPointer<vtkStaticCellLocator> {
-    if (g->GetNumberOfCells() == 0) return nullptr;  // everything drilled away
+  // A voxel centre is in a cavity when it lies in one of its removed nodes (not "in the
+  // original but in no remaining sub-tet": VTK's inside test has a tolerance relative to the
+  // cell, which would put centres just outside the bone into the cavity where it was cut).
+  const auto locatorOf = [](vtkUnstructuredGrid* g) {
     auto loc = vtkSmartPointer<vtkStaticCellLocator>::New();
     loc->SetDataSet(g);
     loc->BuildLocator();
     return loc;
   };
-  const auto inA = locatorOf(da.grid), inB = locatorOf(db.grid);
+  const auto inA = locatorOf(da.removed), inB = locatorOf(db.removed);
   const auto& n = out.gridSize;
   std::vector<std::uint8_t> maskA(total, 0), maskB(total, 0);
   for (std::size_t k = 0; k < n[2]; ++k)
@@ -295,10 +342,9 @@ CavityComparison compareCavities(const core::TetMesh& original, const std::strin
         double x[3] = {origin[0] + h * static_cast<double>(i),
                        origin[1] + h * static_cast<double>(j),
                        origin[2] + h * static_cast<double>(k)};
-        if (inOriginal->FindCell(x) < 0) continue;
         const std::size_t at = i + n[0] * (j + n[1] * k);
-        maskA[at] = !inA || inA->FindCell(x) < 0;
-        maskB[at] = !inB || inB->FindCell(x) < 0;
+        maskA[at] = inA->FindCell(x) >= 0;
+        maskB[at] = inB->FindCell(x) >= 0;
         out.voxelsA += maskA[at];
         out.voxelsB += maskB[at];
         out.voxelsBoth += maskA[at] && maskB[at];
