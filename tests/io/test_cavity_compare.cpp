@@ -118,6 +118,27 @@ TEST_F(CavityCompare, AShiftedCavityHasTheShiftAsHausdorff95) {
   }
 }
 
+TEST_F(CavityCompare, RefinedCavitiesVoxelVolumeMatchesTheExactVolume) {
+  // Capsule cuts refined to depth 3: the cavity's nodes (the complement of the remaining leaves)
+  // against the exact removed volume (the original minus the remaining leaves).
+  core::ErosionParams p;
+  p.dMax = 3;
+  for (int k = 0; k < 2; ++k) {
+    core::HierarchicalMesh hm(mesh, p);
+    hm.erode(core::Capsule{{1.3, 2.2 + k, 3.1}, {8.2, 6.7, 5.4 + k}, 1.7});
+    io::writeSubTetsVtu(hm.remainingSubTets(), dir / (k == 0 ? "a.vtu" : "b.vtu"));
+  }
+  const io::CavityComparison c =
+      io::compareCavities(mesh, "grid", dir / "a.vtu", dir / "b.vtu", params);
+  const double h3 = c.voxelMm * c.voxelMm * c.voxelMm;
+  EXPECT_NEAR(static_cast<double>(c.voxelsA) * h3, c.volumeAMm3, 0.02 * c.volumeAMm3);
+  EXPECT_NEAR(static_cast<double>(c.voxelsB) * h3, c.volumeBMm3, 0.02 * c.volumeBMm3);
+  EXPECT_GT(c.dice, 0.5);
+  EXPECT_LT(c.dice, 0.95);
+  EXPECT_GT(c.hausdorff95Mm, 0.3);
+  EXPECT_LT(c.hausdorff95Mm, 1.6);
+}
+
 TEST_F(CavityCompare, BadInputIsOneLine) {
   const auto a = drillBox(mesh, {2, 2, 2}, {6, 6, 6}, dir / "a.vtu");
   const auto none = drillBox(mesh, {20, 20, 20}, {21, 21, 21}, dir / "none.vtu");
