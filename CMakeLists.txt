@@ -89,7 +89,7 @@ if(TETDRILL_WITH_HAPTICS)
   find_package(nlohmann_json 3.10 REQUIRED)
 endif()
 if(TETDRILL_WITH_GUI)
-  find_package(Qt6 6.2 REQUIRED COMPONENTS Core Gui Widgets Charts Concurrent Test)
+  find_package(Qt6 6.2 REQUIRED COMPONENTS Core Gui Widgets Charts Concurrent Multimedia Test)
 endif()
 
 include(cmake/TetDrillVersions.cmake)

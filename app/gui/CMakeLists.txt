@@ -16,18 +16,26 @@ add_library(tetdrill_gui_lib STATIC
   ct_panel.cpp
   stats_panel.cpp
   device_drill.cpp
+  structure_watch.cpp
+  structure_actions.cpp
+  structure_dialog.cpp
+  structures_panel.cpp
+  audio_cue.cpp
   include/tetdrill/gui/main_window.h
   include/tetdrill/gui/vtk_view.h
   include/tetdrill/gui/slice_view.h
   include/tetdrill/gui/ct_panel.h
   include/tetdrill/gui/stats_panel.h
   include/tetdrill/gui/device_drill.h
+  include/tetdrill/gui/structure_dialog.h
+  include/tetdrill/gui/structures_panel.h
+  include/tetdrill/gui/audio_cue.h
 )
 set_target_properties(tetdrill_gui_lib PROPERTIES AUTOMOC ON)
 target_include_directories(tetdrill_gui_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tetdrill_gui_lib
   PUBLIC tetdrill_render tetdrill_io tetdrill_haptics tetdrill_core Qt6::Widgets Qt6::Charts
-         Qt6::Concurrent
+         Qt6::Concurrent Qt6::Multimedia
   PRIVATE tetdrill_versions tetdrill_build_options)
 
 add_executable(tetdrill-gui main.cpp)

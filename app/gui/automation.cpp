@@ -32,6 +32,7 @@ void MainWindow::replayDrillPath(const QString& csvFile) {
   std::size_t i = 0;
   for (const core::Capsule& c : capsules) {
     lastStep_ = workspace_->drill(c);
+    observeStructures(c);
     // Show progress now and then without letting rendering dominate a long path.
     if (++i % 16 == 0) {
       renderView();
@@ -137,6 +138,9 @@ QString MainWindow::statsJson() const {
     device = ", \"device_session\": " +
              QString::fromUtf8(QJsonDocument(o).toJson(QJsonDocument::Compact));
   }
+  // Structures at risk (--structures): closest approaches, warning events, level sequence.
+  const QString structures = structuresJson();
+  if (!structures.isEmpty()) device += ", \"structures\": " + structures;
   return QString(
              "{\"mesh\": true, \"roots\": %1, \"nodes\": %2, \"visible_faces\": %3, "
              "\"triangles\": %4, \"initial_volume_mm3\": %5, \"removed_volume_mm3\": %6%7}")

@@ -89,6 +89,14 @@ void DeviceDrill::start(render::DrillWorkspace& workspace, const DeviceSessionSe
     pending_.push_back(std::move(rs));
   };
 
+  if (settings.structures) {
+    cfg.structures = settings.structures;
+    burrSteps_ = std::make_unique<haptics::SpscQueue<core::Capsule>>(1u << 13);
+    cfg.onBurrStep = [q = burrSteps_.get()](const core::Capsule& c) { q->push(c); };
+  } else {
+    burrSteps_.reset();
+  }
+
   core::HierarchicalMesh lent = workspace.lendMesh();
   try {
     sim_ = std::make_unique<haptics::Simulator>(std::move(lent), *device, std::move(cfg));

@@ -18,6 +18,7 @@
 #include "tetdrill/gui/device_drill.h"
 #include "tetdrill/gui/main_window.h"
 #include "tetdrill/gui/stats_panel.h"
+#include "tetdrill/gui/structure_watch.h"
 #include "tetdrill/gui/vtk_view.h"
 #include "tetdrill/haptics/device_factory.h"
 #include "tetdrill/haptics/hid.h"
@@ -89,6 +90,7 @@ void MainWindow::startDevice(const QString& spec, double seconds) {
   settings.burrRadiusMm = burrRadius_->value();
   settings.spinning = spin_->isChecked();
   settings.durationS = seconds;
+  settings.structures = structures_->shared();  // the virtual fixture; warnings per step
   removedAtDeviceStart_ = workspace_->removedVolumeMm3();
   device_->start(*workspace_, settings);
   stats_->setDeviceMode(true);
@@ -122,6 +124,7 @@ void MainWindow::moveVirtualDevice(QPointF display, bool cutting) {
 }
 
 void MainWindow::onDeviceTelemetry(const haptics::LiveTelemetry& live) {
+  drainDeviceBurrSteps();
   if (live.ticks > 0) {
     render::DrillPose pose;
     pose.center = live.toolPosition;
@@ -165,6 +168,7 @@ void MainWindow::onDeviceTelemetry(const haptics::LiveTelemetry& live) {
 void MainWindow::onDeviceFinished(const QString& error) {
   stopDevice_->setEnabled(false);
   deviceLeftDown_ = false;
+  drainDeviceBurrSteps();
   refreshPickList();
   if (const auto& s = device_->lastStats()) {
     if (s->removedVolumeMm3 > 0.0) modified_ = true;

@@ -14,6 +14,7 @@
 
 #include "tetdrill/core/error.h"
 #include "tetdrill/gui/main_window.h"
+#include "tetdrill/gui/structure_watch.h"
 #include "tetdrill/versions.h"
 
 namespace {
@@ -113,6 +114,20 @@ int main(int argc, char** argv) {
       "S", "0");
   parser.addOptions({drill, screenshot, exportOpt, quit, huOffset, lower, upper, radius, dmax,
                      camera, size, bench, report, chunk, device, deviceSeconds});
+  // Structures at risk beside the mesh: the option names of `tetdrill mesh/drill/simulate`.
+  const QCommandLineOption structures(
+      "structures",
+      "Label map of structures at risk beside the CT (.seg.nrrd, .nrrd, .nii[.gz], "
+      ".mha), LPS mm.",
+      "LABELS");
+  const QCommandLineOption labelTable(
+      "label-table", "Names/colours by label (JSON, ITK-SNAP, Slicer colour table, TSV).", "T");
+  const QCommandLineOption structure(
+      "structure", "LABEL[=NAME]: only these structures (repeatable).", "LABEL[=NAME]");
+  const QCommandLineOption boneLabels("bone-labels", "Labels that are bone, e.g. 32,33.", "L");
+  const QCommandLineOption margin("margin", "Safety margin of every structure, mm.", "MM", "1.0");
+  const QCommandLineOption audioCue("audio-cue", "Turn the audible structure warning on.");
+  parser.addOptions({structures, labelTable, structure, boneLabels, margin, audioCue});
   parser.addVersionOption();
   parser.process(app);
 
@@ -180,6 +195,21 @@ int main(int argc, char** argv) {
   QTimer::singleShot(0, &window, [&] {
     try {
       if (!inputs.isEmpty()) window.openInput(inputs.first(), true);
+      if (parser.isSet(structures) || parser.isSet(labelTable) || parser.isSet(structure) ||
+          parser.isSet(boneLabels) || parser.isSet(margin)) {
+        tetdrill::gui::StructureOptions so;
+        so.labelMap = parser.value(structures);
+        so.labelTable = parser.value(labelTable);
+        so.structure = parser.values(structure);
+        so.boneLabels = parser.value(boneLabels);
+        so.margin = parser.value(margin);
+        if (so.labelMap.isEmpty() && so.labelTable.isEmpty() && so.structure.isEmpty() &&
+            so.boneLabels.isEmpty()) {
+          throw tetdrill::InputError("--margin needs --structures LABELS");
+        }
+        window.loadStructures(so);
+      }
+      if (parser.isSet(audioCue)) window.setAudioCue(true);
       if (parser.isSet(camera)) {
         window.setCameraPreset(parser.value(camera));
       }

@@ -29,6 +29,7 @@
 #include "tetdrill/gui/ct_panel.h"
 #include "tetdrill/gui/device_drill.h"
 #include "tetdrill/gui/stats_panel.h"
+#include "tetdrill/gui/structure_watch.h"
 #include "tetdrill/gui/vtk_view.h"
 #include "tetdrill/render/surface_picker.h"
 #include "tetdrill/versions.h"
@@ -66,6 +67,7 @@ MainWindow::MainWindow(const WindowOptions& options, QWidget* parent)
 
   statusMesh_ = new QLabel(tr("No mesh"));
   statusBar()->addPermanentWidget(statusMesh_);
+  buildStructures();
   statusBar()->showMessage(
       tr("Open a CT, a VTU mesh or the test cube (File menu, or drop a file)"));
 
@@ -161,6 +163,7 @@ void MainWindow::buildActions() {
   for (const char* name : {"iso", "front", "back", "left", "right", "top", "bottom"}) {
     viewMenu->addAction(tr("Camera: %1").arg(name), this, [this, name] { setCameraPreset(name); });
   }
+  buildStructureActions(file, viewMenu, saveSession);
 
   buildDeviceMenu();
 

@@ -64,7 +64,11 @@ void MainWindow::placeDrill(const core::Vec3& point, const core::Vec3& normal, b
   if (pose.spinning) spinAngle_ = std::fmod(spinAngle_ + 47.0, 360.0);
   pose.spinAngleDeg = spinAngle_;
   scene_.setDrill(pose);
-  if (drilling && spin_->isChecked()) drillTo(pose.center);
+  if (drilling && spin_->isChecked()) {
+    drillTo(pose.center);
+  } else {
+    showStructuresAt(pose.center);
+  }
 }
 
 void MainWindow::drillTo(const core::Vec3& center) {
@@ -74,6 +78,7 @@ void MainWindow::drillTo(const core::Vec3& center) {
   c.radius = burrRadius_->value();
   lastCenter_ = center;
   lastStep_ = workspace_->drill(c);
+  observeStructures(c);
   if (lastStep_.changedRoots > 0) {
     modified_ = true;
     // New chunks may have appeared? No: chunks are fixed per mesh; their actors stay pickable.

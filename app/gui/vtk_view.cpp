@@ -12,6 +12,7 @@
 #include <vtkRendererCollection.h>
 #include <vtkXOpenGLRenderWindow.h>
 
+#include <algorithm>
 #include <chrono>
 
 namespace tetdrill::gui {
@@ -35,7 +36,11 @@ VtkView::~VtkView() {
 
 vtkRenderWindow* VtkView::renderWindow() const { return window_; }
 
-void VtkView::setRenderer(vtkRenderer* renderer) { window_->AddRenderer(renderer); }
+void VtkView::setRenderer(vtkRenderer* renderer) {
+  // Overlays (e.g. the structures drawn over the bone) sit on layers above 0.
+  window_->SetNumberOfLayers(std::max(window_->GetNumberOfLayers(), renderer->GetLayer() + 1));
+  window_->AddRenderer(renderer);
+}
 
 vtkRenderer* VtkView::firstRenderer() const { return window_->GetRenderers()->GetFirstRenderer(); }
 

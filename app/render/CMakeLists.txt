@@ -25,6 +25,7 @@ target_sources(tetdrill_render PRIVATE
   camera_presets.cpp
   chunked_surface.cpp
   drill_actor.cpp
+  structure_actors.cpp
   surface_picker.cpp
   surface_shading.cpp
 )

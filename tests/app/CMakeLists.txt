@@ -90,3 +90,22 @@ if(TETDRILL_WITH_GUI)
     RESOURCE_LOCK xdisplay)
   vtk_module_autoinit(TARGETS tetdrill_gui_dialog_tests MODULES ${VTK_LIBRARIES})
 endif()
+
+# Structures at risk in the GUI (issue 12 part 3): the highlight and cue functions need no
+# display; the window tests (subprocess and in process) skip without one. Its own executable:
+# it links the GUI library and the label-map phantom writers of the io tests.
+if(TETDRILL_WITH_GUI)
+  tetdrill_add_gtest(tetdrill_gui_structures_tests
+    SOURCES test_gui_structures.cpp ${CMAKE_SOURCE_DIR}/tests/io/phantoms.cpp
+            ${CMAKE_SOURCE_DIR}/tests/io/structure_phantom.cpp
+    LIBS tetdrill_gui_lib Qt6::Test ${ITK_LIBRARIES} nlohmann_json::nlohmann_json
+    LABELS app
+    TIMEOUT 300
+    RESOURCE_LOCK xdisplay)
+  target_include_directories(tetdrill_gui_structures_tests PRIVATE ${ITK_INCLUDE_DIRS}
+    ${CMAKE_SOURCE_DIR}/tests/io)
+  target_compile_definitions(tetdrill_gui_structures_tests PRIVATE
+    TETDRILL_GUI_EXE="$<TARGET_FILE:tetdrill-gui>")
+  add_dependencies(tetdrill_gui_structures_tests tetdrill-gui)
+  vtk_module_autoinit(TARGETS tetdrill_gui_structures_tests MODULES ${VTK_LIBRARIES})
+endif()

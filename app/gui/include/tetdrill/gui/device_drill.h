@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "tetdrill/haptics/device.h"
+#include "tetdrill/haptics/lockfree.h"
 #include "tetdrill/haptics/simulator.h"
 #include "tetdrill/render/drill_workspace.h"
 
@@ -36,6 +37,9 @@ struct DeviceSessionSettings {
   double forceLimitN = 3.0;
   /// 0: a script's length, until stop() for the other devices.
   double durationS = 0.0;
+  /// Structures at risk (may be null): the haptic loop adds the virtual fixture inside their
+  /// margins, and every collision step's swept burr is queued for popBurrStep().
+  std::shared_ptr<const core::StructureMonitor> structures;
 };
 
 /// One device session at a time: owns the Device and the Simulator (run() on a std::thread).
@@ -69,6 +73,9 @@ class DeviceDrill : public QObject {
   /// Rethrows the error that ended the last session, if one did (once: it is forgotten then);
   /// nothing otherwise.
   void rethrowError();
+  /// The next swept burr of a collision step (sessions with structures; GUI thread). The
+  /// collision thread queues them without locks or allocation; a full queue drops steps.
+  bool popBurrStep(core::Capsule& out) { return burrSteps_ && burrSteps_->pop(out); }
 
  signals:
   /// Every timer tick while running: the surface has been updated, the drill can be placed.
@@ -104,6 +111,8 @@ class DeviceDrill : public QObject {
   // Surfaces of changed roots: the simulator's consumer thread pushes, the GUI timer drains.
   std::mutex pendingMutex_;
   std::vector<std::unique_ptr<haptics::RootSurface>> pending_;
+  // Swept burrs for the structure warnings: collision thread -> GUI timer.
+  std::unique_ptr<haptics::SpscQueue<core::Capsule>> burrSteps_;
 };
 
 }  // namespace tetdrill::gui

@@ -34,10 +34,14 @@ class SurfacePicker;
 
 namespace tetdrill::gui {
 
+class AudioCue;
 class CtPanel;
 class DeviceDrill;
 class StatsPanel;
+class StructureWatch;
+class StructuresPanel;
 class VtkView;
+struct StructureOptions;
 
 /// Start-up options given on the command line.
 struct WindowOptions {
@@ -89,6 +93,13 @@ class MainWindow : public QMainWindow {
   /// Automation (--device): startDevice(), waits for the end (a script's, or `seconds`; 5 s for
   /// unbounded devices when 0), stops; rethrows an error of the session.
   void runDeviceSession(const QString& spec, double seconds);
+  /// Loads structures at risk from a label map beside the mesh (--structures ...; File > Load
+  /// structures…): shown in the view and the Structures dock, measured at every drilling step.
+  /// Throws InputError as the CLI's options do.
+  void loadStructures(const StructureOptions& options);
+  /// Turns the audible structure warning on or off (View menu); with no audio output it stays
+  /// off and the status bar says so once.
+  void setAudioCue(bool on);
 
  protected:
   void dragEnterEvent(QDragEnterEvent* event) override;
@@ -130,6 +141,14 @@ class MainWindow : public QMainWindow {
   void onDeviceTelemetry(const haptics::LiveTelemetry& live);
   void onDeviceFinished(const QString& error);
   void moveVirtualDevice(QPointF display, bool cutting);
+  // structure_actions.cpp
+  void buildStructures();
+  void buildStructureActions(QMenu* file, QMenu* view, QAction* before);
+  void structuresDialog();
+  void observeStructures(const core::Capsule& burr);
+  void showStructuresAt(const core::Vec3& centre);
+  void drainDeviceBurrSteps();
+  [[nodiscard]] QString structuresJson() const;
 
   WindowOptions options_;
   VtkView* view_ = nullptr;
@@ -172,6 +191,13 @@ class MainWindow : public QMainWindow {
   std::uint64_t rendersAtSample_ = 0;
   qint64 msAtSample_ = 0;
   double removedAtDeviceStart_ = 0.0;
+
+  // Structures at risk (structure_actions.cpp).
+  std::unique_ptr<StructureWatch> structures_;
+  StructuresPanel* structuresPanel_ = nullptr;
+  AudioCue* cue_ = nullptr;
+  QAction* cueAction_ = nullptr;
+  QLabel* statusStructure_ = nullptr;
 };
 
 }  // namespace tetdrill::gui
