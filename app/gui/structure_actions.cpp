@@ -52,6 +52,12 @@ void MainWindow::buildStructures() {
   structuresPanel_ = new StructuresPanel();
   dock->setWidget(structuresPanel_);
   addDockWidget(Qt::RightDockWidgetArea, dock);
+  // A tab beside the statistics (a third dock in the column would squeeze both); loading
+  // structures brings it to the front.
+  if (auto* stats = findChild<QDockWidget*>("statsDock")) {
+    tabifyDockWidget(stats, dock);
+    stats->raise();
+  }
   connect(structuresPanel_, &StructuresPanel::visibilityToggled, this, [this](int i, bool on) {
     structures_->actors().setVisible(static_cast<std::size_t>(i), on);
     renderView();
@@ -114,6 +120,7 @@ void MainWindow::loadStructures(const StructureOptions& options) {
   }
   structures_->load(std::move(set));
   structuresPanel_->setStructures(structures_->structures(), options.labelMap);
+  if (auto* dock = findChild<QDockWidget*>("structuresDock")) dock->raise();
   statusStructure_->hide();
   statusBar()->showMessage(tr("%n structure(s) at risk from %1", nullptr,
                               static_cast<int>(structures_->structures().size()))

@@ -13,6 +13,7 @@
 #include <QStatusBar>
 #include <QTest>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -317,6 +318,52 @@ TEST(GuiStructures, DrillTowardTheNerveReportsTheBruteForceClosestApproachAndLev
     EXPECT_LT(brute, threshold + 0.125) << e.dump();
   }
   EXPECT_EQ(levels, (std::vector<std::string>{"approaching", "inside_margin"}));
+}
+
+TEST(GuiStructures, ScriptedDeviceTowardTheNerveWarnsInOrderAndTheFixtureStaysInTheLimit) {
+  REQUIRE_DISPLAY();
+  const io::LabelVolume phantom = cubePhantom();
+  const fs::path seg = writePhantom(phantom);
+  // The same descent held by a scripted device over 4 s (spin button pressed).
+  const fs::path csv = outDir() / "hand_toward_nerve.csv";
+  {
+    std::ofstream out(csv);
+    out << "t,x,y,z\n0,0,0,6\n4,0,0,1.8\n";
+  }
+  const test::GuiRun r =
+      test::runGuiIn(outDir(), TETDRILL_GUI_EXE,
+                     "cube12 --size 1200x800 --burr-radius 1.5 --structures " + seg.string() +
+                         " --device scripted:" + csv.string() + " --report --quit");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const nlohmann::json j = reportOf(r.output);
+  ASSERT_TRUE(j.contains("structures")) << r.output;
+  const nlohmann::json& s = j["structures"];
+  EXPECT_GT(s["steps"].get<int>(), 100);  // every collision step of the session
+  // The burr follows the script unless the bone holds it back: never nearer than the path allows.
+  const double nerve = s["structures"][0]["closest_approach"]["distance_mm"].get<double>();
+  const double brute = bruteClosest(phantom, 1);
+  EXPECT_GT(nerve, brute - 0.125);
+  EXPECT_LT(nerve, 2.0) << "the device never came near the nerve";
+  const auto& c = s["structures"][0]["closest_approach"]["burr_centre_mm"];
+  EXPECT_NEAR(nerve, bruteAt(phantom, 1, {c[0].get<double>(), c[1], c[2]}), 0.125);
+  // Events in step order; the highest level reached so far rises one level at a time (the
+  // burr may hover at a boundary, so drops and re-entries are allowed in between).
+  std::size_t lastStep = 0;
+  int highest = 0;
+  const std::vector<std::string> order{"clear", "approaching", "inside_margin", "touching"};
+  for (const auto& e : s["warning_events"]) {
+    EXPECT_GE(e["step"].get<std::size_t>(), lastStep);
+    lastStep = e["step"].get<std::size_t>();
+    const int level = static_cast<int>(
+        std::find(order.begin(), order.end(), e["level"].get<std::string>()) - order.begin());
+    EXPECT_LE(level, highest + 1) << "skipped a level: " << e.dump();
+    highest = std::max(highest, level);
+  }
+  const int lastLevel = highest;
+  EXPECT_GE(lastLevel, 1);
+  ASSERT_TRUE(j.contains("device_session")) << r.output;
+  EXPECT_LE(j["device_session"]["max_force_n"].get<double>(),
+            j["device_session"]["force_limit_n"].get<double>() * (1 + 1e-9));
 }
 
 TEST(GuiStructures, BadStructureInputIsOneLineAndExitTwo) {
