@@ -105,7 +105,7 @@ if(TETDRILL_WITH_GUI)
   target_include_directories(tetdrill_gui_structures_tests PRIVATE ${ITK_INCLUDE_DIRS}
     ${CMAKE_SOURCE_DIR}/tests/io)
   target_compile_definitions(tetdrill_gui_structures_tests PRIVATE
-    TETDRILL_GUI_EXE="$<TARGET_FILE:tetdrill-gui>")
-  add_dependencies(tetdrill_gui_structures_tests tetdrill-gui)
+    TETDRILL_GUI_EXE="$<TARGET_FILE:tetdrill-gui>" TETDRILL_CLI_EXE="$<TARGET_FILE:tetdrill>")
+  add_dependencies(tetdrill_gui_structures_tests tetdrill-gui tetdrill)
   vtk_module_autoinit(TARGETS tetdrill_gui_structures_tests MODULES ${VTK_LIBRARIES})
 endif()

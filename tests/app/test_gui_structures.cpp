@@ -6,6 +6,7 @@
 // lists the structures and its checkboxes hide them; bad input is one line and exit 2; the
 // audible cue with no audio device fails quietly.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <QAction>
 #include <QApplication>
@@ -17,6 +18,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -391,6 +393,101 @@ TEST(GuiStructures, BadStructureInputIsOneLineAndExitTwo) {
     EXPECT_NE(line.find(c.expect), std::string::npos) << line;
     EXPECT_EQ(r.output.find("tetdrill-gui: error: ", at + 1), std::string::npos) << r.output;
     EXPECT_EQ(r.output.find("{\"mesh\""), std::string::npos) << "no report after an error";
+  }
+}
+
+// ---- the real TotalSegmentator CT: a pedicle-like path into T12 toward the spinal cord ----------
+
+/// Runs the CLI; its stderr is returned.
+std::string runCli(const std::string& args, int& code) {
+  const fs::path err = outDir() / "cli_stderr.txt";
+  const int status = std::system(
+      (std::string(TETDRILL_CLI_EXE) + " " + args + " >/dev/null 2>" + err.string()).c_str());
+  code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(err);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(GuiStructures, TotalSegmentatorPathIntoT12MatchesTheBruteForceAndTheCli) {
+  REQUIRE_DISPLAY();
+  const fs::path data = fs::path(TETDRILL_SHARED_DATA) / "ct/totalsegmentator-example";
+  if (!fs::exists(data)) GTEST_SKIP() << "no shared data";
+  const fs::path d = outDir() / "t12";
+  fs::create_directories(d);
+  const fs::path seg = data / "example_seg_dicom.nii.gz";
+  const fs::path table =
+      fs::path(TETDRILL_SOURCE_DIR) / "data/structures/totalsegmentator-total-v2.tsv";
+  const std::string structures = "--structures " + seg.string() + " --label-table " +
+                                 table.string() + " --structure 79 --bone-labels 32";
+  int code = -1;
+  std::string err =
+      runCli("mesh " + (data / "example_ct_dicom").string() + " --roi -40,-155,-805,30,-45,-772 " +
+                 structures + " --target-triangles 6000 -o " + (d / "t12.vtu").string(),
+             code);
+  ASSERT_EQ(code, 0) << err;
+  // Posterolateral entry, anteromedially toward the canal (as the CLI's test).
+  const std::vector<core::Vec3> path{{16, -66, -790}, {10, -78, -790}, {3.0, -91, -790}};
+  {
+    std::ofstream out(d / "pedicle.csv");
+    out << "t,x,y,z\n";
+    for (std::size_t i = 0; i < path.size(); ++i)
+      out << i << "," << path[i][0] << "," << path[i][1] << "," << path[i][2] << "\n";
+  }
+  const test::GuiRun r = test::runGuiIn(
+      outDir(), TETDRILL_GUI_EXE,
+      (d / "t12.vtu").string() + " --dmax 3 --burr-radius 1.5 --size 1200x800 --camera top " +
+          structures + " --drill " + (d / "pedicle.csv").string() + " --report --screenshot " +
+          (d / "t12_top.png").string() + " --quit");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const nlohmann::json j = reportOf(r.output);
+  ASSERT_TRUE(j.contains("structures")) << r.output;
+  const nlohmann::json& s = j["structures"];
+  ASSERT_EQ(s["structures"].size(), 1u);  // T12 is bone, not at risk
+  EXPECT_EQ(s["structures"][0]["name"], "spinal_cord");
+  const double got = s["structures"][0]["closest_approach"]["distance_mm"].get<double>();
+  // Brute force: the burr surface along the path (every 0.05 mm) to the cord's voxel centres.
+  const io::LabelVolume labels = io::loadLabelVolume(seg);
+  std::vector<core::Vec3> voxels;
+  for (std::size_t k = 0; k < labels.size[2]; ++k)
+    for (std::size_t j2 = 0; j2 < labels.size[1]; ++j2)
+      for (std::size_t i = 0; i < labels.size[0]; ++i)
+        if (labels.layers[0][labels.index(i, j2, k)] == 79)
+          voxels.push_back(labels.toPhysical({double(i), double(j2), double(k)}));
+  double brute = 1e300;
+  for (std::size_t seg2 = 0; seg2 + 1 < path.size(); ++seg2) {
+    const core::Vec3 a = path[seg2], b = path[seg2 + 1];
+    const int n =
+        static_cast<int>(std::ceil(std::hypot(b[0] - a[0], b[1] - a[1], b[2] - a[2]) / 0.05));
+    for (int t = 0; t <= n; ++t) {
+      const double u = double(t) / n;
+      const core::Vec3 p{a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1]),
+                         a[2] + u * (b[2] - a[2])};
+      for (const core::Vec3& v : voxels)
+        brute = std::min(brute, std::hypot(p[0] - v[0], p[1] - v[1], p[2] - v[2]) - kBurr);
+    }
+  }
+  EXPECT_NEAR(got, brute, 0.977) << "more than one voxel from the brute force";
+  std::cerr << "[ t12 gui ] closest approach to the cord " << got << " mm, brute force " << brute
+            << " mm\n";
+  // Levels in order of severity, each once (straight in).
+  EXPECT_EQ(s["level_sequence"],
+            nlohmann::json::array({"clear", "approaching", "inside_margin", "touching"}));
+  std::vector<std::string> levels;
+  for (const auto& e : s["warning_events"]) levels.push_back(e["level"]);
+  EXPECT_EQ(levels, (std::vector<std::string>{"approaching", "inside_margin", "touching"}));
+  // The CLI's `drill` on the same path measures the same closest approach and event distances.
+  err = runCli("drill --mesh " + (d / "t12.vtu").string() + " --path " +
+                   (d / "pedicle.csv").string() + " --radius 1.5 --dmax 3 " + structures + " -o " +
+                   (d / "drilled.vtu").string() + " --stats " + (d / "drill.json").string(),
+               code);
+  ASSERT_EQ(code, 0) << err;
+  std::ifstream in(d / "drill.json");
+  const nlohmann::json cli = nlohmann::json::parse(in);
+  EXPECT_NEAR(cli["structures"][0]["closest_approach"]["distance_mm"].get<double>(), got, 1e-6);
+  ASSERT_EQ(cli["warning_events"].size(), s["warning_events"].size());
+  for (std::size_t i = 0; i < s["warning_events"].size(); ++i) {
+    EXPECT_NEAR(cli["warning_events"][i]["distance_mm"].get<double>(),
+                s["warning_events"][i]["distance_mm"].get<double>(), 1e-6);
   }
 }
 
