@@ -100,6 +100,23 @@ class CueSource final : public QIODevice {
   std::vector<std::int16_t> buffer_;
 };
 
+QtMessageHandler previousHandler = nullptr;
+
+/// Qt's PulseAudio backend warns on stderr when there is no sound server (CI, Xvfb); the cue
+/// reports that itself, once, in the status bar.
+void dropPulseWarnings(QtMsgType type, const QMessageLogContext& context, const QString& message) {
+  if (message.startsWith("PulseAudioService")) return;
+  if (previousHandler != nullptr) previousHandler(type, context, message);
+}
+
+QAudioDevice quietDefaultOutput() {
+  previousHandler = qInstallMessageHandler(dropPulseWarnings);
+  QAudioDevice device = QMediaDevices::defaultAudioOutput();
+  qInstallMessageHandler(previousHandler);
+  previousHandler = nullptr;
+  return device;
+}
+
 }  // namespace
 
 AudioCue::AudioCue(QObject* parent) : QObject(parent) {}
@@ -126,7 +143,7 @@ bool AudioCue::setEnabled(bool on) {
     return false;
   }
   if (sink_ != nullptr) return true;
-  const QAudioDevice device = QMediaDevices::defaultAudioOutput();
+  const QAudioDevice device = quietDefaultOutput();
   if (device.isNull()) {
     fail(tr("No audio output device: the audible cue is off"));
     return false;

@@ -10,7 +10,9 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QDoubleSpinBox>
 #include <QLabel>
+#include <QLineEdit>
 #include <QStatusBar>
 #include <QTest>
 
@@ -28,6 +30,7 @@
 #include "tetdrill/core/error.h"
 #include "tetdrill/gui/audio_cue.h"
 #include "tetdrill/gui/main_window.h"
+#include "tetdrill/gui/structure_dialog.h"
 #include "tetdrill/gui/structure_watch.h"
 #include "tetdrill/gui/structures_panel.h"
 #include "tetdrill/render/offscreen.h"
@@ -556,6 +559,26 @@ TEST(GuiStructures, PanelListsTheStructuresTogglesThemAndTheStatusBarNamesTheNea
     EXPECT_TRUE(w.statusBar()->currentMessage().isEmpty());
   }
   w.setAudioCue(false);
+  // File > Load structures…: the dialog's fields become the command line's options.
+  StructureDialog dialog(&w);
+  dialog.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&dialog));
+  dialog.findChild<QLineEdit*>("labelMap")->setText(QString::fromStdString(seg.string()));
+  dialog.findChild<QLineEdit*>("structureChoices")->setText(" 1=facial_nerve, 2 ");
+  dialog.findChild<QLineEdit*>("boneLabels")->setText("3, 4");
+  dialog.findChild<QDoubleSpinBox*>("margin")->setValue(0.75);
+  dialog.grab().save(QString::fromStdString((outDir() / "structure_dialog.png").string()));
+  const StructureOptions got = dialog.options();
+  EXPECT_EQ(got.structure, (QStringList{"1=facial_nerve", "2"}));
+  EXPECT_EQ(got.boneLabels.toStdString(), "3,4");
+  const io::StructureInputs in = parseStructureOptions(got);
+  EXPECT_DOUBLE_EQ(in.marginMm, 0.75);
+  EXPECT_EQ(in.choices[0].name, "facial_nerve");
+  StructureOptions noBone = got;  // the phantom has no bone labels (chosen ones must exist)
+  noBone.boneLabels.clear();
+  w.loadStructures(noBone);
+  EXPECT_EQ(panel->name(0).toStdString(), "facial_nerve");
+  EXPECT_EQ(panel->rowCount(), 2);
 }
 
 }  // namespace
