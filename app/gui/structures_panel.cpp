@@ -28,6 +28,16 @@ QIcon swatch(const std::array<std::uint8_t, 3>& rgb) {
   return QIcon(p);
 }
 
+/// A zero-width space after each '_': long names ("inferior_vena_cava") wrap there instead of
+/// being cut off in the narrow dock.
+constexpr QChar kBreak(0x200B);
+QString wrappable(QString name) { return name.replace('_', QString('_') + kBreak); }
+
+/// The level in the narrow dock (the status bar says it in full).
+QString shortLevel(core::WarningLevel level) {
+  return level == core::WarningLevel::InsideMargin ? QObject::tr("In margin") : levelLabel(level);
+}
+
 QColor levelColour(core::WarningLevel level) {
   if (level == core::WarningLevel::Clear) return QColor(150, 200, 150);
   const auto h = render::structureHighlight(level, {255, 255, 255});
@@ -48,13 +58,28 @@ StructuresPanel::StructuresPanel(QWidget* parent) : QWidget(parent) {
   layout->addWidget(hint_);
   table_ = new QTableWidget(0, kColumns);
   table_->setObjectName("structuresTable");
-  table_->setHorizontalHeaderLabels({tr("Structure"), tr("Margin"), tr("Distance"), tr("Level")});
+  // Units in the headers, so that the columns stay narrow and long names fit.
+  table_->setHorizontalHeaderLabels(
+      {tr("Structure"), tr("Margin\nmm"), tr("Dist.\nmm"), tr("Level")});
+  table_->setWordWrap(true);
   table_->verticalHeader()->hide();
   table_->setSelectionMode(QAbstractItemView::NoSelection);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->horizontalHeader()->setSectionResizeMode(kName, QHeaderView::Stretch);
-  for (int c = kMargin; c < kColumns; ++c)
+  for (int c = kMargin; c < kLevel; ++c)
     table_->horizontalHeader()->setSectionResizeMode(c, QHeaderView::ResizeToContents);
+  // The level column fits its widest text from the start, so the name column does not change
+  // width (and rewrap) as levels change.
+  int levelWidth = 0;
+  for (auto l : {core::WarningLevel::Clear, core::WarningLevel::Approaching,
+                 core::WarningLevel::InsideMargin, core::WarningLevel::Touching})
+    levelWidth = std::max(levelWidth, table_->fontMetrics().horizontalAdvance(shortLevel(l)));
+  table_->horizontalHeader()->setSectionResizeMode(kLevel, QHeaderView::Fixed);
+  table_->setColumnWidth(kLevel, levelWidth + 16);
+  table_->verticalHeader()->setMinimumSectionSize(26);
+  // Long names wrap at their underscores: rows follow the name column's width.
+  connect(table_->horizontalHeader(), &QHeaderView::sectionResized, table_,
+          &QTableWidget::resizeRowsToContents);
   table_->setToolTip(
       tr("Distance: from the burr's surface to the structure (mm). Margins: "
          "approaching below 2 × margin, inside the margin, touching at 0."));
@@ -72,19 +97,23 @@ void StructuresPanel::setStructures(const std::vector<core::Structure>& structur
   table_->setRowCount(static_cast<int>(structures.size()));
   for (int r = 0; r < static_cast<int>(structures.size()); ++r) {
     const core::Structure& s = structures[static_cast<std::size_t>(r)];
-    auto* name = new QTableWidgetItem(swatch(s.rgb), QString::fromStdString(s.name));
+    auto* name = new QTableWidgetItem(swatch(s.rgb), wrappable(QString::fromStdString(s.name)));
     name->setFlags(Qt::ItemIsEnabled | Qt::ItemIsUserCheckable);
     name->setCheckState(Qt::Checked);
-    name->setToolTip(tr("Label %1 of %2; uncheck to hide it").arg(s.label).arg(source));
+    name->setToolTip(tr("%1: label %2 of %3; uncheck to hide it")
+                         .arg(QString::fromStdString(s.name))
+                         .arg(s.label)
+                         .arg(source));
     table_->setItem(r, kName, name);
-    auto* margin = new QTableWidgetItem(QString("%1 mm").arg(s.marginMm, 0, 'f', 2));
+    auto* margin = new QTableWidgetItem(QString::number(s.marginMm, 'f', 2));
     margin->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
     table_->setItem(r, kMargin, margin);
     auto* distance = new QTableWidgetItem(QString::fromUtf8("–"));
     distance->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
     table_->setItem(r, kDistance, distance);
-    table_->setItem(r, kLevel, new QTableWidgetItem(levelLabel(core::WarningLevel::Clear)));
+    table_->setItem(r, kLevel, new QTableWidgetItem(shortLevel(core::WarningLevel::Clear)));
   }
+  table_->resizeRowsToContents();
   hint_->setVisible(structures.empty());
   table_->setVisible(!structures.empty());
 }
@@ -99,16 +128,18 @@ void StructuresPanel::setReadings(const std::vector<core::BurrDistance>& distanc
     const core::WarningLevel level =
         core::classifyDistance(d, structures[static_cast<std::size_t>(r)].marginMm);
     table_->item(r, kDistance)
-        ->setText(std::isfinite(d) ? QString("%1 mm").arg(d, 0, 'f', 2) : QString::fromUtf8("–"));
+        ->setText(std::isfinite(d) ? QString::number(d, 'f', 2) : QString::fromUtf8("–"));
     QTableWidgetItem* l = table_->item(r, kLevel);
-    l->setText(levelLabel(level));
+    l->setText(shortLevel(level));
     l->setForeground(levelColour(level));
   }
 }
 
 int StructuresPanel::rowCount() const { return table_->rowCount(); }
 
-QString StructuresPanel::name(int row) const { return table_->item(row, kName)->text(); }
+QString StructuresPanel::name(int row) const {
+  return table_->item(row, kName)->text().remove(kBreak);
+}
 
 bool StructuresPanel::checked(int row) const {
   return table_->item(row, kName)->checkState() == Qt::Checked;
