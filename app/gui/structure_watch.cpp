@@ -199,7 +199,7 @@ QString StructureWatch::json() const {
   QJsonObject j;
   j["frame"] = "LPS";
   j["distance"] = "burr surface to structure, mm";
-  j["label_map"] = QString::fromStdString(file_);
+  j["label_map"] = QFileInfo(QString::fromStdString(file_)).fileName();  // no folders in reports
   j["steps"] = static_cast<qint64>(steps_);
   QJsonArray list;
   if (monitor_) {
