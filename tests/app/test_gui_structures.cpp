@@ -13,6 +13,8 @@
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMenu>
+#include <QMenuBar>
 #include <QStatusBar>
 #include <QTest>
 
@@ -559,7 +561,14 @@ TEST(GuiStructures, PanelListsTheStructuresTogglesThemAndTheStatusBarNamesTheNea
     EXPECT_TRUE(w.statusBar()->currentMessage().isEmpty());
   }
   w.setAudioCue(false);
-  // File > Load structures…: the dialog's fields become the command line's options.
+  // File > Load structures…: in the File menu; the dialog's fields become the command line's
+  // options.
+  bool inFileMenu = false;
+  for (QAction* top : w.menuBar()->actions()) {
+    if (top->text() != "&File" || top->menu() == nullptr) continue;
+    for (QAction* a : top->menu()->actions()) inFileMenu |= a->text() == "Load &structures…";
+  }
+  EXPECT_TRUE(inFileMenu);
   StructureDialog dialog(&w);
   dialog.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&dialog));
