@@ -48,6 +48,7 @@ StructureHighlight structureHighlight(core::WarningLevel level,
       break;
   }
   for (int k = 0; k < 3; ++k) h.rgb[k] = (1.0 - blend) * own[k] + blend * warm[k];
+  h.ghostRgb = level == core::WarningLevel::Clear ? own : warm;
   return h;
 }
 
@@ -97,10 +98,9 @@ vtkSmartPointer<vtkActor> makeActor(vtkPolyData* poly) {
 
 void apply(const Entry& e) {
   const StructureHighlight h = structureHighlight(e.level, e.rgb);
-  for (vtkActor* a : {e.surface.Get(), e.ghost.Get()}) {
-    a->GetProperty()->SetColor(h.rgb[0], h.rgb[1], h.rgb[2]);
-    a->SetVisibility(e.visible);
-  }
+  e.surface->GetProperty()->SetColor(h.rgb[0], h.rgb[1], h.rgb[2]);
+  e.ghost->GetProperty()->SetColor(h.ghostRgb[0], h.ghostRgb[1], h.ghostRgb[2]);
+  for (vtkActor* a : {e.surface.Get(), e.ghost.Get()}) a->SetVisibility(e.visible);
   e.surface->GetProperty()->SetOpacity(h.opacity);
   e.ghost->GetProperty()->SetOpacity(h.ghostOpacity);
 }

@@ -80,6 +80,13 @@ TEST(StructureHighlight, ClearIsTheOwnColourAndEveryLevelIsWarmerAndMoreOpaque) 
     lastGhost = h.ghostOpacity;
     lastRed = h.rgb[0];
   }
+  // The ghost: the own colour when clear, the warning colour itself above.
+  EXPECT_EQ(clear.ghostRgb, clear.rgb);
+  EXPECT_EQ(render::structureHighlight(WarningLevel::Approaching, blue).ghostRgb,
+            render::kApproachingRgb);
+  EXPECT_EQ(render::structureHighlight(WarningLevel::InsideMargin, blue).ghostRgb,
+            render::kInsideMarginRgb);
+  EXPECT_EQ(touch.ghostRgb, render::kTouchingRgb);
   // Approaching: 40 % of the way from the own colour to amber.
   const render::StructureHighlight a = render::structureHighlight(WarningLevel::Approaching, blue);
   EXPECT_NEAR(a.rgb[2], 0.6 * 230 / 255.0 + 0.4 * render::kApproachingRgb[2], 1e-12);

@@ -19,9 +19,10 @@ namespace tetdrill::render {
 
 /// How a structure is drawn at a warning level (pure; no VTK).
 struct StructureHighlight {
-  std::array<double, 3> rgb{};  ///< colour, 0..1
-  double opacity = 0.0;         ///< of the depth-tested surface
-  double ghostOpacity = 0.0;    ///< of the copy drawn over the bone
+  std::array<double, 3> rgb{};       ///< colour of the depth-tested surface, 0..1
+  double opacity = 0.0;              ///< of the depth-tested surface
+  std::array<double, 3> ghostRgb{};  ///< colour of the copy drawn over the bone, 0..1
+  double ghostOpacity = 0.0;         ///< of that copy
 };
 
 /// Warning colours the ramp blends towards: approaching amber, inside the margin orange, touching
@@ -33,7 +34,8 @@ inline constexpr std::array<double, 3> kTouchingRgb{1.0, 0.0, 0.0};
 /// The highlight of a structure of colour `rgb` (0..255) at `level`: Clear is the structure's own
 /// colour at opacity 0.35 (ghost 0.12); each higher level blends further towards its warning colour
 /// (Approaching 40 %, InsideMargin 70 %, Touching 100 %) and raises both opacities, so opacity
-/// and warmth grow strictly with the level.
+/// and warmth grow strictly with the level. The ghost takes the warning colour itself from
+/// Approaching on (a yellow nerve blended towards amber would hardly change).
 StructureHighlight structureHighlight(core::WarningLevel level,
                                       const std::array<std::uint8_t, 3>& rgb);
 
