@@ -23,6 +23,8 @@ add_library(tetdrill_core STATIC
   src/percentile.cpp
   src/file_names.cpp
   src/distance_field.cpp
+  src/carve_field.cpp
+  src/carve.cpp
   src/structure_monitor.cpp
 )
 add_library(TetDrill::core ALIAS tetdrill_core)

@@ -7,6 +7,7 @@
 #include <string>
 #include <utility>
 
+#include "carve_walk.h"
 #include "erosion.h"
 #include "fragments.h"
 #include "hierarchy_state.h"
@@ -56,6 +57,10 @@ StepResult HierarchicalMesh::erode(const Capsule& tool) { return hierarchy::erod
 
 StepResult HierarchicalMesh::erode(const Capsule& tool, ErosionBudget& budget) {
   return hierarchy::erodeWithBudget(*impl_, tool, budget);
+}
+
+CarveResult HierarchicalMesh::carve(const CarveField& field, const CarveParams& params) {
+  return hierarchy::carve(*impl_, field, params);
 }
 
 double HierarchicalMesh::initialVolumeMm3() const { return impl_->initialVolume; }

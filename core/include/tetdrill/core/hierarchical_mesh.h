@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "tetdrill/core/carve.h"
 #include "tetdrill/core/tet_mesh.h"
 
 namespace tetdrill::core {
@@ -143,6 +144,10 @@ class HierarchicalMesh {
   /// Erosion with material resistance: as erode(), but erasing costs energy (see ErosionBudget);
   /// the nodes nearest the tool axis go first; budget->energyJ is left with what was not spent.
   StepResult erode(const Capsule& tool, ErosionBudget& budget);
+
+  /// Carves a scalar field into the hierarchies (carve.h): every sub-tet where the field is below
+  /// 0 is erased, as the drill erases; leaves at most params.maxDepth (capped at dMax) deep.
+  CarveResult carve(const CarveField& field, const CarveParams& params);
 
   [[nodiscard]] double initialVolumeMm3() const;
   [[nodiscard]] double remainingVolumeMm3() const;

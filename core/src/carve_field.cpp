@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// CarveField (carve.h): point values for the two leaf rules and conservative box bounds from a
+// min/max pyramid.
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "tetdrill/core/carve.h"
+#include "tetdrill/core/error.h"
+#include "tetdrill/core/vec3.h"
+
+namespace tetdrill::core {
+
+namespace {
+constexpr double kOutside = -1.0;  // the value of "no material" outside the grid
+}
+
+CarveField::CarveField(FieldGrid grid, std::vector<float> values)
+    : field_(grid, std::move(values)) {
+  for (const float v : field_.values()) {
+    if (!std::isfinite(v)) throw InputError("carve field: a value is not finite");
+  }
+  Level base;
+  base.size = grid.size;
+  base.min = field_.values();
+  base.max = field_.values();
+  levels_.push_back(std::move(base));
+  while (levels_.back().size[0] > 1 || levels_.back().size[1] > 1 || levels_.back().size[2] > 1) {
+    const Level& f = levels_.back();
+    Level c;
+    for (int a = 0; a < 3; ++a) c.size[a] = (f.size[a] + 1) / 2;
+    const std::size_t n = c.size[0] * c.size[1] * c.size[2];
+    c.min.assign(n, 0.0f);
+    c.max.assign(n, 0.0f);
+    for (std::size_t k = 0; k < c.size[2]; ++k)
+      for (std::size_t j = 0; j < c.size[1]; ++j)
+        for (std::size_t i = 0; i < c.size[0]; ++i) {
+          float lo = HUGE_VALF, hi = -HUGE_VALF;
+          for (std::size_t dk = 0; dk < 2; ++dk)
+            for (std::size_t dj = 0; dj < 2; ++dj)
+              for (std::size_t di = 0; di < 2; ++di) {
+                const std::size_t x = std::min(2 * i + di, f.size[0] - 1);
+                const std::size_t y = std::min(2 * j + dj, f.size[1] - 1);
+                const std::size_t z = std::min(2 * k + dk, f.size[2] - 1);
+                const std::size_t s = x + f.size[0] * (y + f.size[1] * z);
+                lo = std::min(lo, f.min[s]);
+                hi = std::max(hi, f.max[s]);
+              }
+          const std::size_t t = i + c.size[0] * (j + c.size[1] * k);
+          c.min[t] = lo;
+          c.max[t] = hi;
+        }
+    levels_.push_back(std::move(c));
+  }
+}
+
+double CarveField::value(const Vec3& p, CarveRule rule) const {
+  const Vec3 q = toIndex(p);
+  const FieldGrid& g = grid();
+  if (rule == CarveRule::kNearestVoxel) {
+    std::array<std::size_t, 3> i{};
+    for (int a = 0; a < 3; ++a) {
+      const double r = std::floor(q[a] + 0.5);
+      if (!(r >= 0.0) || r > static_cast<double>(g.size[a] - 1)) return kOutside;
+      i[a] = static_cast<std::size_t>(r);
+    }
+    return values()[i[0] + g.size[0] * (i[1] + g.size[1] * i[2])];
+  }
+  for (int a = 0; a < 3; ++a) {
+    if (!(q[a] >= 0.0) || q[a] > static_cast<double>(g.size[a] - 1)) return kOutside;
+  }
+  return field_.distance(p);  // trilinear inside the grid (no extrapolation there)
+}
+
+void CarveField::bounds(const Vec3& lo, const Vec3& hi, CarveRule rule, double& min,
+                        double& max) const {
+  const FieldGrid& g = grid();
+  // Material region of the rule in index space: [0, n-1] (trilinear) or [-0.5, n-0.5] (voxels).
+  const double margin = rule == CarveRule::kNearestVoxel ? 0.5 : 0.0;
+  bool outside = false;
+  std::array<std::size_t, 3> a0{}, a1{};
+  for (int a = 0; a < 3; ++a) {
+    const double n1 = static_cast<double>(g.size[a] - 1);
+    if (!(lo[a] >= -margin) || !(hi[a] <= n1 + margin)) outside = true;
+    if (hi[a] < -margin || lo[a] > n1 + margin || !std::isfinite(lo[a]) || !std::isfinite(hi[a])) {
+      min = max = kOutside;  // the box misses the grid
+      return;
+    }
+    // The samples of the cells the box touches (and the nearest samples of its points).
+    a0[a] = static_cast<std::size_t>(std::clamp(std::floor(lo[a]), 0.0, n1));
+    a1[a] = static_cast<std::size_t>(std::clamp(std::ceil(hi[a]), 0.0, n1));
+  }
+  // The finest level at which the range spans at most 2 blocks per axis (at most 8 blocks).
+  std::size_t level = 0;
+  for (;; ++level) {
+    bool ok = true;
+    for (int a = 0; a < 3; ++a) ok = ok && (a1[a] >> level) - (a0[a] >> level) <= 1;
+    if (ok || level + 1 == levels_.size()) break;
+  }
+  const Level& L = levels_[level];
+  double mn = outside ? kOutside : HUGE_VAL, mx = outside ? kOutside : -HUGE_VAL;
+  for (std::size_t k = a0[2] >> level; k <= a1[2] >> level; ++k)
+    for (std::size_t j = a0[1] >> level; j <= a1[1] >> level; ++j)
+      for (std::size_t i = a0[0] >> level; i <= a1[0] >> level; ++i) {
+        const std::size_t s = i + L.size[0] * (j + L.size[1] * k);
+        mn = std::min(mn, double(L.min[s]));
+        mx = std::max(mx, double(L.max[s]));
+      }
+  min = mn;
+  max = mx;
+}
+
+int carveDepthFor(const std::array<Vec3, 4>& p, const CarveParams& params) {
+  if (!(params.leafEdgeMm > 0.0)) return params.maxDepth;
+  double longest = 0.0;
+  for (int a = 0; a < 4; ++a)
+    for (int b = a + 1; b < 4; ++b) longest = std::max(longest, norm(sub(p[a], p[b])));
+  int d = 0;
+  while (d < params.maxDepth && longest > params.leafEdgeMm) {
+    longest *= 0.5;
+    ++d;
+  }
+  return d;
+}
+
+}  // namespace tetdrill::core

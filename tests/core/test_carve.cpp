@@ -1,0 +1,272 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// HierarchicalMesh::carve (carve.h) against brute force: every root subdivided to its carve depth
+// by hand (Bey's children from the scheme table), each leaf kept or erased by sampling the field
+// at its centroid with a separate trilinear / nearest-sample evaluator written here; the carve
+// must keep exactly those leaves, its visible surface must enclose exactly their volume and have
+// the area of their union's boundary; the conservative bounds must contain every sampled value.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <random>
+#include <set>
+
+#include "oracle_geometry.h"
+#include "tetdrill/core/carve.h"
+#include "tetdrill/core/error.h"
+#include "tetdrill/core/subdivision_scheme.h"
+
+namespace tetdrill {
+namespace {
+
+using core::Vec3;
+
+// A field on an axis-aligned or rotated grid, with its own evaluation (no CarveField code).
+struct TestField {
+  core::FieldGrid grid;
+  std::vector<float> v;
+  std::array<double, 9> rot{1, 0, 0, 0, 1, 0, 0, 0, 1};  // = grid.direction (orthonormal)
+
+  Vec3 index(const Vec3& p) const {
+    Vec3 d = oracle::sub(p, grid.origin), q{};
+    for (int c = 0; c < 3; ++c) {  // direction^T d / spacing (orthonormal direction)
+      q[c] = (rot[c] * d[0] + rot[3 + c] * d[1] + rot[6 + c] * d[2]) / grid.spacing[c];
+    }
+    return q;
+  }
+  float at(std::size_t i, std::size_t j, std::size_t k) const {
+    return v[i + grid.size[0] * (j + grid.size[1] * k)];
+  }
+  double trilinear(const Vec3& p) const {
+    const Vec3 q = index(p);
+    for (int a = 0; a < 3; ++a)
+      if (q[a] < 0 || q[a] > double(grid.size[a] - 1)) return -1.0;
+    std::size_t i[3];
+    double t[3];
+    for (int a = 0; a < 3; ++a) {
+      double f = std::floor(q[a]);
+      if (f >= double(grid.size[a] - 1)) f = double(grid.size[a] - 2);
+      i[a] = std::size_t(f);
+      t[a] = q[a] - f;
+    }
+    double s = 0;
+    for (int c = 0; c < 8; ++c) {
+      const int dx = c & 1, dy = c >> 1 & 1, dz = c >> 2 & 1;
+      s += (dx ? t[0] : 1 - t[0]) * (dy ? t[1] : 1 - t[1]) * (dz ? t[2] : 1 - t[2]) *
+           at(i[0] + dx, i[1] + dy, i[2] + dz);
+    }
+    return s;
+  }
+  double nearest(const Vec3& p) const {
+    const Vec3 q = index(p);
+    std::size_t i[3];
+    for (int a = 0; a < 3; ++a) {
+      const double r = std::floor(q[a] + 0.5);
+      if (r < 0 || r > double(grid.size[a] - 1)) return -1.0;
+      i[a] = std::size_t(r);
+    }
+    return at(i[0], i[1], i[2]);
+  }
+  double value(const Vec3& p, core::CarveRule rule) const {
+    return rule == core::CarveRule::kTrilinear ? trilinear(p) : nearest(p);
+  }
+};
+
+// A shell of radius r1..r2 (mm) around c, plus noise: thin walls and cavities.
+TestField shellField(std::uint32_t seed, bool rotated) {
+  TestField f;
+  f.grid.size = {14, 12, 11};
+  f.grid.spacing = {0.9, 0.8, 1.3};
+  f.grid.origin = {-0.7, -0.4, -0.9};
+  if (rotated) {
+    const double a = 0.4, b = 0.25;  // rotation about z then x
+    const double ca = std::cos(a), sa = std::sin(a), cb = std::cos(b), sb = std::sin(b);
+    f.rot = {ca, -sa * cb, sa * sb, sa, ca * cb, -ca * sb, 0, sb, cb};
+    f.grid.direction = f.rot;
+    f.grid.origin = {1.0, -2.0, -0.5};
+  }
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> noise(-60.0f, 60.0f);
+  const Vec3 c{5.0, 4.5, 5.0};
+  for (std::size_t k = 0; k < f.grid.size[2]; ++k)
+    for (std::size_t j = 0; j < f.grid.size[1]; ++j)
+      for (std::size_t i = 0; i < f.grid.size[0]; ++i) {
+        Vec3 p = f.grid.origin;
+        const double q[3] = {i * f.grid.spacing[0], j * f.grid.spacing[1], k * f.grid.spacing[2]};
+        for (int r = 0; r < 3; ++r)
+          for (int s = 0; s < 3; ++s) p[r] += f.rot[3 * r + s] * q[s];
+        const double d = oracle::norm(oracle::sub(p, c));
+        f.v.push_back(float(400.0 * (1.2 - std::abs(d - 3.2))) + noise(rng));
+      }
+  return f;
+}
+
+struct Leaf {
+  std::uint32_t root;
+  std::uint64_t index;
+  auto operator<=>(const Leaf&) const = default;
+};
+
+// Every node of root r at `target` below node (idx, depth) with corners p, with its corners.
+void forEachLeaf(const std::array<Vec3, 4>& p, std::uint64_t idx, int depth, int target,
+                 const std::function<void(std::uint64_t, const std::array<Vec3, 4>&)>& fn) {
+  if (depth == target) {
+    fn(idx, p);
+    return;
+  }
+  for (int c = 0; c < 8; ++c) {
+    std::array<Vec3, 4> cp;
+    for (int k = 0; k < 4; ++k) {
+      const auto vp = core::scheme::kChildVertices[c][k];
+      cp[k] = oracle::scale(oracle::add(p[vp.a], p[vp.b]), 0.5);
+    }
+    forEachLeaf(cp, core::scheme::childIndex(idx, c), depth + 1, target, fn);
+  }
+}
+
+std::array<Vec3, 4> corners(const core::TetMesh& m, std::uint32_t t) {
+  return {m.point(m.tets[t][0]), m.point(m.tets[t][1]), m.point(m.tets[t][2]),
+          m.point(m.tets[t][3])};
+}
+
+Vec3 centroidOf(const std::array<Vec3, 4>& p) {
+  return oracle::scale(oracle::add(oracle::add(p[0], p[1]), oracle::add(p[2], p[3])), 0.25);
+}
+
+void checkAgainstBruteForce(const TestField& tf, core::CarveRule rule, int depth, double leafEdge) {
+  const core::TetMesh mesh = oracle::makeJitteredKuhnMesh(3, 3, 3, 3.3, {-0.3, -0.2, -0.4}, 0.2, 7);
+  core::HierarchicalMesh hm(mesh, core::ErosionParams{.dMax = 5});
+  const core::CarveField field(tf.grid, tf.v);
+  core::CarveParams params;
+  params.maxDepth = depth;
+  params.leafEdgeMm = leafEdge;
+  params.rule = rule;
+  const core::CarveResult res = hm.carve(field, params);
+
+  // Brute force: the kept leaves at each root's depth, their volume, their boundary faces.
+  std::set<Leaf> expected;
+  double keptVolume = 0.0;
+  std::map<std::array<std::array<double, 3>, 3>, std::pair<int, double>> faces;  // sorted corners
+  for (std::uint32_t r = 0; r < mesh.numTets(); ++r) {
+    const int target = core::carveDepthFor(corners(mesh, r), params);
+    forEachLeaf(corners(mesh, r), 0, 0, target, [&](std::uint64_t idx, const auto& p) {
+      if (tf.value(centroidOf(p), rule) < 0.0) return;
+      expected.insert({r, idx});
+      keptVolume += std::abs(core::signedVolume(p[0], p[1], p[2], p[3]));
+      for (int f = 0; f < 4; ++f) {
+        std::array<std::array<double, 3>, 3> key;
+        for (int k = 0, n = 0; k < 4; ++k)
+          if (k != f) key[n++] = p[k];
+        std::sort(key.begin(), key.end());
+        auto& e = faces[key];
+        ++e.first;
+        e.second = oracle::triangleArea(key[0], key[1], key[2]);
+      }
+    });
+  }
+  ASSERT_GT(expected.size(), 0u);
+  double boundaryArea = 0.0;
+  for (const auto& [key, e] : faces)
+    if (e.first == 1) boundaryArea += e.second;
+
+  // The carve's leaves, expanded to the carve depth.
+  const core::SubTetMesh rest = hm.remainingSubTets();
+  std::set<Leaf> got;
+  for (std::size_t t = 0; t < rest.tets.size(); ++t) {
+    const std::uint32_t r = rest.rootId[t];
+    const int target = core::carveDepthFor(corners(mesh, r), params);
+    std::array<Vec3, 4> p;
+    for (int k = 0; k < 4; ++k) {
+      const auto q = rest.tets[t][k];
+      p[k] = {rest.points[3 * q], rest.points[3 * q + 1], rest.points[3 * q + 2]};
+    }
+    ASSERT_LE(rest.depth[t], target);
+    forEachLeaf(p, rest.nodeIndex[t], rest.depth[t], target, [&](std::uint64_t idx, const auto&) {
+      got.insert({r, idx});
+    });
+  }
+  EXPECT_EQ(got.size(), expected.size());
+  EXPECT_TRUE(got == expected);
+  EXPECT_NEAR(hm.remainingVolumeMm3(), keptVolume, 1e-9 * keptVolume);
+  EXPECT_NEAR(hm.initialVolumeMm3() - res.removedVolumeMm3, keptVolume, 1e-9 * keptVolume);
+  // The visible faces are exactly the boundary of the kept leaves.
+  const core::SurfaceMesh surface = hm.visibleSurface();
+  EXPECT_NEAR(oracle::enclosedVolume(surface), keptVolume, 1e-6 * keptVolume);
+  EXPECT_NEAR(oracle::surfaceArea(surface), boundaryArea, 1e-6 * boundaryArea);
+  EXPECT_EQ(oracle::unbalancedEdges(surface), 0u);
+  // Fewer nodes than the full subdivision: the classifier skipped the uniform parts.
+  EXPECT_LT(hm.stats().nodes, mesh.numTets() * (std::uint64_t{1} << (3 * res.deepest)) / 2);
+}
+
+TEST(Carve, TrilinearLeavesMatchBruteForce) {
+  checkAgainstBruteForce(shellField(1, false), core::CarveRule::kTrilinear, 3, 0.0);
+}
+
+TEST(Carve, NearestVoxelLeavesMatchBruteForce) {
+  checkAgainstBruteForce(shellField(2, false), core::CarveRule::kNearestVoxel, 3, 0.0);
+}
+
+TEST(Carve, RotatedGridPerRootDepthMatchesBruteForce) {
+  // leafEdge 1.0 mm: roots of longest edge ~3..7 mm go to depth 2..3 each.
+  checkAgainstBruteForce(shellField(3, true), core::CarveRule::kTrilinear, 4, 1.0);
+  checkAgainstBruteForce(shellField(4, true), core::CarveRule::kNearestVoxel, 4, 1.0);
+}
+
+TEST(Carve, BoundsContainEverySampledValue) {
+  const TestField tf = shellField(5, true);
+  const core::CarveField field(tf.grid, tf.v);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-3.0, 16.0), w(0.0, 4.0), t(0.0, 1.0);
+  for (int n = 0; n < 400; ++n) {
+    for (const auto rule : {core::CarveRule::kTrilinear, core::CarveRule::kNearestVoxel}) {
+      const Vec3 lo{u(rng), u(rng), u(rng)};
+      const Vec3 hi{lo[0] + w(rng), lo[1] + w(rng), lo[2] + w(rng)};
+      double mn = 0, mx = 0;
+      field.bounds(lo, hi, rule, mn, mx);
+      for (int s = 0; s < 60; ++s) {
+        Vec3 q;
+        for (int a = 0; a < 3; ++a) q[a] = lo[a] + t(rng) * (hi[a] - lo[a]);
+        // index q -> physical point
+        Vec3 p = tf.grid.origin;
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) p[r] += tf.rot[3 * r + c] * tf.grid.spacing[c] * q[c];
+        const double v = tf.value(p, rule);
+        ASSERT_GE(v, mn - 1e-4) << n;
+        ASSERT_LE(v, mx + 1e-4) << n;
+        EXPECT_NEAR(field.value(p, rule), v, 1e-3);
+      }
+    }
+  }
+}
+
+TEST(Carve, DrillingWorksOnTheCarvedHierarchy) {
+  const TestField tf = shellField(6, false);
+  const core::TetMesh mesh = oracle::makeJitteredKuhnMesh(3, 3, 3, 3.3, {-0.3, -0.2, -0.4}, 0.2, 7);
+  core::HierarchicalMesh hm(mesh, core::ErosionParams{.dMax = 5});
+  hm.carve(core::CarveField(tf.grid, tf.v), core::CarveParams{.maxDepth = 3});
+  const double before = hm.remainingVolumeMm3();
+  const core::StepResult step = hm.erode(core::Capsule{{2, 2, 2}, {6, 5, 5}, 1.5});
+  EXPECT_GT(step.removedVolumeMm3, 0.0);
+  EXPECT_NEAR(hm.remainingVolumeMm3(), before - step.removedVolumeMm3, 1e-9 * before);
+  const core::SurfaceMesh surface = hm.visibleSurface();
+  EXPECT_NEAR(oracle::enclosedVolume(surface), hm.remainingVolumeMm3(), 1e-6 * before);
+  EXPECT_EQ(oracle::unbalancedEdges(surface), 0u);
+  EXPECT_TRUE(hm.verifyTreeTable());
+}
+
+TEST(Carve, RejectsBadFields) {
+  core::FieldGrid g;
+  g.size = {2, 2, 2};
+  EXPECT_THROW((void)core::CarveField(g, std::vector<float>(7, 1.0f)), InputError);
+  std::vector<float> v(8, 1.0f);
+  v[3] = std::nanf("");
+  EXPECT_THROW((void)core::CarveField(g, v), InputError);
+  core::HierarchicalMesh hm(core::makeCube12(10.0));
+  EXPECT_THROW(
+      hm.carve(core::CarveField(g, std::vector<float>(8, 1.0f)), core::CarveParams{.maxDepth = 21}),
+      InputError);
+}
+
+}  // namespace
+}  // namespace tetdrill
