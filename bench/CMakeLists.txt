@@ -15,7 +15,7 @@ endif()
 
 # bench_mesh: Philips skull-base DICOM -> VTU, seconds per stage and peak memory (issue 4). JSON.
 if(TARGET tetdrill_io)
-  add_executable(bench_mesh bench_mesh.cpp)
+  add_executable(bench_mesh bench_mesh.cpp bench_mesh_carve.cpp)
   target_compile_definitions(bench_mesh PRIVATE TETDRILL_SHARED_DATA="${TETDRILL_SHARED_DATA_DIR}")
   target_link_libraries(bench_mesh PRIVATE tetdrill_io nlohmann_json::nlohmann_json tetdrill_build_options)
 endif()

@@ -6,6 +6,9 @@
 //   --hu-offset HU                added to every voxel (headsq: -1024)
 //   --fidelity                    also measure the mesh against the CT's iso-surface
 //   --mesh FILE.vtu               measure this mesh instead of meshing (implies --fidelity)
+//   --carve                       the carved bone (io/ct_carve.h) instead of the mesh; with
+//     --detail fine|normal|coarse, --rule trilinear|nearest, --margin MM, --carve-depth N,
+//     --save-session FILE (the carved hierarchy, HierarchicalMesh::save)
 //   --target-triangles N, --smoothing N, --pass-band X, --quality Q (0: off), --no-preserve
 //                                 MeshingParams for experiments (defaults: those of meshBone)
 // Usage: bench_mesh [options] [CT] [OUT_FOLDER]   (exit 2: bad input, one line on stderr)
@@ -21,6 +24,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench_mesh_carve.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/io/bone_mesher.h"
 #include "tetdrill/io/ct_volume.h"
@@ -49,6 +53,13 @@ int main(int argc, char** argv) {
   io::LoadOptions load;
   bool fidelity = false;
   fs::path existing;
+  bool carve = false;
+  io::CarveBoneParams carveParams;
+  // With --carve the MeshingParams options apply to the root mesher, starting from its defaults.
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--carve") params = io::CarveBoneParams::defaultRootParams();
+  }
+  fs::path saveSession;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto value = [&]() -> std::string {
@@ -82,8 +93,30 @@ int main(int argc, char** argv) {
       params.smoothingPassBand = number();
     } else if (a == "--quality") {  // TetGen -q radius-edge bound; 0: off
       params.tetgen.quality = number();
+    } else if (a == "--blur") {  // mask blur sigma, units of the largest spacing
+      params.blurSigma = number();
+    } else if (a == "--min-dihedral") {  // TetGen -q.../angle
+      params.tetgen.minDihedralDeg = number();
+    } else if (a == "--max-volume") {  // TetGen -a, mm^3
+      params.tetgen.maxTetVolume = number();
     } else if (a == "--no-preserve") {
       params.tetgen.preserveSurface = false;
+    } else if (a == "--carve") {
+      carve = true;
+    } else if (a == "--detail" || a == "--rule") {
+      const std::string v = value();
+      const bool ok = a == "--detail" ? bench::parseDetail(v, carveParams.detail)
+                                      : bench::parseRule(v, carveParams.rule);
+      if (!ok) {
+        std::cerr << "bench_mesh: " << a << ": unknown value '" << v << "'\n";
+        return 2;
+      }
+    } else if (a == "--margin") {
+      carveParams.marginMm = number();
+    } else if (a == "--carve-depth") {
+      carveParams.maxDepth = static_cast<int>(number());
+    } else if (a == "--save-session") {
+      saveSession = value();
     } else if (a == "--mesh") {
       existing = value();
       fidelity = true;
@@ -112,6 +145,23 @@ int main(int argc, char** argv) {
     seconds["load"] = lap();
     const io::LabelMap labels = io::segmentBone(ct, seg);
     seconds["segmentation"] = lap();
+    if (carve) {
+      j["seconds"] = seconds;
+      carveParams.roots = params;
+      bench::benchCarve(ct, labels, seg.lowerHu, carveParams, fidelity, saveSession, j);
+      rusage self{}, children{};
+      getrusage(RUSAGE_SELF, &self);
+      getrusage(RUSAGE_CHILDREN, &children);
+      j["input"] = input.filename().string();
+      j["size"] = ct.size;
+      j["spacing_mm"] = ct.spacing;
+      j["bone_voxels"] = labels.boneVoxels;
+      j["peak_rss_mb"] = double(self.ru_maxrss) / 1024.0;
+      j["peak_rss_tetgen_child_mb"] = double(children.ru_maxrss) / 1024.0;
+      j["total_seconds"] = std::chrono::duration<double>(Clock::now() - start).count();
+      std::cout << j.dump(2) << std::endl;
+      return 0;
+    }
     core::TetMesh mesh;
     if (existing.empty()) {
       const io::MeshingResult r = io::meshBone(ct, labels, params);

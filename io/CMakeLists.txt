@@ -12,6 +12,7 @@ add_library(tetdrill_io STATIC
   src/tetgen_mesher.cpp
   src/tet_density.cpp
   src/bone_mesher.cpp
+  src/ct_carve.cpp
   src/mesh_files.cpp
   src/vtk_convert.cpp
   src/label_map.cpp

@@ -112,6 +112,14 @@ DistanceStats distances(vtkPolyData* from, vtkPolyData* to, double voxel,
 FidelityReport measureFidelity(const CtVolume& ct, double thresholdHu, const core::TetMesh& mesh,
                                double voxelVolumeMm3) {
   if (mesh.numTets() == 0) throw InputError("fidelity: the mesh has no tets");
+  return measureFidelity(ct, thresholdHu, boundarySurface(mesh), core::totalVolume(mesh),
+                         voxelVolumeMm3);
+}
+
+FidelityReport measureFidelity(const CtVolume& ct, double thresholdHu,
+                               const core::SurfaceMesh& surface, double meshVolumeMm3,
+                               double voxelVolumeMm3) {
+  if (surface.triangles.empty()) throw InputError("fidelity: the mesh has no boundary");
   if (ct.hu.size() != ct.numVoxels() || ct.numVoxels() == 0) {
     throw InputError("fidelity: the CT is empty");
   }
@@ -120,7 +128,7 @@ FidelityReport measureFidelity(const CtVolume& ct, double thresholdHu, const cor
   const vtkSmartPointer<vtkPolyData> iso = isoSurface(ct, thresholdHu);
   r.isoTriangles = static_cast<std::size_t>(iso->GetNumberOfPolys());
   if (r.isoTriangles == 0) throw InputError("fidelity: the CT has no surface at the threshold");
-  const vtkSmartPointer<vtkPolyData> boundary = toPolyData(boundarySurface(mesh));
+  const vtkSmartPointer<vtkPolyData> boundary = toPolyData(surface);
   r.isoToMesh = distances(iso, boundary, r.meanSpacingMm, [](const double*) { return true; });
   r.meshToIso = distances(boundary, iso, r.meanSpacingMm, [&ct](const double* x) {
     const core::Vec3 q = ct.toIndex({x[0], x[1], x[2]});
@@ -129,7 +137,7 @@ FidelityReport measureFidelity(const CtVolume& ct, double thresholdHu, const cor
     }
     return true;
   });
-  r.meshVolumeMm3 = core::totalVolume(mesh);
+  r.meshVolumeMm3 = meshVolumeMm3;
   r.voxelVolumeMm3 = voxelVolumeMm3;
   r.volumeRatio = voxelVolumeMm3 > 0 ? r.meshVolumeMm3 / voxelVolumeMm3 : 0.0;
   return r;

@@ -5,6 +5,7 @@
 #pragma once
 #include <cstddef>
 
+#include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/core/tet_mesh.h"
 #include "tetdrill/io/ct_volume.h"
 
@@ -40,6 +41,12 @@ struct FidelityReport {
 /// segmentBone keeps: LabelMap::boneVoxels x voxel volume). Throws InputError when the CT has no
 /// iso-surface at the threshold or the mesh is empty.
 FidelityReport measureFidelity(const CtVolume& ct, double thresholdHu, const core::TetMesh& mesh,
+                               double voxelVolumeMm3);
+
+/// The same for a bone given by its boundary (oriented outward, e.g. the visible surface of a
+/// carved hierarchy, T-junctions allowed) and its volume (mm^3).
+FidelityReport measureFidelity(const CtVolume& ct, double thresholdHu,
+                               const core::SurfaceMesh& boundary, double meshVolumeMm3,
                                double voxelVolumeMm3);
 
 }  // namespace tetdrill::io

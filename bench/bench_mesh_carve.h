@@ -1,0 +1,25 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// bench_mesh --carve: the carved bone (io/ct_carve.h) instead of the mesh, measured the same way.
+#pragma once
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "tetdrill/io/ct_carve.h"
+
+namespace tetdrill::bench {
+
+/// Carves `labels` of `ct` at `thresholdHu`, fills `j` with the root mesh's numbers, the
+/// hierarchy's, the seconds and (fidelity) the measure of the visible surface and the remaining
+/// volume against the CT. `saveSession` (may be empty): the hierarchy is written there
+/// (HierarchicalMesh::save).
+void benchCarve(const io::CtVolume& ct, const io::LabelMap& labels, double thresholdHu,
+                const io::CarveBoneParams& params, bool fidelity,
+                const std::filesystem::path& saveSession, nlohmann::json& j);
+
+/// Parses --detail / --rule values; false when unknown.
+bool parseDetail(const std::string& s, io::CarveDetail& out);
+bool parseRule(const std::string& s, core::CarveRule& out);
+
+}  // namespace tetdrill::bench

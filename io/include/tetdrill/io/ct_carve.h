@@ -1,0 +1,62 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// The carved bone (issue 11, the "coarser root mesh + CT carved into the sub-tet hierarchy"
+// design): a coarse, well-shaped root mesh that contains every kept bone voxel (the label map
+// dilated by a margin, meshed by meshBone with TetGen free to split the surface), and the CT's
+// HU field carved into its hierarchy at load time (core::HierarchicalMesh::carve): every sub-tet
+// whose HU is below the threshold is erased as the drill erases.
+#pragma once
+#include <atomic>
+
+#include "tetdrill/core/carve.h"
+#include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/io/bone_mesher.h"
+#include "tetdrill/io/ct_volume.h"
+#include "tetdrill/io/segmentation.h"
+
+namespace tetdrill::io {
+
+/// Carve depth presets (`--detail`): the leaf edge aimed for near the surface, in units of the
+/// mean voxel spacing: fine 0.5, normal 1, coarse 2.
+enum class CarveDetail { kFine, kNormal, kCoarse };
+double leafEdgeFactor(CarveDetail detail);
+
+/// Parameters of carveBone.
+struct CarveBoneParams {
+  /// The root surface is the label map dilated by this much (mm); <= 0: 2 x the largest voxel
+  /// spacing, at least 1.5 mm.
+  double marginMm = 0.0;
+  CarveDetail detail = CarveDetail::kFine;
+  core::CarveRule rule = core::CarveRule::kTrilinear;
+  /// Deepest carve level (also the hierarchy's dMax).
+  int maxDepth = 5;
+  /// The root mesher (defaults: 8000 triangles, blur 1.5, 20 smoothing iterations, TetGen
+  /// -q1.5/12 without -Y so that TetGen may split the smooth surface to meet the quality bound).
+  MeshingParams roots = defaultRootParams();
+  static MeshingParams defaultRootParams();
+};
+
+/// The field carved into the hierarchy, on the label map's grid (mm, LPS): HU - threshold, made
+/// consistent with the label map at the voxel centres (a kept voxel is >= 0 even where closing
+/// or cavity filling kept it below the threshold; a voxel of a dropped component is < 0).
+core::CarveField carveFieldOf(const LabelMap& labels, double thresholdHu);
+
+/// The label map dilated by `marginMm` (box of ceil(margin / spacing) voxels per axis) on a grid
+/// padded by that many voxels + 1 on every side.
+LabelMap dilatedLabels(const LabelMap& labels, double marginMm);
+
+/// A carved bone: the root mesh and its carved hierarchy, with the numbers of the run.
+struct CarvedBone {
+  MeshingResult roots;  ///< the root mesh (density: mean HU of the voxels in each root)
+  core::HierarchicalMesh hierarchy;
+  core::CarveResult carve;
+  double marginMm = 0.0;
+  double leafEdgeMm = 0.0;
+  double carveSeconds = 0.0;
+};
+
+/// Roots of the dilated bone, then the carve. Throws InputError when the label map selects no
+/// bone; ProcessingError when TetGen fails (meshBone); io::Cancelled.
+CarvedBone carveBone(const CtVolume& ct, const LabelMap& labels, double thresholdHu,
+                     const CarveBoneParams& params = {}, const std::atomic<bool>* cancel = nullptr);
+
+}  // namespace tetdrill::io

@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// carveBone (ct_carve.h): dilated label map -> root mesh (meshBone) -> HU field carved into it.
+#include "tetdrill/io/ct_carve.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "tetdrill/core/error.h"
+#include "tetdrill/io/cancel.h"
+
+namespace tetdrill::io {
+
+double leafEdgeFactor(CarveDetail detail) {
+  switch (detail) {
+    case CarveDetail::kFine:
+      return 0.5;
+    case CarveDetail::kNormal:
+      return 1.0;
+    case CarveDetail::kCoarse:
+      return 2.0;
+  }
+  return 1.0;
+}
+
+MeshingParams CarveBoneParams::defaultRootParams() {
+  MeshingParams p;
+  // A smoother, coarser surface than meshBone's defaults: it only has to contain the bone (the
+  // margin covers the blur), and TetGen's quality bound works best on it.
+  p.targetTriangles = 8000;
+  p.blurSigma = 1.5;
+  p.smoothingIterations = 20;
+  p.tetgen.preserveSurface = false;
+  return p;
+}
+
+core::CarveField carveFieldOf(const LabelMap& labels, double thresholdHu) {
+  if (labels.hu.size() != labels.numVoxels() || labels.labels.size() != labels.numVoxels()) {
+    throw InputError("carve: the label map has no HU values on its grid");
+  }
+  // A small margin so that the sign at a voxel centre is the label's.
+  constexpr float kEps = 1e-3f;
+  std::vector<float> v(labels.numVoxels());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const float d = labels.hu[i] - static_cast<float>(thresholdHu);
+    v[i] = labels.labels[i] != 0 ? std::max(d, kEps) : std::min(d, -kEps);
+  }
+  core::FieldGrid g;
+  g.size = labels.size;
+  g.spacing = labels.spacing;
+  g.origin = labels.origin;
+  g.direction = labels.direction;
+  return core::CarveField(g, std::move(v));
+}
+
+LabelMap dilatedLabels(const LabelMap& labels, double marginMm) {
+  std::array<std::size_t, 3> k{}, n{};
+  LabelMap out;
+  static_cast<ImageGrid&>(out) = labels;
+  for (int a = 0; a < 3; ++a) {
+    k[a] = static_cast<std::size_t>(std::ceil(std::max(0.0, marginMm) / labels.spacing[a]));
+    n[a] = labels.size[a] + 2 * (k[a] + 1);
+    out.size[a] = n[a];
+  }
+  // Origin moves by (k + 1) voxels back along each axis.
+  out.origin = labels.toPhysical({-double(k[0] + 1), -double(k[1] + 1), -double(k[2] + 1)});
+  std::vector<std::uint8_t> m(out.numVoxels(), 0);
+  for (std::size_t z = 0; z < labels.size[2]; ++z)
+    for (std::size_t y = 0; y < labels.size[1]; ++y)
+      for (std::size_t x = 0; x < labels.size[0]; ++x)
+        m[out.index(x + k[0] + 1, y + k[1] + 1, z + k[2] + 1)] =
+            labels.labels[labels.index(x, y, z)] != 0 ? 1 : 0;
+  // Separable box dilation: along each axis, a voxel is set when any voxel within k[a] is.
+  std::vector<std::size_t> prefix;
+  for (int a = 0; a < 3; ++a) {
+    const std::size_t stride = a == 0 ? 1 : a == 1 ? n[0] : n[0] * n[1];
+    const std::size_t lines = out.numVoxels() / n[a];
+    prefix.assign(n[a] + 1, 0);
+    for (std::size_t l = 0; l < lines; ++l) {
+      // The first voxel of line l: the index with coordinate a = 0.
+      std::size_t start = 0;
+      if (a == 0) start = l * n[0];
+      if (a == 1) start = (l % n[0]) + (l / n[0]) * n[0] * n[1];
+      if (a == 2) start = l;
+      for (std::size_t i = 0; i < n[a]; ++i) prefix[i + 1] = prefix[i] + m[start + i * stride];
+      for (std::size_t i = 0; i < n[a]; ++i) {
+        const std::size_t lo = i >= k[a] ? i - k[a] : 0, hi = std::min(n[a], i + k[a] + 1);
+        m[start + i * stride] = prefix[hi] - prefix[lo] > 0 ? 1 : 0;
+      }
+    }
+  }
+  out.labels = std::move(m);
+  out.hu.clear();
+  out.boneVoxels = 0;
+  for (const auto l : out.labels) out.boneVoxels += l;
+  out.components = 1;
+  return out;
+}
+
+CarvedBone carveBone(const CtVolume& ct, const LabelMap& labels, double thresholdHu,
+                     const CarveBoneParams& params, const std::atomic<bool>* cancel) {
+  const double largest = std::max({labels.spacing[0], labels.spacing[1], labels.spacing[2]});
+  const double margin = params.marginMm > 0 ? params.marginMm : std::max(1.5, 2.0 * largest);
+  const core::CarveField field = carveFieldOf(labels, thresholdHu);
+  const LabelMap dilated = dilatedLabels(labels, margin);
+  throwIfCancelled(cancel, "carving");
+  MeshingResult roots = meshBone(ct, dilated, params.roots, {}, cancel);
+  throwIfCancelled(cancel, "carving");
+  const auto start = std::chrono::steady_clock::now();
+  core::ErosionParams ep;
+  ep.dMax = std::max(ep.dMax, params.maxDepth);
+  core::HierarchicalMesh hm(roots.mesh, ep);
+  const double mean = (labels.spacing[0] + labels.spacing[1] + labels.spacing[2]) / 3.0;
+  core::CarveParams cp;
+  cp.leafEdgeMm = leafEdgeFactor(params.detail) * mean;
+  cp.maxDepth = params.maxDepth;
+  cp.rule = params.rule;
+  const core::CarveResult carved = hm.carve(field, cp);
+  if (hm.remainingVolumeMm3() <= 0.0) throw InputError("carving: no bone is left after carving");
+  CarvedBone out{std::move(roots), std::move(hm), carved, margin, cp.leafEdgeMm, 0.0};
+  out.carveSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace tetdrill::io
