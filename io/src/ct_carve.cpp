@@ -112,7 +112,7 @@ CarvedBone carveBone(const CtVolume& ct, const LabelMap& labels, double threshol
   core::HierarchicalMesh hm(roots.mesh, ep);
   const double mean = (labels.spacing[0] + labels.spacing[1] + labels.spacing[2]) / 3.0;
   core::CarveParams cp;
-  cp.leafEdgeMm = leafEdgeFactor(params.detail) * mean;
+  cp.leafEdgeMm = params.leafEdgeMm > 0 ? params.leafEdgeMm : leafEdgeFactor(params.detail) * mean;
   cp.maxDepth = params.maxDepth;
   cp.rule = params.rule;
   const core::CarveResult carved = hm.carve(field, cp);

@@ -10,6 +10,7 @@ tetdrill_add_gtest(tetdrill_io_tests
     test_corrupt_inputs.cpp
     test_mesh_quality.cpp
     test_mesh_fidelity.cpp
+    test_carve.cpp
     structure_phantom.cpp
     test_label_map.cpp
   LIBS tetdrill_io tetdrill_core ${ITK_LIBRARIES} ZLIB::ZLIB

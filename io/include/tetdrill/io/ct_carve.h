@@ -26,7 +26,11 @@ struct CarveBoneParams {
   /// spacing, at least 1.5 mm.
   double marginMm = 0.0;
   CarveDetail detail = CarveDetail::kFine;
-  core::CarveRule rule = core::CarveRule::kTrilinear;
+  /// > 0: the leaf edge aimed for (mm), instead of the detail's.
+  double leafEdgeMm = 0.0;
+  /// Nearest voxel by default: the volume follows the voxel count (the trilinear iso-surface of
+  /// a partial-volume CT encloses 0.8..1.08 of it, measured in the README).
+  core::CarveRule rule = core::CarveRule::kNearestVoxel;
   /// Deepest carve level (also the hierarchy's dMax).
   int maxDepth = 5;
   /// The root mesher (defaults: 8000 triangles, blur 1.5, 20 smoothing iterations, TetGen
