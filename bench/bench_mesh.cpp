@@ -8,7 +8,8 @@
 //   --mesh FILE.vtu               measure this mesh instead of meshing (implies --fidelity)
 //   --carve                       the carved bone (io/ct_carve.h) instead of the mesh; with
 //     --detail fine|normal|coarse, --rule trilinear|nearest, --margin MM, --carve-depth N,
-//     --save-session FILE (the carved hierarchy, HierarchicalMesh::save)
+//     --save-session FILE (the carved hierarchy, HierarchicalMesh::save), --drill-steps N (a
+//     2 mm burr stroke into the carved bone afterwards, erosion and surface-walk times)
 //   --target-triangles N, --smoothing N, --pass-band X, --quality Q (0: off), --no-preserve
 //                                 MeshingParams for experiments (defaults: those of meshBone)
 // Usage: bench_mesh [options] [CT] [OUT_FOLDER]   (exit 2: bad input, one line on stderr)
@@ -60,6 +61,7 @@ int main(int argc, char** argv) {
     if (std::string(argv[i]) == "--carve") params = io::CarveBoneParams::defaultRootParams();
   }
   fs::path saveSession;
+  int drillSteps = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto value = [&]() -> std::string {
@@ -115,6 +117,8 @@ int main(int argc, char** argv) {
       carveParams.marginMm = number();
     } else if (a == "--carve-depth") {
       carveParams.maxDepth = static_cast<int>(number());
+    } else if (a == "--drill-steps") {
+      drillSteps = static_cast<int>(number());
     } else if (a == "--save-session") {
       saveSession = value();
     } else if (a == "--mesh") {
@@ -148,7 +152,7 @@ int main(int argc, char** argv) {
     if (carve) {
       j["seconds"] = seconds;
       carveParams.roots = params;
-      bench::benchCarve(ct, labels, seg.lowerHu, carveParams, fidelity, saveSession, j);
+      bench::benchCarve(ct, labels, seg.lowerHu, carveParams, fidelity, saveSession, j, drillSteps);
       rusage self{}, children{};
       getrusage(RUSAGE_SELF, &self);
       getrusage(RUSAGE_CHILDREN, &children);

@@ -4,6 +4,9 @@
 #include <chrono>
 #include <fstream>
 
+#include "tetdrill/core/percentile.h"
+#include "tetdrill/core/vec3.h"
+
 #include "tetdrill/core/atomic_file.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/io/mesh_fidelity.h"
@@ -24,6 +27,52 @@ core::TetMesh leavesAsMesh(const core::SubTetMesh& s) {
   m.points = s.points;
   m.tets = s.tets;
   return m;
+}
+
+struct CountingSink : core::VisibleTriangleSink {
+  std::size_t n = 0;
+  void add(const core::VisibleTriangle&) override { ++n; }
+};
+
+nlohmann::json drillStroke(core::HierarchicalMesh& hm, const core::SurfaceMesh& surface,
+                           int steps) {
+  const double r = 2.0;
+  const auto& t = surface.triangles[surface.triangles.size() / 2];
+  auto pt = [&](std::uint32_t i) {
+    return core::Vec3{surface.points[3 * i], surface.points[3 * i + 1], surface.points[3 * i + 2]};
+  };
+  const core::Vec3 a = pt(t[0]), b = pt(t[1]), c = pt(t[2]);
+  const core::Vec3 centre = core::scale(core::add(core::add(a, b), c), 1.0 / 3.0);
+  core::Vec3 n = core::cross(core::sub(b, a), core::sub(c, a));
+  n = core::scale(n, 1.0 / core::norm(n));
+  std::vector<double> erodeMs, extractMs;
+  std::size_t triangles = 0;
+  double removed = 0.0;
+  core::Vec3 prev = core::add(centre, core::scale(n, 2.0 * r));
+  for (int i = 1; i <= steps; ++i) {
+    const core::Vec3 next = core::add(centre, core::scale(n, 2.0 * r - 0.4 * r * i));
+    const auto t0 = std::chrono::steady_clock::now();
+    const core::StepResult step = hm.erode(core::Capsule{prev, next, r});
+    const auto t1 = std::chrono::steady_clock::now();
+    CountingSink sink;
+    for (std::size_t k = 0; k < step.changedRoots.size(); ++k) {
+      hm.forEachVisibleTriangle(step.changedRoots[k], step.changedCells[k], sink);
+    }
+    const auto t2 = std::chrono::steady_clock::now();
+    erodeMs.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    extractMs.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+    triangles += sink.n;
+    removed += step.removedVolumeMm3;
+    prev = next;
+  }
+  return {{"steps", steps},
+          {"burr_radius_mm", r},
+          {"removed_mm3", removed},
+          {"erode_ms",
+           {{"p50", core::percentile(erodeMs, 0.5)}, {"p95", core::percentile(erodeMs, 0.95)}}},
+          {"changed_cells_walk_ms",
+           {{"p50", core::percentile(extractMs, 0.5)}, {"p95", core::percentile(extractMs, 0.95)}}},
+          {"triangles_walked_per_step", double(triangles) / steps}};
 }
 
 }  // namespace
@@ -52,9 +101,9 @@ bool parseRule(const std::string& s, core::CarveRule& out) {
 
 void benchCarve(const io::CtVolume& ct, const io::LabelMap& labels, double thresholdHu,
                 const io::CarveBoneParams& params, bool fidelity,
-                const std::filesystem::path& saveSession, nlohmann::json& j) {
+                const std::filesystem::path& saveSession, nlohmann::json& j, int drillSteps) {
   const auto t0 = std::chrono::steady_clock::now();
-  const io::CarvedBone bone = io::carveBone(ct, labels, thresholdHu, params);
+  io::CarvedBone bone = io::carveBone(ct, labels, thresholdHu, params);
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const auto& st : bone.roots.stats.stages) j["seconds"]["roots_" + st.stage] = st.seconds;
   j["seconds"]["carve"] = bone.carveSeconds;
@@ -90,13 +139,15 @@ void benchCarve(const io::CtVolume& ct, const io::LabelMap& labels, double thres
       if (!out.flush()) throw InputError(tmp.string() + ": cannot write");
     });
   }
-  if (fidelity) {
+  if (fidelity || drillSteps > 0) {
     const auto tf = std::chrono::steady_clock::now();
     const core::SurfaceMesh surface = bone.hierarchy.visibleSurface();
+    j["visible_triangles"] = surface.triangles.size();
+    if (drillSteps > 0) j["drill"] = drillStroke(bone.hierarchy, surface, drillSteps);
+    if (!fidelity) return;
     const auto f =
         io::measureFidelity(ct, thresholdHu, surface, bone.hierarchy.remainingVolumeMm3(),
                             double(labels.boneVoxels) * labels.voxelVolume());
-    j["visible_triangles"] = surface.triangles.size();
     j["fidelity"] = {{"volume_ratio", f.volumeRatio},
                      {"mean_spacing_mm", f.meanSpacingMm},
                      {"iso_triangles", f.isoTriangles},
