@@ -34,45 +34,56 @@ struct CountingSink : core::VisibleTriangleSink {
   void add(const core::VisibleTriangle&) override { ++n; }
 };
 
+// Strokes of 10 steps (0.4 radius apart) from outside visible triangles spread over the surface,
+// along their inward normals, until `steps` steps are done.
 nlohmann::json drillStroke(core::HierarchicalMesh& hm, const core::SurfaceMesh& surface,
                            int steps) {
   const double r = 2.0;
-  const auto& t = surface.triangles[surface.triangles.size() / 2];
   auto pt = [&](std::uint32_t i) {
     return core::Vec3{surface.points[3 * i], surface.points[3 * i + 1], surface.points[3 * i + 2]};
   };
-  const core::Vec3 a = pt(t[0]), b = pt(t[1]), c = pt(t[2]);
-  const core::Vec3 centre = core::scale(core::add(core::add(a, b), c), 1.0 / 3.0);
-  core::Vec3 n = core::cross(core::sub(b, a), core::sub(c, a));
-  n = core::scale(n, 1.0 / core::norm(n));
-  std::vector<double> erodeMs, extractMs;
+  std::vector<double> erodeMs, extractMs, cuttingMs;
   std::size_t triangles = 0;
   double removed = 0.0;
-  core::Vec3 prev = core::add(centre, core::scale(n, 2.0 * r));
-  for (int i = 1; i <= steps; ++i) {
-    const core::Vec3 next = core::add(centre, core::scale(n, 2.0 * r - 0.4 * r * i));
-    const auto t0 = std::chrono::steady_clock::now();
-    const core::StepResult step = hm.erode(core::Capsule{prev, next, r});
-    const auto t1 = std::chrono::steady_clock::now();
-    CountingSink sink;
-    for (std::size_t k = 0; k < step.changedRoots.size(); ++k) {
-      hm.forEachVisibleTriangle(step.changedRoots[k], step.changedCells[k], sink);
+  const int strokes = std::max(1, steps / 10);
+  for (int s = 0; s < strokes; ++s) {
+    const auto& t = surface.triangles[(2 * s + 1) * surface.triangles.size() / (2 * strokes)];
+    const core::Vec3 a = pt(t[0]), b = pt(t[1]), c = pt(t[2]);
+    const core::Vec3 centre = core::scale(core::add(core::add(a, b), c), 1.0 / 3.0);
+    core::Vec3 n = core::cross(core::sub(b, a), core::sub(c, a));
+    n = core::scale(n, 1.0 / core::norm(n));
+    core::Vec3 prev = core::add(centre, core::scale(n, r));
+    for (int i = 1; i <= 10; ++i) {
+      const core::Vec3 next = core::add(centre, core::scale(n, r - 0.4 * r * i));
+      const auto t0 = std::chrono::steady_clock::now();
+      const core::StepResult step = hm.erode(core::Capsule{prev, next, r});
+      const auto t1 = std::chrono::steady_clock::now();
+      CountingSink sink;
+      for (std::size_t k = 0; k < step.changedRoots.size(); ++k) {
+        hm.forEachVisibleTriangle(step.changedRoots[k], step.changedCells[k], sink);
+      }
+      const auto t2 = std::chrono::steady_clock::now();
+      const double ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+      erodeMs.push_back(ms);
+      if (step.removedVolumeMm3 > 0) cuttingMs.push_back(ms);
+      extractMs.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+      triangles += sink.n;
+      removed += step.removedVolumeMm3;
+      prev = next;
     }
-    const auto t2 = std::chrono::steady_clock::now();
-    erodeMs.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-    extractMs.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
-    triangles += sink.n;
-    removed += step.removedVolumeMm3;
-    prev = next;
   }
-  return {{"steps", steps},
+  const auto pc = [](const std::vector<double>& v) -> nlohmann::json {
+    if (v.empty()) return nullptr;
+    return {{"p50", core::percentile(v, 0.5)}, {"p95", core::percentile(v, 0.95)}};
+  };
+  return {{"steps", erodeMs.size()},
+          {"steps_cutting", cuttingMs.size()},
           {"burr_radius_mm", r},
           {"removed_mm3", removed},
-          {"erode_ms",
-           {{"p50", core::percentile(erodeMs, 0.5)}, {"p95", core::percentile(erodeMs, 0.95)}}},
-          {"changed_cells_walk_ms",
-           {{"p50", core::percentile(extractMs, 0.5)}, {"p95", core::percentile(extractMs, 0.95)}}},
-          {"triangles_walked_per_step", double(triangles) / steps}};
+          {"erode_ms", pc(erodeMs)},
+          {"erode_ms_cutting_steps", pc(cuttingMs)},
+          {"changed_cells_walk_ms", pc(extractMs)},
+          {"triangles_walked_per_step", double(triangles) / double(erodeMs.size())}};
 }
 
 }  // namespace

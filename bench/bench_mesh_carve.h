@@ -13,10 +13,11 @@ namespace tetdrill::bench {
 /// Carves `labels` of `ct` at `thresholdHu`, fills `j` with the root mesh's numbers, the
 /// hierarchy's, the seconds and (fidelity) the measure of the visible surface and the remaining
 /// volume against the CT. `saveSession` (may be empty): the hierarchy is written there
-/// (HierarchicalMesh::save). drillSteps > 0: afterwards, a straight 2 mm burr stroke of that many
-/// steps (0.4 radius apart, as mouse drilling) into the carved bone, from outside a visible
-/// triangle along its inward normal: erosion time per step and the time to walk the changed
-/// render cells' visible triangles (what a renderer re-extracts), median and p95.
+/// (HierarchicalMesh::save). drillSteps > 0: afterwards, that many steps of a 2 mm burr in strokes
+/// of 10 steps (0.4 radius apart, as mouse drilling), each from outside a visible triangle along
+/// its inward normal (the triangles spread over the surface): erosion time per step (all, and the
+/// steps that cut) and the time to walk the changed render cells' visible triangles (what a
+/// renderer re-extracts), median and p95.
 void benchCarve(const io::CtVolume& ct, const io::LabelMap& labels, double thresholdHu,
                 const io::CarveBoneParams& params, bool fidelity,
                 const std::filesystem::path& saveSession, nlohmann::json& j, int drillSteps = 0);

@@ -97,6 +97,50 @@ LabelMap dilatedLabels(const LabelMap& labels, double marginMm) {
   return out;
 }
 
+namespace {
+
+// The roots that may hold material (the field's bound over their box reaches 0): the others
+// would be erased whole by the carve; dropping them keeps the hierarchy and the shape measures to
+// the bone.
+core::TetMesh rootsWithMaterial(const core::TetMesh& mesh, const core::CarveField& field,
+                                core::CarveRule rule, std::size_t& dropped) {
+  core::TetMesh kept;
+  std::vector<std::uint32_t> remap(mesh.numPoints(), core::kNoTet);
+  dropped = 0;
+  for (std::size_t t = 0; t < mesh.numTets(); ++t) {
+    core::Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+    for (int k = 0; k < 4; ++k) {
+      const core::Vec3 q = field.toIndex(mesh.point(mesh.tets[t][k]));
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], q[a]);
+        hi[a] = std::max(hi[a], q[a]);
+      }
+    }
+    double mn = 0.0, mx = 0.0;
+    field.bounds(lo, hi, rule, mn, mx);
+    if (mx < 0.0) {
+      ++dropped;
+      continue;
+    }
+    std::array<std::uint32_t, 4> tet{};
+    for (int k = 0; k < 4; ++k) {
+      const std::uint32_t v = mesh.tets[t][k];
+      if (remap[v] == core::kNoTet) {
+        remap[v] = static_cast<std::uint32_t>(kept.numPoints());
+        const core::Vec3 p = mesh.point(v);
+        kept.points.insert(kept.points.end(), p.begin(), p.end());
+      }
+      tet[k] = remap[v];
+    }
+    kept.tets.push_back(tet);
+    if (mesh.density.size() == mesh.numTets()) kept.density.push_back(mesh.density[t]);
+    if (mesh.material.size() == mesh.numTets()) kept.material.push_back(mesh.material[t]);
+  }
+  return kept;
+}
+
+}  // namespace
+
 CarvedBone carveBone(const CtVolume& ct, const LabelMap& labels, double thresholdHu,
                      const CarveBoneParams& params, const std::atomic<bool>* cancel) {
   const double largest = std::max({labels.spacing[0], labels.spacing[1], labels.spacing[2]});
@@ -109,7 +153,11 @@ CarvedBone carveBone(const CtVolume& ct, const LabelMap& labels, double threshol
   const auto start = std::chrono::steady_clock::now();
   core::ErosionParams ep;
   ep.dMax = std::max(ep.dMax, params.maxDepth);
-  core::HierarchicalMesh hm(roots.mesh, ep);
+  std::size_t dropped = 0;
+  core::TetMesh withMaterial = rootsWithMaterial(roots.mesh, field, params.rule, dropped);
+  if (withMaterial.tets.empty()) throw InputError("carving: no root tet holds bone");
+  roots.stats.notes.push_back("dropped " + std::to_string(dropped) + " root tets without bone");
+  core::HierarchicalMesh hm(std::move(withMaterial), ep);
   const double mean = (labels.spacing[0] + labels.spacing[1] + labels.spacing[2]) / 3.0;
   core::CarveParams cp;
   cp.leafEdgeMm = params.leafEdgeMm > 0 ? params.leafEdgeMm : leafEdgeFactor(params.detail) * mean;

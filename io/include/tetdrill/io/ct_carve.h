@@ -50,7 +50,9 @@ LabelMap dilatedLabels(const LabelMap& labels, double marginMm);
 
 /// A carved bone: the root mesh and its carved hierarchy, with the numbers of the run.
 struct CarvedBone {
-  MeshingResult roots;  ///< the root mesh (density: mean HU of the voxels in each root)
+  /// meshBone's result for the dilated bone (density: mean HU of the voxels in each root); the
+  /// hierarchy's roots are its tets that may hold bone (the others are dropped, see notes).
+  MeshingResult roots;
   core::HierarchicalMesh hierarchy;
   core::CarveResult carve;
   double marginMm = 0.0;
