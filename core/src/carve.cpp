@@ -121,6 +121,9 @@ CarveResult carve(HierarchyState& h, const CarveField& field, const CarveParams&
   h.clearChanged();
   h.step = nullptr;
   h.forgetSweep();
+  // The carved material is what drilling starts from (removed = initial - remaining). Not kept
+  // by save/load (the session format has no field for it: load() counts the roots' volume).
+  h.initialVolume = h.remaining();
   res.removedVolumeMm3 = counters.removedVolumeMm3;
   res.erasedNodes = counters.erasedNodes;
   res.refinedNodes = counters.refinedNodes;

@@ -189,7 +189,8 @@ void checkAgainstBruteForce(const TestField& tf, core::CarveRule rule, int depth
   EXPECT_EQ(got.size(), expected.size());
   EXPECT_TRUE(got == expected);
   EXPECT_NEAR(hm.remainingVolumeMm3(), keptVolume, 1e-9 * keptVolume);
-  EXPECT_NEAR(hm.initialVolumeMm3() - res.removedVolumeMm3, keptVolume, 1e-9 * keptVolume);
+  EXPECT_NEAR(core::totalVolume(mesh) - res.removedVolumeMm3, keptVolume, 1e-9 * keptVolume);
+  EXPECT_NEAR(hm.initialVolumeMm3(), keptVolume, 1e-9 * keptVolume);
   // The visible faces are exactly the boundary of the kept leaves.
   const core::SurfaceMesh surface = hm.visibleSurface();
   EXPECT_NEAR(oracle::enclosedVolume(surface), keptVolume, 1e-6 * keptVolume);
