@@ -21,6 +21,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "mesh_carve.h"
 #include "structure_cli.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/file_names.h"
@@ -123,6 +124,8 @@ struct MeshOptions {
   std::string out, surface, labels, stats;
   StructureCliOptions structures;
   std::string structureSurfaces;
+  bool carve = false;  // issue 11: the CT carved into the sub-tet hierarchy (mesh_carve.h)
+  std::string detail = "normal";
 };
 
 struct MeshJob {
@@ -134,6 +137,8 @@ struct MeshJob {
   fs::path out, surface, labels, stats;
   io::StructureInputs structures;
   fs::path structureSurfaces;  ///< protected structures' surfaces (VTP)
+  bool carve = false;
+  io::CarveDetail detail = io::CarveDetail::kNormal;
 };
 
 MeshJob validate(const MeshOptions& o) {
@@ -187,7 +192,12 @@ MeshJob validate(const MeshOptions& o) {
     throw InputError("--quality: the radius-edge bound must be >= 1.0 (or 0 to turn it off)");
   }
 
-  job.out = checkOutput(o.out, "--out", {".vtu"});
+  job.carve = o.carve;
+  job.detail = parseCarveDetail(o.detail);
+  if (o.carve && (job.surfaceInput || !o.surface.empty() || !o.structures.labelMap.empty())) {
+    throw InputError("--carve: needs a CT input and takes no --surface or --structures");
+  }
+  job.out = checkOutput(o.out, "--out", {o.carve ? ".tdsession" : ".vtu"});
   if (!o.surface.empty()) job.surface = checkOutput(o.surface, "--surface", {".vtp", ".stl"});
   if (!o.labels.empty()) {
     job.labels = checkOutput(o.labels, "--labels", {".nrrd", ".nii", ".nii.gz"});
@@ -268,6 +278,13 @@ void runMesh(const MeshOptions& o) {
     seconds["segmentation"] = lap();
     report("segmentation: " + std::to_string(labels->boneVoxels) + " bone voxels of " +
            std::to_string(labels->numVoxels()));
+    if (job.carve) {
+      stats["input"] = job.input.filename().string();
+      stats["seconds"] = seconds;
+      writeCarvedBone(ct, *labels, job.seg.lowerHu, job.detail, job.out, job.stats,
+                      job.input.filename().string(), stats, report);
+      return;
+    }
     result = io::meshBone(ct, *labels, job.mesh, [&](std::string_view stage, double fraction) {
       std::ostringstream s;
       s << stage << " (" << std::lround(100 * fraction) << "%)";
@@ -389,6 +406,10 @@ void addCtCommands(CLI::App& app) {
   m->add_option("--series", mesh->series, "DICOM Series Instance UID (default: most slices)");
   m->add_flag("--skip-unreadable", mesh->skipUnreadable, kSkipHelp);
   m->add_option("-o,--out", mesh->out, "Output tet mesh (.vtu, cell data density)")->required();
+  m->add_flag("--carve", mesh->carve,
+              "Carve the CT into the sub-tets of a coarse root mesh; -o is then a .tdsession");
+  m->add_option("--detail", mesh->detail,
+                "With --carve: leaves of fine (1/2), normal (1) or coarse (2) voxels");
   m->add_option("--surface", mesh->surface, "Output boundary surface (.vtp or .stl)");
   m->add_option("--labels", mesh->labels, "Output label map (.nrrd, .nii, .nii.gz)");
   m->add_option("--stats", mesh->stats, "Output numbers (.json)");

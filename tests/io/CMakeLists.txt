@@ -28,4 +28,8 @@ if(TARGET tetdrill)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_corrupt_test.sh $<TARGET_FILE:tetdrill>
             ${TETDRILL_SHARED_DATA_DIR} ${CMAKE_CURRENT_BINARY_DIR}/io_cli_corrupt_out)
   set_tests_properties(io_cli_corrupt_inputs PROPERTIES LABELS io TIMEOUT 120)
+  add_test(NAME io_cli_carve
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_carve_test.sh $<TARGET_FILE:tetdrill>
+            ${TETDRILL_SHARED_DATA_DIR} ${CMAKE_CURRENT_BINARY_DIR}/io_cli_carve_out)
+  set_tests_properties(io_cli_carve PROPERTIES LABELS io TIMEOUT 300)
 endif()

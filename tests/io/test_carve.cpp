@@ -45,6 +45,7 @@ Carved carve(const io::ImageGrid& g, const test::Inside& inside, core::CarveRule
   io::CarveBoneParams p;
   p.rule = rule;
   p.roots.targetTriangles = 2000;
+  p.detail = io::CarveDetail::kFine;  // half-voxel leaves (the numbers in the README)
   p.leafEdgeMm = leafEdgeMm;
   io::CarvedBone bone = io::carveBone(ct, labels, 0.0, p);
   return {std::move(ct), std::move(labels), std::move(bone)};

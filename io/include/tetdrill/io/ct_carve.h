@@ -25,7 +25,7 @@ struct CarveBoneParams {
   /// The root surface is the label map dilated by this much (mm); <= 0: 2 x the largest voxel
   /// spacing, at least 1.5 mm.
   double marginMm = 0.0;
-  CarveDetail detail = CarveDetail::kFine;
+  CarveDetail detail = CarveDetail::kNormal;
   /// > 0: the leaf edge aimed for (mm), instead of the detail's.
   double leafEdgeMm = 0.0;
   /// Nearest voxel by default: the volume follows the voxel count (the trilinear iso-surface of
