@@ -11,6 +11,7 @@
 #include <map>
 #include <random>
 #include <set>
+#include <sstream>
 
 #include "oracle_geometry.h"
 #include "tetdrill/core/carve.h"
@@ -254,6 +255,24 @@ TEST(Carve, DrillingWorksOnTheCarvedHierarchy) {
   EXPECT_NEAR(oracle::enclosedVolume(surface), hm.remainingVolumeMm3(), 1e-6 * before);
   EXPECT_EQ(oracle::unbalancedEdges(surface), 0u);
   EXPECT_TRUE(hm.verifyTreeTable());
+}
+
+TEST(Carve, SaveAndLoadKeepTheCarvedHierarchy) {
+  const TestField tf = shellField(8, true);
+  const core::TetMesh mesh = oracle::makeJitteredKuhnMesh(3, 3, 3, 3.3, {-0.3, -0.2, -0.4}, 0.2, 7);
+  core::HierarchicalMesh hm(mesh, core::ErosionParams{.dMax = 5});
+  hm.carve(core::CarveField(tf.grid, tf.v),
+           core::CarveParams{.maxDepth = 3, .rule = core::CarveRule::kNearestVoxel});
+  std::stringstream buf;
+  hm.save(buf);
+  core::HierarchicalMesh back = core::HierarchicalMesh::load(buf);
+  EXPECT_EQ(back.remainingVolumeMm3(), hm.remainingVolumeMm3());
+  EXPECT_EQ(back.stats().liveLeaves, hm.stats().liveLeaves);
+  EXPECT_EQ(back.stats().visibleFaces, hm.stats().visibleFaces);
+  // The initial volume is not stored: a loaded mesh counts from its roots.
+  EXPECT_NEAR(back.initialVolumeMm3(), core::totalVolume(mesh), 1e-9 * core::totalVolume(mesh));
+  const core::Capsule cut{{2, 2, 2}, {6, 5, 5}, 1.5};
+  EXPECT_EQ(back.erode(cut).removedVolumeMm3, hm.erode(cut).removedVolumeMm3);
 }
 
 TEST(Carve, RejectsBadFields) {
