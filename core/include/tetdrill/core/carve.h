@@ -73,9 +73,10 @@ struct CarveResult {
   int deepest = 0;                  ///< largest carve depth used by a root
 };
 
-/// The carve depth of a root with corners p: the smallest depth whose leaves' longest edge is at
-/// most leafEdgeMm (red refinement halves every edge; the inner children's diagonal is the
-/// parent's inner-octahedron diagonal, which is bounded by the longest edge), capped at maxDepth.
+/// The carve depth of a root with corners p: the smallest depth d at which the root's longest
+/// edge / 2^d is at most leafEdgeMm, capped at maxDepth. (Red refinement halves the parent's
+/// edges; the inner children's diagonal is not one of them, so a leaf's longest edge may exceed
+/// the target by a bounded factor: Bey's 3 similarity classes.)
 int carveDepthFor(const std::array<Vec3, 4>& p, const CarveParams& params);
 
 }  // namespace tetdrill::core
