@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "tetdrill/core/carve.h"
 #include "tetdrill/core/tet_mesh.h"
 
 namespace tetdrill::core {
@@ -154,6 +155,12 @@ class HierarchicalMesh {
   /// Not part of save(): a loaded session starts unprotected.
   void setProtection(std::shared_ptr<const Protection> protection);
   [[nodiscard]] const Protection* protection() const;
+
+  /// Carves a scalar field into the hierarchies (carve.h): every sub-tet where the field is below
+  /// 0 is erased, as the drill erases; leaves at most params.maxDepth (capped at dMax) deep.
+  /// Afterwards initialVolumeMm3() is the carved volume (load() of a saved carved mesh gives the
+  /// roots' volume again: the session format does not store it).
+  CarveResult carve(const CarveField& field, const CarveParams& params);
 
   [[nodiscard]] double initialVolumeMm3() const;
   [[nodiscard]] double remainingVolumeMm3() const;
