@@ -24,6 +24,7 @@ add_library(tetdrill_core STATIC
   src/file_names.cpp
   src/distance_field.cpp
   src/structure_monitor.cpp
+  src/recording.cpp
 )
 add_library(TetDrill::core ALIAS tetdrill_core)
 target_include_directories(tetdrill_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -30,6 +30,7 @@ function(tetdrill_add_fuzzer name)
 endfunction()
 
 tetdrill_add_fuzzer(fuzz_tool_path LIBS tetdrill_core)
+tetdrill_add_fuzzer(fuzz_recording LIBS tetdrill_core)
 if(TARGET tetdrill_io AND _io_fuzzable)
   tetdrill_add_fuzzer(fuzz_mesh_vtu LIBS tetdrill_io)
   tetdrill_add_fuzzer(fuzz_mesh_vtk LIBS tetdrill_io)

@@ -14,7 +14,7 @@ harnesses=("$@")
 cmake --preset fuzz | grep '^-- fuzz:' || true
 if [ ${#harnesses[@]} = 0 ]; then
   cmake --build --preset fuzz -j "$(nproc)"  # fuzz_all: every harness this toolchain can build
-  for h in fuzz_tool_path fuzz_device_csv fuzz_device_profile fuzz_hid_reports fuzz_mesh_vtu \
+  for h in fuzz_tool_path fuzz_recording fuzz_device_csv fuzz_device_profile fuzz_hid_reports fuzz_mesh_vtu \
            fuzz_mesh_vtk fuzz_ct_nifti fuzz_ct_nrrd fuzz_ct_mha fuzz_session; do
     if [ -x "$bin/$h" ]; then harnesses+=("$h"); else echo "fuzz: $h not built here (see fuzz/CMakeLists.txt)"; fi
   done

@@ -18,6 +18,7 @@ tetdrill_add_gtest(tetdrill_core_tests
     test_render_cells.cpp
     test_incremental_erosion.cpp
     test_distance_field.cpp
+    test_recording.cpp
   LIBS tetdrill_core
   LABELS core
   TIMEOUT 300)
