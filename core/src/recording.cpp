@@ -128,7 +128,7 @@ void writeHeader(std::ostream& out, const RecordingHeader& h) {
     throw InputError("recording: source '" + h.source + "' is not gui, drill or simulate");
   }
   for (const double v : {h.meshVolumeMm3, h.aMinMm2, h.minFragmentMm3, h.specificEnergyJPerMm3,
-                         h.minDensityHu, h.burrRadiusMm, h.forceLimitN, h.marginMm}) {
+                         h.minDensityHu, h.startS, h.burrRadiusMm, h.forceLimitN, h.marginMm}) {
     requireFinite(v, "a header number");
   }
   out << kMagic << " " << kRecordingVersion << "\n";
@@ -144,6 +144,7 @@ void writeHeader(std::ostream& out, const RecordingHeader& h) {
   kv("min_fragment_mm3", num(h.minFragmentMm3));
   kv("specific_energy_j_per_mm3", num(h.specificEnergyJPerMm3));
   kv("min_density_hu", num(h.minDensityHu));
+  kv("start_s", num(h.startS));
   kv("burr_radius_mm", num(h.burrRadiusMm));
   kv("forces", h.forces ? "1" : "0");
   kv("force_limit_n", num(h.forceLimitN));
@@ -162,28 +163,13 @@ void writeHeader(std::ostream& out, const RecordingHeader& h) {
 }
 
 const std::set<std::string>& knownKeys() {
-  static const std::set<std::string> keys = {"source",
-                                             "mesh",
-                                             "mesh_root_tets",
-                                             "mesh_volume_mm3",
-                                             "dmax",
-                                             "amin_mm2",
-                                             "min_fragment_mm3",
-                                             "specific_energy_j_per_mm3",
-                                             "min_density_hu",
-                                             "burr_radius_mm",
-                                             "forces",
-                                             "force_limit_n",
-                                             "structures",
-                                             "label_table",
-                                             "structure",
-                                             "bone_labels",
-                                             "margin_mm",
-                                             "protect",
-                                             "units",
-                                             "frame",
-                                             "columns_s",
-                                             "columns_e"};
+  static const std::set<std::string> keys = {
+      "source",         "mesh",       "mesh_root_tets",   "mesh_volume_mm3",
+      "dmax",           "amin_mm2",   "min_fragment_mm3", "specific_energy_j_per_mm3",
+      "min_density_hu", "start_s",    "burr_radius_mm",   "forces",
+      "force_limit_n",  "structures", "label_table",      "structure",
+      "bone_labels",    "margin_mm",  "protect",          "units",
+      "frame",          "columns_s",  "columns_e"};
   return keys;
 }
 
@@ -218,6 +204,8 @@ void applyKey(const Where& w, RecordingHeader& h, const std::string& key,
     h.specificEnergyJPerMm3 = nonNeg(key);
   } else if (key == "min_density_hu") {
     h.minDensityHu = parseDouble(w, value, key);
+  } else if (key == "start_s") {
+    h.startS = parseDouble(w, value, key);
   } else if (key == "burr_radius_mm") {
     h.burrRadiusMm = parseDouble(w, value, key);
     if (!(h.burrRadiusMm > 0)) w.fail("burr_radius_mm must be > 0");

@@ -160,6 +160,7 @@ void Simulator::hapticTick(double t, std::int64_t nowNs, HapticState& hs) {
   ts.axis = s.axis;
   ts.spinning = ok && (s.buttons & kButtonSpin) != 0;
   ts.pressureN = ok ? f.pressureN : 0.0;
+  ts.forceN = f.force;
   toolBuffer_.write(ts);
   if (logForces_) forceLog_.push_back(ForceSample{t, f.force, f.pressureN});
   ++hs.ticks;
@@ -236,9 +237,15 @@ void Simulator::collisionStep(double t, CollisionState& cs) {
   // Erosion (§3.2) only while the burr spins and is pressed hard enough; the mesh charges each
   // erased node by its root's density.
   const double e = jumped ? 0.0 : erosionEnergy(config_.erosion, ts.spinning, ts.pressureN, dt);
+  CollisionStepInfo info;
+  if (config_.onCollisionStep) {
+    info = {t, tool_.sweptBurr(), ts.axis, ts.spinning, e > 0.0, 0.0, ts.forceN, 0.0};
+  }
   if (e > 0.0) {
     cs.budget.energyJ = std::min(cs.budget.energyJ + e, config_.erosion.maxStoredJ);
+    info.energyJ = cs.budget.energyJ;
     const core::StepResult r = mesh_.erode(tool_.sweptBurr(), cs.budget);
+    info.removedMm3 = r.removedVolumeMm3;
     if (!r.changedRoots.empty()) {
       surface_.update(mesh_, r.changedRoots);
       for (std::uint32_t root : r.changedRoots) {
@@ -265,6 +272,7 @@ void Simulator::collisionStep(double t, CollisionState& cs) {
   } else {
     cs.budget.energyJ = 0.0;
   }
+  if (config_.onCollisionStep) config_.onCollisionStep(info);
   const core::ContactResult& res = detector_.query(surface_, tool_);
   ContactSnapshot snap;
   snap.sequence = ++cs.contactSeq;

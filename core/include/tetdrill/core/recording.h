@@ -46,6 +46,9 @@ struct RecordingHeader {
   double minFragmentMm3 = 0.0;  ///< chips below this were deleted after the last step (drill)
   double specificEnergyJPerMm3 = 0.05;  ///< ErosionBudget (steps with StepErosion::Budget)
   double minDensityHu = 100.0;          ///< ErosionBudget
+  /// Time the run started (s, same clock as the steps' t_s): a step covers (previous t, t], the
+  /// first one (startS, t]. Duration = last t - startS.
+  double startS = 0.0;
   double burrRadiusMm = 0.0;
   bool forces = false;       ///< steps carry measured forces (simulate, gui); false: all zero
   double forceLimitN = 0.0;  ///< the run's force limit (0: none, e.g. drill)

@@ -36,6 +36,7 @@ struct ToolState {
   Vec3 axis{0.0, 0.0, 1.0};
   bool spinning = false;
   double pressureN = 0.0;  ///< spring force magnitude on the burr before clamping (the "pressure")
+  Vec3 forceN{};           ///< force commanded at this tick (clamped), N: for recordings
 };
 
 /// Force-loop parameters; the defaults suit a desktop haptic device (a few newtons, mm workspace).

@@ -33,6 +33,19 @@ struct RootSurface {
   core::SurfaceMesh surface;  ///< appendVisibleTriangles(root); empty when the root is gone
 };
 
+/// What one collision step did (SimulatorConfig::onCollisionStep), for session recordings: a
+/// replay calls erode(burr, budget) with budget.energyJ = energyJ where eroded is true.
+struct CollisionStepInfo {
+  double t = 0.0;      ///< simulation time, s
+  core::Capsule burr;  ///< swept since the previous step, mm
+  Vec3 axis{0.0, 0.0, 1.0};
+  bool spinning = false;
+  bool eroded = false;   ///< erode(burr, budget) was called
+  double energyJ = 0.0;  ///< ErosionBudget::energyJ given to it
+  Vec3 forceN{};         ///< force of the haptic tick whose sample this step used, N
+  double removedMm3 = 0.0;
+};
+
 /// Simulator settings. Defaults: 1 kHz haptics, 250 Hz collision, a 2 mm burr.
 struct SimulatorConfig {
   double hapticHz = 1000.0;    ///< 100..10000
@@ -70,6 +83,9 @@ struct SimulatorConfig {
   /// Called on the collision thread every step with the burr swept since the previous step
   /// (e.g. to record distances to structures).
   std::function<void(const core::Capsule& burr)> onBurrStep;
+  /// Called on the collision thread at the end of every step that onBurrStep saw, with what the
+  /// step did (e.g. to record the session, core/recording.h).
+  std::function<void(const CollisionStepInfo& step)> onCollisionStep;
   /// Test hooks, called on the haptic thread just before the first and after the last tick (to
   /// count allocations inside the loop).
   std::function<void()> onHapticLoopEnter;
