@@ -7,6 +7,12 @@ add_executable(tetdrill
   cmd_render.cpp
   cli_support.cpp
   structure_cli.cpp
+  session_record.cpp
+  replay_support.cpp
+  cmd_replay.cpp
+  cmd_report.cpp
+  report_metrics.cpp
+  report_html.cpp
 )
 target_link_libraries(tetdrill PRIVATE tetdrill_core tetdrill_io tetdrill_haptics tetdrill_render
   tetdrill_versions CLI11::CLI11 nlohmann_json::nlohmann_json tetdrill_build_options)

@@ -18,6 +18,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "session_record.h"
 #include "structure_cli.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/file_names.h"
@@ -46,6 +47,7 @@ struct DrillOptions {
   std::string stats;
   std::string minFragment = "0";
   StructureCliOptions structures;
+  std::string recordSession;
 };
 
 /// Validated parameters of one run.
@@ -58,6 +60,9 @@ struct DrillJob {
   double minFragment = 0.0;
   fs::path out, surface, stats;
   io::StructureInputs structures;
+  fs::path record;                // --record-session
+  std::vector<double> stepTimes;  // s, per capsule (empty with --at)
+  double startS = 0.0;
 };
 
 DrillJob validate(const DrillOptions& o) {
@@ -81,7 +86,8 @@ DrillJob validate(const DrillOptions& o) {
   job.out = checkOutput(o.out, "--out", {".vtu"});
   if (!o.surface.empty()) job.surface = checkOutput(o.surface, "--surface", {".vtp", ".stl"});
   if (!o.stats.empty()) job.stats = checkOutput(o.stats, "--stats", {".json"});
-  requireDistinct({job.out, job.surface, job.stats});
+  job.record = checkRecordSession(o.recordSession);
+  requireDistinct({job.out, job.surface, job.stats, job.record});
 
   job.structures = parseStructureInputs(o.structures);
   // The tool first (cheap), then the mesh.
@@ -94,6 +100,8 @@ DrillJob validate(const DrillOptions& o) {
     const auto placements = core::readToolPathCsv(o.path);
     // Capsules erode exactly, so splitting only bounds the work per step; nothing is skipped.
     job.capsules = core::sweepCapsules(placements, job.radius, job.radius);
+    job.stepTimes = core::sweepCapsuleTimes(placements, job.radius);
+    job.startS = placements.front().t;
   }
   job.meshName = o.mesh;
   if (o.mesh == "cube12") {
@@ -128,6 +136,14 @@ void runDrill(const DrillOptions& o) {
   stepUs.reserve(job.capsules.size());
   std::vector<double> visited;  // per step: nodes the walk tested (incremental erosion skips)
   visited.reserve(job.capsules.size());
+  std::optional<core::Recording> rec;  // --record-session
+  if (!job.record.empty()) {
+    rec.emplace();
+    rec->header =
+        recordingHeader("drill", job.meshName, hm, job.radius, o.structures, job.structures);
+    rec->header.minFragmentMm3 = job.minFragment;
+    rec->header.startS = job.startS;
+  }
   const std::size_t report = std::max<std::size_t>(1, job.capsules.size() / 10);
   for (std::size_t i = 0; i < job.capsules.size(); ++i) {
     if (monitor) monitor->observe(i, job.capsules[i]);
@@ -138,6 +154,10 @@ void runDrill(const DrillOptions& o) {
     visited.push_back(static_cast<double>(step.visitedNodes));
     if (job.capsules.size() > 20 && (i + 1) % report == 0) {
       std::cerr << "  step " << (i + 1) << "/" << job.capsules.size() << "\n";
+    }
+    if (rec) {
+      const double t = i < job.stepTimes.size() ? job.stepTimes[i] : job.startS;
+      rec->steps.push_back(kinematicStep(job.capsules[i], t, step.removedVolumeMm3));
     }
   }
   core::StepResult chips;
@@ -199,6 +219,12 @@ void runDrill(const DrillOptions& o) {
   io::writeSubTetsVtu(hm.remainingSubTets(), staged.stage(job.out));
   if (!job.surface.empty()) io::writeSurface(hm.visibleSurface(), staged.stage(job.surface));
   if (!job.stats.empty()) staged.writeText(job.stats, j.dump(2) + "\n");
+  if (rec) {
+    rec->hasFragments = true;
+    rec->fragmentsRemovedMm3 = chips.removedVolumeMm3;
+    if (monitor) addMonitorEvents(*rec, *monitor);
+    core::writeRecording(staged.stage(job.record), *rec);
+  }
   staged.commit();
   std::cerr << "tetdrill drill: removed " << (initial - remaining) << " of " << initial << " mm3; "
             << st.nodes << " nodes, " << st.visibleFaces << " visible faces, "
@@ -206,7 +232,8 @@ void runDrill(const DrillOptions& o) {
   if (monitor) printStructureSummary(*monitor, "drill");
   std::cerr << "tetdrill drill: wrote " << job.out.string()
             << (job.surface.empty() ? "" : ", " + job.surface.string())
-            << (job.stats.empty() ? "" : ", " + job.stats.string()) << "\n";
+            << (job.stats.empty() ? "" : ", " + job.stats.string())
+            << (job.record.empty() ? "" : ", " + job.record.string()) << "\n";
 }
 
 }  // namespace
@@ -228,6 +255,7 @@ void addDrillCommand(CLI::App& app) {
   cmd->add_option("--min-fragment", opts->minFragment,
                   "Delete loose fragments smaller than this (mm^3; default 0: keep all)");
   addStructureOptions(cmd, opts->structures);
+  addRecordSessionOption(cmd, opts->recordSession);
   cmd->callback([opts] { runDrill(*opts); });
 }
 

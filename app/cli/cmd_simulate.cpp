@@ -18,6 +18,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "session_record.h"
 #include "structure_cli.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/hierarchical_mesh.h"
@@ -55,6 +56,7 @@ struct SimulateOptions {
   std::string stats;
   StructureCliOptions structures;
   bool noFixture = false;
+  std::string recordSession;
 };
 
 void runSimulate(const SimulateOptions& o) {
@@ -91,6 +93,7 @@ void runSimulate(const SimulateOptions& o) {
   if (!o.out.empty()) out = checkOutput(o.out, "--out", {".vtu"});
   if (!o.stats.empty()) stats = checkOutput(o.stats, "--stats", {".json"});
   if (!o.record.empty()) record = checkOutput(o.record, "--record", {".csv"});
+  const fs::path recordSession = checkRecordSession(o.recordSession);
 
   const io::StructureInputs structureInputs = parseStructureInputs(o.structures);
   core::TetMesh mesh;
@@ -114,6 +117,12 @@ void runSimulate(const SimulateOptions& o) {
     auto rec = std::make_unique<haptics::RecordingDevice>(std::move(device), recordTmp.string());
     recorder = rec.get();
     device = std::move(rec);
+  }
+  std::vector<core::RecordedStep> recordedSteps;  // --record-session (collision thread)
+  if (!recordSession.empty()) {
+    cfg.onCollisionStep = [&recordedSteps](const haptics::CollisionStepInfo& step) {
+      recordedSteps.push_back(simulatedStep(step));
+    };
   }
   // Structures at risk: the haptic loop reads one monitor (const, lock-free) for the virtual
   // fixture; the collision thread records distances and events in another.
@@ -174,6 +183,11 @@ void runSimulate(const SimulateOptions& o) {
       staged.writeText(stats, haptics::statsToJson(s));
     }
   }
+  if (!recordSession.empty()) {
+    writeSimulateRecording(staged.stage(recordSession), o.mesh, sim.mesh(), cfg, s.forceLimitN,
+                           o.structures, structureInputs, std::move(recordedSteps),
+                           monitor ? &*monitor : nullptr);
+  }
   staged.commit();
   std::cout << "simulate: " << s.ticks << " haptic ticks at " << s.achievedHz << " Hz (target "
             << s.targetHz << "), period p99 " << s.periodUs.p99 << " us, tick p99 " << s.tickUs.p99
@@ -209,6 +223,7 @@ void addSimulateCommand(CLI::App& app) {
   cmd->add_option("-o,--out", opts->out, "Remaining sub-tets after the run (.vtu)");
   cmd->add_option("--stats", opts->stats, "Loop timing and erosion statistics (.json)");
   addStructureOptions(cmd, opts->structures);
+  addRecordSessionOption(cmd, opts->recordSession);
   cmd->add_flag("--no-fixture", opts->noFixture,
                 "With --structures: no repulsive force inside the margins (distances only)");
   cmd->callback([opts] { runSimulate(*opts); });

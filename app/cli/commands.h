@@ -10,5 +10,7 @@ void addDrillCommand(CLI::App& app);     ///< `tetdrill drill` (cmd_drill.cpp)
 void addCtCommands(CLI::App& app);       ///< `tetdrill info`, `tetdrill mesh` (cmd_ct.cpp)
 void addSimulateCommand(CLI::App& app);  ///< `tetdrill simulate` (cmd_simulate.cpp)
 void addRenderCommand(CLI::App& app);    ///< `tetdrill render` (cmd_render.cpp)
+void addReplayCommand(CLI::App& app);    ///< `tetdrill replay` (cmd_replay.cpp)
+void addReportCommand(CLI::App& app);    ///< `tetdrill report` (cmd_report.cpp)
 
 }  // namespace tetdrill::cli

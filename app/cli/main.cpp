@@ -31,6 +31,8 @@ int main(int argc, char** argv) {
   tetdrill::cli::addCtCommands(app);
   tetdrill::cli::addSimulateCommand(app);
   tetdrill::cli::addRenderCommand(app);
+  tetdrill::cli::addReplayCommand(app);
+  tetdrill::cli::addReportCommand(app);
   try {
     app.parse(argc, argv);
     if (version) {

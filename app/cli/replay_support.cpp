@@ -1,0 +1,148 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "replay_support.h"
+
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+#include "tetdrill/core/error.h"
+#include "tetdrill/core/file_names.h"
+#include "tetdrill/core/tet_mesh.h"
+#include "tetdrill/io/mesh_files.h"
+
+namespace tetdrill::cli {
+
+namespace fs = std::filesystem;
+
+fs::path resolveRecorded(const std::string& name, const fs::path& rec) {
+  const fs::path p(name);
+  std::error_code ec;
+  if (p.is_absolute() || fs::exists(p, ec)) return p;
+  const fs::path beside = rec.parent_path() / p;
+  if (fs::exists(beside, ec)) return beside;
+  return p;
+}
+
+namespace {
+
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+std::string text(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+core::HierarchicalMesh loadRecordedMesh(const fs::path& rec, const core::RecordingHeader& h,
+                                        const std::string& overrideMesh) {
+  const std::string where = rec.string() + ": ";
+  core::TetMesh mesh;
+  const std::string name = overrideMesh.empty() ? h.mesh : overrideMesh;
+  if (name == "cube12") {
+    mesh = core::makeCube12(10.0);
+    core::validateAndOrient(mesh, "cube12");
+  } else {
+    const fs::path file = overrideMesh.empty() ? resolveRecorded(name, rec) : fs::path(name);
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) {
+      throw InputError(overrideMesh.empty() ? where + "mesh '" + name +
+                                                  "' named in the recording not found (give "
+                                                  "--mesh FILE)"
+                                            : "--mesh: '" + name + "' not found");
+    }
+    const std::string ext = core::lowerExtension(file.string());
+    if (ext != ".vtu" && ext != ".vtk") {
+      throw InputError(where + "mesh '" + file.string() + "' is not a .vtu or .vtk file");
+    }
+    mesh = io::readTetMesh(file.string());
+  }
+  core::ErosionParams params;
+  params.dMax = h.dMax;
+  params.aMin = h.aMinMm2;
+  core::HierarchicalMesh hm(std::move(mesh), params);
+  const double v = hm.initialVolumeMm3();
+  if (hm.rootMesh().numTets() != h.meshRootTets ||
+      std::abs(v - h.meshVolumeMm3) > 1e-9 * std::max(1.0, std::abs(h.meshVolumeMm3))) {
+    throw InputError(where + "mesh '" + name + "' has " + std::to_string(hm.rootMesh().numTets()) +
+                     " root tets and " + text(v) + " mm3, the recording was made on " +
+                     std::to_string(h.meshRootTets) + " root tets and " + text(h.meshVolumeMm3) +
+                     " mm3 (another mesh)");
+  }
+  return hm;
+}
+
+std::optional<io::StructureInputs> recordedStructures(const fs::path& rec,
+                                                      const core::RecordingHeader& h,
+                                                      const StructureCliOptions& given) {
+  if (wantsStructures(given)) return parseStructureInputs(given);
+  if (h.labelMap.empty()) return std::nullopt;
+  StructureCliOptions o;
+  o.labelMap = resolveRecorded(h.labelMap, rec).string();
+  if (!h.labelTable.empty()) o.labelTable = resolveRecorded(h.labelTable, rec).string();
+  o.structure = h.structureChoices;
+  o.boneLabels = h.boneLabels;
+  o.margin = text(h.marginMm);
+  std::error_code ec;
+  if (!fs::is_regular_file(o.labelMap, ec)) {
+    throw InputError(rec.string() + ": label map '" + h.labelMap +
+                     "' named in the recording not found (give --structures FILE)");
+  }
+  if (!o.labelTable.empty() && !fs::is_regular_file(o.labelTable, ec)) {
+    throw InputError(rec.string() + ": label table '" + h.labelTable +
+                     "' named in the recording not found (give --structures and --label-table)");
+  }
+  return parseStructureInputs(o);
+}
+
+ReplayOutcome replaySteps(const core::Recording& rec, core::HierarchicalMesh& mesh,
+                          core::StructureMonitor* monitor) {
+  ReplayOutcome out;
+  core::ErosionBudget budget;
+  budget.specificEnergyJPerMm3 = rec.header.specificEnergyJPerMm3;
+  budget.minDensityHu = rec.header.minDensityHu;
+  for (std::size_t i = 0; i < rec.steps.size(); ++i) {
+    const core::RecordedStep& s = rec.steps[i];
+    if (monitor != nullptr) monitor->observe(i, s.burr);
+    double removed = 0.0;
+    if (s.erosion == core::StepErosion::Kinematic) {
+      removed = mesh.erode(s.burr).removedVolumeMm3;
+    } else if (s.erosion == core::StepErosion::Budget) {
+      budget.energyJ = s.energyJ;
+      removed = mesh.erode(s.burr, budget).removedVolumeMm3;
+    }
+    out.stepSumMm3 += removed;
+    if (!sameBits(removed, s.removedMm3)) {
+      if (out.mismatchedSteps == 0) out.firstMismatch = i;
+      ++out.mismatchedSteps;
+    }
+  }
+  if (rec.hasFragments) {
+    core::StepResult chips;
+    (void)mesh.fragments(rec.header.minFragmentMm3, &chips);
+    out.fragmentsMm3 = chips.removedVolumeMm3;
+    out.fragmentsMatch = sameBits(out.fragmentsMm3, rec.fragmentsRemovedMm3);
+  }
+  return out;
+}
+
+double recordedRemovedMm3(const core::Recording& rec) {
+  return (rec.steps.empty() ? 0.0 : rec.steps.back().cumulativeMm3) + rec.fragmentsRemovedMm3;
+}
+
+bool eventsMatch(const core::Recording& rec, const core::StructureMonitor& m) {
+  if (rec.events.size() != m.events().size()) return false;
+  for (std::size_t i = 0; i < rec.events.size(); ++i) {
+    const core::RecordedEvent& a = rec.events[i];
+    const core::WarningEvent& b = m.events()[i];
+    if (a.step != b.step || a.structure != m.structures()[b.structure].name || a.level != b.level ||
+        a.previous != b.previous || !sameBits(a.distanceMm, b.distanceMm)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace tetdrill::cli

@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// What `tetdrill replay` and `tetdrill report` share: the mesh and structures a recording names
+// (checked against the recording's identity of its mesh) and the replay of its steps through
+// HierarchicalMesh with the recorded parameters.
+#pragma once
+#include <cstddef>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <string>
+
+#include "structure_cli.h"
+#include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/core/recording.h"
+#include "tetdrill/core/structure_monitor.h"
+
+namespace tetdrill::cli {
+
+/// A path as named in a recording: as given when it exists (or is absolute), else relative to
+/// the recording's folder when it exists there, else as given.
+std::filesystem::path resolveRecorded(const std::string& name, const std::filesystem::path& rec);
+
+/// The mesh the recording names, or `overrideMesh` (--mesh) when given, with the recorded erosion
+/// parameters. InputError (one line naming the recording) when it is missing or its root-tet
+/// count or volume differ from the header's.
+core::HierarchicalMesh loadRecordedMesh(const std::filesystem::path& rec,
+                                        const core::RecordingHeader& header,
+                                        const std::string& overrideMesh);
+
+/// The structures of a recording: the options given again on the command line when --structures
+/// is among them, else the header's; none when neither names a label map.
+std::optional<io::StructureInputs> recordedStructures(const std::filesystem::path& rec,
+                                                      const core::RecordingHeader& header,
+                                                      const StructureCliOptions& given);
+
+/// What a replay did compared with the recording.
+struct ReplayOutcome {
+  double stepSumMm3 = 0.0;          ///< sum of the replayed steps' removed volumes
+  double fragmentsMm3 = 0.0;        ///< replayed fragment deletion
+  std::size_t mismatchedSteps = 0;  ///< steps whose removed volume differs in any bit
+  std::size_t firstMismatch = std::numeric_limits<std::size_t>::max();
+  bool fragmentsMatch = true;
+};
+
+/// Replays every step of `rec` through `mesh` (erode, erode with the recorded budget, or nothing,
+/// as recorded), then the fragment deletion; `monitor` (may be null) observes each step's burr
+/// before it erodes, as the recording run did.
+ReplayOutcome replaySteps(const core::Recording& rec, core::HierarchicalMesh& mesh,
+                          core::StructureMonitor* monitor);
+
+/// The recorded total: last cumulative volume plus the fragments.
+double recordedRemovedMm3(const core::Recording& rec);
+
+/// True when the monitor's events equal the recorded ones (step, structure, levels, distance).
+bool eventsMatch(const core::Recording& rec, const core::StructureMonitor& monitor);
+
+}  // namespace tetdrill::cli
