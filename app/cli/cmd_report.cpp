@@ -284,7 +284,12 @@ void runReport(const ReportOptions& o) {
   requireDistinct({html, json});
   const double threshold = parseNumber(o.threshold, "--force-threshold");
   if (!(threshold > 0)) throw InputError("--force-threshold: must be > 0 N, got " + o.threshold);
-  const render::RenderBackend backend = render::parseRenderBackend(o.backend);
+  render::RenderBackend backend = render::RenderBackend::kAuto;
+  try {
+    backend = render::parseRenderBackend(o.backend);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--backend: ") + e.what());
+  }
   std::error_code ec;
   if (!fs::is_regular_file(o.input, ec)) {
     throw InputError("report: '" + o.input + "' not found");

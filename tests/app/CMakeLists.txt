@@ -11,7 +11,8 @@ tetdrill_add_gtest(tetdrill_render_tests
     test_render_backend.cpp
     test_render_cli.cpp
     test_surface_shading.cpp
-  LIBS tetdrill_render tetdrill_io tetdrill_core
+    test_cli_report_session.cpp
+  LIBS tetdrill_render tetdrill_io tetdrill_core nlohmann_json::nlohmann_json
   LABELS render
   TIMEOUT 300)
 target_compile_definitions(tetdrill_render_tests PRIVATE
@@ -51,7 +52,7 @@ endif()
 # Structures at risk through the CLI (issue 12): no display needed, so an executable of its own
 # (no X lock); it shares the phantom writers of the io tests.
 tetdrill_add_gtest(tetdrill_structures_cli_tests
-  SOURCES test_cli_structures.cpp ${CMAKE_SOURCE_DIR}/tests/io/phantoms.cpp
+  SOURCES test_cli_structures.cpp test_cli_recording.cpp ${CMAKE_SOURCE_DIR}/tests/io/phantoms.cpp
           ${CMAKE_SOURCE_DIR}/tests/io/structure_phantom.cpp
   LIBS tetdrill_io tetdrill_core ${ITK_LIBRARIES} nlohmann_json::nlohmann_json
   LABELS app
