@@ -122,24 +122,28 @@ ReportSource fromSession(const ReportOptions& o) {
   return src;
 }
 
-/// The preset looking at the cavity: the one whose camera direction best matches the direction
-/// from the mesh's centre to the removed material's centre.
-render::CameraPreset cavityView(const core::HierarchicalMesh& mesh) {
-  core::Vec3 c{}, lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-  double v = 0.0;
-  forEachRemovedNode(mesh, [&](std::uint32_t, double vol, const core::Vec3& p) {
-    c = core::add(c, core::scale(p, vol));
-    v += vol;
-  });
-  const core::TetMesh& r = mesh.rootMesh();
+/// The axis view onto where drilling began: the preset whose camera direction best matches the
+/// direction from the mesh's centre to the first cut (the entry of the cavity).
+render::CameraPreset cavityView(const ReportSource& src) {
+  const core::TetMesh& r = src.mesh->rootMesh();
+  core::Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
   for (std::uint32_t i = 0; i < r.numPoints(); ++i) {
     for (int k = 0; k < 3; ++k) {
       lo[k] = std::min(lo[k], r.point(i)[k]);
       hi[k] = std::max(hi[k], r.point(i)[k]);
     }
   }
-  if (!(v > 0)) return render::CameraPreset::kFront;
-  const core::Vec3 d = core::sub(core::scale(c, 1.0 / v), core::mid(lo, hi));
+  const core::RecordedStep* first = nullptr;
+  for (const core::RecordedStep& s : src.rec.steps) {
+    const bool cut =
+        src.available.stepVolumes ? s.removedMm3 > 0 : s.erosion != core::StepErosion::None;
+    if (cut) {
+      first = &s;
+      break;
+    }
+  }
+  if (first == nullptr) return render::CameraPreset::kFront;
+  const core::Vec3 d = core::sub(first->burr.a, core::mid(lo, hi));
   struct P {
     render::CameraPreset p;
     core::Vec3 dir;
@@ -168,10 +172,10 @@ std::vector<ReportPicture> renderPictures(const ReportSource& src, render::Rende
   scene.setMesh(*src.mesh);
   if (scene.triangleCount() == 0) return {};
   std::vector<ReportPicture> out;
-  const render::CameraPreset view = cavityView(*src.mesh);
+  const render::CameraPreset view = cavityView(src);
   const std::pair<render::CameraPreset, std::string> shots[] = {
       {render::CameraPreset::kIso, "drilled bone, iso view"},
-      {view, "drilled bone, view onto the cavity"}};
+      {view, "drilled bone, axis view onto the first cut"}};
   for (const auto& [preset, caption] : shots) {
     scene.applyCamera(preset);
     const render::RgbImage img = render::renderOffscreen(scene, 640, 480, backend);
@@ -311,7 +315,7 @@ void runReport(const ReportOptions& o) {
       "Time: a step covers the interval from the previous step's time to its own; a step's force "
       "and distances hold over that interval (time inside a margin, time with excessive force). "
       "Excessive force: |F| > " +
-      std::to_string(threshold) + " N (--force-threshold).");
+      o.threshold + " N (--force-threshold).");
   src.ctx.notes.push_back(
       "Drilled within a margin: the volume of the removed nodes (erased sub-tets, or nodes none "
       "of whose sub-tets remains) whose centroid lies within the structure's margin, from the "

@@ -11,7 +11,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -67,18 +66,22 @@ fs::path dirFor(const std::string& name) {
   return d;
 }
 
-/// Every data: URI picture and every inline SVG of a page.
-std::set<std::string> pieces(const std::string& html, const std::string& pattern) {
+/// Every piece of a page from `open` up to the first character in `stop` (pictures: "data:image
+/// png" up to the closing quote) or up to and including `close` (inline SVG).
+std::set<std::string> pieces(const std::string& html, const std::string& open,
+                             const std::string& close) {
   std::set<std::string> out;
-  const std::regex re(pattern);
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), re); it != std::sregex_iterator();
-       ++it) {
-    out.insert(it->str());
+  for (std::size_t at = html.find(open); at != std::string::npos; at = html.find(open, at + 1)) {
+    const std::size_t end = html.find(close, at);
+    if (end == std::string::npos) break;
+    out.insert(html.substr(at, end - at));
   }
   return out;
 }
-const char* kPng = "data:image/png;base64,[A-Za-z0-9+/=]+";
-const char* kSvg = "<svg[^]*?</svg>";
+std::set<std::string> pngs(const std::string& html) {
+  return pieces(html, "data:image/png;base64,", "\"");
+}
+std::set<std::string> svgs(const std::string& html) { return pieces(html, "<svg", "</svg>"); }
 
 // ---- drill: a straight stroke of 14 mm in 2 s through the 10 mm cube ---------------------------
 
@@ -143,8 +146,8 @@ TEST_F(DrillRecording, ReportOfAStraightStrokeHasItsLengthAndDuration) {
               j["removed_volume_mm3"].get<double>(), 1e-9);
   EXPECT_NEAR(j["removed_by_label"][0]["initial_mm3"].get<double>(), 1000.0, 1e-9);
   const std::string html = readFile(d / "stroke.html");
-  EXPECT_EQ(pieces(html, kPng).size(), 2u);
-  EXPECT_GE(pieces(html, kSvg).size(), 1u);  // removed volume over time
+  EXPECT_EQ(pngs(html).size(), 2u);
+  EXPECT_GE(svgs(html).size(), 1u);  // removed volume over time
   EXPECT_NE(html.find("not available"), std::string::npos);
 }
 
@@ -158,11 +161,11 @@ TEST_F(DrillRecording, TwoSessionsGiveDifferentPicturesAndPlots) {
   }
   const std::string a = readFile(d / "stroke-2.html");
   const std::string b = readFile(d / "diagonal-2.html");
-  const auto pa = pieces(a, kPng), pb = pieces(b, kPng);
+  const auto pa = pngs(a), pb = pngs(b);
   ASSERT_EQ(pa.size(), 2u);
   ASSERT_EQ(pb.size(), 2u);
   for (const auto& p : pa) EXPECT_EQ(pb.count(p), 0u) << "a picture of one is in the other";
-  const auto sa = pieces(a, kSvg), sb = pieces(b, kSvg);
+  const auto sa = svgs(a), sb = svgs(b);
   ASSERT_FALSE(sa.empty());
   for (const auto& s : sa) EXPECT_EQ(sb.count(s), 0u) << "a plot of one is in the other";
 }
@@ -237,7 +240,7 @@ TEST(ReportNumbers, ExcessiveForceTimeOnAScriptedProfile) {
   j = readJson(d / "b.json");
   EXPECT_NEAR(j["force"]["excessive_time_s"].get<double>(), 0.8, 1e-12);
   const std::string html = readFile(d / "b.html");
-  EXPECT_EQ(pieces(html, kPng).size(), 0u);
+  EXPECT_EQ(pngs(html).size(), 0u);
   EXPECT_NE(html.find("Force commanded"), std::string::npos);
 }
 
