@@ -164,8 +164,11 @@ std::string svgPlot(const std::string& title, const std::string& xLabel, const s
       if (i >= x.size() || !std::isfinite(ser.y[i])) continue;
       s << fixed(px(x[i]), 1) << "," << fixed(py(ser.y[i]), 1) << " ";
     }
-    s << "\"/><text x=\"" << kLeft + 8 << "\" y=\"" << legendY << "\" fill=\"" << ser.colour
-      << "\">" << htmlEscape(ser.name) << "</text>";
+    // Legend: a swatch in the series' colour, the name in dark text (light colours stay legible).
+    s << "\"/><line x1=\"" << kLeft + 8 << "\" x2=\"" << kLeft + 26 << "\" y1=\"" << legendY - 4
+      << "\" y2=\"" << legendY - 4 << "\" stroke-width=\"3\" stroke=\"" << ser.colour
+      << "\"/><text x=\"" << kLeft + 30 << "\" y=\"" << legendY << "\" fill=\"#222\">"
+      << htmlEscape(ser.name) << "</text>";
     legendY += 13;
   }
   s << "</svg>";
@@ -186,7 +189,14 @@ ReportPlots reportPlots(const ReportMetrics& m) {
         if (std::isfinite(d)) lo = std::min(lo, d), hi = std::max(hi, d);
       }
       maxMargin = std::max(maxMargin, s.marginMm);
-      lines.push_back({s.marginMm, s.name + " margin", rgbHex(s.rgb)});
+      // One dashed line per distinct margin (structures usually share the default).
+      const auto same = std::find_if(lines.begin(), lines.end(),
+                                     [&](const PlotLine& l) { return l.y == s.marginMm; });
+      if (same == lines.end()) {
+        lines.push_back({s.marginMm, "margin " + fmt(s.marginMm) + " mm: " + s.name, "#806000"});
+      } else {
+        same->label += ", " + s.name;
+      }
     }
     lines.push_back({0.0, "touching", "#c00000"});
     p.distance = svgPlot("Distance from the burr surface to each structure", xl, "distance (mm)",
