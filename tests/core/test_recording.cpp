@@ -64,6 +64,7 @@ TEST(Recording, HandWrittenFileReadsToItsValues) {
   EXPECT_EQ(r.header.dMax, 4);
   EXPECT_EQ(r.header.burrRadiusMm, 1.5);
   EXPECT_FALSE(r.header.forces);
+  EXPECT_EQ(r.header.startS, 0.0);  // absent: the default
   ASSERT_EQ(r.header.structureChoices.size(), 2u);
   EXPECT_EQ(r.header.structureChoices[0], "79=spinal,cord");
   ASSERT_EQ(r.header.extra.size(), 1u);
@@ -95,6 +96,7 @@ TEST(Recording, WriteReadKeepsEveryDoubleBitForBit) {
   rec.header.forces = true;
   rec.header.labelMap = "seg%1.nii.gz";
   rec.header.protect = true;
+  rec.header.startS = 0.1 + 0.2;
   double cumulative = 0.0;
   for (int i = 0; i < 200; ++i) {
     RecordedStep s;
@@ -119,6 +121,7 @@ TEST(Recording, WriteReadKeepsEveryDoubleBitForBit) {
   EXPECT_EQ(r.header.mesh, rec.header.mesh);
   EXPECT_EQ(r.header.labelMap, rec.header.labelMap);
   EXPECT_TRUE(r.header.protect);
+  EXPECT_EQ(r.header.startS, 0.1 + 0.2);
   EXPECT_EQ(r.header.meshVolumeMm3, 1.0 / 3.0);
   ASSERT_EQ(r.steps.size(), rec.steps.size());
   for (std::size_t i = 0; i < r.steps.size(); ++i) {
