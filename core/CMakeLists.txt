@@ -25,6 +25,7 @@ add_library(tetdrill_core STATIC
   src/distance_field.cpp
   src/structure_monitor.cpp
   src/recording.cpp
+  src/protection.cpp
 )
 add_library(TetDrill::core ALIAS tetdrill_core)
 target_include_directories(tetdrill_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -47,10 +47,8 @@ void runReplay(const ReplayOptions& o) {
   const fs::path recFile(o.recording);
   const core::Recording rec = core::readRecording(recFile);
   core::HierarchicalMesh hm = loadRecordedMesh(recFile, rec.header, o.mesh);
-  std::optional<core::StructureMonitor> monitor;
-  if (const auto inputs = recordedStructures(recFile, rec.header, o.structures)) {
-    monitor.emplace(io::loadStructures(*inputs));
-  }
+  std::optional<core::StructureMonitor> monitor =
+      recordedStructures(recFile, rec.header, o.structures, hm);
   std::cerr << "tetdrill replay: " << rec.steps.size() << " step(s) of a " << rec.header.source
             << " session on " << hm.rootMesh().numTets() << " root tets\n";
 
@@ -83,6 +81,8 @@ void runReplay(const ReplayOptions& o) {
     j["structures"] = sj["structures"];
     j["warning_events"] = sj["warning_events"];
     j["events_match_recording"] = eventsSame;
+    j["protect"] = rec.header.protect;
+    addRemovedWithinMargin(j["structures"], hm, *monitor);
   }
   StagedOutputs staged;
   io::writeSubTetsVtu(hm.remainingSubTets(), staged.stage(out));

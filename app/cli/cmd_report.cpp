@@ -71,9 +71,7 @@ ReportSource fromRecording(const ReportOptions& o) {
   src.rec = core::readRecording(file);
   src.available.forces = src.rec.header.forces;
   src.mesh.emplace(loadRecordedMesh(file, src.rec.header, o.mesh));
-  if (const auto inputs = recordedStructures(file, src.rec.header, o.structures)) {
-    src.monitor.emplace(io::loadStructures(*inputs));
-  }
+  src.monitor = recordedStructures(file, src.rec.header, o.structures, *src.mesh);
   const ReplayOutcome r = replaySteps(src.rec, *src.mesh, src.monitor ? &*src.monitor : nullptr);
   src.ctx.inputKind = "recording";
   src.ctx.source = src.rec.header.source;
@@ -317,9 +315,9 @@ void runReport(const ReportOptions& o) {
       "Excessive force: |F| > " +
       o.threshold + " N (--force-threshold).");
   src.ctx.notes.push_back(
-      "Drilled within a margin: the volume of the removed nodes (erased sub-tets, or nodes none "
-      "of whose sub-tets remains) whose centroid lies within the structure's margin, from the "
-      "final mesh.");
+      "Drilled within a margin: the part of the removed sub-tets (the final mesh's erased leaves) "
+      "where the structure's distance field is below its margin, as `drill --stats` measures "
+      "it (removed_within_margin_mm3: each sub-tet straddling the margin subdivided 4 times).");
   src.ctx.notes.push_back(
       "Per bone label: the root tets' material (`tetdrill mesh --structures --bone-labels` "
       "writes each tet's bone label; 0 is bone found by the HU threshold alone, or a mesh "

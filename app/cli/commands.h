@@ -12,5 +12,6 @@ void addSimulateCommand(CLI::App& app);  ///< `tetdrill simulate` (cmd_simulate.
 void addRenderCommand(CLI::App& app);    ///< `tetdrill render` (cmd_render.cpp)
 void addReplayCommand(CLI::App& app);    ///< `tetdrill replay` (cmd_replay.cpp)
 void addReportCommand(CLI::App& app);    ///< `tetdrill report` (cmd_report.cpp)
+void addCompareCommand(CLI::App& app);   ///< `tetdrill compare` (cmd_compare.cpp)
 
 }  // namespace tetdrill::cli

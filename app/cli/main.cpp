@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   tetdrill::cli::addRenderCommand(app);
   tetdrill::cli::addReplayCommand(app);
   tetdrill::cli::addReportCommand(app);
+  tetdrill::cli::addCompareCommand(app);
   try {
     app.parse(argc, argv);
     if (version) {

@@ -74,27 +74,44 @@ core::HierarchicalMesh loadRecordedMesh(const fs::path& rec, const core::Recordi
   return hm;
 }
 
-std::optional<io::StructureInputs> recordedStructures(const fs::path& rec,
-                                                      const core::RecordingHeader& h,
-                                                      const StructureCliOptions& given) {
-  if (wantsStructures(given)) return parseStructureInputs(given);
-  if (h.labelMap.empty()) return std::nullopt;
+StructureCliOptions recordedStructureOptions(const fs::path& rec, const core::RecordingHeader& h,
+                                             const StructureCliOptions& given) {
   StructureCliOptions o;
-  o.labelMap = resolveRecorded(h.labelMap, rec).string();
-  if (!h.labelTable.empty()) o.labelTable = resolveRecorded(h.labelTable, rec).string();
-  o.structure = h.structureChoices;
-  o.boneLabels = h.boneLabels;
-  o.margin = text(h.marginMm);
-  std::error_code ec;
-  if (!fs::is_regular_file(o.labelMap, ec)) {
-    throw InputError(rec.string() + ": label map '" + h.labelMap +
-                     "' named in the recording not found (give --structures FILE)");
+  if (wantsStructures(given)) {
+    o = given;
+  } else if (!h.labelMap.empty()) {
+    o.labelMap = resolveRecorded(h.labelMap, rec).string();
+    if (!h.labelTable.empty()) o.labelTable = resolveRecorded(h.labelTable, rec).string();
+    o.structure = h.structureChoices;
+    o.boneLabels = h.boneLabels;
+    o.margin = text(h.marginMm);
+    std::error_code ec;
+    if (!fs::is_regular_file(o.labelMap, ec)) {
+      throw InputError(rec.string() + ": label map '" + h.labelMap +
+                       "' named in the recording not found (give --structures FILE)");
+    }
+    if (!o.labelTable.empty() && !fs::is_regular_file(o.labelTable, ec)) {
+      throw InputError(rec.string() + ": label table '" + h.labelTable +
+                       "' named in the recording not found (give --structures and --label-table)");
+    }
   }
-  if (!o.labelTable.empty() && !fs::is_regular_file(o.labelTable, ec)) {
-    throw InputError(rec.string() + ": label table '" + h.labelTable +
-                     "' named in the recording not found (give --structures and --label-table)");
+  o.protect = h.protect;
+  if (h.protect && o.labelMap.empty()) {
+    throw InputError(rec.string() + ": recorded with --protect but names no structures");
   }
-  return parseStructureInputs(o);
+  return o;
+}
+
+std::optional<core::StructureMonitor> recordedStructures(const fs::path& rec,
+                                                         const core::RecordingHeader& h,
+                                                         const StructureCliOptions& given,
+                                                         core::HierarchicalMesh& mesh) {
+  const StructureCliOptions o = recordedStructureOptions(rec, h, given);
+  if (o.labelMap.empty()) return std::nullopt;
+  std::optional<core::StructureMonitor> monitor;
+  monitor.emplace(io::loadStructures(parseStructureInputs(o)));
+  mesh.setProtection(protectionFor(o, *monitor));  // null without --protect
+  return monitor;
 }
 
 ReplayOutcome replaySteps(const core::Recording& rec, core::HierarchicalMesh& mesh,

@@ -27,11 +27,19 @@ core::HierarchicalMesh loadRecordedMesh(const std::filesystem::path& rec,
                                         const core::RecordingHeader& header,
                                         const std::string& overrideMesh);
 
-/// The structures of a recording: the options given again on the command line when --structures
-/// is among them, else the header's; none when neither names a label map.
-std::optional<io::StructureInputs> recordedStructures(const std::filesystem::path& rec,
-                                                      const core::RecordingHeader& header,
-                                                      const StructureCliOptions& given);
+/// The structure options of a recording: those given again on the command line when --structures
+/// is among them, else the header's (paths resolved, InputError when missing); --protect always
+/// as recorded (a replay must protect what the run protected). Empty labelMap: none.
+StructureCliOptions recordedStructureOptions(const std::filesystem::path& rec,
+                                             const core::RecordingHeader& header,
+                                             const StructureCliOptions& given);
+
+/// The structures of a recording and the monitor of them (empty without structures); with
+/// --protect recorded, gives `mesh` the same Protection the run had (setProtection).
+std::optional<core::StructureMonitor> recordedStructures(const std::filesystem::path& rec,
+                                                         const core::RecordingHeader& header,
+                                                         const StructureCliOptions& given,
+                                                         core::HierarchicalMesh& mesh);
 
 /// What a replay did compared with the recording.
 struct ReplayOutcome {

@@ -3,73 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_set>
 
-#include "tetdrill/core/subdivision_scheme.h"
+#include "tetdrill/core/protection.h"
 #include "tetdrill/core/vec3.h"
 
 namespace tetdrill::cli {
-
-namespace {
-
-using Tet = std::array<core::Vec3, 4>;
-
-core::Vec3 centroid(const Tet& t) {
-  core::Vec3 c{};
-  for (const auto& v : t) c = core::add(c, v);
-  return core::scale(c, 0.25);
-}
-
-double volume(const Tet& t) { return std::abs(core::signedVolume(t[0], t[1], t[2], t[3])); }
-
-struct Walk {
-  const std::unordered_set<std::uint64_t>& leaves;
-  const std::unordered_set<std::uint64_t>& ancestors;
-  std::uint32_t root;
-  const std::function<void(std::uint32_t, double, const core::Vec3&)>& visit;
-
-  void node(std::uint64_t index, const Tet& t) const {
-    if (leaves.count(index) != 0) return;  // remains
-    if (ancestors.count(index) == 0) {     // nothing below remains: removed as a whole
-      visit(root, volume(t), centroid(t));
-      return;
-    }
-    for (int c = 0; c < 8; ++c) {
-      Tet child;
-      for (int k = 0; k < 4; ++k) {
-        const core::scheme::VertexPair p = core::scheme::kChildVertices[c][k];
-        child[k] = p.a == p.b ? t[p.a] : core::mid(t[p.a], t[p.b]);
-      }
-      node(core::scheme::childIndex(index, c), child);
-    }
-  }
-};
-
-}  // namespace
-
-void forEachRemovedNode(
-    const core::HierarchicalMesh& mesh,
-    const std::function<void(std::uint32_t, double, const core::Vec3&)>& visit) {
-  const core::TetMesh& roots = mesh.rootMesh();
-  const core::SubTetMesh sub = mesh.remainingSubTets();
-  std::vector<std::unordered_set<std::uint64_t>> leaves(roots.numTets());
-  std::vector<std::unordered_set<std::uint64_t>> ancestors(roots.numTets());
-  for (std::size_t i = 0; i < sub.tets.size(); ++i) {
-    const std::uint32_t r = sub.rootId[i];
-    std::uint64_t n = sub.nodeIndex[i];
-    leaves[r].insert(n);
-    while (n != 0) {
-      n = core::scheme::parentIndex(n);
-      if (!ancestors[r].insert(n).second) break;
-    }
-  }
-  for (std::uint32_t r = 0; r < roots.numTets(); ++r) {
-    const auto& ids = roots.tets[r];
-    const Tet t = {roots.point(ids[0]), roots.point(ids[1]), roots.point(ids[2]),
-                   roots.point(ids[3])};
-    Walk{leaves[r], ancestors[r], r, visit}.node(0, t);
-  }
-}
 
 ReportMetrics computeReport(const core::Recording& rec, const ReportAvailability& available,
                             const core::HierarchicalMesh& finalMesh,
@@ -139,15 +77,25 @@ ReportMetrics computeReport(const core::Recording& rec, const ReportAvailability
       st.push_back(std::move(r));
     }
   }
-  forEachRemovedNode(finalMesh, [&](std::uint32_t root, double v, const core::Vec3& c) {
-    labels[labelOf(root)].removedMm3 += v;
-    if (monitor == nullptr) return;
+  // The cavity: the erased leaves themselves (HierarchicalMesh::removedSubTets), per root's label;
+  // per structure the part within its margin as `drill --stats` measures it (protection.h).
+  const core::SubTetMesh removed = finalMesh.removedSubTets();
+  for (std::size_t i = 0; i < removed.tets.size(); ++i) {
+    const auto& t = removed.tets[i];
+    auto p = [&](int k) {
+      const std::size_t v = 3 * static_cast<std::size_t>(t[k]);
+      return core::Vec3{removed.points[v], removed.points[v + 1], removed.points[v + 2]};
+    };
+    labels[labelOf(removed.rootId[i])].removedMm3 +=
+        std::abs(core::signedVolume(p(0), p(1), p(2), p(3)));
+  }
+  if (monitor != nullptr && !st.empty()) {
+    const core::Protection zones(monitor->structures());
     for (std::size_t j = 0; j < st.size(); ++j) {
-      if (monitor->structures()[j].field->distance(c) < st[j].marginMm) {
-        st[j].removedWithinMarginMm3 += v;
-      }
+      st[j].removedWithinMarginMm3 =
+          core::volumeWithinMarginMm3(zones, j, removed.points, removed.tets);
     }
-  });
+  }
   for (const auto& [label, lv] : labels) m.byLabel.push_back(lv);
   m.structures = std::move(st);
   m.events = rec.events;

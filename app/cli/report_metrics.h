@@ -6,7 +6,6 @@
 #pragma once
 #include <array>
 #include <cstdint>
-#include <functional>
 #include <limits>
 #include <map>
 #include <string>
@@ -41,8 +40,9 @@ struct StructureReport {
   double closestTimeS = 0.0;
   core::Vec3 closestBurrCentre{}, closestPoint{};
   double timeInsideMarginS = 0.0;
-  double removedWithinMarginMm3 = 0.0;  ///< removed sub-tets whose centroid lies within the margin
-  std::vector<double> distanceMm;       ///< per step: burr surface to structure
+  double removedWithinMarginMm3 =
+      0.0;                         ///< removed volume within the margin (volumeWithinMarginMm3)
+  std::vector<double> distanceMm;  ///< per step: burr surface to structure
 };
 
 struct LabelVolume {
@@ -74,12 +74,5 @@ struct ReportMetrics {
 ReportMetrics computeReport(const core::Recording& rec, const ReportAvailability& available,
                             const core::HierarchicalMesh& finalMesh,
                             const core::StructureMonitor* monitor, double excessiveForceN);
-
-/// Calls visit(root, volume, centroid) for every maximal removed node of the hierarchies: an
-/// erased leaf, or a node none of whose descendants remains (reconstructed from the remaining
-/// leaves; mm^3, mm).
-void forEachRemovedNode(const core::HierarchicalMesh& mesh,
-                        const std::function<void(std::uint32_t root, double volumeMm3,
-                                                 const core::Vec3& centroid)>& visit);
 
 }  // namespace tetdrill::cli

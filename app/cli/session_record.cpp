@@ -34,6 +34,7 @@ core::RecordingHeader recordingHeader(const std::string& source, const std::stri
     h.structureChoices = s.structure;
     h.boneLabels = s.boneLabels;
     h.marginMm = parsed.marginMm;
+    h.protect = s.protect;
   }
   return h;
 }

@@ -322,6 +322,9 @@ TEST(StructuresRecording, ReplayAndReportReloadTheStructuresOfTheRecording) {
     EXPECT_EQ(s["closest_approach"]["distance_mm"].get<double>(),
               (*it)["closest_approach"]["distance_mm"].get<double>());
     EXPECT_LE(s["removed_within_margin_mm3"].get<double>(), removedSum + 1e-9);
+    // The same measure as drill --stats on the same (replayed) cavity.
+    EXPECT_EQ(s["removed_within_margin_mm3"].get<double>(),
+              (*it)["removed_within_margin_mm3"].get<double>());
     EXPECT_GE(s["time_inside_margin_s"].get<double>(), 0.0);
     EXPECT_LE(s["time_inside_margin_s"].get<double>(), 2.0);
   }
@@ -332,6 +335,27 @@ TEST(StructuresRecording, ReplayAndReportReloadTheStructuresOfTheRecording) {
   ASSERT_NE(nerve, j["structures"].end());
   EXPECT_GT((*nerve)["time_inside_margin_s"].get<double>(), 0.0);
   EXPECT_LE((*nerve)["time_inside_margin_s"].get<double>(), 1.0);
+  EXPECT_GT((*nerve)["removed_within_margin_mm3"].get<double>(), 0.0);
+
+  // With --protect: the recording says so, the replay protects the same margins and reproduces
+  // the protected cut (less removed, nothing within the margin).
+  r = run("drill --mesh " + q(d / "bone.vtu") + " --path " + q(d / "path.csv") +
+              " --radius 1 --dmax 3 --structures " + q(d / "temporal.seg.nrrd") + " --protect -o " +
+              q(d / "protected.vtu") + " --stats " + q(d / "protected.json") +
+              " --record-session " + q(d / "protected.tdrec"),
+          d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(readFile(d / "protected.tdrec").find("\nprotect: 1\n"), std::string::npos);
+  r = run("replay " + q(d / "protected.tdrec") + " -o " + q(d / "protected-replay.vtu") +
+              " --stats " + q(d / "protected-replay.json"),
+          d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto prot = readJson(d / "protected.json");
+  const auto protRep = readJson(d / "protected-replay.json");
+  EXPECT_TRUE(protRep["identical_to_recording"].get<bool>());
+  EXPECT_EQ(protRep["removed_volume_mm3"].get<double>(), prot["removed_volume_mm3"].get<double>());
+  EXPECT_LT(prot["removed_volume_mm3"].get<double>(), drill["removed_volume_mm3"].get<double>());
+  EXPECT_TRUE(readFile(d / "protected.vtu") == readFile(d / "protected-replay.vtu"));
 }
 
 }  // namespace

@@ -19,6 +19,7 @@ tetdrill_add_gtest(tetdrill_core_tests
     test_incremental_erosion.cpp
     test_distance_field.cpp
     test_recording.cpp
+    test_protect.cpp
   LIBS tetdrill_core
   LABELS core
   TIMEOUT 300)
