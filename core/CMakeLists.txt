@@ -26,6 +26,7 @@ add_library(tetdrill_core STATIC
   src/carve_field.cpp
   src/carve.cpp
   src/structure_monitor.cpp
+  src/recording.cpp
   src/protection.cpp
 )
 add_library(TetDrill::core ALIAS tetdrill_core)
