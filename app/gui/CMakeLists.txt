@@ -16,12 +16,15 @@ add_library(tetdrill_gui_lib STATIC
   ct_panel.cpp
   stats_panel.cpp
   device_drill.cpp
+  replay_timeline.cpp
+  replay_panel.cpp
   include/tetdrill/gui/main_window.h
   include/tetdrill/gui/vtk_view.h
   include/tetdrill/gui/slice_view.h
   include/tetdrill/gui/ct_panel.h
   include/tetdrill/gui/stats_panel.h
   include/tetdrill/gui/device_drill.h
+  include/tetdrill/gui/replay_panel.h
 )
 set_target_properties(tetdrill_gui_lib PROPERTIES AUTOMOC ON)
 target_include_directories(tetdrill_gui_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

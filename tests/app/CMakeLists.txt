@@ -69,6 +69,15 @@ add_test(NAME cli_drill
           -P ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_drill.cmake)
 set_tests_properties(cli_drill PROPERTIES LABELS app TIMEOUT 120)
 
+# The GUI's pure logic (replay clock): no display needed.
+if(TETDRILL_WITH_GUI)
+  tetdrill_add_gtest(tetdrill_gui_logic_tests
+    SOURCES test_replay_timeline.cpp
+    LIBS tetdrill_gui_lib
+    LABELS app
+    TIMEOUT 60)
+endif()
+
 # The Device menu in process (QtTest events on the real widgets; needs an X display, else skips).
 if(TETDRILL_WITH_GUI)
   tetdrill_add_gtest(tetdrill_gui_device_tests
