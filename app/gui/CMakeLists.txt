@@ -18,6 +18,7 @@ add_library(tetdrill_gui_lib STATIC
   device_drill.cpp
   replay_timeline.cpp
   replay_panel.cpp
+  session_recording.cpp
   include/tetdrill/gui/main_window.h
   include/tetdrill/gui/vtk_view.h
   include/tetdrill/gui/slice_view.h

@@ -27,11 +27,18 @@ void MainWindow::replayDrillPath(const QString& csvFile) {
   const std::vector<core::ToolPlacement> path = core::readToolPathCsv(csvFile.toStdString());
   const double r = burrRadius_->value();
   const std::vector<core::Capsule> capsules = core::sweepCapsules(path, r, 0.5 * r);
-  workspace_->beginStroke();
+  const std::vector<double> times = core::sweepCapsuleTimes(path, 0.5 * r);
+  endReplay();
+  beginRecordedStroke();
   lastCenter_.reset();
+  // Recorded at the path's own times, from now on the recording's clock.
+  const double t0 = recordingTimeS() - (path.empty() ? 0.0 : path.front().t);
   std::size_t i = 0;
   for (const core::Capsule& c : capsules) {
     lastStep_ = workspace_->drill(c);
+    core::Vec3 axis = normalized(sub(c.b, c.a));
+    if (detail::dot(axis, axis) < 0.5) axis = {0.0, 0.0, 1.0};
+    recordStep(c, axis, true, lastStep_.removedVolumeMm3, t0 + times[i]);
     // Show progress now and then without letting rendering dominate a long path.
     if (++i % 16 == 0) {
       renderView();
@@ -71,7 +78,8 @@ QString MainWindow::runBenchmark(int steps) {
   const int w = view_->width();
   const int h = view_->height();
   std::vector<double> frame, erode, update;
-  workspace_->beginStroke();
+  endReplay();
+  beginRecordedStroke();
   lastCenter_.reset();
   for (int i = 0; i < steps; ++i) {
     const double u = 0.3 + 0.4 * (i % 100) / 100.0;

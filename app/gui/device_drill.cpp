@@ -84,6 +84,11 @@ void DeviceDrill::start(render::DrillWorkspace& workspace, const DeviceSessionSe
   cfg.durationS = settings.durationS > 0.0   ? settings.durationS
                   : device->duration() > 0.0 ? 0.0  // the script's length
                                              : std::numeric_limits<double>::infinity();
+  budget_ = cfg.budget;
+  steps_.clear();
+  // Every collision step, for the session recording: written by the collision thread only, read
+  // by the GUI after the run thread is joined (takeSteps()).
+  cfg.onCollisionStep = [this](const haptics::CollisionStepInfo& step) { steps_.push_back(step); };
   cfg.onRootSurface = [this](std::unique_ptr<haptics::RootSurface> rs) {
     const std::lock_guard<std::mutex> lock(pendingMutex_);  // consumer thread, not haptic
     pending_.push_back(std::move(rs));

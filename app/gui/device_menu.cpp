@@ -90,7 +90,11 @@ void MainWindow::startDevice(const QString& spec, double seconds) {
   settings.spinning = spin_->isChecked();
   settings.durationS = seconds;
   removedAtDeviceStart_ = workspace_->removedVolumeMm3();
+  endReplay();
+  recordingAtDeviceStartS_ = recordingTimeS();
   device_->start(*workspace_, settings);
+  // The session is one undoable stroke (lendMesh() took the snapshot).
+  strokeStarts_.push_back(recording_.steps.size());
   stats_->setDeviceMode(true);
   deviceLeftDown_ = false;
   rendersAtSample_ = renders_;
@@ -167,6 +171,8 @@ void MainWindow::onDeviceFinished(const QString& error) {
   deviceLeftDown_ = false;
   refreshPickList();
   if (const auto& s = device_->lastStats()) {
+    recordDeviceSteps(device_->takeSteps(), recordingAtDeviceStartS_, s->forceLimitN,
+                      device_->budget());
     if (s->removedVolumeMm3 > 0.0) modified_ = true;
     stats_->setValue("haptic",
                      QString("%1 Hz (%2 ticks)").arg(s->achievedHz, 0, 'f', 0).arg(s->ticks));

@@ -56,9 +56,20 @@ void MainWindow::openDialog() {
   const QString dir = settings.value("lastDir", QDir::homePath()).toString();
   const QString file = QFileDialog::getOpenFileName(
       this, tr("Open CT, mesh or session"), dir,
-      tr("All supported (*.vtu *.vtk *.vtp *.tdsession *.nii *.nii.gz *.nrrd *.nhdr *.mha *.mhd "
-         "*.dcm);;Meshes (*.vtu *.vtk);;Surfaces (*.vtp);;Sessions (*.tdsession);;CT (*.nii "
-         "*.nii.gz *.nrrd *.nhdr *.mha *.mhd *.dcm);;All files (*)"));
+      tr("All supported (*.vtu *.vtk *.vtp *.tdsession *.tdrec *.nii *.nii.gz *.nrrd *.nhdr *.mha "
+         "*.mhd *.dcm);;Meshes (*.vtu *.vtk);;Surfaces (*.vtp);;Sessions (*.tdsession);;"
+         "Recordings (*.tdrec);;CT (*.nii *.nii.gz *.nrrd *.nhdr *.mha *.mhd *.dcm);;All files "
+         "(*)"));
+  if (file.isEmpty()) return;
+  settings.setValue("lastDir", QFileInfo(file).absolutePath());
+  guarded(tr("Open %1").arg(QFileInfo(file).fileName()), [&] { openInput(file, false); });
+}
+
+void MainWindow::openRecordingDialog() {
+  QSettings settings;
+  const QString file = QFileDialog::getOpenFileName(
+      this, tr("Open recording for replay"), settings.value("lastDir", QDir::homePath()).toString(),
+      tr("TetDrill session recordings (*.tdrec);;All files (*)"));
   if (file.isEmpty()) return;
   settings.setValue("lastDir", QFileInfo(file).absolutePath());
   guarded(tr("Open %1").arg(QFileInfo(file).fileName()), [&] { openInput(file, false); });
@@ -66,6 +77,12 @@ void MainWindow::openDialog() {
 
 void MainWindow::openInput(const QString& input, bool meshNow) {
   stopDevice();
+  if (input.endsWith(core::kRecordingExtension, Qt::CaseInsensitive)) {
+    openRecording(input);
+    addRecent(input);
+    tabs_->setCurrentWidget(view_);
+    return;
+  }
   QApplication::setOverrideCursor(Qt::WaitCursor);
   struct Restore {
     ~Restore() { QApplication::restoreOverrideCursor(); }
@@ -133,6 +150,10 @@ void MainWindow::exportTo(const QString& file) {
     return;
   }
   stopDevice();
+  if (lower.endsWith(core::kRecordingExtension)) {
+    saveRecording(file);
+    return;
+  }
   if (!workspace_) throw InputError(file.toStdString() + ": no drillable mesh is open to export");
   const core::HierarchicalMesh& mesh = workspace_->mesh();
   if (lower.endsWith(".vtu")) {
@@ -148,8 +169,9 @@ void MainWindow::exportTo(const QString& file) {
     modified_ = false;
     updateTitle();
   } else {
-    throw InputError(file.toStdString() +
-                     ": unknown export type (expected .vtu, .vtp, .stl, .png or .tdsession)");
+    throw InputError(
+        file.toStdString() +
+        ": unknown export type (expected .vtu, .vtp, .stl, .png, .tdsession or .tdrec)");
   }
 }
 

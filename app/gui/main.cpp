@@ -111,8 +111,13 @@ int main(int argc, char** argv) {
   const QCommandLineOption deviceSeconds(
       "device-seconds", "Length of the --device session (default: the script's; 5 s otherwise).",
       "S", "0");
+  const QCommandLineOption replaySeek(
+      "replay-seek",
+      "With a recording (.tdrec) as INPUT: replay it to this time (s) or to 'end' before the "
+      "steps that follow (--export, --screenshot, --report).",
+      "S|end");
   parser.addOptions({drill, screenshot, exportOpt, quit, huOffset, lower, upper, radius, dmax,
-                     camera, size, bench, report, chunk, device, deviceSeconds});
+                     camera, size, bench, report, chunk, device, deviceSeconds, replaySeek});
   parser.addVersionOption();
   parser.process(app);
 
@@ -183,6 +188,7 @@ int main(int argc, char** argv) {
       if (parser.isSet(camera)) {
         window.setCameraPreset(parser.value(camera));
       }
+      if (parser.isSet(replaySeek)) window.seekReplay(parser.value(replaySeek));
       if (parser.isSet(drill)) window.replayDrillPath(parser.value(drill));
       if (parser.isSet(device)) window.runDeviceSession(parser.value(device), deviceS);
       if (parser.isSet(bench)) {

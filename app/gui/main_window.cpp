@@ -28,6 +28,7 @@
 #include "tetdrill/core/error.h"
 #include "tetdrill/gui/ct_panel.h"
 #include "tetdrill/gui/device_drill.h"
+#include "tetdrill/gui/replay_panel.h"
 #include "tetdrill/gui/stats_panel.h"
 #include "tetdrill/gui/vtk_view.h"
 #include "tetdrill/render/surface_picker.h"
@@ -134,6 +135,10 @@ void MainWindow::buildActions() {
     exportDialog(tr("TetDrill session (*.tdsession)"), ".tdsession");
   });
   saveSession->setShortcut(QKeySequence::Save);
+  file->addAction(tr("Save reco&rding…"), this, [this] {
+    exportDialog(tr("TetDrill session recording (*.tdrec)"), core::kRecordingExtension);
+  });
+  file->addAction(tr("Open recording for re&play…"), this, &MainWindow::openRecordingDialog);
   file->addAction(tr("Export remaining mesh (&VTU)…"), this,
                   [this] { exportDialog(tr("VTK unstructured grid (*.vtu)"), ".vtu"); });
   file->addAction(tr("Export surface (VT&P)…"), this,
@@ -235,6 +240,15 @@ void MainWindow::buildDocks() {
   statsDock->setWidget(stats_);
   addDockWidget(Qt::RightDockWidgetArea, statsDock);
   statsDock->setMinimumWidth(330);
+
+  replayDock_ = new QDockWidget(tr("Replay"), this);
+  replayDock_->setObjectName("replayDock");
+  replayPanel_ = new ReplayPanel();
+  replayDock_->setWidget(replayPanel_);
+  addDockWidget(Qt::BottomDockWidgetArea, replayDock_);
+  replayDock_->hide();
+  connect(replayPanel_, &ReplayPanel::stepsWanted, this,
+          [this](std::size_t steps) { applyReplaySteps(steps); });
 }
 
 bool MainWindow::hasScene() const { return workspace_ != nullptr || surfaceOnly_; }
@@ -267,8 +281,11 @@ void MainWindow::showError(const QString& what, const std::exception& e) {
 void MainWindow::showMesh(core::HierarchicalMesh mesh, const QString& source,
                           std::span<const core::Capsule> erodedCapsules) {
   stopDevice();
+  replay_.reset();
+  replayPanel_->clear();
   workspace_ = std::make_unique<render::DrillWorkspace>(std::move(mesh), scene_, 16,
                                                         options_.rootsPerChunk, erodedCapsules);
+  restartRecording(erodedCapsules.empty() && workspace_->removedVolumeMm3() == 0.0);
   surfaceOnly_ = false;
   source_ = source;
   modified_ = false;
@@ -340,10 +357,12 @@ void MainWindow::setCameraPreset(const QString& name) {
 void MainWindow::undoStroke() {
   stopDevice();
   if (!workspace_) return;
+  endReplay();
   if (!workspace_->undo()) {
     statusBar()->showMessage(tr("Nothing to undo"), 3000);
     return;
   }
+  dropUndoneSteps();
   refreshPickList();
   modified_ = true;
   updateTitle();
@@ -354,7 +373,9 @@ void MainWindow::undoStroke() {
 void MainWindow::resetMesh() {
   stopDevice();
   if (!workspace_) return;
+  endReplay();
   workspace_->reset();
+  restartRecording(true);
   refreshPickList();
   modified_ = false;
   updateTitle();
@@ -368,7 +389,9 @@ void MainWindow::applyDMax() {
   guarded(tr("Change d_max"), [&] {
     core::ErosionParams p = workspace_->mesh().params();
     p.dMax = dMax_->value();
+    endReplay();
     workspace_->reset(p);
+    restartRecording(true);
     refreshPickList();
     updateTitle();
     updateStats();

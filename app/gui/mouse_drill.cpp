@@ -64,16 +64,17 @@ void MainWindow::placeDrill(const core::Vec3& point, const core::Vec3& normal, b
   if (pose.spinning) spinAngle_ = std::fmod(spinAngle_ + 47.0, 360.0);
   pose.spinAngleDeg = spinAngle_;
   scene_.setDrill(pose);
-  if (drilling && spin_->isChecked()) drillTo(pose.center);
+  if (drilling && spin_->isChecked()) drillTo(pose.center, pose.axis);
 }
 
-void MainWindow::drillTo(const core::Vec3& center) {
+void MainWindow::drillTo(const core::Vec3& center, const core::Vec3& axis) {
   core::Capsule c;
   c.a = lastCenter_.value_or(center);
   c.b = center;
   c.radius = burrRadius_->value();
   lastCenter_ = center;
   lastStep_ = workspace_->drill(c);
+  recordStep(c, axis, true, lastStep_.removedVolumeMm3, recordingTimeS());
   if (lastStep_.changedRoots > 0) {
     modified_ = true;
     // New chunks may have appeared? No: chunks are fixed per mesh; their actors stay pickable.
@@ -106,7 +107,8 @@ void MainWindow::onLeftPressed(QPointF display) {
   if (!workspace_) return;
   stats_->setDeviceMode(false);
   lastDisplay_ = display;
-  workspace_->beginStroke();
+  endReplay();  // drilling on from the replayed moment
+  beginRecordedStroke();
   stroking_ = true;
   lastCenter_.reset();
   drillTimer_->start();

@@ -6,6 +6,7 @@ add_library(tetdrill_render STATIC
   offscreen.cpp
   offscreen_egl.cpp
   offscreen_x11.cpp
+  recorded_mesh.cpp
   session.cpp
   vtk_error_filter.cpp
 )

@@ -28,10 +28,12 @@ void DrillWorkspace::beginStroke() {
   while (undo_.size() > maxUndo_) undo_.pop_front();
 }
 
-StepTiming DrillWorkspace::drill(const core::Capsule& tool) {
+StepTiming DrillWorkspace::drill(const core::Capsule& tool) { return drill(tool, nullptr); }
+
+StepTiming DrillWorkspace::drill(const core::Capsule& tool, core::ErosionBudget* budget) {
   StepTiming t;
   auto t0 = std::chrono::steady_clock::now();
-  const core::StepResult r = mesh_.erode(tool);
+  const core::StepResult r = budget != nullptr ? mesh_.erode(tool, *budget) : mesh_.erode(tool);
   if (!r.changedRoots.empty()) scene_.addErodedCapsule(tool);
   t.erodeMs = msSince(t0);
   t.changedRoots = r.changedRoots.size();

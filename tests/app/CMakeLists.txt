@@ -27,7 +27,7 @@ set(TETDRILL_APP_TEST_SOURCES
 )
 set(TETDRILL_APP_TEST_LIBS tetdrill_render tetdrill_io tetdrill_core)
 if(TETDRILL_WITH_GUI)
-  list(APPEND TETDRILL_APP_TEST_SOURCES test_gui.cpp test_gui_device.cpp)
+  list(APPEND TETDRILL_APP_TEST_SOURCES test_gui.cpp test_gui_device.cpp test_gui_replay.cpp)
 endif()
 # Other engineers: append CLI tests (e.g. test_cli_drill.cpp) to TETDRILL_APP_TEST_SOURCES above.
 

@@ -43,6 +43,13 @@ inline GuiRun runGuiIn(const std::filesystem::path& out, const std::string& exe,
   return r;
 }
 
+/// Reads "key": number from a JSON line printed by --report (-1 when the key is missing).
+inline double jsonNumber(const std::string& text, const std::string& key) {
+  const auto at = text.find("\"" + key + "\":");
+  if (at == std::string::npos) return -1.0;
+  return std::stod(text.substr(at + key.size() + 3));
+}
+
 /// out/name with any earlier file of that name removed (out is created).
 inline std::filesystem::path freshPath(const std::filesystem::path& out, const std::string& name) {
   std::filesystem::create_directories(out);

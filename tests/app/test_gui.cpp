@@ -117,12 +117,7 @@ TEST(GuiApp, CtThresholdSelectingNothingIsAnError) {
   EXPECT_NE(r.output.find("error"), std::string::npos) << r.output;
 }
 
-/// Reads "key": number from a JSON line printed by --report.
-double jsonNumber(const std::string& text, const std::string& key) {
-  const auto at = text.find("\"" + key + "\":");
-  if (at == std::string::npos) return -1.0;
-  return std::stod(text.substr(at + key.size() + 3));
-}
+using test::jsonNumber;
 
 TEST(GuiApp, CtEndToEndSegmentMeshDrillExportReopen) {
   REQUIRE_DISPLAY();
@@ -131,6 +126,8 @@ TEST(GuiApp, CtEndToEndSegmentMeshDrillExportReopen) {
   const fs::path after = fresh("ct_after.png");
   const fs::path vtuBefore = fresh("ct_before.vtu");
   const fs::path vtuAfter = fresh("ct_after.vtu");
+  const fs::path rec = fresh("ct_drill.tdrec");
+  fs::remove(outDir() / "ct_drill-mesh.vtu");
   const fs::path csv = outDir() / "ct_path.csv";
   const std::string common =
       kHeadSq.string() + " --hu-offset -1024 --size 1100x750 --camera left --report";
@@ -155,8 +152,8 @@ TEST(GuiApp, CtEndToEndSegmentMeshDrillExportReopen) {
     out << "0," << hi[0] + 5.0 << "," << y << "," << z << ",3\n";
     out << "1," << hi[0] - 30.0 << "," << y << "," << z << ",3\n";
   }
-  r = runGui(common + " --drill " + csv.string() + " --export " + vtuAfter.string() +
-             " --screenshot " + after.string() + " --quit");
+  r = runGui(common + " --drill " + csv.string() + " --export " + vtuAfter.string() + " --export " +
+             rec.string() + " --screenshot " + after.string() + " --quit");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const double removed = jsonNumber(r.output, "removed_volume_mm3");
   EXPECT_GT(removed, 50.0) << r.output;
@@ -177,6 +174,13 @@ TEST(GuiApp, CtEndToEndSegmentMeshDrillExportReopen) {
   EXPECT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NEAR(jsonNumber(r.output, "initial_volume_mm3"), initial - removed, 1e-6 * initial);
   EXPECT_TRUE(fs::exists(reopened));
+  // The recording of the meshed CT names its undrilled roots, written beside it, and replays to
+  // the same removed volume.
+  ASSERT_TRUE(fs::exists(outDir() / "ct_drill-mesh.vtu"));
+  EXPECT_NEAR(meshVolume(outDir() / "ct_drill-mesh.vtu"), initial, 1e-9 * initial);
+  r = runGui(rec.string() + " --replay-seek end --report --quit");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_DOUBLE_EQ(jsonNumber(r.output, "removed_volume_mm3"), removed) << r.output;
 }
 
 }  // namespace

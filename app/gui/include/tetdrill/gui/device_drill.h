@@ -66,6 +66,11 @@ class DeviceDrill : public QObject {
   }
   /// Largest force magnitude seen through the telemetry of the current/last session, N.
   [[nodiscard]] double maxLiveForceN() const { return maxLiveForce_; }
+  /// The collision steps of the last finished session (moved out: a second call gives none),
+  /// for the session recording.
+  [[nodiscard]] std::vector<haptics::CollisionStepInfo> takeSteps() { return std::move(steps_); }
+  /// The material-resistance parameters the last session eroded with.
+  [[nodiscard]] const core::ErosionBudget& budget() const { return budget_; }
   /// Rethrows the error that ended the last session, if one did (once: it is forgotten then);
   /// nothing otherwise.
   void rethrowError();
@@ -100,6 +105,8 @@ class DeviceDrill : public QObject {
   double burrRadius_ = 1.5;
   std::optional<core::Vec3> lastCutCentre_;
   double lastRemoved_ = 0.0;
+  core::ErosionBudget budget_{};
+  std::vector<haptics::CollisionStepInfo> steps_;  // see takeSteps()
 
   // Surfaces of changed roots: the simulator's consumer thread pushes, the GUI timer drains.
   std::mutex pendingMutex_;

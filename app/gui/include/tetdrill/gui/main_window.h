@@ -15,12 +15,14 @@
 #include <span>
 
 #include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/core/recording.h"
 #include "tetdrill/haptics/simulator.h"
 #include "tetdrill/render/bone_scene.h"
 #include "tetdrill/render/drill_workspace.h"
 
 class QAction;
 class QCheckBox;
+class QDockWidget;
 class QDoubleSpinBox;
 class QLabel;
 class QMenu;
@@ -36,6 +38,7 @@ namespace tetdrill::gui {
 
 class CtPanel;
 class DeviceDrill;
+class ReplayPanel;
 class StatsPanel;
 class VtkView;
 
@@ -64,8 +67,19 @@ class MainWindow : public QMainWindow {
   void openInput(const QString& input, bool meshNow);
   /// Replays a tool path CSV (t,x,y,z[,radius]) as one stroke (core::sweepCapsules).
   void replayDrillPath(const QString& csvFile);
-  /// Writes the remaining mesh (.vtu), the surface (.vtp/.stl), a session or a PNG of the window.
+  /// Writes the remaining mesh (.vtu), the surface (.vtp/.stl), a session, the session recording
+  /// (.tdrec) or a PNG of the window.
   void exportTo(const QString& file);
+  /// Writes the recording of every step since the mesh was shown or reset (.tdrec,
+  /// core/recording.h). A mesh that is not a .vtu/.vtk file (a meshed CT) is written beside it as
+  /// NAME-mesh.vtu, which the recording names. InputError when the mesh came already drilled.
+  void saveRecording(const QString& file);
+  /// Opens a recording: its mesh, undrilled, and the replay dock at its start.
+  void openRecording(const QString& file);
+  /// Moves the replay to a time in seconds or to "end" (automation: --replay-seek).
+  void seekReplay(const QString& where);
+  /// True while a recording is open in the replay dock.
+  [[nodiscard]] bool replaying() const;
   /// Writes a PNG of the whole main window as X shows it (the native VTK view included).
   void saveWindowScreenshot(const QString& file);
   /// Runs a scripted stroke over the surface and returns timings as JSON (--benchmark).
@@ -116,13 +130,25 @@ class MainWindow : public QMainWindow {
   bool pickSurface(QPointF display, core::Vec3& point, core::Vec3& normal);
   void refreshPickList();
   void placeDrill(const core::Vec3& point, const core::Vec3& normal, bool drilling);
-  void drillTo(const core::Vec3& center);
+  void drillTo(const core::Vec3& center, const core::Vec3& axis);
   [[nodiscard]] core::Vec3 handleAxis(const core::Vec3& normal) const;
+  // session_recording.cpp
+  void restartRecording(bool undrilled);
+  void beginRecordedStroke();
+  void dropUndoneSteps();
+  [[nodiscard]] double recordingTimeS() const;
+  void recordStep(const core::Capsule& burr, const core::Vec3& axis, bool spinning,
+                  double removedMm3, double timeS);
+  void recordDeviceSteps(const std::vector<haptics::CollisionStepInfo>& steps, double startS,
+                         double forceLimitN, const core::ErosionBudget& budget);
+  void applyReplaySteps(std::size_t steps);
+  void endReplay();
   // file_actions.cpp
   void addRecent(const QString& file);
   void rebuildRecentMenu();
   void autosave();
   void openDialog();
+  void openRecordingDialog();
   void exportDialog(const QString& filter, const QString& suffix);
   // device_menu.cpp
   void buildDeviceMenu();
@@ -172,6 +198,17 @@ class MainWindow : public QMainWindow {
   std::uint64_t rendersAtSample_ = 0;
   qint64 msAtSample_ = 0;
   double removedAtDeviceStart_ = 0.0;
+  double recordingAtDeviceStartS_ = 0.0;
+
+  // Session recording and replay (session_recording.cpp).
+  core::Recording recording_;              ///< the steps since the mesh was shown or reset
+  bool recordable_ = true;                 ///< false: the mesh came already drilled (a session)
+  double recordStartS_ = 0.0;              ///< clock_ time of the recording's t = 0, s
+  std::vector<std::size_t> strokeStarts_;  ///< recording_.steps.size() at each undoable stroke
+  std::optional<core::Recording> replay_;  ///< the recording open in the replay dock
+  std::size_t replayApplied_ = 0;          ///< its steps applied to the mesh
+  ReplayPanel* replayPanel_ = nullptr;
+  QDockWidget* replayDock_ = nullptr;
 };
 
 }  // namespace tetdrill::gui

@@ -37,6 +37,9 @@ class DrillWorkspace {
   void beginStroke();
   /// One erosion step with the capsule; the scene is updated for the changed roots.
   StepTiming drill(const core::Capsule& tool);
+  /// The same step with material resistance (HierarchicalMesh::erode with a budget, as device
+  /// sessions erode; a replayed device recording calls this). `budget` may be null.
+  StepTiming drill(const core::Capsule& tool, core::ErosionBudget* budget);
   /// Restores the state before the last stroke; false when there is none.
   bool undo();
   [[nodiscard]] std::size_t undoDepth() const { return undo_.size(); }
