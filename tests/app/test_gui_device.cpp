@@ -84,8 +84,10 @@ TEST(GuiDevice, ScriptedTrajectoryErodesThroughTheSimulator) {
   // The spinning burr (radius 1.5 mm) plunges from 3 mm above the top face (z = 5) of the 10 mm
   // cube to 2.5 mm below it in 1 s and stays there for 0.5 s.
   std::ofstream(csv) << "t,x,y,z\n0,0.3,-0.2,8\n1,0.3,-0.2,2.5\n1.5,0.3,-0.2,2.5\n";
-  const RunResult r = runGui("cube12 --burr-radius 1.5 --device scripted:" + csv.string() +
-                             " --export " + vtu.string() + " --report --quit");
+  const fs::path rec = fresh("device_session.tdrec");
+  const RunResult r =
+      runGui("cube12 --burr-radius 1.5 --device scripted:" + csv.string() + " --export " +
+             vtu.string() + " --export " + rec.string() + " --report --quit");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const nlohmann::json rep = reportOf(r.output);
   ASSERT_TRUE(rep.contains("device_session")) << r.output;
@@ -116,6 +118,14 @@ TEST(GuiDevice, ScriptedTrajectoryErodesThroughTheSimulator) {
   EXPECT_FALSE(inside(out, {0.3, -0.2, 4.6})) << "no hole where the burr entered";
   EXPECT_TRUE(inside(out, {-4.0, -4.0, 4.0}));
   EXPECT_TRUE(inside(out, {0.3, -0.2, -3.0}));  // below the deepest burr reach (z = 1)
+  // The session's recording (every collision step with the energy it eroded with) replays to
+  // the same mesh, although the replay runs no device and no threads.
+  const fs::path replayed = fresh("device_replayed.vtu");
+  const RunResult again = runGui(rec.string() + " --replay-seek end --export " + replayed.string() +
+                                 " --report --quit");
+  ASSERT_EQ(again.exitCode, 0) << again.output;
+  EXPECT_NEAR(reportOf(again.output)["removed_volume_mm3"].get<double>(), removed, 1e-4);
+  EXPECT_DOUBLE_EQ(core::totalVolume(io::readTetMesh(replayed)), volume);
 }
 
 TEST(GuiDevice, VirtualDeviceRestingAboveRemovesNothing) {
