@@ -18,6 +18,7 @@
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/recording.h"
 #include "tetdrill/io/mesh_files.h"
+#include "tetdrill/render/recorded_mesh.h"
 
 namespace tetdrill::cli {
 
@@ -46,7 +47,7 @@ void runReplay(const ReplayOptions& o) {
   }
   const fs::path recFile(o.recording);
   const core::Recording rec = core::readRecording(recFile);
-  core::HierarchicalMesh hm = loadRecordedMesh(recFile, rec.header, o.mesh);
+  core::HierarchicalMesh hm = render::loadRecordedMesh(recFile, rec.header, o.mesh);
   std::optional<core::StructureMonitor> monitor =
       recordedStructures(recFile, rec.header, o.structures, hm);
   std::cerr << "tetdrill replay: " << rec.steps.size() << " step(s) of a " << rec.header.source

@@ -30,6 +30,7 @@
 #include "tetdrill/core/vec3.h"
 #include "tetdrill/render/bone_scene.h"
 #include "tetdrill/render/offscreen.h"
+#include "tetdrill/render/recorded_mesh.h"
 #include "tetdrill/render/session.h"
 
 namespace tetdrill::cli {
@@ -70,7 +71,7 @@ ReportSource fromRecording(const ReportOptions& o) {
   const fs::path file(o.input);
   src.rec = core::readRecording(file);
   src.available.forces = src.rec.header.forces;
-  src.mesh.emplace(loadRecordedMesh(file, src.rec.header, o.mesh));
+  src.mesh.emplace(render::loadRecordedMesh(file, src.rec.header, o.mesh));
   src.monitor = recordedStructures(file, src.rec.header, o.structures, *src.mesh);
   const ReplayOutcome r = replaySteps(src.rec, *src.mesh, src.monitor ? &*src.monitor : nullptr);
   src.ctx.inputKind = "recording";

@@ -9,19 +9,11 @@
 #include "tetdrill/core/file_names.h"
 #include "tetdrill/core/tet_mesh.h"
 #include "tetdrill/io/mesh_files.h"
+#include "tetdrill/render/recorded_mesh.h"
 
 namespace tetdrill::cli {
 
 namespace fs = std::filesystem;
-
-fs::path resolveRecorded(const std::string& name, const fs::path& rec) {
-  const fs::path p(name);
-  std::error_code ec;
-  if (p.is_absolute() || fs::exists(p, ec)) return p;
-  const fs::path beside = rec.parent_path() / p;
-  if (fs::exists(beside, ec)) return beside;
-  return p;
-}
 
 namespace {
 
@@ -36,52 +28,14 @@ std::string text(double v) {
 
 }  // namespace
 
-core::HierarchicalMesh loadRecordedMesh(const fs::path& rec, const core::RecordingHeader& h,
-                                        const std::string& overrideMesh) {
-  const std::string where = rec.string() + ": ";
-  core::TetMesh mesh;
-  const std::string name = overrideMesh.empty() ? h.mesh : overrideMesh;
-  if (name == "cube12") {
-    mesh = core::makeCube12(10.0);
-    core::validateAndOrient(mesh, "cube12");
-  } else {
-    const fs::path file = overrideMesh.empty() ? resolveRecorded(name, rec) : fs::path(name);
-    std::error_code ec;
-    if (!fs::is_regular_file(file, ec)) {
-      throw InputError(overrideMesh.empty() ? where + "mesh '" + name +
-                                                  "' named in the recording not found (give "
-                                                  "--mesh FILE)"
-                                            : "--mesh: '" + name + "' not found");
-    }
-    const std::string ext = core::lowerExtension(file.string());
-    if (ext != ".vtu" && ext != ".vtk") {
-      throw InputError(where + "mesh '" + file.string() + "' is not a .vtu or .vtk file");
-    }
-    mesh = io::readTetMesh(file.string());
-  }
-  core::ErosionParams params;
-  params.dMax = h.dMax;
-  params.aMin = h.aMinMm2;
-  core::HierarchicalMesh hm(std::move(mesh), params);
-  const double v = hm.initialVolumeMm3();
-  if (hm.rootMesh().numTets() != h.meshRootTets ||
-      std::abs(v - h.meshVolumeMm3) > 1e-9 * std::max(1.0, std::abs(h.meshVolumeMm3))) {
-    throw InputError(where + "mesh '" + name + "' has " + std::to_string(hm.rootMesh().numTets()) +
-                     " root tets and " + text(v) + " mm3, the recording was made on " +
-                     std::to_string(h.meshRootTets) + " root tets and " + text(h.meshVolumeMm3) +
-                     " mm3 (another mesh)");
-  }
-  return hm;
-}
-
 StructureCliOptions recordedStructureOptions(const fs::path& rec, const core::RecordingHeader& h,
                                              const StructureCliOptions& given) {
   StructureCliOptions o;
   if (wantsStructures(given)) {
     o = given;
   } else if (!h.labelMap.empty()) {
-    o.labelMap = resolveRecorded(h.labelMap, rec).string();
-    if (!h.labelTable.empty()) o.labelTable = resolveRecorded(h.labelTable, rec).string();
+    o.labelMap = render::resolveRecorded(h.labelMap, rec).string();
+    if (!h.labelTable.empty()) o.labelTable = render::resolveRecorded(h.labelTable, rec).string();
     o.structure = h.structureChoices;
     o.boneLabels = h.boneLabels;
     o.margin = text(h.marginMm);

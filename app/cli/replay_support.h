@@ -16,23 +16,8 @@
 
 namespace tetdrill::cli {
 
-/// A path as named in a recording: as given when it exists (or is absolute), else relative to
-/// the recording's folder when it exists there, else as given.
-std::filesystem::path resolveRecorded(const std::string& name, const std::filesystem::path& rec);
-
-/// The mesh the recording names, or `overrideMesh` (--mesh) when given, with the recorded erosion
-/// parameters. InputError (one line naming the recording) when it is missing or its root-tet
-/// count or volume differ from the header's.
-core::HierarchicalMesh loadRecordedMesh(const std::filesystem::path& rec,
-                                        const core::RecordingHeader& header,
-                                        const std::string& overrideMesh);
-
-/// The structure options of a recording: those given again on the command line when --structures
-/// is among them, else the header's (paths resolved, InputError when missing); --protect always
-/// as recorded (a replay must protect what the run protected). Empty labelMap: none.
-StructureCliOptions recordedStructureOptions(const std::filesystem::path& rec,
-                                             const core::RecordingHeader& header,
-                                             const StructureCliOptions& given);
+// The recorded mesh is found and checked by render::resolveRecorded / render::loadRecordedMesh
+// (tetdrill/render/recorded_mesh.h), shared with the GUI's replay.
 
 /// The structures of a recording and the monitor of them (empty without structures); with
 /// --protect recorded, gives `mesh` the same Protection the run had (setProtection).

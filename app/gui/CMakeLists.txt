@@ -21,6 +21,9 @@ add_library(tetdrill_gui_lib STATIC
   structure_dialog.cpp
   structures_panel.cpp
   audio_cue.cpp
+  replay_timeline.cpp
+  replay_panel.cpp
+  session_recording.cpp
   include/tetdrill/gui/main_window.h
   include/tetdrill/gui/vtk_view.h
   include/tetdrill/gui/slice_view.h
@@ -30,6 +33,7 @@ add_library(tetdrill_gui_lib STATIC
   include/tetdrill/gui/structure_dialog.h
   include/tetdrill/gui/structures_panel.h
   include/tetdrill/gui/audio_cue.h
+  include/tetdrill/gui/replay_panel.h
 )
 set_target_properties(tetdrill_gui_lib PROPERTIES AUTOMOC ON)
 target_include_directories(tetdrill_gui_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -65,13 +65,13 @@ void MainWindow::placeDrill(const core::Vec3& point, const core::Vec3& normal, b
   pose.spinAngleDeg = spinAngle_;
   scene_.setDrill(pose);
   if (drilling && spin_->isChecked()) {
-    drillTo(pose.center);
+    drillTo(pose.center, pose.axis);
   } else {
     showStructuresAt(pose.center);
   }
 }
 
-void MainWindow::drillTo(const core::Vec3& center) {
+void MainWindow::drillTo(const core::Vec3& center, const core::Vec3& axis) {
   core::Capsule c;
   c.a = lastCenter_.value_or(center);
   c.b = center;
@@ -79,6 +79,7 @@ void MainWindow::drillTo(const core::Vec3& center) {
   lastCenter_ = center;
   lastStep_ = workspace_->drill(c);
   observeStructures(c);
+  recordStep(c, axis, true, lastStep_.removedVolumeMm3, recordingTimeS());
   if (lastStep_.changedRoots > 0) {
     modified_ = true;
     // New chunks may have appeared? No: chunks are fixed per mesh; their actors stay pickable.
@@ -111,7 +112,8 @@ void MainWindow::onLeftPressed(QPointF display) {
   if (!workspace_) return;
   stats_->setDeviceMode(false);
   lastDisplay_ = display;
-  workspace_->beginStroke();
+  endReplay();  // drilling on from the replayed moment
+  beginRecordedStroke();
   stroking_ = true;
   lastCenter_.reset();
   drillTimer_->start();

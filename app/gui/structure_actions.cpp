@@ -119,6 +119,10 @@ void MainWindow::loadStructures(const StructureOptions& options) {
     if (options_.automation) std::cerr << "tetdrill-gui: note: " << note << "\n";
   }
   structures_->load(std::move(set));
+  structureOptions_ = std::make_unique<StructureOptions>(options);
+  structureOptions_->labelMap = QFileInfo(options.labelMap).absoluteFilePath();
+  if (!options.labelTable.isEmpty())
+    structureOptions_->labelTable = QFileInfo(options.labelTable).absoluteFilePath();
   structuresPanel_->setStructures(structures_->structures(), options.labelMap);
   if (auto* dock = findChild<QDockWidget*>("structuresDock")) dock->raise();
   statusStructure_->hide();

@@ -28,7 +28,7 @@ set(TETDRILL_APP_TEST_SOURCES
 )
 set(TETDRILL_APP_TEST_LIBS tetdrill_render tetdrill_io tetdrill_core)
 if(TETDRILL_WITH_GUI)
-  list(APPEND TETDRILL_APP_TEST_SOURCES test_gui.cpp test_gui_device.cpp)
+  list(APPEND TETDRILL_APP_TEST_SOURCES test_gui.cpp test_gui_device.cpp test_gui_replay.cpp)
 endif()
 # Other engineers: append CLI tests (e.g. test_cli_drill.cpp) to TETDRILL_APP_TEST_SOURCES above.
 
@@ -69,6 +69,15 @@ add_test(NAME cli_drill
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_drill_out
           -P ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_drill.cmake)
 set_tests_properties(cli_drill PROPERTIES LABELS app TIMEOUT 120)
+
+# The GUI's pure logic (replay clock): no display needed.
+if(TETDRILL_WITH_GUI)
+  tetdrill_add_gtest(tetdrill_gui_logic_tests
+    SOURCES test_replay_timeline.cpp
+    LIBS tetdrill_gui_lib
+    LABELS app
+    TIMEOUT 60)
+endif()
 
 # The Device menu in process (QtTest events on the real widgets; needs an X display, else skips).
 if(TETDRILL_WITH_GUI)

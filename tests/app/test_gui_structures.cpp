@@ -30,6 +30,7 @@
 #include "gui_test_support.h"
 #include "structure_phantom.h"
 #include "tetdrill/core/error.h"
+#include "tetdrill/core/recording.h"
 #include "tetdrill/gui/audio_cue.h"
 #include "tetdrill/gui/main_window.h"
 #include "tetdrill/gui/structure_dialog.h"
@@ -289,10 +290,12 @@ TEST(GuiStructures, DrillTowardTheNerveReportsTheBruteForceClosestApproachAndLev
   const fs::path seg = writePhantom(phantom);
   const fs::path csv = writePath();
   const fs::path shot = test::freshPath(outDir(), "cube_nerve.png");
-  const test::GuiRun r = test::runGuiIn(
-      outDir(), TETDRILL_GUI_EXE,
-      "cube12 --size 1200x800 --camera front --burr-radius 1.5 --structures " + seg.string() +
-          " --drill " + csv.string() + " --report --screenshot " + shot.string() + " --quit");
+  const fs::path rec = test::freshPath(outDir(), "cube_nerve.tdrec");
+  const test::GuiRun r =
+      test::runGuiIn(outDir(), TETDRILL_GUI_EXE,
+                     "cube12 --size 1200x800 --camera front --burr-radius 1.5 --structures " +
+                         seg.string() + " --drill " + csv.string() + " --export " + rec.string() +
+                         " --report --screenshot " + shot.string() + " --quit");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_TRUE(fs::exists(shot));
   const nlohmann::json j = reportOf(r.output);
@@ -332,6 +335,26 @@ TEST(GuiStructures, DrillTowardTheNerveReportsTheBruteForceClosestApproachAndLev
     EXPECT_LT(brute, threshold + 0.125) << e.dump();
   }
   EXPECT_EQ(levels, (std::vector<std::string>{"approaching", "inside_margin"}));
+  // The session's recording names the label map and holds the same events; `tetdrill replay`
+  // reloads the structures from it and measures the same events again.
+  const core::Recording recording = core::readRecording(rec);
+  EXPECT_EQ(fs::path(recording.header.labelMap).filename(), seg.filename());
+  ASSERT_EQ(recording.events.size(), s["warning_events"].size());
+  for (std::size_t i = 0; i < recording.events.size(); ++i) {
+    EXPECT_EQ(recording.events[i].step, s["warning_events"][i]["step"].get<std::size_t>());
+    EXPECT_EQ(core::warningLevelName(recording.events[i].level),
+              s["warning_events"][i]["level"].get<std::string>());
+  }
+  const fs::path stats = test::freshPath(outDir(), "cube_nerve_replay.json");
+  const fs::path replayed = test::freshPath(outDir(), "cube_nerve_replay.vtu");
+  const test::GuiRun cli = test::runGuiIn(
+      outDir(), TETDRILL_CLI_EXE,
+      "replay " + rec.string() + " -o " + replayed.string() + " --stats " + stats.string());
+  ASSERT_EQ(cli.exitCode, 0) << cli.output;
+  const nlohmann::json rj = nlohmann::json::parse(std::ifstream(stats));
+  EXPECT_TRUE(rj["identical_to_recording"].get<bool>()) << rj.dump();
+  EXPECT_TRUE(rj["events_match_recording"].get<bool>()) << rj.dump();
+  EXPECT_NEAR(rj["removed_volume_mm3"].get<double>(), j["removed_volume_mm3"].get<double>(), 1e-4);
 }
 
 TEST(GuiStructures, ScriptedDeviceTowardTheNerveWarnsInOrderAndTheFixtureStaysInTheLimit) {
