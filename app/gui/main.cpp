@@ -132,7 +132,9 @@ int main(int argc, char** argv) {
   const QCommandLineOption boneLabels("bone-labels", "Labels that are bone, e.g. 32,33.", "L");
   const QCommandLineOption margin("margin", "Safety margin of every structure, mm.", "MM", "1.0");
   const QCommandLineOption audioCue("audio-cue", "Turn the audible structure warning on.");
-  parser.addOptions({structures, labelTable, structure, boneLabels, margin, audioCue});
+  const QCommandLineOption protect(
+      "protect", "Safe planning: sub-tets within a structure's margin cannot be drilled.");
+  parser.addOptions({structures, labelTable, structure, boneLabels, margin, audioCue, protect});
   parser.addVersionOption();
   parser.process(app);
 
@@ -215,6 +217,7 @@ int main(int argc, char** argv) {
         window.loadStructures(so);
       }
       if (parser.isSet(audioCue)) window.setAudioCue(true);
+      if (parser.isSet(protect)) window.setProtect(true);
       if (parser.isSet(camera)) {
         window.setCameraPreset(parser.value(camera));
       }

@@ -23,9 +23,12 @@
 #include <QTimer>
 #include <QToolBar>
 
+#include <cmath>
 #include <iostream>
 
 #include "tetdrill/core/error.h"
+#include "tetdrill/core/protection.h"
+#include "tetdrill/core/tet_mesh.h"
 #include "tetdrill/gui/ct_panel.h"
 #include "tetdrill/gui/device_drill.h"
 #include "tetdrill/gui/replay_panel.h"
@@ -288,7 +291,12 @@ void MainWindow::showMesh(core::HierarchicalMesh mesh, const QString& source,
   replayPanel_->clear();
   workspace_ = std::make_unique<render::DrillWorkspace>(std::move(mesh), scene_, 16,
                                                         options_.rootsPerChunk, erodedCapsules);
-  restartRecording(erodedCapsules.empty() && workspace_->removedVolumeMm3() == 0.0);
+  // Recordings start from the roots as they are (a replay rebuilds them from the mesh file).
+  const double roots = core::totalVolume(workspace_->mesh().rootMesh());
+  restartRecording(erodedCapsules.empty() &&
+                   std::abs(workspace_->mesh().remainingVolumeMm3() - roots) <= 1e-9 * roots);
+  if (protectAction_ != nullptr && protectAction_->isChecked() && !structures_->empty())
+    workspace_->setProtection(std::make_shared<const core::Protection>(structures_->structures()));
   surfaceOnly_ = false;
   source_ = source;
   modified_ = false;

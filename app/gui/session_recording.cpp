@@ -41,6 +41,7 @@ QString levelText(core::WarningLevel level) {
 void MainWindow::restartRecording(bool undrilled) {
   recording_ = core::Recording();
   recordable_ = undrilled;
+  protectChangedWhileRecording_ = false;
   strokeStarts_.clear();
   recordStartS_ = clock_.elapsed() / 1000.0;
 }
@@ -107,6 +108,10 @@ void MainWindow::saveRecording(const QString& file) {
     throw InputError(file.toStdString() +
                      ": this mesh was already drilled when it was opened (a session); a "
                      "recording starts from an undrilled mesh: use Edit ▸ Reset drilling first");
+  if (protectChangedWhileRecording_)
+    throw InputError(file.toStdString() +
+                     ": structure protection was switched during this recording, which would "
+                     "not replay; use Edit ▸ Reset drilling and record with one setting");
   const std::filesystem::path path = file.toStdString();
   core::Recording rec = recording_;
   core::RecordingHeader& h = rec.header;
@@ -117,6 +122,7 @@ void MainWindow::saveRecording(const QString& file) {
   h.dMax = mesh.params().dMax;
   h.aMinMm2 = mesh.params().aMin;
   h.burrRadiusMm = burrRadius_->value();
+  h.protect = workspace_->protecting();
   if (source_ == "cube12") {
     h.mesh = "cube12";
   } else if (isMeshFile(source_)) {
@@ -181,6 +187,24 @@ void MainWindow::openRecording(const QString& file) {
   if (rec.header.burrRadiusMm > 0.0) burrRadius_->setValue(rec.header.burrRadiusMm);
   dMax_->setValue(rec.header.dMax);
   showMesh(std::move(mesh), QString::fromStdString(rec.header.mesh));
+  if (!rec.header.labelMap.empty()) {
+    // The recording's structures (and its protection, which the replay needs to cut the same).
+    StructureOptions so;
+    so.labelMap =
+        QString::fromStdString(render::resolveRecorded(rec.header.labelMap, path).string());
+    if (!rec.header.labelTable.empty())
+      so.labelTable =
+          QString::fromStdString(render::resolveRecorded(rec.header.labelTable, path).string());
+    for (const std::string& c : rec.header.structureChoices)
+      so.structure << QString::fromStdString(c);
+    so.boneLabels = QString::fromStdString(rec.header.boneLabels);
+    so.margin = QString::number(rec.header.marginMm, 'g', 17);
+    loadStructures(so);
+  } else if (rec.header.protect) {
+    throw InputError(file.toStdString() + ": recorded with --protect but names no structures");
+  }
+  setProtect(rec.header.protect);
+  protectChangedWhileRecording_ = false;
   replay_ = std::move(rec);
   replayApplied_ = 0;
   replayPanel_->setTimeline(std::move(timeline));

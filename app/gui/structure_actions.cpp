@@ -14,6 +14,7 @@
 #include <iostream>
 
 #include "tetdrill/core/error.h"
+#include "tetdrill/core/protection.h"
 #include "tetdrill/gui/audio_cue.h"
 #include "tetdrill/gui/device_drill.h"
 #include "tetdrill/gui/main_window.h"
@@ -89,6 +90,31 @@ void MainWindow::buildStructureActions(QMenu* file, QMenu* view, QAction* before
   cueAction_->setCheckable(true);
   cueAction_->setChecked(false);
   connect(cueAction_, &QAction::toggled, this, [this](bool on) { setAudioCue(on); });
+  protectAction_ = view->addAction(tr("&Protect structures (safe planning)"));
+  protectAction_->setObjectName("protectAction");
+  protectAction_->setCheckable(true);
+  protectAction_->setToolTip(
+      tr("Sub-tets within a structure's margin cannot be drilled (tetdrill drill --protect)"));
+  connect(protectAction_, &QAction::toggled, this,
+          [this](bool on) { guarded(tr("Protect structures"), [&] { setProtect(on); }); });
+}
+
+void MainWindow::setProtect(bool on) {
+  const QSignalBlocker block(protectAction_);
+  if (on && structures_->empty()) {
+    protectAction_->setChecked(false);
+    throw InputError(
+        "--protect: load structures first (--structures LABELS, File ▸ Load "
+        "structures…)");
+  }
+  protectAction_->setChecked(on);
+  if (!recording_.steps.empty()) protectChangedWhileRecording_ = true;
+  if (workspace_ && !deviceRunning())
+    workspace_->setProtection(
+        on ? std::make_shared<const core::Protection>(structures_->structures()) : nullptr);
+  statusBar()->showMessage(on ? tr("Structures protected: their margins cannot be drilled")
+                              : tr("Structure protection off"),
+                           5000);
 }
 
 void MainWindow::setAudioCue(bool on) {
@@ -119,6 +145,7 @@ void MainWindow::loadStructures(const StructureOptions& options) {
     if (options_.automation) std::cerr << "tetdrill-gui: note: " << note << "\n";
   }
   structures_->load(std::move(set));
+  if (protectAction_->isChecked()) setProtect(true);  // the new structures' margins
   structureOptions_ = std::make_unique<StructureOptions>(options);
   structureOptions_->labelMap = QFileInfo(options.labelMap).absoluteFilePath();
   if (!options.labelTable.isEmpty())

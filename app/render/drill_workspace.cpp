@@ -49,6 +49,7 @@ StepTiming DrillWorkspace::drill(const core::Capsule& tool, core::ErosionBudget*
 bool DrillWorkspace::undo() {
   if (undo_.empty()) return false;
   mesh_ = std::move(undo_.back().mesh);
+  mesh_.setProtection(protection_);
   scene_.truncateErodedCapsules(undo_.back().capsules);
   undo_.pop_back();
   scene_.setMesh(mesh_, rootsPerChunk_);
@@ -57,6 +58,7 @@ bool DrillWorkspace::undo() {
 
 void DrillWorkspace::reset(const core::ErosionParams& params) {
   mesh_ = core::HierarchicalMesh(mesh_.rootMesh(), params);
+  mesh_.setProtection(protection_);
   undo_.clear();
   scene_.truncateErodedCapsules(0);
   scene_.setMesh(mesh_, rootsPerChunk_);
@@ -72,6 +74,7 @@ core::HierarchicalMesh DrillWorkspace::lendMesh() {
 
 void DrillWorkspace::returnMesh(core::HierarchicalMesh mesh) {
   mesh_ = std::move(mesh);
+  mesh_.setProtection(protection_);
   lent_ = false;
   while (undo_.size() > maxUndo_) undo_.pop_front();
   scene_.setMesh(mesh_, rootsPerChunk_);
@@ -81,6 +84,11 @@ void DrillWorkspace::cancelLend() {
   if (!lent_) return;
   lent_ = false;
   undo();
+}
+
+void DrillWorkspace::setProtection(std::shared_ptr<const core::Protection> protection) {
+  protection_ = std::move(protection);
+  mesh_.setProtection(protection_);
 }
 
 double DrillWorkspace::removedVolumeMm3() const {

@@ -4,6 +4,7 @@
 // against brute-force distances to the structure's voxels, warning events in order, and bad
 // input (one line, exit 2, nothing written); `--protect` and `tetdrill compare`.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -200,7 +201,8 @@ const nlohmann::json& structureEntry(const nlohmann::json& stats, const std::str
 class PhantomCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(freshDir("cli_structures_phantom"));
+    // One folder per process: ctest runs this suite's tests in parallel processes.
+    dir_ = new fs::path(freshDir("cli_structures_phantom_" + std::to_string(::getpid())));
     const TemporalBonePhantom p = makeTemporalBonePhantom();
     writeNifti(p.ct, *dir_ / "ct.nii.gz");
     writeSegNrrd(p.labels, *dir_ / "temporal.seg.nrrd");

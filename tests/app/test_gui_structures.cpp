@@ -357,6 +357,54 @@ TEST(GuiStructures, DrillTowardTheNerveReportsTheBruteForceClosestApproachAndLev
   EXPECT_NEAR(rj["removed_volume_mm3"].get<double>(), j["removed_volume_mm3"].get<double>(), 1e-4);
 }
 
+/// `tetdrill replay REC --stats` of a GUI recording: the stats JSON.
+nlohmann::json replayStats(const fs::path& rec, const std::string& name) {
+  const fs::path stats = test::freshPath(outDir(), name + ".json");
+  const test::GuiRun cli = test::runGuiIn(outDir(), TETDRILL_CLI_EXE,
+                                          "replay " + rec.string() + " -o " +
+                                              test::freshPath(outDir(), name + ".vtu").string() +
+                                              " --stats " + stats.string());
+  EXPECT_EQ(cli.exitCode, 0) << cli.output;
+  return nlohmann::json::parse(std::ifstream(stats));
+}
+
+TEST(GuiStructures, ProtectKeepsTheMarginAndItsRecordingReplaysProtected) {
+  REQUIRE_DISPLAY();
+  const fs::path seg = writePhantom(cubePhantom());
+  // Deeper than writePath(): the burr would reach into the nerve's 1 mm margin.
+  const fs::path csv = outDir() / "into_nerve.csv";
+  std::ofstream(csv) << "t,x,y,z\n0,0,0,6\n1,0,0,1.0\n";
+  double removed[2] = {0.0, 0.0};
+  nlohmann::json replays[2];
+  for (int protect = 0; protect < 2; ++protect) {
+    const std::string name = protect ? "protected" : "unprotected";
+    const fs::path rec = test::freshPath(outDir(), name + ".tdrec");
+    const test::GuiRun r = test::runGuiIn(
+        outDir(), TETDRILL_GUI_EXE,
+        "cube12 --burr-radius 1.5 --structures " + seg.string() + (protect ? " --protect" : "") +
+            " --drill " + csv.string() + " --export " + rec.string() + " --report --quit");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    removed[protect] = reportOf(r.output)["removed_volume_mm3"].get<double>();
+    EXPECT_EQ(core::readRecording(rec).header.protect, protect == 1);
+    replays[protect] = replayStats(rec, name + "_replay");
+    EXPECT_TRUE(replays[protect]["identical_to_recording"].get<bool>()) << replays[protect].dump();
+  }
+  // The nerve's margin: drilled into without protection (positive control), untouched with it
+  // (the CLI's measure of the removed sub-tets, independent of the GUI), and the cut elsewhere
+  // still happened.
+  const auto withinMargin = [](const nlohmann::json& j) {
+    return j["structures"][0]["removed_within_margin_mm3"].get<double>();
+  };
+  EXPECT_GT(withinMargin(replays[0]), 0.05) << replays[0].dump();
+  EXPECT_EQ(withinMargin(replays[1]), 0.0) << replays[1].dump();
+  EXPECT_LT(removed[1], removed[0]);
+  EXPECT_GT(removed[1], 0.5 * removed[0]);
+  // Protection without structures is an error.
+  const test::GuiRun bad = test::runGuiIn(outDir(), TETDRILL_GUI_EXE, "cube12 --protect --quit");
+  EXPECT_EQ(bad.exitCode, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--protect"), std::string::npos) << bad.output;
+}
+
 TEST(GuiStructures, ScriptedDeviceTowardTheNerveWarnsInOrderAndTheFixtureStaysInTheLimit) {
   REQUIRE_DISPLAY();
   const io::LabelVolume phantom = cubePhantom();

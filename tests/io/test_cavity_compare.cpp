@@ -70,7 +70,9 @@ fs::path drillBox(const core::TetMesh& mesh, const Vec3& lo, const Vec3& hi, con
 class CavityCompare : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir = test::freshDir("cavity_compare");
+    // One folder per test: ctest runs the tests of this fixture in parallel processes.
+    dir = test::freshDir(std::string("cavity_compare_") +
+                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
     mesh = cubeGrid(10);
   }
   fs::path dir;

@@ -114,6 +114,9 @@ class MainWindow : public QMainWindow {
   /// Turns the audible structure warning on or off (View menu); with no audio output it stays
   /// off and the status bar says so once.
   void setAudioCue(bool on);
+  /// Safe planning (View ▸ Protect structures, --protect): sub-tets within a structure's margin
+  /// become undrillable. InputError when no structures are loaded.
+  void setProtect(bool on);
 
  protected:
   void dragEnterEvent(QDragEnterEvent* event) override;
@@ -224,6 +227,8 @@ class MainWindow : public QMainWindow {
   StructuresPanel* structuresPanel_ = nullptr;
   AudioCue* cue_ = nullptr;
   QAction* cueAction_ = nullptr;
+  QAction* protectAction_ = nullptr;
+  bool protectChangedWhileRecording_ = false;  ///< see saveRecording()
   QLabel* statusStructure_ = nullptr;
   std::unique_ptr<StructureOptions> structureOptions_;  ///< as loaded (for recordings)
   double recordingAtDeviceStartS_ = 0.0;

@@ -4,10 +4,12 @@
 #pragma once
 #include <cstddef>
 #include <deque>
+#include <memory>
 #include <optional>
 #include <span>
 
 #include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/core/protection.h"
 #include "tetdrill/render/bone_scene.h"
 
 namespace tetdrill::render {
@@ -47,6 +49,10 @@ class DrillWorkspace {
   void reset(const core::ErosionParams& params);
   /// Back to the undrilled mesh with the current parameters.
   void reset() { reset(mesh_.params()); }
+  /// Safe planning (core/protection.h): from now on drilling removes only sub-tets outside every
+  /// structure's margin; kept through undo, reset and device sessions (null: off).
+  void setProtection(std::shared_ptr<const core::Protection> protection);
+  [[nodiscard]] bool protecting() const { return protection_ != nullptr; }
   /// Volume removed so far, mm^3.
   [[nodiscard]] double removedVolumeMm3() const;
 
@@ -71,6 +77,7 @@ class DrillWorkspace {
     std::size_t capsules = 0;  ///< BoneScene::erodedCapsuleCount() at the snapshot
   };
   std::deque<Snapshot> undo_;
+  std::shared_ptr<const core::Protection> protection_;
   bool lent_ = false;
 };
 
