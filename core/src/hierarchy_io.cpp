@@ -24,8 +24,19 @@ namespace {
 // f64 aMin, i32 treeTableDepth, then arrays as u64 count + raw elements: points (f64), tets
 // (4 x u32), density (f32), material (i32), node pool (u32 states), free blocks (u32). load()
 // re-validates the mesh and the tree structure and recomputes the live volume counters.
+// Version 2 (a carved hierarchy, whose initial volume is not the roots' volume) appends one f64:
+// the initial volume in mm^3. Every other hierarchy is still written as version 1, byte for byte
+// as before; load() reads both.
 constexpr char kMagic[8] = {'T', 'D', 'R', 'L', 'S', 'E', 'S', 'S'};
 constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersionInitialVolume = 2;
+
+// The roots' volume, summed in the order HierarchyState::init() sums it (so equal to the bit).
+double rootsVolume(const hierarchy::HierarchyState& m) {
+  double v = 0.0;
+  for (const double r : m.rootVolume) v += r;
+  return v;
+}
 
 template <class T>
 void put(std::ostream& out, const T& v) {
@@ -74,8 +85,9 @@ struct Reader {
 
 void HierarchicalMesh::save(std::ostream& out) const {
   const hierarchy::HierarchyState& m = *impl_;
+  const bool carved = m.initialVolume != rootsVolume(m);
   out.write(kMagic, sizeof(kMagic));
-  put(out, kVersion);
+  put(out, carved ? kVersionInitialVolume : kVersion);
   put<std::int32_t>(out, m.params.dMax);
   put<double>(out, m.params.aMin);
   put<std::int32_t>(out, m.params.treeTableDepth);
@@ -85,6 +97,7 @@ void HierarchicalMesh::save(std::ostream& out) const {
   putVec(out, m.mesh.material);
   putVec(out, m.pool);
   putVec(out, m.freeBlocks);
+  if (carved) put<double>(out, m.initialVolume);
 }
 
 HierarchicalMesh HierarchicalMesh::load(std::istream& in, const char* what) {
@@ -93,7 +106,10 @@ HierarchicalMesh HierarchicalMesh::load(std::istream& in, const char* what) {
   if (!in.read(magic, sizeof(magic)) || std::memcmp(magic, kMagic, sizeof(magic)) != 0) {
     rd.fail("not a TetDrill session");
   }
-  if (rd.get<std::uint32_t>() != kVersion) rd.fail("unsupported session version");
+  const auto version = rd.get<std::uint32_t>();
+  if (version != kVersion && version != kVersionInitialVolume) {
+    rd.fail("unsupported session version");
+  }
   ErosionParams params;
   params.dMax = rd.get<std::int32_t>();
   params.aMin = rd.get<double>();
@@ -155,6 +171,13 @@ HierarchicalMesh HierarchicalMesh::load(std::istream& in, const char* what) {
   }
   for (std::uint8_t u : used) {
     if (!u) rd.fail("corrupt (unreferenced nodes)");
+  }
+  if (version == kVersionInitialVolume) {
+    // The carved volume: positive and at most the roots' volume (carving only erases).
+    const double v = rd.get<double>();
+    const double roots = rootsVolume(m);
+    if (!(v > 0.0) || !(v <= roots * (1.0 + 1e-9))) rd.fail("corrupt (initial volume)");
+    m.initialVolume = v;
   }
   return h;
 }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <map>
 #include <random>
@@ -269,10 +270,71 @@ TEST(Carve, SaveAndLoadKeepTheCarvedHierarchy) {
   EXPECT_EQ(back.remainingVolumeMm3(), hm.remainingVolumeMm3());
   EXPECT_EQ(back.stats().liveLeaves, hm.stats().liveLeaves);
   EXPECT_EQ(back.stats().visibleFaces, hm.stats().visibleFaces);
-  // The initial volume is not stored: a loaded mesh counts from its roots.
-  EXPECT_NEAR(back.initialVolumeMm3(), core::totalVolume(mesh), 1e-9 * core::totalVolume(mesh));
+  // The carved volume is stored (version 2): the removed volume counts from it after loading.
+  EXPECT_LT(hm.initialVolumeMm3(), 0.9 * core::totalVolume(mesh));
+  EXPECT_EQ(back.initialVolumeMm3(), hm.initialVolumeMm3());
   const core::Capsule cut{{2, 2, 2}, {6, 5, 5}, 1.5};
   EXPECT_EQ(back.erode(cut).removedVolumeMm3, hm.erode(cut).removedVolumeMm3);
+  EXPECT_EQ(back.initialVolumeMm3() - back.remainingVolumeMm3(),
+            hm.initialVolumeMm3() - hm.remainingVolumeMm3());
+  // Saved after drilling, the carved volume survives a second round trip.
+  std::stringstream again;
+  back.save(again);
+  EXPECT_EQ(core::HierarchicalMesh::load(again).initialVolumeMm3(), hm.initialVolumeMm3());
+}
+
+namespace {
+std::uint32_t versionOf(const std::string& bytes) {
+  std::uint32_t v = 0;
+  std::memcpy(&v, bytes.data() + 8, sizeof v);
+  return v;
+}
+}  // namespace
+
+TEST(Carve, SessionVersionOneStaysReadableAndUnchanged) {
+  const core::TetMesh mesh = oracle::makeJitteredKuhnMesh(3, 3, 3, 3.3, {-0.3, -0.2, -0.4}, 0.2, 7);
+  // An uncarved (even drilled) hierarchy is still written as version 1, without the new field.
+  core::HierarchicalMesh plain(mesh, core::ErosionParams{.dMax = 5});
+  (void)plain.erode(core::Capsule{{2, 2, 2}, {6, 5, 5}, 1.5});
+  std::stringstream p;
+  plain.save(p);
+  const std::string plainBytes = p.str();
+  EXPECT_EQ(versionOf(plainBytes), 1u);
+  // A carved one is version 2: the same bytes and one f64 more.
+  const TestField tf = shellField(8, true);
+  core::HierarchicalMesh hm(mesh, core::ErosionParams{.dMax = 5});
+  hm.carve(core::CarveField(tf.grid, tf.v), core::CarveParams{.maxDepth = 3});
+  std::stringstream c;
+  hm.save(c);
+  std::string bytes = c.str();
+  ASSERT_EQ(versionOf(bytes), 2u);
+  double stored = 0.0;
+  std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
+  EXPECT_EQ(stored, hm.initialVolumeMm3());
+  // The same stream as version 1 (older files): loads, counting from the roots' volume.
+  std::string v1 = bytes.substr(0, bytes.size() - 8);
+  const std::uint32_t one = 1;
+  std::memcpy(v1.data() + 8, &one, sizeof one);
+  std::stringstream in1(v1);
+  const core::HierarchicalMesh old = core::HierarchicalMesh::load(in1);
+  EXPECT_NEAR(old.initialVolumeMm3(), core::totalVolume(mesh), 1e-9 * core::totalVolume(mesh));
+  EXPECT_EQ(old.remainingVolumeMm3(), hm.remainingVolumeMm3());
+  // Version 2 with the field missing, or a volume that is not positive or exceeds the roots'.
+  std::string t2 = bytes.substr(0, bytes.size() - 8);
+  std::stringstream missing(t2);
+  EXPECT_THROW((void)core::HierarchicalMesh::load(missing), InputError);
+  for (const double bad : {0.0, -1.0, std::nan(""), 1.01 * core::totalVolume(mesh)}) {
+    std::string b = bytes;
+    std::memcpy(b.data() + b.size() - 8, &bad, 8);
+    std::stringstream in(b);
+    EXPECT_THROW((void)core::HierarchicalMesh::load(in), InputError) << bad;
+  }
+  // A version this code does not know.
+  std::string v3 = bytes;
+  const std::uint32_t three = 3;
+  std::memcpy(v3.data() + 8, &three, sizeof three);
+  std::stringstream in3(v3);
+  EXPECT_THROW((void)core::HierarchicalMesh::load(in3), InputError);
 }
 
 TEST(Carve, RejectsBadFields) {

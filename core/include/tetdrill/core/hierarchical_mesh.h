@@ -158,8 +158,7 @@ class HierarchicalMesh {
 
   /// Carves a scalar field into the hierarchies (carve.h): every sub-tet where the field is below
   /// 0 is erased, as the drill erases; leaves at most params.maxDepth (capped at dMax) deep.
-  /// Afterwards initialVolumeMm3() is the carved volume (load() of a saved carved mesh gives the
-  /// roots' volume again: the session format does not store it).
+  /// Afterwards initialVolumeMm3() is the carved volume (save() stores it, load() restores it).
   CarveResult carve(const CarveField& field, const CarveParams& params);
 
   [[nodiscard]] double initialVolumeMm3() const;
