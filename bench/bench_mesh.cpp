@@ -10,7 +10,8 @@
 //     --detail fine|normal|coarse, --rule trilinear|nearest, --margin MM, --carve-depth N,
 //     --save-session FILE (the carved hierarchy, HierarchicalMesh::save), --drill-steps N (a
 //     2 mm burr stroke into the carved bone afterwards, erosion and surface-walk times)
-//   --target-triangles N, --smoothing N, --pass-band X, --quality Q (0: off), --no-preserve
+//   --target-triangles N, --smoothing N, --pass-band X, --quality Q (0: off), --no-preserve,
+//   --min-dihedral DEG, --opt-level N (TetGen -O), --max-dihedral DEG (TetGen -o/)
 //                                 MeshingParams for experiments (defaults: those of meshBone)
 // Usage: bench_mesh [options] [CT] [OUT_FOLDER]   (exit 2: bad input, one line on stderr)
 #include <sys/resource.h>
@@ -101,6 +102,10 @@ int main(int argc, char** argv) {
       params.tetgen.minDihedralDeg = number();
     } else if (a == "--max-volume") {  // TetGen -a, mm^3
       params.tetgen.maxTetVolume = number();
+    } else if (a == "--opt-level") {  // TetGen -O
+      params.tetgen.optimizationLevel = static_cast<int>(number());
+    } else if (a == "--max-dihedral") {  // TetGen -o/, degrees
+      params.tetgen.maxDihedralDeg = number();
     } else if (a == "--no-preserve") {
       params.tetgen.preserveSurface = false;
     } else if (a == "--carve") {

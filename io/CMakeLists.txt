@@ -13,6 +13,7 @@ add_library(tetdrill_io STATIC
   src/tet_density.cpp
   src/bone_mesher.cpp
   src/ct_carve.cpp
+  src/carve_root_peel.cpp
   src/mesh_files.cpp
   src/vtk_convert.cpp
   src/label_map.cpp

@@ -31,6 +31,9 @@ MeshingParams CarveBoneParams::defaultRootParams() {
   p.blurSigma = 1.5;
   p.smoothingIterations = 20;
   p.tetgen.preserveSurface = false;
+  // TetGen's optimization aims at a max dihedral of 130 deg (-o/130; default 165): this also
+  // lifts the min dihedral of the roots from about 4 to about 9 deg (README, issue 11).
+  p.tetgen.maxDihedralDeg = 130.0;
   return p;
 }
 
@@ -157,6 +160,21 @@ CarvedBone carveBone(const CtVolume& ct, const LabelMap& labels, double threshol
   core::TetMesh withMaterial = rootsWithMaterial(roots.mesh, field, params.rule, dropped);
   if (withMaterial.tets.empty()) throw InputError("carving: no root tet holds bone");
   roots.stats.notes.push_back("dropped " + std::to_string(dropped) + " root tets without bone");
+  if (params.peelMinDihedralDeg > 0 || params.peelMaxRadiusEdge > 0) {
+    const double minDih = params.peelMinDihedralDeg > 0 ? params.peelMinDihedralDeg : 0.0;
+    const double maxRe = params.peelMaxRadiusEdge > 0 ? params.peelMaxRadiusEdge : HUGE_VAL;
+    std::size_t peeled = 0;
+    withMaterial =
+        peelBadRoots(withMaterial, labels, field, params.rule, minDih, maxRe, true, peeled);
+    roots.stats.notes.push_back("dropped " + std::to_string(peeled) +
+                                " ill-shaped boundary root tets that no bone reaches");
+    if (params.peelMayTrimCarve) {
+      withMaterial =
+          peelBadRoots(withMaterial, labels, field, params.rule, minDih, maxRe, false, peeled);
+      roots.stats.notes.push_back("dropped " + std::to_string(peeled) +
+                                  " ill-shaped boundary root tets that hold no kept voxel centre");
+    }
+  }
   core::HierarchicalMesh hm(std::move(withMaterial), ep);
   const double mean = (labels.spacing[0] + labels.spacing[1] + labels.spacing[2]) / 3.0;
   core::CarveParams cp;

@@ -173,6 +173,8 @@ core::TetMesh tetrahedralizeSurface(const core::SurfaceMesh& surface, const TetG
     if (params.minDihedralDeg > 0) sw << "/" << params.minDihedralDeg;
   }
   if (params.maxTetVolume > 0) sw << "a" << params.maxTetVolume;
+  if (params.optimizationLevel > 0) sw << "O" << params.optimizationLevel;
+  if (params.maxDihedralDeg > 0) sw << "o/" << params.maxDihedralDeg;
   const std::string switches = sw.str();
 
   // TetGen 1.5.0 frees its memory twice when it fails (terminatetetgen, then ~tetgenmesh), which

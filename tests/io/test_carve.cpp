@@ -190,16 +190,16 @@ INSTANTIATE_TEST_SUITE_P(Rules, CarveSolids,
                          ::testing::Values(core::CarveRule::kTrilinear,
                                            core::CarveRule::kNearestVoxel));
 
-TEST(CarveBone, RootsContainEveryKeptVoxelCentre) {
-  const Carved k = carve(grid({22, 20, 14}, {1, 1, 1.5}), test::shell({10, 10, 10}, 3.0, 6.0),
-                         core::CarveRule::kNearestVoxel);
-  const core::TetMesh& roots = k.bone.hierarchy.rootMesh();
+// Kept voxel centres of `labels` that no tet of `roots` contains (brute force over all tets).
+namespace {
+std::size_t keptVoxelsOutside(const io::LabelMap& labels, const core::TetMesh& roots) {
+  const io::LabelMap& l = labels;
   std::size_t outside = 0;
-  for (std::size_t z = 0; z < k.labels.size[2]; ++z)
-    for (std::size_t y = 0; y < k.labels.size[1]; ++y)
-      for (std::size_t x = 0; x < k.labels.size[0]; ++x) {
-        if (!k.labels.labels[k.labels.index(x, y, z)]) continue;
-        const core::Vec3 p = k.labels.toPhysical({double(x), double(y), double(z)});
+  for (std::size_t z = 0; z < l.size[2]; ++z)
+    for (std::size_t y = 0; y < l.size[1]; ++y)
+      for (std::size_t x = 0; x < l.size[0]; ++x) {
+        if (!l.labels[l.index(x, y, z)]) continue;
+        const core::Vec3 p = l.toPhysical({double(x), double(y), double(z)});
         bool in = false;
         for (const auto& t : roots.tets) {
           const core::Vec3 a = roots.point(t[0]), b = roots.point(t[1]), c = roots.point(t[2]),
@@ -216,8 +216,66 @@ TEST(CarveBone, RootsContainEveryKeptVoxelCentre) {
         }
         outside += in ? 0 : 1;
       }
-  EXPECT_EQ(outside, 0u);
+  return outside;
 }
+}  // namespace
+
+TEST(CarveBone, RootsContainEveryKeptVoxelCentre) {
+  const Carved k = carve(grid({22, 20, 14}, {1, 1, 1.5}), test::shell({10, 10, 10}, 3.0, 6.0),
+                         core::CarveRule::kNearestVoxel);
+  EXPECT_EQ(keptVoxelsOutside(k.labels, k.bone.hierarchy.rootMesh()), 0u);
+}
+
+// peelBadRoots drops only tets the carve would erase whole: with every tet counted as bad (a
+// 90 deg min dihedral bound) the carved bone (volume, leaves, visible faces, by the carve) is the
+// same as without peeling, with fewer roots, and the roots still contain every kept voxel centre.
+class PeelBadRoots : public ::testing::TestWithParam<core::CarveRule> {};
+
+TEST_P(PeelBadRoots, KeepsTheCarvedBone) {
+  const io::ImageGrid g = grid({22, 20, 14}, {1, 1, 1.5});
+  const io::CtVolume ct = test::makePhantom(g, test::shell({10, 10, 10}, 3.0, 6.0));
+  io::SegmentationParams seg;
+  seg.lowerHu = 0.0;
+  const io::LabelMap labels = io::segmentBone(ct, seg);
+  io::CarveBoneParams p;
+  p.rule = GetParam();
+  p.roots.targetTriangles = 2000;
+  p.detail = io::CarveDetail::kFine;
+  p.peelMinDihedralDeg = 0.0;
+  p.peelMaxRadiusEdge = 0.0;
+  const io::CarvedBone plain = io::carveBone(ct, labels, 0.0, p);
+  p.peelMinDihedralDeg = 90.0;
+  p.peelMayTrimCarve = false;
+  const io::CarvedBone peeled = io::carveBone(ct, labels, 0.0, p);
+  const std::size_t before = plain.hierarchy.rootMesh().numTets();
+  const std::size_t after = peeled.hierarchy.rootMesh().numTets();
+  EXPECT_LT(after, before);
+  EXPECT_GT(after, 0u);
+  EXPECT_NEAR(peeled.hierarchy.remainingVolumeMm3(), plain.hierarchy.remainingVolumeMm3(),
+              1e-9 * plain.hierarchy.remainingVolumeMm3());
+  EXPECT_EQ(peeled.hierarchy.stats().liveLeaves, plain.hierarchy.stats().liveLeaves);
+  EXPECT_EQ(peeled.hierarchy.stats().visibleFaces, plain.hierarchy.stats().visibleFaces);
+  EXPECT_EQ(keptVoxelsOutside(labels, peeled.hierarchy.rootMesh()), 0u);
+  // Direct call: bounds no tet violates drop nothing.
+  std::size_t n = 1;
+  const core::TetMesh same =
+      io::peelBadRoots(plain.hierarchy.rootMesh(), labels, io::carveFieldOf(labels, 0.0),
+                       GetParam(), 0.0, HUGE_VAL, true, n);
+  EXPECT_EQ(n, 0u);
+  EXPECT_EQ(same.numTets(), before);
+  // Trimming as well: fewer roots again, every kept voxel centre still inside, a little less
+  // volume at most (slivers of the kept voxels' boxes).
+  p.peelMayTrimCarve = true;
+  const io::CarvedBone trimmed = io::carveBone(ct, labels, 0.0, p);
+  EXPECT_LE(trimmed.hierarchy.rootMesh().numTets(), after);
+  EXPECT_EQ(keptVoxelsOutside(labels, trimmed.hierarchy.rootMesh()), 0u);
+  EXPECT_LE(trimmed.hierarchy.remainingVolumeMm3(),
+            plain.hierarchy.remainingVolumeMm3() * (1 + 1e-9));
+}
+
+INSTANTIATE_TEST_SUITE_P(Rules, PeelBadRoots,
+                         ::testing::Values(core::CarveRule::kTrilinear,
+                                           core::CarveRule::kNearestVoxel));
 
 TEST(CarveBone, DilationMatchesBruteForce) {
   io::LabelMap l;

@@ -26,6 +26,12 @@ struct TetGenParams {
   /// Default on: marching-cubes surfaces have tiny triangles that TetGen would otherwise refine
   /// around, multiplying the tet count and the time by 10..50.
   bool preserveSurface = true;
+  /// TetGen -O: mesh optimization level 0..10 (flips, smoothing, vertex insertion); 0 = TetGen's
+  /// default (2), no switch written.
+  int optimizationLevel = 0;
+  /// TetGen -o/: the largest dihedral angle the optimization aims for, degrees; 0 = TetGen's
+  /// default (165), no switch written.
+  double maxDihedralDeg = 0.0;
 };
 
 /// Parameters of meshBone. Defaults give a mesh of about 10^4..10^5 tets for a skull base.

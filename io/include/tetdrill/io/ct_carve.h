@@ -37,7 +37,27 @@ struct CarveBoneParams {
   /// -q1.5/12 without -Y so that TetGen may split the smooth surface to meet the quality bound).
   MeshingParams roots = defaultRootParams();
   static MeshingParams defaultRootParams();
+  /// Root tets worse than these bounds (min dihedral, degrees; radius-edge ratio) are dropped when
+  /// they lie on the boundary and no kept voxel can reach them (peelBadRoots); <= 0: no bound.
+  double peelMinDihedralDeg = 5.0;
+  double peelMaxRadiusEdge = 2.0;
+  /// Then also those that hold no kept voxel centre (the carve loses their sliver of the kept
+  /// voxels' boxes; every kept voxel centre stays inside the roots). Off by default: on headsq it
+  /// dropped 8 more roots and did not lower the max radius-edge.
+  bool peelMayTrimCarve = false;
 };
+
+/// Drops, layer after layer from the boundary, the tets of `mesh` whose min dihedral is below
+/// minDihedralDeg or whose radius-edge ratio is above maxRadiusEdge and which, with keepCarve, no
+/// kept voxel of `labels` can reach under `rule` (no point of the tet has a kept nearest voxel,
+/// nearest rule, or a kept voxel among its 8 interpolation voxels, trilinear; an exact
+/// separating-axis test in index space): the carve would erase such a tet whole, so the carved
+/// bone is the same. Without keepCarve: which hold no kept voxel centre. `peeled` is the number
+/// dropped.
+core::TetMesh peelBadRoots(const core::TetMesh& mesh, const LabelMap& labels,
+                           const core::CarveField& field, core::CarveRule rule,
+                           double minDihedralDeg, double maxRadiusEdge, bool keepCarve,
+                           std::size_t& peeled);
 
 /// The field carved into the hierarchy, on the label map's grid (mm, LPS): HU - threshold, made
 /// consistent with the label map at the voxel centres (a kept voxel is >= 0 even where closing
