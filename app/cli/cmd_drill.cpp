@@ -26,6 +26,7 @@
 #include "tetdrill/core/tet_mesh.h"
 #include "tetdrill/core/tool_path.h"
 #include "tetdrill/io/mesh_files.h"
+#include "tetdrill/render/session.h"
 
 namespace tetdrill::cli {
 
@@ -52,6 +53,9 @@ struct DrillOptions {
 struct DrillJob {
   std::string meshName;
   core::TetMesh mesh;
+  /// --mesh BONE.tdsession: the saved hierarchy (a carved bone, a drilled session), with its own
+  /// dMax and aMin.
+  std::optional<core::HierarchicalMesh> session;
   std::vector<core::Capsule> capsules;
   double radius = 0.0;
   core::ErosionParams params;
@@ -104,8 +108,16 @@ DrillJob validate(const DrillOptions& o) {
       throw InputError("--mesh: '" + o.mesh + "' is neither cube12 nor an existing file");
     }
     const std::string ext = core::lowerExtension(o.mesh);
+    if (ext == ".tdsession") {
+      render::SceneInput in = render::loadSceneInput(o.mesh);  // validated; InputError if corrupt
+      if (!in.mesh) throw InputError("--mesh: '" + o.mesh + "' holds no tet mesh");
+      job.session = std::move(in.mesh);
+      job.params = job.session->params();
+      return job;
+    }
     if (ext != ".vtu" && ext != ".vtk") {
-      throw InputError("--mesh: '" + o.mesh + "' must be cube12, a .vtu or a .vtk file");
+      throw InputError("--mesh: '" + o.mesh +
+                       "' must be cube12, a .vtu, a .vtk or a .tdsession file");
     }
     job.mesh = io::readTetMesh(o.mesh);  // validated and oriented
   }
@@ -114,9 +126,11 @@ DrillJob validate(const DrillOptions& o) {
 
 void runDrill(const DrillOptions& o) {
   DrillJob job = validate(o);
-  std::cerr << "tetdrill drill: " << job.mesh.numTets() << " root tets, " << job.capsules.size()
-            << " tool step(s), radius " << job.radius << " mm, dMax " << job.params.dMax << "\n";
-  core::HierarchicalMesh hm(std::move(job.mesh), job.params);
+  core::HierarchicalMesh hm = job.session ? std::move(*job.session)
+                                          : core::HierarchicalMesh(std::move(job.mesh), job.params);
+  std::cerr << "tetdrill drill: " << hm.rootMesh().numTets() << " root tets, "
+            << job.capsules.size() << " tool step(s), radius " << job.radius << " mm, dMax "
+            << job.params.dMax << "\n";
   // Structures at risk: distance fields built once, each step measured before it erodes.
   std::optional<core::StructureMonitor> monitor;
   if (!job.structures.labelMap.empty()) {
@@ -223,7 +237,9 @@ void addDrillCommand(CLI::App& app) {
   auto opts = std::make_shared<DrillOptions>();
   CLI::App* cmd = app.add_subcommand(
       "drill", "Erode a tet mesh with a spherical burr (sub-tetrahedral erosion, paper §3.2)");
-  cmd->add_option("--mesh", opts->mesh, "cube12 (the paper's 12-tet cube, side 10 mm) or FILE.vtu")
+  cmd->add_option("--mesh", opts->mesh,
+                  "cube12 (the paper's 12-tet cube, side 10 mm), FILE.vtu or BONE.tdsession (a "
+                  "saved session, e.g. mesh --carve; its own dMax and aMin apply)")
       ->required();
   cmd->add_option("--path", opts->path, "Tool path CSV: header t,x,y,z[,radius] (s, mm)");
   cmd->add_option("--at", opts->at, "One placement X,Y,Z (mm)");

@@ -32,4 +32,20 @@ expect 0 "carve headsq" -- "$TETDRILL" mesh "$HEADSQ" --hu-offset -1024 --carve 
 grep -q '"live_leaves"' "$OUT/hq.json" || { echo "FAIL: stats without the carve numbers"; fail=1; }
 expect 0 "render the carved session" -- "$TETDRILL" render "$OUT/hq.tdsession" --out "$OUT/hq.png"
 [ -s "$OUT/hq.png" ] || { echo "FAIL: no picture"; fail=1; }
+# `drill --mesh BONE.tdsession` drills the carved bone; its initial volume is the carved volume
+# (stored in the session), not the roots' volume.
+expect 0 "drill the carved session" -- "$TETDRILL" drill --mesh "$OUT/hq.tdsession" \
+  --at 100.8,100.8,69 --radius 75 -o "$OUT/hqd.vtu" --stats "$OUT/hqd.json"
+num() { grep -o "\"$1\": *[-0-9.e+]*" "$2" | head -1 | sed 's/.*: *//'; }
+carved=$(num volume_mm3 "$OUT/hq.json")
+initial=$(num initial_volume_mm3 "$OUT/hqd.json")
+removed=$(num removed_volume_mm3 "$OUT/hqd.json")
+awk -v c="$carved" -v i="$initial" -v r="$removed" 'BEGIN {
+  d = c - i; if (d < 0) d = -d
+  exit !(c > 0 && d <= 1e-9 * c && r > 0 && r < i) }' ||
+  { echo "FAIL: drilled session: carved $carved, initial $initial, removed $removed"; fail=1; }
+[ -s "$OUT/hqd.vtu" ] || { echo "FAIL: no drilled mesh"; fail=1; }
+head -c 100 "$OUT/hq.tdsession" >"$OUT/bad.tdsession"
+expect 2 "drill a corrupt session" -- "$TETDRILL" drill --mesh "$OUT/bad.tdsession" --at 0,0,0 \
+  --radius 1 -o "$OUT/w/d.vtu"
 exit $fail
