@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "tetdrill/render/drill_workspace.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <string>
 
 #include "tetdrill/core/error.h"
 
@@ -20,6 +23,16 @@ DrillWorkspace::DrillWorkspace(core::HierarchicalMesh mesh, BoneScene& scene, st
   scene_.truncateErodedCapsules(0);
   for (const core::Capsule& c : erodedCapsules) scene_.addErodedCapsule(c);
   scene_.setMesh(mesh_, rootsPerChunk_);
+  // A carved bone's undrilled state is not its roots: keep it for reset().
+  const double roots = core::totalVolume(mesh_.rootMesh());
+  const double initial = mesh_.initialVolumeMm3();
+  const double tolerance = 1e-9 * std::max(1.0, roots);
+  if (std::abs(initial - roots) > tolerance) {
+    if (std::abs(mesh_.remainingVolumeMm3() - initial) <= tolerance && erodedCapsules.empty())
+      carved_ = std::make_unique<core::HierarchicalMesh>(mesh_);
+    else
+      carvedAndDrilled_ = true;
+  }
 }
 
 void DrillWorkspace::beginStroke() {
@@ -57,7 +70,19 @@ bool DrillWorkspace::undo() {
 }
 
 void DrillWorkspace::reset(const core::ErosionParams& params) {
-  mesh_ = core::HierarchicalMesh(mesh_.rootMesh(), params);
+  if (carvedAndDrilled_)
+    throw InputError(
+        "reset: this carved bone was opened already drilled, and its undrilled carve is not in "
+        "the file; open the carved bone again (tetdrill mesh --carve) to start over");
+  if (carved_) {
+    const core::ErosionParams& was = carved_->params();
+    if (params.dMax != was.dMax || params.aMin != was.aMin)
+      throw InputError("d_max: a carved bone keeps the d_max it was carved with (" +
+                       std::to_string(was.dMax) + "); carve it again to change it");
+    mesh_ = *carved_;
+  } else {
+    mesh_ = core::HierarchicalMesh(mesh_.rootMesh(), params);
+  }
   mesh_.setProtection(protection_);
   undo_.clear();
   scene_.truncateErodedCapsules(0);

@@ -81,10 +81,7 @@ BurrDistance burrDistance(const DistanceField& field, const Capsule& burr) {
     }
     const double sm = 0.5 * (lo + hi);
     const double fm = field.distance(along(burr, sm));
-    if (fm < best) {
-      best = fm;
-      s = sm;
-    }
+    if (fm < best) s = sm;
   }
   out.burrCentre = along(burr, s);
   const DistanceSample ds = field.sample(out.burrCentre);

@@ -45,7 +45,10 @@ class DrillWorkspace {
   /// Restores the state before the last stroke; false when there is none.
   bool undo();
   [[nodiscard]] std::size_t undoDepth() const { return undo_.size(); }
-  /// Back to the undrilled mesh with new parameters (d_max); clears undo.
+  /// Back to the undrilled mesh with new parameters (d_max); clears undo. A carved bone (the CT
+  /// carved into the hierarchy, core/carve.h) goes back to its carved state, which a copy taken
+  /// when it was shown keeps; it cannot change d_max, and one opened already drilled cannot be
+  /// reset (its carved state is not in the file): InputError then.
   void reset(const core::ErosionParams& params);
   /// Back to the undrilled mesh with the current parameters.
   void reset() { reset(mesh_.params()); }
@@ -78,6 +81,9 @@ class DrillWorkspace {
   };
   std::deque<Snapshot> undo_;
   std::shared_ptr<const core::Protection> protection_;
+  /// The carved bone as shown (null: the mesh is its roots, reset rebuilds it from them).
+  std::unique_ptr<core::HierarchicalMesh> carved_;
+  bool carvedAndDrilled_ = false;  ///< shown carved and already drilled: no reset
   bool lent_ = false;
 };
 
