@@ -385,7 +385,12 @@ void MainWindow::resetMesh() {
   stopDevice();
   if (!workspace_) return;
   endReplay();
-  workspace_->reset();
+  bool done = false;
+  guarded(tr("Reset drilling"), [&] {
+    workspace_->reset();  // a carved bone opened drilled cannot be reset (InputError)
+    done = true;
+  });
+  if (!done) return;
   restartRecording(true);
   refreshPickList();
   modified_ = false;

@@ -106,8 +106,9 @@ void MainWindow::saveRecording(const QString& file) {
   if (!workspace_) throw InputError(file.toStdString() + ": no drillable mesh is open to record");
   if (!recordable_)
     throw InputError(file.toStdString() +
-                     ": this mesh was already drilled when it was opened (a session); a "
-                     "recording starts from an undrilled mesh: use Edit ▸ Reset drilling first");
+                     ": a recording starts from a mesh's undrilled roots; this one was opened "
+                     "drilled (a session; Edit ▸ Reset drilling first) or is a carved bone "
+                     "(not recordable yet)");
   if (protectChangedWhileRecording_)
     throw InputError(file.toStdString() +
                      ": structure protection was switched during this recording, which would "
