@@ -257,6 +257,14 @@ void MainWindow::buildDocks() {
           [this](std::size_t steps) { applyReplaySteps(steps); });
 }
 
+bool MainWindow::meshIsItsRoots() const {
+  // Recordings start from the roots as they are (a replay rebuilds them from the mesh file): not
+  // a drilled session, not a carved bone.
+  if (!workspace_) return false;
+  const double roots = core::totalVolume(workspace_->mesh().rootMesh());
+  return std::abs(workspace_->mesh().remainingVolumeMm3() - roots) <= 1e-9 * roots;
+}
+
 bool MainWindow::hasScene() const { return workspace_ != nullptr || surfaceOnly_; }
 
 void MainWindow::renderView() {
@@ -291,10 +299,7 @@ void MainWindow::showMesh(core::HierarchicalMesh mesh, const QString& source,
   replayPanel_->clear();
   workspace_ = std::make_unique<render::DrillWorkspace>(std::move(mesh), scene_, 16,
                                                         options_.rootsPerChunk, erodedCapsules);
-  // Recordings start from the roots as they are (a replay rebuilds them from the mesh file).
-  const double roots = core::totalVolume(workspace_->mesh().rootMesh());
-  restartRecording(erodedCapsules.empty() &&
-                   std::abs(workspace_->mesh().remainingVolumeMm3() - roots) <= 1e-9 * roots);
+  restartRecording(erodedCapsules.empty() && meshIsItsRoots());
   if (protectAction_ != nullptr && protectAction_->isChecked() && !structures_->empty())
     workspace_->setProtection(std::make_shared<const core::Protection>(structures_->structures()));
   surfaceOnly_ = false;
@@ -391,7 +396,7 @@ void MainWindow::resetMesh() {
     done = true;
   });
   if (!done) return;
-  restartRecording(true);
+  restartRecording(meshIsItsRoots());
   refreshPickList();
   modified_ = false;
   updateTitle();
@@ -407,7 +412,7 @@ void MainWindow::applyDMax() {
     p.dMax = dMax_->value();
     endReplay();
     workspace_->reset(p);
-    restartRecording(true);
+    restartRecording(meshIsItsRoots());
     refreshPickList();
     updateTitle();
     updateStats();

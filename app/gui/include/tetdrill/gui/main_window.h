@@ -148,6 +148,7 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] core::Vec3 handleAxis(const core::Vec3& normal) const;
   // session_recording.cpp
   void restartRecording(bool undrilled);
+  [[nodiscard]] bool meshIsItsRoots() const;
   void beginRecordedStroke();
   void dropUndoneSteps();
   [[nodiscard]] double recordingTimeS() const;
