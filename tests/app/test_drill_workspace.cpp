@@ -41,7 +41,7 @@ core::Capsule burrAt(double x, double y, double z) { return {{x, y, z}, {x, y, z
 TEST(DrillWorkspace, ResetOfACarvedBoneGoesBackToTheCarveNotToTheRoots) {
   const core::HierarchicalMesh carved = carvedCube();
   const double carvedVolume = carved.remainingVolumeMm3();
-  ASSERT_NEAR(carvedVolume, 500.0, 1.0);  // half the cube
+  ASSERT_NEAR(carvedVolume, 500.0, 15.0);  // half the cube, up to the straddling leaves
   render::BoneScene scene;
   render::DrillWorkspace ws(carved, scene, 4);
   ws.beginStroke();
