@@ -27,6 +27,7 @@
 #include "tetdrill/haptics/device_factory.h"
 #include "tetdrill/haptics/hid.h"
 #include "tetdrill/haptics/simulator.h"
+#include "tetdrill/haptics/step_recording.h"
 #include "tetdrill/io/mesh_files.h"
 
 namespace tetdrill::cli {
@@ -121,7 +122,7 @@ void runSimulate(const SimulateOptions& o) {
   std::vector<core::RecordedStep> recordedSteps;  // --record-session (collision thread)
   if (!recordSession.empty()) {
     cfg.onCollisionStep = [&recordedSteps](const haptics::CollisionStepInfo& step) {
-      recordedSteps.push_back(simulatedStep(step));
+      recordedSteps.push_back(haptics::recordedStep(step));
     };
   }
   // Structures at risk: the haptic loop reads one monitor (const, lock-free) for the virtual

@@ -48,19 +48,6 @@ core::RecordedStep kinematicStep(const core::Capsule& burr, double tS, double re
   return s;
 }
 
-core::RecordedStep simulatedStep(const haptics::CollisionStepInfo& c) {
-  core::RecordedStep s;
-  s.tS = c.t;
-  s.burr = c.burr;
-  s.axis = c.axis;
-  s.spinning = c.spinning;
-  s.erosion = c.eroded ? core::StepErosion::Budget : core::StepErosion::None;
-  s.energyJ = c.energyJ;
-  s.forceN = c.forceN;
-  s.removedMm3 = c.removedMm3;
-  return s;
-}
-
 void writeSimulateRecording(const std::filesystem::path& file, const std::string& meshName,
                             const core::HierarchicalMesh& mesh, const haptics::SimulatorConfig& cfg,
                             double forceLimitN, const StructureCliOptions& structures,

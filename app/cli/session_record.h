@@ -33,8 +33,7 @@ core::RecordingHeader recordingHeader(const std::string& source, const std::stri
 /// A step of `tetdrill drill`: kinematic erosion, spinning, no force.
 core::RecordedStep kinematicStep(const core::Capsule& burr, double tS, double removedMm3);
 
-/// A step of `tetdrill simulate` (budgeted erosion where the step eroded, the tick's force).
-core::RecordedStep simulatedStep(const haptics::CollisionStepInfo& step);
+// A step of `tetdrill simulate`: haptics::recordedStep (tetdrill/haptics/step_recording.h).
 
 /// Writes the recording of a `simulate` run to `file` (a staged output): header from the mesh
 /// (after the run: its root count and initial volume are those of the start), `cfg` (burr,

@@ -19,6 +19,7 @@
 #include "tetdrill/gui/replay_panel.h"
 #include "tetdrill/gui/stats_panel.h"
 #include "tetdrill/gui/structure_watch.h"
+#include "tetdrill/haptics/step_recording.h"
 #include "tetdrill/io/mesh_files.h"
 #include "tetdrill/render/recorded_mesh.h"
 #include "window_support.h"
@@ -86,15 +87,8 @@ void MainWindow::recordDeviceSteps(const std::vector<haptics::CollisionStepInfo>
   recording_.header.specificEnergyJPerMm3 = budget.specificEnergyJPerMm3;
   recording_.header.minDensityHu = budget.minDensityHu;
   for (const haptics::CollisionStepInfo& c : steps) {
-    core::RecordedStep s;
+    core::RecordedStep s = haptics::recordedStep(c);
     s.tS = std::max(startS + c.t, recording_.steps.empty() ? 0.0 : recording_.steps.back().tS);
-    s.burr = c.burr;
-    s.axis = c.axis;
-    s.spinning = c.spinning;
-    s.erosion = c.eroded ? core::StepErosion::Budget : core::StepErosion::None;
-    s.energyJ = c.energyJ;
-    s.forceN = c.forceN;
-    s.removedMm3 = c.removedMm3;
     s.cumulativeMm3 =
         (recording_.steps.empty() ? 0.0 : recording_.steps.back().cumulativeMm3) + c.removedMm3;
     recording_.steps.push_back(s);

@@ -6,6 +6,7 @@
 // structures named in a recording are reloaded by replay; bad input is one line, exit 2, no
 // output.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -60,7 +61,9 @@ nlohmann::json readJson(const fs::path& file) { return nlohmann::json::parse(rea
 std::string q(const fs::path& p) { return "\"" + p.string() + "\""; }
 
 fs::path dirFor(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("tetdrill-rec-cli-" + name);
+  // One folder per process: ctest runs these tests (and their suites' set-ups) in parallel.
+  const fs::path d =
+      fs::temp_directory_path() / ("tetdrill-rec-cli-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
