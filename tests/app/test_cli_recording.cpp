@@ -20,29 +20,12 @@
 #include "phantoms.h"
 #include "structure_phantom.h"
 
+#include "cli_run.h"
+
 namespace fs = std::filesystem;
 
 namespace tetdrill::test {
 namespace {
-
-struct CliRun {
-  int code = -1;
-  std::string err;
-};
-
-CliRun run(const std::string& args, const fs::path& dir) {
-  const fs::path errFile = dir / "stderr.txt";
-  const std::string cmd = std::string("\"") + TETDRILL_CLI_EXE + "\" " + args + " >/dev/null 2>\"" +
-                          errFile.string() + "\"";
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(errFile);
-  std::stringstream s;
-  s << in.rdbuf();
-  r.err = s.str();
-  return r;
-}
 
 std::string readFile(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
