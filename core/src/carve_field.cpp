@@ -2,6 +2,7 @@
 // CarveField (carve.h): point values for the two leaf rules and conservative box bounds from a
 // min/max pyramid.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -13,7 +14,19 @@ namespace tetdrill::core {
 
 namespace {
 constexpr double kOutside = -1.0;  // the value of "no material" outside the grid
+
+// The finest pyramid level at which the sample range [a0, a1] spans at most 2 blocks per axis
+// (so at most 8 blocks are read), or the coarsest level there is.
+std::size_t spanLevel(const std::array<std::size_t, 3>& a0, const std::array<std::size_t, 3>& a1,
+                      std::size_t levels) {
+  std::size_t level = 0;
+  for (;; ++level) {
+    bool ok = true;
+    for (int a = 0; a < 3; ++a) ok = ok && (a1[a] >> level) - (a0[a] >> level) <= 1;
+    if (ok || level + 1 == levels) return level;
+  }
 }
+}  // namespace
 
 CarveField::CarveField(FieldGrid grid, std::vector<float> values)
     : field_(grid, std::move(values)) {
@@ -104,12 +117,7 @@ bool CarveField::touchesThin(const Vec3& lo, const Vec3& hi) const {
     a0[a] = static_cast<std::size_t>(std::clamp(std::floor(lo[a]), 0.0, n1));
     a1[a] = static_cast<std::size_t>(std::clamp(std::ceil(hi[a]), 0.0, n1));
   }
-  std::size_t level = 0;
-  for (;; ++level) {
-    bool ok = true;
-    for (int a = 0; a < 3; ++a) ok = ok && (a1[a] >> level) - (a0[a] >> level) <= 1;
-    if (ok || level + 1 == levels_.size()) break;
-  }
+  const std::size_t level = spanLevel(a0, a1, levels_.size());
   const std::array<std::size_t, 3>& sz = levels_[level].size;
   const std::vector<std::uint8_t>& t = thin_[level];
   for (std::size_t k = a0[2] >> level; k <= a1[2] >> level; ++k)
@@ -156,13 +164,7 @@ void CarveField::bounds(const Vec3& lo, const Vec3& hi, CarveRule rule, double& 
     a0[a] = static_cast<std::size_t>(std::clamp(std::floor(lo[a]), 0.0, n1));
     a1[a] = static_cast<std::size_t>(std::clamp(std::ceil(hi[a]), 0.0, n1));
   }
-  // The finest level at which the range spans at most 2 blocks per axis (at most 8 blocks).
-  std::size_t level = 0;
-  for (;; ++level) {
-    bool ok = true;
-    for (int a = 0; a < 3; ++a) ok = ok && (a1[a] >> level) - (a0[a] >> level) <= 1;
-    if (ok || level + 1 == levels_.size()) break;
-  }
+  const std::size_t level = spanLevel(a0, a1, levels_.size());
   const Level& L = levels_[level];
   const float* lmin = level == 0 ? values().data() : L.min.data();
   const float* lmax = level == 0 ? values().data() : L.max.data();

@@ -7,13 +7,8 @@
 #include <filesystem>
 
 #include "gui_test_support.h"
+#include "require_display.h"
 #include "tetdrill/render/offscreen.h"
-
-/// Skips a test that needs an X display when there is none.
-#define REQUIRE_DISPLAY()                                                                        \
-  do {                                                                                           \
-    if (!::tetdrill::render::haveDisplay()) GTEST_SKIP() << "no X display (run under xvfb-run)"; \
-  } while (0)
 
 namespace tetdrill::test {
 

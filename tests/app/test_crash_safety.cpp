@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "gui_test_support.h"
+#include "require_display.h"
 #include "tetdrill/core/tet_mesh.h"
 #include "tetdrill/io/mesh_files.h"
 #include "tetdrill/render/offscreen.h"
@@ -132,11 +133,6 @@ TEST(CrashSafety, CliDrillKilledBeforeRenameKeepsThePreviousOutput) {
 }
 
 #ifdef TETDRILL_GUI_EXE
-
-#define REQUIRE_DISPLAY()                                                            \
-  do {                                                                               \
-    if (!render::haveDisplay()) GTEST_SKIP() << "no X display (run under xvfb-run)"; \
-  } while (0)
 
 /// The command line of tetdrill-gui with its settings/data/runtime folders under `dir` (as
 /// test::runGuiIn sets them).

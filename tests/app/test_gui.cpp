@@ -16,6 +16,7 @@
 
 #include "gui_test_support.h"
 #include "image_compare.h"
+#include "require_display.h"
 #include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/core/tet_mesh.h"
 #include "tetdrill/core/tool_path.h"
@@ -37,11 +38,6 @@ fs::path fresh(const std::string& name) { return test::freshPath(outDir(), name)
 RunResult runGui(const std::string& args) {
   return test::runGuiIn(outDir(), TETDRILL_GUI_EXE, args);
 }
-
-#define REQUIRE_DISPLAY()                                                            \
-  do {                                                                               \
-    if (!render::haveDisplay()) GTEST_SKIP() << "no X display (run under xvfb-run)"; \
-  } while (0)
 
 void writeCsv(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
 

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "gui_test_support.h"
+#include "require_display.h"
 #include "tetdrill/core/tet_mesh.h"
 #include "tetdrill/io/mesh_files.h"
 #include "tetdrill/render/offscreen.h"
@@ -36,11 +37,6 @@ fs::path fresh(const std::string& name) { return test::freshPath(outDir(), name)
 RunResult runGui(const std::string& args) {
   return test::runGuiIn(outDir(), TETDRILL_GUI_EXE, args);
 }
-
-#define REQUIRE_DISPLAY()                                                            \
-  do {                                                                               \
-    if (!render::haveDisplay()) GTEST_SKIP() << "no X display (run under xvfb-run)"; \
-  } while (0)
 
 /// The --report line (the one JSON object tetdrill-gui prints).
 nlohmann::json reportOf(const std::string& output) {

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "gui_test_support.h"
+#include "require_display.h"
 #include "tetdrill/core/recording.h"
 #include "tetdrill/core/tet_mesh.h"
 #include "tetdrill/io/mesh_files.h"
@@ -26,11 +27,6 @@ fs::path fresh(const std::string& name) { return test::freshPath(outDir(), name)
 test::GuiRun runGui(const std::string& args) {
   return test::runGuiIn(outDir(), TETDRILL_GUI_EXE, args);
 }
-
-#define REQUIRE_DISPLAY()                                                            \
-  do {                                                                               \
-    if (!render::haveDisplay()) GTEST_SKIP() << "no X display (run under xvfb-run)"; \
-  } while (0)
 
 std::string slurp(const fs::path& f) {
   std::ifstream in(f, std::ios::binary);

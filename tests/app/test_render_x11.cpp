@@ -12,17 +12,13 @@
 
 #include "image_compare.h"
 #include "render_scenes.h"
+#include "require_display.h"
 #include "tetdrill/io/mesh_files.h"
 #include "tetdrill/render/bone_scene.h"
 #include "tetdrill/render/offscreen.h"
 
 namespace tetdrill {
 namespace {
-
-#define REQUIRE_DISPLAY()                                                            \
-  do {                                                                               \
-    if (!render::haveDisplay()) GTEST_SKIP() << "no X display (run under xvfb-run)"; \
-  } while (0)
 
 constexpr int kW = 400;
 constexpr int kH = 300;

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "phantoms.h"
+#include "structure_phantom.h"
 
 #include <gdcmAttribute.h>
 #include <gdcmReader.h>
@@ -8,7 +9,9 @@
 #include <itkImage.h>
 #include <itkImageFileWriter.h>
 #include <itkMetaDataObject.h>
+#include <itkMetaImageIO.h>
 #include <itkNiftiImageIO.h>
+#include <itkNrrdImageIO.h>
 
 #include <cmath>
 #include <sstream>
@@ -66,30 +69,60 @@ io::CtVolume makePhantom(const io::ImageGrid& grid, const Inside& inside) {
   return v;
 }
 
-void writeNifti(const io::CtVolume& volume, const fs::path& file) {
-  using Image = itk::Image<float, 3>;
+namespace {
+// A 3-D ITK image with the grid's full geometry, the pixels from `pixel(voxel index)`.
+template <typename Pixel, typename F>
+typename itk::Image<Pixel, 3>::Pointer itkImageOf(const io::ImageGrid& grid, F pixel) {
+  using Image = itk::Image<Pixel, 3>;
   auto image = Image::New();
-  Image::RegionType region;
-  Image::SpacingType spacing;
-  Image::PointType origin;
-  Image::DirectionType direction;
+  typename Image::RegionType region;
+  typename Image::SpacingType spacing;
+  typename Image::PointType origin;
+  typename Image::DirectionType direction;
   for (unsigned a = 0; a < 3; ++a) {
-    region.SetSize(a, volume.size[a]);
-    spacing[a] = volume.spacing[a];
-    origin[a] = volume.origin[a];
-    for (unsigned b = 0; b < 3; ++b) direction(a, b) = volume.direction[3 * a + b];
+    region.SetSize(a, grid.size[a]);
+    spacing[a] = grid.spacing[a];
+    origin[a] = grid.origin[a];
+    for (unsigned b = 0; b < 3; ++b) direction(a, b) = grid.direction[3 * a + b];
   }
   image->SetRegions(region);
   image->SetSpacing(spacing);
   image->SetOrigin(origin);
   image->SetDirection(direction);
   image->Allocate();
-  std::copy(volume.hu.begin(), volume.hu.end(), image->GetBufferPointer());
-  auto writer = itk::ImageFileWriter<Image>::New();
-  writer->SetImageIO(itk::NiftiImageIO::New());
+  for (std::size_t i = 0; i < grid.numVoxels(); ++i) image->GetBufferPointer()[i] = pixel(i);
+  return image;
+}
+
+// The ITK image IO of a file name: .nii* NIfTI, .mh* MetaImage, else NRRD.
+itk::ImageIOBase::Pointer imageIoFor(const fs::path& file) {
+  const std::string name = file.filename().string();
+  if (name.find(".nii") != std::string::npos) return itk::NiftiImageIO::New().GetPointer();
+  if (name.find(".mh") != std::string::npos) return itk::MetaImageIO::New().GetPointer();
+  return itk::NrrdImageIO::New().GetPointer();
+}
+
+template <typename Pixel>
+void writeItk(const typename itk::Image<Pixel, 3>::Pointer& image, itk::ImageIOBase* io,
+              const fs::path& file) {
+  auto writer = itk::ImageFileWriter<itk::Image<Pixel, 3>>::New();
+  writer->SetImageIO(io);
   writer->SetInput(image);
   writer->SetFileName(file.string());
   writer->Update();
+}
+}  // namespace
+
+void writeNifti(const io::CtVolume& volume, const fs::path& file) {
+  writeItk<float>(itkImageOf<float>(volume, [&](std::size_t i) { return volume.hu[i]; }),
+                  itk::NiftiImageIO::New(), file);
+}
+
+void writeLabelImage(const io::LabelVolume& labels, const fs::path& file) {
+  writeItk<short>(
+      itkImageOf<short>(labels,
+                        [&](std::size_t i) { return static_cast<short>(labels.layers[0][i]); }),
+      imageIoFor(file), file);
 }
 
 void writeDicomSeries(const io::CtVolume& volume, const fs::path& folder, double slope,

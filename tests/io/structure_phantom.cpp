@@ -1,12 +1,6 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "structure_phantom.h"
 
-#include <itkImage.h>
-#include <itkImageFileWriter.h>
-#include <itkMetaImageIO.h>
-#include <itkNiftiImageIO.h>
-#include <itkNrrdImageIO.h>
-
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -96,41 +90,6 @@ void writeSegNrrd(const io::LabelVolume& labels, const fs::path& file,
   out << "\n";
   for (std::int32_t v : labels.layers[0]) out.put(static_cast<char>(v));
   if (!out) throw std::runtime_error("cannot write " + file.string());
-}
-
-void writeLabelImage(const io::LabelVolume& labels, const fs::path& file) {
-  using Image = itk::Image<short, 3>;
-  auto image = Image::New();
-  Image::RegionType region;
-  Image::SpacingType spacing;
-  Image::PointType origin;
-  Image::DirectionType direction;
-  for (unsigned a = 0; a < 3; ++a) {
-    region.SetSize(a, labels.size[a]);
-    spacing[a] = labels.spacing[a];
-    origin[a] = labels.origin[a];
-    for (unsigned b = 0; b < 3; ++b) direction(a, b) = labels.direction[3 * a + b];
-  }
-  image->SetRegions(region);
-  image->SetSpacing(spacing);
-  image->SetOrigin(origin);
-  image->SetDirection(direction);
-  image->Allocate();
-  for (std::size_t i = 0; i < labels.numVoxels(); ++i) {
-    image->GetBufferPointer()[i] = static_cast<short>(labels.layers[0][i]);
-  }
-  auto writer = itk::ImageFileWriter<Image>::New();
-  writer->SetInput(image);
-  const std::string name = file.filename().string();
-  if (name.find(".nii") != std::string::npos) {
-    writer->SetImageIO(itk::NiftiImageIO::New());
-  } else if (name.find(".mh") != std::string::npos) {
-    writer->SetImageIO(itk::MetaImageIO::New());
-  } else {
-    writer->SetImageIO(itk::NrrdImageIO::New());
-  }
-  writer->SetFileName(file.string());
-  writer->Update();
 }
 
 double bruteDistanceToVoxels(const io::LabelVolume& labels, std::int32_t label,
