@@ -74,12 +74,17 @@ TEST(GuiReplay, RecordedStrokeReplaysToTheSameMesh) {
   EXPECT_NEAR(test::jsonNumber(g.output, "removed_volume_mm3"), removed, 1e-4) << g.output;
   EXPECT_EQ(slurp(replayed), slurp(drilled)) << "the replayed mesh differs";
 
-  // Half way through the recording only part of the cut is there.
-  g = runGui(rec.string() + " --replay-seek 2.5 --report --quit");
+  // Half way through the recorded steps exactly the steps up to there are applied: seek between
+  // the middle step and the next one (times relative to the recording's start; the steps' times
+  // depend on how fast the GUI drilled, so the seek time is taken from the recording).
+  const std::size_t k = r.steps.size() / 2;
+  const double seekS = 0.5 * (r.steps[k - 1].tS + r.steps[k].tS) - r.header.startS;
+  g = runGui(rec.string() + " --replay-seek " + std::to_string(seekS) + " --report --quit");
   ASSERT_EQ(g.exitCode, 0) << g.output;
   const double half = test::jsonNumber(g.output, "removed_volume_mm3");
-  EXPECT_GT(half, 0.1 * removed) << g.output;
-  EXPECT_LT(half, 0.9 * removed) << g.output;
+  EXPECT_NEAR(half, r.steps[k - 1].cumulativeMm3, 1e-4) << g.output << " seek " << seekS;
+  EXPECT_GT(half, 0.0) << g.output;
+  EXPECT_LT(half, removed) << g.output;
   // At its start nothing is removed.
   g = runGui(rec.string() + " --replay-seek 0 --report --quit");
   ASSERT_EQ(g.exitCode, 0) << g.output;
