@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 // `tetdrill render INPUT --out SHOT.png`: the drilled bone rendered offscreen, with no X server
 // (EGL on Mesa's surfaceless platform) or on an X display (`--backend`, offscreen.h).
+#include <array>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -12,6 +13,7 @@
 #include "tetdrill/render/bone_scene.h"
 #include "tetdrill/render/offscreen.h"
 #include "tetdrill/render/session.h"
+#include "tetdrill/render/stereo.h"
 
 namespace tetdrill::cli {
 
@@ -24,6 +26,8 @@ struct RenderOptions {
   std::string backend = "auto";
   std::string out;
   bool exactFaces = false;
+  std::string zoom;  ///< microscope zoom step; empty: the default (camera_presets.h)
+  std::string stereo = "off";
 };
 
 void parseSize(const std::string& text, int& w, int& h) {
@@ -44,6 +48,15 @@ render::RenderBackend parseBackend(const std::string& name) {
 void runRender(const RenderOptions& o) {
   const render::CameraPreset preset = render::parseCameraPreset(o.camera, "--camera");
   const render::RenderBackend backend = parseBackend(o.backend);
+  const render::StereoMode stereo = render::parseStereoMode(o.stereo, "--stereo");
+  if (stereo == render::StereoMode::kCrystalEyes)
+    throw InputError(
+        "--stereo: crystal-eyes needs a stereo display (tetdrill-gui, View > Stereo); "
+        "pictures take anaglyph or side-by-side");
+  const double zoom = o.zoom.empty() ? render::kMicroscopeDefaultZoom
+                                     : render::parseMicroscopeZoom(o.zoom, "--zoom");
+  if (!o.zoom.empty() && preset != render::CameraPreset::kMicroscope)
+    throw InputError("--zoom: only with --camera microscope");
   int w = 0;
   int h = 0;
   parseSize(o.size, w, h);
@@ -58,10 +71,24 @@ void runRender(const RenderOptions& o) {
   }
   if (scene.triangleCount() == 0) throw InputError(o.input + ": nothing visible to render");
   scene.applyCamera(preset);
+  if (preset == render::CameraPreset::kMicroscope) {
+    // Focused where the drill last cut (a session's last capsule), else on the centre.
+    render::MicroscopeView view;
+    view.zoom = zoom;
+    const std::array<double, 6> b = scene.bounds();
+    view.focus = {0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5])};
+    if (!in.erodedCapsules.empty()) view.focus = in.erodedCapsules.back().b;
+    render::applyMicroscope(scene.renderer(), view);
+  }
   render::RenderBackend used = backend;
-  render::writePng(render::renderOffscreen(scene, w, h, backend, &used), o.out);
+  render::writePng(render::renderOffscreen(scene, w, h, stereo, backend, &used), o.out);
   std::cout << "wrote " << o.out << " (" << w << "x" << h << ", " << scene.triangleCount()
-            << " triangles, " << render::renderBackendName(used) << ")\n";
+            << " triangles, " << render::renderBackendName(used);
+  if (preset == render::CameraPreset::kMicroscope)
+    std::cout << ", microscope " << zoom << "x, field " << render::microscopeFieldMm(zoom) << " mm";
+  if (stereo != render::StereoMode::kOff)
+    std::cout << ", stereo " << render::stereoModeName(stereo);
+  std::cout << ")\n";
 }
 
 }  // namespace
@@ -74,6 +101,12 @@ void addRenderCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--camera", opts->camera,
                   "View: " + std::string(render::cameraPresetNames()) + " (default iso)");
+  cmd->add_option("--zoom", opts->zoom,
+                  "Microscope zoom step with --camera microscope: 4, 6, 10 or 16 (default 10; "
+                  "working distance 250 mm, field 200 mm / zoom)");
+  cmd->add_option("--stereo", opts->stereo,
+                  "Stereo: off|anaglyph|side-by-side (default off; red-cyan glasses for "
+                  "anaglyph, left eye in the left half for side-by-side)");
   cmd->add_option("--size", opts->size, "Image size WIDTHxHEIGHT (default 1024x768)");
   cmd->add_option("--backend", opts->backend,
                   "OpenGL context: " + render::renderBackendNames() +

@@ -7,6 +7,7 @@
 # finds their Q_OBJECTs (it only looks next to the sources by itself).
 add_library(tetdrill_gui_lib STATIC
   main_window.cpp
+  microscope_menu.cpp
   mouse_drill.cpp
   file_actions.cpp
   device_menu.cpp

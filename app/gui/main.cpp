@@ -96,8 +96,14 @@ int main(int argc, char** argv) {
   const QCommandLineOption upper("upper-hu", "Bone threshold, upper end (HU).", "HU");
   const QCommandLineOption radius("burr-radius", "Burr radius (mm).", "MM", "1.5");
   const QCommandLineOption dmax("dmax", "Deepest subdivision level d_max.", "N", "5");
-  const QCommandLineOption camera("camera", "Camera preset: iso|front|back|left|right|top|bottom.",
-                                  "NAME");
+  const QCommandLineOption camera(
+      "camera", "Camera preset: iso|front|back|left|right|top|bottom|microscope.", "NAME");
+  const QCommandLineOption zoom("zoom",
+                                "Microscope zoom step (4, 6, 10 or 16; implies --camera "
+                                "microscope).",
+                                "N");
+  const QCommandLineOption stereo("stereo", "Stereo: off|anaglyph|side-by-side|crystal-eyes.",
+                                  "MODE");
   const QCommandLineOption tab("tab", "Tab in front before the screenshot: 3d or ct.", "3d|ct");
   const QCommandLineOption size("size", "Main window size.", "WxH", "1280x800");
   const QCommandLineOption bench(
@@ -122,9 +128,9 @@ int main(int argc, char** argv) {
       "autosave-now",
       "Autosave once after the drilling steps, as the 60 s timer does (for scripted runs, which "
       "have no timer).");
-  parser.addOptions({drill, screenshot, exportOpt, quit, huOffset, lower, upper, radius, dmax,
-                     camera, size, bench, report, chunk, device, deviceSeconds, replaySeek,
-                     autosaveNow});
+  parser.addOptions({drill,  screenshot, exportOpt, quit,          huOffset,   lower,      upper,
+                     radius, dmax,       camera,    zoom,          stereo,     size,       bench,
+                     report, chunk,      device,    deviceSeconds, replaySeek, autosaveNow});
   // Structures at risk beside the mesh: the option names of `tetdrill mesh/drill/simulate`.
   const QCommandLineOption structures(
       "structures",
@@ -231,6 +237,11 @@ int main(int argc, char** argv) {
       if (parser.isSet(camera)) {
         window.setCameraPreset(parser.value(camera));
       }
+      if (parser.isSet(zoom)) {
+        window.setMicroscope(
+            tetdrill::render::parseMicroscopeZoom(parser.value(zoom).toStdString(), "--zoom"));
+      }
+      if (parser.isSet(stereo)) window.setStereo(parser.value(stereo));
       if (parser.isSet(replaySeek)) window.seekReplay(parser.value(replaySeek));
       if (parser.isSet(drill)) window.replayDrillPath(parser.value(drill));
       if (parser.isSet(device)) window.runDeviceSession(parser.value(device), deviceS);

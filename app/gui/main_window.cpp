@@ -176,6 +176,7 @@ void MainWindow::buildActions() {
   for (const char* name : {"iso", "front", "back", "left", "right", "top", "bottom"}) {
     viewMenu->addAction(tr("Camera: %1").arg(name), this, [this, name] { setCameraPreset(name); });
   }
+  buildMicroscopeMenu(viewMenu);
   buildStructureActions(file, viewMenu, saveSession);
 
   buildDeviceMenu();
@@ -323,6 +324,7 @@ void MainWindow::showMesh(core::HierarchicalMesh mesh, const QString& source,
   modified_ = false;
   refreshPickList();
   scene_.applyCamera(render::CameraPreset::kIso);
+  leaveMicroscope();
   stats_->clearPlots();
   stats_->setValue("roots",
                    humanCount(static_cast<double>(workspace_->mesh().rootMesh().numTets())));
@@ -393,7 +395,13 @@ void MainWindow::updateStats() {
 
 void MainWindow::setCameraPreset(const QString& name) {
   guarded(tr("Camera"), [&] {
-    scene_.applyCamera(render::parseCameraPreset(name.toStdString(), "camera"));
+    const render::CameraPreset preset = render::parseCameraPreset(name.toStdString(), "camera");
+    if (preset == render::CameraPreset::kMicroscope) {
+      setMicroscope(microscopeZoom_);
+      return;
+    }
+    scene_.applyCamera(preset);
+    leaveMicroscope();
     renderView();
   });
 }

@@ -49,10 +49,10 @@ std::unique_ptr<EglContext> tryEgl(std::string& why) {
   }
 }
 
-RgbImage renderX11OrExplain(vtkRenderer* renderer, int width, int height,
-                            const std::string& prefix) {
+RgbImage renderX11OrExplain(vtkRenderer* renderer, int width, int height, const std::string& prefix,
+                            StereoMode stereo) {
   if (!haveDisplay()) throw InputError(prefix + "DISPLAY is unset (no X display)");
-  return renderWithX11(renderer, width, height);
+  return renderWithX11(renderer, width, height, stereo);
 }
 
 }  // namespace
@@ -86,6 +86,15 @@ const char* renderBackendName(RenderBackend backend) {
 
 RgbImage renderOffscreen(BoneScene& scene, int width, int height, RenderBackend backend,
                          RenderBackend* used) {
+  return renderOffscreen(scene, width, height, StereoMode::kOff, backend, used);
+}
+
+RgbImage renderOffscreen(BoneScene& scene, int width, int height, StereoMode stereo,
+                         RenderBackend backend, RenderBackend* used) {
+  if (stereo == StereoMode::kCrystalEyes)
+    throw InputError(
+        "stereo: crystal-eyes needs a stereo window on a stereo display (tetdrill-gui); "
+        "offscreen pictures take anaglyph or side-by-side");
   if (width < 16 || height < 16 || width > 8192 || height > 8192)
     throw InputError("image size: " + std::to_string(width) + "x" + std::to_string(height) +
                      " is out of range (16..8192 per side)");
@@ -94,14 +103,14 @@ RgbImage renderOffscreen(BoneScene& scene, int width, int height, RenderBackend 
   if (used != nullptr) *used = backend;
   switch (backend) {
     case RenderBackend::kOsMesa:
-      return renderWithOsMesa(renderer, width, height);
+      return renderWithOsMesa(renderer, width, height, stereo);
     case RenderBackend::kX11:
-      return renderX11OrExplain(renderer, width, height, "render backend x11: ");
+      return renderX11OrExplain(renderer, width, height, "render backend x11: ", stereo);
     case RenderBackend::kEgl: {
       std::string why;
       const std::unique_ptr<EglContext> ctx = tryEgl(why);
       if (!ctx) throw InputError("render backend egl: cannot initialise " + why);
-      return renderWithEgl(*ctx, renderer, width, height);
+      return renderWithEgl(*ctx, renderer, width, height, stereo);
     }
     case RenderBackend::kAuto:
       break;
@@ -109,11 +118,11 @@ RgbImage renderOffscreen(BoneScene& scene, int width, int height, RenderBackend 
   std::string why;
   if (const std::unique_ptr<EglContext> ctx = tryEgl(why)) {
     if (used != nullptr) *used = RenderBackend::kEgl;
-    return renderWithEgl(*ctx, renderer, width, height);
+    return renderWithEgl(*ctx, renderer, width, height, stereo);
   }
   if (used != nullptr) *used = RenderBackend::kX11;
   return renderX11OrExplain(renderer, width, height,
-                            "no render backend: cannot initialise " + why + ", and ");
+                            "no render backend: cannot initialise " + why + ", and ", stereo);
 }
 
 void writePng(const RgbImage& image, const std::filesystem::path& file) {

@@ -14,7 +14,8 @@
 
 namespace tetdrill::render {
 
-RgbImage renderWithEgl(const EglContext& context, vtkRenderer* renderer, int width, int height) {
+RgbImage renderWithEgl(const EglContext& context, vtkRenderer* renderer, int width, int height,
+                       StereoMode stereo) {
   vtkNew<vtkGenericOpenGLRenderWindow> window;
   // Before anything touches GL: the window's own errors come to the filter, which drops the
   // harmless GLEW line and forwards the rest (vtk_error_filter.cpp).
@@ -34,6 +35,7 @@ RgbImage renderWithEgl(const EglContext& context, vtkRenderer* renderer, int wid
   window->SetFrameBlitModeToNoBlit();
   window->SetMultiSamples(0);
   window->SetSize(width, height);
+  applyStereo(window, stereo);
   window->AddRenderer(renderer);
   // OpenGL errors are collected after each step: VTK drains the error flags itself before some
   // of its own queries (e.g. before reading pixels), so one check at the end could miss them.

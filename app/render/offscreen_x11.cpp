@@ -58,12 +58,14 @@ std::unique_ptr<Display, DisplayCloser> openDisplay() {
 }
 
 /// One offscreen frame through vtkRenderWindow::New() (whatever window class this VTK makes).
-RgbImage renderWithVtkWindow(vtkRenderer* renderer, int width, int height, Display* display) {
+RgbImage renderWithVtkWindow(vtkRenderer* renderer, int width, int height, Display* display,
+                             StereoMode stereo) {
   vtkNew<vtkRenderWindow> window;
   if (display != nullptr) window->SetDisplayId(display);
   window->SetOffScreenRendering(1);
   window->SetMultiSamples(0);
   window->SetSize(width, height);
+  applyStereo(window, stereo);
   window->AddRenderer(renderer);
   window->Render();
   window->Render();  // the first frame after creating the context can come back blank
@@ -81,20 +83,21 @@ RgbImage renderWithVtkWindow(vtkRenderer* renderer, int width, int height, Displ
 
 }  // namespace
 
-RgbImage renderWithX11(vtkRenderer* renderer, int width, int height) {
+RgbImage renderWithX11(vtkRenderer* renderer, int width, int height, StereoMode stereo) {
   // Declared before the window so that it is closed after the window is gone.
   const std::unique_ptr<Display, DisplayCloser> display = openDisplay();
-  return renderWithVtkWindow(renderer, width, height, display.get());
+  return renderWithVtkWindow(renderer, width, height, display.get(), stereo);
 }
 
-RgbImage renderWithOsMesa(vtkRenderer* renderer, int width, int height) {
+RgbImage renderWithOsMesa(vtkRenderer* renderer, int width, int height, StereoMode stereo) {
 #if TETDRILL_VTK_HAS_OSMESA
   // A VTK built with OSMesa makes a vtkOSOpenGLRenderWindow here: no display involved.
-  return renderWithVtkWindow(renderer, width, height, nullptr);
+  return renderWithVtkWindow(renderer, width, height, nullptr, stereo);
 #else
   (void)renderer;
   (void)width;
   (void)height;
+  (void)stereo;
   throw InputError("render backend osmesa: the VTK this program was built with has no OSMesa");
 #endif
 }

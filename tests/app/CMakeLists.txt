@@ -9,6 +9,7 @@ tetdrill_add_gtest(tetdrill_render_tests
     image_compare.cpp
     test_render.cpp
     test_render_backend.cpp
+    test_render_microscope.cpp
     test_render_cli.cpp
     test_surface_shading.cpp
     test_drill_workspace.cpp
@@ -26,11 +27,15 @@ add_dependencies(tetdrill_render_tests tetdrill)
 set(TETDRILL_APP_TEST_SOURCES
   image_compare.cpp
   test_render_x11.cpp
+  test_render_stereo_x11.cpp
   test_crash_safety.cpp
 )
-set(TETDRILL_APP_TEST_LIBS tetdrill_render tetdrill_io tetdrill_core)
+# Xlib: the stereo visual query of test_render_stereo_x11.cpp.
+find_package(X11 REQUIRED)
+set(TETDRILL_APP_TEST_LIBS tetdrill_render tetdrill_io tetdrill_core X11::X11)
 if(TETDRILL_WITH_GUI)
-  list(APPEND TETDRILL_APP_TEST_SOURCES test_gui.cpp test_gui_device.cpp test_gui_replay.cpp)
+  list(APPEND TETDRILL_APP_TEST_SOURCES test_gui.cpp test_gui_device.cpp test_gui_replay.cpp
+       test_gui_microscope.cpp)
 endif()
 # Other engineers: append CLI tests (e.g. test_cli_drill.cpp) to TETDRILL_APP_TEST_SOURCES above.
 

@@ -19,6 +19,7 @@
 #include "tetdrill/haptics/simulator.h"
 #include "tetdrill/render/bone_scene.h"
 #include "tetdrill/render/drill_workspace.h"
+#include "tetdrill/render/stereo.h"
 
 class QAction;
 class QCheckBox;
@@ -102,6 +103,13 @@ class MainWindow : public QMainWindow {
   void showError(const QString& what, const std::exception& e);
   /// Sets the camera preset by name (iso, front, ...).
   void setCameraPreset(const QString& name);
+  /// View ▸ Microscope (--camera microscope, --zoom): the operating microscope at a zoom step
+  /// (4, 6, 10, 16; InputError otherwise), focused on the surface point under the mouse, else
+  /// the drill, else where it looked (microscope_menu.cpp).
+  void setMicroscope(double zoom);
+  /// View ▸ Stereo (--stereo): off, anaglyph, side-by-side, crystal-eyes (InputError when the
+  /// display has no stereo visual).
+  void setStereo(const QString& mode);
   /// Bring a tab to the front: "3d" (the drill view) or "ct" (CT & segmentation).
   void showTab(const QString& name);
   /// Starts drilling with a device ("virtual", "scripted:PATH.csv", "hid", "hid:VID:PID") through
@@ -181,6 +189,11 @@ class MainWindow : public QMainWindow {
   void onDeviceTelemetry(const haptics::LiveTelemetry& live);
   void onDeviceFinished(const QString& error);
   void moveVirtualDevice(QPointF display, bool cutting);
+  // microscope_menu.cpp
+  void buildMicroscopeMenu(QMenu* viewMenu);
+  [[nodiscard]] core::Vec3 microscopeFocus();
+  void leaveMicroscope();
+  void updateMicroscopeStatus();
   // structure_actions.cpp
   void buildStructures();
   void buildStructureActions(QMenu* file, QMenu* view, QAction* before);
@@ -243,6 +256,14 @@ class MainWindow : public QMainWindow {
   QLabel* statusStructure_ = nullptr;
   std::unique_ptr<StructureOptions> structureOptions_;  ///< as loaded (for recordings)
   double recordingAtDeviceStartS_ = 0.0;
+
+  // Microscope and stereo (microscope_menu.cpp).
+  bool microscopeOn_ = false;
+  double microscopeZoom_ = render::kMicroscopeDefaultZoom;
+  render::StereoMode stereo_ = render::StereoMode::kOff;
+  std::vector<QAction*> microscopeZooms_;
+  std::vector<QAction*> stereoModes_;
+  QLabel* statusScope_ = nullptr;
 
   // Session recording and replay (session_recording.cpp).
   core::Recording recording_;              ///< the steps since the mesh was shown or reset

@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "tetdrill/render/stereo.h"
+
 class vtkRenderWindow;
 
 namespace tetdrill::render {
@@ -43,6 +45,11 @@ const char* renderBackendName(RenderBackend backend);
 /// cannot start (EGL does not initialise, no X display): one line saying why; ProcessingError
 /// when rendering itself fails (a VTK or OpenGL error).
 RgbImage renderOffscreen(BoneScene& scene, int width, int height,
+                         RenderBackend backend = RenderBackend::kAuto,
+                         RenderBackend* used = nullptr);
+/// The same in a stereo mode (stereo.h): anaglyph or side-by-side (kOff: mono). InputError for
+/// crystal-eyes, which needs a stereo window on a display.
+RgbImage renderOffscreen(BoneScene& scene, int width, int height, StereoMode stereo,
                          RenderBackend backend = RenderBackend::kAuto,
                          RenderBackend* used = nullptr);
 

@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+#include "tetdrill/render/stereo.h"
+
+#include <vtkRenderWindow.h>
+
+#include <string>
+
+#include "tetdrill/core/error.h"
+
+namespace tetdrill::render {
+
+StereoMode parseStereoMode(std::string_view name, std::string_view option) {
+  if (name == "off") return StereoMode::kOff;
+  if (name == "anaglyph") return StereoMode::kAnaglyph;
+  if (name == "side-by-side") return StereoMode::kSideBySide;
+  if (name == "crystal-eyes") return StereoMode::kCrystalEyes;
+  throw InputError(std::string(option) + ": unknown stereo mode '" + std::string(name) +
+                   "' (expected " + std::string(stereoModeNames()) + ")");
+}
+
+std::string_view stereoModeNames() { return "off|anaglyph|side-by-side|crystal-eyes"; }
+
+const char* stereoModeName(StereoMode mode) {
+  switch (mode) {
+    case StereoMode::kOff:
+      return "off";
+    case StereoMode::kAnaglyph:
+      return "anaglyph";
+    case StereoMode::kSideBySide:
+      return "side-by-side";
+    case StereoMode::kCrystalEyes:
+      return "crystal-eyes";
+  }
+  return "?";
+}
+
+int vtkStereoType(StereoMode mode) {
+  switch (mode) {
+    case StereoMode::kOff:
+      return 0;
+    case StereoMode::kAnaglyph:
+      return VTK_STEREO_ANAGLYPH;
+    case StereoMode::kSideBySide:
+      return VTK_STEREO_SPLITVIEWPORT_HORIZONTAL;
+    case StereoMode::kCrystalEyes:
+      return VTK_STEREO_CRYSTAL_EYES;
+  }
+  return 0;
+}
+
+void applyStereo(vtkRenderWindow* window, StereoMode mode) {
+  if (mode == StereoMode::kOff) {
+    window->SetStereoRender(0);
+    return;
+  }
+  if (mode == StereoMode::kCrystalEyes && window->GetStereoCapableWindow() == 0) {
+    // Quad-buffered stereo needs a context made with a stereo visual: drop the current one,
+    // the next Render() makes it again (the window itself, when not VTK's, stays).
+    window->Finalize();
+    window->SetStereoCapableWindow(1);
+  }
+  window->SetStereoType(vtkStereoType(mode));
+  if (mode == StereoMode::kAnaglyph) {
+    // VTK's defaults, stated: red from the left eye, green and blue (cyan) from the right, 65 %
+    // of the colour kept (fully saturated colours rival between the eyes).
+    window->SetAnaglyphColorMask(4, 3);
+    window->SetAnaglyphColorSaturation(0.65F);
+  }
+  window->SetStereoRender(1);
+}
+
+}  // namespace tetdrill::render

@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// tetdrill-gui's microscope and stereo (View ▸ Microscope, View ▸ Stereo; --camera microscope
+// --zoom N --stereo MODE) end to end under xvfb-run: the zoom steps change the picture, the
+// anaglyph shows red and cyan fringes that the mono view does not, bad values are one line and
+// a non-zero exit.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "gui_test_support.h"
+#include "image_compare.h"
+#include "tetdrill/render/offscreen.h"
+
+namespace tetdrill {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path outDir() { return fs::path(TETDRILL_TEST_OUTPUT) / "gui_microscope"; }
+
+test::GuiRun runGui(const std::string& args) {
+  return test::runGuiIn(outDir(), TETDRILL_GUI_EXE, args);
+}
+
+#define REQUIRE_DISPLAY()                                                            \
+  do {                                                                               \
+    if (!render::haveDisplay()) GTEST_SKIP() << "no X display (run under xvfb-run)"; \
+  } while (0)
+
+/// Fraction of pixels whose red and green differ by more than 60 levels (red or cyan fringes:
+/// the bone and the grey background have red close to green).
+double redCyanFraction(const render::RgbImage& img) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < img.rgb.size(); i += 3)
+    n += std::abs(int(img.rgb[i]) - int(img.rgb[i + 1])) > 60 ? 1 : 0;
+  return static_cast<double>(n) / static_cast<double>(img.rgb.size() / 3);
+}
+
+render::RgbImage shot(const std::string& name, const std::string& options) {
+  const fs::path png = test::freshPath(outDir(), name);
+  const test::GuiRun r =
+      runGui("cube12 --size 1000x700 " + options + " --screenshot " + png.string() + " --quit");
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  return render::readPng(png);
+}
+
+TEST(GuiMicroscope, ZoomStepsAndAnaglyphChangeTheView) {
+  REQUIRE_DISPLAY();
+  const render::RgbImage four = shot("scope_4x.png", "--camera microscope --zoom 4");
+  const render::RgbImage sixteen = shot("scope_16x.png", "--camera microscope --zoom 16");
+  const render::RgbImage mono = shot("scope_6x.png", "--zoom 6");
+  const render::RgbImage ana = shot("scope_6x_anaglyph.png", "--zoom 6 --stereo anaglyph");
+  EXPECT_GT(test::diffImages(four, sixteen).meanAbs, 5.0);
+  const double fringeMono = redCyanFraction(mono);
+  const double fringeAna = redCyanFraction(ana);
+  std::printf("red/cyan pixels: mono %.4f, anaglyph %.4f\n", fringeMono, fringeAna);
+  EXPECT_GT(fringeAna, fringeMono + 0.005);
+}
+
+TEST(GuiMicroscope, BadZoomOrStereoIsOneLineAndNonZeroExit) {
+  REQUIRE_DISPLAY();
+  const test::GuiRun zoom = runGui("cube12 --zoom 7 --quit");
+  EXPECT_NE(zoom.exitCode, 0);
+  EXPECT_NE(zoom.output.find("--zoom: '7' is not a microscope zoom step"), std::string::npos)
+      << zoom.output;
+  const test::GuiRun mode = runGui("cube12 --stereo wobble --quit");
+  EXPECT_NE(mode.exitCode, 0);
+  EXPECT_NE(mode.output.find("unknown stereo mode 'wobble'"), std::string::npos) << mode.output;
+}
+
+}  // namespace
+}  // namespace tetdrill
