@@ -49,7 +49,7 @@ TEST(Microscope, FieldOfViewModelAndZoomSteps) {
   // 2 atan(25 / 250) and 2 atan(6.25 / 250).
   EXPECT_NEAR(render::microscopeViewAngleDeg(4.0), 11.421, 1e-3);
   EXPECT_NEAR(render::microscopeViewAngleDeg(16.0), 2.8642, 1e-3);
-  EXPECT_NEAR(render::microscopeEyeAngleDeg(), 5.0357, 1e-3);
+  EXPECT_NEAR(render::microscopeEyeAngleDeg(), 5.0388, 1e-3);  // 2 atan(11 / 250)
   EXPECT_EQ(render::parseMicroscopeZoom("10"), 10.0);
   EXPECT_EQ(render::parseMicroscopeZoom("16x"), 16.0);
   EXPECT_THROW((void)render::parseMicroscopeZoom("7"), InputError);
@@ -103,7 +103,7 @@ TEST(Microscope, CameraAtTheWorkingDistanceLitFromTheViewingDirection) {
   scene.applyCamera(render::CameraPreset::kIso);
   EXPECT_FALSE(render::microscopeLightOn(ren));
   EXPECT_EQ(lightsOn(ren), kitLights);
-  EXPECT_NEAR(cam->GetViewAngle(), 30.0, 1e-9);
+  EXPECT_NEAR(cam->GetViewAngle(), 30.0 / 1.05, 1e-9);  // the presets zoom 1.05
   v.zoom = 0.0;
   EXPECT_THROW(render::applyMicroscope(ren, v), InputError);
 }
