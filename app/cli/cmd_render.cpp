@@ -3,6 +3,7 @@
 // (EGL on Mesa's surfaceless platform) or on an X display (`--backend`, offscreen.h).
 #include <array>
 #include <cstdio>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -85,7 +86,8 @@ void runRender(const RenderOptions& o) {
   std::cout << "wrote " << o.out << " (" << w << "x" << h << ", " << scene.triangleCount()
             << " triangles, " << render::renderBackendName(used);
   if (preset == render::CameraPreset::kMicroscope)
-    std::cout << ", microscope " << zoom << "x, field " << render::microscopeFieldMm(zoom) << " mm";
+    std::cout << ", microscope " << zoom << "x, field " << std::setprecision(3)
+              << render::microscopeFieldMm(zoom) << " mm";
   if (stereo != render::StereoMode::kOff)
     std::cout << ", stereo " << render::stereoModeName(stereo);
   std::cout << ")\n";

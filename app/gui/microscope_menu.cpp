@@ -97,6 +97,7 @@ void MainWindow::buildMicroscopeMenu(QMenu* viewMenu) {
   }
   statusScope_ = new QLabel();
   statusScope_->setObjectName("statusMicroscope");
+  statusScope_->setContentsMargins(0, 0, 12, 0);  // apart from the mesh counters beside it
   statusScope_->hide();
   statusBar()->addPermanentWidget(statusScope_);
 }

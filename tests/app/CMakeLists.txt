@@ -97,6 +97,17 @@ if(TETDRILL_WITH_GUI)
   vtk_module_autoinit(TARGETS tetdrill_gui_device_tests MODULES ${VTK_LIBRARIES})
 endif()
 
+# View ▸ Microscope and View ▸ Stereo in process (issue 13; needs an X display, else skips).
+if(TETDRILL_WITH_GUI)
+  tetdrill_add_gtest(tetdrill_gui_microscope_tests
+    SOURCES test_gui_microscope_inprocess.cpp
+    LIBS tetdrill_gui_lib Qt6::Test
+    LABELS app
+    TIMEOUT 120
+    RESOURCE_LOCK xdisplay)
+  vtk_module_autoinit(TARGETS tetdrill_gui_microscope_tests MODULES ${VTK_LIBRARIES})
+endif()
+
 # The CT tab legible at a glance: header rows, histogram labels, dock widths, a baseline.
 if(TETDRILL_WITH_GUI)
   tetdrill_add_gtest(tetdrill_gui_legibility_tests
