@@ -41,7 +41,7 @@ double redCyanFraction(const render::RgbImage& img) {
 render::RgbImage shot(const std::string& name, const std::string& options) {
   const fs::path png = test::freshPath(outDir(), name);
   const test::GuiRun r =
-      runGui("cube12 --size 1000x700 " + options + " --screenshot " + png.string() + " --quit");
+      runGui("cube12 --size 900x600 " + options + " --screenshot " + png.string() + " --quit");
   EXPECT_EQ(r.exitCode, 0) << r.output;
   return render::readPng(png);
 }
@@ -50,13 +50,13 @@ TEST(GuiMicroscope, ZoomStepsAndAnaglyphChangeTheView) {
   REQUIRE_DISPLAY();
   const render::RgbImage four = shot("scope_4x.png", "--camera microscope --zoom 4");
   const render::RgbImage sixteen = shot("scope_16x.png", "--camera microscope --zoom 16");
-  const render::RgbImage mono = shot("scope_6x.png", "--zoom 6");
-  const render::RgbImage ana = shot("scope_6x_anaglyph.png", "--zoom 6 --stereo anaglyph");
+  const render::RgbImage& mono = four;
+  const render::RgbImage ana = shot("scope_4x_anaglyph.png", "--zoom 4 --stereo anaglyph");
   EXPECT_GT(test::diffImages(four, sixteen).meanAbs, 5.0);
   const double fringeMono = redCyanFraction(mono);
   const double fringeAna = redCyanFraction(ana);
   std::printf("red/cyan pixels: mono %.4f, anaglyph %.4f\n", fringeMono, fringeAna);
-  EXPECT_GT(fringeAna, fringeMono + 0.005);
+  EXPECT_GT(fringeAna, 2.0 * fringeMono + 0.001);
 }
 
 TEST(GuiMicroscope, BadZoomOrStereoIsOneLineAndNonZeroExit) {
