@@ -29,13 +29,20 @@ test::GuiRun runGui(const std::string& args) {
     if (!render::haveDisplay()) GTEST_SKIP() << "no X display (run under xvfb-run)"; \
   } while (0)
 
-/// Fraction of pixels whose red and green differ by more than 60 levels (red or cyan fringes:
-/// the bone and the grey background have red close to green).
+/// Fraction of the 3D view's pixels (the window's left 60 %, below the tool bar, above the
+/// status bar) whose red and green differ by more than 60 levels: red or cyan fringes. The bone
+/// and the grey background have red close to green.
 double redCyanFraction(const render::RgbImage& img) {
   std::size_t n = 0;
-  for (std::size_t i = 0; i < img.rgb.size(); i += 3)
-    n += std::abs(int(img.rgb[i]) - int(img.rgb[i + 1])) > 60 ? 1 : 0;
-  return static_cast<double>(n) / static_cast<double>(img.rgb.size() / 3);
+  std::size_t total = 0;
+  // Rows are bottom-up: skip 40 rows of status bar at the bottom, 80 of menus at the top.
+  for (int y = 40; y < img.height - 80; ++y)
+    for (int x = 0; x < img.width * 6 / 10; ++x) {
+      const std::size_t i = 3 * (static_cast<std::size_t>(y) * img.width + x);
+      n += std::abs(int(img.rgb[i]) - int(img.rgb[i + 1])) > 60 ? 1 : 0;
+      ++total;
+    }
+  return total == 0 ? 0.0 : static_cast<double>(n) / static_cast<double>(total);
 }
 
 render::RgbImage shot(const std::string& name, const std::string& options) {
@@ -50,13 +57,14 @@ TEST(GuiMicroscope, ZoomStepsAndAnaglyphChangeTheView) {
   REQUIRE_DISPLAY();
   const render::RgbImage four = shot("scope_4x.png", "--camera microscope --zoom 4");
   const render::RgbImage sixteen = shot("scope_16x.png", "--camera microscope --zoom 16");
-  const render::RgbImage& mono = four;
-  const render::RgbImage ana = shot("scope_4x_anaglyph.png", "--zoom 4 --stereo anaglyph");
+  const render::RgbImage mono = shot("scope_6x.png", "--zoom 6");
+  const render::RgbImage ana = shot("scope_6x_anaglyph.png", "--zoom 6 --stereo anaglyph");
   EXPECT_GT(test::diffImages(four, sixteen).meanAbs, 5.0);
   const double fringeMono = redCyanFraction(mono);
   const double fringeAna = redCyanFraction(ana);
   std::printf("red/cyan pixels: mono %.4f, anaglyph %.4f\n", fringeMono, fringeAna);
-  EXPECT_GT(fringeAna, 2.0 * fringeMono + 0.001);
+  EXPECT_LT(fringeMono, 0.0005);
+  EXPECT_GT(fringeAna, fringeMono + 0.0015);
 }
 
 TEST(GuiMicroscope, BadZoomOrStereoIsOneLineAndNonZeroExit) {
