@@ -349,6 +349,7 @@ void MainWindow::setExactFaces(bool on) {
 void MainWindow::showSurface(const QString& source) {
   picker_->clear();
   scene_.applyCamera(render::CameraPreset::kIso);
+  leaveMicroscope();
   stats_->clearPlots();
   stats_->setValue("roots", tr("– (surface file: view only)"));
   statusBar()->showMessage(tr("%1 is a surface: it can be viewed, not drilled").arg(source), 8000);
