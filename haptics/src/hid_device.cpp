@@ -16,6 +16,7 @@ HidDevice::HidDevice(std::unique_ptr<HidTransport> transport, std::vector<Device
   if (!transport_) throw InputError("hid: no transport");
   if (profiles_.empty()) throw InputError("hid: no device profiles");
   position_ = options_.home;
+  axis_ = rotateAxis(options_.axis, {0.0, 0.0, 0.0});  // normalised (a zero axis stays as given)
 }
 
 HidDevice::~HidDevice() {
@@ -195,19 +196,26 @@ bool HidDevice::poll(double t, DeviceSample& out) {
   if (s.connection != seenConnection_) {  // (re)connected: start from home
     seenConnection_ = s.connection;
     position_ = options_.home;
+    axis_ = rotateAxis(options_.axis, {0.0, 0.0, 0.0});
     lastPollT_ = t;
   }
   const Vec3 d = deflection(s.state, prof);
+  const Vec3 r = rotationDeflection(s.state, prof);  // zero for dof-3 profiles
+  constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
   if (prof.mode == DriveMode::kRate) {
     const double dt = std::clamp(t - lastPollT_, 0.0, 0.1);
     for (int k = 0; k < 3; ++k) position_[k] += d[k] * prof.rateMmPerS * dt;
+    const double w = prof.rotationRateDegPerS * kRadPerDeg * dt;
+    axis_ = rotateAxis(axis_, {r[0] * w, r[1] * w, r[2] * w});
   } else {
     for (int k = 0; k < 3; ++k) position_[k] = options_.home[k] + d[k] * prof.rangeMm;
+    const double a = prof.rotationRangeDeg * kRadPerDeg;
+    axis_ = rotateAxis(options_.axis, {r[0] * a, r[1] * a, r[2] * a});
   }
   lastPollT_ = t;
   out.t = t;
   out.position = position_;
-  out.axis = options_.axis;
+  out.axis = prof.dof == 6 ? axis_ : options_.axis;
   out.buttons = s.state.buttons;
   return true;
 }

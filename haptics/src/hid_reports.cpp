@@ -104,6 +104,16 @@ DeviceProfile parseDeviceProfile(const std::string& jsonText, const std::string&
     p.rateMmPerS = get<double>(in, "rate_mm_per_s", 40.0);
     p.rangeMm = get<double>(in, "range_mm", 20.0);
     p.deadband = get<double>(in, "deadband", 0.02);
+    p.dof = get<int>(in, "dof", 6);
+    if (p.dof != 3 && p.dof != 6) throw InputError(what + ": input.dof must be 3 or 6");
+    p.rotationRangeDeg = get<double>(in, "rotation_range_deg", 45.0);
+    p.rotationRateDegPerS = get<double>(in, "rotation_rate_deg_per_s", 90.0);
+    if (!(p.rotationRangeDeg >= 0.0 && p.rotationRangeDeg <= 180.0)) {
+      throw InputError(what + ": input.rotation_range_deg must be 0..180");
+    }
+    if (!(p.rotationRateDegPerS >= 0.0 && p.rotationRateDegPerS <= 3600.0)) {
+      throw InputError(what + ": input.rotation_rate_deg_per_s must be 0..3600");
+    }
     if (j.contains("force") && !j.at("force").is_null()) {
       const auto& f = j.at("force");
       const std::string type = f.at("type").get<std::string>();
@@ -218,6 +228,45 @@ Vec3 deflection(const SixDofState& state, const DeviceProfile& profile) {
     d[k] = v * profile.axisSign[k];
   }
   return d;
+}
+
+Vec3 rotationDeflection(const SixDofState& state, const DeviceProfile& profile) {
+  Vec3 r{};
+  if (profile.dof != 6) return r;
+  // Determinant of the signed permutation: the permutation's parity times the signs.
+  const std::array<int, 3>& m = profile.axisMap;
+  const bool permutation = m[0] != m[1] && m[1] != m[2] && m[0] != m[2];
+  if (!permutation) return r;  // two mesh axes fed by one device axis: no rotation defined
+  int inversions = 0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = i + 1; j < 3; ++j) inversions += m[i] > m[j] ? 1 : 0;
+  double det = inversions % 2 == 0 ? 1.0 : -1.0;
+  for (double s : profile.axisSign) det *= s < 0.0 ? -1.0 : 1.0;
+  for (int k = 0; k < 3; ++k) {
+    double v = state.rotation[m[k]] / profile.axisFullScale;
+    v = std::clamp(v, -1.0, 1.0);
+    if (std::abs(v) < profile.deadband) v = 0.0;
+    r[k] = v * profile.axisSign[k] * det;
+  }
+  return r;
+}
+
+Vec3 rotateAxis(const Vec3& axis, const Vec3& rotationRad) {
+  const double angle = std::sqrt(rotationRad[0] * rotationRad[0] + rotationRad[1] * rotationRad[1] +
+                                 rotationRad[2] * rotationRad[2]);
+  Vec3 out = axis;
+  if (angle > 1e-15 && std::isfinite(angle)) {
+    const Vec3 k{rotationRad[0] / angle, rotationRad[1] / angle, rotationRad[2] / angle};
+    const double c = std::cos(angle), s = std::sin(angle);
+    const double kv = k[0] * axis[0] + k[1] * axis[1] + k[2] * axis[2];
+    const Vec3 kxv{k[1] * axis[2] - k[2] * axis[1], k[2] * axis[0] - k[0] * axis[2],
+                   k[0] * axis[1] - k[1] * axis[0]};
+    for (int d = 0; d < 3; ++d) out[d] = axis[d] * c + kxv[d] * s + k[d] * kv * (1.0 - c);
+  }
+  const double n = std::sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2]);
+  if (!(n > 1e-12) || !std::isfinite(n)) return axis;
+  for (double& v : out) v /= n;
+  return out;
 }
 
 HidReport encodeAxesForce(const DeviceProfile& profile, const Vec3& forceN) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <deque>
 
+#include "alloc_counter.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/haptics/hid.h"
 
@@ -255,6 +256,154 @@ TEST(HidDevice, IoThreadWithPidDeviceStartsTheEffect) {
   EXPECT_EQ(shared.written[2], (Bytes{0x0a, 0x01, 0x01, 0xff}));
   dev.ioStep(0.02);  // no new force: nothing written
   EXPECT_EQ(shared.written.size(), 3u);
+}
+
+// ---- 6-DoF: the device's rotation tilts the shaft -------------------------------------------
+
+// Oracle: v rotated by angle about unit k through quaternions, q v q* (independent of Rodrigues).
+Vec3 quaternionRotate(const Vec3& v, const Vec3& k, double angle) {
+  const double w = std::cos(angle / 2), s = std::sin(angle / 2);
+  const double qx = k[0] * s, qy = k[1] * s, qz = k[2] * s;
+  // t = q * (0, v)
+  const double tw = -qx * v[0] - qy * v[1] - qz * v[2];
+  const double tx = w * v[0] + qy * v[2] - qz * v[1];
+  const double ty = w * v[1] + qz * v[0] - qx * v[2];
+  const double tz = w * v[2] + qx * v[1] - qy * v[0];
+  // t * q^-1, q^-1 = (w, -qx, -qy, -qz)
+  return {-tw * qx + tx * w - ty * qz + tz * qy, -tw * qy + ty * w - tz * qx + tx * qz,
+          -tw * qz + tz * w - tx * qy + ty * qx};
+}
+
+TEST(HidSixDof, RotateAxisMatchesAQuaternionOracle) {
+  const std::vector<Vec3> axes{{0, 0, 1}, {0.6, 0, 0.8}, {-0.48, 0.6, 0.64}};
+  const std::vector<Vec3> ks{{1, 0, 0}, {0, 1, 0}, {0.36, 0.48, 0.8}, {0, -0.6, 0.8}};
+  for (const Vec3& a : axes)
+    for (const Vec3& k : ks)
+      for (double ang : {0.0, 0.1, 0.7, 1.5, 3.0}) {
+        const Vec3 got = rotateAxis(a, {k[0] * ang, k[1] * ang, k[2] * ang});
+        const Vec3 want = quaternionRotate(a, k, ang);
+        for (int d = 0; d < 3; ++d) EXPECT_NEAR(got[d], want[d], 1e-12) << ang;
+      }
+  // No rotation leaves the axis alone; a zero axis is not normalised into NaN.
+  const Vec3 z = rotateAxis({0, 0, 0}, {0.3, 0, 0});
+  EXPECT_TRUE(std::isfinite(z[0]) && std::isfinite(z[1]) && std::isfinite(z[2]));
+}
+
+TEST(HidSixDof, RotationDeflectionFollowsTheAxisMapAndHandedness) {
+  DeviceProfile p = profileNamed("3dconnexion-spacenavigator.json");  // signs 1,-1,-1: det +1
+  EXPECT_EQ(p.dof, 6);
+  SixDofState s;
+  s.rotation = {175, 350, -35};
+  Vec3 r = rotationDeflection(s, p);
+  EXPECT_NEAR(r[0], 0.5, 1e-12);
+  EXPECT_NEAR(r[1], -1.0, 1e-12);
+  EXPECT_NEAR(r[2], 0.1, 1e-12);
+  // A mirroring map (one sign flipped): the pseudo-vector turns the other way.
+  p.axisSign = {1, 1, -1};
+  r = rotationDeflection(s, p);
+  EXPECT_NEAR(r[0], -0.5, 1e-12);
+  EXPECT_NEAR(r[1], -1.0, 1e-12);
+  EXPECT_NEAR(r[2], -0.1, 1e-12);
+  // A swap of two axes is a mirror too.
+  p.axisSign = {1, 1, 1};
+  p.axisMap = {1, 0, 2};
+  r = rotationDeflection(s, p);
+  EXPECT_NEAR(r[0], -1.0, 1e-12);
+  EXPECT_NEAR(r[1], -0.5, 1e-12);
+  EXPECT_NEAR(r[2], 0.1, 1e-12);
+  // Dead band; dof 3 ignores rotation.
+  s.rotation = {5, 0, 0};
+  EXPECT_EQ(rotationDeflection(s, p)[1], 0.0);
+  EXPECT_EQ(profileNamed("generic-3dof-force.json").dof, 3);
+  p.dof = 3;
+  s.rotation = {350, 350, 350};
+  r = rotationDeflection(s, p);
+  EXPECT_EQ(r[0], 0.0);
+  EXPECT_EQ(r[1], 0.0);
+  EXPECT_EQ(r[2], 0.0);
+  // The profile reader is strict about the new fields.
+  EXPECT_THROW(parseDeviceProfile(R"({"name":"x","vid":"1","pid":"2","input":{"dof":5}})", "x"),
+               InputError);
+  EXPECT_THROW(parseDeviceProfile(
+                   R"({"name":"x","vid":"1","pid":"2","input":{"rotation_range_deg":-1}})", "x"),
+               InputError);
+}
+
+Bytes singleReport(std::array<std::int16_t, 6> v) {
+  Bytes b{0x01};
+  for (std::int16_t x : v) {
+    const auto u = static_cast<std::uint16_t>(x);
+    b.push_back(static_cast<std::uint8_t>(u & 0xFF));
+    b.push_back(static_cast<std::uint8_t>(u >> 8));
+  }
+  return b;
+}
+
+TEST(HidSixDof, PositionModeRotationTiltsTheShaftAboutTheBurr) {
+  FakeTransport::Shared shared;
+  DeviceProfile prof = profileNamed("generic-3dof-force.json");
+  prof.dof = 6;
+  prof.rotationRangeDeg = 30.0;
+  HidDevice::Options opt;
+  opt.home = {1, 2, 3};
+  HidDevice dev(
+      std::make_unique<FakeTransport>(shared, HidDeviceInfo{prof.vid, prof.pid, "/dev/f", "f"}),
+      {prof}, opt);
+  dev.ioStep(0.0);
+  ASSERT_TRUE(dev.connected());
+  // Full rotation about device x (= mesh x, identity map): +z tilts by 30 deg towards -y.
+  shared.reports.push_back(singleReport({0, 0, 0, 32767, 0, 0}));
+  dev.ioStep(0.01);
+  DeviceSample s;
+  ASSERT_TRUE(dev.poll(0.01, s));
+  const double a = 30.0 * std::acos(-1.0) / 180.0;
+  EXPECT_NEAR(s.axis[0], 0.0, 1e-12);
+  EXPECT_NEAR(s.axis[1], -std::sin(a), 1e-9);
+  EXPECT_NEAR(s.axis[2], std::cos(a), 1e-9);
+  EXPECT_NEAR(s.position[0], 1.0, 1e-12);  // the burr centre stays: the pivot is the burr
+  EXPECT_NEAR(s.position[2], 3.0, 1e-12);
+  // Half a deflection about z and back to zero: position mode is absolute, no drift.
+  shared.reports.push_back(singleReport({0, 0, 0, 0, 0, 0}));
+  dev.ioStep(0.02);
+  ASSERT_TRUE(dev.poll(0.02, s));
+  EXPECT_NEAR(s.axis[2], 1.0, 1e-12);
+  // The same reports with a dof-3 profile keep the fixed axis.
+  FakeTransport::Shared shared3;
+  prof.dof = 3;
+  opt.axis = {0, 0.6, 0.8};
+  HidDevice dev3(
+      std::make_unique<FakeTransport>(shared3, HidDeviceInfo{prof.vid, prof.pid, "/dev/f", "f"}),
+      {prof}, opt);
+  dev3.ioStep(0.0);
+  shared3.reports.push_back(singleReport({0, 0, 0, 32767, 32767, 0}));
+  dev3.ioStep(0.01);
+  ASSERT_TRUE(dev3.poll(0.01, s));
+  EXPECT_DOUBLE_EQ(s.axis[1], 0.6);
+  EXPECT_DOUBLE_EQ(s.axis[2], 0.8);
+}
+
+TEST(HidSixDof, RateModeIntegratesTheAngularVelocityWithoutAllocating) {
+  FakeTransport::Shared shared;
+  const DeviceProfile prof = profileNamed("3dconnexion-spacenavigator.json");
+  HidDevice dev(
+      std::make_unique<FakeTransport>(shared, HidDeviceInfo{prof.vid, prof.pid, "/dev/s", "s"}),
+      {prof}, HidDevice::Options{});
+  dev.ioStep(0.0);
+  ASSERT_TRUE(dev.connected());
+  DeviceSample s;
+  ASSERT_TRUE(dev.poll(0.0, s));
+  // Raw ry = +350 (full twist about the device's y): mesh rotation about -y (axis sign -1).
+  shared.reports.push_back(Bytes{0x02, 0x00, 0x00, 0x5e, 0x01, 0x00, 0x00});
+  dev.ioStep(0.001);
+  const std::uint64_t before = testing::threadAllocations();
+  for (int i = 1; i <= 500; ++i) ASSERT_TRUE(dev.poll(0.001 * i, s));  // 0.5 s at 1 kHz
+  EXPECT_EQ(testing::threadAllocations(), before) << "poll() allocated";
+  const double ang = prof.rotationRateDegPerS * std::acos(-1.0) / 180.0 * 0.5;
+  const Vec3 want = quaternionRotate({0, 0, 1}, {0, -1, 0}, ang);
+  for (int d = 0; d < 3; ++d) EXPECT_NEAR(s.axis[d], want[d], 1e-9);
+  EXPECT_LT(s.axis[0], -0.4);  // tilted towards -x by 30 deg
+  EXPECT_NEAR(std::sqrt(s.axis[0] * s.axis[0] + s.axis[1] * s.axis[1] + s.axis[2] * s.axis[2]), 1.0,
+              1e-12);
 }
 
 TEST(HidapiTransport, EnumerationWithoutDevicesDoesNotCrash) {

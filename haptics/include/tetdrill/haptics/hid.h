@@ -57,6 +57,11 @@ struct DeviceProfile {
   double rateMmPerS = 40.0;  ///< rate mode: speed at full deflection
   double rangeMm = 20.0;     ///< position mode: offset at full deflection
   double deadband = 0.02;    ///< fraction of full scale ignored around zero
+  /// 6: the rotation axes tilt the shaft (rotationDeflection, HidDevice::poll); 3: they are
+  /// ignored and the shaft keeps HidDevice::Options::axis (input.dof).
+  int dof = 6;
+  double rotationRangeDeg = 45.0;     ///< position mode: tilt at full deflection
+  double rotationRateDegPerS = 90.0;  ///< rate mode: angular speed at full deflection
   // force output
   ForceOutputKind force = ForceOutputKind::kNone;
   double forceLimitN = 0.0;                     ///< device maximum (0 for input-only devices)
@@ -99,6 +104,15 @@ unsigned parseSixDofReport(std::span<const std::uint8_t> report, const DevicePro
 /// Maps raw translation to a normalised deflection in [-1, 1] per mesh axis (axis map, signs,
 /// dead band).
 Vec3 deflection(const SixDofState& state, const DeviceProfile& profile);
+
+/// Maps raw rotation to a normalised rotation vector in [-1, 1] per mesh axis: the same axis map,
+/// signs and dead band as the translation, times the determinant of the signed map (a rotation
+/// vector is a pseudo-vector: a mirroring map turns it the other way). Zero for dof 3 profiles.
+Vec3 rotationDeflection(const SixDofState& state, const DeviceProfile& profile);
+
+/// `axis` rotated by the rotation vector `rotationRad` (direction = rotation axis, length = angle
+/// in radians, right-handed; Rodrigues' formula), normalised. Pure, no allocation.
+Vec3 rotateAxis(const Vec3& axis, const Vec3& rotationRad);
 
 /// One output report (fixed capacity, no allocation).
 struct HidReport {
@@ -174,8 +188,10 @@ class HidDevice final : public Device {
  public:
   struct Options {
     std::optional<std::pair<std::uint16_t, std::uint16_t>> vidPid;  ///< only this device
-    Vec3 home{};                ///< burr position when the device connects (mm, mesh frame)
-    Vec3 axis{0.0, 0.0, 1.0};   ///< shaft axis (the 6-DoF rotation is not used for it yet)
+    Vec3 home{};  ///< burr position when the device connects (mm, mesh frame)
+    /// Shaft axis at home (unit, burr -> handle, mesh frame). A dof-3 profile keeps it; a dof-6
+    /// profile tilts it by the device's rotation about the burr centre (see poll()).
+    Vec3 axis{0.0, 0.0, 1.0};
     double hotplugPollS = 0.5;  ///< enumeration interval while disconnected
     int readTimeoutMs = 2;
     /// The I/O thread re-sends the last force as a keep-alive; when the haptic loop stops
@@ -192,6 +208,11 @@ class HidDevice final : public Device {
   /// The connected (or, before connecting, the most restrictive) profile's limit; input-only
   /// devices report 0 and get no force.
   [[nodiscard]] double forceLimitN() const override;
+  /// The burr centre from the translation (rate: integrated velocity; position: home + offset)
+  /// and, for dof-6 profiles, the shaft axis from the rotation: rate mode integrates the angular
+  /// velocity rotationDeflection * rotationRateDegPerS into the axis, position mode sets
+  /// axis = rotateAxis(home axis, rotationDeflection * rotationRangeDeg). Both rotate about the
+  /// burr centre, which stays where the translation puts it. No allocation, no lock.
   bool poll(double t, DeviceSample& out) override;
   void sendForce(double t, const Vec3& forceN) override;
   void start() override;
@@ -243,6 +264,7 @@ class HidDevice final : public Device {
   // haptic thread state
   std::int64_t seenConnection_ = -1;
   Vec3 position_{};
+  Vec3 axis_{0.0, 0.0, 1.0};
   double lastPollT_ = 0.0;
 };
 
