@@ -18,6 +18,7 @@ tetdrill_add_gtest(tetdrill_haptics_tests
     test_drill_sound.cpp
     test_pedal.cpp
     test_drill_model.cpp
+    test_shaft_contact.cpp
   LIBS tetdrill_haptics tetdrill_core
   LABELS haptics
   TIMEOUT 240)
