@@ -54,12 +54,21 @@ bool parseDouble(const std::string& s, double& v) {
 
 }  // namespace
 
+Vec3 shaftAxisOfRotation(double w, double x, double y, double z) {
+  const double n = std::sqrt(w * w + x * x + y * y + z * z);
+  if (!(n > 0.0) || !std::isfinite(n)) return {0.0, 0.0, 1.0};
+  w /= n, x /= n, y /= n, z /= n;
+  // Third column of the rotation matrix: R * (0, 0, 1).
+  return {2.0 * (x * z + w * y), 2.0 * (y * z - w * x), 1.0 - 2.0 * (x * x + y * y)};
+}
+
 std::vector<DeviceSample> readDeviceCsv(const std::string& csvPath) {
   std::ifstream in(csvPath);
   if (!in) throw InputError(csvPath + ": cannot open the device script");
-  // Column indices: t x y z dx dy dz buttons (-1: absent).
-  std::array<int, 8> col{-1, -1, -1, -1, -1, -1, -1, -1};
-  static const std::array<const char*, 8> kNames{"t", "x", "y", "z", "dx", "dy", "dz", "buttons"};
+  // Column indices: t x y z dx dy dz buttons qw qx qy qz (-1: absent).
+  std::array<int, 12> col{-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1};
+  static const std::array<const char*, 12> kNames{"t",  "x",       "y",  "z",  "dx", "dy",
+                                                  "dz", "buttons", "qw", "qx", "qy", "qz"};
   bool haveLayout = false;
   std::size_t expectCols = 0;  // headerless: fixed number of columns
   std::vector<DeviceSample> rows;
@@ -80,6 +89,11 @@ std::vector<DeviceSample> readDeviceCsv(const std::string& csvPath) {
           if (col[k] < 0) fail(csvPath, lineNo, std::string("missing column '") + kNames[k] + "'");
         const int nDir = (col[4] >= 0) + (col[5] >= 0) + (col[6] >= 0);
         if (nDir != 0 && nDir != 3) fail(csvPath, lineNo, "columns dx,dy,dz must come together");
+        const int nQ = (col[8] >= 0) + (col[9] >= 0) + (col[10] >= 0) + (col[11] >= 0);
+        if (nQ != 0 && nQ != 4) fail(csvPath, lineNo, "columns qw,qx,qy,qz must come together");
+        if (nQ == 4 && nDir == 3) {
+          fail(csvPath, lineNo, "give the shaft either as dx,dy,dz or as qw,qx,qy,qz, not both");
+        }
         haveLayout = true;
         continue;
       }
@@ -101,8 +115,8 @@ std::vector<DeviceSample> readDeviceCsv(const std::string& csvPath) {
       fail(csvPath, lineNo,
            std::to_string(cells.size()) + " columns, expected " + std::to_string(expectCols));
     }
-    double v[8] = {0, 0, 0, 0, 0, 0, 1, static_cast<double>(kButtonSpin)};
-    for (std::size_t k = 0; k < 8; ++k) {
+    double v[12] = {0, 0, 0, 0, 0, 0, 1, static_cast<double>(kButtonSpin), 1, 0, 0, 0};
+    for (std::size_t k = 0; k < 12; ++k) {
       if (col[k] < 0) continue;
       if (static_cast<std::size_t>(col[k]) >= cells.size()) {
         fail(csvPath, lineNo, std::string("missing value for '") + kNames[k] + "'");
@@ -121,6 +135,15 @@ std::vector<DeviceSample> readDeviceCsv(const std::string& csvPath) {
     s.t = v[0];
     s.position = {v[1], v[2], v[3]};
     s.axis = {v[4], v[5], v[6]};
+    if (col[8] >= 0) {  // the handpiece's rotation from its home pose (shaft along +z)
+      const double qn = std::sqrt(v[8] * v[8] + v[9] * v[9] + v[10] * v[10] + v[11] * v[11]);
+      if (!(std::abs(qn - 1.0) <= 1e-3)) {
+        fail(csvPath, lineNo,
+             "qw,qx,qy,qz is not a unit quaternion (length " + std::to_string(qn) + ")");
+      }
+      s.axis = shaftAxisOfRotation(v[8], v[9], v[10], v[11]);
+      v[4] = s.axis[0], v[5] = s.axis[1], v[6] = s.axis[2];
+    }
     const double an = std::sqrt(v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
     if (!(an > 1e-9)) fail(csvPath, lineNo, "direction dx,dy,dz is zero");
     for (auto& a : s.axis) a /= an;

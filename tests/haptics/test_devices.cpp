@@ -95,6 +95,49 @@ TEST(ScriptedDevice, MalformedFilesNameFileAndLine) {
   EXPECT_NE(errorOf("/nonexistent/dir/x.csv").find("cannot open"), std::string::npos);
 }
 
+// A 6-DoF trajectory: the handpiece's rotation as a quaternion per row (README "6-DoF handpiece
+// and shaft contact"). The axis is R(q) * (0,0,1), checked against a rotation about x by hand.
+TEST(ScriptedDevice, QuaternionColumnsTiltTheShaft) {
+  const double a = 40.0 * std::acos(-1.0) / 180.0;  // 40 deg about +x
+  const std::string row2 = "1,0,0,5," + std::to_string(std::cos(a / 2)) + "," +
+                           std::to_string(std::sin(a / 2)) + ",0,0\n";
+  ScriptedDevice d(writeFile("q_tilt.csv", "t,x,y,z,qw,qx,qy,qz\n0,0,0,5,1,0,0,0\n" + row2));
+  DeviceSample s;
+  d.poll(0.0, s);
+  EXPECT_DOUBLE_EQ(s.axis[2], 1.0);
+  d.poll(1.0, s);
+  EXPECT_NEAR(s.axis[0], 0.0, 1e-6);
+  EXPECT_NEAR(s.axis[1], -std::sin(a), 1e-6);
+  EXPECT_NEAR(s.axis[2], std::cos(a), 1e-6);
+  // About y by 90 deg: +z goes to +x; about z: the shaft stays (a twist about itself).
+  const double h = std::sqrt(0.5);
+  Vec3 v = shaftAxisOfRotation(h, 0, h, 0);
+  EXPECT_NEAR(v[0], 1.0, 1e-12);
+  EXPECT_NEAR(v[2], 0.0, 1e-12);
+  v = shaftAxisOfRotation(h, 0, 0, h);
+  EXPECT_NEAR(v[2], 1.0, 1e-12);
+  // Old files stay valid and the malformed new ones name file and line.
+  struct Case {
+    const char* name;
+    const char* text;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {"q_part.csv", "t,x,y,z,qw,qx\n0,0,0,0,1,0\n", "q_part.csv:1: columns qw,qx,qy,qz must"},
+      {"q_both.csv", "t,x,y,z,dx,dy,dz,qw,qx,qy,qz\n0,0,0,0,0,0,1,1,0,0,0\n",
+       "q_both.csv:1: give the shaft either"},
+      {"q_norm.csv", "t,x,y,z,qw,qx,qy,qz\n0,0,0,0,1,0,0,0\n1,0,0,0,0.5,0.5,0,0\n",
+       "q_norm.csv:3: qw,qx,qy,qz is not a unit quaternion"},
+      {"q_nan.csv", "t,x,y,z,qw,qx,qy,qz\n0,0,0,0,1,0,nan,0\n", "q_nan.csv:2: qy is not"},
+      {"q_text.csv", "t,x,y,z,qw,qx,qy,qz\n0,0,0,0,1,0,0,z\n", "q_text.csv:2: qz is not a number"},
+  };
+  for (const Case& c : cases) {
+    const std::string msg = errorOf(writeFile(c.name, c.text));
+    EXPECT_NE(msg.find(c.expect), std::string::npos) << c.name << ": " << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line";
+  }
+}
+
 TEST(VirtualDevice, PoseAndDisconnect) {
   VirtualDevice d(2.0);
   d.setPose({1, 2, 3}, {0, 1, 0}, 0);

@@ -94,6 +94,10 @@ class VirtualDevice final : public Device {
 /// optional header naming the columns (then any order, extra columns ignored). Positions are
 /// interpolated linearly in time; after the last row the device holds it and reports finished().
 /// Without a buttons column the burr spins throughout.
+/// With a header, the shaft may instead be given as the handpiece's rotation `qw,qx,qy,qz` (a unit
+/// quaternion, |q| within 1e-3 of 1, mesh frame = patient LPS mm) from its home pose, where the
+/// shaft points along +z from the burr towards the handle: axis = R(q) * (0,0,1)
+/// (shaftAxisOfRotation). Not both dx,dy,dz and q. Without either the axis is +z.
 class ScriptedDevice final : public Device {
  public:
   /// Throws InputError "FILE:LINE: problem" for a malformed file.
@@ -116,6 +120,10 @@ class ScriptedDevice final : public Device {
   double forceLimit_;
   std::string name_;
 };
+
+/// The shaft axis R(q) * (0,0,1) of the handpiece rotated by quaternion (w,x,y,z) (normalised here;
+/// a zero or non-finite q gives +z).
+Vec3 shaftAxisOfRotation(double w, double x, double y, double z);
 
 /// Parses the scripted CSV (see ScriptedDevice); `what` names the file in messages.
 std::vector<DeviceSample> readDeviceCsv(const std::string& csvPath);
