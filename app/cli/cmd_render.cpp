@@ -1,14 +1,17 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 // `tetdrill render INPUT --out SHOT.png`: the drilled bone rendered offscreen, with no X server
 // (EGL on Mesa's surfaceless platform) or on an X display (`--backend`, offscreen.h).
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "cli_support.h"
 #include "commands.h"
 #include "tetdrill/core/error.h"
+#include "tetdrill/haptics/device.h"
 #include "tetdrill/render/bone_scene.h"
 #include "tetdrill/render/offscreen.h"
 #include "tetdrill/render/session.h"
@@ -24,7 +27,29 @@ struct RenderOptions {
   std::string backend = "auto";
   std::string out;
   bool exactFaces = false;
+  std::string trajectory;  ///< a device script (t,x,y,z[,dx,dy,dz | ,qw,qx,qy,qz]): draw the drill
+  double atS = -1.0;       ///< time in the trajectory (< 0: its last sample)
+  double burrRadius = 1.5;
 };
+
+/// The drill where a device script has it at time t (< 0: the end), as the simulator's scripted
+/// device would report it (linear interpolation, axis normalised).
+render::DrillPose trajectoryPose(const RenderOptions& o) {
+  if (!(o.burrRadius > 0.0 && o.burrRadius <= 10.0)) {
+    throw InputError("--burr-radius: must be in (0, 10] mm");
+  }
+  haptics::ScriptedDevice script(o.trajectory);  // InputError "FILE:LINE: problem"
+  haptics::DeviceSample s;
+  script.poll(o.atS < 0.0 ? script.duration() : o.atS, s);
+  render::DrillPose pose;
+  pose.center = s.position;
+  const double n = std::sqrt(s.axis[0] * s.axis[0] + s.axis[1] * s.axis[1] + s.axis[2] * s.axis[2]);
+  pose.axis = n > 1e-12 ? core::Vec3{s.axis[0] / n, s.axis[1] / n, s.axis[2] / n}
+                        : core::Vec3{0.0, 0.0, 1.0};
+  pose.burrRadius = o.burrRadius;
+  pose.spinning = (s.buttons & haptics::kButtonSpin) != 0;
+  return pose;
+}
 
 void parseSize(const std::string& text, int& w, int& h) {
   char x = 0;
@@ -47,6 +72,8 @@ void runRender(const RenderOptions& o) {
   int w = 0;
   int h = 0;
   parseSize(o.size, w, h);
+  std::optional<render::DrillPose> drill;
+  if (!o.trajectory.empty()) drill = trajectoryPose(o);  // bad scripts fail before any work
   render::SceneInput in = render::loadSceneInput(o.input);
   render::BoneScene scene;
   scene.setSmoothCuts(!o.exactFaces);
@@ -57,6 +84,7 @@ void runRender(const RenderOptions& o) {
     scene.setStaticSurface(in.surface);
   }
   if (scene.triangleCount() == 0) throw InputError(o.input + ": nothing visible to render");
+  if (drill) scene.setDrill(*drill);
   scene.applyCamera(preset);
   render::RenderBackend used = backend;
   render::writePng(render::renderOffscreen(scene, w, h, backend, &used), o.out);
@@ -82,6 +110,12 @@ void addRenderCommand(CLI::App& app) {
   cmd->add_option("--out", opts->out, "PNG file to write")->required();
   cmd->add_flag("--exact-faces", opts->exactFaces,
                 "Show the exact sub-tet faces of cuts (default: the true, smooth cut surface)");
+  cmd->add_option("--trajectory", opts->trajectory,
+                  "Draw the drill where this device script (tetdrill simulate --device "
+                  "scripted:CSV; shaft from dx,dy,dz or qw,qx,qy,qz) has it");
+  cmd->add_option("--at", opts->atS, "Time in the trajectory, s (default: its last sample)");
+  cmd->add_option("--burr-radius", opts->burrRadius,
+                  "Burr radius of the drawn drill, mm (default 1.5)");
   // Library errors name parameters ("image size"); withCliWording says them as this program's
   // flags.
   cmd->callback([opts] { withCliWording([&] { runRender(*opts); }); });

@@ -118,5 +118,68 @@ TEST(RenderCommand, UnwritableOutputIsOneLineAndExitTwo) {
   EXPECT_FALSE(std::filesystem::exists(dir + ".tmp-tetdrill"));
 }
 
+// A scripted 6-DoF trajectory that rotates the handpiece (qw,qx,qy,qz columns) draws the shaft
+// tilted: image baseline of the end pose, and the shaft's pixels move to the side the rotation
+// tilts it to (35 deg about +y: the handle towards +x, the image's right in the front view).
+std::filesystem::path writeTrajectory(const std::string& name, const std::string& text) {
+  const auto p = std::filesystem::path(TETDRILL_TEST_OUTPUT) / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+// Mean column of the pixels that differ from `plain` by more than 40 levels in the upper half
+// (rows are bottom-up): where the shaft and handle are drawn.
+double drillColumn(const render::RgbImage& img, const render::RgbImage& plain) {
+  double sum = 0.0, n = 0.0;
+  for (int y = img.height / 2; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const std::size_t i = 3 * (static_cast<std::size_t>(y) * img.width + x);
+      int d = 0;
+      for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(img.rgb[i + c] - plain.rgb[i + c]));
+      if (d > 40) sum += x, n += 1.0;
+    }
+  return n > 0 ? sum / n : -1.0;
+}
+
+TEST(RenderCommand, TrajectoryWithRotationDrawsTheShaftTilted) {
+  const double half = 0.5 * 35.0 * std::acos(-1.0) / 180.0;
+  const auto traj = writeTrajectory("tilt_trajectory.csv",
+                                    "t,x,y,z,qw,qx,qy,qz,buttons\n0,-2,-8,1,1,0,0,0,0\n1,-2,-8,1," +
+                                        std::to_string(std::cos(half)) + ",0," +
+                                        std::to_string(std::sin(half)) + ",0,0\n");
+  const auto plainPng = out("traj_plain.png");
+  const auto uprightPng = out("traj_upright.png");
+  const auto tiltedPng = out("traj_tilted.png");
+  const std::string base = "render cube12 --camera front --size 320x240 ";
+  ASSERT_EQ(run(base + "--out " + plainPng.string()).rc, 0);
+  CliRun r = run(base + "--trajectory " + traj.string() + " --at 0 --out " + uprightPng.string());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  r = run(base + "--trajectory " + traj.string() + " --out " + tiltedPng.string());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const render::RgbImage plain = render::readPng(plainPng);
+  const render::RgbImage upright = render::readPng(uprightPng);
+  const render::RgbImage tilted = render::readPng(tiltedPng);
+  EXPECT_TRUE(test::matchesBaseline(tilted, "cube12_front_trajectory_tilted"));
+  EXPECT_GT(test::diffImages(upright, tilted).fractionOver, 0.005);
+  const double cu = drillColumn(upright, plain), ct = drillColumn(tilted, plain);
+  ASSERT_GT(cu, 0.0) << "no drill drawn";
+  EXPECT_GT(ct, cu + 10.0) << "upright column " << cu << ", tilted " << ct;
+}
+
+TEST(RenderCommand, MalformedTrajectoryIsOneLineNamingFileAndLineExitTwo) {
+  const auto traj = writeTrajectory("tilt_bad.csv",
+                                    "t,x,y,z,qw,qx,qy,qz\n0,0,0,9,1,0,0,0\n"
+                                    "1,0,0,9,2,0,0,0\n");
+  const auto png = out("traj_bad.png");
+  const CliRun r =
+      run("render cube12 --size 64x64 --trajectory " + traj.string() + " --out " + png.string());
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("tilt_bad.csv:3: qw,qx,qy,qz is not a unit quaternion"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(png));
+}
+
 }  // namespace
 }  // namespace tetdrill
