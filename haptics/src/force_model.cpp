@@ -10,7 +10,8 @@ namespace tetdrill::haptics {
 using core::dot;
 
 ForceOutput HapticController::tick(double t, const Vec3& position, bool deviceValid,
-                                   const ContactSnapshot& contact, const Vec3& extraForceN) {
+                                   const ContactSnapshot& contact, const Vec3& extraForceN,
+                                   const Vec3* axis) {
   ForceOutput out;
   if (!deviceValid) {
     haveLast_ = false;
@@ -60,7 +61,13 @@ ForceOutput HapticController::tick(double t, const Vec3& position, bool deviceVa
     }
   }
   if (contact.sequence != 0 && contact.passive) {
-    const double depth = contact.passiveDepthMm - dot(moved, contact.passiveNormal);
+    // The shaft point moves with the burr and, when the handpiece turns, by its lever arm.
+    Vec3 pointMoved = moved;
+    if (axis != nullptr) {
+      for (int d = 0; d < 3; ++d)
+        pointMoved[d] += contact.passiveAlongMm * ((*axis)[d] - contact.toolAxis[d]);
+    }
+    const double depth = contact.passiveDepthMm - dot(pointMoved, contact.passiveNormal);
     if (depth > 0.0) {
       const double spring = params_.stiffnessNPerMm * depth;
       for (int d = 0; d < 3; ++d) f[d] += spring * contact.passiveNormal[d];

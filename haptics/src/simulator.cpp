@@ -176,7 +176,7 @@ void Simulator::hapticTick(double t, std::int64_t nowNs, HapticState& hs) {
     }
     if (logForces_) spinLog_.push_back(SpinSample{t, command, hs.spin.rpm, hs.spin.stalled});
   }
-  ForceOutput f = controller_.tick(t, s.position, ok, c, fixture);
+  ForceOutput f = controller_.tick(t, s.position, ok, c, fixture, &s.axis);
   hs.lastPressureN = ok ? f.pressureN : 0.0;
   hs.lastFade = f.fade;
   for (double& component : f.force) component *= g.fade;  // a stalling device fades out
@@ -331,11 +331,17 @@ void Simulator::collisionStep(double t, CollisionState& cs) {
   snap.active = res.active.inContact;
   snap.depthMm = res.active.depth;
   for (int d = 0; d < 3; ++d) snap.normal[d] = -res.active.direction[d];
+  snap.toolAxis = tool_.axis();
   for (const core::PassiveContact& pc : res.passive) {
     if (!snap.passive || pc.depth > snap.passiveDepthMm) {
       snap.passive = true;
       snap.passiveDepthMm = pc.depth;
       snap.passiveNormal = pc.normal;
+      // The shaft point's lever arm along the axis, for the haptic tick's extrapolation.
+      const Vec3& p = tool_.samples()[pc.sample].position;
+      const Vec3& b = tool_.burrCentre();
+      snap.passiveAlongMm = (p[0] - b[0]) * snap.toolAxis[0] + (p[1] - b[1]) * snap.toolAxis[1] +
+                            (p[2] - b[2]) * snap.toolAxis[2];
     }
   }
   contactBuffer_.write(snap);

@@ -33,6 +33,40 @@ HapticParams params() {
   return p;
 }
 
+// Shaft contact: a penalty spring along the face normal like the burr's, extrapolated with the
+// burr's motion and, when a 6-DoF handpiece turns, with the point's lever arm along the shaft.
+TEST(ForceModel, ShaftContactFollowsTranslationAndRotationOfTheHandpiece) {
+  HapticController hc(params());
+  ContactSnapshot c;
+  c.sequence = 1;
+  c.passive = true;
+  c.passiveNormal = {1, 0, 0};  // the wall pushes the shaft towards +x
+  c.passiveDepthMm = 0.5;
+  c.passiveAlongMm = 10.0;  // the touching point is 10 mm up the shaft
+  c.toolAxis = {0, 0, 1};
+  // Unchanged pose: 0.5 mm * 1 N/mm along +x; the burr spring (pressure) stays zero.
+  ForceOutput f = hc.tick(0.001, {0, 0, 0}, true, c);
+  EXPECT_NEAR(f.force[0], 0.5, 1e-12);
+  EXPECT_EQ(f.pressureN, 0.0);
+  // The burr moved 0.2 mm towards the wall (-x): 0.7 mm.
+  f = hc.tick(0.002, {-0.2, 0, 0}, true, c);
+  EXPECT_NEAR(f.force[0], 0.7, 1e-12);
+  // Turning the handle 0.02 rad towards the wall about the burr: the point 10 mm up moves
+  // 10 * sin(0.02) in -x, so 0.5 + 0.19999 mm.
+  const Vec3 tilted{-std::sin(0.02), 0, std::cos(0.02)};
+  f = hc.tick(0.003, {0, 0, 0}, true, c, {}, &tilted);
+  EXPECT_NEAR(f.force[0], 0.5 + 10.0 * std::sin(0.02), 1e-12);
+  // Turned away: the point leaves the wall, no force; without an axis the old behaviour.
+  const Vec3 away{std::sin(0.1), 0, std::cos(0.1)};
+  EXPECT_EQ(norm(hc.tick(0.004, {0, 0, 0}, true, c, {}, &away).force), 0.0);
+  EXPECT_NEAR(hc.tick(0.005, {0, 0, 0}, true, c).force[0], 0.5, 1e-12);
+  // Deep enough, it is clamped to the limit like any other force.
+  c.passiveDepthMm = 10.0;
+  f = hc.tick(0.006, {0, 0, 0}, true, c);
+  EXPECT_NEAR(norm(f.force), 3.0, 1e-12);
+  EXPECT_TRUE(f.clamped);
+}
+
 TEST(ForceModel, ExtrapolatesTheContactPlaneBetweenCollisionUpdates) {
   HapticController hc(params());
   const ContactSnapshot c = planeContact(1.0);

@@ -95,8 +95,18 @@ class DepthOracle {
 // first-order lag per tick (a mass-less, damped hand). Haptic thread only; no allocation.
 class HandDevice final : public Device {
  public:
-  HandDevice(Vec3 from, Vec3 to, double moveS, double endS, Vec3 axis, double kHand)
-      : from_(from), to_(to), moveS_(moveS), endS_(endS), axis_(axis), kHand_(kHand), x_(from) {}
+  // The handpiece turns from axisFrom to axisTo (a 6-DoF device) while it moves; the hand holds
+  // the rotation rigidly (the device has no torque), only the translation yields.
+  HandDevice(Vec3 from, Vec3 to, double moveS, double endS, Vec3 axisFrom, Vec3 axisTo,
+             double kHand)
+      : from_(from),
+        to_(to),
+        moveS_(moveS),
+        endS_(endS),
+        axisFrom_(axisFrom),
+        axisTo_(axisTo),
+        kHand_(kHand),
+        x_(from) {}
   [[nodiscard]] std::string name() const override { return "hand"; }
   [[nodiscard]] double forceLimitN() const override { return 3.0; }
   bool poll(double t, DeviceSample& out) override {
@@ -108,7 +118,9 @@ class HandDevice final : public Device {
     }
     out.t = t;
     out.position = x_;
-    out.axis = axis_;
+    for (int d = 0; d < 3; ++d) out.axis[d] = axisFrom_[d] + w * (axisTo_[d] - axisFrom_[d]);
+    const double n = len3(out.axis);
+    for (double& a : out.axis) a /= n;
     out.buttons = kButtonSpin;  // spinning throughout: only the burr may erode
     return true;
   }
@@ -120,7 +132,7 @@ class HandDevice final : public Device {
  private:
   Vec3 from_, to_;
   double moveS_, endS_;
-  Vec3 axis_;
+  Vec3 axisFrom_, axisTo_;
   double kHand_;
   Vec3 x_;
   Vec3 force_{};
@@ -139,7 +151,8 @@ struct WallRun {
 // Cube [-5,5]^3. The burr hangs 3 mm below the bottom face beside the +x wall; the shaft goes up
 // along `axis`. The hand's target moves the tool by `pushMm` in -x, which would put the shaft's
 // leading edge 2.5 mm into the wall.
-WallRun pushShaftIntoWall(const Vec3& axis, bool shaftContact) {
+WallRun pushShaftIntoWall(const Vec3& axis, bool shaftContact, const Vec3* turnTo = nullptr,
+                          double startGapMm = 1.5, double pushMm = 2.5) {
   core::TetMesh m = core::makeCube12(10.0);
   core::validateAndOrient(m, "cube12");
   const core::TetMesh root = m;
@@ -155,9 +168,9 @@ WallRun pushShaftIntoWall(const Vec3& axis, bool shaftContact) {
   if (!shaftContact) c.contact.maxPassiveDepthMm = 1e-9;  // every shaft contact released at once
   const core::Tool shape(c.tool);
   const double shaftR = shape.params().shaftRadiusMm;
-  const Vec3 from{5.0 + shaftR + 1.5, 0.0, -8.0};
-  const Vec3 to{5.0 + shaftR - 2.5, 0.0, -8.0};
-  HandDevice hand(from, to, 1.0, 2.0, axis, /*kHand=*/1.0);
+  const Vec3 from{5.0 + shaftR + startGapMm, 0.0, -8.0};
+  const Vec3 to{5.0 + shaftR - pushMm, 0.0, -8.0};
+  HandDevice hand(from, to, 1.0, 2.0, axis, turnTo != nullptr ? *turnTo : axis, /*kHand=*/1.0);
   WallRun out;
   core::Tool tool(c.tool);  // the simulator's tool, re-posed from each step for the oracle
   c.onCollisionStep = [&](const CollisionStepInfo& step) {
@@ -208,6 +221,30 @@ TEST(ShaftContact, ShaftDrivenSidewaysIntoAWallStopsAtTheSurface) {
     EXPECT_EQ(r.erosionEvents, 0u);
     EXPECT_EQ(r.removed, 0.0);
     EXPECT_EQ(r.volumeChange, 0.0);
+  }
+}
+
+// The 6-DoF case: the burr stays put and the handpiece turns about it, from 10 deg away from the
+// wall to 15 deg into it, which without contact would put the top of the shaft 2.6 mm deep. The
+// wall pushes the device's translation back until the shaft rests on it.
+TEST(ShaftContact, HandpieceTurnedIntoAWallStopsAtTheSurface) {
+  const double away = 10.0 * std::acos(-1.0) / 180.0, into = -15.0 * std::acos(-1.0) / 180.0;
+  const Vec3 from{std::sin(away), 0.0, std::cos(away)}, to{std::sin(into), 0.0, std::cos(into)};
+  for (bool contact : {true, false}) {
+    const WallRun r = pushShaftIntoWall(from, contact, &to, /*startGapMm=*/0.5, /*pushMm=*/-0.5);
+    std::printf(
+        "turned into the wall (shaft contact %s): deepest shaft point %.3f mm (final "
+        "%.3f), max force %.2f N, burr moved to x = %.2f\n",
+        contact ? "on" : "off", r.maxShaftDepth, r.finalShaftDepth, r.maxForce, r.finalX);
+    EXPECT_GT(r.minBurrClearance, 0.5);
+    EXPECT_EQ(r.removed, 0.0);
+    if (contact) {
+      EXPECT_GT(r.maxShaftDepth, 0.05);
+      EXPECT_LE(r.maxShaftDepth, kToleranceMm);
+      EXPECT_LE(r.maxForce, 3.0 * (1 + 1e-12));
+    } else {
+      EXPECT_GT(r.maxShaftDepth, 2.0);  // positive control
+    }
   }
 }
 

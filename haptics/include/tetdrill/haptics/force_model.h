@@ -25,6 +25,11 @@ struct ContactSnapshot {
   bool passive = false;        ///< the shaft touches (deepest passive contact)
   Vec3 passiveNormal{};
   double passiveDepthMm = 0.0;
+  /// Where that shaft point sits along the shaft, mm from the burr centre, and the shaft axis the
+  /// query used: a 6-DoF device that turns the handpiece between collision steps moves the point
+  /// by passiveAlongMm * (axis now - toolAxis), which the haptic tick extrapolates too.
+  double passiveAlongMm = 0.0;
+  Vec3 toolAxis{0.0, 0.0, 1.0};
 };
 
 /// What the haptic thread publishes for the collision thread (trivially copyable).
@@ -68,8 +73,10 @@ class HapticController {
   /// The force at time t for the device at `position`, from the latest contact snapshot.
   /// `deviceValid` false (device lost): zero force, and the velocity filter restarts.
   /// `extraForceN` (e.g. a virtual fixture) is added before the clamp to the force limit.
+  /// `axis` (unit, may be null: unchanged) is the shaft axis now, for the shaft contact's
+  /// extrapolation under rotation (ContactSnapshot::passiveAlongMm).
   ForceOutput tick(double t, const Vec3& position, bool deviceValid, const ContactSnapshot& contact,
-                   const Vec3& extraForceN = {});
+                   const Vec3& extraForceN = {}, const Vec3* axis = nullptr);
   [[nodiscard]] const HapticParams& params() const { return params_; }
   void setForceLimit(double n) { params_.forceLimitN = n; }
   /// The smoothed device velocity of the last tick, mm/s.
