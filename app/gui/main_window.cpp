@@ -78,6 +78,7 @@ MainWindow::MainWindow(const WindowOptions& options, QWidget* parent)
   connect(view_, &VtkView::hovered, this, &MainWindow::onHover);
   connect(view_, &VtkView::leftPressed, this, &MainWindow::onLeftPressed);
   connect(view_, &VtkView::leftReleased, this, &MainWindow::onLeftReleased);
+  connect(view_, &VtkView::tiltWheel, this, &MainWindow::tiltMouseDrill);
   connect(view_, &VtkView::rendered, this, [this](double ms) {
     lastFrameMs_ = ms;
     ++renders_;

@@ -3,10 +3,14 @@
 // render::SurfacePicker) and, while the left button is held, cuts there at kDrillTickMs.
 #include <QCheckBox>
 #include <QDoubleSpinBox>
+#include <QStatusBar>
 #include <QTimer>
+
+#include <algorithm>
 
 #include <cmath>
 
+#include "tetdrill/core/vec3.h"
 #include "tetdrill/gui/main_window.h"
 #include "tetdrill/gui/stats_panel.h"
 #include "tetdrill/gui/vtk_view.h"
@@ -15,6 +19,8 @@
 
 namespace tetdrill::gui {
 
+using core::cross;
+using detail::dot;
 using detail::normalized;
 
 namespace {
@@ -22,6 +28,18 @@ namespace {
 /// While the left button is held the burr sinks this fraction of its radius into the surface
 /// under the cursor per drill tick (kDrillTickMs, main_window.cpp).
 constexpr double kBiteFraction = 0.35;
+/// Shift+wheel: degrees of handpiece tilt per wheel notch, and the largest tilt either way.
+constexpr double kTiltStepDeg = 5.0;
+constexpr double kMaxTiltDeg = 60.0;
+
+/// v rotated by `deg` degrees about unit axis k (Rodrigues).
+core::Vec3 rotated(const core::Vec3& v, const core::Vec3& k, double deg) {
+  const double a = deg * M_PI / 180.0;
+  const double c = std::cos(a), s = std::sin(a), kv = dot(k, v);
+  const core::Vec3 kxv = cross(k, v);
+  return {v[0] * c + kxv[0] * s + k[0] * kv * (1 - c), v[1] * c + kxv[1] * s + k[1] * kv * (1 - c),
+          v[2] * c + kxv[2] * s + k[2] * kv * (1 - c)};
+}
 
 }  // namespace
 
@@ -46,9 +64,30 @@ core::Vec3 MainWindow::handleAxis(const core::Vec3& normal) const {
   const render::CameraFrame cam = scene_.cameraFrame();
   const core::Vec3& up = cam.viewUp;
   const core::Vec3& dir = cam.directionOfProjection;
-  return normalized({0.5 * normal[0] + 0.8 * up[0] - 0.3 * dir[0],
-                     0.5 * normal[1] + 0.8 * up[1] - 0.3 * dir[1],
-                     0.5 * normal[2] + 0.8 * up[2] - 0.3 * dir[2]});
+  core::Vec3 axis = normalized({0.5 * normal[0] + 0.8 * up[0] - 0.3 * dir[0],
+                                0.5 * normal[1] + 0.8 * up[1] - 0.3 * dir[1],
+                                0.5 * normal[2] + 0.8 * up[2] - 0.3 * dir[2]});
+  // Shift+wheel tilts the handle towards (+) or away from the viewer about the screen's
+  // horizontal axis; Ctrl+Shift+wheel tilts it to the right (+) or left about the view direction.
+  const core::Vec3 right = normalized(cross(dir, up));
+  if (tiltForwardDeg_ != 0.0) axis = rotated(axis, right, tiltForwardDeg_);
+  if (tiltSideDeg_ != 0.0) axis = rotated(axis, normalized(dir), tiltSideDeg_);
+  return normalized(axis);
+}
+
+void MainWindow::tiltMouseDrill(double steps, bool sideways) {
+  double& deg = sideways ? tiltSideDeg_ : tiltForwardDeg_;
+  deg = std::clamp(deg + steps * kTiltStepDeg, -kMaxTiltDeg, kMaxTiltDeg);
+  statusBar()->showMessage(
+      QString("Handpiece tilt: %1° towards the viewer, %2° to the right (Shift+wheel, "
+              "Ctrl+Shift+wheel)")
+          .arg(tiltForwardDeg_, 0, 'f', 0)
+          .arg(tiltSideDeg_, 0, 'f', 0),
+      3000);
+  if (deviceRunning()) return;  // the virtual device takes the new axis with the next move
+  core::Vec3 p, n;
+  if (pickSurface(lastDisplay_, p, n)) placeDrill(p, n, false);
+  renderView();
 }
 
 void MainWindow::placeDrill(const core::Vec3& point, const core::Vec3& normal, bool drilling) {

@@ -161,6 +161,13 @@ void VtkView::mouseMoveEvent(QMouseEvent* e) {
 }
 
 void VtkView::wheelEvent(QWheelEvent* e) {
+  if (e->modifiers() & Qt::ShiftModifier) {
+    // Some platforms turn Shift+wheel into a horizontal wheel: take whichever turned.
+    const QPoint a = e->angleDelta();
+    const double tiltSteps = (a.y() != 0 ? a.y() : a.x()) / 120.0;
+    emit tiltWheel(tiltSteps, (e->modifiers() & Qt::ControlModifier) != 0);
+    return;
+  }
   vtkRenderer* ren = firstRenderer();
   if (ren == nullptr) return;
   const double steps = e->angleDelta().y() / 120.0;

@@ -84,11 +84,13 @@ endif()
 # The Device menu in process (QtTest events on the real widgets; needs an X display, else skips).
 if(TETDRILL_WITH_GUI)
   tetdrill_add_gtest(tetdrill_gui_device_tests
-    SOURCES test_gui_device_inprocess.cpp
+    SOURCES test_gui_device_inprocess.cpp test_gui_tilt.cpp image_compare.cpp
     LIBS tetdrill_gui_lib Qt6::Test
     LABELS app
     TIMEOUT 120
     RESOURCE_LOCK xdisplay)
+  target_compile_definitions(tetdrill_gui_device_tests PRIVATE
+    TETDRILL_APP_BASELINES="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
   vtk_module_autoinit(TARGETS tetdrill_gui_device_tests MODULES ${VTK_LIBRARIES})
 endif()
 

@@ -96,6 +96,18 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] QString statsJson() const;
   /// Renders the 3D view now.
   void renderView();
+  /// The mouse drill's shaft axis (burr -> handle, mesh frame) over a surface with outward normal
+  /// `normal`: the default handpiece pose, tilted by Shift+wheel / Ctrl+Shift+wheel (README
+  /// "6-DoF handpiece and shaft contact").
+  [[nodiscard]] core::Vec3 mouseDrillAxis(const core::Vec3& normal) const {
+    return handleAxis(normal);
+  }
+  /// Tilts the mouse drill's handpiece by `steps` wheel notches (kTiltStepDeg each, clamped to
+  /// +-kMaxTiltDeg): towards/away from the viewer, or sideways.
+  void tiltMouseDrill(double steps, bool sideways);
+  [[nodiscard]] double mouseDrillTiltDeg(bool sideways) const {
+    return sideways ? tiltSideDeg_ : tiltForwardDeg_;
+  }
   /// True once a mesh or surface is shown.
   [[nodiscard]] bool hasScene() const;
   /// Shows an error: a dialog (or stderr in automation mode).
@@ -219,6 +231,8 @@ class MainWindow : public QMainWindow {
   QPointF lastDisplay_;
   std::optional<core::Vec3> lastCenter_;
   double spinAngle_ = 0.0;
+  double tiltForwardDeg_ = 0.0;  ///< mouse drill: about the view's horizontal axis
+  double tiltSideDeg_ = 0.0;     ///< mouse drill: about the view direction
   render::StepTiming lastStep_;
   double lastFrameMs_ = 0.0;
   QElapsedTimer clock_;

@@ -46,6 +46,9 @@ class VtkView : public QWidget {
   void rendered(double milliseconds);
   /// The mouse left the view.
   void left();
+  /// Shift+wheel (sideways = false) or Ctrl+Shift+wheel (sideways = true) turned by `steps`
+  /// notches: tilt the mouse drill's handpiece instead of zooming.
+  void tiltWheel(double steps, bool sideways);
 
  protected:
   void paintEvent(QPaintEvent* event) override;
