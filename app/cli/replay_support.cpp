@@ -82,6 +82,7 @@ ReplayOutcome replaySteps(const core::Recording& rec, core::HierarchicalMesh& me
       removed = mesh.erode(s.burr).removedVolumeMm3;
     } else if (s.erosion == core::StepErosion::Budget) {
       budget.energyJ = s.energyJ;
+      budget.specificEnergyJPerMm3 = core::specificEnergyAtStep(rec, i);  // burr changes
       removed = mesh.erode(s.burr, budget).removedVolumeMm3;
     }
     out.stepSumMm3 += removed;

@@ -61,8 +61,8 @@ void writeSimulateRecording(const std::filesystem::path& file, const std::string
   rec.header.forceLimitN = forceLimitN;
   rec.header.specificEnergyJPerMm3 = cfg.budget.specificEnergyJPerMm3;
   rec.header.minDensityHu = cfg.budget.minDensityHu;
-  // The burr (issue 13): an extra header key, which older readers keep unchanged.
-  if (!cfg.drill.burr.empty()) rec.header.extra.emplace_back("burr", cfg.drill.burr);
+  // The burr (issue 13): the header's `burr` key, which older readers keep unchanged.
+  rec.header.burr = cfg.drill.burr;
   rec.steps = std::move(steps);
   if (monitor != nullptr) addMonitorEvents(rec, *monitor);
   core::writeRecording(file, rec);

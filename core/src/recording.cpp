@@ -29,7 +29,9 @@ constexpr const char* kStepColumns =
     "fx_n,fy_n,fz_n,removed_mm3,cumulative_mm3";
 constexpr const char* kEventColumns =
     "E,step,structure,level,previous,distance_mm,cx_mm,cy_mm,cz_mm";
+constexpr const char* kBurrColumns = "B,step,burr,radius_mm,specific_energy_j_per_mm3";
 constexpr std::size_t kStepCells = 21;
+constexpr std::size_t kBurrCells = 5;
 constexpr std::size_t kEventCells = 9;
 
 std::string num(double v) {
@@ -146,6 +148,7 @@ void writeHeader(std::ostream& out, const RecordingHeader& h) {
   kv("min_density_hu", num(h.minDensityHu));
   kv("start_s", num(h.startS));
   kv("burr_radius_mm", num(h.burrRadiusMm));
+  if (!h.burr.empty()) kv("burr", h.burr);
   kv("forces", h.forces ? "1" : "0");
   kv("force_limit_n", num(h.forceLimitN));
   if (!h.labelMap.empty()) kv("structures", h.labelMap);
@@ -158,18 +161,37 @@ void writeHeader(std::ostream& out, const RecordingHeader& h) {
   kv("frame", "mesh frame (LPS mm for meshes made from a CT)");
   kv("columns_s", kStepColumns);
   kv("columns_e", kEventColumns);
+  kv("columns_b", kBurrColumns);
   for (const auto& [k, v] : h.extra) kv(k.c_str(), v);
   out << "end_header\n";
 }
 
 const std::set<std::string>& knownKeys() {
-  static const std::set<std::string> keys = {
-      "source",         "mesh",       "mesh_root_tets",   "mesh_volume_mm3",
-      "dmax",           "amin_mm2",   "min_fragment_mm3", "specific_energy_j_per_mm3",
-      "min_density_hu", "start_s",    "burr_radius_mm",   "forces",
-      "force_limit_n",  "structures", "label_table",      "structure",
-      "bone_labels",    "margin_mm",  "protect",          "units",
-      "frame",          "columns_s",  "columns_e"};
+  static const std::set<std::string> keys = {"source",
+                                             "mesh",
+                                             "mesh_root_tets",
+                                             "mesh_volume_mm3",
+                                             "dmax",
+                                             "amin_mm2",
+                                             "min_fragment_mm3",
+                                             "specific_energy_j_per_mm3",
+                                             "min_density_hu",
+                                             "start_s",
+                                             "burr_radius_mm",
+                                             "forces",
+                                             "force_limit_n",
+                                             "structures",
+                                             "label_table",
+                                             "structure",
+                                             "bone_labels",
+                                             "margin_mm",
+                                             "protect",
+                                             "units",
+                                             "frame",
+                                             "columns_s",
+                                             "columns_e",
+                                             "columns_b",
+                                             "burr"};
   return keys;
 }
 
@@ -209,6 +231,8 @@ void applyKey(const Where& w, RecordingHeader& h, const std::string& key,
   } else if (key == "burr_radius_mm") {
     h.burrRadiusMm = parseDouble(w, value, key);
     if (!(h.burrRadiusMm > 0)) w.fail("burr_radius_mm must be > 0");
+  } else if (key == "burr") {
+    h.burr = value;
   } else if (key == "forces") {
     h.forces = parseBool(w, value, key);
   } else if (key == "force_limit_n") {
@@ -228,8 +252,10 @@ void applyKey(const Where& w, RecordingHeader& h, const std::string& key,
     h.protect = parseBool(w, value, key);
   } else if (key == "units") {
     if (value != kUnits) w.fail("units '" + value.substr(0, 60) + "' are not '" + kUnits + "'");
-  } else if (key == "columns_s" || key == "columns_e") {
-    const char* want = key == "columns_s" ? kStepColumns : kEventColumns;
+  } else if (key == "columns_s" || key == "columns_e" || key == "columns_b") {
+    const char* want = key == "columns_s"   ? kStepColumns
+                       : key == "columns_e" ? kEventColumns
+                                            : kBurrColumns;
     if (value != want) w.fail(key + " differs from this version's columns");
   }  // "frame": descriptive only
 }
@@ -291,7 +317,47 @@ void parseEvent(const Where& w, const std::vector<std::string>& c, Recording& re
   rec.events.push_back(std::move(e));
 }
 
+void parseBurr(const Where& w, const std::vector<std::string>& c, Recording& rec) {
+  if (c.size() != kBurrCells) {
+    w.fail("burr row has " + std::to_string(c.size()) + " cells, expected " +
+           std::to_string(kBurrCells));
+  }
+  if (rec.hasFragments) w.fail("burr row after the fragments row");
+  RecordedBurr b;
+  const std::uint64_t step = parseCount(w, c[1], "step");
+  if (step != rec.steps.size()) {
+    w.fail("burr change of step " + c[1] + " is not just before that step's row (expected " +
+           std::to_string(rec.steps.size()) + ")");
+  }
+  b.step = static_cast<std::size_t>(step);
+  b.id = decode(w, c[2]);
+  b.radiusMm = parseDouble(w, c[3], "radius_mm");
+  if (!(b.radiusMm > 0)) w.fail("radius_mm must be > 0");
+  b.specificEnergyJPerMm3 = parseDouble(w, c[4], "specific_energy_j_per_mm3");
+  if (b.specificEnergyJPerMm3 < 0) w.fail("specific_energy_j_per_mm3 must be >= 0");
+  rec.burrs.push_back(std::move(b));
+}
+
 }  // namespace
+
+const RecordedBurr* burrAtStep(const Recording& recording, std::size_t step) {
+  const RecordedBurr* found = nullptr;
+  for (const RecordedBurr& b : recording.burrs) {
+    if (b.step > step) break;
+    found = &b;
+  }
+  return found;
+}
+
+std::string burrIdAtStep(const Recording& recording, std::size_t step) {
+  const RecordedBurr* b = burrAtStep(recording, step);
+  return b != nullptr ? b->id : recording.header.burr;
+}
+
+double specificEnergyAtStep(const Recording& recording, std::size_t step) {
+  const RecordedBurr* b = burrAtStep(recording, step);
+  return b != nullptr ? b->specificEnergyJPerMm3 : recording.header.specificEnergyJPerMm3;
+}
 
 bool isRecordingSource(const std::string& source) {
   return source == "gui" || source == "drill" || source == "simulate";
@@ -387,6 +453,22 @@ void RecordingWriter::event(const RecordedEvent& e) {
   ++events_;
 }
 
+void RecordingWriter::burr(const RecordedBurr& b) {
+  checkOpen();
+  if (fragments_) throw InputError(file().string() + ": burr change after the fragments row");
+  if (b.step != steps_) {
+    throw InputError(file().string() + ": burr change of step " + std::to_string(b.step) +
+                     " written before step " + std::to_string(steps_));
+  }
+  requireFinite(b.radiusMm, "a burr radius");
+  requireFinite(b.specificEnergyJPerMm3, "a burr's specific energy");
+  if (!(b.radiusMm > 0) || b.specificEnergyJPerMm3 < 0) {
+    throw InputError(file().string() + ": burr change with radius <= 0 or negative energy");
+  }
+  out_ << "B," << b.step << "," << encode(b.id, true) << "," << num(b.radiusMm) << ","
+       << num(b.specificEnergyJPerMm3) << "\n";
+}
+
 void RecordingWriter::fragments(double removedMm3) {
   checkOpen();
   if (fragments_) throw InputError(file().string() + ": fragments recorded twice");
@@ -413,13 +495,24 @@ void RecordingWriter::close() {
 void writeRecording(const fs::path& file, const Recording& rec) {
   RecordingWriter w(file, rec.header);
   std::size_t e = 0;
+  std::size_t b = 0;
   for (std::size_t i = 0; i < rec.steps.size(); ++i) {
+    while (b < rec.burrs.size() && rec.burrs[b].step <= i) {
+      RecordedBurr change = rec.burrs[b++];
+      change.step = i;  // a change recorded between steps acts from the next one
+      w.burr(change);
+    }
     w.step(rec.steps[i]);
     while (e < rec.events.size() && rec.events[e].step <= i) w.event(rec.events[e++]);
   }
   if (e < rec.events.size()) {
     throw InputError(file.string() + ": event of step " + std::to_string(rec.events[e].step) +
                      " beyond the last step");
+  }
+  for (; b < rec.burrs.size(); ++b) {
+    RecordedBurr change = rec.burrs[b];
+    change.step = rec.steps.size();
+    w.burr(change);
   }
   if (rec.hasFragments) w.fragments(rec.fragmentsRemovedMm3);
   w.close();
@@ -484,6 +577,8 @@ Recording readRecording(const fs::path& file) {
       parseStep(w, c, rec, sum);
     } else if (c[0] == "E") {
       parseEvent(w, c, rec);
+    } else if (c[0] == "B") {
+      parseBurr(w, c, rec);
     } else if (c[0] == "F") {
       if (c.size() != 2) w.fail("fragments row is not 'F,removed_mm3'");
       if (rec.hasFragments) w.fail("second fragments row");
@@ -500,7 +595,7 @@ Recording readRecording(const fs::path& file) {
       }
       ended = true;
     } else {
-      w.fail("unknown row kind '" + c[0].substr(0, 20) + "' (expected S, E, F or end)");
+      w.fail("unknown row kind '" + c[0].substr(0, 20) + "' (expected S, E, B, F or end)");
     }
   }
   if (in.bad()) throw InputError(file.string() + ": read error");

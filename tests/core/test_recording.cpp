@@ -206,6 +206,11 @@ TEST(Recording, DamageIsOneLineNamingFileAndLine) {
       {replaced(good, "1,2,0.125", "1,3,0.125"), "erode must be 0, 1 or 2"},
       {replaced(good, "S,1,0.5,1,2,3,4", "S,1,0.5,1,2,3"), "step row has 20 cells"},
       {replaced(good, "F,0.0625", "X,1"), "unknown row kind 'X'"},
+      {replaced(good, "S,1,0.5", "B,0,diamond:2,1,0.15\nS,1,0.5"),
+       ":14: burr change of step 0 is not just before that step's row"},
+      {replaced(good, "S,1,0.5", "B,1,diamond:2,0,0.15\nS,1,0.5"), "radius_mm must be > 0"},
+      {replaced(good, "S,1,0.5", "B,1,diamond:2,1\nS,1,0.5"), "burr row has 4 cells"},
+      {replaced(good, "end,2,1", "B,2,diamond:2,1,0.15\nend,2,1"), "burr row after the fragments"},
   };
   for (const Case& c : cases) {
     const std::string e = errorOf(c.text);
@@ -213,6 +218,55 @@ TEST(Recording, DamageIsOneLineNamingFileAndLine) {
     EXPECT_NE(e.find("bad.tdrec"), std::string::npos) << e;
     EXPECT_EQ(e.find('\n'), std::string::npos) << e;
   }
+}
+
+// Burr changes (the GUI's burr rack): B rows by step, read back as written; the burr in force at
+// each step; a file without them (every file before them) still reads, its steps cut with the
+// header's burr.
+TEST(Recording, BurrChangesReadBackByStep) {
+  const fs::path dir = tempDir();
+  {
+    const Recording old = readRecording([&] {
+      writeText(dir / "old.tdrec", kHandWritten);
+      return dir / "old.tdrec";
+    }());
+    EXPECT_TRUE(old.burrs.empty());
+    EXPECT_EQ(old.header.burr, "");
+    EXPECT_EQ(burrAtStep(old, 1), nullptr);
+    EXPECT_EQ(specificEnergyAtStep(old, 1), old.header.specificEnergyJPerMm3);
+  }
+  Recording rec;
+  rec.header.source = "gui";
+  rec.header.mesh = "cube12";
+  rec.header.meshRootTets = 12;
+  rec.header.meshVolumeMm3 = 1000.0;
+  rec.header.burrRadiusMm = 2.0;
+  rec.header.burr = "cutting:4";
+  rec.header.specificEnergyJPerMm3 = 0.05;
+  for (int i = 0; i < 5; ++i) {
+    RecordedStep s;
+    s.tS = 0.1 * i;
+    s.burr = {{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, i < 2 ? 2.0 : 0.5};
+    s.removedMm3 = 0.25;
+    rec.steps.push_back(s);
+  }
+  rec.burrs.push_back({2, "diamond:1", 0.5, 0.15});
+  rec.burrs.push_back({4, "diamond,odd", 0.5, 0.2});  // a comma in the id is escaped
+  rec.burrs.push_back({5, "cutting:6", 3.0, 0.05});   // after the last step
+  writeRecording(dir / "burrs.tdrec", rec);
+  const Recording back = readRecording(dir / "burrs.tdrec");
+  EXPECT_EQ(back.header.burr, "cutting:4");
+  ASSERT_EQ(back.burrs.size(), 3u);
+  const std::string expect[] = {"cutting:4", "cutting:4", "diamond:1", "diamond:1", "diamond,odd"};
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(burrIdAtStep(back, i), expect[i]) << i;
+  EXPECT_EQ(specificEnergyAtStep(back, 1), 0.05);
+  EXPECT_EQ(specificEnergyAtStep(back, 3), 0.15);
+  EXPECT_EQ(specificEnergyAtStep(back, 4), 0.2);
+  EXPECT_EQ(back.burrs[2].step, 5u);
+  EXPECT_EQ(back.burrs[2].radiusMm, 3.0);
+  // The writer refuses a change out of step.
+  RecordingWriter w(dir / "w.tdrec", rec.header);
+  EXPECT_THROW(w.burr({1, "x", 1.0, 0.05}), InputError);
 }
 
 TEST(Recording, GarbageNeverCrashes) {

@@ -50,6 +50,9 @@ struct RecordingHeader {
   /// first one (startS, t]. Duration = last t - startS.
   double startS = 0.0;
   double burrRadiusMm = 0.0;
+  /// The catalogue burr of the first step ("cutting:4", haptics/burr.h); "" none chosen (a
+  /// plain radius). Later changes are RecordedBurr rows.
+  std::string burr;
   bool forces = false;       ///< steps carry measured forces (simulate, gui); false: all zero
   double forceLimitN = 0.0;  ///< the run's force limit (0: none, e.g. drill)
   // Structures at risk, as the options were given (tetdrill drill --structures ...).
@@ -86,11 +89,22 @@ struct RecordedEvent {
   Vec3 burrCentre{};
 };
 
+/// The burr was changed (the GUI's burr rack): from step `step` on, the steps are cut with it. A
+/// `B` row written just before that step's row (or after the last step when no step followed).
+struct RecordedBurr {
+  std::size_t step = 0;  ///< index of the first step cut with this burr
+  std::string id;        ///< "cutting:4"; "" a plain radius (no catalogue burr)
+  double radiusMm = 1.0;
+  /// ErosionBudget::specificEnergyJPerMm3 of this burr's StepErosion::Budget steps.
+  double specificEnergyJPerMm3 = 0.05;
+};
+
 /// A whole recording.
 struct Recording {
   RecordingHeader header;
   std::vector<RecordedStep> steps;
   std::vector<RecordedEvent> events;
+  std::vector<RecordedBurr> burrs;  ///< burr changes, by step (none in older files)
   /// Volume deleted as loose fragments after the last step (HierarchicalMesh::fragments with
   /// header.minFragmentMm3); absent when the run did not delete fragments.
   bool hasFragments = false;
@@ -114,6 +128,8 @@ class RecordingWriter {
   void step(const RecordedStep& step);
   /// Appends an event of a step already written (event.step < steps()).
   void event(const RecordedEvent& event);
+  /// Appends a burr change that takes effect at the next step (burr.step == steps()).
+  void burr(const RecordedBurr& burr);
   /// Records the final fragment deletion (after the last step; at most once).
   void fragments(double removedMm3);
   /// Writes the `end` line, flushes and renames into place; InputError "FILE: cannot write".
@@ -144,6 +160,14 @@ void writeRecording(const std::filesystem::path& file, const Recording& recordin
 /// order, an event of an unknown step, a cumulative volume that does not add up, or a truncated
 /// file (no `end` line, or counts that disagree with it). Never crashes on garbage.
 Recording readRecording(const std::filesystem::path& file);
+
+/// The burr change in force at step `step` (the last one with .step <= step), or nullptr when
+/// the step is cut with the header's burr.
+const RecordedBurr* burrAtStep(const Recording& recording, std::size_t step);
+/// The burr id at step `step`: burrAtStep()'s, else header.burr.
+std::string burrIdAtStep(const Recording& recording, std::size_t step);
+/// The specific energy of step `step`'s Budget erosion: burrAtStep()'s, else the header's.
+double specificEnergyAtStep(const Recording& recording, std::size_t step);
 
 /// "drill" etc. are the known sources; true for "gui", "drill", "simulate".
 bool isRecordingSource(const std::string& source);
