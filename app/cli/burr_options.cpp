@@ -21,6 +21,21 @@ namespace {
 
 }  // namespace
 
+haptics::Burr findCliBurr(const std::string& burr, const std::string& burrs) {
+  std::string folder;
+  try {
+    folder = haptics::burrFolder(burrs);
+  } catch (const InputError& e) {
+    rethrowAs(e, "burr folder: ", "--burrs: ");
+  }
+  const std::vector<haptics::Burr> catalogue = haptics::loadBurrCatalogue(folder);
+  try {
+    return haptics::findBurr(catalogue, burr);
+  } catch (const InputError& e) {
+    rethrowAs(e, "burr: ", "--burr: ");
+  }
+}
+
 void addDrillOptions(CLI::App* cmd, DrillCliOptions& o) {
   cmd->add_option("--burr", o.burr,
                   "Burr from the catalogue, TYPE:DIAMETER_MM (cutting:1..6, diamond:1..6); sets "
@@ -43,20 +58,7 @@ void applyDrillOptions(const DrillCliOptions& o, const std::string& deviceProfil
   if (!o.maxRpm.empty() && o.burr.empty() && o.pedal.empty()) {
     throw InputError("--max-rpm: needs --burr or --pedal (the drill model)");
   }
-  if (!o.burr.empty()) {
-    std::string folder;
-    try {
-      folder = haptics::burrFolder(o.burrs);
-    } catch (const InputError& e) {
-      rethrowAs(e, "burr folder: ", "--burrs: ");
-    }
-    const std::vector<haptics::Burr> catalogue = haptics::loadBurrCatalogue(folder);
-    try {
-      haptics::applyBurr(cfg, haptics::findBurr(catalogue, o.burr));
-    } catch (const InputError& e) {
-      rethrowAs(e, "burr: ", "--burr: ");
-    }
-  }
+  if (!o.burr.empty()) haptics::applyBurr(cfg, findCliBurr(o.burr, o.burrs));
   if (!o.maxRpm.empty()) {
     const double rpm = parseNumber(o.maxRpm, "--max-rpm");
     if (rpm < 1000 || rpm > 200000) {

@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "tetdrill/haptics/burr.h"
 #include "tetdrill/haptics/simulator.h"
 
 namespace tetdrill::cli {
@@ -17,6 +18,10 @@ struct DrillCliOptions {
   std::string pedal;
   std::string maxRpm;
 };
+
+/// The burr named by --burr in the catalogue of --burrs (or the default folder), with the errors
+/// in these options' names: InputError (exit 2) for an unknown burr or a bad catalogue file.
+haptics::Burr findCliBurr(const std::string& burr, const std::string& burrs);
 
 /// Registers the options on a subcommand.
 void addDrillOptions(CLI::App* cmd, DrillCliOptions& o);

@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "burr_options.h"
 #include "cli_support.h"
 #include "commands.h"
 #include "session_record.h"
@@ -51,6 +52,8 @@ struct DrillOptions {
   std::string minFragment = "0";
   StructureCliOptions structures;
   std::string recordSession;
+  std::string burr;   ///< --burr TYPE:MM (burr_options.h)
+  std::string burrs;  ///< --burrs DIR
 };
 
 /// Validated parameters of one run.
@@ -62,6 +65,7 @@ struct DrillJob {
   std::optional<core::HierarchicalMesh> session;
   std::vector<core::Capsule> capsules;
   double radius = 0.0;
+  std::string burr;  ///< --burr's id ("cutting:4"), "" without
   core::ErosionParams params;
   double minFragment = 0.0;
   fs::path out, surface, smoothSurface, stats;
@@ -75,8 +79,19 @@ struct DrillJob {
 
 DrillJob validate(const DrillOptions& o) {
   DrillJob job;
-  job.radius = parseNumber(o.radius, "--radius");
-  if (job.radius <= 0) throw InputError("--radius: must be > 0 mm, got " + o.radius);
+  // --burr gives the radius unless --radius is given too: --radius wins (drill erodes
+  // kinematically, so the burr's cutting efficiency and friction do not apply here).
+  if (!o.burrs.empty() && o.burr.empty()) throw InputError("--burrs: needs --burr");
+  if (o.radius.empty() && o.burr.empty()) throw InputError("give --radius MM or --burr TYPE:MM");
+  if (!o.burr.empty()) {
+    const haptics::Burr burr = findCliBurr(o.burr, o.burrs);
+    job.burr = burr.id();
+    job.radius = burr.radiusMm();
+  }
+  if (!o.radius.empty()) {
+    job.radius = parseNumber(o.radius, "--radius");
+    if (job.radius <= 0) throw InputError("--radius: must be > 0 mm, got " + o.radius);
+  }
   const double dmax = parseNumber(o.dmax, "--dmax");
   if (dmax != std::floor(dmax) || dmax < 0 || dmax > 20) {
     throw InputError("--dmax: must be an integer in 0..20, got " + o.dmax);
@@ -169,6 +184,7 @@ void runDrill(const DrillOptions& o) {
     rec->header =
         recordingHeader("drill", job.meshName, hm, job.radius, o.structures, job.structures);
     rec->header.minFragmentMm3 = job.minFragment;
+    rec->header.burr = job.burr;
     rec->header.startS = job.startS;
   }
   const std::size_t report = std::max<std::size_t>(1, job.capsules.size() / 10);
@@ -207,6 +223,7 @@ void runDrill(const DrillOptions& o) {
     params["path"] = o.path;
   }
   params["radius_mm"] = job.radius;
+  if (!job.burr.empty()) params["burr"] = job.burr;
   params["dmax"] = job.params.dMax;
   params["amin_mm2"] = job.params.aMin;
   params["min_fragment_mm3"] = job.minFragment;
@@ -293,7 +310,15 @@ void addDrillCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--path", opts->path, "Tool path CSV: header t,x,y,z[,radius] (s, mm)");
   cmd->add_option("--at", opts->at, "One placement X,Y,Z (mm)");
-  cmd->add_option("--radius", opts->radius, "Burr radius (mm), > 0")->required();
+  cmd->add_option("--radius", opts->radius,
+                  "Burr radius (mm), > 0; overrides the radius of --burr (one of the two is "
+                  "needed)");
+  cmd->add_option("--burr", opts->burr,
+                  "Burr from the catalogue, TYPE:DIAMETER_MM (cutting:1..6, diamond:1..6): its "
+                  "radius (unless --radius is given), and its id in the stats and recording");
+  cmd->add_option("--burrs", opts->burrs,
+                  "Burr catalogue folder (default: $TETDRILL_BURRS, the installed or the source "
+                  "tree's data/burrs)");
   cmd->add_option("--dmax", opts->dmax, "Deepest refinement level, 0..20 (default 5)");
   cmd->add_option("--amin", opts->amin, "Do not refine faces below this area (mm^2; default 0)");
   cmd->add_option(

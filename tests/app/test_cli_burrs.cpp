@@ -150,5 +150,55 @@ TEST(SimulateBurrs, BadInputIsOneLineExit2AndNoOutput) {
   fs::remove_all(d);
 }
 
+// `tetdrill drill --burr` (issue 13): the burr gives the radius (a 4 mm burr cuts a ball of
+// radius 2 mm: the same volume as --radius 2), --radius wins when both are given, the burr's id is
+// in the stats and the recording header; bad burrs are one line, exit 2, nothing written.
+TEST(DrillBurrs, BurrGivesTheRadiusUnlessRadiusIsGiven) {
+  const fs::path d = dirFor("drill");
+  auto drill = [&](const std::string& name, const std::string& extra) {
+    const CliRun r =
+        run("drill --mesh cube12 --at 0,0,5 --dmax 4 --surface " + q(d / (name + ".vtp")) +
+                " --stats " + q(d / (name + ".json")) + " " + extra,
+            d);
+    EXPECT_EQ(r.code, 0) << r.err;
+    if (r.code != 0) return nlohmann::json{};
+    return nlohmann::json::parse(readFile(d / (name + ".json")));
+  };
+  const nlohmann::json burr =
+      drill("burr", "--burr cutting:4 --record-session " + q(d / "burr.tdrec"));
+  const nlohmann::json radius = drill("radius", "--radius 2");
+  const nlohmann::json both = drill("both", "--burr cutting:4 --radius 1");
+  const nlohmann::json one = drill("one", "--radius 1");
+  ASSERT_FALSE(burr.empty() || radius.empty() || both.empty() || one.empty());
+  EXPECT_EQ(burr["parameters"]["radius_mm"], 2.0);
+  EXPECT_EQ(burr["parameters"]["burr"], "cutting:4");
+  EXPECT_FALSE(radius["parameters"].contains("burr"));
+  EXPECT_EQ(burr["removed_volume_mm3"], radius["removed_volume_mm3"]);
+  EXPECT_EQ(both["parameters"]["radius_mm"], 1.0);
+  EXPECT_EQ(both["removed_volume_mm3"], one["removed_volume_mm3"]);
+  EXPECT_LT(one["removed_volume_mm3"].get<double>(), radius["removed_volume_mm3"].get<double>());
+  EXPECT_NE(readFile(d / "burr.tdrec").find("\nburr: cutting:4\n"), std::string::npos);
+
+  const std::string base = "drill --mesh cube12 --at 0,0,5 --surface " + q(d / "bad.vtp") + " ";
+  fs::create_directories(d / "malformed");
+  writeFile(d / "malformed" / "cutting.json", "{\"format\": \"tetdrill-burrs 1\",");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--burr cutting:7", "--burr: unknown burr 'cutting:7' (known: cutting:1,"},
+      {"--burr steel:2", "--burr: 'steel:2' is not TYPE:DIAMETER"},
+      {"--burr cutting:2 --burrs " + q(d / "malformed"),
+       (d / "malformed" / "cutting.json").string() + ": not valid JSON"},
+      {"--burrs " + q(d / "malformed"), "--burrs: needs --burr"},
+      {"", "give --radius MM or --burr TYPE:MM"},
+  };
+  for (const auto& [args, msg] : cases) {
+    const CliRun r = run(base + args, d);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(msg), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    EXPECT_FALSE(fs::exists(d / "bad.vtp")) << args;
+  }
+  fs::remove_all(d);
+}
+
 }  // namespace
 }  // namespace tetdrill::test
