@@ -25,6 +25,10 @@ add_library(tetdrill_gui_lib STATIC
   replay_timeline.cpp
   replay_panel.cpp
   session_recording.cpp
+  audio_output.cpp
+  burr_rack.cpp
+  drill_audio.cpp
+  drill_kit.cpp
   include/tetdrill/gui/main_window.h
   include/tetdrill/gui/vtk_view.h
   include/tetdrill/gui/slice_view.h
@@ -35,6 +39,8 @@ add_library(tetdrill_gui_lib STATIC
   include/tetdrill/gui/structures_panel.h
   include/tetdrill/gui/audio_cue.h
   include/tetdrill/gui/replay_panel.h
+  include/tetdrill/gui/burr_rack.h
+  include/tetdrill/gui/drill_audio.h
 )
 set_target_properties(tetdrill_gui_lib PROPERTIES AUTOMOC ON)
 target_include_directories(tetdrill_gui_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,16 +1,15 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "tetdrill/gui/audio_cue.h"
 
-#include <QAudioDevice>
 #include <QAudioFormat>
-#include <QAudioSink>
 #include <QIODevice>
-#include <QMediaDevices>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
+
+#include "audio_output.h"
 
 namespace tetdrill::gui {
 
@@ -100,28 +99,13 @@ class CueSource final : public QIODevice {
   std::vector<std::int16_t> buffer_;
 };
 
-QtMessageHandler previousHandler = nullptr;
-
-/// Qt's PulseAudio backend warns on stderr when there is no sound server (CI, Xvfb); the cue
-/// reports that itself, once, in the status bar.
-void dropPulseWarnings(QtMsgType type, const QMessageLogContext& context, const QString& message) {
-  if (message.startsWith("PulseAudioService")) return;
-  if (previousHandler != nullptr) previousHandler(type, context, message);
-}
-
-QAudioDevice quietDefaultOutput() {
-  previousHandler = qInstallMessageHandler(dropPulseWarnings);
-  QAudioDevice device = QMediaDevices::defaultAudioOutput();
-  qInstallMessageHandler(previousHandler);
-  previousHandler = nullptr;
-  return device;
-}
-
 }  // namespace
 
-AudioCue::AudioCue(QObject* parent) : QObject(parent) {}
+AudioCue::AudioCue(QObject* parent) : QObject(parent), out_(std::make_unique<detail::PullSink>()) {}
 
 AudioCue::~AudioCue() { setEnabled(false); }
+
+bool AudioCue::enabled() const { return out_->isOpen(); }
 
 void AudioCue::fail(const QString& why) {
   setEnabled(false);
@@ -132,43 +116,18 @@ void AudioCue::fail(const QString& why) {
 
 bool AudioCue::setEnabled(bool on) {
   if (!on) {
-    if (sink_ != nullptr) {
-      sink_->disconnect(this);
-      sink_->stop();
-      sink_->deleteLater();  // may be inside one of its own signals
-      sink_ = nullptr;
-    }
-    if (source_ != nullptr) source_->deleteLater();
-    source_ = nullptr;
+    out_->close();
     return false;
   }
-  if (sink_ != nullptr) return true;
-  const QAudioDevice device = quietDefaultOutput();
-  if (device.isNull()) {
-    fail(tr("No audio output device: the audible cue is off"));
-    return false;
-  }
+  if (out_->isOpen()) return true;
   QAudioFormat format;
   format.setSampleRate(22050);
   format.setChannelCount(1);
   format.setSampleFormat(QAudioFormat::Int16);
-  if (!device.isFormatSupported(format)) {
-    fail(tr("The audio output %1 cannot play 16-bit mono: the audible cue is off")
-             .arg(device.description()));
-    return false;
-  }
-  auto* source = new CueSource(level_, format.sampleRate(), this);
-  source->open(QIODevice::ReadOnly);
-  source_ = source;
-  sink_ = new QAudioSink(device, format, this);
-  connect(sink_, &QAudioSink::stateChanged, this, [this](QAudio::State state) {
-    if (sink_ != nullptr && state == QAudio::StoppedState && sink_->error() != QAudio::NoError) {
-      fail(tr("The audio output failed: the audible cue is off"));
-    }
-  });
-  sink_->start(source_);
-  if (sink_->error() != QAudio::NoError) {
-    fail(tr("The audio output could not start: the audible cue is off"));
+  const QString why = out_->open(this, format, new CueSource(level_, format.sampleRate(), this),
+                                 tr("the audible cue"), [this](const QString& w) { fail(w); });
+  if (!why.isEmpty()) {
+    fail(why);
     return false;
   }
   return true;

@@ -81,6 +81,11 @@ void DeviceDrill::start(render::DrillWorkspace& workspace, const DeviceSessionSe
   haptics::SimulatorConfig cfg;
   cfg.tool.burrRadiusMm = settings.burrRadiusMm;
   cfg.haptic.forceLimitN = settings.forceLimitN;
+  if (settings.burr) haptics::applyBurr(cfg, *settings.burr);  // the rack's burr
+  if (settings.pedal) {
+    cfg.drill.pedal = settings.pedal;
+    cfg.drill.enabled = true;
+  }
   cfg.durationS = settings.durationS > 0.0   ? settings.durationS
                   : device->duration() > 0.0 ? 0.0  // the script's length
                                              : std::numeric_limits<double>::infinity();

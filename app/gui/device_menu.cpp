@@ -15,6 +15,7 @@
 #include <cmath>
 
 #include "tetdrill/core/error.h"
+#include "tetdrill/gui/burr_rack.h"
 #include "tetdrill/gui/device_drill.h"
 #include "tetdrill/gui/main_window.h"
 #include "tetdrill/gui/stats_panel.h"
@@ -74,6 +75,8 @@ void MainWindow::buildDeviceMenu() {
     if (!file.isEmpty()) start("scripted:" + file);
   });
   menu->addSeparator();
+  buildPedalMenu(menu);
+  menu->addSeparator();
   stopDevice_ = menu->addAction(tr("&Stop device"), this, &MainWindow::stopDevice);
   stopDevice_->setEnabled(false);
 }
@@ -91,6 +94,8 @@ void MainWindow::startDevice(const QString& spec, double seconds) {
   settings.spinning = spin_->isChecked();
   settings.durationS = seconds;
   settings.structures = structures_->shared();  // the virtual fixture; warnings per step
+  if (rack_->current() != nullptr) settings.burr = *rack_->current();
+  settings.pedal = pedal_;
   removedAtDeviceStart_ = workspace_->removedVolumeMm3();
   endReplay();
   recordingAtDeviceStartS_ = recordingTimeS();
@@ -102,6 +107,7 @@ void MainWindow::startDevice(const QString& spec, double seconds) {
   rendersAtSample_ = renders_;
   msAtSample_ = clock_.elapsed();
   stopDevice_->setEnabled(true);
+  rack_->setEnabled(false);  // the burr is the session's; change it between sessions
   stats_->setValue("device", spec + tr(" (running)"));
   statusBar()->showMessage(
       device_->virtualDevice() != nullptr
@@ -171,6 +177,8 @@ void MainWindow::onDeviceTelemetry(const haptics::LiveTelemetry& live) {
 
 void MainWindow::onDeviceFinished(const QString& error) {
   stopDevice_->setEnabled(false);
+  rack_->setEnabled(true);
+  if (pedal_) pedal_->start();  // the simulator stopped it with the run; the mouse reads it too
   deviceLeftDown_ = false;
   drainDeviceBurrSteps();
   refreshPickList();

@@ -138,12 +138,20 @@ int main(int argc, char** argv) {
   const QCommandLineOption boneLabels("bone-labels", "Labels that are bone, e.g. 32,33.", "L");
   const QCommandLineOption margin("margin", "Safety margin of every structure, mm.", "MM", "1.0");
   const QCommandLineOption audioCue("audio-cue", "Turn the audible structure warning on.");
+  const QCommandLineOption sound("sound",
+                                 "Play the drill sound (off by default with --quit/--screenshot).");
+  const QCommandLineOption burr("burr", "Burr of the rack, TYPE:MM (cutting:1..6, diamond:1..6).",
+                                "TYPE:MM");
+  const QCommandLineOption burrs("burrs", "Burr catalogue folder (default: data/burrs).", "DIR");
+  const QCommandLineOption pedal(
+      "pedal", "Foot pedal for the spin: hid, hid:VID:PID or scripted:PATH.csv.", "SPEC");
   const QCommandLineOption exactFaces("exact-faces",
                                       "Show the exact sub-tet faces of cuts (default: smooth).");
   const QCommandLineOption protect(
       "protect", "Safe planning: sub-tets within a structure's margin cannot be drilled.");
   parser.addOptions(
       {structures, labelTable, structure, boneLabels, margin, audioCue, protect, exactFaces, tab});
+  parser.addOptions({sound, burr, burrs, pedal});
   parser.addVersionOption();
   parser.process(app);
 
@@ -200,6 +208,12 @@ int main(int argc, char** argv) {
   if (!ok) return 2;
   const bool automation = parser.isSet(quit);
   options.automation = automation;
+  if (parser.isSet(sound)) {
+    options.sound = true;
+  } else if (automation || parser.isSet(screenshot)) {
+    options.sound = false;
+  }
+  options.burrs = parser.value(burrs);
 
   MainWindow window(options);
   window.resize(width, height);
@@ -226,6 +240,8 @@ int main(int argc, char** argv) {
         window.loadStructures(so);
       }
       if (parser.isSet(exactFaces)) window.setExactFaces(true);
+      if (parser.isSet(burr)) window.setBurr(parser.value(burr));
+      if (parser.isSet(pedal)) window.setPedal(parser.value(pedal));
       if (parser.isSet(audioCue)) window.setAudioCue(true);
       if (parser.isSet(protect)) window.setProtect(true);
       if (parser.isSet(camera)) {

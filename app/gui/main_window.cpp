@@ -177,6 +177,7 @@ void MainWindow::buildActions() {
     viewMenu->addAction(tr("Camera: %1").arg(name), this, [this, name] { setCameraPreset(name); });
   }
   buildStructureActions(file, viewMenu, saveSession);
+  buildSoundAction(viewMenu);  // drill_kit.cpp
 
   buildDeviceMenu();
 
@@ -221,6 +222,7 @@ void MainWindow::buildDocks() {
   burrRadius_->setSuffix(" mm");
   burrRadius_->setValue(options_.burrRadiusMm);
   form->addRow(tr("Burr radius:"), burrRadius_);
+  buildBurrRack(form);  // drill_kit.cpp
   spin_ = new QCheckBox(tr("Spinning (cuts)"));
   spin_->setObjectName("spin");
   spin_->setChecked(true);

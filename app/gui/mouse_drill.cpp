@@ -77,9 +77,15 @@ void MainWindow::drillTo(const core::Vec3& center, const core::Vec3& axis) {
   c.b = center;
   c.radius = burrRadius_->value();
   lastCenter_ = center;
-  lastStep_ = workspace_->drill(c);
+  // A rack burr cuts with a budget (drill_kit.cpp), no burr kinematically.
+  core::ErosionBudget budget;
+  const bool budgeted = mouseBurrBudget(budget);
+  const double energyJ = budget.energyJ;
+  lastStep_ = budgeted ? workspace_->drill(c, &budget) : workspace_->drill(c);
+  if (budgeted) mouseEnergyLeftJ_ = budget.energyJ;
   observeStructures(c);
-  recordStep(c, axis, true, lastStep_.removedVolumeMm3, recordingTimeS());
+  recordStep(c, axis, true, lastStep_.removedVolumeMm3, recordingTimeS(),
+             budgeted ? energyJ : -1.0);
   if (lastStep_.changedRoots > 0) {
     modified_ = true;
     // New chunks may have appeared? No: chunks are fixed per mesh; their actors stay pickable.

@@ -45,6 +45,7 @@ void MainWindow::restartRecording(bool undrilled) {
   protectChangedWhileRecording_ = false;
   strokeStarts_.clear();
   recordStartS_ = clock_.elapsed() / 1000.0;
+  recordBurrChange();  // the burr it starts with (the header's)
 }
 
 void MainWindow::beginRecordedStroke() {
@@ -56,6 +57,8 @@ void MainWindow::dropUndoneSteps() {
   if (strokeStarts_.empty()) return;
   recording_.steps.resize(std::min(recording_.steps.size(), strokeStarts_.back()));
   strokeStarts_.pop_back();
+  // Burr changes of undone steps act from the next step (the burr stays chosen).
+  for (core::RecordedBurr& b : recording_.burrs) b.step = std::min(b.step, recording_.steps.size());
   double sum = 0.0;
   for (core::RecordedStep& s : recording_.steps) s.cumulativeMm3 = (sum += s.removedMm3);
 }
@@ -66,13 +69,16 @@ double MainWindow::recordingTimeS() const {
 }
 
 void MainWindow::recordStep(const core::Capsule& burr, const core::Vec3& axis, bool spinning,
-                            double removedMm3, double timeS) {
+                            double removedMm3, double timeS, double budgetJ) {
   core::RecordedStep s;
   s.tS = timeS;
   s.burr = burr;
   s.axis = axis;
   s.spinning = spinning;
-  s.erosion = spinning ? core::StepErosion::Kinematic : core::StepErosion::None;
+  s.erosion = !spinning        ? core::StepErosion::None
+              : budgetJ >= 0.0 ? core::StepErosion::Budget
+                               : core::StepErosion::Kinematic;
+  s.energyJ = std::max(0.0, budgetJ);
   s.removedMm3 = removedMm3;
   s.cumulativeMm3 =
       (recording_.steps.empty() ? 0.0 : recording_.steps.back().cumulativeMm3) + removedMm3;
@@ -84,8 +90,24 @@ void MainWindow::recordDeviceSteps(const std::vector<haptics::CollisionStepInfo>
                                    const core::ErosionBudget& budget) {
   recording_.header.forces = true;
   recording_.header.forceLimitN = std::max(recording_.header.forceLimitN, forceLimitN);
-  recording_.header.specificEnergyJPerMm3 = budget.specificEnergyJPerMm3;
   recording_.header.minDensityHu = budget.minDensityHu;
+  // The session's specific energy: a burr change at its first step when it is not the one in
+  // force (the rack's burr gives the same, except with no burr chosen after a mouse burr).
+  if (core::specificEnergyAtStep(recording_, recording_.steps.size()) !=
+      budget.specificEnergyJPerMm3) {
+    if (recording_.steps.empty() && recording_.burrs.empty()) {
+      recording_.header.specificEnergyJPerMm3 = budget.specificEnergyJPerMm3;
+    } else {
+      const core::RecordedBurr* in = core::burrAtStep(recording_, recording_.steps.size());
+      core::RecordedBurr b{recording_.steps.size(), in != nullptr ? in->id : recording_.header.burr,
+                           burrRadius_->value(), budget.specificEnergyJPerMm3};
+      if (!recording_.burrs.empty() && recording_.burrs.back().step == b.step) {
+        recording_.burrs.back() = b;
+      } else {
+        recording_.burrs.push_back(b);
+      }
+    }
+  }
   for (const haptics::CollisionStepInfo& c : steps) {
     core::RecordedStep s = haptics::recordedStep(c);
     s.tS = std::max(startS + c.t, recording_.steps.empty() ? 0.0 : recording_.steps.back().tS);
@@ -203,6 +225,7 @@ void MainWindow::openRecording(const QString& file) {
   replay_ = std::move(rec);
   replayApplied_ = 0;
   replayPanel_->setTimeline(std::move(timeline));
+  showReplayBurr(0);
   replayDock_->show();
   replayDock_->raise();
   statusBar()->showMessage(tr("Replaying %1: %2 steps over %3 s")
@@ -227,7 +250,7 @@ void MainWindow::applyReplaySteps(std::size_t steps) {
     } else if (s.erosion == core::StepErosion::Budget) {
       core::ErosionBudget budget;
       budget.energyJ = s.energyJ;
-      budget.specificEnergyJPerMm3 = h.specificEnergyJPerMm3;
+      budget.specificEnergyJPerMm3 = core::specificEnergyAtStep(*replay_, replayApplied_);
       budget.minDensityHu = h.minDensityHu;
       lastStep_ = workspace_->drill(s.burr, &budget);
     }
@@ -243,6 +266,7 @@ void MainWindow::applyReplaySteps(std::size_t steps) {
   } else {
     scene_.setDrillVisible(false);
   }
+  showReplayBurr(steps);
   refreshPickList();
   updateStats();
   renderView();
@@ -270,6 +294,9 @@ void MainWindow::endReplay() {
   recording_.header = replay_->header;
   recording_.steps.assign(replay_->steps.begin(),
                           replay_->steps.begin() + static_cast<std::ptrdiff_t>(replayApplied_));
+  recording_.burrs.clear();
+  for (const core::RecordedBurr& b : replay_->burrs)
+    if (b.step <= replayApplied_) recording_.burrs.push_back(b);
   if (!recording_.steps.empty()) recordStartS_ -= recording_.steps.back().tS;
   replay_.reset();
   replayPanel_->clear();

@@ -65,6 +65,7 @@ StatsPanel::StatsPanel(QWidget* parent) : QWidget(parent) {
       {"faces", "Visible faces"},
       {"triangles", "Rendered triangles"},
       {"removed", "Removed volume"},
+      {"burr", "Burr"},
       {"frame", "Frame time"},
       {"erode", "Erosion step"},
       {"update", "Surface update"},

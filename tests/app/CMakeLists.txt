@@ -116,6 +116,17 @@ if(TETDRILL_WITH_GUI)
   vtk_module_autoinit(TARGETS tetdrill_gui_dialog_tests MODULES ${VTK_LIBRARIES})
 endif()
 
+# The drill kit in the GUI (issue 13): burr rack, burr changes in recordings, drill sound, pedal.
+if(TETDRILL_WITH_GUI)
+  tetdrill_add_gtest(tetdrill_gui_rack_tests
+    SOURCES test_gui_rack.cpp
+    LIBS tetdrill_gui_lib Qt6::Test nlohmann_json::nlohmann_json
+    LABELS app
+    TIMEOUT 300
+    RESOURCE_LOCK xdisplay)
+  vtk_module_autoinit(TARGETS tetdrill_gui_rack_tests MODULES ${VTK_LIBRARIES})
+endif()
+
 # Structures at risk in the GUI (issue 12 part 3): the highlight and cue functions need no
 # display; the window tests (subprocess and in process) skip without one. Its own executable:
 # it links the GUI library and the label-map phantom writers of the io tests.

@@ -13,10 +13,13 @@
 
 #include "tetdrill/core/structure_monitor.h"
 
-class QAudioSink;
-class QIODevice;
+#include <memory>
 
 namespace tetdrill::gui {
+
+namespace detail {
+class PullSink;
+}
 
 /// Beeps per second at a level: Clear 0 (silent), Approaching 2, InsideMargin 5, Touching 10.
 double cueRepetitionHz(core::WarningLevel level);
@@ -42,7 +45,7 @@ class AudioCue : public QObject {
   /// Starts or stops the sound. Starting without a usable audio output emits unavailable() (the
   /// first time only) and leaves the cue off; returns whether it is on.
   bool setEnabled(bool on);
-  [[nodiscard]] bool enabled() const { return sink_ != nullptr; }
+  [[nodiscard]] bool enabled() const;
   /// The level to sound (read by the audio pull; no allocation, no lock).
   void setLevel(core::WarningLevel level) {
     level_.store(static_cast<std::uint8_t>(level), std::memory_order_relaxed);
@@ -58,8 +61,7 @@ class AudioCue : public QObject {
  private:
   void fail(const QString& why);
 
-  QAudioSink* sink_ = nullptr;
-  QIODevice* source_ = nullptr;
+  std::unique_ptr<detail::PullSink> out_;  // audio_output.h
   std::atomic<std::uint8_t> level_{0};
   bool reported_ = false;
 };

@@ -40,6 +40,11 @@ struct DeviceSessionSettings {
   /// Structures at risk (may be null): the haptic loop adds the virtual fixture inside their
   /// margins, and every collision step's swept burr is queued for popBurrStep().
   std::shared_ptr<const core::StructureMonitor> structures;
+  /// A burr of the catalogue (the GUI's burr rack): haptics::applyBurr (its radius replaces
+  /// burrRadiusMm; the drill's speed and load model on).
+  std::optional<haptics::Burr> burr;
+  /// The spin command (a foot pedal; null: the spin button): the drill model on.
+  std::shared_ptr<haptics::PedalSource> pedal;
 };
 
 /// One device session at a time: owns the Device and the Simulator (run() on a std::thread).

@@ -24,6 +24,7 @@ class QAction;
 class QCheckBox;
 class QDockWidget;
 class QDoubleSpinBox;
+class QFormLayout;
 class QLabel;
 class QMenu;
 class QSpinBox;
@@ -37,7 +38,9 @@ class SurfacePicker;
 namespace tetdrill::gui {
 
 class AudioCue;
+class BurrRack;
 class CtPanel;
+class DrillAudio;
 class DeviceDrill;
 class ReplayPanel;
 class StatsPanel;
@@ -55,6 +58,10 @@ struct WindowOptions {
   int dMax = 5;
   std::size_t rootsPerChunk = 0;  ///< BoneScene chunking (0: automatic)
   bool automation = false;        ///< errors go to stderr (no dialogs), no autosave
+  /// The drill sound at start: unset, the persisted View ▸ Drill sound setting, but off in
+  /// automation (tests, --quit); --sound sets it.
+  std::optional<bool> sound;
+  QString burrs;  ///< burr catalogue folder ("" searches as the CLI does)
 };
 
 /// Main window. Public methods throw tetdrill::Error; the action handlers catch and show it.
@@ -126,6 +133,23 @@ class MainWindow : public QMainWindow {
   /// View ▸ Exact sub-tet faces (--exact-faces): shows the exact faces of cuts instead of the
   /// true, smooth cut surface (the default, core/smooth_surface.h).
   void setExactFaces(bool on);
+  /// Chooses the burr of the rack ("cutting:4"; "" none: a plain radius), as clicking it does:
+  /// the radius, and the removal parameters of the mouse and device drills; recorded with the
+  /// session from the next step. InputError for a burr not in the catalogue; refused while a
+  /// device session runs.
+  void setBurr(const QString& id);
+  /// The burr chosen ("" none).
+  [[nodiscard]] QString currentBurr() const;
+  /// View ▸ Drill sound (persisted; --sound): with no audio output it stays off and the status
+  /// bar says so once.
+  void setDrillSound(bool on);
+  [[nodiscard]] DrillAudio* drillAudio() const { return drillAudio_; }
+  /// Device ▸ Foot pedal: "" none (the spin button), "hid", "hid:VID:PID" or "scripted:PATH.csv"
+  /// (haptics::makePedal). InputError when it is not connected (the pedal stays as it was).
+  void setPedal(const QString& spec);
+  /// The pedal chosen ("" none) and its level now, 0..1 (1 without a pedal).
+  [[nodiscard]] QString pedalSpec() const { return pedalSpec_; }
+  [[nodiscard]] double pedalLevel() const;
 
  protected:
   void dragEnterEvent(QDragEnterEvent* event) override;
@@ -161,8 +185,10 @@ class MainWindow : public QMainWindow {
   void beginRecordedStroke();
   void dropUndoneSteps();
   [[nodiscard]] double recordingTimeS() const;
+  /// `budgetJ` >= 0: the step eroded with a budget of that energy (a rack burr), else
+  /// kinematically.
   void recordStep(const core::Capsule& burr, const core::Vec3& axis, bool spinning,
-                  double removedMm3, double timeS);
+                  double removedMm3, double timeS, double budgetJ = -1.0);
   void recordDeviceSteps(const std::vector<haptics::CollisionStepInfo>& steps, double startS,
                          double forceLimitN, const core::ErosionBudget& budget);
   void recordStructures(core::Recording& rec) const;
@@ -181,6 +207,16 @@ class MainWindow : public QMainWindow {
   void onDeviceTelemetry(const haptics::LiveTelemetry& live);
   void onDeviceFinished(const QString& error);
   void moveVirtualDevice(QPointF display, bool cutting);
+  // drill_kit.cpp: burr rack, drill sound, foot pedal
+  void buildBurrRack(QFormLayout* form);
+  void buildSoundAction(QMenu* view);
+  void buildPedalMenu(QMenu* device);
+  void onBurrChanged(const QString& id);
+  void recordBurrChange();
+  void showReplayBurr(std::size_t steps);
+  /// The budget of a mouse cut with the chosen burr (false: none chosen, cut kinematically).
+  bool mouseBurrBudget(core::ErosionBudget& budget);
+  void updateDrillSound();
   // structure_actions.cpp
   void buildStructures();
   void buildStructureActions(QMenu* file, QMenu* view, QAction* before);
@@ -243,6 +279,18 @@ class MainWindow : public QMainWindow {
   QLabel* statusStructure_ = nullptr;
   std::unique_ptr<StructureOptions> structureOptions_;  ///< as loaded (for recordings)
   double recordingAtDeviceStartS_ = 0.0;
+
+  // Burr rack, drill sound and foot pedal (drill_kit.cpp).
+  BurrRack* rack_ = nullptr;
+  DrillAudio* drillAudio_ = nullptr;
+  QAction* soundAction_ = nullptr;
+  QTimer* soundTimer_ = nullptr;
+  QMenu* pedalMenu_ = nullptr;
+  QString pedalSpec_;
+  std::shared_ptr<haptics::PedalSource> pedal_;
+  haptics::SpinState mouseSpin_{};
+  double mouseEnergyLeftJ_ = 0.0;
+  qint64 mouseCutMs_ = -1;  ///< clock_ time of the last mouse cut (its energy is per time)
 
   // Session recording and replay (session_recording.cpp).
   core::Recording recording_;              ///< the steps since the mesh was shown or reset
