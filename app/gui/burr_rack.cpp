@@ -22,6 +22,10 @@ QString diameterText(double mm) { return QString::number(mm, 'g', 4); }
 
 BurrRack::BurrRack(QWidget* parent) : QWidget(parent) {
   setObjectName("burrRack");
+  // The chosen burr stands out in every style (some draw a checked tool button like the others).
+  setStyleSheet(
+      "QToolButton:checked { background: palette(highlight); color: "
+      "palette(highlighted-text); font-weight: bold; }");
   group_ = new QButtonGroup(this);
   group_->setExclusive(false);  // a second click on the chosen burr chooses none
   connect(group_, &QButtonGroup::idClicked, this, [this](int id) {
