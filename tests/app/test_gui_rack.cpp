@@ -228,8 +228,19 @@ TEST(GuiRack, DrillSoundOpensASinkThatPullsWhereAnOutputExists) {
   ASSERT_TRUE(w.drillAudio()->enabled()) << w.statusBar()->currentMessage().toStdString();
   EXPECT_TRUE(QTest::qWaitFor([&] { return w.drillAudio()->samplesPulled() > 4800; }, 5000));
   const std::uint64_t before = w.drillAudio()->audibleSamples();
-  win.stroke(600);
-  EXPECT_GT(w.drillAudio()->audibleSamples(), before) << "silent while drilling";
+  const std::uint64_t pulledBefore = w.drillAudio()->samplesPulled();
+  // Hold the burr on the bone until the pulled sound is audible (the sink pulls ahead of what
+  // it plays, so allow it a few seconds of the spinning drill).
+  const QPoint centre(win.view->width() / 2, win.view->height() / 2);
+  QTest::mouseMove(win.view, centre);
+  QTest::mousePress(win.view, Qt::LeftButton, Qt::NoModifier, centre);
+  const bool audible =
+      QTest::qWaitFor([&] { return w.drillAudio()->audibleSamples() > before; }, 5000);
+  const double rpm = w.drillAudio()->published().rpm;
+  QTest::mouseRelease(win.view, Qt::LeftButton, Qt::NoModifier, centre);
+  EXPECT_TRUE(audible) << "silent while drilling: published " << rpm << " rpm, pulled "
+                       << w.drillAudio()->samplesPulled() - pulledBefore << " samples meanwhile";
+  EXPECT_GT(rpm, 10000.0);
   w.setDrillSound(false);
   EXPECT_FALSE(w.drillAudio()->enabled());
 }
