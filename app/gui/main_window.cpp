@@ -179,6 +179,7 @@ void MainWindow::buildActions() {
   }
   buildMicroscopeMenu(viewMenu);
   buildStructureActions(file, viewMenu, saveSession);
+  buildSoundAction(viewMenu);  // drill_kit.cpp
 
   buildDeviceMenu();
 
@@ -223,6 +224,7 @@ void MainWindow::buildDocks() {
   burrRadius_->setSuffix(" mm");
   burrRadius_->setValue(options_.burrRadiusMm);
   form->addRow(tr("Burr radius:"), burrRadius_);
+  buildBurrRack(form);  // drill_kit.cpp
   spin_ = new QCheckBox(tr("Spinning (cuts)"));
   spin_->setObjectName("spin");
   spin_->setChecked(true);
