@@ -9,6 +9,7 @@ add_library(tetdrill_core STATIC
   src/visibility.cpp
   src/erosion.cpp
   src/erosion_budget.cpp
+  src/erosion_threads.cpp
   src/surface_walk.cpp
   src/smooth_surface.cpp
   src/fragments.cpp

@@ -2,7 +2,10 @@
 // The frontier walk of one erosion step (erosion.h, paper §3.2) and the plain step.
 #include "erosion.h"
 
+#include <atomic>
 #include <cmath>
+#include <functional>
+#include <type_traits>
 
 namespace tetdrill::core::hierarchy {
 
@@ -45,53 +48,112 @@ bool refinable(const ErosionParams& params, int depth, const std::array<Vec3, 4>
   return params.aMin <= 0.0 || maxFaceArea(p) >= params.aMin;
 }
 
-template <class Strategy>
+// The settle of a node at the end of its visit (FrontierWalk::settle, and the serial apply pass
+// of a parallel step): a node whose 8 children are all erased collapses (when the strategy
+// collapses), else its kMayShow hint learns about its children.
+void settleNode(HierarchyState& h, std::uint64_t slot, bool allErased, bool collapses) {
+  std::vector<std::uint32_t>& pool = h.pool;
+  if (allErased && collapses) {
+    // Collapse a fully erased subtree: same region, less memory.
+    h.freeBlocks.push_back(pool[slot] & kBlockMask);
+    pool[slot] = kErased;
+  } else if (!(pool[slot] & kMayShow)) {
+    const std::uint64_t base = h.blockBase(pool[slot]);
+    for (int c = 0; c < 8; ++c) {
+      if (mayShow(pool[base + c])) {
+        pool[slot] |= kMayShow;
+        break;
+      }
+    }
+  }
+}
+
+// Plan mode (kPlan, the parallel pass of erosion_parallel below): the same walk over one root,
+// read-only on the shared state. Every change it would make is written to a PlanBuffer in walk
+// order instead; the nodes it would create are "virtual" slots (kVirtual | 8 v + c: child c of
+// the v-th block this root's walk refines), whose states live in the buffer. The walk's
+// decisions depend only on the root's own tree structure (internal / erased bits, never on
+// visible bits that other roots' erasures set), so applying the plans in root order does exactly
+// what the serial walk does.
+inline constexpr std::uint64_t kVirtual = std::uint64_t{1} << 63;
+
+template <class Strategy, bool kPlan = false>
 class FrontierWalk {
  public:
   FrontierWalk(HierarchyState& h, const CapsuleQuery& tool, Strategy& strategy,
-               const SweepSkip& skip)
-      : h_(h), tool_(tool), strategy_(strategy), skip_(skip) {}
+               const SweepSkip& skip, PlanBuffer* plan = nullptr)
+      : h_(h), tool_(tool), strategy_(strategy), skip_(skip), plan_(plan) {}
 
   std::uint64_t visited = 0;  // nodes classified or tested (StepResult::visitedNodes)
 
   // One node already classified as not outside (§3.2): erode it when inside, else refine a
-  // crossing leaf and recur into the children that are not outside.
-  void visit(Classification cls, std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
+  // crossing leaf and recur into the children that are not outside. Returns whether the node is
+  // erased afterwards (plan mode; the serial walk reads the pool).
+  bool visit(Classification cls, std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
              const std::array<Vec3, 4>& p, LazyRefs& lr) {
-    const std::uint32_t s = h_.pool[slot];
+    const std::uint32_t s = state(slot);
+    std::uint64_t base = 0;
     if (!isInternal(s)) {
-      if (s & kErased) return;
+      if (s & kErased) return true;
       if (cls == Classification::kInside) {
-        if (free(p)) {
-          strategy_.take(h_, tool_, ErodeHit{r, slot, idx, depth, p, lr});
-          return;
-        }
+        if (free(p)) return take(r, slot, idx, depth, p, lr);
         // Protected (protection.h): refined like a crossing leaf, kept at the limit.
         if (!refinable(h_.params, depth, p)) {
           keep();
-          return;
+          return false;
         }
       } else if (!refinable(h_.params, depth, p)) {
         // A crossing leaf at the limit is eroded iff its centroid is inside the capsule.
         if (segDist2(tool_, centroid(p)) <= tool_.radius * tool_.radius) {
-          if (free(p)) {
-            strategy_.take(h_, tool_, ErodeHit{r, slot, idx, depth, p, lr});
-          } else {
-            keep();
-          }
+          if (free(p)) return take(r, slot, idx, depth, p, lr);
+          keep();
         }
-        return;
+        return false;
       }
-      refine(h_, r, slot, idx, lr.get(r));
-      h_.markCells(r, cellsOfIndex(idx, depth));
-    } else if (cls == Classification::kInside && free(p)) {
-      strategy_.take(h_, tool_, ErodeHit{r, slot, idx, depth, p, lr});
-      return;
+      base = refineNode(r, slot, idx, depth, lr);
+    } else {
+      if (cls == Classification::kInside && free(p)) return take(r, slot, idx, depth, p, lr);
+      base = h_.blockBase(s);
     }
-    visitChildren(r, slot, idx, depth, p, lr);
+    return visitChildren(r, slot, base, idx, depth, p, lr);
   }
 
  private:
+  // A node's state: the pool's, or (plan mode) a virtual node's from the buffer.
+  [[nodiscard]] std::uint32_t state(std::uint64_t slot) const {
+    if constexpr (kPlan) {
+      if (slot & kVirtual) return plan_->virt[slot & ~kVirtual];
+    }
+    return h_.pool[slot];
+  }
+
+  bool take(std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
+            const std::array<Vec3, 4>& p, LazyRefs& lr) {
+    if constexpr (kPlan) {
+      plan_->add(PlanOp::kTake, slot, idx, depth, &lr.get(r));
+      return true;
+    } else {
+      strategy_.take(h_, tool_, ErodeHit{r, slot, idx, depth, p, lr});
+      return isErased(h_.pool[slot]);
+    }
+  }
+
+  // Refine of leaf `slot`; returns the base of its new children.
+  std::uint64_t refineNode(std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
+                           LazyRefs& lr) {
+    if constexpr (kPlan) {
+      plan_->add(PlanOp::kRefine, slot, idx, depth, &lr.get(r));
+      const std::uint64_t v = plan_->virt.size();
+      plan_->virt.resize(v + 8, 0);  // 8 live leaves (their visible bits do not matter here)
+      if (slot & kVirtual) plan_->virt[slot & ~kVirtual] = kInternal;
+      return kVirtual | v;
+    } else {
+      refine(h_, r, slot, idx, lr.get(r));
+      h_.markCells(r, cellsOfIndex(idx, depth));
+      return h_.blockBase(h_.pool[slot]);
+    }
+  }
+
   // Whether the centroids of all 8 children of the node with corners p are certainly outside the
   // capsule: they lie within half the node's circumradius about its centroid g (corner child k's
   // centroid is (g + p[k]) / 2, the 4 inner ones are nearer g).
@@ -111,14 +173,16 @@ class FrontierWalk {
     return h_.protection == nullptr || h_.protection->isFree(p);
   }
   void keep() const {
-    if (h_.step) ++h_.step->protectedLeaves;
+    if constexpr (kPlan) {
+      plan_->add(PlanOp::kKeep, 0, 0, 0, nullptr);
+    } else {
+      if (h_.step) ++h_.step->protectedLeaves;
+    }
   }
 
-  void visitChildren(std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
-                     const std::array<Vec3, 4>& p, LazyRefs& lr) {
-    std::vector<std::uint32_t>& pool = h_.pool;
+  bool visitChildren(std::uint32_t r, std::uint64_t slot, std::uint64_t base, std::uint64_t idx,
+                     int depth, const std::array<Vec3, 4>& p, LazyRefs& lr) {
     const std::array<NbRef, 4>* myRefs = nullptr;
-    const std::uint64_t base = h_.blockBase(pool[slot]);
     // At the limit depth "outside" and "crossing" lead to the same centroid test, so the cheap
     // classification is enough there.
     const bool childAtLimit = depth + 1 >= h_.params.dMax && h_.params.aMin <= 0.0;
@@ -128,8 +192,9 @@ class FrontierWalk {
     // rounding, no child can change and none is tested (incremental erosion only: the full walk
     // stays the reference that tests every node).
     if (childAtLimit && h_.params.incremental && centroidsOutside(p)) {
-      settle(slot, base);
-      return;
+      bool allErased = true;
+      for (int c = 0; c < 8; ++c) allErased = allErased && isErased(state(base + c));
+      return settle(slot, allErased);
     }
     // The 8 children share 10 points (4 vertices, 6 edge midpoints): test each point once.
     std::array<Vec3, 10> pts;
@@ -149,16 +214,19 @@ class FrontierWalk {
         skipped |= static_cast<std::uint32_t>(all) << c;
       }
     }
+    // The children's states before their visits.
+    std::array<std::uint32_t, 8> cs;
+    for (int c = 0; c < 8; ++c) cs[c] = state(base + c);
     // Only the points of children with material left are tested (erased children are skipped).
     std::uint32_t needed = 0;
     for (int c = 0; c < 8; ++c) {
-      if (isErased(pool[base + c]) || (skipped >> c & 1u)) continue;
+      if (isErased(cs[c]) || (skipped >> c & 1u)) continue;
       for (int k = 0; k < 4; ++k) needed |= 1u << kChildPoint[c][k];
     }
     for (int k = 0; k < 10; ++k) in[k] = (needed >> k & 1u) && segDist2(tool_, pts[k]) <= tool_.r2;
     bool allErased = true;
     for (int c = 0; c < 8; ++c) {
-      if (isErased(pool[base + c])) continue;  // nothing left to erode there
+      if (isErased(cs[c])) continue;  // nothing left to erode there
       if (skipped >> c & 1u) {
         allErased = false;  // not erased, and stays so
         continue;
@@ -171,58 +239,165 @@ class FrontierWalk {
         cp[k] = pts[q];
         allIn = allIn && in[q];
       }
-      if (childAtLimit && !allIn && isLiveLeaf(pool[base + c]) &&
-          segDist2(tool_, centroid(cp)) > tool_.r2) {
+      if (childAtLimit && !allIn && isLiveLeaf(cs[c]) && segDist2(tool_, centroid(cp)) > tool_.r2) {
         allErased = false;
         continue;  // a limit leaf whose centroid is outside stays: no visit needed
       }
-      const Classification ccls = allIn ? Classification::kInside
-                                  : childAtLimit
-                                      ? Classification::kCrossing
-                                      : classifyNotInside(tool_, cp, !isInternal(pool[base + c]));
+      const Classification ccls = allIn          ? Classification::kInside
+                                  : childAtLimit ? Classification::kCrossing
+                                                 : classifyNotInside(tool_, cp, !isInternal(cs[c]));
+      bool gone = false;
       if (ccls != Classification::kOutside) {
         if (!myRefs) myRefs = &lr.get(r);
         LazyRefs clr;
         clr.parent = myRefs;
         clr.parentIdx = idx;
         clr.child = c;
-        visit(ccls, r, base + c, scheme::childIndex(idx, c), depth + 1, cp, clr);
+        gone = visit(ccls, r, base + c, scheme::childIndex(idx, c), depth + 1, cp, clr);
       }
-      allErased = allErased && isErased(pool[base + c]);
+      allErased = allErased && gone;
     }
-    settle(slot, base, allErased);
+    return settle(slot, allErased);
   }
 
-  // The end of a node's visit: a node whose 8 children are all erased collapses (plain step),
-  // else its kMayShow hint learns about its children.
-  void settle(std::uint64_t slot, std::uint64_t base) {
-    bool allErased = true;
-    for (int c = 0; c < 8; ++c) allErased = allErased && isErased(h_.pool[base + c]);
-    settle(slot, base, allErased);
-  }
-  void settle(std::uint64_t slot, std::uint64_t base, bool allErased) {
-    std::vector<std::uint32_t>& pool = h_.pool;
-    if (allErased && Strategy::kCollapsesErasedBlocks) {
-      // Collapse a fully erased subtree: same region, less memory.
-      h_.freeBlocks.push_back(pool[slot] & kBlockMask);
-      pool[slot] = kErased;
-    } else if (!(pool[slot] & kMayShow)) {
-      for (int c = 0; c < 8; ++c) {
-        if (mayShow(pool[base + c])) {
-          pool[slot] |= kMayShow;
-          break;
-        }
+  // The end of a node's visit (settleNode); returns whether the node collapsed.
+  bool settle(std::uint64_t slot, bool allErased) {
+    const bool collapse = allErased && Strategy::kCollapsesErasedBlocks;
+    if constexpr (kPlan) {
+      if (collapse) {
+        plan_->add(PlanOp::kCollapse, slot, 0, 0, nullptr);
+      } else if (!(state(slot) & kMayShow) || (slot & kVirtual)) {
+        plan_->add(PlanOp::kSettle, slot, 0, 0, nullptr);
       }
+    } else {
+      settleNode(h_, slot, allErased, Strategy::kCollapsesErasedBlocks);
     }
+    return collapse;
   }
 
   HierarchyState& h_;
   const CapsuleQuery& tool_;
   Strategy& strategy_;
   const SweepSkip& skip_;
+  PlanBuffer* plan_;
 };
 
+// The classification of a root that the walk starts from.
+Classification classifyRoot(const HierarchyState& h, const CapsuleQuery& tool,
+                            const std::array<Vec3, 4>& p) {
+  return h.params.dMax == 0 && h.params.aMin <= 0.0 ? classifyAtLimit(tool, p) : classify(tool, p);
+}
+
+// The serial pass of a parallel step: root r's plan, applied as the serial walk would have
+// changed the state (the same calls in the same order).
+void applyPlan(HierarchyState& h, std::uint32_t r, const PlanBuffer& b, const RootPlan& rp,
+               std::vector<std::uint64_t>& vbase) {
+  vbase.clear();
+  const auto real = [&vbase](std::uint64_t slot) {
+    if (!(slot & kVirtual)) return slot;
+    const std::uint64_t v = slot & ~kVirtual;
+    return vbase[v >> 3] + (v & 7);
+  };
+  for (std::size_t i = rp.begin; i < rp.end; ++i) {
+    const PlanOp& op = b.ops[i];
+    const std::uint64_t slot = real(op.slot);
+    switch (op.kind) {
+      case PlanOp::kRefine:
+        refine(h, r, slot, op.index, b.refs[op.refs]);
+        h.markCells(r, cellsOfIndex(op.index, op.depth));
+        vbase.push_back(h.blockBase(h.pool[slot]));
+        break;
+      case PlanOp::kTake:
+        if (isInternal(h.pool[slot])) {
+          eraseSubtree(h, r, slot, op.index, op.depth, b.refs[op.refs]);
+        } else {
+          eraseLeaf(h, r, slot, op.index, op.depth, b.refs[op.refs]);
+        }
+        break;
+      case PlanOp::kKeep:
+        if (h.step) ++h.step->protectedLeaves;
+        break;
+      case PlanOp::kSettle:
+        settleNode(h, slot, false, true);
+        break;
+      case PlanOp::kCollapse:
+        settleNode(h, slot, true, true);
+        break;
+    }
+  }
+}
+
+// A plain step on params.threads threads: the roots near the tool are planned in parallel
+// (read-only, any thread may take any root), then applied serially in the order of h.near, so
+// the state is byte for byte that of the serial walk whatever the thread count or the timing
+// (tests/core/test_parallel_erosion.cpp).
+void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip) {
+  const int n = h.params.threads;
+  ErosionParallel& par = h.parallel;
+  if (!par.pool || par.pool->size() != n) {
+    par.pool.reset();
+    par.pool = std::make_unique<ErosionThreads>(n);
+  }
+  if (!par.scratch) par.scratch = std::make_unique<ErosionScratch>();
+  ErosionScratch& sc = *par.scratch;
+  sc.buffers.resize(static_cast<std::size_t>(n));
+  for (PlanBuffer& b : sc.buffers) {
+    b.ops.clear();
+    b.refs.clear();
+    b.visited = 0;
+  }
+  sc.roots.assign(h.near.size(), RootPlan{});
+  std::atomic<std::size_t> next{0};
+  EraseOnContact strategy;
+  const std::function<void(int)> job = [&h, &tool, &skip, &sc, &next, &strategy](int t) {
+    PlanBuffer& buf = sc.buffers[static_cast<std::size_t>(t)];
+    FrontierWalk<EraseOnContact, true> walk(h, tool, strategy, skip, &buf);
+    for (;;) {
+      const std::size_t i = next.fetch_add(1, std::memory_order_relaxed);
+      if (i >= h.near.size()) break;
+      const std::uint32_t r = h.near[i];
+      RootPlan& rp = sc.roots[i];
+      rp.buffer = t;
+      rp.begin = buf.ops.size();
+      const auto p = h.rootPoints(r);
+      if (skip.mode != SweepSkip::Mode::kHalfSpace || !skip.skips(p)) {
+        ++walk.visited;
+        const Classification cls = classifyRoot(h, tool, p);
+        if (cls != Classification::kOutside) {
+          buf.virt.clear();
+          LazyRefs lr;
+          lr.own = rootRefs(h, r);
+          walk.visit(cls, r, r, 0, 0, p, lr);
+        }
+      }
+      rp.end = buf.ops.size();
+    }
+    buf.visited = walk.visited;
+  };
+  par.pool->run(job);
+  std::uint64_t visited = 0;
+  for (const PlanBuffer& b : sc.buffers) visited += b.visited;
+  for (std::size_t i = 0; i < h.near.size(); ++i) {
+    const RootPlan& rp = sc.roots[i];
+    applyPlan(h, h.near[i], sc.buffers[static_cast<std::size_t>(rp.buffer)], rp, sc.vbase);
+  }
+  if (h.step) h.step->visitedNodes += visited;
+}
+
 }  // namespace
+
+ErosionParallel::ErosionParallel() = default;
+ErosionParallel::ErosionParallel(const ErosionParallel& /*other*/) {}
+ErosionParallel& ErosionParallel::operator=(const ErosionParallel& other) {
+  if (this != &other) {
+    pool.reset();
+    scratch.reset();
+  }
+  return *this;
+}
+ErosionParallel::ErosionParallel(ErosionParallel&& other) noexcept = default;
+ErosionParallel& ErosionParallel::operator=(ErosionParallel&& other) noexcept = default;
+ErosionParallel::~ErosionParallel() = default;
 
 template <class Strategy>
 bool walkFrontier(HierarchyState& h, const CapsuleQuery& tool, Strategy& strategy,
@@ -233,14 +408,19 @@ bool walkFrontier(HierarchyState& h, const CapsuleQuery& tool, Strategy& strateg
     finite = finite && std::isfinite(tool.a[j]) && std::isfinite(tool.b[j]);
   if (!finite) return false;
   if (skip.mode == SweepSkip::Mode::kAll) return true;
-  FrontierWalk<Strategy> walk(h, tool, strategy, skip);
   h.grid.near(tool.a, tool.b, tool.radius, h.near);
+  if constexpr (std::is_same_v<Strategy, EraseOnContact>) {
+    if (h.params.threads > 1 && h.near.size() > 1) {
+      walkParallel(h, tool, skip);
+      return true;
+    }
+  }
+  FrontierWalk<Strategy> walk(h, tool, strategy, skip);
   for (const std::uint32_t r : h.near) {
     const auto p = h.rootPoints(r);
     if (skip.mode == SweepSkip::Mode::kHalfSpace && skip.skips(p)) continue;
     ++walk.visited;
-    const Classification cls =
-        h.params.dMax == 0 && h.params.aMin <= 0.0 ? classifyAtLimit(tool, p) : classify(tool, p);
+    const Classification cls = classifyRoot(h, tool, p);
     if (cls == Classification::kOutside) continue;
     LazyRefs lr;
     lr.own = rootRefs(h, r);

@@ -74,6 +74,42 @@ struct CollectForBudget {
   }
 };
 
+// The parallel step (ErosionParams::threads > 1): each root's walk is planned on a pool thread,
+// read-only, into one of these buffers; a serial pass then applies the plans in root order.
+struct PlanOp {
+  enum Kind : std::uint8_t { kRefine, kTake, kKeep, kSettle, kCollapse };
+  Kind kind;
+  std::int8_t depth;
+  std::uint32_t refs;  // kRefine, kTake: the node's neighbours, PlanBuffer::refs[refs]
+  std::uint64_t slot;  // a pool slot, or a virtual one (kVirtual in erosion.cpp)
+  std::uint64_t index;
+};
+struct PlanBuffer {
+  std::vector<PlanOp> ops;
+  std::vector<std::array<NbRef, 4>> refs;
+  std::vector<std::uint32_t> virt;  // states of the nodes the root's plan creates
+  std::uint64_t visited = 0;
+  void add(PlanOp::Kind kind, std::uint64_t slot, std::uint64_t index, int depth,
+           const std::array<NbRef, 4>* nb) {
+    std::uint32_t ri = 0;
+    if (nb) {
+      ri = static_cast<std::uint32_t>(refs.size());
+      refs.push_back(*nb);
+    }
+    ops.push_back({kind, static_cast<std::int8_t>(depth), ri, slot, index});
+  }
+};
+// Where root near[i]'s plan lies: ops [begin, end) of buffer `buffer`.
+struct RootPlan {
+  int buffer = 0;
+  std::size_t begin = 0, end = 0;
+};
+struct ErosionScratch {
+  std::vector<PlanBuffer> buffers;   // one per thread
+  std::vector<RootPlan> roots;       // one per near root
+  std::vector<std::uint64_t> vbase;  // apply pass: base of the v-th block a root's plan refined
+};
+
 // The frontier walk of one step over the roots near the tool (explicitly instantiated for the
 // two strategies in erosion.cpp), skipping the nodes `skip` says the last step decided. A
 // non-finite or empty tool erodes nothing; returns false then.

@@ -18,6 +18,14 @@
 
 namespace tetdrill::core {
 
+namespace {
+void checkThreads(int threads) {
+  if (threads < 1 || threads > 64) {
+    throw InputError("threads: " + std::to_string(threads) + " is out of range 1..64");
+  }
+}
+}  // namespace
+
 // ---- public API ------------------------------------------------------------------------------
 
 HierarchicalMesh::HierarchicalMesh(TetMesh mesh, ErosionParams params)
@@ -33,6 +41,7 @@ HierarchicalMesh::HierarchicalMesh(TetMesh mesh, ErosionParams params)
     throw InputError("tree table depth: " + std::to_string(params.treeTableDepth) +
                      " is out of range 0..6");
   }
+  checkThreads(params.threads);
   validateAndOrient(mesh);
   impl_->mesh = std::move(mesh);
   impl_->params = params;
@@ -53,6 +62,10 @@ HierarchicalMesh::~HierarchicalMesh() = default;
 const TetMesh& HierarchicalMesh::rootMesh() const { return impl_->mesh; }
 const Adjacency& HierarchicalMesh::adjacency() const { return impl_->adj; }
 const ErosionParams& HierarchicalMesh::params() const { return impl_->params; }
+void HierarchicalMesh::setThreads(int threads) {
+  checkThreads(threads);
+  impl_->params.threads = threads;
+}
 
 StepResult HierarchicalMesh::erode(const Capsule& tool) { return hierarchy::erode(*impl_, tool); }
 

@@ -25,6 +25,7 @@
 #include <memory>
 #include <vector>
 
+#include "erosion_threads.h"
 #include "root_grid.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/hierarchical_mesh.h"
@@ -112,6 +113,8 @@ struct HierarchyState {
   std::shared_ptr<const Protection> protection;
   RootGrid grid;  // an acceleration structure like the Tree Table: not counted in stats().bytes
   std::vector<std::uint32_t> near;  // scratch: the roots near this step's tool
+  // ErosionParams::threads > 1: the thread pool and the plans of the parallel step (erosion.cpp).
+  ErosionParallel parallel;
 
   // Per-step bookkeeping: the counters of the step in progress (null between steps) and the
   // roots and render cells it changed.

@@ -31,3 +31,10 @@ tetdrill_add_gtest(tetdrill_smooth_surface_tests
   LIBS tetdrill_core
   LABELS core
   TIMEOUT 300)
+
+# Erosion on several threads (issue 10): own executable, so the TSan preset can build it alone.
+tetdrill_add_gtest(tetdrill_parallel_erosion_tests
+  SOURCES test_parallel_erosion.cpp
+  LIBS tetdrill_core
+  LABELS core
+  TIMEOUT 300)

@@ -36,6 +36,11 @@ struct ErosionParams {
   /// decided (doc/02-erosion.md). Same result either way, byte for byte; false walks every node
   /// again (the reference that tests compare against).
   bool incremental = true;
+  /// Threads of a plain erosion step (1..64): the roots near the tool are planned in parallel on a
+  /// small persistent pool, read-only, then applied serially in root order, so the result is byte
+  /// for byte the same for any count. Not saved (a loaded session erodes on 1 thread). The budget
+  /// step (material resistance) stays serial.
+  int threads = 1;
 };
 
 /// Material resistance (haptics issue, off for the kinematic `drill` command): the energy an
@@ -142,6 +147,8 @@ class HierarchicalMesh {
   [[nodiscard]] const TetMesh& rootMesh() const;
   [[nodiscard]] const Adjacency& adjacency() const;
   [[nodiscard]] const ErosionParams& params() const;
+  /// Sets ErosionParams::threads (1..64; InputError otherwise). The result does not depend on it.
+  void setThreads(int threads);
 
   /// Kinematic erosion (§3.2): refine nodes crossing the capsule down to dMax/aMin, Erase the
   /// leaves inside. A crossing leaf at the limit is erased iff its centroid is inside.

@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// Internal to core: the small persistent pool that runs the parallel planning pass of an erosion
+// step (erosion_parallel.cpp). Created once per hierarchy with ErosionParams::threads - 1 workers
+// (the caller is thread 0); a step wakes them, runs one job on every thread and waits for all. No
+// thread is created per step. A copy of the state gets no pool (it makes its own when needed).
+#pragma once
+#include <condition_variable>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace tetdrill::core::hierarchy {
+
+class ErosionThreads {
+ public:
+  explicit ErosionThreads(int threads);
+  ~ErosionThreads();
+  ErosionThreads(const ErosionThreads&) = delete;
+  ErosionThreads& operator=(const ErosionThreads&) = delete;
+
+  [[nodiscard]] int size() const { return static_cast<int>(workers_.size()) + 1; }
+  // Runs job(t) for t = 0 .. size()-1 (t = 0 on the caller) and returns when all have finished.
+  // The first exception a job throws is rethrown here (after all have finished).
+  void run(const std::function<void(int)>& job);
+
+ private:
+  void loop(int t);
+
+  std::mutex m_;
+  std::condition_variable wake_;
+  std::condition_variable done_;
+  const std::function<void(int)>* job_ = nullptr;
+  std::uint64_t generation_ = 0;
+  int pending_ = 0;
+  bool stop_ = false;
+  std::exception_ptr error_;
+  std::vector<std::thread> workers_;
+};
+
+struct ErosionScratch;  // erosion.h
+
+// The pool and the planning buffers, in the (copyable) hierarchy state: a copy starts empty and
+// makes its own when it first erodes with several threads. Special members in erosion.cpp.
+struct ErosionParallel {
+  std::unique_ptr<ErosionThreads> pool;
+  std::unique_ptr<ErosionScratch> scratch;
+  ErosionParallel();
+  ErosionParallel(const ErosionParallel& other);
+  ErosionParallel& operator=(const ErosionParallel& other);
+  ErosionParallel(ErosionParallel&& other) noexcept;
+  ErosionParallel& operator=(ErosionParallel&& other) noexcept;
+  ~ErosionParallel();
+};
+
+}  // namespace tetdrill::core::hierarchy

@@ -1,0 +1,261 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// Erosion on several threads (issue 10, "Both cores"): the roots near the tool are planned in
+// parallel and applied serially in root order, so a path eroded with 2 or 3 threads gives byte
+// for byte the state of the serial walk (1 thread): every StepResult, the saved session, the
+// remaining sub-tets (what the VTU holds) and the visible surface. Random hand-like paths
+// (reversals, zig-zags, stops, radius changes, jumps), the bench's slow regime at the limit, a
+// protected case, budget steps and fragment removal in between, copies and thread-count changes.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hand_path.h"
+#include "oracle_scenarios.h"
+#include "tetdrill/core/distance_field.h"
+#include "tetdrill/core/error.h"
+#include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/core/protection.h"
+#include "tetdrill/core/tet_mesh.h"
+
+namespace tetdrill {
+namespace {
+
+std::string saved(const core::HierarchicalMesh& hm) {
+  std::ostringstream os;
+  hm.save(os);
+  return os.str();
+}
+
+// bytes: also the same memory (not after a copy, whose vectors have no spare capacity).
+void expectSameState(const core::HierarchicalMesh& a, const core::HierarchicalMesh& b,
+                     const std::string& where, bool bytes = true) {
+  ASSERT_TRUE(saved(a) == saved(b)) << where << ": saved sessions differ";
+  const core::SubTetMesh ra = a.remainingSubTets(), rb = b.remainingSubTets();
+  EXPECT_EQ(ra.points, rb.points) << where;
+  EXPECT_EQ(ra.tets, rb.tets) << where;
+  EXPECT_EQ(ra.nodeIndex, rb.nodeIndex) << where;
+  const core::SurfaceMesh sa = a.visibleSurface(), sb = b.visibleSurface();
+  EXPECT_EQ(sa.points, sb.points) << where;
+  EXPECT_EQ(sa.triangles, sb.triangles) << where;
+  const core::HierarchyStats ta = a.stats(), tb = b.stats();
+  EXPECT_EQ(ta.nodes, tb.nodes) << where;
+  if (bytes) {
+    EXPECT_EQ(ta.bytes, tb.bytes) << where;
+  }
+  EXPECT_EQ(a.remainingVolumeMm3(), b.remainingVolumeMm3()) << where;
+}
+
+void expectSameStep(const core::StepResult& a, const core::StepResult& b,
+                    const std::string& where) {
+  EXPECT_EQ(a.changedRoots, b.changedRoots) << where;
+  EXPECT_EQ(a.changedCells, b.changedCells) << where;
+  EXPECT_EQ(a.removedVolumeMm3, b.removedVolumeMm3) << where;
+  EXPECT_EQ(a.erasedNodes, b.erasedNodes) << where;
+  EXPECT_EQ(a.refinedNodes, b.refinedNodes) << where;
+  EXPECT_EQ(a.visitedNodes, b.visitedNodes) << where;
+  EXPECT_EQ(a.protectedLeaves, b.protectedLeaves) << where;
+}
+
+// Erodes `path` with 1, 2 and 3 threads, comparing every step, and the whole state every
+// `every` steps. Returns the largest number of roots one step changed (the parallel pass runs
+// only when several roots are near the tool: the test must reach it).
+std::size_t runThreads(const core::TetMesh& mesh, const core::ErosionParams& params,
+                       const std::vector<core::Capsule>& path, int every, const std::string& name,
+                       const std::shared_ptr<const core::Protection>& protection = nullptr) {
+  std::vector<core::HierarchicalMesh> hm;
+  for (int t = 1; t <= 3; ++t) {
+    core::ErosionParams p = params;
+    p.threads = t;
+    hm.emplace_back(mesh, p);
+    hm.back().setProtection(protection);
+  }
+  std::size_t most = 0;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const std::string where = name + " step " + std::to_string(i);
+    const core::StepResult ref = hm[0].erode(path[i]);
+    most = std::max(most, ref.changedRoots.size());
+    for (std::size_t t = 1; t < hm.size(); ++t) {
+      expectSameStep(hm[t].erode(path[i]), ref, where + " threads " + std::to_string(t + 1));
+    }
+    if ((i + 1) % static_cast<std::size_t>(every) == 0 || i + 1 == path.size()) {
+      for (std::size_t t = 1; t < hm.size(); ++t) {
+        expectSameState(hm[t], hm[0], where + " threads " + std::to_string(t + 1));
+      }
+    }
+    if (::testing::Test::HasFailure()) return most;
+  }
+  return most;
+}
+
+struct Case {
+  std::string name;
+  core::TetMesh mesh;
+  Vec3 lo, hi;
+  core::ErosionParams params;
+  double rMin, rMax;
+};
+
+std::vector<Case> cases() {
+  std::vector<Case> out;
+  core::ErosionParams p;
+  p.dMax = 4;
+  out.push_back({"cube12_d4", core::makeCube12(10.0), {-5, -5, -5}, {5, 5, 5}, p, 0.6, 1.8});
+  p.dMax = 3;
+  out.push_back({"kuhn4_d3",
+                 oracle::makeJitteredKuhnMesh(4, 4, 4, 2.5, {-5, -5, -5}, 0.2, 7),
+                 {-5, -5, -5},
+                 {5, 5, 5},
+                 p,
+                 0.5,
+                 1.5});
+  p.dMax = 5;
+  p.aMin = 0.05;
+  out.push_back({"cube12_d5_amin", core::makeCube12(10.0), {-5, -5, -5}, {5, 5, 5}, p, 0.5, 1.2});
+  p.aMin = 0.0;
+  p.dMax = 3;
+  p.incremental = false;
+  out.push_back({"kuhn5_d3_full_walk",
+                 oracle::makeJitteredKuhnMesh(5, 5, 5, 2.0, {-5, -5, -5}, 0.2, 3),
+                 {-5, -5, -5},
+                 {5, 5, 5},
+                 p,
+                 0.4,
+                 1.6});
+  return out;
+}
+
+TEST(ParallelErosion, HandPathsAreByteIdenticalFor1To3Threads) {
+  for (const Case& c : cases()) {
+    for (std::uint32_t seed : {21u, 22u}) {
+      const auto path = handPath(150, c.lo, c.hi, c.rMin, c.rMax, seed + 7 * c.params.dMax);
+      const std::size_t most =
+          runThreads(c.mesh, c.params, path, 25, c.name + " seed " + std::to_string(seed));
+      if (HasFailure()) return;
+      EXPECT_GE(most, 2u) << c.name << ": the parallel pass needs several roots per step";
+    }
+  }
+}
+
+TEST(ParallelErosion, OracleScenariosAreByteIdentical) {
+  for (const oracle::Scenario& s : oracle::oracleScenarios()) {
+    std::vector<core::Capsule> path;
+    for (const core::Capsule& k : s.path) {
+      path.push_back(k);
+      const auto tail = handPath(8, s.lo, s.hi, 0.5, 2.0, static_cast<std::uint32_t>(path.size()));
+      path.insert(path.end(), tail.begin(), tail.end());
+    }
+    runThreads(s.mesh, s.params, path, 10, s.name);
+    if (HasFailure()) return;
+  }
+}
+
+// The bench's regime: 10 um steps at the limit over a many-root mesh, reversing, zig-zagging
+// over the own groove, stopping, changing radius and jumping.
+TEST(ParallelErosion, SlowStrokesAtTheLimitAreByteIdentical) {
+  core::ErosionParams p;
+  p.dMax = 3;
+  const core::TetMesh mesh = oracle::makeJitteredKuhnMesh(8, 4, 4, 1.25, {-5, -2.5, -2.5}, 0.2, 9);
+  std::vector<core::Capsule> path;
+  Vec3 pos{-4.0, -0.5, 2.2};
+  double r = 0.9;
+  auto move = [&path, &pos, &r](const Vec3& d, int n) {
+    for (int k = 0; k < n; ++k) {
+      const Vec3 next = oracle::add(pos, d);
+      path.push_back({pos, next, r});
+      pos = next;
+    }
+  };
+  move({0.02, 0.0, -0.002}, 120);
+  move({-0.02, 0.0, 0.0}, 40);
+  for (int z = 0; z < 4; ++z) move({0.01, z % 2 ? 0.03 : -0.03, 0.0}, 15);
+  for (int k = 0; k < 4; ++k) path.push_back({pos, pos, r});
+  r = 1.2;
+  move({0.0, 0.02, -0.004}, 30);
+  pos = {2.5, 0.5, 2.4};
+  path.push_back({pos, pos, r});
+  move({0.02, -0.01, -0.002}, 60);
+  const std::size_t most = runThreads(mesh, p, path, 30, "kuhn_slow");
+  EXPECT_GE(most, 4u);
+}
+
+// With a Protection, the kept leaves (protectedLeaves) are planned too.
+TEST(ParallelErosion, ProtectedDrillingIsByteIdentical) {
+  core::FieldGrid g;
+  const double h = 0.25;
+  const Vec3 lo{-6, -6, -7};
+  for (int a = 0; a < 3; ++a) g.size[a] = static_cast<std::size_t>(std::ceil(12.0 / h)) + 1;
+  g.spacing = {h, h, h};
+  g.origin = lo;
+  std::vector<float> v(g.size[0] * g.size[1] * g.size[2]);
+  for (std::size_t k = 0; k < g.size[2]; ++k)
+    for (std::size_t j = 0; j < g.size[1]; ++j)
+      for (std::size_t i = 0; i < g.size[0]; ++i)
+        v[i + g.size[0] * (j + g.size[1] * k)] = static_cast<float>(lo[2] + h * k + 2.0);
+  core::Structure plane;
+  plane.name = "plane";
+  plane.marginMm = 1.0;
+  plane.field = std::make_shared<const core::DistanceField>(g, std::move(v));
+  const auto protection = std::make_shared<const core::Protection>(std::vector{plane});
+  core::ErosionParams p;
+  p.dMax = 3;
+  const core::TetMesh mesh = oracle::makeJitteredKuhnMesh(5, 5, 5, 2.0, {-5, -5, -5}, 0.2, 12);
+  const auto path = handPath(120, {-4, -4, -3}, {4, 4, 4}, 0.8, 1.6, 5);
+  runThreads(mesh, p, path, 20, "protected", protection);
+}
+
+// Budget steps and fragment removal (serial) between parallel steps, a copy that erodes on with
+// its own pool, a thread-count change and a loaded session.
+TEST(ParallelErosion, BudgetFragmentsCopiesAndThreadChanges) {
+  const Case c = cases()[1];
+  core::ErosionParams p1 = c.params;
+  core::ErosionParams p2 = c.params;
+  p2.threads = 2;
+  core::HierarchicalMesh serial(c.mesh, p1);
+  core::HierarchicalMesh parallel(c.mesh, p2);
+  const auto path = handPath(160, c.lo, c.hi, c.rMin, c.rMax, 77);
+  for (int part = 0; part < 4; ++part) {
+    for (int k = 0; k < 40; ++k) {
+      const core::Capsule& cap = path[static_cast<std::size_t>(40 * part + k)];
+      expectSameStep(parallel.erode(cap), serial.erode(cap), "part " + std::to_string(part));
+    }
+    core::ErosionBudget ba, bb;
+    ba.energyJ = bb.energyJ = 0.02;
+    expectSameStep(parallel.erode(path[40 * part], ba), serial.erode(path[40 * part], bb),
+                   "budget");
+    core::StepResult fa, fb;
+    (void)parallel.fragments(0.5, &fa);
+    (void)serial.fragments(0.5, &fb);
+    EXPECT_EQ(fa.changedRoots, fb.changedRoots);
+    expectSameState(parallel, serial, "after budget and fragments " + std::to_string(part),
+                    part <= 1);
+    if (HasFailure()) return;
+    if (part == 1) {
+      core::HierarchicalMesh copy = parallel;  // its own pool, made on its first step
+      copy.setThreads(3);
+      parallel = copy;
+    }
+  }
+  std::istringstream is(saved(parallel));
+  core::HierarchicalMesh loaded = core::HierarchicalMesh::load(is);
+  EXPECT_EQ(loaded.params().threads, 1);
+  loaded.setThreads(2);
+  for (const auto& cap : handPath(40, c.lo, c.hi, c.rMin, c.rMax, 99)) {
+    expectSameStep(loaded.erode(cap), serial.erode(cap), "loaded");
+  }
+  expectSameState(loaded, serial, "loaded", false);
+}
+
+TEST(ParallelErosion, ThreadCountOutOfRangeIsAnInputError) {
+  core::ErosionParams p;
+  p.threads = 0;
+  EXPECT_THROW(core::HierarchicalMesh(core::makeCube12(10.0), p), InputError);
+  core::HierarchicalMesh hm(core::makeCube12(10.0));
+  EXPECT_THROW(hm.setThreads(65), InputError);
+  EXPECT_NO_THROW(hm.setThreads(64));
+}
+
+}  // namespace
+}  // namespace tetdrill
