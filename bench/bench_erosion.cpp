@@ -10,9 +10,14 @@
 // longer step erodes the same material with fewer, larger capsules. --sweep times the erosion
 // alone at 2, 5, 10 and 20 ms steps (wall and CPU real-time factors), without the comparisons.
 //
-//   bench_erosion [--mesh cube12|box|all|none] [--step-ms N] [--box-cells NX] [--sweep]
+// Real bones (bench_bones.h): philips.vtu and femur.vtu from --bone-dir (default ./bones), scored
+// against the swept capsules clipped by the mesh; the voxel grid covers the mesh's bounding box.
+//
+//   bench_erosion [--mesh cube12|box|philips|femur|bones|all|none] [--bone-dir DIR]
+//                 [--step-ms N] [--threads N] [--box-cells NX] [--sweep]
 //                 [--stroke-s S]   (S < 10: erode only the first S seconds, for profiling)
-//                 [--mesh-file MESH.vtu [--dmax D]]...  (real bones, erosion timing only)
+//                 [--mesh-file MESH.vtu [--dmax D]]...  (more meshes, scored as bones)
+// --threads N: erosion threads (default 1; --sweep runs 1 and 2).
 #include <sys/resource.h>
 #include <time.h>
 
@@ -28,16 +33,12 @@
 #include <unordered_set>
 #include <vector>
 
+#include "bench_bones.h"
 #include "erosion_reference.h"
 #include "oracle_geometry.h"
 #include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/core/percentile.h"
 #include "tetdrill/core/tet_mesh.h"
-#ifdef TETDRILL_BENCH_HAS_IO
-#include <filesystem>
-
-#include "tetdrill/io/mesh_files.h"
-#endif
 
 namespace {
 
@@ -79,12 +80,8 @@ Percentiles percentiles(std::vector<double> us) {
   return p;
 }
 
-struct Case {
-  std::string name;
-  tetdrill::core::TetMesh mesh;
-  Vec3 lo{}, hi{};
-  int dMax = 0;
-  std::vector<Vec3> stroke;
+int dMax = 0;
+std::vector<Vec3> stroke;
 };
 
 /// The case's mesh eroded by `caps` one step each, timed per step (us), in wall and CPU seconds.
@@ -93,10 +90,11 @@ struct TimedErosion {
   std::vector<double> us, visited;      // visited: nodes each step tested (incremental erosion)
   std::vector<double> erased, refined;  // nodes each step erased and refined (its real work)
   double wallS = 0, cpuS = 0;
-  TimedErosion(const Case& c, const std::vector<Capsule>& caps)
+  TimedErosion(const Case& c, const std::vector<Capsule>& caps, int threads)
       : hm(c.mesh, [&] {
           tetdrill::core::ErosionParams params;
           params.dMax = c.dMax;
+          params.threads = threads;
           return params;
         }()) {
     us.reserve(caps.size());
@@ -115,6 +113,16 @@ struct TimedErosion {
   }
 };
 
+/// The corners of the visible triangles of a cut (not on the mesh's original surface).
+class CutCorners : public tetdrill::core::VisibleTriangleSink {
+ public:
+  std::vector<Vec3> corners;
+  void add(const tetdrill::core::VisibleTriangle& t) override {
+    if (t.onBoundary) return;
+    corners.insert(corners.end(), t.corners.begin(), t.corners.end());
+  }
+};
+
 void printMethod(const char* name, double seconds, std::size_t steps, const Percentiles& p,
                  double removed, double reference, const SurfaceError& se, const char* extra,
                  bool last) {
@@ -128,7 +136,7 @@ void printMethod(const char* name, double seconds, std::size_t steps, const Perc
       (removed - reference) / reference, se.rms, se.max, se.vertices, extra, last ? "" : ",");
 }
 
-void runCase(const Case& c, int stepMs, bool lastCase) {
+void runCase(const Case& c, int stepMs, int threads, bool lastCase) {
   // Step capsules: the chord swept since the previous step (nothing between samples is skipped).
   std::vector<Capsule> caps;
   std::vector<Vec3> chordPts{c.stroke.front()};
@@ -146,7 +154,7 @@ void runCase(const Case& c, int stepMs, bool lastCase) {
   const PolylineDistance dist(coarse, kRadius + 0.2, 0.3);
 
   // TetDrill.
-  TimedErosion td(c, caps);
+  TimedErosion td(c, caps, threads);
   auto& hm = td.hm;
   const std::vector<double>& us = td.us;
   const double tdSeconds = td.wallS;
@@ -158,18 +166,43 @@ void runCase(const Case& c, int stepMs, bool lastCase) {
   Vec3 qlo = c.lo;
   double ext = 0;
   for (int d = 0; d < 3; ++d) ext = std::max(ext, c.hi[d] - c.lo[d]);
-  const double reference = sweptVolumeInBox(dist, kRadius, c.lo, c.hi, qlo, ext, 0.012);
+  // A bone: the swept capsules clipped by the mesh, over the stroke's box (within the mesh's).
+  std::unique_ptr<BoneRegion> bone;
+  if (c.bone) {
+    Vec3 rlo = c.stroke.front(), rhi = rlo;
+    for (const Vec3& q : c.stroke)
+      for (int d = 0; d < 3; ++d) {
+        rlo[d] = std::min(rlo[d], q[d] - kRadius - 0.1);
+        rhi[d] = std::max(rhi[d], q[d] + kRadius + 0.1);
+      }
+    for (int d = 0; d < 3; ++d) {
+      rlo[d] = std::max(rlo[d], c.lo[d]);
+      rhi[d] = std::min(rhi[d], c.hi[d]);
+    }
+    bone = std::make_unique<BoneRegion>(c.mesh, rlo, rhi, 0.3);
+  }
+  const double reference = bone ? sweptVolumeInBone(dist, kRadius, *bone, 0.012)
+                                : sweptVolumeInBox(dist, kRadius, c.lo, c.hi, qlo, ext, 0.012);
   const double refSeconds = seconds(tr0, Clock::now());
 
   const auto st = hm.stats();
   const double tdRemoved = hm.initialVolumeMm3() - hm.remainingVolumeMm3();
   const auto surf = hm.visibleSurface();
   std::vector<Vec3> tdVerts;
-  for (const auto& t : surf.triangles) {
-    const Vec3 a = surfacePoint(surf, t[0]), b = surfacePoint(surf, t[1]),
-               cc = surfacePoint(surf, t[2]);
-    if (onBoxBoundary(a, b, cc, c.lo, c.hi)) continue;
-    tdVerts.insert(tdVerts.end(), {a, b, cc});
+  if (bone) {
+    // The cut's triangles: those not on the bone's original surface.
+    CutCorners sink;
+    for (std::uint32_t r = 0; r < c.mesh.numTets(); ++r) {
+      hm.forEachVisibleTriangle(r, tetdrill::core::kAllRenderCells, sink);
+    }
+    tdVerts = std::move(sink.corners);
+  } else {
+    for (const auto& t : surf.triangles) {
+      const Vec3 a = surfacePoint(surf, t[0]), b = surfacePoint(surf, t[1]),
+                 cc = surfacePoint(surf, t[2]);
+      if (onBoxBoundary(a, b, cc, c.lo, c.hi)) continue;
+      tdVerts.insert(tdVerts.end(), {a, b, cc});
+    }
   }
   const SurfaceError tdErr = surfaceError(uniquePoints(std::move(tdVerts)), dist, kRadius);
 
@@ -229,10 +262,29 @@ void runCase(const Case& c, int stepMs, bool lastCase) {
     n[d] = std::max(1, static_cast<int>(std::round((c.hi[d] - c.lo[d]) / vs0)));
     vs[d] = (c.hi[d] - c.lo[d]) / n[d];
   }
-  std::vector<std::uint8_t> vox(static_cast<std::size_t>(n[0]) * n[1] * n[2], 255);
+  // 255: bone, 0: no bone (outside a bone mesh), 1: removed.
+  constexpr std::uint8_t kBone = 255, kAir = 0, kRemoved = 1;
+  std::vector<std::uint8_t> vox(static_cast<std::size_t>(n[0]) * n[1] * n[2], kBone);
   auto vid = [&](int i, int j, int k) {
     return (static_cast<std::size_t>(k) * n[1] + j) * n[0] + i;
   };
+  if (bone) {
+    // Voxels whose centre is in the bone, within the stroke's region (the rest is never reached:
+    // it keeps the bone value).
+    std::array<int, 3> b0{}, b1{};
+    for (int d = 0; d < 3; ++d) {
+      b0[d] = std::max(0, static_cast<int>(std::floor((bone->lo()[d] - c.lo[d]) / vs[d])) - 1);
+      b1[d] =
+          std::min(n[d] - 1, static_cast<int>(std::floor((bone->hi()[d] - c.lo[d]) / vs[d])) + 1);
+    }
+    for (int k = b0[2]; k <= b1[2]; ++k)
+      for (int j = b0[1]; j <= b1[1]; ++j)
+        for (int i = b0[0]; i <= b1[0]; ++i) {
+          const Vec3 p{c.lo[0] + (i + 0.5) * vs[0], c.lo[1] + (j + 0.5) * vs[1],
+                       c.lo[2] + (k + 0.5) * vs[2]};
+          if (!bone->inside(p)) vox[vid(i, j, k)] = kAir;
+        }
+  }
   std::vector<double> vxUs;
   std::size_t vxRemovedCount = 0;
   const auto v0 = Clock::now();
@@ -250,11 +302,11 @@ void runCase(const Case& c, int stepMs, bool lastCase) {
       for (int j = i0[1]; j <= i1[1]; ++j)
         for (int i = i0[0]; i <= i1[0]; ++i) {
           auto& v = vox[vid(i, j, k)];
-          if (v == 0) continue;
+          if (v != kBone) continue;
           const Vec3 p{c.lo[0] + (i + 0.5) * vs[0], c.lo[1] + (j + 0.5) * vs[1],
                        c.lo[2] + (k + 0.5) * vs[2]};
           if (pointSegmentDistance(p, cap.a, cap.b) < cap.radius) {
-            v = 0;
+            v = kRemoved;
             ++vxRemovedCount;
           }
         }
@@ -266,13 +318,13 @@ void runCase(const Case& c, int stepMs, bool lastCase) {
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j)
       for (int i = 0; i < n[0]; ++i) {
-        if (vox[vid(i, j, k)] == 0) continue;
+        if (vox[vid(i, j, k)] != kBone) continue;
         const std::array<int, 3> ijk{i, j, k};
         for (int d = 0; d < 3; ++d)
           for (int s = -1; s <= 1; s += 2) {
             std::array<int, 3> q = ijk;
             q[d] += s;
-            if (q[d] < 0 || q[d] >= n[d] || vox[vid(q[0], q[1], q[2])] != 0) continue;
+            if (q[d] < 0 || q[d] >= n[d] || vox[vid(q[0], q[1], q[2])] != kRemoved) continue;
             // The face between kept voxel ijk and removed voxel q: its 4 corners.
             const int fd = s > 0 ? ijk[d] + 1 : ijk[d];
             const int d1 = (d + 1) % 3, d2 = (d + 2) % 3;
@@ -298,17 +350,17 @@ void runCase(const Case& c, int stepMs, bool lastCase) {
   finestEdge = finestEdge / static_cast<double>(mesh.numTets()) / std::pow(2.0, c.dMax);
 
   std::printf(
-      "  {\n    \"mesh\": \"%s\", \"root_tets\": %zu, \"dmax\": %d, "
+      "  {\n    \"mesh\": \"%s\", \"root_tets\": %zu, \"dmax\": %d, \"threads\": %d, "
       "\"mean_finest_edge_mm\": %.5f,\n",
-      c.name.c_str(), mesh.numTets(), c.dMax, finestEdge);
+      c.name.c_str(), mesh.numTets(), c.dMax, threads, finestEdge);
   std::printf(
       "    \"stroke\": {\"duration_s\": %.1f, \"speed_mm_s\": %.1f, \"radius_mm\": %.2f, "
       "\"samples\": %zu, \"step_ms\": %d, \"steps\": %zu},\n",
       kDuration, kSpeed, kRadius, c.stroke.size(), stepMs, caps.size());
   std::printf(
       "    \"reference\": {\"swept_volume_in_material_mm3\": %.5f, \"method\": "
-      "\"adaptive octree, cells <= 12 um\", \"seconds\": %.2f},\n",
-      reference, refSeconds);
+      "\"adaptive octree, cells <= 12 um%s\", \"seconds\": %.2f},\n",
+      reference, bone ? ", clipped by the mesh" : "", refSeconds);
   char extra[512];
   std::snprintf(
       extra, sizeof extra,
@@ -335,13 +387,13 @@ void runCase(const Case& c, int stepMs, bool lastCase) {
 }
 
 /// Erosion alone, one capsule per stepMs samples over the first strokeS seconds: one JSON object.
-void runErosionOnly(const Case& c, int stepMs, double strokeS, bool last) {
+void runErosionOnly(const Case& c, int stepMs, double strokeS, int threads, bool last) {
   const auto samples = static_cast<std::size_t>(std::min(kDuration, strokeS) * kSampleHz);
   std::vector<Capsule> caps;
   for (std::size_t k = stepMs; k <= samples && k < c.stroke.size(); k += stepMs) {
     caps.push_back({c.stroke[k - stepMs], c.stroke[k], kRadius});
   }
-  TimedErosion td(c, caps);
+  TimedErosion td(c, caps, threads);
   auto& hm = td.hm;
   const std::vector<double>& us = td.us;
   const double wall = td.wallS;
@@ -357,15 +409,16 @@ void runErosionOnly(const Case& c, int stepMs, double strokeS, bool last) {
   for (const char ch : session.str())
     hash = (hash ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
   std::printf(
-      "  {\"mesh\": \"%s\", \"root_tets\": %zu, \"dmax\": %d, \"step_ms\": %d, \"steps\": %zu, "
+      "  {\"mesh\": \"%s\", \"root_tets\": %zu, \"dmax\": %d, \"threads\": %d, \"step_ms\": %d, "
+      "\"steps\": %zu, "
       "\"stroke_s\": %.3f, \"erode_wall_s\": %.4f, \"erode_cpu_s\": %.4f, "
       "\"real_time_factor_wall\": %.3f, \"real_time_factor_cpu\": %.3f, "
       "\"step_us\": {\"p50\": %.2f, \"p99\": %.2f, \"max\": %.2f, \"median\": %.2f}, "
       "\"removed_mm3\": %.6f, "
       "\"visited_nodes_p50\": %.0f, \"erased_nodes_p50\": %.0f, \"refined_nodes_p50\": %.0f, "
       "\"nodes\": %llu, \"bytes_per_node\": %.3f, \"state_hash\": \"%016llx\"}%s\n",
-      c.name.c_str(), c.mesh.numTets(), c.dMax, stepMs, caps.size(), strokeSeconds, wall, cpu,
-      strokeSeconds / wall, strokeSeconds / cpu, p.p50, p.p99, p.max, p.p50,
+      c.name.c_str(), c.mesh.numTets(), c.dMax, threads, stepMs, caps.size(), strokeSeconds, wall,
+      cpu, strokeSeconds / wall, strokeSeconds / cpu, p.p50, p.p99, p.max, p.p50,
       hm.initialVolumeMm3() - hm.remainingVolumeMm3(), percentiles(td.visited).p50,
       percentiles(td.erased).p50, percentiles(td.refined).p50,
       static_cast<unsigned long long>(st.nodes), st.bytesPerNode,
@@ -414,133 +467,6 @@ Case boxCase(int nx) {
   return c;
 }
 
-#ifdef TETDRILL_BENCH_HAS_IO
-/// A root mesh from a file (`tetdrill mesh` output: the Philips skull base, the femur). The stroke
-/// runs along the mesh's longer horizontal axis (the parallel line within the middle half whose
-/// bone top is highest on average), 60 mm long with a +-2.5 mm
-/// sway, 0.6 to 1.4 mm under the local top of the bone (the highest boundary vertex within about
-/// 1.5 mm across): over and into its surface. dMax: given, else the one whose mean sub-tet edge is
-/// nearest 50 um.
-Case fileCase(const std::string& path, int dMax) {
-  Case c;
-  c.name = std::filesystem::path(path).stem().string();
-  c.mesh = tetdrill::io::readTetMesh(path);
-  const auto& m = c.mesh;
-  c.lo = m.point(0);
-  c.hi = c.lo;
-  for (std::size_t i = 0; i < m.numPoints(); ++i) {
-    for (int d = 0; d < 3; ++d) {
-      c.lo[d] = std::min(c.lo[d], m.point(i)[d]);
-      c.hi[d] = std::max(c.hi[d], m.point(i)[d]);
-    }
-  }
-  double edge = 0.0;
-  for (const auto& t : m.tets) {
-    for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j) edge += norm(sub(m.point(t[i]), m.point(t[j]))) / 6.0;
-  }
-  edge /= static_cast<double>(m.numTets());
-  c.dMax = dMax;
-  if (c.dMax < 0) {
-    double best = 1e9;
-    for (int d = 0; d <= 10; ++d) {
-      const double e = edge / std::pow(2.0, d);
-      if (std::abs(std::log(e / 0.05)) < best) {
-        best = std::abs(std::log(e / 0.05));
-        c.dMax = d;
-      }
-    }
-  }
-  // Top of the bone: the highest boundary vertex per 1 mm column (x, y).
-  const auto adj = tetdrill::core::buildAdjacency(m);
-  const double cell = 1.0;
-  const int nx = static_cast<int>((c.hi[0] - c.lo[0]) / cell) + 1;
-  const int ny = static_cast<int>((c.hi[1] - c.lo[1]) / cell) + 1;
-  std::vector<double> top(static_cast<std::size_t>(nx) * ny, -1e300);
-  for (std::size_t t = 0; t < m.numTets(); ++t) {
-    for (int f = 0; f < 4; ++f) {
-      if (adj.faces[t][f].tet != tetdrill::core::kNoTet) continue;
-      for (int k = 0; k < 4; ++k) {
-        if (k == f) continue;
-        const Vec3 q = m.point(m.tets[t][k]);
-        const int i = static_cast<int>((q[0] - c.lo[0]) / cell);
-        const int j = static_cast<int>((q[1] - c.lo[1]) / cell);
-        double& z = top[static_cast<std::size_t>(j) * nx + i];
-        z = std::max(z, q[2]);
-      }
-    }
-  }
-  const Case* self = &c;
-  auto topAt = [self, &top, nx, ny, cell](double x, double y) {
-    const int i0 = static_cast<int>((x - self->lo[0]) / cell);
-    const int j0 = static_cast<int>((y - self->lo[1]) / cell);
-    double z = -1e300;
-    for (int j = std::max(0, j0 - 1); j <= std::min(ny - 1, j0 + 1); ++j)
-      for (int i = std::max(0, i0 - 1); i <= std::min(nx - 1, i0 + 1); ++i)
-        z = std::max(z, top[static_cast<std::size_t>(j) * nx + i]);
-    return z;
-  };
-  const int ax = c.hi[0] - c.lo[0] >= c.hi[1] - c.lo[1] ? 0 : 1;
-  Vec3 mid = scale(add(c.lo, c.hi), 0.5);
-  const double len = 60.0;
-  {
-    // The line across (offset in 2 mm steps over the middle half) whose bone top is highest on
-    // average (a column without bone counts as the bottom of the box).
-    const double span = c.hi[1 - ax] - c.lo[1 - ax];
-    double bestScore = -1e300;
-    double bestOff = 0.0;
-    for (int o = 0; 2.0 * (o / 2) <= 0.25 * span;
-         ++o) {  // 0, +2, -2, +4, ...: the centre wins ties
-      const double off = (o % 2 ? 2.0 : -2.0) * ((o + 1) / 2);
-      double score = 0.0;
-      for (int k = 0; k <= 120; ++k) {
-        Vec3 q = mid;
-        q[ax] += (k / 120.0 - 0.5) * len;
-        q[1 - ax] += off;
-        const double z = topAt(q[0], q[1]);
-        score += z > -1e299 ? z : c.lo[2];
-      }
-      if (score > bestScore) {
-        bestScore = score;
-        bestOff = off;
-      }
-    }
-    mid[1 - ax] += bestOff;
-  }
-  // The top along the path, smoothed over +-1 mm of path so the burr does not jump on a ridge.
-  const int n = 601;
-  std::vector<double> zs(n);
-  double last = c.hi[2];
-  for (int k = 0; k < n; ++k) {
-    const double u = static_cast<double>(k) / (n - 1);
-    Vec3 q = mid;
-    q[ax] += (u - 0.5) * len;
-    q[1 - ax] += 2.5 * std::sin(2 * std::numbers::pi * 3 * u);
-    const double z = topAt(q[0], q[1]);
-    zs[static_cast<std::size_t>(k)] = z > -1e299 ? z : last;
-    last = zs[static_cast<std::size_t>(k)];
-  }
-  std::vector<double> smooth(n);
-  for (int k = 0; k < n; ++k) {
-    double z = -1e300;
-    for (int w = std::max(0, k - 10); w <= std::min(n - 1, k + 10); ++w) z = std::max(z, zs[w]);
-    smooth[static_cast<std::size_t>(k)] = z;
-  }
-  c.stroke = sampleStroke([&](double u) {
-    Vec3 q = mid;
-    q[ax] += (u - 0.5) * len;
-    q[1 - ax] += 2.5 * std::sin(2 * std::numbers::pi * 3 * u);
-    const double t = u * (n - 1);
-    const int k = std::min(n - 2, static_cast<int>(t));
-    const double f = t - k;
-    q[2] = (1 - f) * smooth[static_cast<std::size_t>(k)] +
-           f * smooth[static_cast<std::size_t>(k) + 1] - 0.6 - 0.8 * u;
-    return q;
-  });
-  return c;
-}
-#endif
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -550,17 +476,23 @@ int main(int argc, char** argv) {
   bool sweep = false;
   double strokeS = kDuration;
   std::vector<std::string> meshFiles;
+  std::string boneDir = "bones";
   int fileDMax = -1;
+  int threads = 0;  // 0: 1 (and 2 with --sweep)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--mesh-file" && i + 1 < argc) {
       meshFiles.emplace_back(argv[++i]);
+    } else if (a == "--bone-dir" && i + 1 < argc) {
+      boneDir = argv[++i];
     } else if (a == "--dmax" && i + 1 < argc) {
       fileDMax = std::clamp(std::atoi(argv[++i]), 0, 12);
     } else if (a == "--mesh" && i + 1 < argc) {
       which = argv[++i];
     } else if (a == "--step-ms" && i + 1 < argc) {
       stepMs = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--threads" && i + 1 < argc) {
+      threads = std::clamp(std::atoi(argv[++i]), 1, 64);
     } else if (a == "--sweep") {
       sweep = true;
     } else if (a == "--stroke-s" && i + 1 < argc) {
@@ -568,52 +500,77 @@ int main(int argc, char** argv) {
     } else if (a == "--box-cells" && i + 1 < argc) {
       boxCells = std::max(4, std::atoi(argv[++i]));
     } else {
-      std::fprintf(
-          stderr,
-          "usage: bench_erosion [--mesh cube12|box|all|none] [--step-ms N] [--box-cells NX] "
-          "[--sweep] [--stroke-s S] [--mesh-file MESH.vtu [--dmax D]]...\n");
+      std::fprintf(stderr,
+                   "usage: bench_erosion [--mesh cube12|box|philips|femur|bones|all|none] "
+                   "[--bone-dir DIR] [--step-ms N] [--threads N] [--box-cells NX] [--sweep] "
+                   "[--stroke-s S] [--mesh-file MESH.vtu [--dmax D]]...\n");
       return 2;
     }
   }
+  const bool known = which == "cube12" || which == "box" || which == "philips" ||
+                     which == "femur" || which == "bones" || which == "all" || which == "none";
+  if (!known) {
+    std::fprintf(stderr, "bench_erosion: --mesh: unknown mesh '%s'\n", which.c_str());
+    return 2;
+  }
+  // The bones of --mesh all|bones|philips|femur: philips.vtu and femur.vtu in --bone-dir (see the
+  // README for the commands that make them).
+  std::vector<std::string> files;
+  if (which == "philips" || which == "bones" || which == "all")
+    files.push_back(boneDir + "/philips.vtu");
+  if (which == "femur" || which == "bones" || which == "all")
+    files.push_back(boneDir + "/femur.vtu");
+  files.insert(files.end(), meshFiles.begin(), meshFiles.end());
+  meshFiles = files;
+  const std::vector<int> threadCounts = threads > 0 ? std::vector<int>{threads}
+                                        : sweep     ? std::vector<int>{1, 2}
+                                                    : std::vector<int>{1};
 #ifndef TETDRILL_BENCH_HAS_IO
   if (!meshFiles.empty()) {
-    std::fprintf(stderr, "bench_erosion: --mesh-file needs the io module (built without it)\n");
+    std::fprintf(stderr,
+                 "bench_erosion: bones and --mesh-file need the io module (built without it)\n");
     return 2;
   }
 #endif
-  if (sweep || strokeS < kDuration || !meshFiles.empty()) {
-    // (a mesh file has no exact reference yet: erosion timing only)
-    // Erosion only: the sweep's step lengths, or the one given.
-    std::vector<int> steps = sweep ? std::vector<int>{2, 5, 10, 20} : std::vector<int>{stepMs};
-    std::vector<Case> cases;
-    if (which == "cube12" || which == "all") cases.push_back(cube12Case());
-    if (which == "box" || which == "all") cases.push_back(boxCase(boxCells));
+  std::vector<Case> cases;
+  if (which == "cube12" || which == "all") cases.push_back(cube12Case());
+  if (which == "box" || which == "all") cases.push_back(boxCase(boxCells));
 #ifdef TETDRILL_BENCH_HAS_IO
-    for (const std::string& f : meshFiles) {
-      try {
-        cases.push_back(fileCase(f, fileDMax));
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "bench_erosion: %s: %s\n", f.c_str(), e.what());
-        return 2;
-      }
+  for (const std::string& f : meshFiles) {
+    try {
+      cases.push_back(fileCase(f, fileDMax));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bench_erosion: %s: %s\n", f.c_str(), e.what());
+      return 2;
     }
+  }
 #endif
+  if (sweep || strokeS < kDuration) {
+    // Erosion only: the sweep's step lengths, or the one given; each with every thread count.
+    std::vector<int> steps = sweep ? std::vector<int>{2, 5, 10, 20} : std::vector<int>{stepMs};
     std::printf(
         "{\"benchmark\": \"erosion_sweep\", \"note\": \"the erosion loop consumes the 1 kHz "
         "samples at its own rate: one capsule per step_ms samples, the chord swept since its "
         "previous step\", \"runs\": [\n");
     for (std::size_t ci = 0; ci < cases.size(); ++ci) {
       for (std::size_t si = 0; si < steps.size(); ++si) {
-        runErosionOnly(cases[ci], steps[si], strokeS,
-                       ci + 1 == cases.size() && si + 1 == steps.size());
+        for (std::size_t ti = 0; ti < threadCounts.size(); ++ti) {
+          runErosionOnly(
+              cases[ci], steps[si], strokeS, threadCounts[ti],
+              ci + 1 == cases.size() && si + 1 == steps.size() && ti + 1 == threadCounts.size());
+        }
       }
     }
     std::printf("]}\n");
     return 0;
   }
   std::printf("{\"benchmark\": \"erosion\", \"cases\": [\n");
-  if (which == "cube12" || which == "all") runCase(cube12Case(), stepMs, which != "all");
-  if (which == "box" || which == "all") runCase(boxCase(boxCells), stepMs, true);
+  for (std::size_t ci = 0; ci < cases.size(); ++ci) {
+    for (std::size_t ti = 0; ti < threadCounts.size(); ++ti) {
+      runCase(cases[ci], stepMs, threadCounts[ti],
+              ci + 1 == cases.size() && ti + 1 == threadCounts.size());
+    }
+  }
   std::printf("]}\n");
   return 0;
 }

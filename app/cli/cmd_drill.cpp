@@ -49,6 +49,7 @@ struct DrillOptions {
   std::string smoothSurface;
   std::string stats;
   std::string minFragment = "0";
+  std::string threads = "1";
   StructureCliOptions structures;
   std::string recordSession;
 };
@@ -84,6 +85,11 @@ DrillJob validate(const DrillOptions& o) {
   job.params.dMax = static_cast<int>(dmax);
   job.params.aMin = parseNumber(o.amin, "--amin");
   if (job.params.aMin < 0) throw InputError("--amin: must be >= 0 mm^2, got " + o.amin);
+  const double threads = parseNumber(o.threads, "--threads");
+  if (threads != std::floor(threads) || threads < 1 || threads > 64) {
+    throw InputError("--threads: must be an integer in 1..64, got " + o.threads);
+  }
+  job.params.threads = static_cast<int>(threads);
   job.minFragment = parseNumber(o.minFragment, "--min-fragment");
   if (job.minFragment < 0) {
     throw InputError("--min-fragment: must be >= 0 mm^3, got " + o.minFragment);
@@ -131,6 +137,8 @@ DrillJob validate(const DrillOptions& o) {
       if (!in.mesh) throw InputError("--mesh: '" + o.mesh + "' holds no tet mesh");
       job.session = std::move(in.mesh);
       job.sessionCapsules = std::move(in.erodedCapsules);
+      const int nThreads = job.params.threads;
+      job.session->setThreads(nThreads);
       job.params = job.session->params();
       return job;
     }
@@ -210,6 +218,7 @@ void runDrill(const DrillOptions& o) {
   params["dmax"] = job.params.dMax;
   params["amin_mm2"] = job.params.aMin;
   params["min_fragment_mm3"] = job.minFragment;
+  params["threads"] = job.params.threads;
   j["parameters"] = params;
   j["initial_volume_mm3"] = initial;
   j["removed_volume_mm3"] = initial - remaining;
@@ -306,6 +315,8 @@ void addDrillCommand(CLI::App& app) {
   cmd->add_option("--stats", opts->stats, "Statistics (.json)");
   cmd->add_option("--min-fragment", opts->minFragment,
                   "Delete loose fragments smaller than this (mm^3; default 0: keep all)");
+  cmd->add_option("--threads", opts->threads,
+                  "Erosion threads, 1..64 (default 1); the result is the same for any count");
   addStructureOptions(cmd, opts->structures);
   addRecordSessionOption(cmd, opts->recordSession);
   cmd->callback([opts] { runDrill(*opts); });

@@ -113,6 +113,27 @@ else()
   endif()
 endif()
 
+# ---- --threads: the same VTU, byte for byte, on 1 and 3 threads (issue 10) --------------------
+file(WRITE "${OUT}/zig.csv" "t,x,y,z\n0,-4,-3,4.6\n0.5,3,-1,4.2\n1.0,-3,1,4.4\n1.5,4,3,3.8\n2.0,0,0,4.9\n")
+foreach(n 1 3)
+  execute_process(COMMAND "${TETDRILL}" drill --mesh cube12 --path "${OUT}/zig.csv" --radius 1.2
+                          --dmax 5 --threads ${n} --out "${OUT}/zig${n}.vtu" --stats "${OUT}/zig${n}.json"
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    fail("--threads ${n} exited ${rc}: ${err}")
+  endif()
+endforeach()
+file(SHA256 "${OUT}/zig1.vtu" h1)
+file(SHA256 "${OUT}/zig3.vtu" h3)
+if(NOT h1 STREQUAL h3)
+  fail("--threads 3 wrote a different VTU than --threads 1")
+endif()
+file(READ "${OUT}/zig3.json" zjson)
+string(JSON zthreads GET "${zjson}" parameters threads)
+if(NOT zthreads EQUAL 3)
+  fail("stats parameters.threads is ${zthreads}, not 3")
+endif()
+
 # ---- fragments: a raster cut (radius 0.7) along the plane x+y+z = 10.5 frees the corner chip,
 # about (15 - 10.5 - 0.7*sqrt(3))^3 / 6 = 5.9 mm^3; --min-fragment deletes it ---------------------
 string(CONCAT chip_csv
@@ -201,6 +222,9 @@ set(cases
   "missing_csv|--mesh cube12 --path ${OUT}/none.csv --radius 1"
   "min_fragment_negative|--mesh cube12 --at 1,2,3 --radius 1 --min-fragment -1"
   "amin_negative|--mesh cube12 --at 1,2,3 --radius 1 --amin -0.5"
+  "threads_zero|--mesh cube12 --at 1,2,3 --radius 1 --threads 0"
+  "threads_high|--mesh cube12 --at 1,2,3 --radius 1 --threads 65"
+  "threads_fraction|--mesh cube12 --at 1,2,3 --radius 1 --threads 1.5"
 )
 foreach(c IN LISTS cases)
   string(FIND "${c}" "|" bar)
