@@ -80,10 +80,6 @@ Percentiles percentiles(std::vector<double> us) {
   return p;
 }
 
-int dMax = 0;
-std::vector<Vec3> stroke;
-};
-
 /// The case's mesh eroded by `caps` one step each, timed per step (us), in wall and CPU seconds.
 struct TimedErosion {
   tetdrill::core::HierarchicalMesh hm;

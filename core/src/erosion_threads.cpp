@@ -22,7 +22,8 @@ void ErosionThreads::run(const std::function<void(int)>& job) {
   {
     const std::lock_guard<std::mutex> lock(m_);
     job_ = &job;
-    pending_ = static_cast<int>(workers_.size());
+    open_ = true;
+    active_ = 0;
     error_ = nullptr;
     ++generation_;
   }
@@ -33,8 +34,12 @@ void ErosionThreads::run(const std::function<void(int)>& job) {
   } catch (...) {
     mine = std::current_exception();
   }
+  // A worker that has not started by now is not waited for (on a loaded machine its wake-up can
+  // take a scheduler quantum): the job shares its work through an atomic counter, so it is done
+  // by whoever ran it. Only the workers that started are waited for.
   std::unique_lock<std::mutex> lock(m_);
-  done_.wait(lock, [this] { return pending_ == 0; });
+  open_ = false;
+  done_.wait(lock, [this] { return active_ == 0; });
   job_ = nullptr;
   if (mine) std::rethrow_exception(mine);
   if (error_) std::rethrow_exception(error_);
@@ -49,7 +54,9 @@ void ErosionThreads::loop(int t) {
       wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
       if (stop_) return;
       seen = generation_;
+      if (!open_) continue;  // the caller finished this job alone
       job = job_;
+      ++active_;
     }
     std::exception_ptr err;
     try {
@@ -60,7 +67,7 @@ void ErosionThreads::loop(int t) {
     {
       const std::lock_guard<std::mutex> lock(m_);
       if (err && !error_) error_ = err;
-      if (--pending_ == 0) done_.notify_one();
+      if (--active_ == 0 && !open_) done_.notify_one();
     }
   }
 }

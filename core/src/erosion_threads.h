@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 // Internal to core: the small persistent pool that runs the parallel planning pass of an erosion
-// step (erosion_parallel.cpp). Created once per hierarchy with ErosionParams::threads - 1 workers
-// (the caller is thread 0); a step wakes them, runs one job on every thread and waits for all. No
-// thread is created per step. A copy of the state gets no pool (it makes its own when needed).
+// step (walkParallel in erosion.cpp). Created once per hierarchy with ErosionParams::threads - 1
+// workers (the caller is thread 0); a step wakes them, and every thread that wakes in time shares
+// the job. No thread is created per step. A copy of the state gets no pool (it makes its own when
+// needed).
 #pragma once
 #include <condition_variable>
 #include <cstdint>
@@ -23,8 +24,9 @@ class ErosionThreads {
   ErosionThreads& operator=(const ErosionThreads&) = delete;
 
   [[nodiscard]] int size() const { return static_cast<int>(workers_.size()) + 1; }
-  // Runs job(t) for t = 0 .. size()-1 (t = 0 on the caller) and returns when all have finished.
-  // The first exception a job throws is rethrown here (after all have finished).
+  // Runs job(t) on the caller (t = 0) and on each worker t that wakes before the caller is done
+  // with it, and returns when all that started have finished: the job must share its work among
+  // however many threads run it. The first exception a job throws is rethrown here.
   void run(const std::function<void(int)>& job);
 
  private:
@@ -35,7 +37,8 @@ class ErosionThreads {
   std::condition_variable done_;
   const std::function<void(int)>* job_ = nullptr;
   std::uint64_t generation_ = 0;
-  int pending_ = 0;
+  bool open_ = false;  // workers may still join the current job
+  int active_ = 0;     // workers running it
   bool stop_ = false;
   std::exception_ptr error_;
   std::vector<std::thread> workers_;
