@@ -10,7 +10,8 @@ add_library(tetdrill_core STATIC
   src/erosion.cpp
   src/erosion_budget.cpp
   src/surface_walk.cpp
-  src/smooth_surface.cpp
+  src/smooth_surface_cleanup.cpp
+  src/smooth_surface_projection.cpp
   src/fragments.cpp
   src/hierarchy_io.cpp
   src/tool_path.cpp

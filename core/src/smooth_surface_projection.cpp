@@ -1,0 +1,248 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// True cut surfaces (smooth_surface.h), part 1: the boundary of the swept region (the union of
+// capsules: signed distance and constrained projection) and the per-vertex rule (SmoothProjector:
+// cut vertices onto that boundary, rim vertices within the original surface).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "smooth_surface_internal.h"
+#include "tetdrill/core/smooth_surface.h"
+#include "tetdrill/core/vec3.h"
+
+namespace tetdrill::core {
+
+using smooth_detail::freeBasis;
+using smooth_detail::normalized;
+using smooth_detail::perpendicular;
+
+namespace {
+
+constexpr double kSnap = 1e-9;  // barycentric weights below this are exactly 0 (lattice points)
+
+// Distance from p to the segment [a, b] and the closest point.
+double segmentDistance(const Vec3& p, const Capsule& c, Vec3& closest) {
+  const Vec3 ab = sub(c.b, c.a);
+  const double l2 = norm2(ab);
+  double t = 0.0;
+  if (l2 > 0) t = std::clamp(dot(sub(p, c.a), ab) / l2, 0.0, 1.0);
+  closest = add(c.a, scale(ab, t));
+  return dist(p, closest);
+}
+
+bool addPlane(std::vector<Vec3>& planes, const Vec3& n) {
+  for (const Vec3& m : planes) {
+    if (dot(m, n) > 1.0 - 1e-9) return false;
+  }
+  planes.push_back(n);
+  return true;
+}
+
+}  // namespace
+
+// ---- SweptBoundary -----------------------------------------------------------------------
+
+SweptBoundary::SweptBoundary(std::span<const Capsule> capsules, double reach) : reach_(reach) {
+  double maxR = 1.0;
+  for (const Capsule& c : capsules) maxR = std::max(maxR, c.radius);
+  // The cell size only changes the speed: every capsule is in each cell within its reach.
+  cell_ = std::max(maxR + reach_, 1e-6);
+  for (const Capsule& c : capsules) addCapsule(c);
+}
+
+void SweptBoundary::addCapsule(const Capsule& capsule) {
+  capsules_.push_back(capsule);
+  insert(static_cast<std::uint32_t>(capsules_.size() - 1));
+}
+
+void SweptBoundary::truncate(std::size_t count) {
+  if (count >= capsules_.size()) return;
+  capsules_.resize(count);
+  grid_.clear();
+  for (std::uint32_t id = 0; id < capsules_.size(); ++id) insert(id);
+}
+
+void SweptBoundary::insert(std::uint32_t id) {
+  const Capsule& c = capsules_[id];
+  const double pad = c.radius + reach_;
+  long long lo[3], hi[3];
+  for (int d = 0; d < 3; ++d) {
+    lo[d] = static_cast<long long>(std::floor((std::min(c.a[d], c.b[d]) - pad) / cell_));
+    hi[d] = static_cast<long long>(std::floor((std::max(c.a[d], c.b[d]) + pad) / cell_));
+  }
+  for (long long i = lo[0]; i <= hi[0]; ++i) {
+    for (long long j = lo[1]; j <= hi[1]; ++j) {
+      for (long long k = lo[2]; k <= hi[2]; ++k) grid_[key(i, j, k)].push_back(id);
+    }
+  }
+}
+
+long long SweptBoundary::key(long long i, long long j, long long k) const {
+  constexpr long long kOff = 1LL << 20;
+  return ((i + kOff) << 42) ^ ((j + kOff) << 21) ^ (k + kOff);
+}
+
+bool SweptBoundary::signedDistance(const Vec3& p, double& sd, Vec3* grad) const {
+  if (capsules_.empty()) return false;
+  const auto it = grid_.find(key(static_cast<long long>(std::floor(p[0] / cell_)),
+                                 static_cast<long long>(std::floor(p[1] / cell_)),
+                                 static_cast<long long>(std::floor(p[2] / cell_))));
+  if (it == grid_.end()) return false;
+  double best = std::numeric_limits<double>::infinity();
+  Vec3 bestDir{0.0, 0.0, 1.0};
+  for (const std::uint32_t id : it->second) {
+    const Capsule& c = capsules_[id];
+    Vec3 q{};
+    const double d = segmentDistance(p, c, q) - c.radius;
+    if (d < best) {
+      best = d;
+      const Vec3 v = sub(p, q);
+      const double n = norm(v);
+      bestDir = n > 1e-12 ? scale(v, 1.0 / n) : perpendicular(sub(c.b, c.a));
+    }
+  }
+  if (!(best <= reach_)) return false;
+  sd = best;
+  if (grad) *grad = bestDir;
+  return true;
+}
+
+bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims,
+                            double maxMove) const {
+  if (dims <= 0) return false;
+  Vec3 x = p;
+  for (int iter = 0; iter < 16; ++iter) {
+    double f = 0.0;
+    Vec3 g{};
+    if (!signedDistance(x, f, &g)) return false;
+    if (std::abs(f) < 1e-10) break;
+    Vec3 gt{0.0, 0.0, 0.0};
+    for (int k = 0; k < dims; ++k) gt = add(gt, scale(basis[k], dot(g, basis[k])));
+    const double gt2 = norm2(gt);
+    if (gt2 < 1e-4) return false;  // the subspace grazes the boundary
+    Vec3 step = scale(gt, -f / gt2);
+    const double len = norm(step);
+    if (len > maxMove) step = scale(step, maxMove / len);
+    x = add(x, step);
+    if (dist(x, p) > maxMove) return false;
+  }
+  double f = 0.0;
+  if (!signedDistance(x, f) || std::abs(f) > 1e-7) return false;
+  p = x;
+  return true;
+}
+
+// ---- SmoothProjector ---------------------------------------------------------------------
+
+namespace {
+
+double longestLeafEdge(const HierarchicalMesh& mesh) {
+  const TetMesh& m = mesh.rootMesh();
+  double longest = 0.0;
+  for (const auto& t : m.tets) {
+    for (int i = 0; i < 4; ++i) {
+      for (int j = i + 1; j < 4; ++j)
+        longest = std::max(longest, dist(m.point(t[i]), m.point(t[j])));
+    }
+  }
+  return longest / std::ldexp(1.0, mesh.params().dMax);
+}
+
+}  // namespace
+
+SmoothProjector::SmoothProjector(const HierarchicalMesh& mesh, std::span<const Capsule> capsules,
+                                 double band)
+    : roots_(mesh.rootMesh()),
+      swept_(capsules, band > 0 ? band : 1.5 * longestLeafEdge(mesh)),
+      band_(band > 0 ? band : 1.5 * longestLeafEdge(mesh)) {
+  const Adjacency& adj = mesh.adjacency();
+  boundaryFace_.assign(roots_.numTets(), {0, 0, 0, 0});
+  faceNormal_.assign(roots_.numTets() * 4, Vec3{0.0, 0.0, 0.0});
+  const auto n = static_cast<std::uint64_t>(roots_.numPoints());
+  for (const FaceRef& f : adj.boundary) {
+    const auto& t = roots_.tets[f.tet];
+    std::array<std::uint32_t, 3> v{};
+    int k = 0;
+    for (int j = 0; j < 4; ++j) {
+      if (j != f.face) v[k++] = t[j];
+    }
+    Vec3 nrm = normalized(cross(sub(roots_.point(v[1]), roots_.point(v[0])),
+                                sub(roots_.point(v[2]), roots_.point(v[0]))));
+    if (dot(nrm, sub(roots_.point(t[f.face]), roots_.point(v[0]))) > 0) nrm = scale(nrm, -1.0);
+    boundaryFace_[f.tet][f.face] = 1;
+    faceNormal_[4 * std::size_t{f.tet} + f.face] = nrm;
+    for (int a = 0; a < 3; ++a) {
+      addPlane(vertexPlanes_[v[a]], nrm);
+      const std::uint32_t lo = std::min(v[a], v[(a + 1) % 3]);
+      const std::uint32_t hi = std::max(v[a], v[(a + 1) % 3]);
+      addPlane(edgePlanes_[lo * n + hi], nrm);
+    }
+  }
+}
+
+std::array<double, 4> SmoothProjector::snapBary(std::uint32_t root, const Vec3& p) const {
+  const auto& t = roots_.tets[root];
+  const Vec3 a = roots_.point(t[0]);
+  const Vec3 e1 = sub(roots_.point(t[1]), a);
+  const Vec3 e2 = sub(roots_.point(t[2]), a);
+  const Vec3 e3 = sub(roots_.point(t[3]), a);
+  const Vec3 q = sub(p, a);
+  const double det = dot(e1, cross(e2, e3));
+  std::array<double, 4> w{};
+  w[1] = dot(q, cross(e2, e3)) / det;
+  w[2] = dot(e1, cross(q, e3)) / det;
+  w[3] = dot(e1, cross(e2, q)) / det;
+  w[0] = 1.0 - w[1] - w[2] - w[3];
+  for (double& x : w) {
+    if (std::abs(x) < kSnap) x = 0.0;
+  }
+  return w;
+}
+
+SurfaceConstraint SmoothProjector::constraintOf(std::uint32_t root,
+                                                const std::array<double, 4>& bary) const {
+  SurfaceConstraint c;
+  std::array<int, 4> nz{};
+  int count = 0;
+  for (int j = 0; j < 4; ++j) {
+    if (bary[j] != 0.0) nz[count++] = j;
+  }
+  const auto& t = roots_.tets[root];
+  const std::vector<Vec3>* planes = nullptr;
+  if (count == 3) {
+    int f = 0;
+    while (bary[f] != 0.0) ++f;
+    if (boundaryFace_[root][f]) {
+      c.planes = 1;
+      c.normal[0] = faceNormal_[4 * std::size_t{root} + f];
+    }
+    return c;
+  }
+  if (count == 2) {
+    const std::uint32_t lo = std::min(t[nz[0]], t[nz[1]]);
+    const std::uint32_t hi = std::max(t[nz[0]], t[nz[1]]);
+    const auto it = edgePlanes_.find(lo * static_cast<std::uint64_t>(roots_.numPoints()) + hi);
+    if (it != edgePlanes_.end()) planes = &it->second;
+  } else if (count == 1) {
+    const auto it = vertexPlanes_.find(t[nz[0]]);
+    if (it != vertexPlanes_.end()) planes = &it->second;
+  }
+  if (!planes) return c;
+  c.planes = static_cast<int>(std::min<std::size_t>(planes->size(), 3));
+  for (int k = 0; k < std::min(c.planes, 2); ++k) c.normal[k] = (*planes)[k];
+  return c;
+}
+
+bool SmoothProjector::move(Vec3& p, const SurfaceConstraint& c, bool rimOutside) const {
+  double sd = 0.0;
+  if (!swept_.signedDistance(p, sd) || std::abs(sd) > band_) return false;
+  if (c.planes > 0 && sd > 0 && !rimOutside) return false;
+  std::array<Vec3, 3> basis{};
+  const int dims = freeBasis(c, basis);
+  if (dims == 0) return false;
+  // Within the original surface the curve may lie far off where the cut grazes it: at most one
+  // band there (no spikes along the rim).
+  return swept_.project(p, basis, dims, dims == 3 ? 2.0 * band_ : band_);
+}
+
+}  // namespace tetdrill::core
