@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
                  std::chrono::steady_clock::now().time_since_epoch())
           .count();
     };
-    std::vector<double> erode, erodeCpu, update, updateCpu, changed;
+    std::vector<double> erode, erodeCpu, update, updateCpu, changed, projected;
     core::Vec3 prev{b[1] + r, y, z};
     for (int i = 1; i <= steps; ++i) {
       const core::Vec3 c{b[1] + r - 0.4 * r * i, y, z};
@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
       if (res.changedRoots.empty()) continue;
       w0 = wallMs();
       c0 = cpuMs();
+      const std::size_t p0 = scene.smoothProjections();
       scene.addErodedCapsule(cap);
       scene.updateRoots(mesh, res.changedRoots, res.changedCells);
       update.push_back(wallMs() - w0);
@@ -82,6 +83,7 @@ int main(int argc, char** argv) {
       erode.push_back(ew);
       erodeCpu.push_back(ec);
       changed.push_back(static_cast<double>(res.changedRoots.size()));
+      projected.push_back(static_cast<double>(scene.smoothProjections() - p0));
     }
     using core::percentile;
     const double updateP50 = percentile(update, 0.5), updateCpuP50 = percentile(updateCpu, 0.5);
@@ -95,12 +97,13 @@ int main(int argc, char** argv) {
         "\"erode_ms_p50\": %.3f, \"surface_update_ms_p50\": %.3f, "
         "\"surface_update_ms_p95\": %.3f, \"erode_cpu_ms_p50\": %.3f, "
         "\"surface_update_cpu_ms_p50\": %.3f, \"surface_update_cpu_ms_p95\": %.3f, "
-        "\"removed_mm3\": %.2f, \"changed_roots_median\": %.0f, \"erode_ms_median\": %.3f, "
+        "\"smooth_projections_p50\": %.0f, \"removed_mm3\": %.2f, \"changed_roots_median\": %.0f, "
+        "\"erode_ms_median\": %.3f, "
         "\"surface_update_ms_median\": %.3f, \"erode_cpu_ms_median\": %.3f, "
         "\"surface_update_cpu_ms_median\": %.3f}\n",
         argv[1], r, update.size(), scene.surfaceProps().size(), exactFaces ? "false" : "true",
         setMs, scene.triangleCount(), changedP50, erodeP50, updateP50, percentile(update, 0.95),
-        erodeCpuP50, updateCpuP50, percentile(updateCpu, 0.95),
+        erodeCpuP50, updateCpuP50, percentile(updateCpu, 0.95), percentile(projected, 0.5),
         mesh.initialVolumeMm3() - mesh.remainingVolumeMm3(), changedP50, erodeP50, updateP50,
         erodeCpuP50, updateCpuP50);
   } catch (const std::exception& e) {

@@ -141,8 +141,9 @@ SurfaceUpdateInfo BoneScene::updateRoots(const core::HierarchicalMesh& mesh,
   ChunkedSurface& surface = impl_->surface;
   std::vector<std::uint32_t> dirty;
   // The smooth cut moves a corner by every capsule near it: a new capsule may move corners of
-  // roots and cells that it did not erode, so with smooth cuts the cells within its reach are
-  // re-extracted too.
+  // roots and cells that it did not erode. The surface caches each corner's smooth position with
+  // a guard; a new capsule drops the corners it may move, and their cells are re-extracted too
+  // (the other corners of the extracted cells come from the cache).
   std::vector<std::uint32_t> roots(changedRoots.begin(), changedRoots.end());
   std::vector<std::uint64_t> cells(roots.size(), core::kAllRenderCells);
   if (changedCells.size() == changedRoots.size()) {
@@ -151,7 +152,7 @@ SurfaceUpdateInfo BoneScene::updateRoots(const core::HierarchicalMesh& mesh,
   if (impl_->shading.smoothCuts()) {
     const auto caps = impl_->shading.capsules();
     for (std::size_t k = impl_->shownCapsules; k < caps.size(); ++k) {
-      impl_->shading.rootsNear(caps[k], roots, cells);
+      surface.invalidateSmooth(caps[k], roots, cells);
     }
     impl_->shownCapsules = caps.size();
     // One extraction per root, with the union of its cells.
@@ -240,9 +241,16 @@ void BoneScene::addErodedCapsule(const core::Capsule& capsule) {
 void BoneScene::truncateErodedCapsules(std::size_t count) {
   impl_->shading.truncateCapsules(count);
   impl_->shownCapsules = std::min(impl_->shownCapsules, count);
+  impl_->surface.clearSmoothCache();  // removed capsules: cached corners may be wrong
 }
 
-void BoneScene::setSmoothCuts(bool on) { impl_->shading.setSmoothCuts(on); }
+std::size_t BoneScene::smoothProjections() const { return impl_->surface.smoothProjections(); }
+
+void BoneScene::setSmoothCuts(bool on) {
+  // Capsules added while off did not invalidate the cache.
+  if (on != impl_->shading.smoothCuts()) impl_->surface.clearSmoothCache();
+  impl_->shading.setSmoothCuts(on);
+}
 
 bool BoneScene::smoothCuts() const { return impl_->shading.smoothCuts(); }
 

@@ -34,7 +34,53 @@ void styleBone(vtkActor* actor) {
   p->SetInterpolationToPhong();
 }
 
+// Hash of exact coordinates (+0.0 turns -0.0 into +0.0: equal keys hash equally). Lattice
+// points have mostly zero low mantissa bits, so every word goes through a full 64-bit mixer
+// (splitmix64's finaliser) before the table masks the low bits.
+std::uint64_t mix64(std::uint64_t x) {
+  x ^= x >> 30;
+  x *= 0xBF58476D1CE4E5B9ull;
+  x ^= x >> 27;
+  x *= 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+long long gridKey(long long i, long long j, long long k) {
+  constexpr long long kOff = 1LL << 20;
+  return ((i + kOff) << 42) ^ ((j + kOff) << 21) ^ (k + kOff);
+}
+
+std::size_t pointHash(const core::Vec3& p) {
+  const double c[3] = {p[0] + 0.0, p[1] + 0.0, p[2] + 0.0};
+  std::uint64_t h[3];
+  std::memcpy(h, c, sizeof h);
+  return static_cast<std::size_t>(mix64(mix64(mix64(h[0]) ^ h[1]) ^ h[2]));
+}
+
 }  // namespace
+
+ChunkedSurface::SmoothCorner& ChunkedSurface::SmoothCorners::slot(const core::Vec3& p) {
+  if (2 * (count + 1) > slots.size()) grow();
+  const std::size_t mask = slots.size() - 1;
+  std::size_t i = pointHash(p) & mask;
+  while (slots[i].used &&
+         !(slots[i].p[0] == p[0] && slots[i].p[1] == p[1] && slots[i].p[2] == p[2]))
+    i = (i + 1) & mask;
+  return slots[i];
+}
+
+void ChunkedSurface::SmoothCorners::grow() {
+  std::vector<SmoothCorner> old;
+  old.swap(slots);
+  slots.assign(std::max<std::size_t>(64, 2 * old.size()), SmoothCorner{});
+  const std::size_t mask = slots.size() - 1;
+  for (const SmoothCorner& c : old) {
+    if (!c.used) continue;
+    std::size_t i = pointHash(c.p) & mask;
+    while (slots[i].used) i = (i + 1) & mask;
+    slots[i] = c;
+  }
+}
 
 void ChunkedSurface::RootTris::clear() {
   pos.clear();
@@ -69,6 +115,15 @@ void ChunkedSurface::RootTris::add(const core::VisibleTriangle& t, const Surface
   cell.push_back(static_cast<std::uint8_t>(t.cell));
 }
 
+void ChunkedSurface::RootTris::add(const core::VisibleTriangle& t, const SurfaceShading& shading,
+                                   const float pos9[9]) {
+  float out[9];
+  shading.cornerNormals(t, out);
+  pos.insert(pos.end(), pos9, pos9 + 9);
+  nrm.insert(nrm.end(), out, out + 9);
+  cell.push_back(static_cast<std::uint8_t>(t.cell));
+}
+
 ChunkedSurface::ChunkedSurface(vtkRenderer* renderer) : renderer_(renderer) {}
 
 ChunkedSurface::~ChunkedSurface() = default;
@@ -80,6 +135,12 @@ void ChunkedSurface::clear() {
   chunks_.clear();
   chunkOfRoot_.clear();
   rootTris_.clear();
+  smooth_.clear();
+  rootBox_.clear();
+  rootGrid_.clear();
+  rootStamp_.clear();
+  maxGuard_ = 0.0;
+  smoothProjections_ = 0;
 }
 
 ChunkedSurface::Chunk& ChunkedSurface::addChunk() {
@@ -130,13 +191,126 @@ void ChunkedSurface::extract(const core::HierarchicalMesh& mesh, std::uint32_t r
   struct CacheSink final : core::VisibleTriangleSink {
     const SurfaceShading* shading;
     RootTris* rt;
-    void add(const core::VisibleTriangle& t) override { rt->add(t, *shading); }
+    SmoothCorners* smooth = nullptr;  // smooth cuts: the root's cached corners
+    double* maxGuard = nullptr;
+    std::size_t* projections = nullptr;
+    void add(const core::VisibleTriangle& t) override {
+      if (!smooth) {
+        rt->add(t, *shading);
+        return;
+      }
+      float pos[9];
+      for (int k = 0; k < 3; ++k) {
+        SmoothCorner* c = &smooth->slot(t.corners[k]);
+        if (!c->used) {
+          double guard = 0.0;
+          const core::Vec3 m = shading->smoothCorner(t, k, guard);
+          ++*projections;
+          c->p = t.corners[k];
+          for (int d = 0; d < 3; ++d) c->moved[d] = static_cast<float>(m[d]);
+          c->guard = guard;
+          c->cells = 0;
+          c->used = true;
+          ++smooth->count;
+          if (std::isfinite(guard)) *maxGuard = std::max(*maxGuard, guard);
+        }
+        c->cells |= std::uint64_t{1} << t.cell;
+        std::memcpy(&pos[3 * k], c->moved, sizeof c->moved);
+      }
+      rt->add(t, *shading, pos);
+    }
   };
   CacheSink sink;
   sink.shading = &shading;
   sink.rt = &rt;
+  if (shading.smoothCacheable() && r < smooth_.size()) {
+    sink.smooth = &smooth_[r];
+    sink.maxGuard = &maxGuard_;
+    sink.projections = &smoothProjections_;
+  }
   shading.beginRoot(r);
   mesh.forEachVisibleTriangle(r, cells, sink);
+}
+
+void ChunkedSurface::invalidateSmooth(const core::Capsule& capsule,
+                                      std::vector<std::uint32_t>& roots,
+                                      std::vector<std::uint64_t>& cells) {
+  // A corner changes only where d_C(p) <= its guard <= maxGuard_: the capsule's box padded by
+  // radius + maxGuard_ holds all of them (margin for rounding in the bound).
+  constexpr double kMargin = 1e-9;
+  const double pad = capsule.radius + maxGuard_ + kMargin;
+  core::Vec3 lo{}, hi{};
+  for (int d = 0; d < 3; ++d) {
+    lo[d] = std::min(capsule.a[d], capsule.b[d]) - pad;
+    hi[d] = std::max(capsule.a[d], capsule.b[d]) + pad;
+  }
+  std::vector<std::uint32_t> near;
+  ++stamp_;
+  long long c0[3], c1[3];
+  for (int d = 0; d < 3; ++d) {
+    c0[d] = static_cast<long long>(std::floor(lo[d] / rootCell_));
+    c1[d] = static_cast<long long>(std::floor(hi[d] / rootCell_));
+  }
+  for (long long i = c0[0]; i <= c1[0]; ++i)
+    for (long long j = c0[1]; j <= c1[1]; ++j)
+      for (long long k = c0[2]; k <= c1[2]; ++k) {
+        const auto it = rootGrid_.find(gridKey(i, j, k));
+        if (it == rootGrid_.end()) continue;
+        for (const std::uint32_t r : it->second) {
+          if (rootStamp_[r] == stamp_) continue;
+          rootStamp_[r] = stamp_;
+          near.push_back(r);
+        }
+      }
+  std::sort(near.begin(), near.end());
+  for (const std::uint32_t r : near) {
+    SmoothCorners& sc = smooth_[r];
+    if (sc.count == 0) continue;
+    const auto& box = rootBox_[r];
+    bool apart = false;
+    for (int d = 0; d < 3; ++d) apart = apart || box[1][d] < lo[d] || box[0][d] > hi[d];
+    if (apart) continue;
+    std::uint64_t mask = 0;
+    std::size_t dropped = 0;
+    const std::size_t m = sc.slots.size() - 1;
+    for (std::size_t i = 0; i < sc.slots.size();) {
+      SmoothCorner& c = sc.slots[i];
+      bool drop = c.used && c.guard > -1e300;
+      for (int d = 0; d < 3 && drop; ++d) drop = !(c.p[d] < lo[d] || c.p[d] > hi[d]);
+      drop = drop && core::SmoothProjector::capsuleDistance(c.p, capsule) <= c.guard + kMargin;
+      if (!drop) {
+        ++i;
+        continue;
+      }
+      mask |= c.cells;
+      ++dropped;
+      // Linear probing, backward-shift deletion: later entries of the probe chain move up. Slot i
+      // is examined again (what moved into it may not have been; examining twice is harmless).
+      std::size_t hole = i;
+      for (std::size_t j = (hole + 1) & m; sc.slots[j].used; j = (j + 1) & m) {
+        const std::size_t home = pointHash(sc.slots[j].p) & m;
+        if (((j - home) & m) >= ((j - hole) & m)) {
+          sc.slots[hole] = sc.slots[j];
+          hole = j;
+        }
+      }
+      sc.slots[hole] = SmoothCorner{};
+    }
+    if (dropped == 0) continue;
+    sc.count -= dropped;
+    // A shallow leaf's triangles carry the first cell it covers (core::kRenderCellDepth): with
+    // the first cell of each group and cell 0 they are dropped whenever the leaf is re-visited.
+    for (int g = 0; g < 8; ++g) {
+      if ((mask >> (8 * g)) & 0xFFu) mask |= std::uint64_t{1} << (8 * g);
+    }
+    roots.push_back(r);
+    cells.push_back(mask | 1u);
+  }
+}
+
+void ChunkedSurface::clearSmoothCache() {
+  for (SmoothCorners& sc : smooth_) sc = SmoothCorners{};
+  maxGuard_ = 0.0;
 }
 
 void ChunkedSurface::replaceFrom(std::uint32_t r, const core::SurfaceMesh& s,
@@ -259,6 +433,34 @@ void ChunkedSurface::assignChunks(const core::TetMesh& roots, std::size_t rootsP
   const std::size_t n = roots.numTets();
   rootTris_.assign(n, RootTris{});
   rootCentroid_.assign(n, core::Vec3{});
+  smooth_.assign(n, SmoothCorners{});
+  rootBox_.assign(n, {core::Vec3{1e300, 1e300, 1e300}, core::Vec3{-1e300, -1e300, -1e300}});
+  maxGuard_ = 0.0;
+  for (std::size_t t = 0; t < n; ++t) {
+    for (std::uint32_t v : roots.tets[t]) {
+      const core::Vec3 p = roots.point(v);
+      for (int k = 0; k < 3; ++k) {
+        rootBox_[t][0][k] = std::min(rootBox_[t][0][k], p[k]);
+        rootBox_[t][1][k] = std::max(rootBox_[t][1][k], p[k]);
+      }
+    }
+  }
+  rootCell_ = 1e-6;
+  for (const auto& b : rootBox_)
+    for (int k = 0; k < 3; ++k) rootCell_ = std::max(rootCell_, b[1][k] - b[0][k]);
+  rootGrid_.clear();
+  for (std::uint32_t t = 0; t < n; ++t) {
+    long long c0[3], c1[3];
+    for (int d = 0; d < 3; ++d) {
+      c0[d] = static_cast<long long>(std::floor(rootBox_[t][0][d] / rootCell_));
+      c1[d] = static_cast<long long>(std::floor(rootBox_[t][1][d] / rootCell_));
+    }
+    for (long long i = c0[0]; i <= c1[0]; ++i)
+      for (long long j = c0[1]; j <= c1[1]; ++j)
+        for (long long k = c0[2]; k <= c1[2]; ++k) rootGrid_[gridKey(i, j, k)].push_back(t);
+  }
+  rootStamp_.assign(n, 0);
+  stamp_ = 0;
   std::vector<core::Vec3>& centroid = rootCentroid_;
   core::Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
   for (std::size_t t = 0; t < n; ++t) {

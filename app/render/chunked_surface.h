@@ -5,6 +5,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 #include "tetdrill/core/hierarchical_mesh.h"
@@ -69,6 +70,19 @@ class ChunkedSurface {
   /// Shows a fixed poly data (with normals) as one chunk of no roots. Call after clear().
   void setStatic(vtkPolyData* surface, std::size_t triangles);
 
+  /// Smooth cut surfaces (issue 16): extract() caches, per root, the smooth position of every
+  /// corner it shades (SurfaceShading::smoothCorner) with its guard and the render cells of the
+  /// triangles that used it, and reuses it at the next extraction. A new capsule changes only the
+  /// corners whose guard it passes: this drops those entries and appends their roots and cells
+  /// (to re-extract; call after SurfaceShading::addCapsule). The result equals a from-scratch
+  /// extraction bit for bit (tests/app/test_smooth_cache.cpp).
+  void invalidateSmooth(const core::Capsule& capsule, std::vector<std::uint32_t>& roots,
+                        std::vector<std::uint64_t>& cells);
+  /// Forgets every cached smooth corner (capsules removed, smooth cuts switched, new mesh).
+  void clearSmoothCache();
+  /// Corners projected (cache misses) since the surface was set up (for benchmarks and tests).
+  [[nodiscard]] std::size_t smoothProjections() const { return smoothProjections_; }
+
   /// Triangles of all chunks.
   [[nodiscard]] std::size_t totalTriangles() const;
   /// Bounds of the chunks' poly data (xmin,xmax,ymin,ymax,zmin,zmax); all zero when empty.
@@ -105,6 +119,23 @@ class ChunkedSurface {
     void drop(std::uint64_t cells);
     /// Shades `t` and appends it.
     void add(const core::VisibleTriangle& t, const SurfaceShading& shading);
+    /// The same with the corner positions given (9 values).
+    void add(const core::VisibleTriangle& t, const SurfaceShading& shading, const float pos9[9]);
+  };
+  /// One root's smooth corners (invalidateSmooth): open addressing on the exact coordinates.
+  struct SmoothCorner {
+    core::Vec3 p{};
+    float moved[3] = {0.0f, 0.0f, 0.0f};
+    bool used = false;
+    double guard = 0.0;
+    std::uint64_t cells = 0;  ///< render cells of the triangles that used it
+  };
+  struct SmoothCorners {
+    std::vector<SmoothCorner> slots;
+    std::size_t count = 0;
+    /// The slot of p: found (used) or free for it.
+    SmoothCorner& slot(const core::Vec3& p);
+    void grow();
   };
 
   Chunk& addChunk();
@@ -115,6 +146,16 @@ class ChunkedSurface {
   std::vector<RootTris> rootTris_;
   std::vector<std::uint32_t> chunkOfRoot_;
   std::vector<core::Vec3> rootCentroid_;
+  // Smooth cut cache (invalidateSmooth): per root, and the roots' bounding boxes (lo, hi).
+  std::vector<SmoothCorners> smooth_;
+  std::vector<std::array<core::Vec3, 2>> rootBox_;
+  double maxGuard_ = 0.0;  ///< largest finite guard cached
+  /// Uniform grid over the root boxes (cell: the largest box extent), for invalidateSmooth.
+  std::unordered_map<long long, std::vector<std::uint32_t>> rootGrid_;
+  double rootCell_ = 1.0;
+  std::vector<std::uint32_t> rootStamp_;
+  std::uint32_t stamp_ = 0;
+  std::size_t smoothProjections_ = 0;
 };
 
 }  // namespace tetdrill::render

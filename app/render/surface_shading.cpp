@@ -21,10 +21,16 @@ struct PointKeyHash {
     const double c[3] = {k.x + 0.0, k.y + 0.0, k.z + 0.0};
     std::uint64_t h[3];
     std::memcpy(h, c, sizeof h);
-    std::uint64_t v = h[0] * 0x9E3779B97F4A7C15ull;
-    v ^= h[1] + 0x7F4A7C159E3779B9ull + (v << 6) + (v >> 2);
-    v ^= h[2] + 0x94D049BB133111EBull + (v << 6) + (v >> 2);
-    return static_cast<std::size_t>(v);
+    // Lattice points have mostly zero low mantissa bits and the tables mask the low bits: each
+    // word goes through a full 64-bit mixer (splitmix64's finaliser).
+    auto mix = [](std::uint64_t x) {
+      x ^= x >> 30;
+      x *= 0xBF58476D1CE4E5B9ull;
+      x ^= x >> 27;
+      x *= 0x94D049BB133111EBull;
+      return x ^ (x >> 31);
+    };
+    return static_cast<std::size_t>(mix(mix(mix(h[0]) ^ h[1]) ^ h[2]));
   }
 };
 
@@ -275,6 +281,18 @@ void SurfaceShading::cornerPositions(const core::VisibleTriangle& t, float out[9
     }
     for (int d = 0; d < 3; ++d) out[3 * k + d] = static_cast<float>(p[d]);
   }
+}
+
+core::Vec3 SurfaceShading::smoothCorner(const core::VisibleTriangle& t, int k,
+                                        double& guard) const {
+  core::Vec3 p = t.corners[k];
+  std::array<double, 4> b = t.bary[k];
+  for (double& w : b) {
+    if (std::abs(w) < 1e-9) w = 0.0;
+  }
+  // As cornerPositions(): with no capsule, move() leaves p (guard: the projector's reach).
+  smooth_->move(p, smooth_->constraintOf(t.root, b), false, &guard);
+  return p;
 }
 
 void SurfaceShading::beginRoot(std::uint32_t root) const {

@@ -107,29 +107,42 @@ bool SweptBoundary::signedDistance(const Vec3& p, double& sd, Vec3* grad) const 
   return true;
 }
 
-bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims,
-                            double maxMove) const {
-  if (dims <= 0) return false;
+bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
+                            double* guard) const {
+  // guard: max over the evaluated points x of (f(x), or reach_ where none is near) plus the
+  // farthest x from p (see SmoothProjector::move).
+  double worstF = -std::numeric_limits<double>::infinity(), farthest = 0.0;
+  auto eval = [&](const Vec3& x, double& f, Vec3* g) {
+    const bool near = signedDistance(x, f, g);
+    worstF = std::max(worstF, near ? f : reach_);
+    farthest = std::max(farthest, dist(x, p));
+    return near;
+  };
+  auto done = [&](bool ok) {
+    if (guard) *guard = worstF + farthest;
+    return ok;
+  };
+  if (dims <= 0) return done(false);
   Vec3 x = p;
   for (int iter = 0; iter < 16; ++iter) {
     double f = 0.0;
     Vec3 g{};
-    if (!signedDistance(x, f, &g)) return false;
+    if (!eval(x, f, &g)) return done(false);
     if (std::abs(f) < 1e-10) break;
     Vec3 gt{0.0, 0.0, 0.0};
     for (int k = 0; k < dims; ++k) gt = add(gt, scale(basis[k], dot(g, basis[k])));
     const double gt2 = norm2(gt);
-    if (gt2 < 1e-4) return false;  // the subspace grazes the boundary
+    if (gt2 < 1e-4) return done(false);  // the subspace grazes the boundary
     Vec3 step = scale(gt, -f / gt2);
     const double len = norm(step);
     if (len > maxMove) step = scale(step, maxMove / len);
     x = add(x, step);
-    if (dist(x, p) > maxMove) return false;
+    if (dist(x, p) > maxMove) return done(false);
   }
   double f = 0.0;
-  if (!signedDistance(x, f) || std::abs(f) > 1e-7) return false;
+  if (!eval(x, f, nullptr) || std::abs(f) > 1e-7) return done(false);
   p = x;
-  return true;
+  return done(true);
 }
 
 // ---- SmoothProjector ---------------------------------------------------------------------
@@ -233,16 +246,29 @@ SurfaceConstraint SmoothProjector::constraintOf(std::uint32_t root,
   return c;
 }
 
-bool SmoothProjector::move(Vec3& p, const SurfaceConstraint& c, bool rimOutside) const {
-  double sd = 0.0;
-  if (!swept_.signedDistance(p, sd) || std::abs(sd) > band_) return false;
-  if (c.planes > 0 && sd > 0 && !rimOutside) return false;
+double SmoothProjector::capsuleDistance(const Vec3& p, const Capsule& capsule) {
+  Vec3 q{};
+  return segmentDistance(p, capsule, q) - capsule.radius;
+}
+
+bool SmoothProjector::move(Vec3& p, const SurfaceConstraint& c, bool rimOutside,
+                           double* guard) const {
   std::array<Vec3, 3> basis{};
   const int dims = freeBasis(c, basis);
-  if (dims == 0) return false;
+  if (dims == 0) {
+    // Fixed whatever the capsules are.
+    if (guard) *guard = -std::numeric_limits<double>::infinity();
+    return false;
+  }
+  double sd = 0.0;
+  const bool near = swept_.signedDistance(p, sd);
+  // Decided by the value at p alone: only a capsule at least as close as that value changes it.
+  if (guard) *guard = near ? sd : swept_.reach();
+  if (!near || std::abs(sd) > band_) return false;
+  if (c.planes > 0 && sd > 0 && !rimOutside) return false;
   // Within the original surface the curve may lie far off where the cut grazes it: at most one
   // band there (no spikes along the rim).
-  return swept_.project(p, basis, dims, dims == 3 ? 2.0 * band_ : band_);
+  return swept_.project(p, basis, dims, dims == 3 ? 2.0 * band_ : band_, guard);
 }
 
 }  // namespace tetdrill::core

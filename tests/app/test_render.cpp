@@ -271,6 +271,41 @@ TEST(BoneScene, SmoothCutIncrementalEqualsFull) {
   EXPECT_EQ(bottom(common), bottom(exact));
 }
 
+// The per-corner cache of the smooth cut (ChunkedSurface::invalidateSmooth): after random
+// strokes (several seeds, spheres and capsules, one to three capsules per update) the shown
+// positions equal a from-scratch scene's bit for bit.
+TEST(BoneScene, SmoothCutCacheEqualsFromScratchAfterRandomStrokes) {
+  for (const std::uint32_t seed : {7u, 31u, 4242u}) {
+    core::ErosionParams params;
+    params.dMax = 4;
+    core::HierarchicalMesh mesh(oracle::makeJitteredKuhnMesh(3, 3, 2, 4.0, {0, 0, 0}, 0.2, seed),
+                                params);
+    render::BoneScene scene;
+    scene.setMesh(mesh, 2);
+    const std::vector<core::Capsule> path =
+        oracle::randomCapsules(18, {0, 0, 5}, {12, 12, 8}, 0.5, 0.4, 1.8, 2.5, seed);
+    std::vector<std::uint32_t> roots;
+    std::vector<std::uint64_t> cells;
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      const core::StepResult r = mesh.erode(path[i]);
+      roots.insert(roots.end(), r.changedRoots.begin(), r.changedRoots.end());
+      cells.insert(cells.end(), r.changedCells.begin(), r.changedCells.end());
+      scene.addErodedCapsule(path[i]);
+      if (i % 3 == 1) continue;  // some updates carry two capsules
+      scene.updateRoots(mesh, roots, cells);
+      roots.clear();
+      cells.clear();
+    }
+    scene.updateRoots(mesh, roots, cells);
+    render::BoneScene full;
+    for (const core::Capsule& c : scene.erodedCapsules()) full.addErodedCapsule(c);
+    full.setMesh(mesh, 2);
+    const auto shown = sceneTriangles(scene);
+    EXPECT_EQ(shown, sceneTriangles(full)) << "seed " << seed;
+    EXPECT_EQ(shown.size(), meshTriangles(mesh).size());
+  }
+}
+
 TEST(BoneScene, UpdateWithoutChangesRebuildsNothing) {
   core::HierarchicalMesh mesh = cube();
   render::BoneScene scene;

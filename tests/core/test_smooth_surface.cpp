@@ -338,6 +338,60 @@ TEST(SmoothSurface, OracleFindsAPlantedIntersectionAndHole) {
   EXPECT_FALSE(closedManifoldOriented(s));
 }
 
+// The guard of SmoothProjector::move (what renderers cache by): a capsule added later whose
+// signed distance at the exact vertex exceeds the guard leaves the result bit for bit as a
+// projector built from scratch with all capsules gives it. Vertices of a real cut, random
+// strokes; the check must be able to fail: some vertices within their guard do change.
+TEST(SmoothSurface, GuardBoundsWhatALaterCapsuleChanges) {
+  tc::ErosionParams params;
+  params.dMax = 5;
+  tc::HierarchicalMesh hm(tc::makeCube12(10.0), params);
+  std::vector<tc::Capsule> caps;
+  for (int i = 0; i < 10; ++i) {
+    const double x = -6.0 + 1.1 * i;
+    caps.push_back({{x, 0.2 * i - 1.0, 4.6}, {x + 1.1, 0.2 * i - 0.8, 4.3 - 0.1 * i}, 1.2});
+    hm.erode(caps.back());
+  }
+  const tc::SurfaceMesh exact = hm.visibleSurface();
+  std::vector<std::uint32_t> rootOf(exact.points.size() / 3, tc::kNoTet);
+  for (std::size_t t = 0; t < exact.triangles.size(); ++t) {
+    for (const std::uint32_t v : exact.triangles[t]) rootOf[v] = exact.rootId[t];
+  }
+  // Later capsules: the stroke going on, one far away, one crossing the cut.
+  const std::vector<tc::Capsule> later = {{{5.0, 1.0, 3.3}, {5.8, 1.2, 3.2}, 1.2},
+                                          {{-4.0, -4.0, -4.0}, {-4.0, -4.0, -4.0}, 1.0},
+                                          {{0.0, -2.0, 4.4}, {0.5, 2.0, 4.4}, 0.8}};
+  std::size_t kept = 0, dropped = 0, changedWithin = 0;
+  for (std::size_t n = 0; n < later.size(); ++n) {
+    std::vector<tc::Capsule> all(caps.begin(), caps.begin() + static_cast<std::ptrdiff_t>(10));
+    for (std::size_t k = 0; k <= n; ++k) all.push_back(later[k]);
+    const std::vector<tc::Capsule> prev(all.begin(), all.end() - 1);
+    const tc::SmoothProjector old(hm, prev);
+    const tc::SmoothProjector fresh(hm, all);
+    ASSERT_EQ(old.band(), fresh.band());
+    for (std::size_t v = 0; v < rootOf.size(); ++v) {
+      if (rootOf[v] == tc::kNoTet) continue;
+      const tc::Vec3 p = pt(exact, static_cast<std::uint32_t>(v));
+      const tc::SurfaceConstraint c = old.constraintOf(rootOf[v], old.snapBary(rootOf[v], p));
+      tc::Vec3 a = p, b = p;
+      double guard = 0.0;
+      old.move(a, c, false, &guard);
+      fresh.move(b, c, false);
+      if (tc::SmoothProjector::capsuleDistance(p, all.back()) > guard) {
+        ++kept;
+        ASSERT_EQ(a, b) << "vertex " << v << " capsule " << n << " guard " << guard;
+      } else {
+        ++dropped;
+        changedWithin += a != b;
+      }
+    }
+  }
+  std::printf("guard: %zu results kept, %zu dropped (%zu of them changed)\n", kept, dropped,
+              changedWithin);
+  EXPECT_GT(changedWithin, 0u);
+  EXPECT_GT(kept, 10 * dropped);  // the guard is tight: most of the cut keeps its result
+}
+
 TEST(SmoothSurface, NoCapsulesNoChange) {
   tc::HierarchicalMesh hm(tc::makeCube12(10.0));
   const tc::Capsule cap{{5.0, 5.0, 5.0}, {5.0, 5.0, 5.0}, 2.0};

@@ -48,8 +48,9 @@ class SweptBoundary {
 
   /// Moves p onto the swept boundary within the affine subspace p + span(basis[0..dims)) (dims 3:
   /// free, 2: a plane, 1: a line), at most `maxMove` away. Returns false (p untouched) when it
-  /// does not converge.
-  bool project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove) const;
+  /// does not converge. `guard` (optional): see SmoothProjector::move.
+  bool project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
+               double* guard = nullptr) const;
 
  private:
   [[nodiscard]] long long key(long long i, long long j, long long k) const;
@@ -89,7 +90,18 @@ class SmoothProjector {
   /// Moves p per the rules (returns true when it moved). `rimOutside` false: a vertex on the
   /// original surface outside the swept region stays (smoothSurface passes false for the
   /// vertices on no cut face; a renderer, which sees one triangle at a time, always false).
-  bool move(Vec3& p, const SurfaceConstraint& c, bool rimOutside = true) const;
+  ///
+  /// `guard` (optional, for caches of the result across added capsules): a capsule C added later
+  /// leaves the result unchanged (bit for bit) when C's signed distance at the original p is
+  /// greater than *guard. (The rule only evaluates the swept boundary at points x within
+  /// farthest of p; a capsule that is nowhere the strict minimum there changes nothing, and
+  /// d_C(x) >= d_C(p) - farthest. So guard = the largest value evaluated (the reach where no
+  /// capsule was near) + farthest; -infinity for a fixed vertex.) The guard stays valid while
+  /// such capsules are added.
+  bool move(Vec3& p, const SurfaceConstraint& c, bool rimOutside = true,
+            double* guard = nullptr) const;
+  /// Signed distance of p to the capsule (distance to its axis segment minus its radius).
+  [[nodiscard]] static double capsuleDistance(const Vec3& p, const Capsule& capsule);
 
  private:
   TetMesh roots_;  // a copy: renderers keep the projector, not the mesh

@@ -100,6 +100,8 @@ class BoneScene {
 
   /// Number of triangles shown.
   [[nodiscard]] std::size_t triangleCount() const;
+  /// Smooth cut corners projected so far (cache misses, see ChunkedSurface::invalidateSmooth).
+  [[nodiscard]] std::size_t smoothProjections() const;
   /// Bounds of the surface (xmin,xmax,ymin,ymax,zmin,zmax); all zero when empty.
   [[nodiscard]] std::array<double, 6> bounds() const;
   /// The surface actors, for picking. They change with setMesh() and when updateRoots() splits

@@ -68,6 +68,13 @@ class SurfaceShading {
   /// The 3 corner positions of `t` (9 values), moved per core::SmoothProjector when smooth cuts
   /// are on (a function of each corner alone, so corners shared by triangles still meet).
   void cornerPositions(const core::VisibleTriangle& t, float out[9]) const;
+  /// True when cornerPositions() moves corners (smooth cuts on, setRoots() called): then the
+  /// smooth position of each corner is smoothCorner(), which renderers may cache (issue 16).
+  [[nodiscard]] bool smoothCacheable() const { return smoothOn_ && smooth_ != nullptr; }
+  /// The smooth position of corner k of `t`, as cornerPositions() gives it (in double), and the
+  /// guard of core::SmoothProjector::move: a capsule added later changes it only where the
+  /// capsule's signed distance at the exact corner is <= guard.
+  [[nodiscard]] core::Vec3 smoothCorner(const core::VisibleTriangle& t, int k, double& guard) const;
 
   /// Starts shading the triangles of root `root` (one extraction): empties the corner cache and
   /// takes the root's deepest sub-tet size as the least band width. Call before cornerNormals().
