@@ -405,6 +405,95 @@ void conform(std::vector<Vec3>& pos, std::vector<std::array<std::uint32_t, 3>>& 
   }
 }
 
+// The exact surface is not manifold where two sub-tets of material touch along an edge only
+// (material, void, material, void around it): the edge is in four triangles. Each material wedge
+// there gets its own midpoint on that edge (its two triangles found by the angular order around
+// the edge), so afterwards every edge is in exactly two triangles. The midpoints of one edge
+// start at the same place; the groups are returned (separateMidpoints).
+std::vector<std::vector<std::uint32_t>> splitPinchedEdges(
+    std::vector<Vec3>& ref, std::vector<Vec3>& pos, std::vector<std::array<std::uint32_t, 3>>& tris,
+    std::vector<std::uint32_t>& rootId) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::uint32_t>> uses;
+  for (std::uint32_t t = 0; t < tris.size(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = tris[t][k], b = tris[t][(k + 1) % 3];
+      uses[{std::min(a, b), std::max(a, b)}].push_back(t);
+    }
+  }
+  std::vector<std::vector<std::uint32_t>> groups;
+  for (const auto& [e, ts] : uses) {
+    if (ts.size() <= 2 || ts.size() % 2 != 0) continue;
+    const auto [a, b] = e;
+    const Vec3 u = normalized(sub(ref[b], ref[a]));
+    const Vec3 e1 = smooth_detail::perpendicular(u);
+    const Vec3 e2 = cross(u, e1);
+    struct Use {
+      double angle;
+      std::uint32_t tri;
+      bool towardsPlus;  // the outward normal points to increasing angle
+    };
+    std::vector<Use> around;
+    for (const std::uint32_t t : ts) {
+      std::uint32_t c = 0;
+      for (const std::uint32_t x : tris[t]) {
+        if (x != a && x != b) c = x;
+      }
+      const Vec3 r = sub(ref[c], ref[a]);
+      const double angle = std::atan2(dot(r, e2), dot(r, e1));
+      const auto& tr = tris[t];
+      const Vec3 n = cross(sub(ref[tr[1]], ref[tr[0]]), sub(ref[tr[2]], ref[tr[0]]));
+      const Vec3 radial = sub(r, scale(u, dot(r, u)));
+      around.push_back({angle, t, dot(n, cross(u, radial)) > 0.0});
+    }
+    std::sort(around.begin(), around.end(),
+              [](const Use& x, const Use& y) { return x.angle < y.angle; });
+    // The material is behind each triangle: the partner is the neighbour on that side.
+    const std::size_t m = around.size();
+    std::vector<std::size_t> partner(m);
+    for (std::size_t i = 0; i < m; ++i) {
+      partner[i] = around[i].towardsPlus ? (i + m - 1) % m : (i + 1) % m;
+    }
+    bool consistent = true;
+    for (std::size_t i = 0; i < m; ++i) consistent = consistent && partner[partner[i]] == i;
+    if (!consistent) continue;
+    std::vector<std::uint32_t> group;
+    for (std::size_t i = 0; i < m; ++i) {
+      if (partner[i] < i) continue;
+      const auto mid = static_cast<std::uint32_t>(pos.size());
+      pos.push_back(tetdrill::core::mid(pos[a], pos[b]));
+      if (&ref != &pos) ref.push_back(tetdrill::core::mid(ref[a], ref[b]));
+      group.push_back(mid);
+      for (const std::uint32_t t : {around[i].tri, around[partner[i]].tri}) {
+        const auto tr = tris[t];
+        int k = 0;
+        while (!((tr[k] == a || tr[k] == b) && (tr[(k + 1) % 3] == a || tr[(k + 1) % 3] == b))) ++k;
+        tris[t] = {tr[k], mid, tr[(k + 2) % 3]};
+        tris.push_back({mid, tr[(k + 1) % 3], tr[(k + 2) % 3]});
+        rootId.push_back(rootId[t]);
+      }
+    }
+    groups.push_back(std::move(group));
+  }
+  return groups;
+}
+
+// The midpoints of one pinched edge lie on the same point of the swept boundary after the
+// projection: each moves a little into its own wedge (against the mean normal of its triangles),
+// so the two sheets meet at no point but a and b.
+void separateMidpoints(Work& w, const std::vector<std::vector<std::uint32_t>>& groups, double eps) {
+  if (groups.empty()) return;
+  std::vector<Vec3> normalSum(w.pos.size(), Vec3{0.0, 0.0, 0.0});
+  for (std::size_t t = 0; t < w.tris.size(); ++t) {
+    const Vec3 n = normalized(triNormal(w, t));
+    for (const std::uint32_t v : w.tris[t]) normalSum[v] = add(normalSum[v], n);
+  }
+  for (const auto& g : groups) {
+    for (const std::uint32_t v : g) {
+      w.pos[v] = sub(w.pos[v], scale(normalized(normalSum[v]), eps));
+    }
+  }
+}
+
 }  // namespace
 
 SurfaceMesh smoothSurface(const HierarchicalMesh& mesh, std::span<const Capsule> capsules,
@@ -482,6 +571,8 @@ SurfaceMesh smoothSurface(const HierarchicalMesh& mesh, const SurfaceMesh& exact
   if (st.flippedAtEnd > 0 && collapseRimSlivers(w) > 0) {
     st.flippedAtEnd = untangle(w, params.untangleIterations);
   }
+  const auto pinched = splitPinchedEdges(w.ref, w.pos, w.tris, w.rootId);
+  separateMidpoints(w, pinched, 1e-3 * proj.band());
   SurfaceMesh out;
   out.points.reserve(3 * w.pos.size());
   for (const Vec3& p : w.pos) out.points.insert(out.points.end(), {p[0], p[1], p[2]});

@@ -225,23 +225,29 @@ TEST(SmoothSurface, BallOfTheIssueMeetsAreaDistanceAndVolume) {
               m.faces, m.area, m.rms, m.maxDist, st.movedVertices, st.flippedAfterMove,
               st.flippedAtEnd);
   // The exact surface is closed and oriented but has a few non-manifold edges (sub-tets that
-  // touch along an edge); the smooth one keeps exactly those and nothing else.
+  // touch along an edge); the smooth one splits each per material wedge: closed and manifold.
   EXPECT_TRUE(closedOriented(exact));
   const std::size_t exactNonManifold = nonManifoldEdges(exact);
   EXPECT_LE(exactNonManifold, 3u);
   EXPECT_GT(e.area, 1.5 * sphereArea);  // the staircase the issue measured
   EXPECT_NEAR(m.area, sphereArea, 0.05 * sphereArea);
   EXPECT_LE(m.rms, 0.005);
-  EXPECT_TRUE(closedOriented(smooth));
-  EXPECT_EQ(nonManifoldEdges(smooth), exactNonManifold);
+  EXPECT_GT(exactNonManifold, 0u);
+  EXPECT_TRUE(closedManifoldOriented(smooth));
+  EXPECT_EQ(nonManifoldEdges(smooth), 0u);
   const double remaining = hm.remainingVolumeMm3();
   EXPECT_NEAR(enclosedVolume(exact), remaining, 1e-6 * remaining);
   EXPECT_NEAR(enclosedVolume(smooth), remaining, 0.005 * remaining);
   // Folds left: only at those edges (two wedges pressed onto one sphere).
   EXPECT_LE(st.flippedAtEnd, exactNonManifold);
-  const std::size_t hits = selfIntersections(smooth, nonManifoldVertices(smooth));
-  std::printf("ball d5: %zu intersecting triangle pairs away from those edges\n", hits);
+  // Known limit: the two wedges at a split edge are pressed onto one sphere and fold into each
+  // other there (20 pairs, all at the exact surface's non-manifold vertices); none elsewhere.
+  const std::size_t hits = selfIntersections(smooth, nonManifoldVertices(exact));
+  const std::size_t all = selfIntersections(smooth);
+  std::printf("ball d5: %zu intersecting triangle pairs, %zu away from the split edges\n", all,
+              hits);
   EXPECT_EQ(hits, 0u);
+  EXPECT_LE(all, 20u);
 }
 
 // A groove across the top of cube12: a 1.5 mm burr from x = -7 to 7 at depth 0.7 mm, as 14
@@ -318,14 +324,14 @@ TEST(SmoothSurface, NoSelfIntersectionsBruteForce) {
     const tc::Capsule cap{{0.3, -0.2, 0.1}, {0.3, -0.2, 0.1}, 2.0};
     hm.erode(cap);
     const tc::SurfaceMesh smooth = tc::smoothSurface(hm, {&cap, 1});
-    EXPECT_TRUE(closedOriented(smooth));
-    EXPECT_EQ(selfIntersections(smooth, nonManifoldVertices(smooth)), 0u);
+    EXPECT_TRUE(closedManifoldOriented(smooth));
+    EXPECT_EQ(selfIntersections(smooth, nonManifoldVertices(hm.visibleSurface())), 0u);
   }
   {
     const Stroke s = stroke(4);
     const tc::SurfaceMesh smooth = tc::smoothSurface(s.hm, s.caps);
-    EXPECT_TRUE(closedOriented(smooth));
-    EXPECT_EQ(selfIntersections(smooth, nonManifoldVertices(smooth)), 0u);
+    EXPECT_TRUE(closedManifoldOriented(smooth));
+    EXPECT_EQ(selfIntersections(smooth, nonManifoldVertices(s.hm.visibleSurface())), 0u);
   }
 }
 

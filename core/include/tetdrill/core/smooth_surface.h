@@ -135,7 +135,9 @@ struct SmoothSurfaceStats {
 /// The smooth surface of `mesh` cut by `capsules` (every capsule that eroded it, oldest first):
 /// visibleSurface() with the vertices moved (rules above), folds untangled, long cut edges
 /// split (new points on the swept boundary). Closed and consistently oriented as the exact
-/// surface is; rootId is kept per triangle.
+/// surface is, and manifold: an edge where two sub-tets of material touch (in four triangles) gets
+/// one midpoint per material wedge, moved a little into it. Vertex ids of `exact` are kept (new
+/// vertices follow); rootId is kept per triangle.
 SurfaceMesh smoothSurface(const HierarchicalMesh& mesh, std::span<const Capsule> capsules,
                           const SmoothSurfaceParams& params = {},
                           SmoothSurfaceStats* stats = nullptr);
