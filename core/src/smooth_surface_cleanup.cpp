@@ -413,66 +413,80 @@ void conform(std::vector<Vec3>& pos, std::vector<std::array<std::uint32_t, 3>>& 
 std::vector<std::vector<std::uint32_t>> splitPinchedEdges(
     std::vector<Vec3>& ref, std::vector<Vec3>& pos, std::vector<std::array<std::uint32_t, 3>>& tris,
     std::vector<std::uint32_t>& rootId) {
-  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::uint32_t>> uses;
-  for (std::uint32_t t = 0; t < tris.size(); ++t) {
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t a = tris[t][k], b = tris[t][(k + 1) % 3];
-      uses[{std::min(a, b), std::max(a, b)}].push_back(t);
-    }
-  }
   std::vector<std::vector<std::uint32_t>> groups;
-  for (const auto& [e, ts] : uses) {
-    if (ts.size() <= 2 || ts.size() % 2 != 0) continue;
-    const auto [a, b] = e;
-    const Vec3 u = normalized(sub(ref[b], ref[a]));
-    const Vec3 e1 = smooth_detail::perpendicular(u);
-    const Vec3 e2 = cross(u, e1);
-    struct Use {
-      double angle;
-      std::uint32_t tri;
-      bool towardsPlus;  // the outward normal points to increasing angle
-    };
-    std::vector<Use> around;
-    for (const std::uint32_t t : ts) {
-      std::uint32_t c = 0;
-      for (const std::uint32_t x : tris[t]) {
-        if (x != a && x != b) c = x;
-      }
-      const Vec3 r = sub(ref[c], ref[a]);
-      const double angle = std::atan2(dot(r, e2), dot(r, e1));
-      const auto& tr = tris[t];
-      const Vec3 n = cross(sub(ref[tr[1]], ref[tr[0]]), sub(ref[tr[2]], ref[tr[0]]));
-      const Vec3 radial = sub(r, scale(u, dot(r, u)));
-      around.push_back({angle, t, dot(n, cross(u, radial)) > 0.0});
-    }
-    std::sort(around.begin(), around.end(),
-              [](const Use& x, const Use& y) { return x.angle < y.angle; });
-    // The material is behind each triangle: the partner is the neighbour on that side.
-    const std::size_t m = around.size();
-    std::vector<std::size_t> partner(m);
-    for (std::size_t i = 0; i < m; ++i) {
-      partner[i] = around[i].towardsPlus ? (i + m - 1) % m : (i + 1) % m;
-    }
-    bool consistent = true;
-    for (std::size_t i = 0; i < m; ++i) consistent = consistent && partner[partner[i]] == i;
-    if (!consistent) continue;
-    std::vector<std::uint32_t> group;
-    for (std::size_t i = 0; i < m; ++i) {
-      if (partner[i] < i) continue;
-      const auto mid = static_cast<std::uint32_t>(pos.size());
-      pos.push_back(tetdrill::core::mid(pos[a], pos[b]));
-      if (&ref != &pos) ref.push_back(tetdrill::core::mid(ref[a], ref[b]));
-      group.push_back(mid);
-      for (const std::uint32_t t : {around[i].tri, around[partner[i]].tri}) {
-        const auto tr = tris[t];
-        int k = 0;
-        while (!((tr[k] == a || tr[k] == b) && (tr[(k + 1) % 3] == a || tr[(k + 1) % 3] == b))) ++k;
-        tris[t] = {tr[k], mid, tr[(k + 2) % 3]};
-        tris.push_back({mid, tr[(k + 1) % 3], tr[(k + 2) % 3]});
-        rootId.push_back(rootId[t]);
+  // A triangle at two pinched edges is split at the first: the second waits for the next pass.
+  bool again = true;
+  for (int pass = 0; pass < 8 && again; ++pass) {
+    again = false;
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::uint32_t>> uses;
+    for (std::uint32_t t = 0; t < tris.size(); ++t) {
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t a = tris[t][k], b = tris[t][(k + 1) % 3];
+        uses[{std::min(a, b), std::max(a, b)}].push_back(t);
       }
     }
-    groups.push_back(std::move(group));
+    std::vector<std::uint8_t> split(tris.size(), 0);
+    for (const auto& [e, ts] : uses) {
+      if (ts.size() <= 2 || ts.size() % 2 != 0) continue;
+      const auto [a, b] = e;
+      bool fresh = true;
+      for (const std::uint32_t t : ts) fresh = fresh && !split[t];
+      if (!fresh) {
+        again = true;
+        continue;
+      }
+      const Vec3 u = normalized(sub(ref[b], ref[a]));
+      const Vec3 e1 = smooth_detail::perpendicular(u);
+      const Vec3 e2 = cross(u, e1);
+      struct Use {
+        double angle;
+        std::uint32_t tri;
+        bool towardsPlus;  // the outward normal points to increasing angle
+      };
+      std::vector<Use> around;
+      for (const std::uint32_t t : ts) {
+        std::uint32_t c = 0;
+        for (const std::uint32_t x : tris[t]) {
+          if (x != a && x != b) c = x;
+        }
+        const Vec3 r = sub(ref[c], ref[a]);
+        const double angle = std::atan2(dot(r, e2), dot(r, e1));
+        const auto& tr = tris[t];
+        const Vec3 n = cross(sub(ref[tr[1]], ref[tr[0]]), sub(ref[tr[2]], ref[tr[0]]));
+        const Vec3 radial = sub(r, scale(u, dot(r, u)));
+        around.push_back({angle, t, dot(n, cross(u, radial)) > 0.0});
+      }
+      std::sort(around.begin(), around.end(),
+                [](const Use& x, const Use& y) { return x.angle < y.angle; });
+      // The material is behind each triangle: the partner is the neighbour on that side.
+      const std::size_t m = around.size();
+      std::vector<std::size_t> partner(m);
+      for (std::size_t i = 0; i < m; ++i) {
+        partner[i] = around[i].towardsPlus ? (i + m - 1) % m : (i + 1) % m;
+      }
+      bool consistent = true;
+      for (std::size_t i = 0; i < m; ++i) consistent = consistent && partner[partner[i]] == i;
+      if (!consistent) continue;
+      std::vector<std::uint32_t> group;
+      for (std::size_t i = 0; i < m; ++i) {
+        if (partner[i] < i) continue;
+        const auto mid = static_cast<std::uint32_t>(pos.size());
+        pos.push_back(tetdrill::core::mid(pos[a], pos[b]));
+        if (&ref != &pos) ref.push_back(tetdrill::core::mid(ref[a], ref[b]));
+        group.push_back(mid);
+        for (const std::uint32_t t : {around[i].tri, around[partner[i]].tri}) {
+          const auto tr = tris[t];
+          int k = 0;
+          while (!((tr[k] == a || tr[k] == b) && (tr[(k + 1) % 3] == a || tr[(k + 1) % 3] == b)))
+            ++k;
+          tris[t] = {tr[k], mid, tr[(k + 2) % 3]};
+          tris.push_back({mid, tr[(k + 1) % 3], tr[(k + 2) % 3]});
+          rootId.push_back(rootId[t]);
+          split[t] = 1;
+        }
+      }
+      groups.push_back(std::move(group));
+    }
   }
   return groups;
 }

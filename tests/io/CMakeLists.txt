@@ -20,6 +20,14 @@ tetdrill_add_gtest(tetdrill_io_tests
   TIMEOUT 600)
 target_include_directories(tetdrill_io_tests PRIVATE ${ITK_INCLUDE_DIRS})
 
+# Smooth cut surfaces (issue 16) on the headsq CT mesh: own executable (meshes the CT once).
+tetdrill_add_gtest(tetdrill_smooth_headsq_tests
+  SOURCES test_smooth_headsq.cpp
+  LIBS tetdrill_io tetdrill_core ${ITK_LIBRARIES}
+  LABELS io
+  TIMEOUT 600)
+target_include_directories(tetdrill_smooth_headsq_tests PRIVATE ${ITK_INCLUDE_DIRS})
+
 # Exit codes and "nothing written" of the command line (the CLI exists when IO and HAPTICS are on).
 if(TARGET tetdrill)
   add_test(NAME io_cli_ct_commands
