@@ -225,23 +225,29 @@ TEST(SmoothSurface, BallOfTheIssueMeetsAreaDistanceAndVolume) {
               m.faces, m.area, m.rms, m.maxDist, st.movedVertices, st.flippedAfterMove,
               st.flippedAtEnd);
   // The exact surface is closed and oriented but has a few non-manifold edges (sub-tets that
-  // touch along an edge); the smooth one keeps exactly those and nothing else.
+  // touch along an edge); the smooth one splits each per material wedge: closed and manifold.
   EXPECT_TRUE(closedOriented(exact));
   const std::size_t exactNonManifold = nonManifoldEdges(exact);
   EXPECT_LE(exactNonManifold, 3u);
   EXPECT_GT(e.area, 1.5 * sphereArea);  // the staircase the issue measured
   EXPECT_NEAR(m.area, sphereArea, 0.05 * sphereArea);
   EXPECT_LE(m.rms, 0.005);
-  EXPECT_TRUE(closedOriented(smooth));
-  EXPECT_EQ(nonManifoldEdges(smooth), exactNonManifold);
+  EXPECT_GT(exactNonManifold, 0u);
+  EXPECT_TRUE(closedManifoldOriented(smooth));
+  EXPECT_EQ(nonManifoldEdges(smooth), 0u);
   const double remaining = hm.remainingVolumeMm3();
   EXPECT_NEAR(enclosedVolume(exact), remaining, 1e-6 * remaining);
   EXPECT_NEAR(enclosedVolume(smooth), remaining, 0.005 * remaining);
   // Folds left: only at those edges (two wedges pressed onto one sphere).
   EXPECT_LE(st.flippedAtEnd, exactNonManifold);
-  const std::size_t hits = selfIntersections(smooth, nonManifoldVertices(smooth));
-  std::printf("ball d5: %zu intersecting triangle pairs away from those edges\n", hits);
+  // Known limit: the two wedges at a split edge are pressed onto one sphere and fold into each
+  // other there (20 pairs, all at the exact surface's non-manifold vertices); none elsewhere.
+  const std::size_t hits = selfIntersections(smooth, nonManifoldVertices(exact));
+  const std::size_t all = selfIntersections(smooth);
+  std::printf("ball d5: %zu intersecting triangle pairs, %zu away from the split edges\n", all,
+              hits);
   EXPECT_EQ(hits, 0u);
+  EXPECT_LE(all, 20u);
 }
 
 // A groove across the top of cube12: a 1.5 mm burr from x = -7 to 7 at depth 0.7 mm, as 14
@@ -318,14 +324,14 @@ TEST(SmoothSurface, NoSelfIntersectionsBruteForce) {
     const tc::Capsule cap{{0.3, -0.2, 0.1}, {0.3, -0.2, 0.1}, 2.0};
     hm.erode(cap);
     const tc::SurfaceMesh smooth = tc::smoothSurface(hm, {&cap, 1});
-    EXPECT_TRUE(closedOriented(smooth));
-    EXPECT_EQ(selfIntersections(smooth, nonManifoldVertices(smooth)), 0u);
+    EXPECT_TRUE(closedManifoldOriented(smooth));
+    EXPECT_EQ(selfIntersections(smooth, nonManifoldVertices(hm.visibleSurface())), 0u);
   }
   {
     const Stroke s = stroke(4);
     const tc::SurfaceMesh smooth = tc::smoothSurface(s.hm, s.caps);
-    EXPECT_TRUE(closedOriented(smooth));
-    EXPECT_EQ(selfIntersections(smooth, nonManifoldVertices(smooth)), 0u);
+    EXPECT_TRUE(closedManifoldOriented(smooth));
+    EXPECT_EQ(selfIntersections(smooth, nonManifoldVertices(s.hm.visibleSurface())), 0u);
   }
 }
 
@@ -336,6 +342,60 @@ TEST(SmoothSurface, OracleFindsAPlantedIntersectionAndHole) {
   s.triangles = {{0, 1, 2}, {3, 4, 5}};
   EXPECT_EQ(selfIntersections(s), 1u);
   EXPECT_FALSE(closedManifoldOriented(s));
+}
+
+// The guard of SmoothProjector::move (what renderers cache by): a capsule added later whose
+// signed distance at the exact vertex exceeds the guard leaves the result bit for bit as a
+// projector built from scratch with all capsules gives it. Vertices of a real cut, random
+// strokes; the check must be able to fail: some vertices within their guard do change.
+TEST(SmoothSurface, GuardBoundsWhatALaterCapsuleChanges) {
+  tc::ErosionParams params;
+  params.dMax = 5;
+  tc::HierarchicalMesh hm(tc::makeCube12(10.0), params);
+  std::vector<tc::Capsule> caps;
+  for (int i = 0; i < 10; ++i) {
+    const double x = -6.0 + 1.1 * i;
+    caps.push_back({{x, 0.2 * i - 1.0, 4.6}, {x + 1.1, 0.2 * i - 0.8, 4.3 - 0.1 * i}, 1.2});
+    hm.erode(caps.back());
+  }
+  const tc::SurfaceMesh exact = hm.visibleSurface();
+  std::vector<std::uint32_t> rootOf(exact.points.size() / 3, tc::kNoTet);
+  for (std::size_t t = 0; t < exact.triangles.size(); ++t) {
+    for (const std::uint32_t v : exact.triangles[t]) rootOf[v] = exact.rootId[t];
+  }
+  // Later capsules: the stroke going on, one far away, one crossing the cut.
+  const std::vector<tc::Capsule> later = {{{5.0, 1.0, 3.3}, {5.8, 1.2, 3.2}, 1.2},
+                                          {{-4.0, -4.0, -4.0}, {-4.0, -4.0, -4.0}, 1.0},
+                                          {{0.0, -2.0, 4.4}, {0.5, 2.0, 4.4}, 0.8}};
+  std::size_t kept = 0, dropped = 0, changedWithin = 0;
+  for (std::size_t n = 0; n < later.size(); ++n) {
+    std::vector<tc::Capsule> all(caps.begin(), caps.begin() + static_cast<std::ptrdiff_t>(10));
+    for (std::size_t k = 0; k <= n; ++k) all.push_back(later[k]);
+    const std::vector<tc::Capsule> prev(all.begin(), all.end() - 1);
+    const tc::SmoothProjector old(hm, prev);
+    const tc::SmoothProjector fresh(hm, all);
+    ASSERT_EQ(old.band(), fresh.band());
+    for (std::size_t v = 0; v < rootOf.size(); ++v) {
+      if (rootOf[v] == tc::kNoTet) continue;
+      const tc::Vec3 p = pt(exact, static_cast<std::uint32_t>(v));
+      const tc::SurfaceConstraint c = old.constraintOf(rootOf[v], old.snapBary(rootOf[v], p));
+      tc::Vec3 a = p, b = p;
+      double guard = 0.0;
+      old.move(a, c, false, &guard);
+      fresh.move(b, c, false);
+      if (tc::SmoothProjector::capsuleDistance(p, all.back()) > guard) {
+        ++kept;
+        ASSERT_EQ(a, b) << "vertex " << v << " capsule " << n << " guard " << guard;
+      } else {
+        ++dropped;
+        changedWithin += a != b;
+      }
+    }
+  }
+  std::printf("guard: %zu results kept, %zu dropped (%zu of them changed)\n", kept, dropped,
+              changedWithin);
+  EXPECT_GT(changedWithin, 0u);
+  EXPECT_GT(kept, 10 * dropped);  // the guard is tight: most of the cut keeps its result
 }
 
 TEST(SmoothSurface, NoCapsulesNoChange) {
