@@ -4,6 +4,7 @@
 // Every input is checked before the threads start; outputs are written to temporary files and
 // renamed into place only after the run succeeded.
 #include <atomic>
+#include <chrono>
 #include <csignal>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 
 #include "burr_options.h"
 #include "cli_support.h"
@@ -152,6 +154,21 @@ void runSimulate(const SimulateOptions& o) {
       monitor->observe(burrSteps++, burr);
     };
   }
+  // The headless consumer takes every step's changed surface as a renderer would (so the
+  // stats show what a GUI would get: "surfaces" published and dropped). Test hook:
+  // TETDRILL_TEST_SURFACE_QUEUE=N gives the queue N entries and a consumer that takes 20 ms per
+  // entry, a renderer far behind, which forces drops.
+  std::uint64_t surfaceTriangles = 0;  // consumer thread, read after run()
+  int slowConsumerMs = 0;
+  if (const char* q = std::getenv("TETDRILL_TEST_SURFACE_QUEUE"); q != nullptr && *q != '\0') {
+    cfg.stepSurfaceQueueCapacity = static_cast<std::size_t>(std::max(1L, std::atol(q)));
+    slowConsumerMs = 20;
+  }
+  cfg.onStepSurface = [&surfaceTriangles,
+                       slowConsumerMs](std::unique_ptr<haptics::StepSurface> step) {
+    surfaceTriangles += step->triangles.size();
+    if (slowConsumerMs > 0) std::this_thread::sleep_for(std::chrono::milliseconds(slowConsumerMs));
+  };
   core::ErosionParams ep;
   ep.dMax = static_cast<int>(dmax);
   std::optional<haptics::Simulator> simulator;

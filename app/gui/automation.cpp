@@ -141,6 +141,9 @@ QString MainWindow::statsJson() const {
     o["erosion_events"] = static_cast<qint64>(d.erosionEvents);
     o["removed_volume_mm3"] = d.removedVolumeMm3;
     o["device_lost_events"] = static_cast<qint64>(d.deviceLostEvents);
+    o["surfaces_published"] = static_cast<qint64>(d.surfacesPublished);
+    o["surfaces_dropped"] = static_cast<qint64>(d.surfacesDropped);
+    o["eroded_capsules"] = static_cast<qint64>(device_->sessionCapsules().size());
     o["duration_s"] = d.durationS;
     o["all_forces_finite"] = d.allForcesFinite;
     device = ", \"device_session\": " +

@@ -5,8 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
-#include <unordered_map>
+#include <string>
 #include <utility>
 
 #include "tetdrill/core/error.h"
@@ -89,10 +90,16 @@ void DeviceDrill::start(render::DrillWorkspace& workspace, const DeviceSessionSe
   // Every collision step, for the session recording: written by the collision thread only, read
   // by the GUI after the run thread is joined (takeSteps()).
   cfg.onCollisionStep = [this](const haptics::CollisionStepInfo& step) { steps_.push_back(step); };
-  cfg.onRootSurface = [this](std::unique_ptr<haptics::RootSurface> rs) {
-    const std::lock_guard<std::mutex> lock(pendingMutex_);  // consumer thread, not haptic
-    pending_.push_back(std::move(rs));
-  };
+  // One surface path: the collision thread extracts each step's changed render cells once (for
+  // its own contact surface and for the scene) and queues them with the step's exact capsule;
+  // the GUI timer takes them (lock-free). With smooth cuts it also re-extracts the cells whose
+  // corners the new capsule moves, as BoneScene::updateRoots() does for the mouse.
+  cfg.pullStepSurfaces = true;
+  cfg.moreRenderCells = workspace.scene().rootsNearCopy();
+  // Test hook: a tiny queue forces drops (tests/app/test_gui_device.cpp).
+  if (const char* q = std::getenv("TETDRILL_TEST_SURFACE_QUEUE"); q != nullptr && *q != '\0') {
+    cfg.stepSurfaceQueueCapacity = static_cast<std::size_t>(std::max(1L, std::atol(q)));
+  }
 
   if (settings.structures) {
     cfg.structures = settings.structures;
@@ -112,12 +119,12 @@ void DeviceDrill::start(render::DrillWorkspace& workspace, const DeviceSessionSe
   }
   workspace_ = &workspace;
   device_ = std::move(device);
-  burrRadius_ = settings.burrRadiusMm;
+  capsulesAtStart_ = workspace.scene().erodedCapsuleCount();
+  surfacesDropped_ = 0;
+  sessionCapsules_.clear();
   live_ = haptics::LiveTelemetry{};
   maxLiveForce_ = 0.0;
   lost_ = false;
-  lastCutCentre_.reset();
-  lastRemoved_ = 0.0;
   error_ = nullptr;
   lastError_ = nullptr;
   lastStats_.reset();
@@ -134,48 +141,31 @@ void DeviceDrill::start(render::DrillWorkspace& workspace, const DeviceSessionSe
 }
 
 void DeviceDrill::drainSurfaces() {
-  std::vector<std::unique_ptr<haptics::RootSurface>> batch;
-  {
-    const std::lock_guard<std::mutex> lock(pendingMutex_);
-    batch.swap(pending_);
+  if (!sim_ || workspace_ == nullptr) return;
+  std::vector<std::unique_ptr<haptics::StepSurface>> batch;
+  std::unique_ptr<haptics::StepSurface> ss;
+  while (sim_->popStepSurface(ss)) batch.push_back(std::move(ss));
+  if (batch.empty()) return;
+  render::BoneScene& scene = workspace_->scene();
+  // The exact capsules first (they shade the cut), then every step's cells in order; the chunks
+  // are assembled once for the whole batch.
+  std::vector<render::BoneScene::RootCells> changes;
+  for (const auto& step : batch) {
+    for (const core::Capsule& c : step->capsules) scene.addErodedCapsule(c);
+    for (const haptics::StepSurface::Root& r : step->roots) {
+      changes.push_back(
+          {r.root, r.cells,
+           std::span<const core::VisibleTriangle>(step->triangles).subspan(r.first, r.count)});
+    }
   }
-  if (batch.empty() || workspace_ == nullptr) return;
-  // The scene asks for the changed roots only: serve them from this batch (the newest copy of a
-  // root listed twice wins).
-  std::unordered_map<std::uint32_t, const core::SurfaceMesh*> latest;
-  std::vector<std::uint32_t> roots;
-  roots.reserve(batch.size());
-  for (const auto& rs : batch) {
-    if (latest.insert_or_assign(rs->root, &rs->surface).second) roots.push_back(rs->root);
-  }
-  // Shade the new cut with the burr's sphere (BoneScene's crater normals): the burr swept from
-  // where it last cut to where it is now.
-  if (live_.removedVolumeMm3 > lastRemoved_) {
-    core::Capsule c;
-    c.b = live_.toolPosition;
-    c.a = lastCutCentre_.value_or(c.b);
-    c.radius = burrRadius_;
-    workspace_->scene().addErodedCapsule(c);
-    lastCutCentre_ = c.b;
-    lastRemoved_ = live_.removedVolumeMm3;
-  }
-  workspace_->scene().updateRootsFrom(
-      [&latest](std::uint32_t root, core::SurfaceMesh& out) {
-        const core::SurfaceMesh& s = *latest.at(root);
-        const auto base = static_cast<std::uint32_t>(out.points.size() / 3);
-        out.points.insert(out.points.end(), s.points.begin(), s.points.end());
-        for (const auto& t : s.triangles)
-          out.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
-        out.rootId.insert(out.rootId.end(), s.triangles.size(), root);
-      },
-      roots);
+  scene.updateCellsFrom(changes);
 }
 
 void DeviceDrill::tick() {
   if (!sim_) return;
   live_ = sim_->live();
   maxLiveForce_ = std::max(maxLiveForce_, core::norm(live_.forceN));
-  if (live_.removedVolumeMm3 <= lastRemoved_ && !live_.spinning) lastCutCentre_.reset();
+  surfacesDropped_ = live_.surfacesDropped;
   drainSurfaces();
   const bool lostNow = live_.ticks > 0 && !live_.deviceOk;
   if (lostNow != lost_) {
@@ -197,11 +187,18 @@ void DeviceDrill::finish() {
   timer_->stop();
   if (thread_.joinable()) thread_.join();
   live_ = sim_->live();
-  drainSurfaces();  // whatever the consumer delivered last (it has finished)
-  {
-    const std::lock_guard<std::mutex> lock(pendingMutex_);
-    pending_.clear();
+  drainSurfaces();  // whatever the collision thread queued last (it has finished)
+  // The exact capsules of the session, from the collision steps (complete even when entries
+  // were dropped): the scene's list is made exactly that before the mesh is shown again, so a
+  // saved session holds the capsules the collision thread eroded with, bit for bit.
+  sessionCapsules_.clear();
+  for (const haptics::CollisionStepInfo& step : steps_) {
+    if (step.changed) sessionCapsules_.push_back(step.burr);
   }
+  render::BoneScene& scene = workspace_->scene();
+  scene.truncateErodedCapsules(capsulesAtStart_);
+  for (const core::Capsule& c : sessionCapsules_) scene.addErodedCapsule(c);
+  if (!error_) surfacesDropped_ = stats_.surfacesDropped;
   workspace_->returnMesh(sim_->takeMesh());
   sim_.reset();
   device_.reset();

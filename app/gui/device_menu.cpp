@@ -30,6 +30,16 @@ using detail::dot;
 using detail::humanCount;
 using detail::normalized;
 
+namespace {
+
+/// The stats dock's "Dropped surfaces" row: step surfaces the GUI was too slow to take (the
+/// collision thread's queue was full); they come late with a later step, never lost.
+QString dropsText(std::uint64_t drops) {
+  return drops == 0 ? QStringLiteral("none") : QString("%1 (shown late)").arg(drops);
+}
+
+}  // namespace
+
 void MainWindow::buildDeviceMenu() {
   device_ = new DeviceDrill(this);
   connect(device_, &DeviceDrill::telemetryUpdated, this, &MainWindow::onDeviceTelemetry);
@@ -144,6 +154,8 @@ void MainWindow::onDeviceTelemetry(const haptics::LiveTelemetry& live) {
   stats_->setValue("haptic",
                    QString("%1 Hz (%2 ticks)").arg(live.hapticHz, 0, 'f', 0).arg(live.ticks));
   stats_->setValue("collision", QString("%1 Hz").arg(live.collisionHz, 0, 'f', 0));
+  stats_->setValue("drops", dropsText(live.surfacesDropped));
+  stats_->setValue("update", QString("%1 ms").arg(scene_.lastUpdate().milliseconds, 0, 'f', 2));
   stats_->setValue("force",
                    QString("%1 N%2").arg(force, 0, 'f', 2).arg(live.contact ? " (contact)" : ""));
   stats_->setValue("removed",
@@ -183,6 +195,7 @@ void MainWindow::onDeviceFinished(const QString& error) {
     stats_->setValue(
         "collision",
         QString("%1 Hz (%2 steps)").arg(s->collisionHz, 0, 'f', 0).arg(s->collisionSteps));
+    stats_->setValue("drops", dropsText(s->surfacesDropped));
     // Ticks and rate are on the haptic row: the device row stays short.
     stats_->setValue(
         "device",
@@ -190,7 +203,13 @@ void MainWindow::onDeviceFinished(const QString& error) {
   } else {
     stats_->setValue("device", tr("failed"));
   }
-  statusBar()->showMessage(tr("Device session ended (Ctrl+Z undoes it)"), 5000);
+  const std::uint64_t drops = device_->surfacesDropped();
+  statusBar()->showMessage(
+      drops == 0 ? tr("Device session ended (Ctrl+Z undoes it)")
+                 : tr("Device session ended (Ctrl+Z undoes it); %1 surface updates dropped "
+                      "(the view was behind; shown late)")
+                       .arg(drops),
+      drops == 0 ? 5000 : 10000);
   updateTitle();
   updateStats();
   renderView();

@@ -71,6 +71,7 @@ StatsPanel::StatsPanel(QWidget* parent) : QWidget(parent) {
       {"device", "Device"},
       {"haptic", "Haptic loop"},
       {"collision", "Collision loop"},
+      {"drops", "Dropped surfaces"},
       {"force", "Force"},
   };
   for (const auto& [key, text] : rows) {
@@ -172,9 +173,9 @@ void StatsPanel::addLoopSample(const LoopSample& s) {
 void StatsPanel::setDeviceMode(bool on) {
   if (on == deviceMode_) return;
   deviceMode_ = on;
-  for (const char* key : {"nodes", "faces", "erode", "update"})
-    form_->setRowVisible(label(key), !on);
-  for (const char* key : {"device", "haptic", "collision", "force"})
+  // The surface update stays: a device session's render-cell update is timed too.
+  for (const char* key : {"nodes", "faces", "erode"}) form_->setRowVisible(label(key), !on);
+  for (const char* key : {"device", "haptic", "collision", "drops", "force"})
     form_->setRowVisible(label(key), on);
   countsView_->setVisible(!on);
   timesView_->setVisible(!on);

@@ -193,25 +193,30 @@ SurfaceUpdateInfo BoneScene::updateRoots(const core::HierarchicalMesh& mesh,
   return impl_->last;
 }
 
-SurfaceUpdateInfo BoneScene::updateRootsFrom(const RootTriangles& triangles,
-                                             std::span<const std::uint32_t> changedRoots) {
+SurfaceUpdateInfo BoneScene::updateCellsFrom(std::span<const RootCells> changes) {
   const double t0 = seconds();
   ChunkedSurface& surface = impl_->surface;
   std::vector<std::uint32_t> dirty;
-  for (std::uint32_t r : changedRoots) {
-    if (r < surface.chunkedRootCount()) dirty.push_back(surface.chunkOf(r));
+  dirty.reserve(changes.size());
+  for (const RootCells& c : changes) {
+    if (c.root >= surface.chunkedRootCount() || c.root >= surface.rootCount()) continue;
+    surface.replaceCells(c.root, c.cells, c.triangles, impl_->shading);
+    dirty.push_back(surface.chunkOf(c.root));
   }
+  // The entries carry the cells the new capsules move (the smooth cut): nothing to add here.
+  impl_->shownCapsules = impl_->shading.capsules().size();
   std::sort(dirty.begin(), dirty.end());
   dirty.erase(std::unique(dirty.begin(), dirty.end()), dirty.end());
-  for (std::uint32_t r : changedRoots) {
-    if (r >= surface.rootCount()) continue;
-    core::SurfaceMesh s;
-    triangles(r, s);
-    surface.replaceFrom(r, s, impl_->shading);
-  }
+  std::size_t rebuilt = dirty.size();
   for (std::uint32_t c : dirty) surface.assemble(c);
-  impl_->last = {(seconds() - t0) * 1e3, dirty.size(), surface.totalTriangles()};
+  for (std::uint32_t c : dirty) surface.splitIfLarge(c, rebuilt);
+  impl_->last = {(seconds() - t0) * 1e3, rebuilt, surface.totalTriangles()};
   return impl_->last;
+}
+
+std::function<void(const core::Capsule&, std::vector<std::uint32_t>&, std::vector<std::uint64_t>&)>
+BoneScene::rootsNearCopy() const {
+  return impl_->shading.rootsNearCopy();
 }
 
 void BoneScene::setStaticSurface(vtkPolyData* surface) {

@@ -139,16 +139,17 @@ void ChunkedSurface::extract(const core::HierarchicalMesh& mesh, std::uint32_t r
   mesh.forEachVisibleTriangle(r, cells, sink);
 }
 
-void ChunkedSurface::replaceFrom(std::uint32_t r, const core::SurfaceMesh& s,
-                                 const SurfaceShading& shading) {
+void ChunkedSurface::replaceCells(std::uint32_t r, std::uint64_t cells,
+                                  std::span<const core::VisibleTriangle> triangles,
+                                  const SurfaceShading& shading) {
   RootTris& rt = rootTris_[r];
-  rt.clear();
-  shading.beginRoot(r);
-  for (const auto& tri : s.triangles) {
-    rt.add(shading.triangleOfRoot(
-               r, {&s.points[3 * tri[0]], &s.points[3 * tri[1]], &s.points[3 * tri[2]]}),
-           shading);
+  if (cells == core::kAllRenderCells) {
+    rt.clear();
+  } else {
+    rt.drop(cells);
   }
+  shading.beginRoot(r);
+  for (const core::VisibleTriangle& t : triangles) rt.add(t, shading);
 }
 
 // The chunk keeps its poly data and arrays: they are resized and refilled (the corner layout

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "tetdrill/core/hierarchical_mesh.h"
@@ -55,9 +56,12 @@ class ChunkedSurface {
   /// shaded by `shading`. The chunk is not re-assembled.
   void extract(const core::HierarchicalMesh& mesh, std::uint32_t r, std::uint64_t cells,
                const SurfaceShading& shading);
-  /// Replaces root r's triangles with those of `s` (a copy made elsewhere, points per
-  /// appendVisibleTriangles), shaded as extract() shades them. The chunk is not re-assembled.
-  void replaceFrom(std::uint32_t r, const core::SurfaceMesh& s, const SurfaceShading& shading);
+  /// Replaces root r's triangles in the render cells `cells` with `triangles` (an extraction
+  /// made elsewhere, as forEachVisibleTriangle gives them: exact corners and barycentrics), shaded
+  /// as extract() shades them, without reading the mesh. The chunk is not re-assembled.
+  void replaceCells(std::uint32_t r, std::uint64_t cells,
+                    std::span<const core::VisibleTriangle> triangles,
+                    const SurfaceShading& shading);
   /// Gives chunk `idx` the poly data of its roots' cached triangles.
   void assemble(std::size_t idx);
   /// Halves chunk `idx` while it holds more than kMaxChunkTriangles (counting the chunks

@@ -200,10 +200,12 @@ void SurfaceShading::truncateCapsules(std::size_t count) {
   rebuildGrid();
 }
 
-void SurfaceShading::rootsNear(const core::Capsule& capsule, std::vector<std::uint32_t>& roots,
-                               std::vector<std::uint64_t>& cells) const {
-  if (!smooth_) return;
-  const double pad = capsule.radius + smooth_->band();
+namespace {
+
+void rootsNearIn(const std::vector<std::array<core::Vec3, 4>>& rootPts, double band,
+                 const core::Capsule& capsule, std::vector<std::uint32_t>& roots,
+                 std::vector<std::uint64_t>& cells) {
+  const double pad = capsule.radius + band;
   auto apart = [&](const std::array<core::Vec3, 4>& p) {
     for (int d = 0; d < 3; ++d) {
       double lo = p[0][d], hi = lo;
@@ -220,8 +222,8 @@ void SurfaceShading::rootsNear(const core::Capsule& capsule, std::vector<std::ui
   };
   namespace sc = core::scheme;
   const auto root = sc::rootLattice();
-  for (std::uint32_t r = 0; r < rootPts_.size(); ++r) {
-    if (apart(rootPts_[r])) continue;
+  for (std::uint32_t r = 0; r < rootPts.size(); ++r) {
+    if (apart(rootPts[r])) continue;
     // The render cells (depth kRenderCellDepth = 2) within reach, with the first cell of each
     // group and cell 0: a shallow leaf's triangles are tagged with the first cell it covers,
     // so they are always dropped when the leaf is visited again.
@@ -235,7 +237,7 @@ void SurfaceShading::rootsNear(const core::Capsule& capsule, std::vector<std::ui
         for (int k = 0; k < 4; ++k) {
           for (int j = 0; j < 4; ++j) {
             const double w = static_cast<double>(l2[k][j]) / static_cast<double>(sc::kLatticeOne);
-            for (int d = 0; d < 3; ++d) p[k][d] += w * rootPts_[r][j][d];
+            for (int d = 0; d < 3; ++d) p[k][d] += w * rootPts[r][j][d];
           }
         }
         if (!apart(p)) {
@@ -249,6 +251,24 @@ void SurfaceShading::rootsNear(const core::Capsule& capsule, std::vector<std::ui
     roots.push_back(r);
     cells.push_back(mask | 1u);
   }
+}
+
+}  // namespace
+
+void SurfaceShading::rootsNear(const core::Capsule& capsule, std::vector<std::uint32_t>& roots,
+                               std::vector<std::uint64_t>& cells) const {
+  if (!smooth_) return;
+  rootsNearIn(rootPts_, smooth_->band(), capsule, roots, cells);
+}
+
+SurfaceShading::RootsNear SurfaceShading::rootsNearCopy() const {
+  if (!smooth_ || !smoothOn_) return {};
+  auto pts = std::make_shared<const std::vector<std::array<core::Vec3, 4>>>(rootPts_);
+  const double band = smooth_->band();
+  return [pts, band](const core::Capsule& capsule, std::vector<std::uint32_t>& roots,
+                     std::vector<std::uint64_t>& cells) {
+    rootsNearIn(*pts, band, capsule, roots, cells);
+  };
 }
 
 void SurfaceShading::cornerPositions(const core::VisibleTriangle& t, float out[9]) const {

@@ -149,6 +149,7 @@ bool firstSegmentHit(const Vec3& p, const Vec3& q, const std::vector<const Conta
 BorderSurface::BorderSurface(std::vector<Aabb> rootBoxes, double cellSizeMm)
     : boxes_(std::move(rootBoxes)),
       tris_(boxes_.size()),
+      cells_(boxes_.size()),
       // An odd table about twice the number of roots keeps buckets short ([THM*03] §4).
       hash_(cellSizeMm, std::max<std::size_t>(1009, 2 * boxes_.size() + 1) | 1u,
             static_cast<std::uint32_t>(boxes_.size())) {}
@@ -184,17 +185,28 @@ BorderSurface BorderSurface::fromMesh(const HierarchicalMesh& mesh, double cellS
 
 void BorderSurface::update(const HierarchicalMesh& mesh,
                            const std::vector<std::uint32_t>& changedRoots) {
+  // Through forEachVisibleTriangle, so that every triangle keeps its render cell (replaceCells).
+  struct Sink final : VisibleTriangleSink {
+    std::vector<ContactTriangle>* tris = nullptr;
+    std::vector<std::uint8_t>* cells = nullptr;
+    void add(const VisibleTriangle& t) override {
+      ContactTriangle ct;
+      if (makeTriangle(t.corners[0], t.corners[1], t.corners[2], t.root, ct)) {
+        tris->push_back(ct);
+        cells->push_back(static_cast<std::uint8_t>(t.cell));
+      }
+    }
+  };
   for (std::uint32_t r : changedRoots) {
     if (r >= tris_.size()) continue;
     auto& tris = tris_[r];
     tris.clear();
+    cells_[r].clear();
     if (mesh.isBorderRoot(r)) {
-      scratch_.points.clear();
-      scratch_.triangles.clear();
-      scratch_.rootId.clear();
-      mesh.appendVisibleTriangles(r, scratch_);
-      scratch_.rootId.assign(scratch_.triangles.size(), r);
-      appendContactTriangles(scratch_, tris);
+      Sink sink;
+      sink.tris = &tris;
+      sink.cells = &cells_[r];
+      mesh.forEachVisibleTriangle(r, kAllRenderCells, sink);
     }
     if (tris.empty()) {
       hash_.remove(r);
@@ -204,8 +216,37 @@ void BorderSurface::update(const HierarchicalMesh& mesh,
   }
 }
 
+void BorderSurface::replaceCells(std::uint32_t root, std::uint64_t cells,
+                                 std::span<const VisibleTriangle> triangles) {
+  if (root >= tris_.size()) return;
+  auto& tris = tris_[root];
+  auto& cell = cells_[root];
+  std::size_t w = 0;
+  for (std::size_t k = 0; k < tris.size(); ++k) {
+    if ((cells >> cell[k]) & 1u) continue;
+    tris[w] = tris[k];
+    cell[w] = cell[k];
+    ++w;
+  }
+  tris.resize(w);
+  cell.resize(w);
+  for (const VisibleTriangle& t : triangles) {
+    ContactTriangle ct;
+    if (makeTriangle(t.corners[0], t.corners[1], t.corners[2], root, ct)) {
+      tris.push_back(ct);
+      cell.push_back(static_cast<std::uint8_t>(t.cell));
+    }
+  }
+  if (tris.empty()) {
+    hash_.remove(root);
+  } else if (!hash_.contains(root)) {
+    hash_.insert(root, boxes_[root]);
+  }
+}
+
 void BorderSurface::setRootTriangles(std::uint32_t root, std::vector<ContactTriangle> triangles) {
   tris_.at(root) = std::move(triangles);
+  cells_[root].assign(tris_[root].size(), 0);
   if (tris_[root].empty()) {
     hash_.remove(root);
   } else {

@@ -87,7 +87,7 @@ Simulator::Simulator(core::HierarchicalMesh mesh, Device& device, SimulatorConfi
       controller_(config_.haptic),
       guard_(config_.guard),
       changed_(mesh_.rootMesh().numTets(), config_.changedQueueCapacity),
-      surfaces_(config_.changedQueueCapacity),
+      surfaces_(std::max<std::size_t>(1, config_.stepSurfaceQueueCapacity)),
       periodHist_(1000, 200 * 1000000LL),  // 1 us bins up to 200 ms
       tickHist_(100, 20 * 1000000LL),      // 0.1 us bins up to 20 ms
       latencyHist_(10000, 2 * kNsPerS),    // 10 us bins up to 2 s
@@ -117,8 +117,103 @@ Simulator::Simulator(core::HierarchicalMesh mesh, Device& device, SimulatorConfi
 }
 
 Simulator::~Simulator() {
-  RootSurface* rs = nullptr;
-  while (surfaces_.pop(rs)) delete rs;
+  StepSurface* ss = nullptr;
+  while (surfaces_.pop(ss)) delete ss;
+}
+
+bool Simulator::popStepSurface(std::unique_ptr<StepSurface>& out) {
+  StepSurface* ss = nullptr;
+  if (!surfaces_.pop(ss)) return false;
+  out.reset(ss);
+  return true;
+}
+
+// One extraction per changed render cell, shared: the collision surface is updated from the
+// triangles, then the renderer gets them with the exact capsule. Cells and capsules of entries
+// dropped earlier (a full queue) are owed and extracted again here, so a late renderer catches
+// up with the mesh as it is now.
+void Simulator::flushOwedSurfaces() {
+  if (!publishesSurfaces() || (owedRoots_.empty() && owedCapsules_.empty())) return;
+  publishStepSurface(collision_ ? collision_->lastT : 0.0, core::StepResult{}, nullptr);
+}
+
+void Simulator::publishStepSurface(double t, const core::StepResult& r,
+                                   const core::Capsule* capsule) {
+  const bool toRenderer = publishesSurfaces();
+  if (toRenderer && owedCells_.size() != mesh_.rootMesh().numTets()) {
+    owedCells_.assign(mesh_.rootMesh().numTets(), 0);
+  }
+  auto ss = std::make_unique<StepSurface>();
+  ss->t = t;
+  // The step's roots and cells (changedRoots is sorted), merged with what earlier drops owe.
+  std::vector<std::pair<std::uint32_t, std::uint64_t>> work;
+  work.reserve(r.changedRoots.size() + owedRoots_.size());
+  for (std::size_t i = 0; i < r.changedRoots.size(); ++i) {
+    work.emplace_back(r.changedRoots[i],
+                      i < r.changedCells.size() ? r.changedCells[i] : core::kAllRenderCells);
+  }
+  bool merge = false;
+  if (toRenderer && capsule != nullptr && config_.moreRenderCells) {
+    nearRoots_.clear();
+    nearCells_.clear();
+    config_.moreRenderCells(*capsule, nearRoots_, nearCells_);
+    for (std::size_t i = 0; i < nearRoots_.size() && i < nearCells_.size(); ++i) {
+      if (nearRoots_[i] < owedCells_.size()) work.emplace_back(nearRoots_[i], nearCells_[i]);
+    }
+    merge = !nearRoots_.empty();
+  }
+  if (toRenderer && !owedRoots_.empty()) {
+    for (std::uint32_t root : owedRoots_) work.emplace_back(root, owedCells_[root]);
+    merge = true;
+  }
+  if (merge) {
+    std::sort(work.begin(), work.end());
+    std::size_t w = 0;
+    for (std::size_t i = 0; i < work.size(); ++i) {
+      if (w > 0 && work[w - 1].first == work[i].first) {
+        work[w - 1].second |= work[i].second;
+      } else {
+        work[w++] = work[i];
+      }
+    }
+    work.resize(w);
+  }
+  struct Sink final : core::VisibleTriangleSink {
+    std::vector<core::VisibleTriangle>* out = nullptr;
+    void add(const core::VisibleTriangle& tri) override { out->push_back(tri); }
+  };
+  Sink sink;
+  sink.out = &ss->triangles;
+  ss->roots.reserve(work.size());
+  for (const auto& [root, cells] : work) {
+    StepSurface::Root sr;
+    sr.root = root;
+    sr.cells = cells;
+    sr.first = static_cast<std::uint32_t>(ss->triangles.size());
+    if (mesh_.isBorderRoot(root)) mesh_.forEachVisibleTriangle(root, cells, sink);
+    sr.count = static_cast<std::uint32_t>(ss->triangles.size()) - sr.first;
+    surface_.replaceCells(
+        root, cells,
+        std::span<const core::VisibleTriangle>(ss->triangles).subspan(sr.first, sr.count));
+    ss->roots.push_back(sr);
+  }
+  if (!toRenderer) return;
+  ss->capsules.swap(owedCapsules_);
+  if (capsule != nullptr) ss->capsules.push_back(*capsule);
+  for (std::uint32_t root : owedRoots_) owedCells_[root] = 0;
+  owedRoots_.clear();
+  if (surfaces_.push(ss.get())) {
+    ss.release();  // the renderer owns it now
+    ++surfacesPublished_;
+    return;
+  }
+  // The renderer is behind: what this entry carried is owed to the next one that gets through.
+  ++surfacesDropped_;
+  for (const StepSurface::Root& sr : ss->roots) {
+    if (owedCells_[sr.root] == 0) owedRoots_.push_back(sr.root);
+    owedCells_[sr.root] |= sr.cells;
+  }
+  owedCapsules_.swap(ss->capsules);
 }
 
 double Simulator::effectiveDuration() const {
@@ -230,6 +325,7 @@ void Simulator::publishCollisionLive(double t, CollisionState& cs) {
   live.steps = cs.steps;
   live.erosionEvents = cs.erosionEvents;
   live.removed = cs.removed;
+  live.surfacesDropped = surfacesDropped_;
   collisionLive_.write(live);
 }
 
@@ -250,6 +346,7 @@ LiveTelemetry Simulator::live() const {
   l.collisionSteps = c.steps;
   l.erosionEvents = c.erosionEvents;
   l.removedVolumeMm3 = c.removed;
+  l.surfacesDropped = c.surfacesDropped;
   l.rpm = h.rpm;
   l.stalled = h.stalled;
   return l;
@@ -288,7 +385,7 @@ void Simulator::collisionStep(double t, CollisionState& cs) {
                                 (config_.drill.enabled ? ts.speed : 1.0);
   CollisionStepInfo info;
   if (config_.onCollisionStep) {
-    info = {t, tool_.sweptBurr(), ts.axis, ts.spinning, e > 0.0, 0.0, ts.forceN, 0.0};
+    info = {t, tool_.sweptBurr(), ts.axis, ts.spinning, e > 0.0, false, 0.0, ts.forceN, 0.0};
   }
   if (e > 0.0) {
     cs.budget.energyJ = std::min(cs.budget.energyJ + e, config_.erosion.maxStoredJ);
@@ -296,21 +393,10 @@ void Simulator::collisionStep(double t, CollisionState& cs) {
     const core::StepResult r = mesh_.erode(tool_.sweptBurr(), cs.budget);
     info.removedMm3 = r.removedVolumeMm3;
     if (!r.changedRoots.empty()) {
-      surface_.update(mesh_, r.changedRoots);
-      for (std::uint32_t root : r.changedRoots) {
-        changed_.publish(root);
-        if (config_.onRootSurface) {
-          auto rs = std::make_unique<RootSurface>();
-          rs->root = root;
-          if (mesh_.isBorderRoot(root)) mesh_.appendVisibleTriangles(root, rs->surface);
-          rs->surface.rootId.assign(rs->surface.triangles.size(), root);
-          if (surfaces_.push(rs.get())) {
-            rs.release();  // the consumer owns it now
-          } else {
-            ++surfacesDropped_;  // the consumer is behind; the generation counters still tell
-          }
-        }
-      }
+      info.changed = true;
+      const core::Capsule burr = tool_.sweptBurr();
+      publishStepSurface(t, r, &burr);
+      for (std::uint32_t root : r.changedRoots) changed_.publish(root);
       if (config_.onErosion) config_.onErosion(mesh_, r);
     }
     if (r.removedVolumeMm3 > 0.0) {
@@ -350,11 +436,9 @@ void Simulator::consumeChanged(std::uint64_t& received) {
     if (config_.onChangedRoot) config_.onChangedRoot(root);
   }
   if (changed_.takeOverflow()) ++consumerOverflows_;
-  RootSurface* rs = nullptr;
-  while (surfaces_.pop(rs)) {
-    std::unique_ptr<RootSurface> owned(rs);
-    if (config_.onRootSurface) config_.onRootSurface(std::move(owned));
-  }
+  if (config_.pullStepSurfaces || !config_.onStepSurface) return;  // popStepSurface() takes them
+  StepSurface* ss = nullptr;
+  while (surfaces_.pop(ss)) config_.onStepSurface(std::unique_ptr<StepSurface>(ss));
 }
 
 void Simulator::hapticThread(std::int64_t startNs, double duration) {
@@ -410,6 +494,7 @@ void Simulator::collisionThread(std::int64_t startNs) {
     next = std::max(next + periodNs, e);
     sleepUntil(next, 0);
   }
+  flushOwedSurfaces();
   collisionDone_.store(true, std::memory_order_release);
 }
 
@@ -438,6 +523,10 @@ void Simulator::fillOutcome(SimulationStats& s, const HapticState& hs,
   s.remainingVolumeMm3 = mesh_.remainingVolumeMm3();
   s.changedRootsReceived = consumerReceived_;
   s.consumerOverflows = consumerOverflows_;
+  s.surfacesPublished = surfacesPublished_;
+  s.surfacesDropped = surfacesDropped_;
+  s.surfaceRootsOwedAtEnd = owedRoots_.size();
+  s.surfaceQueueCapacity = publishesSurfaces() ? surfaces_.capacity() : 0;
   s.allForcesFinite = hs.finite;
   s.device = device_.name();
   s.drillModel = config_.drill.enabled;
@@ -469,6 +558,8 @@ SimulationStats Simulator::run() {
   periodHist_.clear(), tickHist_.clear(), latencyHist_.clear(), stepHist_.clear();
   hapticDone_.store(false), collisionDone_.store(false);  // a stop() already asked for holds
   consumerReceived_ = consumerOverflows_ = 0;
+  surfacesPublished_ = surfacesDropped_ = 0;
+  owedRoots_.clear(), owedCapsules_.clear(), owedCells_.clear();
   logForces_ = false;
   erosionSites_.reserve(4096);
   const double removedBefore = mesh_.initialVolumeMm3() - mesh_.remainingVolumeMm3();
@@ -560,6 +651,8 @@ SimulationStats Simulator::runDeterministic() {
   collision_->budget = config_.budget;
   periodHist_.clear(), tickHist_.clear(), latencyHist_.clear(), stepHist_.clear();
   consumerReceived_ = consumerOverflows_ = 0;
+  surfacesPublished_ = surfacesDropped_ = 0;
+  owedRoots_.clear(), owedCapsules_.clear(), owedCells_.clear();
   logForces_ = true;
   forceLog_.clear();
   if (!(duration < 1e6)) throw InputError("deterministic run: the duration must be finite");
@@ -583,6 +676,8 @@ SimulationStats Simulator::runDeterministic() {
       consumeChanged(consumerReceived_);
     }
   }
+  flushOwedSurfaces();
+  consumeChanged(consumerReceived_);
   device_.stop();
   if (config_.drill.pedal) config_.drill.pedal->stop();
   SimulationStats s;

@@ -45,6 +45,12 @@ std::string statsToJson(const SimulationStats& s) {
   j["remaining_volume_mm3"] = s.remainingVolumeMm3;
   j["consumer"] = {{"changed_roots_received", s.changedRootsReceived},
                    {"overflows", s.consumerOverflows}};
+  // Step surfaces (collision -> renderer): dropped ones were full-queue drops whose cells and
+  // capsules went with a later entry; roots_owed_at_end never got through.
+  j["surfaces"] = {{"published", s.surfacesPublished},
+                   {"dropped", s.surfacesDropped},
+                   {"roots_owed_at_end", s.surfaceRootsOwedAtEnd},
+                   {"queue_capacity", s.surfaceQueueCapacity}};
   j["duration_s"] = s.durationS;
   j["forces_finite"] = s.allForcesFinite;
   if (s.drillModel) {  // the drill model (issue 13): only when a burr or a pedal was chosen

@@ -8,6 +8,7 @@ tetdrill_add_gtest(tetdrill_haptics_tests
     test_devices.cpp
     test_hid.cpp
     test_simulator.cpp
+    test_step_surface.cpp
     test_live_telemetry.cpp
     test_fault_injection.cpp
     test_timing_guards.cpp

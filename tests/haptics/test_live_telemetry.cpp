@@ -163,7 +163,7 @@ TEST(LiveTelemetryRealThreads, ScriptedDrillingReportsRemovedVolumeWhileRunning)
   ScriptedDevice dev({a, b, c});
   SimulatorConfig cfg = testConfig();
   std::atomic<std::uint64_t> surfaces{0};
-  cfg.onRootSurface = [&](std::unique_ptr<RootSurface>) { surfaces.fetch_add(1); };
+  cfg.onStepSurface = [&](std::unique_ptr<StepSurface>) { surfaces.fetch_add(1); };
   Simulator sim(cube(), dev, cfg);
   std::atomic<bool> done{false};
   SimulationStats s;

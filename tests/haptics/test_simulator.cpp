@@ -4,6 +4,7 @@
 // within the limit, erosion on the drilled path, no allocation in the haptic loop).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -353,21 +354,39 @@ namespace {
 TEST(SimulatorRealThreads, ConsumerReceivesTheSurfacesOfChangedRoots) {
   ScriptedDevice dev(drillDown(3.0, 0.4, 0.8));
   SimulatorConfig c = testConfig();
-  std::map<std::uint32_t, std::size_t> latest;  // consumer thread only, read after run()
+  // Per root, the count of its triangles per render cell (consumer thread, read after run()).
+  struct Count final : core::VisibleTriangleSink {
+    std::array<std::size_t, 64> n{};
+    void add(const core::VisibleTriangle& t) override { ++n[t.cell]; }
+  };
+  const core::HierarchicalMesh initial = cube(3);
+  std::map<std::uint32_t, std::array<std::size_t, 64>> cells;
   std::uint64_t received = 0;
-  c.onRootSurface = [&](std::unique_ptr<RootSurface> rs) {
-    latest[rs->root] = rs->surface.triangles.size();
+  c.onStepSurface = [&](std::unique_ptr<StepSurface> s) {
+    for (const StepSurface::Root& r : s->roots) {
+      if (cells.find(r.root) == cells.end()) {  // what a renderer showed before: the start
+        Count before;
+        initial.forEachVisibleTriangle(r.root, core::kAllRenderCells, before);
+        cells[r.root] = before.n;
+      }
+      auto& n = cells[r.root];
+      for (int k = 0; k < 64; ++k)
+        if ((r.cells >> k) & 1u) n[k] = 0;
+      for (std::uint32_t i = 0; i < r.count; ++i) ++n[s->triangles[r.first + i].cell];
+    }
     ++received;
   };
   Simulator sim(cube(3), dev, c);
   const SimulationStats s = sim.run();
   ASSERT_GT(s.erosionEvents, 0u);
-  EXPECT_EQ(received, s.changedRootsReceived);
-  ASSERT_FALSE(latest.empty());
-  for (const auto& [root, count] : latest) {
-    core::SurfaceMesh now;
-    if (sim.mesh().isBorderRoot(root)) sim.mesh().appendVisibleTriangles(root, now);
-    EXPECT_EQ(count, now.triangles.size()) << "root " << root;
+  EXPECT_EQ(received, s.surfacesPublished);
+  EXPECT_EQ(s.surfacesDropped, 0u);
+  ASSERT_FALSE(cells.empty());
+  // The start plus the published cells is the mesh now, cell by cell.
+  for (const auto& [root, n] : cells) {
+    Count now;
+    sim.mesh().forEachVisibleTriangle(root, core::kAllRenderCells, now);
+    EXPECT_EQ(n, now.n) << "root " << root;
   }
 }
 

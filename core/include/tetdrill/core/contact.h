@@ -6,6 +6,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "tetdrill/core/hierarchical_mesh.h"
@@ -81,6 +82,12 @@ class BorderSurface {
   void update(const HierarchicalMesh& mesh, const std::vector<std::uint32_t>& changedRoots);
   /// Sets root r's triangles directly (empty: r is no longer a border root).
   void setRootTriangles(std::uint32_t root, std::vector<ContactTriangle> triangles);
+  /// Replaces root r's triangles in the render cells `cells` (kRenderCellDepth) with
+  /// `triangles`, the visible triangles of those cells as forEachVisibleTriangle gives them
+  /// (an extraction made elsewhere, e.g. once per erosion step for collision and rendering);
+  /// inserts r into or removes it from the hash as it becomes or stops being a border root.
+  void replaceCells(std::uint32_t root, std::uint64_t cells,
+                    std::span<const VisibleTriangle> triangles);
 
   [[nodiscard]] const std::vector<ContactTriangle>& triangles(std::uint32_t root) const {
     return tris_[root];
@@ -94,8 +101,8 @@ class BorderSurface {
  private:
   std::vector<Aabb> boxes_;
   std::vector<std::vector<ContactTriangle>> tris_;
+  std::vector<std::vector<std::uint8_t>> cells_;  ///< per root: each triangle's render cell
   SpatialHash hash_;
-  SurfaceMesh scratch_;
 };
 
 /// Converts triangles of a SurfaceMesh into ContactTriangles (degenerate ones dropped).

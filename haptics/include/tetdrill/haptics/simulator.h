@@ -29,11 +29,25 @@
 
 namespace tetdrill::haptics {
 
-/// The visible triangles of one root tet after a change, handed to the consumer thread (the
-/// renderer rebuilds that root's display data from it; it never touches the live mesh).
-struct RootSurface {
-  std::uint32_t root = 0;
-  core::SurfaceMesh surface;  ///< appendVisibleTriangles(root); empty when the root is gone
+/// What one erosion step changed on the visible surface: the triangles of the changed render
+/// cells (StepResult::changedCells) of the changed roots, extracted once on the collision thread
+/// with the core's exact corners and barycentric coordinates
+/// (HierarchicalMesh::forEachVisibleTriangle), and the exact capsules that eroded. The collision
+/// surface is updated from these triangles; the renderer then replaces the same render cells
+/// with them (BoneScene::updateCellsFrom). When the queue to the renderer was full, the cells
+/// and capsules of the dropped steps ride along with the next step that gets through (nothing
+/// is lost, only late; SimulationStats::surfacesDropped counts the drops).
+struct StepSurface {
+  struct Root {
+    std::uint32_t root = 0;
+    std::uint64_t cells = 0;  ///< render cells replaced (bit c: cell c)
+    std::uint32_t first = 0;  ///< its triangles: triangles[first, first + count)
+    std::uint32_t count = 0;
+  };
+  double t = 0.0;           ///< simulation time of the step, s
+  std::vector<Root> roots;  ///< sorted by root
+  std::vector<core::VisibleTriangle> triangles;
+  std::vector<core::Capsule> capsules;  ///< exact swept burrs that changed the mesh, in order
 };
 
 /// What one collision step did (SimulatorConfig::onCollisionStep), for session recordings: a
@@ -44,6 +58,7 @@ struct CollisionStepInfo {
   Vec3 axis{0.0, 0.0, 1.0};
   bool spinning = false;
   bool eroded = false;   ///< erode(burr, budget) was called
+  bool changed = false;  ///< the step changed the surface (its burr shades the cut)
   double energyJ = 0.0;  ///< ErosionBudget::energyJ given to it
   Vec3 forceN{};         ///< force of the haptic tick whose sample this step used, N
   double removedMm3 = 0.0;
@@ -87,9 +102,24 @@ struct SimulatorConfig {
   std::size_t changedQueueCapacity = 1u << 14;
   /// Called on the consumer thread for every changed root (a renderer rebuilds those roots).
   std::function<void(std::uint32_t root)> onChangedRoot;
-  /// Called on the consumer thread with the new triangles of every changed root (copied on the
-  /// collision thread, passed by pointer through a lock-free queue). Unset: nothing is copied.
-  std::function<void(std::unique_ptr<RootSurface>)> onRootSurface;
+  /// Called on the consumer thread with every step's changed surface (StepSurface, extracted
+  /// once on the collision thread, passed by pointer through a lock-free queue). Unset and
+  /// pullStepSurfaces off: nothing is extracted beyond the collision surface's needs.
+  std::function<void(std::unique_ptr<StepSurface>)> onStepSurface;
+  /// The step surfaces are taken by Simulator::popStepSurface() from one other thread (a GUI
+  /// timer) instead of the consumer thread: the hand-off collision thread -> GUI is one
+  /// lock-free queue.
+  bool pullStepSurfaces = false;
+  /// Capacity of that queue (rounded up to a power of two; one entry per eroding step). A full
+  /// queue drops the step's entry and carries its cells and capsules over to the next one.
+  std::size_t stepSurfaceQueueCapacity = 256;
+  /// Called on the collision thread with the capsule of every step that changed the surface:
+  /// appends render cells beyond the changed ones that the renderer must replace too (roots and
+  /// cell masks; e.g. the cells whose smooth-cut corners the new capsule moves,
+  /// render::SurfaceShading::rootsNearCopy). They go into the StepSurface only.
+  std::function<void(const core::Capsule&, std::vector<std::uint32_t>&,
+                     std::vector<std::uint64_t>&)>
+      moreRenderCells;
   /// Called on the collision thread after each erosion step that changed something, with the mesh
   /// (the only thread that may read it while running); e.g. to copy a surface for a renderer.
   std::function<void(const core::HierarchicalMesh&, const core::StepResult&)> onErosion;
@@ -135,6 +165,11 @@ struct SimulationStats {
   double removedVolumeMm3 = 0;
   double remainingVolumeMm3 = 0;
   std::uint64_t changedRootsReceived = 0, consumerOverflows = 0;
+  /// Step surfaces handed to the renderer's queue, and those dropped because it was full
+  /// (their cells and capsules went with a later entry), and the roots whose cells were still
+  /// owed to the renderer when the run ended (the queue was full to the end).
+  std::uint64_t surfacesPublished = 0, surfacesDropped = 0, surfaceRootsOwedAtEnd = 0;
+  std::size_t surfaceQueueCapacity = 0;
   double durationS = 0;
   bool allForcesFinite = true;
   std::string device;
@@ -163,8 +198,9 @@ struct LiveTelemetry {
   double collisionHz = 0.0;  ///< collision steps per second over the last ~0.25 s
   std::uint64_t collisionSteps = 0;
   std::uint64_t erosionEvents = 0;
-  double removedVolumeMm3 = 0.0;  ///< removed by this run so far
-  double rpm = 0.0;               ///< drill speed (DrillParams; 0 when the model is off)
+  double removedVolumeMm3 = 0.0;      ///< removed by this run so far
+  std::uint64_t surfacesDropped = 0;  ///< StepSurface entries dropped so far (queue full)
+  double rpm = 0.0;                   ///< drill speed (DrillParams; 0 when the model is off)
   bool stalled = false;
 };
 
@@ -196,6 +232,10 @@ class Simulator {
   [[nodiscard]] LiveTelemetry live() const;
   /// Haptic ticks between two publications of the live telemetry.
   static constexpr std::uint64_t kLiveEveryTicks = 8;
+
+  /// The next step surface (SimulatorConfig::pullStepSurfaces; one reader thread, while run()
+  /// runs or after it returned). Lock-free; false when none is waiting.
+  bool popStepSurface(std::unique_ptr<StepSurface>& out);
 
   /// Moves the mesh out (after run() returned; the simulator must not run again afterwards).
   [[nodiscard]] core::HierarchicalMesh takeMesh() { return std::move(mesh_); }
@@ -231,7 +271,7 @@ class Simulator {
   /// The collision thread's part.
   struct CollisionLive {
     double hz = 0.0;
-    std::uint64_t steps = 0, erosionEvents = 0;
+    std::uint64_t steps = 0, erosionEvents = 0, surfacesDropped = 0;
     double removed = 0.0;
   };
   void publishCollisionLive(double t, CollisionState& cs);
@@ -239,6 +279,14 @@ class Simulator {
   void hapticTick(double t, std::int64_t nowNs, HapticState& hs);
   void collisionStep(double t, CollisionState& cs);
   void consumeChanged(std::uint64_t& received);
+  /// Extracts the changed cells (with what earlier drops still owe) into a StepSurface, updates
+  /// the collision surface from it and queues it for the renderer (collision thread).
+  void publishStepSurface(double t, const core::StepResult& r, const core::Capsule* capsule);
+  /// At the end of a run: one last entry with whatever drops still owe (if the queue has room).
+  void flushOwedSurfaces();
+  [[nodiscard]] bool publishesSurfaces() const {
+    return config_.pullStepSurfaces || static_cast<bool>(config_.onStepSurface);
+  }
   void hapticThread(std::int64_t startNs, double duration);
   void collisionThread(std::int64_t startNs);
   void consumerThread();
@@ -259,8 +307,15 @@ class Simulator {
   mutable TripleBuffer<HapticLive> hapticLive_;
   mutable TripleBuffer<CollisionLive> collisionLive_;
   ChangedRootChannel changed_;
-  SpscQueue<RootSurface*> surfaces_;  ///< collision -> consumer; ownership moves with the pointer
-  std::uint64_t surfacesDropped_ = 0;
+  SpscQueue<StepSurface*> surfaces_;  ///< collision -> renderer; ownership moves with the pointer
+  std::uint64_t surfacesPublished_ = 0, surfacesDropped_ = 0;
+  /// What dropped entries still owe the renderer (collision thread): cells per root, the roots
+  /// with a non-zero mask, the capsules.
+  std::vector<std::uint64_t> owedCells_;
+  std::vector<std::uint32_t> owedRoots_;
+  std::vector<core::Capsule> owedCapsules_;
+  std::vector<std::uint32_t> nearRoots_;  ///< scratch for moreRenderCells
+  std::vector<std::uint64_t> nearCells_;
   std::atomic<bool> stopRequested_{false};
   std::atomic<bool> hapticDone_{false};
   std::atomic<bool> collisionDone_{false};

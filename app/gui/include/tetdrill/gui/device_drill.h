@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 // Drilling with a device in tetdrill-gui: the haptics Simulator's three threads (paper §3) run on
 // a mesh lent by the DrillWorkspace; the GUI thread only reads the simulator's live telemetry and
-// the per-root surfaces its collision thread copies, and gets the mesh back when the session ends.
+// the step surfaces its collision thread extracts once per step (haptics::StepSurface: the changed
+// render cells' triangles and the exact capsules, taken from one lock-free queue), and gets the
+// mesh back when the session ends.
 #pragma once
 #include <QObject>
 #include <QString>
@@ -10,7 +12,6 @@
 #include <cstdint>
 #include <exception>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
@@ -78,6 +79,14 @@ class DeviceDrill : public QObject {
   /// Rethrows the error that ended the last session, if one did (once: it is forgotten then);
   /// nothing otherwise.
   void rethrowError();
+  /// Step surfaces dropped so far because the queue to the GUI was full (the current or last
+  /// session; their cells and capsules came with a later one).
+  [[nodiscard]] std::uint64_t surfacesDropped() const { return surfacesDropped_; }
+  /// The exact capsules that changed the mesh in the last finished session, in order (the
+  /// collision thread's swept burrs; the scene shades the cut with them and sessions save them).
+  [[nodiscard]] const std::vector<core::Capsule>& sessionCapsules() const {
+    return sessionCapsules_;
+  }
   /// The next swept burr of a collision step (sessions with structures; GUI thread). The
   /// collision thread queues them without locks or allocation; a full queue drops steps.
   bool popBurrStep(core::Capsule& out) { return burrSteps_ && burrSteps_->pop(out); }
@@ -109,15 +118,12 @@ class DeviceDrill : public QObject {
   haptics::LiveTelemetry live_;
   double maxLiveForce_ = 0.0;
   bool lost_ = false;
-  double burrRadius_ = 1.5;
-  std::optional<core::Vec3> lastCutCentre_;
-  double lastRemoved_ = 0.0;
+  std::size_t capsulesAtStart_ = 0;  ///< the scene's capsules before the session
+  std::uint64_t surfacesDropped_ = 0;
+  std::vector<core::Capsule> sessionCapsules_;
   core::ErosionBudget budget_{};
   std::vector<haptics::CollisionStepInfo> steps_;  // see takeSteps()
 
-  // Surfaces of changed roots: the simulator's consumer thread pushes, the GUI timer drains.
-  std::mutex pendingMutex_;
-  std::vector<std::unique_ptr<haptics::RootSurface>> pending_;
   // Swept burrs for the structure warnings: collision thread -> GUI timer.
   std::unique_ptr<haptics::SpscQueue<core::Capsule>> burrSteps_;
 };

@@ -68,15 +68,25 @@ class BoneScene {
   SurfaceUpdateInfo updateRoots(const core::HierarchicalMesh& mesh,
                                 std::span<const std::uint32_t> changedRoots,
                                 std::span<const std::uint64_t> changedCells = {});
-  /// Appends the visible triangles of one root tet to `out` as
-  /// HierarchicalMesh::appendVisibleTriangles does (points appended, rootId per triangle).
-  using RootTriangles = std::function<void(std::uint32_t root, core::SurfaceMesh& out)>;
-  /// updateRoots() for a mesh this thread may not read (a running haptics Simulator owns it):
-  /// the triangles of each of `changedRoots` are replaced by what `triangles` gives for it (the
-  /// caller keeps a copy per root) and the chunks holding them are re-assembled. Chunks are not
-  /// split here; the next setMesh() does that.
-  SurfaceUpdateInfo updateRootsFrom(const RootTriangles& triangles,
-                                    std::span<const std::uint32_t> changedRoots);
+  /// New triangles of some render cells of one root, extracted elsewhere (a device session's
+  /// collision thread, haptics::StepSurface): exact corners and barycentrics.
+  struct RootCells {
+    std::uint32_t root = 0;
+    std::uint64_t cells = 0;  ///< the cells replaced (core::kAllRenderCells: the whole root)
+    std::span<const core::VisibleTriangle> triangles;
+  };
+  /// updateRoots() for a mesh this thread may not read: the cells of each entry are replaced by
+  /// its triangles, in order (a root may come several times), then the chunks holding them are
+  /// re-assembled once and split when large. The same path as updateRoots() from there on:
+  /// only the changed cells are shaded, with the core's barycentrics. Record the steps' capsules
+  /// (addErodedCapsule) before.
+  SurfaceUpdateInfo updateCellsFrom(std::span<const RootCells> changes);
+  /// The render cells a new capsule's smooth cut may move (SurfaceShading::rootsNear) as a
+  /// function safe on another thread (it copies the root geometry; empty with smooth cuts off),
+  /// for a device session's collision thread (haptics::SimulatorConfig::moreRenderCells).
+  [[nodiscard]] std::function<void(const core::Capsule&, std::vector<std::uint32_t>&,
+                                   std::vector<std::uint64_t>&)>
+  rootsNearCopy() const;
   /// Shows a fixed surface (a .vtp file) instead of a mesh, one chunk, with point normals from
   /// vtkPolyDataNormals (same feature angle, orientation made consistent).
   void setStaticSurface(vtkPolyData* surface);

@@ -11,6 +11,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <unordered_map>
@@ -65,6 +66,12 @@ class SurfaceShading {
   /// with the first cell of each group and cell 0, see core::kRenderCellDepth).
   void rootsNear(const core::Capsule& capsule, std::vector<std::uint32_t>& roots,
                  std::vector<std::uint64_t>& cells) const;
+  using RootsNear = std::function<void(const core::Capsule&, std::vector<std::uint32_t>&,
+                                       std::vector<std::uint64_t>&)>;
+  /// rootsNear() as a function that shares nothing with this object (a copy of the root
+  /// geometry and the band), safe on another thread (a device session's collision thread);
+  /// empty when smooth cuts are off.
+  [[nodiscard]] RootsNear rootsNearCopy() const;
   /// The 3 corner positions of `t` (9 values), moved per core::SmoothProjector when smooth cuts
   /// are on (a function of each corner alone, so corners shared by triangles still meet).
   void cornerPositions(const core::VisibleTriangle& t, float out[9]) const;
