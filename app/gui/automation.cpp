@@ -144,6 +144,7 @@ QString MainWindow::statsJson() const {
     o["surfaces_published"] = static_cast<qint64>(d.surfacesPublished);
     o["surfaces_dropped"] = static_cast<qint64>(d.surfacesDropped);
     o["eroded_capsules"] = static_cast<qint64>(device_->sessionCapsules().size());
+    o["live_triangles"] = static_cast<qint64>(device_->liveTriangles());
     o["duration_s"] = d.durationS;
     o["all_forces_finite"] = d.allForcesFinite;
     device = ", \"device_session\": " +

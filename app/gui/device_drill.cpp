@@ -188,6 +188,12 @@ void DeviceDrill::finish() {
   if (thread_.joinable()) thread_.join();
   live_ = sim_->live();
   drainSurfaces();  // whatever the collision thread queued last (it has finished)
+  // Entries dropped near the end are still owed: the run is over, so this thread may queue them.
+  for (int i = 0; i < 4 && sim_->surfaceRootsOwed() > 0; ++i) {
+    sim_->flushOwedSurfaces();
+    drainSurfaces();
+  }
+  liveTriangles_ = workspace_->scene().triangleCount();
   // The exact capsules of the session, from the collision steps (complete even when entries
   // were dropped): the scene's list is made exactly that before the mesh is shown again, so a
   // saved session holds the capsules the collision thread eroded with, bit for bit.

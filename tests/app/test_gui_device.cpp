@@ -10,16 +10,22 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "gui_test_support.h"
+#include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/core/recording.h"
 #include "tetdrill/core/tet_mesh.h"
 #include "tetdrill/io/mesh_files.h"
 #include "tetdrill/render/offscreen.h"
+#include "tetdrill/render/recorded_mesh.h"
+#include "tetdrill/render/session.h"
 
 namespace tetdrill {
 namespace {
@@ -161,6 +167,100 @@ TEST(GuiDevice, MissingTrajectoryFileNamesIt) {
       runGui("cube12 --device scripted:" + (outDir() / "nope.csv").string() + " --quit");
   EXPECT_EQ(r.exitCode, 2) << r.output;
   EXPECT_NE(r.output.find("nope.csv"), std::string::npos) << r.output;
+}
+
+// One surface path (issue 10 part 4): the capsules that shade a device session's cuts are the
+// collision thread's swept burrs, not guesses from the telemetry. Oracle: the session's
+// recording (every collision step, exact to the bit) replayed on the undrilled cube by the core
+// alone gives the capsules of the steps that changed the surface (the mouse path's rule); the
+// saved session must hold exactly those, bit for bit, with the same volume, and the scene built
+// from the step surfaces alone must show as many triangles as the reopened session.
+std::vector<core::Capsule> replayedCapsules(const fs::path& rec, double& remainingMm3) {
+  const core::Recording r = core::readRecording(rec);
+  core::HierarchicalMesh mesh = render::loadRecordedMesh(rec, r.header);
+  std::vector<core::Capsule> out;
+  for (const core::RecordedStep& s : r.steps) {
+    core::StepResult res;
+    if (s.erosion == core::StepErosion::Kinematic) {
+      res = mesh.erode(s.burr);
+    } else if (s.erosion == core::StepErosion::Budget) {
+      core::ErosionBudget budget;
+      budget.energyJ = s.energyJ;
+      budget.specificEnergyJPerMm3 = r.header.specificEnergyJPerMm3;
+      budget.minDensityHu = r.header.minDensityHu;
+      res = mesh.erode(s.burr, budget);
+    }
+    if (!res.changedRoots.empty()) out.push_back(s.burr);
+  }
+  remainingMm3 = mesh.remainingVolumeMm3();
+  return out;
+}
+
+void expectSameCapsuleBits(const std::vector<core::Capsule>& got,
+                           const std::vector<core::Capsule>& want) {
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    const core::Capsule& a = got[i];
+    const core::Capsule& b = want[i];
+    EXPECT_EQ(std::memcmp(a.a.data(), b.a.data(), 3 * sizeof(double)), 0) << "capsule " << i;
+    EXPECT_EQ(std::memcmp(a.b.data(), b.b.data(), 3 * sizeof(double)), 0) << "capsule " << i;
+    EXPECT_EQ(std::memcmp(&a.radius, &b.radius, sizeof(double)), 0) << "capsule " << i;
+  }
+}
+
+// A plunge with a slide at depth: many steps, and cuts that the smooth surface shows.
+fs::path plungeAndSlideCsv() {
+  const fs::path csv = outDir() / "plunge_slide.csv";
+  std::ofstream(csv) << "t,x,y,z\n0,0.3,-0.2,8\n0.8,0.3,-0.2,3\n1.4,2.3,0.8,3\n1.6,2.3,0.8,3\n";
+  return csv;
+}
+
+void checkSavedDeviceSession(const std::string& env, const std::string& tag, bool expectDrops) {
+  const fs::path session = fresh(tag + ".tdsession");
+  const fs::path rec = fresh(tag + ".tdrec");
+  const RunResult r = test::runGuiIn(
+      outDir(), env + TETDRILL_GUI_EXE,
+      "cube12 --burr-radius 1.5 --device scripted:" + plungeAndSlideCsv().string() + " --export " +
+          session.string() + " --export " + rec.string() + " --report --quit");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const nlohmann::json rep = reportOf(r.output);
+  ASSERT_TRUE(rep.contains("device_session")) << r.output;
+  const nlohmann::json& d = rep["device_session"];
+  ASSERT_GT(d["removed_volume_mm3"].get<double>(), 1.0) << r.output;
+  ASSERT_TRUE(d.contains("surfaces_dropped")) << r.output;
+  if (expectDrops) {
+    EXPECT_GT(d["surfaces_dropped"].get<double>(), 0.0) << r.output;
+  } else {
+    EXPECT_EQ(d["surfaces_dropped"].get<double>(), 0.0) << r.output;
+  }
+  double replayedRemaining = 0.0;
+  const std::vector<core::Capsule> want = replayedCapsules(rec, replayedRemaining);
+  ASSERT_FALSE(want.empty());
+  EXPECT_EQ(d["eroded_capsules"].get<std::size_t>(), want.size());
+  const render::Session saved = render::loadSession(session);
+  expectSameCapsuleBits(saved.erodedCapsules, want);
+  EXPECT_DOUBLE_EQ(saved.mesh.remainingVolumeMm3(), replayedRemaining);
+  // The scene built from the step surfaces alone (before the mesh came back) showed what the
+  // saved mesh shows: as many triangles as the reopened session.
+  const RunResult again = runGui(session.string() + " --report --quit");
+  ASSERT_EQ(again.exitCode, 0) << again.output;
+  const nlohmann::json reopened = reportOf(again.output);
+  EXPECT_EQ(d["live_triangles"].get<double>(), reopened["triangles"].get<double>()) << r.output;
+  EXPECT_EQ(rep["triangles"].get<double>(), reopened["triangles"].get<double>());
+  EXPECT_NEAR(reopened["removed_volume_mm3"].get<double>(), d["removed_volume_mm3"].get<double>(),
+              1e-3);
+}
+
+TEST(GuiDevice, SavedDeviceSessionHoldsTheCollisionThreadsExactCapsules) {
+  REQUIRE_DISPLAY();
+  checkSavedDeviceSession("", "exact_capsules", false);
+}
+
+// A tiny queue (test hook) and a 30 Hz GUI: most step surfaces are dropped, the stats report
+// them, and nothing is lost (the capsules and the picture are still exact).
+TEST(GuiDevice, DroppedSurfacesAreReportedAndNothingIsLost) {
+  REQUIRE_DISPLAY();
+  checkSavedDeviceSession("TETDRILL_TEST_SURFACE_QUEUE=1 ", "dropped_surfaces", true);
 }
 
 }  // namespace

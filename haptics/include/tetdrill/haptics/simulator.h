@@ -236,6 +236,14 @@ class Simulator {
   /// The next step surface (SimulatorConfig::pullStepSurfaces; one reader thread, while run()
   /// runs or after it returned). Lock-free; false when none is waiting.
   bool popStepSurface(std::unique_ptr<StepSurface>& out);
+  /// Queues one more step surface with whatever dropped entries still owe (cells and capsules),
+  /// if the queue has room. Runs at the end of every run; call it again after run() returned
+  /// (the reader's thread may then act as the writer) until surfaceRootsOwed() is 0, popping
+  /// in between.
+  void flushOwedSurfaces();
+  [[nodiscard]] std::size_t surfaceRootsOwed() const {
+    return owedRoots_.size() + (owedCapsules_.empty() ? 0 : 1);
+  }
 
   /// Moves the mesh out (after run() returned; the simulator must not run again afterwards).
   [[nodiscard]] core::HierarchicalMesh takeMesh() { return std::move(mesh_); }
@@ -282,8 +290,6 @@ class Simulator {
   /// Extracts the changed cells (with what earlier drops still owe) into a StepSurface, updates
   /// the collision surface from it and queues it for the renderer (collision thread).
   void publishStepSurface(double t, const core::StepResult& r, const core::Capsule* capsule);
-  /// At the end of a run: one last entry with whatever drops still owe (if the queue has room).
-  void flushOwedSurfaces();
   [[nodiscard]] bool publishesSurfaces() const {
     return config_.pullStepSurfaces || static_cast<bool>(config_.onStepSurface);
   }

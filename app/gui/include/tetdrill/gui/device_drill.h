@@ -87,6 +87,9 @@ class DeviceDrill : public QObject {
   [[nodiscard]] const std::vector<core::Capsule>& sessionCapsules() const {
     return sessionCapsules_;
   }
+  /// Triangles the scene showed at the end of the last session, built from the step surfaces
+  /// alone (before the mesh came back and was shown afresh): a check that nothing was lost.
+  [[nodiscard]] std::size_t liveTriangles() const { return liveTriangles_; }
   /// The next swept burr of a collision step (sessions with structures; GUI thread). The
   /// collision thread queues them without locks or allocation; a full queue drops steps.
   bool popBurrStep(core::Capsule& out) { return burrSteps_ && burrSteps_->pop(out); }
@@ -120,6 +123,7 @@ class DeviceDrill : public QObject {
   bool lost_ = false;
   std::size_t capsulesAtStart_ = 0;  ///< the scene's capsules before the session
   std::uint64_t surfacesDropped_ = 0;
+  std::size_t liveTriangles_ = 0;
   std::vector<core::Capsule> sessionCapsules_;
   core::ErosionBudget budget_{};
   std::vector<haptics::CollisionStepInfo> steps_;  // see takeSteps()
