@@ -26,6 +26,9 @@ endif()
 
 # tetdrill-render-bench: surface update time per erosion step, without rendering (issue 6). JSON.
 if(TARGET tetdrill_render)
-  add_executable(tetdrill-render-bench bench_surface_update.cpp)
-  target_link_libraries(tetdrill-render-bench PRIVATE tetdrill_render tetdrill_build_options)
+  # --device (issue 10 part 4): a device session's render-cell update, through the haptics
+  # Simulator's step surfaces.
+  add_executable(tetdrill-render-bench bench_surface_update.cpp bench_surface_device.cpp)
+  target_link_libraries(tetdrill-render-bench PRIVATE tetdrill_render tetdrill_haptics
+                        tetdrill_build_options)
 endif()

@@ -3,6 +3,8 @@
 // per erosion step, without rendering. A straight stroke enters the mesh from its +x side at mid
 // height and depth in steps of 0.4 radius (as mouse drilling does). Prints one JSON line; never
 // fails on timing.
+// tetdrill-render-bench --device MESH [RADIUS_MM] [--plunge-mm MM] [--plunge-s S]: a device
+// session's render-cell surface update instead (bench_surface_device.cpp).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -12,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_surface_device.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/percentile.h"
 #include "tetdrill/render/bone_scene.h"
@@ -21,10 +24,18 @@ int main(int argc, char** argv) {
   using namespace tetdrill;
   // --exact-faces (anywhere): the exact sub-tet faces, not the smooth cut (issue 16).
   bool exactFaces = false;
+  bool deviceMode = false;
+  double plungeMm = 12.0, plungeS = 2.0;
   int n = 0;
   for (int i = 0; i < argc; ++i) {
     if (std::string(argv[i]) == "--exact-faces") {
       exactFaces = true;
+    } else if (std::string(argv[i]) == "--device") {
+      deviceMode = true;
+    } else if (std::string(argv[i]) == "--plunge-mm" && i + 1 < argc) {
+      plungeMm = std::atof(argv[++i]);
+    } else if (std::string(argv[i]) == "--plunge-s" && i + 1 < argc) {
+      plungeS = std::atof(argv[++i]);
     } else {
       argv[n++] = argv[i];
     }
@@ -32,7 +43,7 @@ int main(int argc, char** argv) {
   argc = n;
   if (argc < 2) {
     std::cerr << "usage: tetdrill-render-bench MESH.vtu|cube12 [RADIUS_MM] [STEPS] "
-                 "[ROOTS_PER_CHUNK] [--exact-faces]\n";
+                 "[ROOTS_PER_CHUNK] [--exact-faces] [--device [--plunge-mm MM] [--plunge-s S]]\n";
     return 2;
   }
   try {
@@ -41,6 +52,12 @@ int main(int argc, char** argv) {
     const std::size_t chunk = argc > 4 ? static_cast<std::size_t>(std::atoi(argv[4])) : 0;
     render::SceneInput in = render::loadSceneInput(argv[1]);
     if (!in.mesh) throw InputError(std::string(argv[1]) + ": not a tet mesh");
+    if (deviceMode) {
+      if (!(plungeMm > 0.0 && plungeS > 0.0 && r >= 0.5 && r <= 5.0))
+        throw InputError("--device: burr radius 0.5..5 mm, --plunge-mm and --plunge-s > 0");
+      return bench::runDeviceBench(argv[1], std::move(*in.mesh), r, plungeMm, plungeS, chunk,
+                                   exactFaces);
+    }
     render::BoneScene scene;
     scene.setSmoothCuts(!exactFaces);
     core::HierarchicalMesh mesh = std::move(*in.mesh);

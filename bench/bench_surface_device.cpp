@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// tetdrill-render-bench --device: the render-cell surface update of a device session (issue 10
+// part 4). A scripted device plunges the spinning burr into the mesh from its +x side at mid
+// height and depth; the haptics Simulator runs its loops deterministically (virtual clock, 1 kHz
+// haptics, 250 Hz collision); every collision step extracts its changed render cells once and
+// queues them with its exact capsule (haptics::StepSurface), and the scene takes each step's
+// entry right away as the GUI does (BoneScene::updateCellsFrom: no mesh access, no re-extraction
+// beyond the cells the collision thread sent). Times that update per step, wall and thread CPU.
+#include <bit>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <string>
+#include <vector>
+
+#include "bench_surface_device.h"
+#include "tetdrill/core/percentile.h"
+#include "tetdrill/haptics/device.h"
+#include "tetdrill/haptics/simulator.h"
+#include "tetdrill/render/bone_scene.h"
+
+namespace tetdrill::bench {
+
+namespace {
+
+double cpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+double wallMs() {
+  return std::chrono::duration<double, std::milli>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace
+
+int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double radiusMm,
+                   double plungeMm, double plungeS, std::size_t rootsPerChunk, bool exactFaces) {
+  render::BoneScene scene;
+  scene.setSmoothCuts(!exactFaces);
+  const double t0 = wallMs();
+  scene.setMesh(mesh, rootsPerChunk);
+  const double setMs = wallMs() - t0;
+  const auto b = scene.bounds();
+  const double y = 0.5 * (b[2] + b[3]);
+  const double z = 0.5 * (b[4] + b[5]);
+  // The plunge: from just outside the +x side, plungeMm deep along -x in plungeS, then held for
+  // a tenth of that; the spin button is held throughout.
+  haptics::DeviceSample a;
+  a.position = {b[1] + radiusMm + 0.5, y, z};
+  a.axis = {1.0, 0.0, 0.0};
+  haptics::DeviceSample c = a;
+  c.t = plungeS;
+  c.position[0] -= plungeMm;
+  haptics::DeviceSample d = c;
+  d.t = plungeS * 1.1;
+  haptics::ScriptedDevice device({a, c, d}, 3.0, "scripted plunge");
+  haptics::SimulatorConfig cfg;
+  cfg.hapticHz = 1000.0;
+  cfg.collisionHz = 250.0;
+  cfg.tool.burrRadiusMm = radiusMm;
+  cfg.haptic.forceLimitN = 3.0;
+  cfg.pullStepSurfaces = true;
+  cfg.moreRenderCells = scene.rootsNearCopy();
+  std::vector<double> update, updateCpu, triangles, cells;
+  haptics::Simulator* sim = nullptr;
+  std::uint64_t entries = 0;
+  // Deterministic run: the collision step's hook is on this thread, just after the step queued
+  // its surface; take it as the GUI's timer would (here every step, so nothing piles up).
+  cfg.onCollisionStep = [&](const haptics::CollisionStepInfo&) {
+    std::unique_ptr<haptics::StepSurface> s;
+    while (sim->popStepSurface(s)) {
+      ++entries;
+      std::vector<render::BoneScene::RootCells> changes;
+      std::size_t nCells = 0;
+      for (const haptics::StepSurface::Root& r : s->roots) {
+        changes.push_back({r.root, r.cells,
+                           std::span<const core::VisibleTriangle>(s->triangles)
+                               .subspan(r.first, r.count)});
+        nCells += static_cast<std::size_t>(std::popcount(r.cells));
+      }
+      const double w0 = wallMs(), c0 = cpuMs();
+      for (const core::Capsule& cap : s->capsules) scene.addErodedCapsule(cap);
+      scene.updateCellsFrom(changes);
+      update.push_back(wallMs() - w0);
+      updateCpu.push_back(cpuMs() - c0);
+      triangles.push_back(static_cast<double>(s->triangles.size()));
+      cells.push_back(static_cast<double>(nCells));
+    }
+  };
+  const double volumeBefore = mesh.remainingVolumeMm3();
+  haptics::Simulator simulator(std::move(mesh), device, cfg);
+  sim = &simulator;
+  const double r0 = wallMs(), rc0 = cpuMs();
+  const haptics::SimulationStats st = simulator.runDeterministic();
+  const double runWall = wallMs() - r0, runCpu = cpuMs() - rc0;
+  using core::percentile;
+  std::printf(
+      "{\"input\": \"%s\", \"mode\": \"device\", \"burr_radius_mm\": %.2f, \"plunge_mm\": %.1f, "
+      "\"plunge_s\": %.2f, \"collision_steps\": %llu, \"surface_entries\": %llu, "
+      "\"surfaces_dropped\": %llu, \"chunks\": %zu, \"smooth_cuts\": %s, \"set_mesh_ms\": %.1f, "
+      "\"triangles\": %zu, \"step_triangles_p50\": %.0f, \"step_cells_p50\": %.0f, "
+      "\"surface_update_ms_p50\": %.3f, \"surface_update_ms_p95\": %.3f, "
+      "\"surface_update_cpu_ms_p50\": %.3f, \"surface_update_cpu_ms_p95\": %.3f, "
+      "\"run_wall_s\": %.2f, \"run_cpu_s\": %.2f, \"removed_mm3\": %.2f}\n",
+      input.c_str(), radiusMm, plungeMm, plungeS,
+      static_cast<unsigned long long>(st.collisionSteps),
+      static_cast<unsigned long long>(entries),
+      static_cast<unsigned long long>(st.surfacesDropped), scene.surfaceProps().size(),
+      exactFaces ? "false" : "true", setMs, scene.triangleCount(), percentile(triangles, 0.5),
+      percentile(cells, 0.5), percentile(update, 0.5), percentile(update, 0.95),
+      percentile(updateCpu, 0.5), percentile(updateCpu, 0.95), runWall / 1e3, runCpu / 1e3,
+      volumeBefore - simulator.mesh().remainingVolumeMm3());
+  return 0;
+}
+
+}  // namespace tetdrill::bench

@@ -1,0 +1,17 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// tetdrill-render-bench --device (bench_surface_device.cpp).
+#pragma once
+#include <cstddef>
+#include <string>
+
+#include "tetdrill/core/hierarchical_mesh.h"
+
+namespace tetdrill::bench {
+
+/// A scripted device plunges a burr of `radiusMm` plungeMm deep into `mesh` (from its +x side) in
+/// plungeS seconds through the haptics Simulator; prints one JSON line with the per-step
+/// render-cell surface update (BoneScene::updateCellsFrom from the step surfaces). Returns 0.
+int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double radiusMm,
+                   double plungeMm, double plungeS, std::size_t rootsPerChunk, bool exactFaces);
+
+}  // namespace tetdrill::bench
