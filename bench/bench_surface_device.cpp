@@ -38,7 +38,8 @@ double wallMs() {
 }  // namespace
 
 int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double radiusMm,
-                   double plungeMm, double plungeS, std::size_t rootsPerChunk, bool exactFaces) {
+                   double plungeMm, double plungeS, std::size_t rootsPerChunk, bool exactFaces,
+                   int frameSteps) {
   render::BoneScene scene;
   scene.setSmoothCuts(!exactFaces);
   const double t0 = wallMs();
@@ -69,27 +70,32 @@ int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double
   haptics::Simulator* sim = nullptr;
   std::uint64_t entries = 0;
   // Deterministic run: the collision step's hook is on this thread, just after the step queued
-  // its surface; take it as the GUI's timer would (here every step, so nothing piles up).
+  // its surface. Every frameSteps steps (8: a 30 Hz GUI frame at 250 Hz) the queued entries are
+  // taken, merged and applied as DeviceDrill's timer does.
+  std::size_t stepNo = 0;
   cfg.onCollisionStep = [&](const haptics::CollisionStepInfo&) {
-    std::unique_ptr<haptics::StepSurface> s;
-    while (sim->popStepSurface(s)) {
-      ++entries;
-      std::vector<render::BoneScene::RootCells> changes;
-      std::size_t nCells = 0;
-      for (const haptics::StepSurface::Root& r : s->roots) {
-        changes.push_back({r.root, r.cells,
-                           std::span<const core::VisibleTriangle>(s->triangles)
-                               .subspan(r.first, r.count)});
-        nCells += static_cast<std::size_t>(std::popcount(r.cells));
-      }
-      const double w0 = wallMs(), c0 = cpuMs();
-      for (const core::Capsule& cap : s->capsules) scene.addErodedCapsule(cap);
-      scene.updateCellsFrom(changes);
-      update.push_back(wallMs() - w0);
-      updateCpu.push_back(cpuMs() - c0);
-      triangles.push_back(static_cast<double>(s->triangles.size()));
-      cells.push_back(static_cast<double>(nCells));
+    if (++stepNo % static_cast<std::size_t>(frameSteps) != 0) return;
+    std::vector<std::unique_ptr<haptics::StepSurface>> batch;
+    std::unique_ptr<haptics::StepSurface> one;
+    while (sim->popStepSurface(one)) batch.push_back(std::move(one));
+    if (batch.empty()) return;
+    entries += batch.size();
+    const double w0 = wallMs(), c0 = cpuMs();
+    const haptics::StepSurface s = haptics::mergeStepSurfaces(batch);
+    std::vector<render::BoneScene::RootCells> changes;
+    std::size_t nCells = 0;
+    for (const haptics::StepSurface::Root& r : s.roots) {
+      changes.push_back(
+          {r.root, r.cells,
+           std::span<const core::VisibleTriangle>(s.triangles).subspan(r.first, r.count)});
+      nCells += static_cast<std::size_t>(std::popcount(r.cells));
     }
+    for (const core::Capsule& cap : s.capsules) scene.addErodedCapsule(cap);
+    scene.updateCellsFrom(changes);
+    update.push_back(wallMs() - w0);
+    updateCpu.push_back(cpuMs() - c0);
+    triangles.push_back(static_cast<double>(s.triangles.size()));
+    cells.push_back(static_cast<double>(nCells));
   };
   const double volumeBefore = mesh.remainingVolumeMm3();
   haptics::Simulator simulator(std::move(mesh), device, cfg);
@@ -100,15 +106,15 @@ int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double
   using core::percentile;
   std::printf(
       "{\"input\": \"%s\", \"mode\": \"device\", \"burr_radius_mm\": %.2f, \"plunge_mm\": %.1f, "
-      "\"plunge_s\": %.2f, \"collision_steps\": %llu, \"surface_entries\": %llu, "
+      "\"plunge_s\": %.2f, \"frame_steps\": %d, \"updates\": %zu, \"collision_steps\": %llu, "
+      "\"surface_entries\": %llu, "
       "\"surfaces_dropped\": %llu, \"chunks\": %zu, \"smooth_cuts\": %s, \"set_mesh_ms\": %.1f, "
       "\"triangles\": %zu, \"step_triangles_p50\": %.0f, \"step_cells_p50\": %.0f, "
       "\"surface_update_ms_p50\": %.3f, \"surface_update_ms_p95\": %.3f, "
       "\"surface_update_cpu_ms_p50\": %.3f, \"surface_update_cpu_ms_p95\": %.3f, "
       "\"run_wall_s\": %.2f, \"run_cpu_s\": %.2f, \"removed_mm3\": %.2f}\n",
-      input.c_str(), radiusMm, plungeMm, plungeS,
-      static_cast<unsigned long long>(st.collisionSteps),
-      static_cast<unsigned long long>(entries),
+      input.c_str(), radiusMm, plungeMm, plungeS, frameSteps, update.size(),
+      static_cast<unsigned long long>(st.collisionSteps), static_cast<unsigned long long>(entries),
       static_cast<unsigned long long>(st.surfacesDropped), scene.surfaceProps().size(),
       exactFaces ? "false" : "true", setMs, scene.triangleCount(), percentile(triangles, 0.5),
       percentile(cells, 0.5), percentile(update, 0.5), percentile(update, 0.95),

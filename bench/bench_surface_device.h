@@ -10,8 +10,10 @@ namespace tetdrill::bench {
 
 /// A scripted device plunges a burr of `radiusMm` plungeMm deep into `mesh` (from its +x side) in
 /// plungeS seconds through the haptics Simulator; prints one JSON line with the per-step
-/// render-cell surface update (BoneScene::updateCellsFrom from the step surfaces). Returns 0.
+/// render-cell surface update (BoneScene::updateCellsFrom from the step surfaces, the entries of
+/// frameSteps collision steps merged into one update, as the GUI's frame takes them). Returns 0.
 int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double radiusMm,
-                   double plungeMm, double plungeS, std::size_t rootsPerChunk, bool exactFaces);
+                   double plungeMm, double plungeS, std::size_t rootsPerChunk, bool exactFaces,
+                   int frameSteps);
 
 }  // namespace tetdrill::bench

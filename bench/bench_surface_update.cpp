@@ -3,7 +3,8 @@
 // per erosion step, without rendering. A straight stroke enters the mesh from its +x side at mid
 // height and depth in steps of 0.4 radius (as mouse drilling does). Prints one JSON line; never
 // fails on timing.
-// tetdrill-render-bench --device MESH [RADIUS_MM] [--plunge-mm MM] [--plunge-s S]: a device
+// tetdrill-render-bench --device MESH [RADIUS_MM] [--plunge-mm MM] [--plunge-s S]
+// [--frame-steps N]: a device
 // session's render-cell surface update instead (bench_surface_device.cpp).
 #include <algorithm>
 #include <chrono>
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
   bool exactFaces = false;
   bool deviceMode = false;
   double plungeMm = 12.0, plungeS = 2.0;
+  int frameSteps = 8;
   int n = 0;
   for (int i = 0; i < argc; ++i) {
     if (std::string(argv[i]) == "--exact-faces") {
@@ -36,6 +38,8 @@ int main(int argc, char** argv) {
       plungeMm = std::atof(argv[++i]);
     } else if (std::string(argv[i]) == "--plunge-s" && i + 1 < argc) {
       plungeS = std::atof(argv[++i]);
+    } else if (std::string(argv[i]) == "--frame-steps" && i + 1 < argc) {
+      frameSteps = std::atoi(argv[++i]);
     } else {
       argv[n++] = argv[i];
     }
@@ -43,7 +47,8 @@ int main(int argc, char** argv) {
   argc = n;
   if (argc < 2) {
     std::cerr << "usage: tetdrill-render-bench MESH.vtu|cube12 [RADIUS_MM] [STEPS] "
-                 "[ROOTS_PER_CHUNK] [--exact-faces] [--device [--plunge-mm MM] [--plunge-s S]]\n";
+                 "[ROOTS_PER_CHUNK] [--exact-faces] [--device [--plunge-mm MM] [--plunge-s S] "
+                 "[--frame-steps N]]\n";
     return 2;
   }
   try {
@@ -53,10 +58,11 @@ int main(int argc, char** argv) {
     render::SceneInput in = render::loadSceneInput(argv[1]);
     if (!in.mesh) throw InputError(std::string(argv[1]) + ": not a tet mesh");
     if (deviceMode) {
-      if (!(plungeMm > 0.0 && plungeS > 0.0 && r >= 0.5 && r <= 5.0))
-        throw InputError("--device: burr radius 0.5..5 mm, --plunge-mm and --plunge-s > 0");
+      if (!(plungeMm > 0.0 && plungeS > 0.0 && r >= 0.5 && r <= 5.0 && frameSteps >= 1))
+        throw InputError(
+            "--device: burr radius 0.5..5 mm, --plunge-mm and --plunge-s > 0, --frame-steps >= 1");
       return bench::runDeviceBench(argv[1], std::move(*in.mesh), r, plungeMm, plungeS, chunk,
-                                   exactFaces);
+                                   exactFaces, frameSteps);
     }
     render::BoneScene scene;
     scene.setSmoothCuts(!exactFaces);

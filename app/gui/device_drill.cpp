@@ -147,16 +147,16 @@ void DeviceDrill::drainSurfaces() {
   while (sim_->popStepSurface(ss)) batch.push_back(std::move(ss));
   if (batch.empty()) return;
   render::BoneScene& scene = workspace_->scene();
-  // The exact capsules first (they shade the cut), then every step's cells in order; the chunks
-  // are assembled once for the whole batch.
+  // The batch (about 8 steps per frame) as one entry: each cell is shaded once, with the newest
+  // triangles; the exact capsules first (they shade the cut), then the cells.
+  const haptics::StepSurface merged = haptics::mergeStepSurfaces(batch);
+  for (const core::Capsule& c : merged.capsules) scene.addErodedCapsule(c);
   std::vector<render::BoneScene::RootCells> changes;
-  for (const auto& step : batch) {
-    for (const core::Capsule& c : step->capsules) scene.addErodedCapsule(c);
-    for (const haptics::StepSurface::Root& r : step->roots) {
-      changes.push_back(
-          {r.root, r.cells,
-           std::span<const core::VisibleTriangle>(step->triangles).subspan(r.first, r.count)});
-    }
+  changes.reserve(merged.roots.size());
+  for (const haptics::StepSurface::Root& r : merged.roots) {
+    changes.push_back(
+        {r.root, r.cells,
+         std::span<const core::VisibleTriangle>(merged.triangles).subspan(r.first, r.count)});
   }
   scene.updateCellsFrom(changes);
 }

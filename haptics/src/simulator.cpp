@@ -540,6 +540,46 @@ void Simulator::fillOutcome(SimulationStats& s, const HapticState& hs,
   }
 }
 
+StepSurface mergeStepSurfaces(const std::vector<std::unique_ptr<StepSurface>>& steps) {
+  StepSurface out;
+  if (steps.empty()) return out;
+  out.t = steps.back()->t;
+  for (const auto& s : steps)
+    out.capsules.insert(out.capsules.end(), s->capsules.begin(), s->capsules.end());
+  // Per root, the entries (newest first) that touch it.
+  struct Ref {
+    std::uint32_t root;
+    std::size_t step, index;
+  };
+  std::vector<Ref> refs;
+  for (std::size_t k = steps.size(); k-- > 0;) {
+    for (std::size_t i = 0; i < steps[k]->roots.size(); ++i)
+      refs.push_back({steps[k]->roots[i].root, k, i});
+  }
+  std::stable_sort(refs.begin(), refs.end(),
+                   [](const Ref& a, const Ref& b) { return a.root < b.root; });
+  for (std::size_t i = 0; i < refs.size();) {
+    StepSurface::Root merged;
+    merged.root = refs[i].root;
+    merged.first = static_cast<std::uint32_t>(out.triangles.size());
+    std::uint64_t covered = 0;
+    for (; i < refs.size() && refs[i].root == merged.root; ++i) {
+      const StepSurface& s = *steps[refs[i].step];
+      const StepSurface::Root& r = s.roots[refs[i].index];
+      const std::uint64_t fresh = r.cells & ~covered;
+      for (std::uint32_t t = 0; t < r.count; ++t) {
+        const core::VisibleTriangle& tri = s.triangles[r.first + t];
+        if ((fresh >> tri.cell) & 1u) out.triangles.push_back(tri);
+      }
+      covered |= r.cells;
+    }
+    merged.cells = covered;
+    merged.count = static_cast<std::uint32_t>(out.triangles.size()) - merged.first;
+    out.roots.push_back(merged);
+  }
+  return out;
+}
+
 void applyBurr(SimulatorConfig& config, const Burr& burr) {
   config.tool.burrRadiusMm = burr.radiusMm();
   config.haptic.stiffnessNPerMm = burr.stiffnessNPerMm;

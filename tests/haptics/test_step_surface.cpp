@@ -189,6 +189,40 @@ TEST(StepSurface, AFullQueueDropsEntriesReportsThemAndLosesNothing) {
   EXPECT_NE(json.find("\"surfaces\""), std::string::npos) << json;
 }
 
+// A GUI frame takes several steps at once and merges them (each cell shaded once, newest wins).
+TEST(StepSurface, MergedBatchesApplyAsTheEntriesInOrder) {
+  ScriptedDevice dev(plungeAndSlide());
+  SimulatorConfig c = testConfig();
+  c.pullStepSurfaces = true;
+  CellCache cache;
+  std::vector<core::Capsule> changedBurrs;
+  Simulator* simPtr = nullptr;
+  std::size_t steps = 0, merged = 0;
+  c.onCollisionStep = [&](const CollisionStepInfo& info) {
+    if (info.changed) changedBurrs.push_back(info.burr);
+    if (++steps % 8 != 0) return;
+    std::vector<std::unique_ptr<StepSurface>> batch;
+    std::unique_ptr<StepSurface> s;
+    while (simPtr->popStepSurface(s)) batch.push_back(std::move(s));
+    if (batch.size() > 1) ++merged;
+    cache.apply(mergeStepSurfaces(batch));
+  };
+  const core::HierarchicalMesh initial = cube();
+  Simulator sim(cube(), dev, c);
+  simPtr = &sim;
+  const SimulationStats s = sim.runDeterministic();
+  std::vector<std::unique_ptr<StepSurface>> rest;
+  std::unique_ptr<StepSurface> one;
+  while (sim.popStepSurface(one)) rest.push_back(std::move(one));
+  cache.apply(mergeStepSurfaces(rest));
+  EXPECT_EQ(s.surfacesDropped, 0u);
+  EXPECT_GT(merged, 3u);
+  expectCacheIsTheMesh(cache, sim.mesh(), initial);
+  ASSERT_EQ(cache.capsules.size(), changedBurrs.size());
+  for (std::size_t i = 0; i < changedBurrs.size(); ++i)
+    EXPECT_TRUE(sameBits(cache.capsules[i], changedBurrs[i])) << "capsule " << i;
+}
+
 TEST(StepSurface, NothingPublishedWithoutAReader) {
   ScriptedDevice dev(plungeAndSlide());
   Simulator sim(cube(), dev, testConfig());

@@ -50,6 +50,11 @@ struct StepSurface {
   std::vector<core::Capsule> capsules;  ///< exact swept burrs that changed the mesh, in order
 };
 
+/// Several step surfaces (oldest first) as one: every root's cells take the triangles of the
+/// newest entry that replaced them, and the capsules are concatenated. Applying the result equals
+/// applying the entries in order, but shades each triangle once (a GUI frame takes ~8 steps).
+StepSurface mergeStepSurfaces(const std::vector<std::unique_ptr<StepSurface>>& steps);
+
 /// What one collision step did (SimulatorConfig::onCollisionStep), for session recordings: a
 /// replay calls erode(burr, budget) with budget.energyJ = energyJ where eroded is true.
 struct CollisionStepInfo {
