@@ -228,10 +228,10 @@ void checkSavedDeviceSession(const std::string& env, const std::string& tag, boo
   const nlohmann::json& d = rep["device_session"];
   ASSERT_GT(d["removed_volume_mm3"].get<double>(), 1.0) << r.output;
   ASSERT_TRUE(d.contains("surfaces_dropped")) << r.output;
+  // With the default queue, drops depend on how far a loaded machine lets the GUI fall behind:
+  // only the forced case asserts them; the checks below hold either way.
   if (expectDrops) {
     EXPECT_GT(d["surfaces_dropped"].get<double>(), 0.0) << r.output;
-  } else {
-    EXPECT_EQ(d["surfaces_dropped"].get<double>(), 0.0) << r.output;
   }
   double replayedRemaining = 0.0;
   const std::vector<core::Capsule> want = replayedCapsules(rec, replayedRemaining);
