@@ -90,7 +90,7 @@ struct Window {
   VtkView* view = nullptr;
 };
 
-TEST(GuiRack, RackSetsTheBurrAndDiamondRemovesLessThanCutting) {
+TEST(GuiRack, RackSetsTheBurrAndItsCutFollowsThePedal) {
   REQUIRE_DISPLAY();
   app();
   Window win;
@@ -127,12 +127,19 @@ TEST(GuiRack, RackSetsTheBurrAndDiamondRemovesLessThanCutting) {
   EXPECT_EQ(w.currentBurr(), "diamond:4");
   EXPECT_FALSE(cutting->isChecked());
   EXPECT_EQ(stat->toolTip().toStdString(), "diamond 4 mm");
+  // Pedal up: a rack burr gets no energy, so the mouse cuts nothing (its cut goes through the
+  // budget). Which burr removes more per second is checked by SimulateBurrs on a fixed script:
+  // here the removal at full pedal depends on how many drill ticks a loaded machine's event
+  // loop runs (the cutting burr removes all its ticks reach), so it is not compared.
+  const fs::path up = outDir() / "pedal-up.csv";
+  std::ofstream(up) << "t,level\n0,0\n";
+  w.setPedal("scripted:" + QString::fromStdString(up.string()));
+  EXPECT_EQ(w.pedalLevel(), 0.0);
   win.stroke(800);
-  const double dia = removed(w);
-  EXPECT_GT(dia, 0.0);
-  // 3x the specific energy: about a third over the same time (the stroke's length varies with
-  // the event loop, hence the margin).
-  EXPECT_LT(dia, 0.75 * cut) << "cutting " << cut << " mm3, diamond " << dia << " mm3";
+  EXPECT_EQ(removed(w), 0.0) << "pedal up, diamond 4 mm";
+  w.setPedal("");
+  win.stroke(800);
+  EXPECT_GT(removed(w), 0.0) << "full pedal, diamond 4 mm";
   // A second click chooses none; a typed radius also leaves the rack.
   QTest::mouseClick(diamond, Qt::LeftButton);
   EXPECT_EQ(w.currentBurr(), "");
