@@ -60,20 +60,13 @@ StatsPanel::StatsPanel(QWidget* parent) : QWidget(parent) {
   auto* form = new QFormLayout();
   form_ = form;
   const std::pair<const char*, const char*> rows[] = {
-      {"roots", "Root tets"},
-      {"nodes", "Nodes"},
-      {"faces", "Visible faces"},
-      {"triangles", "Rendered triangles"},
-      {"removed", "Removed volume"},
-      {"burr", "Burr"},
-      {"frame", "Frame time"},
-      {"erode", "Erosion step"},
-      {"update", "Surface update"},
-      {"device", "Device"},
-      {"haptic", "Haptic loop"},
-      {"collision", "Collision loop"},
-      {"drops", "Dropped surfaces"},
-      {"force", "Force"},
+      {"roots", "Root tets"},        {"nodes", "Nodes"},
+      {"faces", "Visible faces"},    {"triangles", "Rendered triangles"},
+      {"removed", "Removed volume"}, {"burr", "Burr"},
+      {"frame", "Frame time"},       {"erode", "Erosion step"},
+      {"update", "Surface update"},  {"device", "Device"},
+      {"haptic", "Haptic loop"},     {"collision", "Collision loop"},
+      {"drops", "Dropped surfaces"}, {"force", "Force"},
   };
   for (const auto& [key, text] : rows) {
     auto* l = new QLabel("–");
