@@ -5,6 +5,7 @@
 #pragma once
 #include <algorithm>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "oracle_geometry.h"
@@ -68,6 +69,36 @@ inline std::vector<core::Capsule> handPath(int count, const Vec3& lo, const Vec3
     pos = next;
   }
   out.resize(static_cast<std::size_t>(count));
+  return out;
+}
+
+/// A mesh, a box for the paths, the engine's parameters and the burr radii of the paths.
+struct PathCase {
+  std::string name;
+  core::TetMesh mesh;
+  Vec3 lo, hi;
+  core::ErosionParams params;
+  double rMin, rMax;
+};
+
+/// The cases both equivalence tests run: a cube at d_max 4, a jittered Kuhn grid at 3, and a cube
+/// at 5 with a minimum area (each test adds its own after these).
+inline std::vector<PathCase> commonPathCases() {
+  std::vector<PathCase> out;
+  core::ErosionParams p;
+  p.dMax = 4;
+  out.push_back({"cube12_d4", core::makeCube12(10.0), {-5, -5, -5}, {5, 5, 5}, p, 0.6, 1.8});
+  p.dMax = 3;
+  out.push_back({"kuhn4_d3",
+                 oracle::makeJitteredKuhnMesh(4, 4, 4, 2.5, {-5, -5, -5}, 0.2, 7),
+                 {-5, -5, -5},
+                 {5, 5, 5},
+                 p,
+                 0.5,
+                 1.5});
+  p.dMax = 5;
+  p.aMin = 0.05;
+  out.push_back({"cube12_d5_amin", core::makeCube12(10.0), {-5, -5, -5}, {5, 5, 5}, p, 0.5, 1.2});
   return out;
 }
 

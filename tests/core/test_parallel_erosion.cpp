@@ -90,30 +90,11 @@ std::size_t runThreads(const core::TetMesh& mesh, const core::ErosionParams& par
   return most;
 }
 
-struct Case {
-  std::string name;
-  core::TetMesh mesh;
-  Vec3 lo, hi;
-  core::ErosionParams params;
-  double rMin, rMax;
-};
+using Case = PathCase;
 
 std::vector<Case> cases() {
-  std::vector<Case> out;
+  std::vector<Case> out = commonPathCases();
   core::ErosionParams p;
-  p.dMax = 4;
-  out.push_back({"cube12_d4", core::makeCube12(10.0), {-5, -5, -5}, {5, 5, 5}, p, 0.6, 1.8});
-  p.dMax = 3;
-  out.push_back({"kuhn4_d3",
-                 oracle::makeJitteredKuhnMesh(4, 4, 4, 2.5, {-5, -5, -5}, 0.2, 7),
-                 {-5, -5, -5},
-                 {5, 5, 5},
-                 p,
-                 0.5,
-                 1.5});
-  p.dMax = 5;
-  p.aMin = 0.05;
-  out.push_back({"cube12_d5_amin", core::makeCube12(10.0), {-5, -5, -5}, {5, 5, 5}, p, 0.5, 1.2});
   p.aMin = 0.0;
   p.dMax = 3;
   p.incremental = false;
