@@ -13,6 +13,7 @@
 #include <mutex>
 #include <thread>
 
+#include "simulator_test_config.h"
 #include "tetdrill/haptics/hid.h"
 #include "tetdrill/haptics/simulator.h"
 
@@ -38,16 +39,6 @@ ScriptedDevice drill(double endS) {
   DeviceSample c = b;
   c.t = endS;
   return ScriptedDevice({a, b, c});
-}
-
-SimulatorConfig config() {
-  SimulatorConfig c;
-  c.hapticHz = 1000;
-  c.collisionHz = 200;
-  c.tool.burrRadiusMm = 1.5;
-  c.tool.shaftLengthMm = 10.0;
-  c.haptic.forceLimitN = 3.0;
-  return c;
 }
 
 enum class Fault { kNone, kStall, kNaN, kInfinite, kHuge, kJump, kTimeBackwards, kDisconnect };
@@ -147,7 +138,7 @@ double maxForce(const Simulator& sim, double from, double to) {
 
 TEST(FaultInjection, EveryFaultGivesBoundedFiniteForceThatReachesZeroAndTheRunCarriesOn) {
   ScriptedDevice reference(drill(2.0));
-  Simulator clean(cube(), reference, config());
+  Simulator clean(cube(), reference, testConfig());
   const SimulationStats cs = clean.runDeterministic();
   ASSERT_GT(maxForce(clean, kFrom, kTo), 0.3);  // the window is in contact
   ASSERT_GT(cs.erosionEvents, 5u);
@@ -156,7 +147,7 @@ TEST(FaultInjection, EveryFaultGivesBoundedFiniteForceThatReachesZeroAndTheRunCa
     SCOPED_TRACE(faultName(fault));
     ScriptedDevice inner(drill(2.0));
     FaultyDevice dev(inner, fault, kFrom, kTo);
-    Simulator sim(cube(), dev, config());
+    Simulator sim(cube(), dev, testConfig());
     const SimulationStats s = sim.runDeterministic();
     EXPECT_EQ(s.ticks, 2000u);  // carried on to the end
     EXPECT_TRUE(s.allForcesFinite);
@@ -209,7 +200,7 @@ TEST(FaultInjection, AJumpOf100MmErodesNothingAlongIt) {
   const auto run = [](const SampleGuardParams& guard, SimulationStats& stats) {
     ScriptedDevice inner(pressThenSpin());
     FaultyDevice dev(inner, Fault::kJump, kJumpFrom, kJumpFrom + 0.3);
-    SimulatorConfig c = config();
+    SimulatorConfig c = testConfig();
     c.guard = guard;
     auto sim = std::make_unique<Simulator>(cube(), dev, c);
     stats = sim->runDeterministic();
@@ -292,7 +283,7 @@ TEST(FaultInjectionRealThreads, FaultsOneAfterAnotherInARealTimeRun) {
     owned.push_back(std::make_unique<FaultyDevice>(inner, order[k], from, from + 0.12));
     dev.faults[k] = owned.back().get();
   }
-  Simulator sim(cube(), dev, config());
+  Simulator sim(cube(), dev, testConfig());
   const SimulationStats s = sim.run();
   EXPECT_TRUE(s.allForcesFinite);
   EXPECT_LE(s.maxForceN, 3.0 * (1 + 1e-12));
@@ -392,7 +383,7 @@ TEST(FaultInjectionRealThreads, HidReportFloodKeepsTheLoopOnTimeAndForcesBounded
   HidDevice::Options o;
   o.home = {0.3, -0.2, 4.0};  // inside the cube: full-scale deflections push it about
   HidDevice dev(std::make_unique<WireTransport>(w, p), {p}, o);
-  SimulatorConfig c = config();
+  SimulatorConfig c = testConfig();
   c.durationS = 0.6;
   Simulator sim(cube(), dev, c);
   const SimulationStats s = sim.run();

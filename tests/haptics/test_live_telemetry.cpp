@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "alloc_counter.h"
+#include "simulator_test_config.h"
 #include "tetdrill/haptics/simulator.h"
 
 namespace tetdrill::haptics {
@@ -23,16 +24,6 @@ core::HierarchicalMesh cube() {
   core::TetMesh m = core::makeCube12(10.0);  // top face at z = 5
   core::validateAndOrient(m, "cube12");
   return core::HierarchicalMesh(std::move(m), core::ErosionParams{4});
-}
-
-SimulatorConfig testConfig() {
-  SimulatorConfig c;
-  c.hapticHz = 1000;
-  c.collisionHz = 200;
-  c.tool.burrRadiusMm = 1.5;
-  c.tool.shaftLengthMm = 10.0;
-  c.haptic.forceLimitN = 3.0;
-  return c;
 }
 
 TEST(LiveTelemetry, DeterministicRunEndsWithTheLastPublishedState) {

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "alloc_counter.h"
+#include "simulator_test_config.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/haptics/simulator.h"
 
@@ -42,16 +43,6 @@ std::vector<DeviceSample> drillDown(double bottomZ, double downS, double endS,
   c.t = endS;
   rows = {a, b, c};
   return rows;
-}
-
-SimulatorConfig testConfig() {
-  SimulatorConfig c;
-  c.hapticHz = 1000;
-  c.collisionHz = 200;
-  c.tool.burrRadiusMm = 1.5;
-  c.tool.shaftLengthMm = 10.0;
-  c.haptic.forceLimitN = 3.0;
-  return c;
 }
 
 void expectSitesOnTheDrillPath(const std::vector<Vec3>& sites, double bottomZ) {

@@ -15,6 +15,7 @@
 #include <tuple>
 #include <vector>
 
+#include "simulator_test_config.h"
 #include "tetdrill/core/contact.h"
 #include "tetdrill/haptics/simulator.h"
 
@@ -41,16 +42,6 @@ std::vector<DeviceSample> plungeAndSlide() {
   DeviceSample d = c;
   d.t = 1.2;
   return {a, b, c, d};
-}
-
-SimulatorConfig testConfig() {
-  SimulatorConfig c;
-  c.hapticHz = 1000;
-  c.collisionHz = 200;
-  c.tool.burrRadiusMm = 1.5;
-  c.tool.shaftLengthMm = 10.0;
-  c.haptic.forceLimitN = 3.0;
-  return c;
 }
 
 /// The bytes of a triangle (corners, barycentrics, root, cell, boundary flag), for exact sets.
