@@ -93,6 +93,9 @@ void BurrRack::loadCatalogue(const QString& folder) {
   }
   grid->addWidget(new QLabel(tr("mm")), 0, 1 + static_cast<int>(diameters.size()));
   grid->addWidget(summary_, 2, 0, 1, 2 + static_cast<int>(diameters.size()));
+  // The burr chosen is the checked button and the Statistics dock's "Burr" row; a third line here
+  // pushed a device session's docks past a 1000 px screen (the status bar was cut off).
+  summary_->setVisible(false);
   grid->setColumnStretch(2 + static_cast<int>(diameters.size()), 1);
   showCurrent();
 }

@@ -192,6 +192,9 @@ void DeviceDrill::finish() {
   timer_->stop();
   if (thread_.joinable()) thread_.join();
   live_ = sim_->live();
+  // The drill is shown where the device left it (the last timer tick may be well before the end:
+  // a scripted session that only turns the handpiece ended showing its early tilt).
+  emit telemetryUpdated(live_);
   drainSurfaces();  // whatever the collision thread queued last (it has finished)
   // Entries dropped near the end are still owed: the run is over, so this thread may queue them.
   for (int i = 0; i < 4 && sim_->surfaceRootsOwed() > 0; ++i) {

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "gui_test_support.h"
+#include "image_compare.h"
 #include "require_display.h"
 #include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/core/recording.h"
@@ -128,6 +129,46 @@ TEST(GuiDevice, ScriptedTrajectoryErodesThroughTheSimulator) {
   ASSERT_EQ(again.exitCode, 0) << again.output;
   EXPECT_NEAR(reportOf(again.output)["removed_volume_mm3"].get<double>(), removed, 1e-4);
   EXPECT_DOUBLE_EQ(core::totalVolume(io::readTetMesh(replayed)), volume);
+}
+
+// A scripted 6-DoF trajectory that only turns the handpiece (40 degrees about y, burr fixed beside
+// the cube): the screenshot at the end shows the shaft as a script that holds the final pose from
+// the start does, and not as an upright one. (The end of the session once showed the early tilt
+// of the last timer tick.)
+TEST(GuiDevice, TurningTheHandpieceTiltsTheShaftInTheScreenshot) {
+  REQUIRE_DISPLAY();
+  const double half = 0.5 * 40.0 * M_PI / 180.0;
+  const std::string q =
+      std::to_string(std::cos(half)) + ",0," + std::to_string(std::sin(half)) + ",0";
+  const auto shot = [&](const std::string& name, const std::string& rows) {
+    const fs::path csv = outDir() / (name + ".csv");
+    std::ofstream(csv) << "t,x,y,z,qw,qx,qy,qz\n" << rows;
+    const fs::path png = fresh(name + ".png");
+    const RunResult r =
+        runGui("cube12 --size 1600x1000 --camera front --burr-radius 1.5 --device scripted:" +
+               csv.string() + " --screenshot " + png.string() + " --quit");
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    // The 3D view's part of the window, left of the docks (whose numbers differ between runs).
+    const render::RgbImage whole = render::readPng(png);
+    render::RgbImage view;
+    if (whole.width < 1200 || whole.height < 900) return view;
+    view.width = whole.width - 420;
+    view.height = whole.height - 160;
+    view.rgb.resize(3u * static_cast<std::size_t>(view.width) * view.height);
+    for (int y = 0; y < view.height; ++y) {
+      const auto* from = &whole.rgb[3u * (static_cast<std::size_t>(y + 80) * whole.width)];
+      std::copy(from, from + 3 * view.width,
+                &view.rgb[3u * static_cast<std::size_t>(y) * view.width]);
+    }
+    return view;
+  };
+  const render::RgbImage turned = shot("turn", "0,7.5,0,-2,1,0,0,0\n1,7.5,0,-2," + q + "\n");
+  const render::RgbImage held = shot("held", "0,7.5,0,-2," + q + "\n1,7.5,0,-2," + q + "\n");
+  const render::RgbImage upright = shot("upright", "0,7.5,0,-2,1,0,0,0\n1,7.5,0,-2,1,0,0,0\n");
+  ASSERT_TRUE(!turned.rgb.empty() && !held.rgb.empty() && !upright.rgb.empty());
+  EXPECT_TRUE(test::sameWithinBaselineThreshold(turned, held)) << "the end shows the final tilt";
+  EXPECT_GT(test::diffImages(turned, upright).fractionOver, 0.002) << "the tilt is not drawn";
+  EXPECT_TRUE(test::matchesBaseline(turned, "gui_device_handpiece_turned"));
 }
 
 TEST(GuiDevice, VirtualDeviceRestingAboveRemovesNothing) {
