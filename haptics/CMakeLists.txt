@@ -9,6 +9,7 @@ add_library(tetdrill_haptics STATIC
   src/sample_guard.cpp
   src/timing.cpp
   src/simulator.cpp
+  src/step_surface.cpp
   src/step_recording.cpp
   src/stats_json.cpp
   src/device_factory.cpp
