@@ -19,6 +19,7 @@
 
 #include "gui_inprocess.h"
 #include "gui_test_support.h"
+#include "gui_window.h"
 #include "tetdrill/gui/device_drill.h"
 #include "tetdrill/gui/main_window.h"
 #include "tetdrill/gui/vtk_view.h"
@@ -50,14 +51,8 @@ QAction* action(MainWindow& w, const QString& text) {
 TEST(GuiDeviceInProcess, MouseDrivesTheVirtualDeviceAndUndoRestores) {
   REQUIRE_DISPLAY();
   app();
-  WindowOptions o;
-  o.automation = true;
-  o.burrRadiusMm = 1.5;
-  MainWindow w(o);
-  w.resize(1100, 750);
-  w.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
-  w.openInput("cube12", false);
+  MainWindow w(test::automationWindow(1.5));
+  ASSERT_TRUE(test::showOnCube12(w));
   w.setCameraPreset("top");  // the view's centre is on the top face
   auto* view = w.findChild<VtkView*>("drillView");
   ASSERT_NE(view, nullptr);
@@ -142,13 +137,8 @@ TEST(GuiDeviceInProcess, MissingHidDeviceIsAnErrorDialogAndTheWindowCarriesOn) {
 TEST(GuiDeviceInProcess, MouseStrokeWithoutADevicePicksAfterUpdates) {
   REQUIRE_DISPLAY();
   app();
-  WindowOptions o;
-  o.automation = true;
-  MainWindow w(o);
-  w.resize(1100, 750);
-  w.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
-  w.openInput("cube12", false);
+  MainWindow w(test::automationWindow());
+  ASSERT_TRUE(test::showOnCube12(w));
   w.setCameraPreset("top");
   auto* view = w.findChild<VtkView*>("drillView");
   ASSERT_NE(view, nullptr);

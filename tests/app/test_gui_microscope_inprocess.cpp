@@ -15,6 +15,7 @@
 
 #include "gui_inprocess.h"
 #include "gui_test_support.h"
+#include "gui_window.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/gui/main_window.h"
 #include "tetdrill/gui/vtk_view.h"
@@ -40,13 +41,8 @@ QAction* named(MainWindow& w, const QString& name) {
 TEST(GuiMicroscopeInProcess, ZoomStepsShortcutsStatusAndStereoEntries) {
   REQUIRE_DISPLAY();
   app();
-  WindowOptions o;
-  o.automation = true;
-  MainWindow w(o);
-  w.resize(1100, 750);
-  w.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
-  w.openInput("cube12", false);
+  MainWindow w(test::automationWindow());
+  ASSERT_TRUE(test::showOnCube12(w));
   auto* status = w.findChild<QLabel*>("statusMicroscope");
   ASSERT_NE(status, nullptr);
   EXPECT_FALSE(status->isVisible());

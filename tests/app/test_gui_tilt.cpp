@@ -12,6 +12,7 @@
 #include <filesystem>
 
 #include "gui_inprocess.h"
+#include "gui_window.h"
 #include "image_compare.h"
 #include "tetdrill/gui/main_window.h"
 #include "tetdrill/gui/vtk_view.h"
@@ -61,14 +62,8 @@ render::RgbImage viewPixels(const render::RgbImage& shot, const QRect& r) {
 TEST(GuiMouseTilt, ShiftWheelTiltsTheHandpieceAndTheViewShowsIt) {
   REQUIRE_DISPLAY();
   app();
-  WindowOptions o;
-  o.automation = true;
-  o.burrRadiusMm = 1.5;
-  MainWindow w(o);
-  w.resize(1100, 750);
-  w.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
-  w.openInput("cube12", false);
+  MainWindow w(test::automationWindow(1.5));
+  ASSERT_TRUE(test::showOnCube12(w));
   w.setCameraPreset("front");
   auto* view = w.findChild<VtkView*>("drillView");
   ASSERT_NE(view, nullptr);
