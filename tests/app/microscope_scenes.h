@@ -145,4 +145,20 @@ inline Shift bestShift(const Mask& a, const Mask& b, int maxShift = 40) {
   return best;
 }
 
+/// The cube after the known stroke under the microscope, focused where the stroke ended, rendered
+/// by `backend` (the EGL and the X11 tests compare it with the same baselines).
+inline render::RgbImage cubeUnderMicroscope(
+    double zoom, render::StereoMode stereo, int w, int h,
+    render::RenderBackend backend = render::RenderBackend::kAuto) {
+  core::HierarchicalMesh mesh = cube();
+  render::BoneScene scene;
+  knownStroke(mesh, {&scene});
+  scene.setMesh(mesh);
+  render::MicroscopeView v;
+  v.zoom = zoom;
+  v.focus = scene.erodedCapsules().back().b;
+  render::applyMicroscope(scene.renderer(), v);
+  return render::renderOffscreen(scene, w, h, stereo, backend);
+}
+
 }  // namespace tetdrill::test

@@ -214,32 +214,20 @@ TEST(Stereo, OffscreenCrystalEyesIsRefusedWithOneLine) {
   }
 }
 
-/// The cube after the known stroke under the microscope, focused where the stroke ended.
-render::RgbImage cubeUnderMicroscope(double zoom, render::StereoMode stereo, int w, int h) {
-  core::HierarchicalMesh mesh = test::cube();
-  render::BoneScene scene;
-  test::knownStroke(mesh, {&scene});
-  scene.setMesh(mesh);
-  render::MicroscopeView v;
-  v.zoom = zoom;
-  v.focus = scene.erodedCapsules().back().b;
-  render::applyMicroscope(scene.renderer(), v);
-  return render::renderOffscreen(scene, w, h, stereo);
-}
-
 TEST(MicroscopeBaseline, Cube12At4xAnd10x) {
-  const render::RgbImage four = cubeUnderMicroscope(4.0, render::StereoMode::kOff, kW, kH);
-  const render::RgbImage ten = cubeUnderMicroscope(10.0, render::StereoMode::kOff, kW, kH);
+  const render::RgbImage four = test::cubeUnderMicroscope(4.0, render::StereoMode::kOff, kW, kH);
+  const render::RgbImage ten = test::cubeUnderMicroscope(10.0, render::StereoMode::kOff, kW, kH);
   EXPECT_TRUE(test::matchesBaseline(four, "cube12_microscope_4x"));
   EXPECT_TRUE(test::matchesBaseline(ten, "cube12_microscope_10x"));
   EXPECT_GT(test::diffImages(four, ten).meanAbs, 5.0);
 }
 
 TEST(MicroscopeBaseline, Cube12AnaglyphAndSideBySideAt6x) {
-  const render::RgbImage mono = cubeUnderMicroscope(6.0, render::StereoMode::kOff, kW, kH);
-  const render::RgbImage ana = cubeUnderMicroscope(6.0, render::StereoMode::kAnaglyph, kW, kH);
+  const render::RgbImage mono = test::cubeUnderMicroscope(6.0, render::StereoMode::kOff, kW, kH);
+  const render::RgbImage ana =
+      test::cubeUnderMicroscope(6.0, render::StereoMode::kAnaglyph, kW, kH);
   const render::RgbImage sbs =
-      cubeUnderMicroscope(6.0, render::StereoMode::kSideBySide, 2 * kW, kH);
+      test::cubeUnderMicroscope(6.0, render::StereoMode::kSideBySide, 2 * kW, kH);
   EXPECT_TRUE(test::matchesBaseline(ana, "cube12_microscope_anaglyph"));
   EXPECT_TRUE(test::matchesBaseline(sbs, "cube12_microscope_side_by_side"));
   EXPECT_GT(test::diffImages(mono, ana).meanAbs, 2.0);

@@ -13,6 +13,7 @@
 #include "image_compare.h"
 #include "microscope_scenes.h"
 #include "render_scenes.h"
+#include "require_display.h"
 #include "tetdrill/render/bone_scene.h"
 #include "tetdrill/render/camera_presets.h"
 #include "tetdrill/render/offscreen.h"
@@ -21,32 +22,17 @@
 namespace tetdrill {
 namespace {
 
-#define REQUIRE_DISPLAY()                                                            \
-  do {                                                                               \
-    if (!render::haveDisplay()) GTEST_SKIP() << "no X display (run under xvfb-run)"; \
-  } while (0)
-
 constexpr int kW = 400;
 constexpr int kH = 300;
 
-render::RgbImage cubeUnderMicroscopeX11(double zoom, render::StereoMode stereo, int w, int h) {
-  core::HierarchicalMesh mesh = test::cube();
-  render::BoneScene scene;
-  test::knownStroke(mesh, {&scene});
-  scene.setMesh(mesh);
-  render::MicroscopeView v;
-  v.zoom = zoom;
-  v.focus = scene.erodedCapsules().back().b;
-  render::applyMicroscope(scene.renderer(), v);
-  return render::renderOffscreen(scene, w, h, stereo, render::RenderBackend::kX11);
-}
-
 TEST(StereoX11, AnaglyphAndSideBySideMatchTheBaselines) {
   REQUIRE_DISPLAY();
-  const render::RgbImage ana = cubeUnderMicroscopeX11(6.0, render::StereoMode::kAnaglyph, kW, kH);
-  const render::RgbImage sbs =
-      cubeUnderMicroscopeX11(6.0, render::StereoMode::kSideBySide, 2 * kW, kH);
-  const render::RgbImage ten = cubeUnderMicroscopeX11(10.0, render::StereoMode::kOff, kW, kH);
+  const render::RgbImage ana = test::cubeUnderMicroscope(6.0, render::StereoMode::kAnaglyph, kW, kH,
+                                                         render::RenderBackend::kX11);
+  const render::RgbImage sbs = test::cubeUnderMicroscope(6.0, render::StereoMode::kSideBySide,
+                                                         2 * kW, kH, render::RenderBackend::kX11);
+  const render::RgbImage ten = test::cubeUnderMicroscope(10.0, render::StereoMode::kOff, kW, kH,
+                                                         render::RenderBackend::kX11);
   const std::filesystem::path dir(TETDRILL_TEST_OUTPUT);
   render::writePng(ana, dir / "x11_cube12_microscope_anaglyph.png");
   render::writePng(sbs, dir / "x11_cube12_microscope_side_by_side.png");
