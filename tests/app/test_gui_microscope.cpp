@@ -11,6 +11,7 @@
 
 #include "gui_test_support.h"
 #include "image_compare.h"
+#include "require_display.h"
 #include "tetdrill/render/offscreen.h"
 
 namespace tetdrill {
@@ -23,11 +24,6 @@ fs::path outDir() { return fs::path(TETDRILL_TEST_OUTPUT) / "gui_microscope"; }
 test::GuiRun runGui(const std::string& args) {
   return test::runGuiIn(outDir(), TETDRILL_GUI_EXE, args);
 }
-
-#define REQUIRE_DISPLAY()                                                            \
-  do {                                                                               \
-    if (!render::haveDisplay()) GTEST_SKIP() << "no X display (run under xvfb-run)"; \
-  } while (0)
 
 /// Fraction of the 3D view's pixels (the window's left 60 %, below the tool bar, above the
 /// status bar) whose red and green differ by more than 60 levels: red or cyan fringes. The bone
