@@ -106,35 +106,7 @@ double sweptVolumeInBone(const PolylineDistance& dist, double r, const BoneRegio
   const Vec3 lo = bone.lo(), hi = bone.hi();
   double ext = 0;
   for (int d = 0; d < 3; ++d) ext = std::max(ext, hi[d] - lo[d]);
-  std::vector<std::pair<Vec3, double>> stack{{lo, ext}};
-  double vol = 0.0;
-  while (!stack.empty()) {
-    const auto [c0, s] = stack.back();
-    stack.pop_back();
-    double boxPart = 1.0;
-    for (int d = 0; d < 3; ++d) {
-      boxPart *= std::max(0.0, std::min(c0[d] + s, hi[d]) - std::max(c0[d], lo[d]));
-    }
-    if (boxPart <= 0) continue;
-    const Vec3 cen = add(c0, {s / 2, s / 2, s / 2});
-    const double dc = dist.atMostReach(cen);
-    const double half = s * std::sqrt(3.0) / 2;
-    if (dc - r > half) continue;  // outside the swept set
-    const bool sweptWhole = r - dc > half;
-    if (s <= hMin) {
-      if (dc <= r && bone.inside(cen)) vol += boxPart;
-      continue;
-    }
-    if (sweptWhole && bone.surfaceDistanceAtMostReach(cen) > half) {
-      if (bone.inside(cen)) vol += boxPart;
-      continue;
-    }
-    const double h = s / 2;
-    for (int k = 0; k < 8; ++k) {
-      stack.push_back({add(c0, {(k & 1) * h, ((k >> 1) & 1) * h, ((k >> 2) & 1) * h}), h});
-    }
-  }
-  return vol;
+  return sweptVolumeIn(dist, r, lo, hi, lo, ext, hMin, bone);
 }
 
 #ifdef TETDRILL_BENCH_HAS_IO

@@ -3,7 +3,7 @@
 // the case read from a mesh file (`tetdrill mesh` output: the Philips skull base, the femur) with a
 // stroke over and into its surface, and what scoring against a bone needs beyond the box: which
 // points lie in the bone, and the exact reference volume, the swept capsules clipped by the mesh,
-// by the same adaptive octree as sweptVolumeInBox (erosion_reference.h). mm throughout.
+// by the same adaptive octree as the box (sweptVolumeIn, erosion_reference.h). mm throughout.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -42,7 +42,7 @@ class BoneRegion {
 };
 
 /// Volume of (union of balls of radius r along the polyline) inside the bone, by the adaptive
-/// octree of sweptVolumeInBox over the region's box: a cell is taken whole when it is provably
+/// octree of sweptVolumeIn over the region's box: a cell is taken whole when it is provably
 /// inside or outside the swept set and farther from the bone surface than its half diagonal
 /// (then its centre says whether it is bone); a finest cell (<= hMin) counts by its centre.
 double sweptVolumeInBone(const PolylineDistance& dist, double r, const BoneRegion& bone,

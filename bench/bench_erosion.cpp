@@ -178,7 +178,7 @@ void runCase(const Case& c, int stepMs, int threads, bool lastCase) {
     bone = std::make_unique<BoneRegion>(c.mesh, rlo, rhi, 0.3);
   }
   const double reference = bone ? sweptVolumeInBone(dist, kRadius, *bone, 0.012)
-                                : sweptVolumeInBox(dist, kRadius, c.lo, c.hi, qlo, ext, 0.012);
+                                : sweptVolumeIn(dist, kRadius, c.lo, c.hi, qlo, ext, 0.012);
   const double refSeconds = seconds(tr0, Clock::now());
 
   const auto st = hm.stats();

@@ -112,11 +112,20 @@ class PolylineDistance {
   std::vector<std::vector<std::size_t>> cells_;
 };
 
-/// Volume of (union of balls of radius r along the polyline) inside the box [lo, hi], by an
-/// adaptive octree down to `hMin` (cells provably inside or outside are taken whole; a finest
-/// boundary cell counts by its centre).
-inline double sweptVolumeInBox(const PolylineDistance& dist, double r, const Vec3& lo,
-                               const Vec3& hi, const Vec3& qlo, double size, double hMin) {
+/// The whole box as the material (sweptVolumeIn's default region).
+struct WholeBox {
+  [[nodiscard]] bool inside(const Vec3&) const { return true; }
+  [[nodiscard]] double surfaceDistanceAtMostReach(const Vec3&) const { return HUGE_VAL; }
+};
+
+/// Volume of (union of balls of radius r along the polyline) inside the box [lo, hi] and inside
+/// `region` (inside(p), and a lower bound of the distance to its boundary), by an adaptive octree
+/// from the cube (qlo, size) down to `hMin`: cells provably outside the swept set are dropped,
+/// cells provably inside it and away from the region's boundary are taken whole (if the region
+/// holds their centre), and a finest cell counts by its centre.
+template <typename Region = WholeBox>
+double sweptVolumeIn(const PolylineDistance& dist, double r, const Vec3& lo, const Vec3& hi,
+                     const Vec3& qlo, double size, double hMin, const Region& region = {}) {
   std::vector<std::pair<Vec3, double>> stack{{qlo, size}};
   double vol = 0.0;
   while (!stack.empty()) {
@@ -130,13 +139,14 @@ inline double sweptVolumeInBox(const PolylineDistance& dist, double r, const Vec
     const Vec3 cen = add(c0, {s / 2, s / 2, s / 2});
     const double dc = dist.atMostReach(cen);
     const double half = s * std::sqrt(3.0) / 2;
-    if (dc - r > half) continue;
-    if (r - dc > half) {
-      vol += boxPart;
+    if (dc - r > half) continue;  // outside the swept set
+    const bool sweptWhole = r - dc > half;
+    if (s <= hMin) {
+      if (dc <= r && region.inside(cen)) vol += boxPart;
       continue;
     }
-    if (s <= hMin) {
-      if (dc <= r) vol += boxPart;
+    if (sweptWhole && region.surfaceDistanceAtMostReach(cen) > half) {
+      if (region.inside(cen)) vol += boxPart;
       continue;
     }
     const double h = s / 2;
