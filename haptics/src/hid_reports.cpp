@@ -40,6 +40,46 @@ T get(const nlohmann::json& j, const char* key, T fallback) {
   return j.contains(key) ? j.at(key).get<T>() : fallback;
 }
 
+/// A JSON integer (not 1.5, not "1") in lo..hi, or an InputError naming the field. nlohmann's
+/// get<small integer>() silently wraps, and from an out-of-range float it is undefined behaviour.
+std::int64_t integer(const nlohmann::json& v, const std::string& name, std::int64_t lo,
+                     std::int64_t hi, const std::string& what) {
+  bool ok = false;
+  std::int64_t x = 0;
+  if (v.is_number_unsigned()) {
+    const auto u = v.get<std::uint64_t>();
+    ok = u <= static_cast<std::uint64_t>(hi);
+    if (ok) x = static_cast<std::int64_t>(u);
+  } else if (v.is_number_integer()) {
+    x = v.get<std::int64_t>();
+    ok = true;
+  }
+  if (!ok || x < lo || x > hi) {
+    throw InputError(what + ": " + name + " must be an integer in " + std::to_string(lo) + ".." +
+                     std::to_string(hi));
+  }
+  return x;
+}
+
+/// An optional integer field of section `sec` ("input", "force").
+template <typename T>
+T integerField(const nlohmann::json& j, const char* sec, const char* key, T fallback,
+               std::int64_t lo, std::int64_t hi, const std::string& what) {
+  if (!j.contains(key)) return fallback;
+  return static_cast<T>(integer(j.at(key), std::string(sec) + "." + key, lo, hi, what));
+}
+
+/// Three integers in lo..hi (axis maps, report offsets).
+std::array<int, 3> integerTriple(const nlohmann::json& v, const std::string& name, int lo, int hi,
+                                 const std::string& what) {
+  if (!v.is_array() || v.size() != 3) {
+    throw InputError(what + ": " + name + " must be an array of 3 integers");
+  }
+  std::array<int, 3> out{};
+  for (std::size_t i = 0; i < 3; ++i) out[i] = static_cast<int>(integer(v[i], name, lo, hi, what));
+  return out;
+}
+
 void putI16(HidReport& r, std::size_t offset, std::int32_t v) {
   const auto c = static_cast<std::int16_t>(std::clamp<std::int32_t>(v, -32768, 32767));
   const auto u = static_cast<std::uint16_t>(c);
@@ -84,14 +124,15 @@ DeviceProfile parseDeviceProfile(const std::string& jsonText, const std::string&
     } else {
       throw InputError(what + ": input.layout must be 'split' or 'single', not '" + layout + "'");
     }
-    p.translationReport = get<std::uint8_t>(in, "translation_report", 1);
-    p.rotationReport = get<std::uint8_t>(in, "rotation_report", 2);
-    p.buttonsReport = get<std::uint8_t>(in, "buttons_report", 3);
+    p.translationReport =
+        integerField<std::uint8_t>(in, "input", "translation_report", 1, 0, 255, what);
+    p.rotationReport = integerField<std::uint8_t>(in, "input", "rotation_report", 2, 0, 255, what);
+    p.buttonsReport = integerField<std::uint8_t>(in, "input", "buttons_report", 3, 0, 255, what);
     p.axisFullScale = get<double>(in, "full_scale", 350.0);
     if (!(p.axisFullScale > 0)) throw InputError(what + ": input.full_scale must be positive");
-    if (in.contains("axis_map")) p.axisMap = in.at("axis_map").get<std::array<int, 3>>();
-    for (int a : p.axisMap)
-      if (a < 0 || a > 2) throw InputError(what + ": input.axis_map entries must be 0, 1 or 2");
+    if (in.contains("axis_map")) {
+      p.axisMap = integerTriple(in.at("axis_map"), "input.axis_map", 0, 2, what);
+    }
     if (in.contains("axis_sign")) p.axisSign = in.at("axis_sign").get<std::array<double, 3>>();
     const std::string mode = get<std::string>(in, "mode", "rate");
     if (mode == "rate") {
@@ -104,7 +145,7 @@ DeviceProfile parseDeviceProfile(const std::string& jsonText, const std::string&
     p.rateMmPerS = get<double>(in, "rate_mm_per_s", 40.0);
     p.rangeMm = get<double>(in, "range_mm", 20.0);
     p.deadband = get<double>(in, "deadband", 0.02);
-    p.dof = get<int>(in, "dof", 6);
+    p.dof = integerField<int>(in, "input", "dof", 6, 0, 255, what);
     if (p.dof != 3 && p.dof != 6) throw InputError(what + ": input.dof must be 3 or 6");
     p.rotationRangeDeg = get<double>(in, "rotation_range_deg", 45.0);
     p.rotationRateDegPerS = get<double>(in, "rotation_rate_deg_per_s", 90.0);
@@ -125,13 +166,12 @@ DeviceProfile parseDeviceProfile(const std::string& jsonText, const std::string&
       if (!(p.countsPerN > 0)) throw InputError(what + ": force.counts_per_n must be positive");
       if (type == "axes") {
         p.force = ForceOutputKind::kAxes;
-        p.forceReport = f.at("report_id").get<std::uint8_t>();
-        p.forceReportSize = get<std::size_t>(f, "report_size", 8);
+        p.forceReport =
+            static_cast<std::uint8_t>(integer(f.at("report_id"), "force.report_id", 0, 255, what));
+        p.forceReportSize = integerField<std::size_t>(f, "force", "report_size", 8, 2, 64, what);
         if (f.contains("axis_offsets")) {
-          p.forceAxisOffset = f.at("axis_offsets").get<std::array<int, 3>>();
-        }
-        if (p.forceReportSize < 2 || p.forceReportSize > 64) {
-          throw InputError(what + ": force.report_size must be 2..64");
+          p.forceAxisOffset =
+              integerTriple(f.at("axis_offsets"), "force.axis_offsets", 1, 62, what);
         }
         for (int o : p.forceAxisOffset)
           if (o < 1 || static_cast<std::size_t>(o) + 2 > p.forceReportSize) {
@@ -139,14 +179,16 @@ DeviceProfile parseDeviceProfile(const std::string& jsonText, const std::string&
           }
       } else if (type == "pid_constant_force") {
         p.force = ForceOutputKind::kPidConstantForce;
-        p.pidSetEffectReport = get<std::uint8_t>(f, "set_effect_report", 1);
-        p.pidSetConstantForceReport = get<std::uint8_t>(f, "set_constant_force_report", 5);
-        p.pidEffectOperationReport = get<std::uint8_t>(f, "effect_operation_report", 10);
-        p.pidEffectBlockIndex = get<std::uint8_t>(f, "effect_block_index", 1);
-        p.pidMagnitudeMax = get<std::int32_t>(f, "magnitude_max", 10000);
-        if (p.pidMagnitudeMax <= 0 || p.pidMagnitudeMax > 32767) {
-          throw InputError(what + ": force.magnitude_max must be 1..32767");
-        }
+        p.pidSetEffectReport =
+            integerField<std::uint8_t>(f, "force", "set_effect_report", 1, 0, 255, what);
+        p.pidSetConstantForceReport =
+            integerField<std::uint8_t>(f, "force", "set_constant_force_report", 5, 0, 255, what);
+        p.pidEffectOperationReport =
+            integerField<std::uint8_t>(f, "force", "effect_operation_report", 10, 0, 255, what);
+        p.pidEffectBlockIndex =
+            integerField<std::uint8_t>(f, "force", "effect_block_index", 1, 0, 255, what);
+        p.pidMagnitudeMax =
+            integerField<std::int32_t>(f, "force", "magnitude_max", 10000, 1, 32767, what);
       } else {
         throw InputError(what + ": force.type must be 'axes' or 'pid_constant_force', not '" +
                          type + "'");

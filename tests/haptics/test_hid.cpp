@@ -184,6 +184,54 @@ class FakeTransport final : public HidTransport {
   HidDeviceInfo info_;
 };
 
+TEST(DeviceProfiles, IntegerFieldsMustBeIntegersInRange) {
+  // A report id of 300 used to wrap to 44, 1.5 to truncate to 1, and 327.7 was undefined
+  // behaviour (found by fuzz_device_profile). Each is now one line naming the field.
+  const auto profileWith = [](const std::string& input, const std::string& force) {
+    return R"({"name":"a","vid":"1","pid":"1","input":{)" + input + R"(},"force":{)" + force + "}}";
+  };
+  const std::string axes = R"("type":"axes","limit_n":3,"report_id":)";
+  const struct {
+    std::string json;
+    std::string field;
+  } bad[] = {
+      {profileWith(R"("translation_report":300)", axes + "4"), "input.translation_report"},
+      {profileWith(R"("rotation_report":1.5)", axes + "4"), "input.rotation_report"},
+      {profileWith(R"("buttons_report":-1)", axes + "4"), "input.buttons_report"},
+      {profileWith(R"("dof":"6")", axes + "4"), "input.dof"},
+      {profileWith(R"("axis_map":[0,1,2.5])", axes + "4"), "input.axis_map"},
+      {profileWith(R"("axis_map":[0,1])", axes + "4"), "input.axis_map"},
+      {profileWith("", axes + "327.7"), "force.report_id"},
+      {profileWith("", axes + R"(4,"report_size":1e30)"), "force.report_size"},
+      {profileWith("", axes + R"(4,"axis_offsets":[1,3,-5])"), "force.axis_offsets"},
+      {profileWith("", R"("type":"pid_constant_force","limit_n":3,"magnitude_max":40000)"),
+       "force.magnitude_max"},
+      {profileWith("", R"("type":"pid_constant_force","limit_n":3,"effect_block_index":256)"),
+       "force.effect_block_index"},
+  };
+  for (const auto& b : bad) {
+    try {
+      (void)parseDeviceProfile(b.json, "p.json");
+      ADD_FAILURE() << "accepted " << b.json;
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_EQ(m.rfind("p.json: " + b.field, 0), 0u) << m;
+    }
+  }
+  // The same fields with good values load, with the values given.
+  const auto ok = parseDeviceProfile(
+      profileWith(R"("translation_report":255,"rotation_report":0,"dof":3,"axis_map":[2,0,1])",
+                  axes + R"(7,"report_size":16,"axis_offsets":[1,5,14])"),
+      "p.json");
+  EXPECT_EQ(ok.translationReport, 255);
+  EXPECT_EQ(ok.rotationReport, 0);
+  EXPECT_EQ(ok.dof, 3);
+  EXPECT_EQ(ok.axisMap, (std::array<int, 3>{2, 0, 1}));
+  EXPECT_EQ(ok.forceReport, 7);
+  EXPECT_EQ(ok.forceReportSize, 16u);
+  EXPECT_EQ(ok.forceAxisOffset, (std::array<int, 3>{1, 5, 14}));
+}
+
 TEST(HidDevice, HotPlugReportsForceAndUnplugDrivenStepByStep) {
   FakeTransport::Shared shared;
   shared.plugged = false;
