@@ -13,82 +13,15 @@
 #include <utility>
 #include <vector>
 
+#include "smooth_surface_checks.h"
 #include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/core/smooth_surface.h"
 #include "tetdrill/core/vec3.h"
 
 namespace tc = tetdrill::core;
+using namespace tetdrill::smooth_checks;  // NOLINT(google-build-using-namespace)
 
 namespace {
-
-tc::Vec3 pt(const tc::SurfaceMesh& s, std::uint32_t i) {
-  return {s.points[3 * i], s.points[3 * i + 1], s.points[3 * i + 2]};
-}
-
-// Closed and consistently oriented: every directed edge has as many twins (b, a) as copies.
-bool closedOriented(const tc::SurfaceMesh& s) {
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
-  for (const auto& t : s.triangles) {
-    for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
-  }
-  for (const auto& [e, n] : directed) {
-    const auto it = directed.find({e.second, e.first});
-    if (it == directed.end() || it->second != n) return false;
-  }
-  return true;
-}
-
-// The vertices of edges in more than two triangles (the exact surface has a few: two sub-tets
-// of material that touch along an edge only).
-std::set<std::uint32_t> nonManifoldVertices(const tc::SurfaceMesh& s) {
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> undirected;
-  for (const auto& t : s.triangles) {
-    for (int k = 0; k < 3; ++k) {
-      ++undirected[{std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3])}];
-    }
-  }
-  std::set<std::uint32_t> v;
-  for (const auto& [e, n] : undirected) {
-    if (n > 2) v.insert({e.first, e.second});
-  }
-  return v;
-}
-
-std::size_t nonManifoldEdges(const tc::SurfaceMesh& s) {
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> undirected;
-  for (const auto& t : s.triangles) {
-    for (int k = 0; k < 3; ++k) {
-      ++undirected[{std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3])}];
-    }
-  }
-  std::size_t n = 0;
-  for (const auto& [e, c] : undirected) n += c > 2;
-  return n;
-}
-
-// Closed, manifold and oriented: every edge in exactly two triangles, once in each direction.
-bool closedManifoldOriented(const tc::SurfaceMesh& s) {
-  return closedOriented(s) && nonManifoldEdges(s) == 0;
-}
-
-double enclosedVolume(const tc::SurfaceMesh& s) {
-  double v = 0.0;
-  for (const auto& t : s.triangles) {
-    v += tc::dot(pt(s, t[0]), tc::cross(pt(s, t[1]), pt(s, t[2]))) / 6.0;
-  }
-  return v;
-}
-
-double area(const tc::SurfaceMesh& s, std::size_t t) {
-  const auto& tr = s.triangles[t];
-  return 0.5 * tc::norm(tc::cross(tc::sub(pt(s, tr[1]), pt(s, tr[0])),
-                                  tc::sub(pt(s, tr[2]), pt(s, tr[0]))));
-}
-
-tc::Vec3 centroid(const tc::SurfaceMesh& s, std::size_t t) {
-  const auto& tr = s.triangles[t];
-  return tc::scale(tc::add(tc::add(pt(s, tr[0]), pt(s, tr[1])), pt(s, tr[2])), 1.0 / 3.0);
-}
 
 // A triangle on the cube's faces (|coordinate| == half for all corners, same coordinate).
 bool onCubeFace(const tc::SurfaceMesh& s, std::size_t t, double half) {
@@ -102,81 +35,22 @@ bool onCubeFace(const tc::SurfaceMesh& s, std::size_t t, double half) {
   return false;
 }
 
-// Segment [p, q] crosses triangle (a, b, c) at a point at least `eps` from `skip` (if any).
-bool segmentHitsTriangle(const tc::Vec3& p, const tc::Vec3& q, const tc::Vec3& a, const tc::Vec3& b,
-                         const tc::Vec3& c, const tc::Vec3* skip) {
-  const tc::Vec3 n = tc::cross(tc::sub(b, a), tc::sub(c, a));
-  const double dp = tc::dot(tc::sub(p, a), n);
-  const double dq = tc::dot(tc::sub(q, a), n);
-  if ((dp > 0 && dq > 0) || (dp < 0 && dq < 0) || dp == dq) return false;
-  const double t = dp / (dp - dq);
-  const tc::Vec3 x = tc::lerp(p, q, t);
-  const double n2 = tc::norm2(n);
-  const double u = tc::dot(tc::cross(tc::sub(b, x), tc::sub(c, x)), n) / n2;
-  const double v = tc::dot(tc::cross(tc::sub(c, x), tc::sub(a, x)), n) / n2;
-  const double w = 1.0 - u - v;
-  const double e = 1e-9;
-  if (u < e || v < e || w < e) return false;  // touching an edge is not crossing
-  if (skip && tc::dist(x, *skip) < 1e-7) return false;
-  return true;
-}
-
-// Brute force: pairs of triangles (AABB-pruned) whose edges cross the other's interior.
-std::size_t selfIntersections(const tc::SurfaceMesh& s,
-                              const std::set<std::uint32_t>& skipAt = {}) {
-  const std::size_t n = s.triangles.size();
-  std::vector<std::array<double, 6>> box(n);
-  for (std::size_t t = 0; t < n; ++t) {
-    box[t] = {1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
-    for (const std::uint32_t v : s.triangles[t]) {
-      for (int d = 0; d < 3; ++d) {
-        box[t][2 * d] = std::min(box[t][2 * d], s.points[3 * v + d]);
-        box[t][2 * d + 1] = std::max(box[t][2 * d + 1], s.points[3 * v + d]);
-      }
+// Triangles on a cube face whose normal points into the cube (an inverted wall sliver).
+std::size_t invertedWallTriangles(const tc::SurfaceMesh& s, double half) {
+  std::size_t n = 0;
+  for (std::size_t t = 0; t < s.triangles.size(); ++t) {
+    if (!onCubeFace(s, t, half)) continue;
+    const auto& tr = s.triangles[t];
+    const tc::Vec3 nrm =
+        tc::cross(tc::sub(pt(s, tr[1]), pt(s, tr[0])), tc::sub(pt(s, tr[2]), pt(s, tr[0])));
+    const tc::Vec3 c = centroid(s, t);
+    int d = 0;  // the face's axis: the coordinate at +-half
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(std::abs(c[k]) - half) < 1e-9) d = k;
     }
+    n += nrm[d] * c[d] <= 0.0;
   }
-  std::vector<std::size_t> order(n);
-  for (std::size_t i = 0; i < n; ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return box[a][0] < box[b][0]; });
-  std::size_t hits = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t A = order[i];
-    for (std::size_t j = i + 1; j < n && box[order[j]][0] <= box[A][1]; ++j) {
-      const std::size_t B = order[j];
-      if (box[B][2] > box[A][3] || box[B][3] < box[A][2] || box[B][4] > box[A][5] ||
-          box[B][5] < box[A][4]) {
-        continue;
-      }
-      const auto& ta = s.triangles[A];
-      const auto& tb = s.triangles[B];
-      int shared = 0;
-      std::uint32_t sv = 0;
-      for (const auto x : ta) {
-        for (const auto y : tb) {
-          if (x == y) {
-            ++shared;
-            sv = x;
-          }
-        }
-      }
-      if (shared >= 2) continue;
-      bool near = false;
-      for (const auto x : ta) near = near || skipAt.count(x);
-      for (const auto y : tb) near = near || skipAt.count(y);
-      if (near) continue;
-      const tc::Vec3 svp = pt(s, sv);
-      const tc::Vec3* skip = shared == 1 ? &svp : nullptr;
-      bool hit = false;
-      for (int k = 0; k < 3 && !hit; ++k) {
-        hit = segmentHitsTriangle(pt(s, ta[k]), pt(s, ta[(k + 1) % 3]), pt(s, tb[0]), pt(s, tb[1]),
-                                  pt(s, tb[2]), skip) ||
-              segmentHitsTriangle(pt(s, tb[k]), pt(s, tb[(k + 1) % 3]), pt(s, ta[0]), pt(s, ta[1]),
-                                  pt(s, ta[2]), skip);
-      }
-      hits += hit;
-    }
-  }
-  return hits;
+  return n;
 }
 
 struct BallMetrics {
@@ -238,16 +112,21 @@ TEST(SmoothSurface, BallOfTheIssueMeetsAreaDistanceAndVolume) {
   const double remaining = hm.remainingVolumeMm3();
   EXPECT_NEAR(enclosedVolume(exact), remaining, 1e-6 * remaining);
   EXPECT_NEAR(enclosedVolume(smooth), remaining, 0.005 * remaining);
-  // Folds left: only at those edges (two wedges pressed onto one sphere).
-  EXPECT_LE(st.flippedAtEnd, exactNonManifold);
-  // Known limit: the two wedges at a split edge are pressed onto one sphere and fold into each
-  // other there (20 pairs, all at the exact surface's non-manifold vertices); none elsewhere.
-  const std::size_t hits = selfIntersections(smooth, nonManifoldVertices(exact));
-  const std::size_t all = selfIntersections(smooth);
-  std::printf("ball d5: %zu intersecting triangle pairs, %zu away from the split edges\n", all,
-              hits);
-  EXPECT_EQ(hits, 0u);
-  EXPECT_LE(all, 20u);
+  // No self-intersections (what a slicer rejects): no pair crossing, none touching where the
+  // mesh does not join them, also with the coordinates rounded to float as STL stores them.
+  const PairCounts bad = badPairs(smooth);
+  const PairCounts badStl = badPairs(roundedToFloat(smooth));
+  std::printf(
+      "ball d5: %zu crossing, %zu touching pairs (float: %zu, %zu); separation moved %zu "
+      "vertices for %zu offending pairs\n",
+      bad.crossing, bad.touching, badStl.crossing, badStl.touching, st.relaxedVertices,
+      st.offendingBefore);
+  EXPECT_EQ(bad.crossing, 0u);
+  EXPECT_EQ(bad.touching, 0u);
+  EXPECT_EQ(badStl.crossing, 0u);
+  EXPECT_EQ(badStl.touching, 0u);
+  EXPECT_EQ(st.offendingAtEnd, 0u);
+  EXPECT_GT(st.offendingBefore, 0u);  // the wedges at the split edges did meet before
 }
 
 // A groove across the top of cube12: a 1.5 mm burr from x = -7 to 7 at depth 0.7 mm, as 14
@@ -295,13 +174,18 @@ TEST(SmoothSurface, StrokeMeetsAreaBoundAndRimStaysOnTheCube) {
   EXPECT_GT(cutExact, 1.2 * want);
   EXPECT_NEAR(cutSmooth, want, 0.05 * want);
   EXPECT_TRUE(closedManifoldOriented(smooth));
-  // Known limit: where the groove leaves through the end walls, a sliver of a wall may end with
-  // all three corners on the rim circle (coplanar with the wall, inverted, ~0.001 mm^2) when
-  // collapsing it would fold a neighbour.
-  EXPECT_LE(st.flippedAtEnd, 2u);
-  const std::size_t hits = selfIntersections(smooth, nonManifoldVertices(smooth));
-  std::printf("stroke d5: %zu intersecting triangle pairs\n", hits);
-  EXPECT_LE(hits, 10u);  // known limit: pairs at those slivers (d_max 4: none)
+  // Where the groove leaves through the end walls, a sliver of a wall may end with all three
+  // corners on the rim circle, inverted; the separation moves it back. Every wall triangle faces
+  // out of the cube, and no pair crosses or touches.
+  EXPECT_EQ(invertedWallTriangles(smooth, 5.0), 0u);
+  const PairCounts bad = badPairs(smooth);
+  std::printf(
+      "stroke d5: %zu crossing, %zu touching pairs; separation moved %zu vertices for %zu "
+      "offending pairs\n",
+      bad.crossing, bad.touching, st.relaxedVertices, st.offendingBefore);
+  EXPECT_EQ(bad.crossing, 0u);
+  EXPECT_EQ(bad.touching, 0u);
+  EXPECT_EQ(st.offendingAtEnd, 0u);
   EXPECT_GT(st.rimVertices, 0u);
   // The rim: nothing stands out of the cube by more than half a limit sub-tet edge.
   const double halfLeaf = 0.5 * 10.0 / 32.0;
@@ -323,15 +207,30 @@ TEST(SmoothSurface, NoSelfIntersectionsBruteForce) {
     tc::HierarchicalMesh hm(tc::makeCube12(10.0), params);
     const tc::Capsule cap{{0.3, -0.2, 0.1}, {0.3, -0.2, 0.1}, 2.0};
     hm.erode(cap);
-    const tc::SurfaceMesh smooth = tc::smoothSurface(hm, {&cap, 1});
+    tc::SmoothSurfaceStats st;
+    const tc::SurfaceMesh smooth = tc::smoothSurface(hm, hm.visibleSurface(), {&cap, 1}, {}, &st);
     EXPECT_TRUE(closedManifoldOriented(smooth));
-    EXPECT_EQ(selfIntersections(smooth, nonManifoldVertices(hm.visibleSurface())), 0u);
+    const PairCounts bad = badPairs(smooth);
+    const BallMetrics m = ballMetrics(smooth, cap.a, cap.radius);
+    const double remaining = hm.remainingVolumeMm3();
+    std::printf(
+        "ball d4: area %.2f, rms %.5f max %.4f, volume %+.3f %%; %zu crossing, %zu "
+        "touching; separation moved %zu vertices for %zu offending pairs\n",
+        m.area, m.rms, m.maxDist, 100.0 * (enclosedVolume(smooth) / remaining - 1.0), bad.crossing,
+        bad.touching, st.relaxedVertices, st.offendingBefore);
+    EXPECT_EQ(bad.crossing, 0u);
+    EXPECT_EQ(bad.touching, 0u);
+    EXPECT_EQ(badPairs(roundedToFloat(smooth)).touching, 0u);
+    EXPECT_NEAR(enclosedVolume(smooth), remaining, 0.005 * remaining);
   }
   {
     const Stroke s = stroke(4);
     const tc::SurfaceMesh smooth = tc::smoothSurface(s.hm, s.caps);
     EXPECT_TRUE(closedManifoldOriented(smooth));
-    EXPECT_EQ(selfIntersections(smooth, nonManifoldVertices(s.hm.visibleSurface())), 0u);
+    const PairCounts bad = badPairs(smooth);
+    EXPECT_EQ(bad.crossing, 0u);
+    EXPECT_EQ(bad.touching, 0u);
+    EXPECT_EQ(invertedWallTriangles(smooth, 5.0), 0u);
   }
 }
 

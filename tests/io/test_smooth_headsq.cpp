@@ -13,6 +13,7 @@
 #include <random>
 #include <vector>
 
+#include "../core/smooth_surface_checks.h"
 #include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/core/smooth_surface.h"
 #include "tetdrill/core/vec3.h"
@@ -78,7 +79,20 @@ TEST(SmoothSurfaceHeadsq, PlungeMeetsTheAreaBound) {
   core::HierarchicalMesh hm(roots, params);
   for (const auto& c : caps) hm.erode(c);
   ASSERT_LT(hm.remainingVolumeMm3(), hm.initialVolumeMm3());
-  const core::SurfaceMesh smooth = core::smoothSurface(hm, caps);
+  core::SmoothSurfaceStats st;
+  const core::SurfaceMesh smooth = core::smoothSurface(hm, hm.visibleSurface(), caps, {}, &st);
+  // What a slicer checks: closed, manifold, oriented, no crossing or touching pair (brute force).
+  EXPECT_TRUE(smooth_checks::closedManifoldOriented(smooth));
+  const smooth_checks::PairCounts bad = smooth_checks::badPairs(smooth);
+  std::printf(
+      "headsq plunge: %zu crossing, %zu touching pairs; separation moved %zu vertices for "
+      "%zu offending pairs\n",
+      bad.crossing, bad.touching, st.relaxedVertices, st.offendingBefore);
+  EXPECT_EQ(bad.crossing, 0u);
+  EXPECT_EQ(bad.touching, 0u);
+  EXPECT_EQ(st.offendingAtEnd, 0u);
+  const double remaining = hm.remainingVolumeMm3();
+  EXPECT_NEAR(smooth_checks::enclosedVolume(smooth), remaining, 0.005 * remaining);
 
   // Oracle: the swept region is one capsule (collinear, same radius).
   const core::Capsule swept{caps.front().a, caps.back().b, r};

@@ -121,6 +121,9 @@ struct SmoothSurfaceParams {
   int untangleIterations = 60;  ///< tangential smoothing passes at most
   int smoothingPasses = 3;      ///< passes on every moved vertex (quality), before untangling
   int subdivisions = 1;         ///< times each cut edge longer than `band` / 3 is halved (0..3)
+  /// Rounds of moving the vertices of touching or crossing triangles (and folded ones) back
+  /// towards their exact positions (0: none; the surface may then self-intersect).
+  int separationRounds = 64;
 };
 
 /// What smoothSurface() did.
@@ -128,16 +131,26 @@ struct SmoothSurfaceStats {
   std::size_t movedVertices = 0;     ///< vertices of the exact surface that moved
   std::size_t rimVertices = 0;       ///< of them, on the original surface
   std::size_t flippedAfterMove = 0;  ///< triangles folded by the projection
-  std::size_t flippedAtEnd = 0;      ///< folded after untangling (0 when all went well)
-  std::size_t addedTriangles = 0;    ///< by subdivision
+  /// Folded after untangling (against the swept boundary's normal), before the separation
+  /// below, which moves what still touches or crosses back towards the exact faces.
+  std::size_t flippedAtEnd = 0;
+  std::size_t addedTriangles = 0;  ///< by subdivision
+  /// Triangle pairs that touched or crossed, plus folded triangles, before the separation.
+  std::size_t offendingBefore = 0;
+  std::size_t offendingAtEnd = 0;   ///< the same after it (0 when all went well)
+  std::size_t relaxedVertices = 0;  ///< vertices it moved back towards their exact position
 };
 
 /// The smooth surface of `mesh` cut by `capsules` (every capsule that eroded it, oldest first):
 /// visibleSurface() with the vertices moved (rules above), folds untangled, long cut edges
 /// split (new points on the swept boundary). Closed and consistently oriented as the exact
 /// surface is, and manifold: an edge where two sub-tets of material touch (in four triangles) gets
-/// one midpoint per material wedge, moved a little into it. Vertex ids of `exact` are kept (new
-/// vertices follow); rootId is kept per triangle.
+/// one midpoint per material wedge, moved a little into it. Free of self-intersections: where two
+/// triangles still cross or come within 1e-4 band without sharing an edge or corner (two sheets
+/// pressed onto one piece of the swept boundary), their vertices go back towards their exact
+/// positions in steps of 1/16 until none do (the exact surface, with its pinched edges opened, has
+/// none; stats->offendingAtEnd counts what is left). Vertex ids of `exact` are kept (new vertices
+/// follow); rootId is kept per triangle.
 SurfaceMesh smoothSurface(const HierarchicalMesh& mesh, std::span<const Capsule> capsules,
                           const SmoothSurfaceParams& params = {},
                           SmoothSurfaceStats* stats = nullptr);
