@@ -528,10 +528,12 @@ void separateMidpoints(Work& w, const std::vector<std::vector<std::uint32_t>>& g
 // edges splitPinchedEdges opened. The smooth one may not be: where two sheets of material are
 // pressed onto the same piece of the swept boundary (the wedges at a pinched edge, the walls of a
 // void pocket the erosion left outside the capsules, a rim sliver) they touch or cross. Every
-// vertex of an offending pair then goes back towards its exact position, halfway each round,
-// until no pair offends: each vertex p = ref + s (smooth - ref), s in {1, 1/2, ..., 0}. Every
-// point stays between its smooth and exact position, so a grid built once over those boxes finds
-// every pair that can ever meet; a round re-tests only the pairs at the vertices it moved.
+// vertex of an offending pair then goes back towards its exact position by 1/16 each round,
+// until no pair offends: each vertex p = ref + s (smooth - ref), s in {1, 15/16, ..., 0} (at 0
+// everywhere the pair is exact, so this ends). Every point stays between its smooth and exact
+// position, so a grid built once over those boxes finds every pair that can ever meet; a round
+// re-tests only the pairs at the vertices it moved. Local: only triangles with a moved vertex
+// and the triangles whose boxes meet theirs are looked at.
 
 // The point of triangle (a, b, c) closest to p (Ericson, Real-Time Collision Detection, 5.1.5).
 Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -722,15 +724,18 @@ Separation separateSheets(Work& w, double delta, int rounds) {
   const std::size_t na = active.size();
   std::vector<Box> box(na);
   Box all{1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
-  double cell = 0.0;
+  double cell = 0.0;  // twice the mean extent: a few large triangles span several cells
   for (std::size_t a = 0; a < na; ++a) {
     box[a] = boxOf(active[a]);
+    double extent = 0.0;
     for (int d = 0; d < 3; ++d) {
       all[2 * d] = std::min(all[2 * d], box[a][2 * d]);
       all[2 * d + 1] = std::max(all[2 * d + 1], box[a][2 * d + 1]);
-      cell = std::max(cell, box[a][2 * d + 1] - box[a][2 * d]);
+      extent = std::max(extent, box[a][2 * d + 1] - box[a][2 * d]);
     }
+    cell += extent;
   }
+  cell = std::max(2.0 * cell / static_cast<double>(na), 4.0 * delta);
   auto cellOf = [&](double x, int d) {
     // Clipped to the active triangles' cells: a large exact triangle looks at those only.
     const double c = std::clamp(x, all[2 * d], all[2 * d + 1]);
