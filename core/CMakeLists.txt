@@ -30,6 +30,8 @@ add_library(tetdrill_core STATIC
   src/carve.cpp
   src/structure_monitor.cpp
   src/recording.cpp
+  src/recording_reader.cpp
+  src/recording_writer.cpp
   src/protection.cpp
 )
 add_library(TetDrill::core ALIAS tetdrill_core)
