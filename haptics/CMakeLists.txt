@@ -9,6 +9,8 @@ add_library(tetdrill_haptics STATIC
   src/sample_guard.cpp
   src/timing.cpp
   src/simulator.cpp
+  src/simulator_drill.cpp
+  src/simulator_live.cpp
   src/step_surface.cpp
   src/step_recording.cpp
   src/stats_json.cpp

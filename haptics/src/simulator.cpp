@@ -9,70 +9,16 @@
 #include <string>
 #include <thread>
 
+#include "simulator_state.h"
 #include "tetdrill/core/error.h"
 
 namespace tetdrill::haptics {
 namespace {
 
 constexpr std::int64_t kNsPerS = 1000000000LL;
-/// Window of the live rates (LiveTelemetry::hapticHz, collisionHz), s.
-constexpr double kLiveRateWindowS = 0.25;
 
 Quantiles quantiles(const DurationHistogram& h) {
   return Quantiles{h.quantileUs(0.5), h.quantileUs(0.99), h.quantileUs(0.999), h.maxUs()};
-}
-
-}  // namespace
-
-struct Simulator::HapticState {
-  std::uint64_t ticks = 0, late = 0, skipped = 0, clamped = 0, stale = 0, lostTicks = 0;
-  std::uint64_t toolSeq = 0;
-  Vec3 lastGoodPosition{}, lastGoodAxis{0.0, 0.0, 1.0};  ///< shown while samples are refused
-  double maxForce = 0.0;
-  bool finite = true;
-  bool realtime = false;
-  std::int64_t prevWakeNs = -1;
-  // Live rate: ticks and time at the start of the current window.
-  double rateT0 = -1.0;
-  std::uint64_t rateTicks0 = 0;
-  double hz = 0.0;
-  // The drill model (DrillParams).
-  SpinState spin{};
-  double spinT = -1.0;         ///< time of the previous tick (-1: none yet)
-  double lastPressureN = 0.0;  ///< the previous tick's pressure: this tick's load and drag
-  double lastFade = 1.0;       ///< the previous tick's stale-contact fade (the drag fades too)
-  double rpmSum = 0.0, peakRpm = 0.0, stalledS = 0.0;
-};
-
-struct Simulator::CollisionState {
-  std::uint64_t steps = 0;
-  std::uint64_t contactSeq = 0;
-  std::uint64_t erosionEvents = 0;
-  std::uint64_t rejectedSweeps = 0;
-  double removed = 0.0;
-  double lastT = 0.0;
-  bool placed = false;
-  core::ErosionBudget budget;
-  std::uint64_t loops = 0;  ///< steps with or without device data (the live rate)
-  double rateT0 = -1.0;
-  std::uint64_t rateSteps0 = 0;
-  double hz = 0.0;
-};
-
-namespace {
-
-/// Events per second over windows of kLiveRateWindowS: updates `hz` when a window closes.
-void updateRate(double t, std::uint64_t count, double& t0, std::uint64_t& count0, double& hz) {
-  if (t0 < 0.0) {
-    t0 = t;
-    count0 = count;
-    return;
-  }
-  if (t - t0 >= kLiveRateWindowS) {
-    hz = static_cast<double>(count - count0) / (t - t0);
-    t0 = t;
-    count0 = count;
-  }
 }
 
 }  // namespace
@@ -103,16 +49,7 @@ Simulator::Simulator(core::HierarchicalMesh mesh, Device& device, SimulatorConfi
     throw InputError("durationS: must be a non-negative number of seconds");
   }
   if (!(config_.haptic.forceLimitN > 0.0)) throw InputError("force limit must be positive");
-  if (config_.drill.enabled) {
-    const SpinParams& sp = config_.drill.spin;
-    if (!(sp.maxRpm > 0.0 && sp.maxRpm < 1e7) || !(sp.spinUpTauS >= 0.0) ||
-        !(sp.spinDownTauS >= 0.0) || !(sp.stallTorqueNmm > 0.0) ||
-        !(config_.drill.friction >= 0.0)) {
-      throw InputError(
-          "drill: max rpm, stall torque must be positive, time constants and "
-          "friction non-negative");
-    }
-  }
+  simulator_detail::checkDrill(config_.drill);
   config_.budget.energyJ = 0.0;
 }
 
@@ -160,28 +97,9 @@ void Simulator::hapticTick(double t, std::int64_t nowNs, HapticState& hs) {
     fixture = fixtureForce(*config_.structures, s.position, config_.tool.burrRadiusMm,
                            config_.fixture, limit);
   }
-  // The drill model: the spin follows the command under the load of the previous tick's pressure;
-  // below full speed the burr drags along the surface (added before the clamp, like the fixture).
-  double speed = 1.0;
+  // The drill model (simulator_drill.cpp): spin, and the low-speed drag added to the fixture's.
   const DrillParams& dp = config_.drill;
-  if (dp.enabled) {
-    const double dt = hs.spinT >= 0.0 && t > hs.spinT ? t - hs.spinT : 1.0 / config_.hapticHz;
-    hs.spinT = t;
-    double command = 0.0;
-    if (ok) command = dp.pedal ? dp.pedal->level(t) : ((s.buttons & kButtonSpin) != 0 ? 1.0 : 0.0);
-    const double load = loadTorqueNmm(dp.friction, hs.lastPressureN, config_.tool.burrRadiusMm);
-    hs.spin = stepSpin(dp.spin, hs.spin, command, load, dt);
-    speed = speedFraction(dp.spin, hs.spin.rpm);
-    hs.rpmSum += hs.spin.rpm;
-    hs.peakRpm = std::max(hs.peakRpm, hs.spin.rpm);
-    if (hs.spin.stalled) hs.stalledS += dt;
-    if (ok && c.sequence != 0 && c.active) {
-      const Vec3 drag = dragForce(dp.spin, dp.friction, hs.lastPressureN, c.normal,
-                                  controller_.velocity(), hs.spin.rpm);
-      for (int d = 0; d < 3; ++d) fixture[d] += drag[d] * hs.lastFade;
-    }
-    if (logForces_) spinLog_.push_back(SpinSample{t, command, hs.spin.rpm, hs.spin.stalled});
-  }
+  const double speed = dp.enabled ? drillTick(t, ok, s.buttons, c, fixture, hs) : 1.0;
   ForceOutput f = controller_.tick(t, s.position, ok, c, fixture, &s.axis);
   hs.lastPressureN = ok ? f.pressureN : 0.0;
   hs.lastFade = f.fade;
@@ -211,56 +129,8 @@ void Simulator::hapticTick(double t, std::int64_t nowNs, HapticState& hs) {
   toolBuffer_.write(ts);
   if (logForces_) forceLog_.push_back(ForceSample{t, f.force, f.pressureN});
   ++hs.ticks;
-  if (hs.ticks % kLiveEveryTicks == 1) {  // the first tick too, so a reader sees data at once
-    updateRate(t, hs.ticks, hs.rateT0, hs.rateTicks0, hs.hz);
-    HapticLive live;
-    live.t = t;
-    live.position = s.position;
-    live.axis = s.axis;
-    live.force = f.force;
-    live.spinning = ts.spinning;
-    live.deviceOk = ok;
-    live.contact = c.active || c.passive;
-    live.hz = hs.hz;
-    live.ticks = hs.ticks;
-    live.rpm = dp.enabled ? hs.spin.rpm : 0.0;
-    live.stalled = dp.enabled && hs.spin.stalled;
-    hapticLive_.write(live);
-  }
-}
-
-void Simulator::publishCollisionLive(double t, CollisionState& cs) {
-  updateRate(t, ++cs.loops, cs.rateT0, cs.rateSteps0, cs.hz);
-  CollisionLive live;
-  live.hz = cs.hz;
-  live.steps = cs.steps;
-  live.erosionEvents = cs.erosionEvents;
-  live.removed = cs.removed;
-  live.surfacesDropped = surfacesDropped_;
-  collisionLive_.write(live);
-}
-
-LiveTelemetry Simulator::live() const {
-  const HapticLive& h = hapticLive_.read();
-  const CollisionLive& c = collisionLive_.read();
-  LiveTelemetry l;
-  l.t = h.t;
-  l.toolPosition = h.position;
-  l.toolAxis = h.axis;
-  l.spinning = h.spinning;
-  l.deviceOk = h.deviceOk;
-  l.forceN = h.force;
-  l.contact = h.contact;
-  l.hapticHz = h.hz;
-  l.ticks = h.ticks;
-  l.collisionHz = c.hz;
-  l.collisionSteps = c.steps;
-  l.erosionEvents = c.erosionEvents;
-  l.removedVolumeMm3 = c.removed;
-  l.surfacesDropped = c.surfacesDropped;
-  l.rpm = h.rpm;
-  l.stalled = h.stalled;
-  return l;
+  // The first tick too, so a reader sees data at once.
+  if (hs.ticks % kLiveEveryTicks == 1) publishHapticLive(ts, c.active || c.passive, hs);
 }
 
 void Simulator::collisionStep(double t, CollisionState& cs) {
@@ -446,24 +316,7 @@ void Simulator::fillOutcome(SimulationStats& s, const HapticState& hs,
   s.surfaceQueueCapacity = publishesSurfaces() ? surfaces_.capacity() : 0;
   s.allForcesFinite = hs.finite;
   s.device = device_.name();
-  s.drillModel = config_.drill.enabled;
-  if (s.drillModel) {
-    s.burr = config_.drill.burr;
-    s.specificEnergyJPerMm3 = config_.budget.specificEnergyJPerMm3;
-    s.pedal = config_.drill.pedal ? config_.drill.pedal->name() : "";
-    s.meanRpm = hs.ticks > 0 ? hs.rpmSum / static_cast<double>(hs.ticks) : 0.0;
-    s.peakRpm = hs.peakRpm;
-    s.timeStalledS = hs.stalledS;
-  }
-}
-
-void applyBurr(SimulatorConfig& config, const Burr& burr) {
-  config.tool.burrRadiusMm = burr.radiusMm();
-  config.haptic.stiffnessNPerMm = burr.stiffnessNPerMm;
-  config.budget.specificEnergyJPerMm3 = burr.specificEnergyJPerMm3;
-  config.drill.friction = burr.friction;
-  config.drill.burr = burr.id();
-  config.drill.enabled = true;
+  fillDrillOutcome(s, hs);
 }
 
 SimulationStats Simulator::run() {

@@ -287,9 +287,17 @@ class Simulator {
     std::uint64_t steps = 0, erosionEvents = 0, surfacesDropped = 0;
     double removed = 0.0;
   };
+  /// The threads' parts of LiveTelemetry (simulator_live.cpp).
+  void publishHapticLive(const ToolState& ts, bool contact, HapticState& hs);
   void publishCollisionLive(double t, CollisionState& cs);
   void fillOutcome(SimulationStats& s, const HapticState& hs, const CollisionState& cs) const;
   void hapticTick(double t, std::int64_t nowNs, HapticState& hs);
+  /// The drill model's part of a haptic tick (DrillParams on; simulator_drill.cpp): steps the
+  /// spin under the previous tick's load and adds the low-speed drag to `fixture`; returns the
+  /// speed fraction.
+  double drillTick(double t, bool ok, std::uint32_t buttons, const ContactSnapshot& c,
+                   Vec3& fixture, HapticState& hs);
+  void fillDrillOutcome(SimulationStats& s, const HapticState& hs) const;
   void collisionStep(double t, CollisionState& cs);
   void consumeChanged(std::uint64_t& received);
   /// Extracts the changed cells (with what earlier drops still owe) into a StepSurface, updates
