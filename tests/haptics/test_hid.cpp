@@ -5,9 +5,9 @@
 
 #include <atomic>
 #include <cmath>
-#include <deque>
 
 #include "alloc_counter.h"
+#include "fake_hid_transport.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/haptics/hid.h"
 
@@ -138,52 +138,6 @@ TEST(DeviceProfiles, AllShippedProfilesLoadAndBadOnesAreRejected) {
   EXPECT_THROW(parseVidPid("12345:1"), InputError);
 }
 
-// A transport replaying recorded reports; a test can unplug and re-plug the device.
-class FakeTransport final : public HidTransport {
- public:
-  struct Shared {
-    std::deque<Bytes> reports;
-    std::vector<Bytes> written;
-    bool plugged = true;
-    bool refuseOpen = false;
-    int opens = 0;
-  };
-  explicit FakeTransport(Shared& s, HidDeviceInfo info) : s_(s), info_(std::move(info)) {}
-  std::vector<HidDeviceInfo> enumerate() override {
-    if (!s_.plugged) return {};
-    return {HidDeviceInfo{0x1234, 0x9999, "/dev/other", "other"}, info_};
-  }
-  std::unique_ptr<HidConnection> open(const HidDeviceInfo& info) override {
-    if (!s_.plugged || s_.refuseOpen || info.path != info_.path) return nullptr;
-    ++s_.opens;
-    return std::make_unique<Conn>(s_);
-  }
-
- private:
-  class Conn final : public HidConnection {
-   public:
-    explicit Conn(Shared& s) : s_(s) {}
-    int read(std::uint8_t* buf, std::size_t size, int) override {
-      if (!s_.plugged) return -1;
-      if (s_.reports.empty()) return 0;
-      const Bytes b = s_.reports.front();
-      s_.reports.pop_front();
-      std::copy(b.begin(), b.end(), buf);
-      return static_cast<int>(std::min(size, b.size()));
-    }
-    int write(const std::uint8_t* buf, std::size_t size) override {
-      if (!s_.plugged) return -1;
-      s_.written.emplace_back(buf, buf + size);
-      return static_cast<int>(size);
-    }
-
-   private:
-    Shared& s_;
-  };
-  Shared& s_;
-  HidDeviceInfo info_;
-};
-
 TEST(DeviceProfiles, IntegerFieldsMustBeIntegersInRange) {
   // A report id of 300 used to wrap to 44, 1.5 to truncate to 1, and 327.7 was undefined
   // behaviour (found by fuzz_device_profile). Each is now one line naming the field.
@@ -233,14 +187,14 @@ TEST(DeviceProfiles, IntegerFieldsMustBeIntegersInRange) {
 }
 
 TEST(HidDevice, HotPlugReportsForceAndUnplugDrivenStepByStep) {
-  FakeTransport::Shared shared;
+  FakeHidTransport::Shared shared;
   shared.plugged = false;
   const DeviceProfile prof = profileNamed("generic-3dof-force.json");
   HidDevice::Options opt;
   opt.home = {0, 0, 10};
   opt.hotplugPollS = 0.5;
   HidDevice dev(
-      std::make_unique<FakeTransport>(shared, HidDeviceInfo{prof.vid, prof.pid, "/dev/f", "f"}),
+      std::make_unique<FakeHidTransport>(shared, HidDeviceInfo{prof.vid, prof.pid, "/dev/f", "f"}),
       {profileNamed("3dconnexion-spacenavigator.json"), prof}, opt);
   DeviceSample s;
   dev.ioStep(0.0);
@@ -287,12 +241,12 @@ TEST(HidDevice, HotPlugReportsForceAndUnplugDrivenStepByStep) {
 }
 
 TEST(HidDevice, IoThreadWithPidDeviceStartsTheEffect) {
-  FakeTransport::Shared shared;
+  FakeHidTransport::Shared shared;
   const DeviceProfile prof = profileNamed("generic-hid-pid-constant-force.json");
   HidDevice::Options opt;
   opt.vidPid = std::make_pair(prof.vid, prof.pid);
   HidDevice dev(
-      std::make_unique<FakeTransport>(shared, HidDeviceInfo{prof.vid, prof.pid, "/dev/p", "p"}),
+      std::make_unique<FakeHidTransport>(shared, HidDeviceInfo{prof.vid, prof.pid, "/dev/p", "p"}),
       {prof}, opt);
   dev.ioStep(0.0);
   ASSERT_TRUE(dev.connected());
@@ -388,14 +342,14 @@ Bytes singleReport(std::array<std::int16_t, 6> v) {
 }
 
 TEST(HidSixDof, PositionModeRotationTiltsTheShaftAboutTheBurr) {
-  FakeTransport::Shared shared;
+  FakeHidTransport::Shared shared;
   DeviceProfile prof = profileNamed("generic-3dof-force.json");
   prof.dof = 6;
   prof.rotationRangeDeg = 30.0;
   HidDevice::Options opt;
   opt.home = {1, 2, 3};
   HidDevice dev(
-      std::make_unique<FakeTransport>(shared, HidDeviceInfo{prof.vid, prof.pid, "/dev/f", "f"}),
+      std::make_unique<FakeHidTransport>(shared, HidDeviceInfo{prof.vid, prof.pid, "/dev/f", "f"}),
       {prof}, opt);
   dev.ioStep(0.0);
   ASSERT_TRUE(dev.connected());
@@ -416,11 +370,11 @@ TEST(HidSixDof, PositionModeRotationTiltsTheShaftAboutTheBurr) {
   ASSERT_TRUE(dev.poll(0.02, s));
   EXPECT_NEAR(s.axis[2], 1.0, 1e-12);
   // The same reports with a dof-3 profile keep the fixed axis.
-  FakeTransport::Shared shared3;
+  FakeHidTransport::Shared shared3;
   prof.dof = 3;
   opt.axis = {0, 0.6, 0.8};
   HidDevice dev3(
-      std::make_unique<FakeTransport>(shared3, HidDeviceInfo{prof.vid, prof.pid, "/dev/f", "f"}),
+      std::make_unique<FakeHidTransport>(shared3, HidDeviceInfo{prof.vid, prof.pid, "/dev/f", "f"}),
       {prof}, opt);
   dev3.ioStep(0.0);
   shared3.reports.push_back(singleReport({0, 0, 0, 32767, 32767, 0}));
@@ -431,10 +385,10 @@ TEST(HidSixDof, PositionModeRotationTiltsTheShaftAboutTheBurr) {
 }
 
 TEST(HidSixDof, RateModeIntegratesTheAngularVelocityWithoutAllocating) {
-  FakeTransport::Shared shared;
+  FakeHidTransport::Shared shared;
   const DeviceProfile prof = profileNamed("3dconnexion-spacenavigator.json");
   HidDevice dev(
-      std::make_unique<FakeTransport>(shared, HidDeviceInfo{prof.vid, prof.pid, "/dev/s", "s"}),
+      std::make_unique<FakeHidTransport>(shared, HidDeviceInfo{prof.vid, prof.pid, "/dev/s", "s"}),
       {prof}, HidDevice::Options{});
   dev.ioStep(0.0);
   ASSERT_TRUE(dev.connected());

@@ -4,9 +4,9 @@
 // unplugged; a pedal that is not connected is one InputError.
 #include <gtest/gtest.h>
 
-#include <deque>
 #include <vector>
 
+#include "fake_hid_transport.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/haptics/pedal.h"
 
@@ -92,48 +92,18 @@ TEST(Pedal, ScriptedPedalInterpolatesAndHolds) {
   EXPECT_THROW(ScriptedPedal({{0.0, 1.5}}), InputError);
 }
 
-class FakeTransport final : public HidTransport {
- public:
-  struct Shared {
-    std::deque<Bytes> reports;
-    bool plugged = true;
-    std::uint16_t vid = 0x1209, pid = 0x0003;
-  };
-  explicit FakeTransport(Shared& s) : s_(s) {}
-  std::vector<HidDeviceInfo> enumerate() override {
-    if (!s_.plugged) return {};
-    return {HidDeviceInfo{0x256f, 0xc635, "/dev/a", "spacemouse"},
-            HidDeviceInfo{s_.vid, s_.pid, "/dev/p", "pedal"}};
-  }
-  std::unique_ptr<HidConnection> open(const HidDeviceInfo& info) override {
-    if (info.path != "/dev/p") return nullptr;
-    return std::make_unique<Conn>(s_);
-  }
-
- private:
-  class Conn final : public HidConnection {
-   public:
-    explicit Conn(Shared& s) : s_(s) {}
-    int read(std::uint8_t* buf, std::size_t size, int) override {
-      if (!s_.plugged) return -1;
-      if (s_.reports.empty()) return 0;
-      const Bytes b = s_.reports.front();
-      s_.reports.pop_front();
-      std::copy(b.begin(), b.end(), buf);
-      return static_cast<int>(std::min(size, b.size()));
-    }
-    int write(const std::uint8_t*, std::size_t) override { return -1; }
-
-   private:
-    Shared& s_;
-  };
-  Shared& s_;
-};
+// A USB pedal at /dev/p (the analog one unless told), with a SpaceMouse plugged in beside it.
+std::unique_ptr<HidTransport> pedalTransport(FakeHidTransport::Shared& s,
+                                             std::uint16_t vid = 0x1209,
+                                             std::uint16_t pid = 0x0003) {
+  return std::make_unique<FakeHidTransport>(s, HidDeviceInfo{vid, pid, "/dev/p", "pedal"},
+                                            HidDeviceInfo{0x256f, 0xc635, "/dev/a", "spacemouse"});
+}
 
 TEST(Pedal, UsbPedalIsFoundReadAndUnplugged) {
-  FakeTransport::Shared shared;
+  FakeHidTransport::Shared shared;
   shared.reports = {{0x01, 0x00, 0x02}, {0x03, 0x00, 0x00}, {0x01, 0xFF, 0x03}};
-  auto src = makePedal("hid:1209:0003", kDevices, std::make_unique<FakeTransport>(shared));
+  auto src = makePedal("hid:1209:0003", kDevices, pedalTransport(shared));
   auto* pedal = dynamic_cast<HidPedal*>(src.get());
   ASSERT_NE(pedal, nullptr);
   EXPECT_EQ(pedal->level(0.0), 0.0);
@@ -148,13 +118,12 @@ TEST(Pedal, UsbPedalIsFoundReadAndUnplugged) {
   EXPECT_EQ(pedal->level(0.0), 0.0) << "an unplugged pedal stops the drill";
   // The first pedal of any profile ("hid"); the keyboard-style one by its VID:PID.
   shared.plugged = true;
-  EXPECT_NE(makePedal("hid", kDevices, std::make_unique<FakeTransport>(shared)), nullptr);
-  shared.vid = 0x0c45, shared.pid = 0x7403;
-  EXPECT_NE(makePedal("hid:0c45:7403", kDevices, std::make_unique<FakeTransport>(shared)), nullptr);
+  EXPECT_NE(makePedal("hid", kDevices, pedalTransport(shared)), nullptr);
+  EXPECT_NE(makePedal("hid:0c45:7403", kDevices, pedalTransport(shared, 0x0c45, 0x7403)), nullptr);
 }
 
 TEST(Pedal, NotFoundIsOneInputError) {
-  FakeTransport::Shared shared;
+  FakeHidTransport::Shared shared;
   shared.plugged = false;
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"hid:1209:0003", "pedal: no foot pedal 1209:0003 connected"},
@@ -165,7 +134,7 @@ TEST(Pedal, NotFoundIsOneInputError) {
       {"scripted:/nonexistent/p.csv", "pedal: script '/nonexistent/p.csv' not found"}};
   for (const auto& [spec, msg] : cases) {
     try {
-      makePedal(spec, kDevices, std::make_unique<FakeTransport>(shared));
+      makePedal(spec, kDevices, pedalTransport(shared));
       ADD_FAILURE() << spec;
     } catch (const InputError& e) {
       EXPECT_EQ(std::string(e.what()).rfind(msg, 0), 0u) << e.what();
