@@ -319,21 +319,24 @@ void Simulator::fillOutcome(SimulationStats& s, const HapticState& hs,
   fillDrillOutcome(s, hs);
 }
 
-SimulationStats Simulator::run() {
-  const double duration = effectiveDuration();
+// Both run modes start afresh: thread states, guard, histograms, counters, owed surfaces.
+void Simulator::resetRun(bool logForces) {
   haptic_ = std::make_unique<HapticState>();
   guard_ = SampleGuard(config_.guard);
   collision_ = std::make_unique<CollisionState>();
   collision_->budget = config_.budget;
   periodHist_.clear(), tickHist_.clear(), latencyHist_.clear(), stepHist_.clear();
-  hapticDone_.store(false), collisionDone_.store(false);  // a stop() already asked for holds
   consumerReceived_ = consumerOverflows_ = 0;
   surfacesPublished_ = surfacesDropped_ = 0;
   owedRoots_.clear(), owedCapsules_.clear(), owedCells_.clear();
-  logForces_ = false;
+  logForces_ = logForces;
+}
+
+SimulationStats Simulator::run() {
+  const double duration = effectiveDuration();
+  resetRun(false);
+  hapticDone_.store(false), collisionDone_.store(false);  // a stop() already asked for holds
   erosionSites_.reserve(4096);
-  const double removedBefore = mesh_.initialVolumeMm3() - mesh_.remainingVolumeMm3();
-  (void)removedBefore;
 
   hapticLive_.write(HapticLive{});  // before the threads start: they take over as writers
   collisionLive_.write(CollisionLive{});
@@ -415,15 +418,7 @@ SimulationStats Simulator::run() {
 
 SimulationStats Simulator::runDeterministic() {
   const double duration = effectiveDuration();
-  haptic_ = std::make_unique<HapticState>();
-  guard_ = SampleGuard(config_.guard);
-  collision_ = std::make_unique<CollisionState>();
-  collision_->budget = config_.budget;
-  periodHist_.clear(), tickHist_.clear(), latencyHist_.clear(), stepHist_.clear();
-  consumerReceived_ = consumerOverflows_ = 0;
-  surfacesPublished_ = surfacesDropped_ = 0;
-  owedRoots_.clear(), owedCapsules_.clear(), owedCells_.clear();
-  logForces_ = true;
+  resetRun(true);
   forceLog_.clear();
   if (!(duration < 1e6)) throw InputError("deterministic run: the duration must be finite");
   const double dtH = 1.0 / config_.hapticHz;

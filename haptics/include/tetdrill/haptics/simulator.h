@@ -310,6 +310,8 @@ class Simulator {
   void collisionThread(std::int64_t startNs);
   void consumerThread();
   double effectiveDuration() const;
+  /// Fresh per-run state for run() and runDeterministic(); `logForces`: keep the per-tick logs.
+  void resetRun(bool logForces);
 
   core::HierarchicalMesh mesh_;
   Device& device_;
