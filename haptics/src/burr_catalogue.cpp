@@ -92,15 +92,7 @@ std::string Burr::id() const {
 }
 
 std::vector<Burr> parseBurrFamily(const std::string& jsonText, const std::string& what) {
-  json j;
-  try {
-    j = json::parse(jsonText);
-  } catch (const json::exception& e) {
-    std::string m = e.what();
-    if (const auto p = m.find("] "); p != std::string::npos) m = m.substr(p + 2);
-    throw InputError(what + ": not valid JSON (" + m + ")");
-  }
-  if (!j.is_object()) throw InputError(what + ": must be a JSON object");
+  const json j = detail::parseJsonObject(jsonText, what);
   onlyKeys(j, {"format", "type", "notes", "burrs"}, what);
   if (!j.contains("format") || j.at("format") != kFormat) {
     throw InputError(what + ": 'format' must be \"" + kFormat + "\"");

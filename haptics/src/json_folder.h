@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 // Internal to haptics: the JSON files of a data folder (device profiles, pedal profiles, burr
-// families) in name order, and a file's text; one-line InputErrors naming the folder or file.
+// families) in name order, a file's text, and the text parsed; one-line InputErrors naming the
+// folder or file.
 #pragma once
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -33,6 +35,21 @@ inline std::string readJsonText(const std::filesystem::path& file, const std::st
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+/// `jsonText` parsed, which must be a JSON object: InputError "WHAT: not valid JSON (why)", with
+/// nlohmann's message less its "[json.exception...] " prefix, or "WHAT: must be a JSON object".
+inline nlohmann::json parseJsonObject(const std::string& jsonText, const std::string& what) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(jsonText);
+  } catch (const nlohmann::json::exception& e) {
+    std::string m = e.what();
+    if (const auto p = m.find("] "); p != std::string::npos) m = m.substr(p + 2);
+    throw InputError(what + ": not valid JSON (" + m + ")");
+  }
+  if (!j.is_object()) throw InputError(what + ": must be a JSON object");
+  return j;
 }
 
 }  // namespace tetdrill::haptics::detail

@@ -41,15 +41,7 @@ std::size_t index(const json& j, const char* key, std::size_t fallback, std::siz
 }  // namespace
 
 PedalProfile parsePedalProfile(const std::string& jsonText, const std::string& what) {
-  json j;
-  try {
-    j = json::parse(jsonText);
-  } catch (const json::exception& e) {
-    std::string m = e.what();
-    if (const auto p = m.find("] "); p != std::string::npos) m = m.substr(p + 2);
-    throw InputError(what + ": not valid JSON (" + m + ")");
-  }
-  if (!j.is_object()) throw InputError(what + ": must be a JSON object");
+  const json j = detail::parseJsonObject(jsonText, what);
   PedalProfile p;
   if (!j.contains("name") || !j.at("name").is_string()) {
     throw InputError(what + ": missing 'name'");
