@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <cstring>
-#include <sstream>
 
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/file_names.h"
@@ -19,13 +18,6 @@ namespace {
 
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-std::string text(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
 }  // namespace
 
 StructureCliOptions recordedStructureOptions(const fs::path& rec, const core::RecordingHeader& h,
@@ -38,7 +30,7 @@ StructureCliOptions recordedStructureOptions(const fs::path& rec, const core::Re
     if (!h.labelTable.empty()) o.labelTable = render::resolveRecorded(h.labelTable, rec).string();
     o.structure = h.structureChoices;
     o.boneLabels = h.boneLabels;
-    o.margin = text(h.marginMm);
+    o.margin = render::recordedNumber(h.marginMm);
     std::error_code ec;
     if (!fs::is_regular_file(o.labelMap, ec)) {
       throw InputError(rec.string() + ": label map '" + h.labelMap +

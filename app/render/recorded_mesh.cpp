@@ -14,16 +14,12 @@ namespace tetdrill::render {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-std::string text(double v) {
+std::string recordedNumber(double v) {
   std::ostringstream s;
   s.precision(17);
   s << v;
   return s.str();
 }
-
-}  // namespace
 
 fs::path resolveRecorded(const std::string& name, const fs::path& rec) {
   const fs::path p(name);
@@ -70,9 +66,9 @@ core::HierarchicalMesh loadRecordedMesh(const fs::path& rec, const core::Recordi
   if (hm.rootMesh().numTets() != h.meshRootTets ||
       std::abs(v - h.meshVolumeMm3) > 1e-9 * std::max(1.0, std::abs(h.meshVolumeMm3))) {
     throw InputError(where + "mesh '" + name + "' has " + std::to_string(hm.rootMesh().numTets()) +
-                     " root tets and " + text(v) + " mm3, the recording was made on " +
-                     std::to_string(h.meshRootTets) + " root tets and " + text(h.meshVolumeMm3) +
-                     " mm3 (another mesh)");
+                     " root tets and " + recordedNumber(v) + " mm3, the recording was made on " +
+                     std::to_string(h.meshRootTets) + " root tets and " +
+                     recordedNumber(h.meshVolumeMm3) + " mm3 (another mesh)");
   }
   return hm;
 }

@@ -15,6 +15,10 @@ namespace tetdrill::render {
 /// relative to the recording's folder when it exists there, else as given.
 std::filesystem::path resolveRecorded(const std::string& name, const std::filesystem::path& rec);
 
+/// A recorded number as text, 17 significant digits (it reads back to the same double): for
+/// messages and for options taken from a recording's header.
+std::string recordedNumber(double v);
+
 /// The erosion parameters a recording was made with.
 core::ErosionParams recordedParams(const core::RecordingHeader& header);
 
