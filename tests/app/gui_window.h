@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-// The window of the in-process GUI tests: an automation MainWindow of 1100x750, shown, with the
-// paper's cube open.
+// The window of the in-process GUI tests: a MainWindow of 1100x750 (automation, or interactive
+// for tests of error dialogs), shown, with the paper's cube open.
 #pragma once
 #include <QTest>
 
@@ -13,6 +13,15 @@ inline gui::WindowOptions automationWindow(double burrRadiusMm = 0.0) {
   gui::WindowOptions o;
   o.automation = true;
   if (burrRadiusMm > 0.0) o.burrRadiusMm = burrRadiusMm;
+  return o;
+}
+
+/// Interactive options (errors are dialogs), but never a sound unless a test turns it on;
+/// burrRadiusMm as above.
+inline gui::WindowOptions interactiveWindow(double burrRadiusMm = 0.0) {
+  gui::WindowOptions o = automationWindow(burrRadiusMm);
+  o.automation = false;
+  o.sound = false;
   return o;
 }
 

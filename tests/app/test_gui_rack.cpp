@@ -34,6 +34,7 @@
 
 #include "gui_inprocess.h"
 #include "gui_test_support.h"
+#include "gui_window.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/recording.h"
 #include "tetdrill/gui/burr_rack.h"
@@ -61,20 +62,11 @@ double removed(const MainWindow& w) {
 
 /// A window on cube12 seen from the top, the view's centre on the top face.
 struct Window {
-  explicit Window(bool automation = true) : w(options(automation)) {
-    w.resize(1100, 750);
-    w.show();
-    EXPECT_TRUE(QTest::qWaitForWindowExposed(&w));
-    w.openInput("cube12", false);
+  explicit Window(bool automation = true)
+      : w(automation ? test::automationWindow(1.5) : test::interactiveWindow(1.5)) {
+    EXPECT_TRUE(test::showOnCube12(w));
     w.setCameraPreset("top");
     view = w.findChild<VtkView*>("drillView");
-  }
-  static WindowOptions options(bool automation) {
-    WindowOptions o;
-    o.automation = automation;
-    o.burrRadiusMm = 1.5;
-    if (!automation) o.sound = false;  // never play in tests unless asked
-    return o;
   }
   /// Holds the left button at the view's centre for `ms`.
   void stroke(int ms) {
