@@ -6,6 +6,7 @@ add_executable(tetdrill
   cmd_simulate.cpp
   burr_options.cpp
   cmd_render.cpp
+  render_cli.cpp
   cmd_compare.cpp
   cli_support.cpp
   structure_cli.cpp

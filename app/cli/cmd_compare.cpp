@@ -13,7 +13,6 @@
 #include <vtkTextProperty.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -25,6 +24,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "render_cli.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/io/cavity_compare.h"
 #include "tetdrill/io/mesh_files.h"
@@ -53,16 +53,9 @@ struct CompareOptions {
 // Cavity A's surface coloured by "distance_mm" (blue 0 .. red at `top`), B's as a faint ghost.
 render::RgbImage picture(const io::CavityComparison& c, const CompareOptions& o, double top) {
   int w = 0, h = 0;
-  char x = 0, rest = 0;
-  if (std::sscanf(o.size.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X'))
-    throw InputError("--size: '" + o.size + "' is not WIDTHxHEIGHT (e.g. 1024x768)");
+  parseSize(o.size, w, h);
   const render::CameraPreset preset = render::parseCameraPreset(o.camera, "--camera");
-  render::RenderBackend backend = render::RenderBackend::kAuto;
-  try {
-    backend = render::parseRenderBackend(o.backend);
-  } catch (const InputError& e) {
-    throw InputError(std::string("--backend: ") + e.what());
-  }
+  const render::RenderBackend backend = parseBackend(o.backend);
   render::BoneScene scene;
   scene.setDrillVisible(false);
   vtkRenderer* ren = scene.renderer();

@@ -3,7 +3,6 @@
 // (EGL on Mesa's surfaceless platform) or on an X display (`--backend`, offscreen.h).
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -12,6 +11,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "render_cli.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/haptics/device.h"
 #include "tetdrill/render/bone_scene.h"
@@ -54,21 +54,6 @@ render::DrillPose trajectoryPose(const RenderOptions& o) {
   pose.burrRadius = o.burrRadius;
   pose.spinning = (s.buttons & haptics::kButtonSpin) != 0;
   return pose;
-}
-
-void parseSize(const std::string& text, int& w, int& h) {
-  char x = 0;
-  char rest = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X'))
-    throw InputError("--size: '" + text + "' is not WIDTHxHEIGHT (e.g. 1024x768)");
-}
-
-render::RenderBackend parseBackend(const std::string& name) {
-  try {
-    return render::parseRenderBackend(name);
-  } catch (const InputError& e) {
-    throw InputError(std::string("--backend: ") + e.what());
-  }
 }
 
 void runRender(const RenderOptions& o) {

@@ -19,6 +19,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "render_cli.h"
 #include "replay_support.h"
 #include "report_html.h"
 #include "report_metrics.h"
@@ -287,12 +288,7 @@ void runReport(const ReportOptions& o) {
   requireDistinct({html, json});
   const double threshold = parseNumber(o.threshold, "--force-threshold");
   if (!(threshold > 0)) throw InputError("--force-threshold: must be > 0 N, got " + o.threshold);
-  render::RenderBackend backend = render::RenderBackend::kAuto;
-  try {
-    backend = render::parseRenderBackend(o.backend);
-  } catch (const InputError& e) {
-    throw InputError(std::string("--backend: ") + e.what());
-  }
+  const render::RenderBackend backend = parseBackend(o.backend);
   std::error_code ec;
   if (!fs::is_regular_file(o.input, ec)) {
     throw InputError("report: '" + o.input + "' not found");
