@@ -36,14 +36,18 @@ haptics::Burr findCliBurr(const std::string& burr, const std::string& burrs) {
   }
 }
 
+void addBurrsOption(CLI::App* cmd, std::string& burrs) {
+  cmd->add_option("--burrs", burrs,
+                  "Burr catalogue folder (default: $TETDRILL_BURRS, the installed or the source "
+                  "tree's data/burrs)");
+}
+
 void addDrillOptions(CLI::App* cmd, DrillCliOptions& o) {
   cmd->add_option("--burr", o.burr,
                   "Burr from the catalogue, TYPE:DIAMETER_MM (cutting:1..6, diamond:1..6); sets "
                   "the radius (overrides --radius), stiffness, cutting efficiency and friction, "
                   "and turns on the drill's speed and load model");
-  cmd->add_option("--burrs", o.burrs,
-                  "Burr catalogue folder (default: $TETDRILL_BURRS, the installed or the source "
-                  "tree's data/burrs)");
+  addBurrsOption(cmd, o.burrs);
   cmd->add_option("--pedal", o.pedal,
                   "Foot pedal for the spin: scripted:PATH.csv (t,level 0..1), hid or hid:VID:PID "
                   "(profiles in data/devices/pedals); default: the device's spin button");

@@ -23,6 +23,9 @@ struct DrillCliOptions {
 /// in these options' names: InputError (exit 2) for an unknown burr or a bad catalogue file.
 haptics::Burr findCliBurr(const std::string& burr, const std::string& burrs);
 
+/// Registers --burrs DIR (the catalogue folder findCliBurr searches) on a subcommand.
+void addBurrsOption(CLI::App* cmd, std::string& burrs);
+
 /// Registers the options on a subcommand.
 void addDrillOptions(CLI::App* cmd, DrillCliOptions& o);
 

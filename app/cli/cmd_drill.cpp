@@ -325,9 +325,7 @@ void addDrillCommand(CLI::App& app) {
   cmd->add_option("--burr", opts->burr,
                   "Burr from the catalogue, TYPE:DIAMETER_MM (cutting:1..6, diamond:1..6): its "
                   "radius (unless --radius is given), and its id in the stats and recording");
-  cmd->add_option("--burrs", opts->burrs,
-                  "Burr catalogue folder (default: $TETDRILL_BURRS, the installed or the source "
-                  "tree's data/burrs)");
+  addBurrsOption(cmd, opts->burrs);
   cmd->add_option("--dmax", opts->dmax, "Deepest refinement level, 0..20 (default 5)");
   cmd->add_option("--amin", opts->amin, "Do not refine faces below this area (mm^2; default 0)");
   cmd->add_option(
