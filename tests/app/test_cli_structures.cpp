@@ -48,10 +48,8 @@ fs::path writeCsv(const fs::path& file, const std::vector<core::Vec3>& pts, doub
   return file;
 }
 
-// Brute force: burr-surface distance along the polyline (sampled every 0.05 mm) to the voxels of
-// `label` (their centres), and where it is smallest.
-double bruteClosest(const io::LabelVolume& labels, std::int32_t label,
-                    const std::vector<core::Vec3>& path, double radius) {
+// The centres of the voxels of `label` (patient frame, mm).
+std::vector<core::Vec3> voxelCentres(const io::LabelVolume& labels, std::int32_t label) {
   std::vector<core::Vec3> voxels;
   for (std::size_t k = 0; k < labels.size[2]; ++k)
     for (std::size_t j = 0; j < labels.size[1]; ++j)
@@ -59,6 +57,14 @@ double bruteClosest(const io::LabelVolume& labels, std::int32_t label,
         if (labels.layers[0][labels.index(i, j, k)] == label) {
           voxels.push_back(labels.toPhysical({double(i), double(j), double(k)}));
         }
+  return voxels;
+}
+
+// Brute force: burr-surface distance along the polyline (sampled every 0.05 mm) to the voxels of
+// `label` (their centres), and where it is smallest.
+double bruteClosest(const io::LabelVolume& labels, std::int32_t label,
+                    const std::vector<core::Vec3>& path, double radius) {
+  const std::vector<core::Vec3> voxels = voxelCentres(labels, label);
   double best = 1e300;
   for (std::size_t s = 0; s + 1 < path.size(); ++s) {
     const core::Vec3 a = path[s], b = path[s + 1];
@@ -82,13 +88,7 @@ double bruteClosest(const io::LabelVolume& labels, std::int32_t label,
 std::size_t pointsLostNearLabel(const fs::path& original, const fs::path& drilled,
                                 const io::LabelVolume& labels, std::int32_t label,
                                 const std::vector<core::Vec3>& path, double reach, double near) {
-  std::vector<core::Vec3> voxels;
-  for (std::size_t k = 0; k < labels.size[2]; ++k)
-    for (std::size_t j = 0; j < labels.size[1]; ++j)
-      for (std::size_t i = 0; i < labels.size[0]; ++i)
-        if (labels.layers[0][labels.index(i, j, k)] == label) {
-          voxels.push_back(labels.toPhysical({double(i), double(j), double(k)}));
-        }
+  std::vector<core::Vec3> voxels = voxelCentres(labels, label);
   const auto locator = [](const fs::path& file) {
     auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
     reader->SetFileName(file.c_str());
