@@ -3,8 +3,10 @@
 #include "erosion.h"
 
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <type_traits>
 
 namespace tetdrill::core::hierarchy {
@@ -29,6 +31,14 @@ constexpr std::array<std::array<int, 4>, 8> makeChildPoints() {
   return t;
 }
 constexpr std::array<std::array<int, 4>, 8> kChildPoint = makeChildPoints();
+
+// The set bits of an 8-bit mask (std::popcount is a libgcc call without -mpopcnt).
+constexpr std::uint64_t bitCount8(std::uint32_t x) {
+  x = x - ((x >> 1) & 0x55u);
+  x = (x & 0x33u) + ((x >> 2) & 0x33u);
+  return (x + (x >> 4)) & 0x0Fu;
+}
+static_assert(bitCount8(0xFFu) == 8 && bitCount8(0xA5u) == 4 && bitCount8(0u) == 0);
 
 double maxFaceArea(const std::array<Vec3, 4>& p) {
   double m = 0.0;
@@ -164,8 +174,22 @@ class FrontierWalk {
     for (int j = 0; j < 3; ++j) {
       mag += std::max({std::abs(g[j]), std::abs(tool_.a[j]), std::abs(tool_.b[j])});
     }
-    const double reach = tool_.radius + 0.5 * std::sqrt(rr) + 1e-9 * mag;
-    return segDist2(tool_, g) > reach * reach;
+    const double margin = 1e-9 * mag;
+    const double reach = tool_.radius + 0.5 * std::sqrt(rr) + margin;
+    if (segDist2(tool_, g) > reach * reach) return true;
+    // The centroids also lie in the node scaled by 1/2 about g (an inner child's centroid has
+    // barycentric coordinates of at least 1/8, like every point of the scaled tet): a plane
+    // normal to the direction from the nearest axis point to g that separates that tet from the
+    // capsule with the same margin settles the nodes beside the tool, which the ball misses.
+    const Vec3 ag = sub(g, tool_.a);
+    const double t = std::clamp(dot(ag, tool_.ab) * tool_.invL2, 0.0, 1.0);
+    const Vec3 u = {ag[0] - t * tool_.ab[0], ag[1] - t * tool_.ab[1], ag[2] - t * tool_.ab[2]};
+    const double ul = std::sqrt(dot(u, u));
+    if (!(ul > 0)) return false;
+    double minV = std::numeric_limits<double>::infinity();
+    for (const Vec3& q : p) minV = std::min(minV, dot(sub(mid(g, q), tool_.a), u));
+    const double maxS = std::max(0.0, dot(tool_.ab, u));
+    return (minV - maxS) / ul > tool_.radius + margin;
   }
 
   // Without a Protection every node may be eroded (and nothing else is evaluated).
@@ -178,6 +202,117 @@ class FrontierWalk {
     } else {
       if (h_.step) ++h_.step->protectedLeaves;
     }
+  }
+
+  // The children's skip mask (erosion_sweep.h): bit c set when child c's 4 points are in the
+  // skip half-space.
+  std::uint32_t skippedChildren(const std::array<Vec3, 10>& pts) const {
+    std::uint32_t skipped = 0;
+    if (skip_.mode == SweepSkip::Mode::kHalfSpace) {
+      std::uint32_t low = 0;  // points in the skip half-space
+      for (int k = 0; k < 10; ++k)
+        low |= static_cast<std::uint32_t>(skip_.height(pts[k]) <= skip_.h) << k;
+      for (int c = 0; c < 8; ++c) {
+        bool all = true;
+        for (int k = 0; k < 4; ++k) all = all && (low >> kChildPoint[c][k] & 1u);
+        skipped |= static_cast<std::uint32_t>(all) << c;
+      }
+    }
+    return skipped;
+  }
+
+  // segDist2(tool_, centroid(child c's corners)) for the 8 children, the same operations in the
+  // same order (so the same bits: std::clamp(x, 0, 1) is min(max(x, 0), 1) for a finite x), laid
+  // out coordinate by coordinate and without branches so that the compiler can vectorize it.
+  void centroidDist2(const std::array<Vec3, 10>& pts, std::array<double, 8>& out) const {
+    std::array<double, 8> gx, gy, gz;
+    for (int c = 0; c < 8; ++c) {
+      const Vec3& q0 = pts[kChildPoint[c][0]];
+      const Vec3& q1 = pts[kChildPoint[c][1]];
+      const Vec3& q2 = pts[kChildPoint[c][2]];
+      const Vec3& q3 = pts[kChildPoint[c][3]];
+      gx[c] = 0.25 * (q0[0] + q1[0] + q2[0] + q3[0]);
+      gy[c] = 0.25 * (q0[1] + q1[1] + q2[1] + q3[1]);
+      gz[c] = 0.25 * (q0[2] + q1[2] + q2[2] + q3[2]);
+    }
+    const double ax = tool_.a[0], ay = tool_.a[1], az = tool_.a[2];
+    const double bx = tool_.ab[0], by = tool_.ab[1], bz = tool_.ab[2];
+    const double inv = tool_.invL2;
+    for (int c = 0; c < 8; ++c) {
+      const double px = gx[c] - ax, py = gy[c] - ay, pz = gz[c] - az;
+      const double t = std::min(std::max((px * bx + py * by + pz * bz) * inv, 0.0), 1.0);
+      const double qx = px - t * bx, qy = py - t * by, qz = pz - t * bz;
+      out[c] = qx * qx + qy * qy + qz * qz;
+    }
+  }
+
+  // visitChildren for children at the limit depth. The same decisions in the same order as the
+  // general loop below, but a live leaf's centroid is tested first: when it is outside the
+  // capsule dilated by a margin far above rounding, its 4 vertices cannot all test inside (the
+  // distance to the axis is convex, so the centroid is no farther than the farthest vertex), the
+  // general loop would leave it too, and its vertices are not tested. The vertices are tested
+  // (each of the 10 points once) only for the children whose centroid is near or inside.
+  bool visitLimitChildren(std::uint32_t r, std::uint64_t slot, std::uint64_t base,
+                          std::uint64_t idx, int depth, const std::array<Vec3, 4>& p,
+                          LazyRefs& lr) {
+    std::array<Vec3, 10> pts;
+    for (int k = 0; k < 4; ++k) pts[k] = p[k];
+    for (int e = 0; e < 6; ++e) pts[4 + e] = mid(p[kEdges[e][0]], p[kEdges[e][1]]);
+    const std::uint32_t skipped = skippedChildren(pts);
+    std::array<std::uint32_t, 8> cs;
+    for (int c = 0; c < 8; ++c) cs[c] = state(base + c);
+    double mag = 1.0 + tool_.radius;
+    for (int j = 0; j < 3; ++j) {
+      double m = std::max(std::abs(tool_.a[j]), std::abs(tool_.b[j]));
+      for (const Vec3& q : p) m = std::max(m, std::abs(q[j]));
+      mag += m;
+    }
+    const double far = tool_.radius + 1e-9 * mag;
+    const double far2 = far * far;
+    // Branch-free first: the 8 centroids' distances and the masks of the children that need
+    // no visit (erased, skipped, or a live leaf whose centroid is far outside).
+    std::array<double, 8> g2;
+    centroidDist2(pts, g2);
+    std::uint32_t nonErased = 0, leaves = 0, near = 0;
+    for (int c = 0; c < 8; ++c) {
+      nonErased |= static_cast<std::uint32_t>(!isErased(cs[c])) << c;
+      leaves |= static_cast<std::uint32_t>(isLiveLeaf(cs[c])) << c;
+      near |= static_cast<std::uint32_t>(g2[c] <= far2) << c;
+    }
+    const std::uint32_t tests = nonErased & ~skipped;
+    visited += bitCount8(tests);
+    const std::uint32_t work = tests & (~leaves | near);
+    bool allErased = (nonErased & ~work) == 0;
+    std::uint32_t tested = 0, in = 0;  // the points tested so far, and those inside
+    const std::array<NbRef, 4>* myRefs = nullptr;
+    for (std::uint32_t w = work; w != 0; w &= w - 1) {
+      const int c = std::countr_zero(w);
+      std::array<Vec3, 4> cp;
+      for (int k = 0; k < 4; ++k) cp[k] = pts[kChildPoint[c][k]];
+      const bool leaf = leaves >> c & 1u;
+      bool allIn = true;
+      for (int k = 0; k < 4; ++k) {
+        const int q = kChildPoint[c][k];
+        if (!(tested >> q & 1u)) {
+          tested |= 1u << q;
+          in |= static_cast<std::uint32_t>(segDist2(tool_, pts[q]) <= tool_.r2) << q;
+        }
+        allIn = allIn && (in >> q & 1u);
+      }
+      if (!allIn && leaf && g2[c] > tool_.r2) {
+        allErased = false;
+        continue;  // a limit leaf whose centroid is outside stays: no visit needed
+      }
+      const Classification ccls = allIn ? Classification::kInside : Classification::kCrossing;
+      if (!myRefs) myRefs = &lr.get(r);
+      LazyRefs clr;
+      clr.parent = myRefs;
+      clr.parentIdx = idx;
+      clr.child = c;
+      const bool gone = visit(ccls, r, base + c, scheme::childIndex(idx, c), depth + 1, cp, clr);
+      allErased = allErased && gone;
+    }
+    return settle(slot, allErased);
   }
 
   bool visitChildren(std::uint32_t r, std::uint64_t slot, std::uint64_t base, std::uint64_t idx,
@@ -199,6 +334,7 @@ class FrontierWalk {
     // The 8 children share 10 points (4 vertices, 6 edge midpoints): test each point once.
     std::array<Vec3, 10> pts;
     std::array<bool, 10> in;
+    if (childAtLimit) return visitLimitChildren(r, slot, base, idx, depth, p, lr);
     for (int k = 0; k < 4; ++k) pts[k] = p[k];
     for (int e = 0; e < 6; ++e) pts[4 + e] = mid(p[kEdges[e][0]], p[kEdges[e][1]]);
     // Children the last step decided (erosion_sweep.h) are skipped like erased ones: nothing in
