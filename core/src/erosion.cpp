@@ -331,25 +331,15 @@ class FrontierWalk {
       for (int c = 0; c < 8; ++c) allErased = allErased && isErased(state(base + c));
       return settle(slot, allErased);
     }
+    if (childAtLimit) return visitLimitChildren(r, slot, base, idx, depth, p, lr);
     // The 8 children share 10 points (4 vertices, 6 edge midpoints): test each point once.
     std::array<Vec3, 10> pts;
     std::array<bool, 10> in;
-    if (childAtLimit) return visitLimitChildren(r, slot, base, idx, depth, p, lr);
     for (int k = 0; k < 4; ++k) pts[k] = p[k];
     for (int e = 0; e < 6; ++e) pts[4 + e] = mid(p[kEdges[e][0]], p[kEdges[e][1]]);
     // Children the last step decided (erosion_sweep.h) are skipped like erased ones: nothing in
     // them can change.
-    std::uint32_t skipped = 0;
-    if (skip_.mode == SweepSkip::Mode::kHalfSpace) {
-      std::uint32_t low = 0;  // points in the skip half-space
-      for (int k = 0; k < 10; ++k)
-        low |= static_cast<std::uint32_t>(skip_.height(pts[k]) <= skip_.h) << k;
-      for (int c = 0; c < 8; ++c) {
-        bool all = true;
-        for (int k = 0; k < 4; ++k) all = all && (low >> kChildPoint[c][k] & 1u);
-        skipped |= static_cast<std::uint32_t>(all) << c;
-      }
-    }
+    const std::uint32_t skipped = skippedChildren(pts);
     // The children's states before their visits.
     std::array<std::uint32_t, 8> cs;
     for (int c = 0; c < 8; ++c) cs[c] = state(base + c);
@@ -375,13 +365,8 @@ class FrontierWalk {
         cp[k] = pts[q];
         allIn = allIn && in[q];
       }
-      if (childAtLimit && !allIn && isLiveLeaf(cs[c]) && segDist2(tool_, centroid(cp)) > tool_.r2) {
-        allErased = false;
-        continue;  // a limit leaf whose centroid is outside stays: no visit needed
-      }
-      const Classification ccls = allIn          ? Classification::kInside
-                                  : childAtLimit ? Classification::kCrossing
-                                                 : classifyNotInside(tool_, cp, !isInternal(cs[c]));
+      const Classification ccls =
+          allIn ? Classification::kInside : classifyNotInside(tool_, cp, !isInternal(cs[c]));
       bool gone = false;
       if (ccls != Classification::kOutside) {
         if (!myRefs) myRefs = &lr.get(r);
