@@ -246,7 +246,8 @@ class FrontierWalk {
     }
   }
 
-  // visitChildren for children at the limit depth. The same decisions in the same order as the
+  // visitChildren for children at the limit depth (incremental mode; the full walk keeps the
+  // plain loop of visitChildren as the reference). The same decisions in the same order as the
   // general loop below, but a live leaf's centroid is tested first: when it is outside the
   // capsule dilated by a margin far above rounding, its 4 vertices cannot all test inside (the
   // distance to the axis is convex, so the centroid is no farther than the farthest vertex), the
@@ -331,7 +332,11 @@ class FrontierWalk {
       for (int c = 0; c < 8; ++c) allErased = allErased && isErased(state(base + c));
       return settle(slot, allErased);
     }
-    if (childAtLimit) return visitLimitChildren(r, slot, base, idx, depth, p, lr);
+    // The full walk keeps the plain loop below at the limit too: it is the reference that
+    // tests/core/test_incremental_erosion.cpp compares visitLimitChildren against.
+    if (childAtLimit && h_.params.incremental) {
+      return visitLimitChildren(r, slot, base, idx, depth, p, lr);
+    }
     // The 8 children share 10 points (4 vertices, 6 edge midpoints): test each point once.
     std::array<Vec3, 10> pts;
     std::array<bool, 10> in;
@@ -365,8 +370,13 @@ class FrontierWalk {
         cp[k] = pts[q];
         allIn = allIn && in[q];
       }
-      const Classification ccls =
-          allIn ? Classification::kInside : classifyNotInside(tool_, cp, !isInternal(cs[c]));
+      if (childAtLimit && !allIn && isLiveLeaf(cs[c]) && segDist2(tool_, centroid(cp)) > tool_.r2) {
+        allErased = false;
+        continue;  // a limit leaf whose centroid is outside stays: no visit needed
+      }
+      const Classification ccls = allIn          ? Classification::kInside
+                                  : childAtLimit ? Classification::kCrossing
+                                                 : classifyNotInside(tool_, cp, !isInternal(cs[c]));
       bool gone = false;
       if (ccls != Classification::kOutside) {
         if (!myRefs) myRefs = &lr.get(r);
