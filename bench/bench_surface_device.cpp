@@ -66,7 +66,7 @@ int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double
   cfg.haptic.forceLimitN = 3.0;
   cfg.pullStepSurfaces = true;
   cfg.moreRenderCells = scene.rootsNearCopy();
-  std::vector<double> update, updateCpu, triangles, cells;
+  std::vector<double> update, updateCpu, triangles, cells, projections;
   haptics::Simulator* sim = nullptr;
   std::uint64_t entries = 0;
   // Deterministic run: the collision step's hook is on this thread, just after the step queued
@@ -87,12 +87,15 @@ int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double
     for (const haptics::StepSurface::Root& r : s.roots) {
       changes.push_back(
           {r.root, r.cells,
-           std::span<const core::VisibleTriangle>(s.triangles).subspan(r.first, r.count)});
+           std::span<const core::VisibleTriangle>(s.triangles).subspan(r.first, r.count),
+           r.changed});
       nCells += static_cast<std::size_t>(std::popcount(r.cells));
     }
     for (const core::Capsule& cap : s.capsules) scene.addErodedCapsule(cap);
+    const std::size_t p0 = scene.smoothProjections();
     scene.updateCellsFrom(changes);
     update.push_back(wallMs() - w0);
+    projections.push_back(static_cast<double>(scene.smoothProjections() - p0));
     updateCpu.push_back(cpuMs() - c0);
     triangles.push_back(static_cast<double>(s.triangles.size()));
     cells.push_back(static_cast<double>(nCells));
@@ -112,13 +115,15 @@ int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double
       "\"triangles\": %zu, \"step_triangles_p50\": %.0f, \"step_cells_p50\": %.0f, "
       "\"surface_update_ms_p50\": %.3f, \"surface_update_ms_p95\": %.3f, "
       "\"surface_update_cpu_ms_p50\": %.3f, \"surface_update_cpu_ms_p95\": %.3f, "
+      "\"smooth_projections_p50\": %.0f, \"stale_smooth_cells\": %zu, "
       "\"run_wall_s\": %.2f, \"run_cpu_s\": %.2f, \"removed_mm3\": %.2f}\n",
       input.c_str(), radiusMm, plungeMm, plungeS, frameSteps, update.size(),
       static_cast<unsigned long long>(st.collisionSteps), static_cast<unsigned long long>(entries),
       static_cast<unsigned long long>(st.surfacesDropped), scene.surfaceProps().size(),
       exactFaces ? "false" : "true", setMs, scene.triangleCount(), percentile(triangles, 0.5),
       percentile(cells, 0.5), percentile(update, 0.5), percentile(update, 0.95),
-      percentile(updateCpu, 0.5), percentile(updateCpu, 0.95), runWall / 1e3, runCpu / 1e3,
+      percentile(updateCpu, 0.5), percentile(updateCpu, 0.95), percentile(projections, 0.5),
+      scene.staleSmoothCells(), runWall / 1e3, runCpu / 1e3,
       volumeBefore - simulator.mesh().remainingVolumeMm3());
   return 0;
 }

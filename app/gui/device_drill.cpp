@@ -161,7 +161,8 @@ void DeviceDrill::drainSurfaces() {
   for (const haptics::StepSurface::Root& r : merged.roots) {
     changes.push_back(
         {r.root, r.cells,
-         std::span<const core::VisibleTriangle>(merged.triangles).subspan(r.first, r.count)});
+         std::span<const core::VisibleTriangle>(merged.triangles).subspan(r.first, r.count),
+         r.changed});
   }
   scene.updateCellsFrom(changes);
 }

@@ -18,7 +18,9 @@
 #include <vtkTriangleFilter.h>
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
+#include <utility>
 
 #include "chunked_surface.h"
 #include "tetdrill/render/surface_shading.h"
@@ -111,6 +113,8 @@ struct BoneScene::Impl {
   SurfaceUpdateInfo last;
   /// Capsules whose effect on the smooth cut is shown (the rest came since the last update).
   std::size_t shownCapsules = 0;
+  /// Render cells updateCellsFrom() should have shaded again but no entry carried.
+  std::size_t staleSmoothCells = 0;
 };
 
 BoneScene::BoneScene() : impl_(std::make_unique<Impl>()) {}
@@ -142,8 +146,8 @@ SurfaceUpdateInfo BoneScene::updateRoots(const core::HierarchicalMesh& mesh,
   std::vector<std::uint32_t> dirty;
   // The smooth cut moves a corner by every capsule near it: a new capsule may move corners of
   // roots and cells that it did not erode. The surface caches each corner's smooth position with
-  // a guard; a new capsule drops the corners it may move, and their cells are re-extracted too
-  // (the other corners of the extracted cells come from the cache).
+  // a guard; a new capsule projects again the corners it may move, and the cells of those whose
+  // position changed are re-extracted too (the other corners come from the cache).
   std::vector<std::uint32_t> roots(changedRoots.begin(), changedRoots.end());
   std::vector<std::uint64_t> cells(roots.size(), core::kAllRenderCells);
   if (changedCells.size() == changedRoots.size()) {
@@ -152,7 +156,7 @@ SurfaceUpdateInfo BoneScene::updateRoots(const core::HierarchicalMesh& mesh,
   if (impl_->shading.smoothCuts()) {
     const auto caps = impl_->shading.capsules();
     for (std::size_t k = impl_->shownCapsules; k < caps.size(); ++k) {
-      surface.invalidateSmooth(caps[k], roots, cells);
+      surface.invalidateSmooth(caps[k], impl_->shading, roots, cells);
     }
     impl_->shownCapsules = caps.size();
     // One extraction per root, with the union of its cells.
@@ -199,23 +203,62 @@ SurfaceUpdateInfo BoneScene::updateCellsFrom(std::span<const RootCells> changes)
   ChunkedSurface& surface = impl_->surface;
   std::vector<std::uint32_t> dirty;
   dirty.reserve(changes.size());
-  for (const RootCells& c : changes) {
-    if (c.root >= surface.chunkedRootCount() || c.root >= surface.rootCount()) continue;
-    surface.replaceCells(c.root, c.cells, c.triangles, impl_->shading);
-    dirty.push_back(surface.chunkOf(c.root));
-  }
-  // The entries carry the cells the new capsules move (the smooth cut): nothing to extract here.
-  // Their triangles are projected afresh (not cached); the cached corners the new capsules may
-  // move are dropped, so that a later updateRoots (the mouse) does not reuse them.
-  if (impl_->shading.smoothCuts()) {
+  // The smooth cut, as updateRoots() does it: the new capsules project again the cached corners
+  // they may move, and only the cells of those that moved (and the cells the mesh changed in) are
+  // shaded again,
+  // from the entries' triangles; the other corners come from the cache. The entries carry every
+  // cell a new capsule may move (SurfaceShading::rootsNear), most of them unchanged.
+  const bool smooth = impl_->shading.smoothCuts();
+  std::vector<std::pair<std::uint32_t, std::uint64_t>> moved;  // (root, cells), sorted
+  if (smooth) {
     std::vector<std::uint32_t> roots;
     std::vector<std::uint64_t> cells;
     const auto caps = impl_->shading.capsules();
     for (std::size_t k = impl_->shownCapsules; k < caps.size(); ++k) {
-      surface.invalidateSmooth(caps[k], roots, cells);
+      surface.invalidateSmooth(caps[k], impl_->shading, roots, cells);
     }
+    moved.reserve(roots.size());
+    for (std::size_t i = 0; i < roots.size(); ++i) moved.emplace_back(roots[i], cells[i]);
+    std::sort(moved.begin(), moved.end());
+    std::size_t w = 0;
+    for (std::size_t i = 0; i < moved.size(); ++i) {
+      if (w > 0 && moved[w - 1].first == moved[i].first) {
+        moved[w - 1].second |= moved[i].second;
+      } else {
+        moved[w++] = moved[i];
+      }
+    }
+    moved.resize(w);
   }
   impl_->shownCapsules = impl_->shading.capsules().size();
+  auto movedIn = [&](std::uint32_t root) -> std::uint64_t* {
+    const auto it = std::lower_bound(moved.begin(), moved.end(),
+                                     std::pair<std::uint32_t, std::uint64_t>{root, 0});
+    return it != moved.end() && it->first == root ? &it->second : nullptr;
+  };
+  for (const RootCells& c : changes) {
+    if (c.root >= surface.chunkedRootCount() || c.root >= surface.rootCount()) continue;
+    std::uint64_t cells = c.cells;
+    if (smooth) {
+      std::uint64_t* m = movedIn(c.root);
+      std::uint64_t want = c.changed | (m != nullptr ? *m : 0);
+      // With the first cell of each group and cell 0 (a shallow leaf's tags, kRenderCellDepth).
+      for (int g = 0; g < 8; ++g) {
+        if ((want >> (8 * g)) & 0xFFu) want |= std::uint64_t{1} << (8 * g);
+      }
+      if (want != 0) want |= 1u;
+      cells &= want;
+      if (m != nullptr) *m &= ~c.cells;  // covered by this entry
+    }
+    if (cells == 0) continue;
+    surface.replaceCells(c.root, cells, c.triangles, impl_->shading);
+    dirty.push_back(surface.chunkOf(c.root));
+  }
+  // Cells whose corners moved but that no entry carried stay as they were (none, when the
+  // entries come from rootsNear: its reach bounds every guard).
+  for (const auto& [root, cells] : moved) {
+    if (cells != 0) impl_->staleSmoothCells += static_cast<std::size_t>(std::popcount(cells));
+  }
   std::sort(dirty.begin(), dirty.end());
   dirty.erase(std::unique(dirty.begin(), dirty.end()), dirty.end());
   std::size_t rebuilt = dirty.size();
@@ -260,6 +303,10 @@ void BoneScene::truncateErodedCapsules(std::size_t count) {
 }
 
 std::size_t BoneScene::smoothProjections() const { return impl_->surface.smoothProjections(); }
+
+std::size_t BoneScene::staleSmoothCells() const { return impl_->staleSmoothCells; }
+
+void BoneScene::setSmoothGuardSlack(double mm) { impl_->surface.setGuardSlack(mm); }
 
 void BoneScene::setSmoothCuts(bool on) {
   // Capsules added while off did not invalidate the cache.

@@ -189,50 +189,53 @@ void ChunkedSurface::extract(const core::HierarchicalMesh& mesh, std::uint32_t r
     rt.drop(cells);
   }
   struct CacheSink final : core::VisibleTriangleSink {
+    ChunkedSurface* self;
     const SurfaceShading* shading;
     RootTris* rt;
     SmoothCorners* smooth = nullptr;  // smooth cuts: the root's cached corners
-    double* maxGuard = nullptr;
-    std::size_t* projections = nullptr;
     void add(const core::VisibleTriangle& t) override {
       if (!smooth) {
         rt->add(t, *shading);
         return;
       }
       float pos[9];
-      for (int k = 0; k < 3; ++k) {
-        SmoothCorner* c = &smooth->slot(t.corners[k]);
-        if (!c->used) {
-          double guard = 0.0;
-          const core::Vec3 m = shading->smoothCorner(t, k, guard);
-          ++*projections;
-          c->p = t.corners[k];
-          for (int d = 0; d < 3; ++d) c->moved[d] = static_cast<float>(m[d]);
-          c->guard = guard;
-          c->cells = 0;
-          c->used = true;
-          ++smooth->count;
-          if (std::isfinite(guard)) *maxGuard = std::max(*maxGuard, guard);
-        }
-        c->cells |= std::uint64_t{1} << t.cell;
-        std::memcpy(&pos[3 * k], c->moved, sizeof c->moved);
-      }
+      self->smoothPositions(*smooth, t, *shading, pos);
       rt->add(t, *shading, pos);
     }
   };
   CacheSink sink;
+  sink.self = this;
   sink.shading = &shading;
   sink.rt = &rt;
-  if (shading.smoothCacheable() && r < smooth_.size()) {
-    sink.smooth = &smooth_[r];
-    sink.maxGuard = &maxGuard_;
-    sink.projections = &smoothProjections_;
-  }
+  if (shading.smoothCacheable() && r < smooth_.size()) sink.smooth = &smooth_[r];
   shading.beginRoot(r);
   mesh.forEachVisibleTriangle(r, cells, sink);
 }
 
-void ChunkedSurface::invalidateSmooth(const core::Capsule& capsule,
+// The one smooth-corner path of extract() (the mouse) and replaceCells() (a device session).
+void ChunkedSurface::smoothPositions(SmoothCorners& sc, const core::VisibleTriangle& t,
+                                     const SurfaceShading& shading, float pos[9]) {
+  for (int k = 0; k < 3; ++k) {
+    SmoothCorner* c = &sc.slot(t.corners[k]);
+    if (!c->used) {
+      double guard = 0.0;
+      const core::Vec3 m = shading.smoothCorner(t, k, guard);
+      ++smoothProjections_;
+      c->p = t.corners[k];
+      c->simplex = SurfaceShading::cornerSimplex(t, k);
+      for (int d = 0; d < 3; ++d) c->moved[d] = static_cast<float>(m[d]);
+      c->guard = guard + guardSlack_;
+      c->cells = 0;
+      c->used = true;
+      ++sc.count;
+      if (std::isfinite(c->guard)) maxGuard_ = std::max(maxGuard_, c->guard);
+    }
+    c->cells |= std::uint64_t{1} << t.cell;
+    std::memcpy(&pos[3 * k], c->moved, sizeof c->moved);
+  }
+}
+
+void ChunkedSurface::invalidateSmooth(const core::Capsule& capsule, const SurfaceShading& shading,
                                       std::vector<std::uint32_t>& roots,
                                       std::vector<std::uint64_t>& cells) {
   // A corner changes only where d_C(p) <= its guard <= maxGuard_: the capsule's box padded by
@@ -271,19 +274,40 @@ void ChunkedSurface::invalidateSmooth(const core::Capsule& capsule,
     for (int d = 0; d < 3; ++d) apart = apart || box[1][d] < lo[d] || box[0][d] > hi[d];
     if (apart) continue;
     std::uint64_t mask = 0;
-    std::size_t dropped = 0;
+    std::size_t dropped = 0, gone = 0;
     const std::size_t m = sc.slots.size() - 1;
     for (std::size_t i = 0; i < sc.slots.size();) {
       SmoothCorner& c = sc.slots[i];
-      bool drop = c.used && c.guard > -1e300;
-      for (int d = 0; d < 3 && drop; ++d) drop = !(c.p[d] < lo[d] || c.p[d] > hi[d]);
-      drop = drop && core::SmoothProjector::capsuleDistance(c.p, capsule) <= c.guard + kMargin;
-      if (!drop) {
+      bool inBox = c.used && c.guard > -1e300;
+      for (int d = 0; d < 3 && inBox; ++d) inBox = !(c.p[d] < lo[d] || c.p[d] > hi[d]);
+      const double dc = inBox ? core::SmoothProjector::capsuleDistance(c.p, capsule) : 0.0;
+      if (!inBox || dc > c.guard + kMargin) {
         ++i;
         continue;
       }
+      if (dc > 0.0) {
+        // Outside the capsule, within its guard: projected again here (the shading has every
+        // capsule of this update). Where the shown position stays the same bit for bit, only the
+        // guard changes and no cell is shaded again.
+        double guard = 0.0;
+        const core::Vec3 mv = shading.smoothPoint(r, c.p, c.simplex, guard);
+        ++smoothProjections_;
+        c.guard = guard + guardSlack_;
+        if (std::isfinite(c.guard)) maxGuard_ = std::max(maxGuard_, c.guard);
+        float moved[3];
+        for (int d = 0; d < 3; ++d) moved[d] = static_cast<float>(mv[d]);
+        ++i;
+        if (std::memcmp(moved, c.moved, sizeof moved) == 0) continue;
+        std::memcpy(c.moved, moved, sizeof moved);
+        mask |= c.cells;
+        ++dropped;
+        continue;
+      }
+      // Inside: mostly material this capsule removes, so not projected now. Dropped; its cells
+      // are shaded again, and it is projected there if it is still on the surface.
       mask |= c.cells;
       ++dropped;
+      ++gone;
       // Linear probing, backward-shift deletion: later entries of the probe chain move up. Slot i
       // is examined again (what moved into it may not have been; examining twice is harmless).
       std::size_t hole = i;
@@ -296,8 +320,8 @@ void ChunkedSurface::invalidateSmooth(const core::Capsule& capsule,
       }
       sc.slots[hole] = SmoothCorner{};
     }
+    sc.count -= gone;
     if (dropped == 0) continue;
-    sc.count -= dropped;
     // A shallow leaf's triangles carry the first cell it covers (core::kRenderCellDepth): with
     // the first cell of each group and cell 0 they are dropped whenever the leaf is re-visited.
     for (int g = 0; g < 8; ++g) {
@@ -323,7 +347,17 @@ void ChunkedSurface::replaceCells(std::uint32_t r, std::uint64_t cells,
     rt.drop(cells);
   }
   shading.beginRoot(r);
-  for (const core::VisibleTriangle& t : triangles) rt.add(t, shading);
+  SmoothCorners* sc = shading.smoothCacheable() && r < smooth_.size() ? &smooth_[r] : nullptr;
+  for (const core::VisibleTriangle& t : triangles) {
+    if (!((cells >> t.cell) & 1u)) continue;  // a cell of the extraction that is not replaced
+    if (sc == nullptr) {
+      rt.add(t, shading);
+      continue;
+    }
+    float pos[9];
+    smoothPositions(*sc, t, shading, pos);
+    rt.add(t, shading, pos);
+  }
 }
 
 // The chunk keeps its poly data and arrays: they are resized and refilled (the corner layout

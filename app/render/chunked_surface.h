@@ -57,9 +57,11 @@ class ChunkedSurface {
   /// shaded by `shading`. The chunk is not re-assembled.
   void extract(const core::HierarchicalMesh& mesh, std::uint32_t r, std::uint64_t cells,
                const SurfaceShading& shading);
-  /// Replaces root r's triangles in the render cells `cells` with `triangles` (an extraction
-  /// made elsewhere, as forEachVisibleTriangle gives them: exact corners and barycentrics), shaded
-  /// as extract() shades them, without reading the mesh. The chunk is not re-assembled.
+  /// Replaces root r's triangles in the render cells `cells` with those of `triangles` in
+  /// them (an extraction made elsewhere, as forEachVisibleTriangle gives them: exact corners and
+  /// barycentrics; it may hold more cells), shaded as extract() shades them (smooth corners
+  /// through the same cache), without reading the mesh. `cells` must hold the first cell of each
+  /// group it touches and cell 0 (see invalidateSmooth). The chunk is not re-assembled.
   void replaceCells(std::uint32_t r, std::uint64_t cells,
                     std::span<const core::VisibleTriangle> triangles,
                     const SurfaceShading& shading);
@@ -74,18 +76,22 @@ class ChunkedSurface {
   /// Shows a fixed poly data (with normals) as one chunk of no roots. Call after clear().
   void setStatic(vtkPolyData* surface, std::size_t triangles);
 
-  /// Smooth cut surfaces (issue 16): extract() caches, per root, the smooth position of every
-  /// corner it shades (SurfaceShading::smoothCorner) with its guard and the render cells of the
-  /// triangles that used it, and reuses it at the next extraction. A new capsule changes only the
-  /// corners whose guard it passes: this drops those entries and appends their roots and cells
-  /// (to re-extract; call after SurfaceShading::addCapsule). The result equals a from-scratch
-  /// extraction bit for bit (tests/app/test_smooth_cache.cpp).
-  void invalidateSmooth(const core::Capsule& capsule, std::vector<std::uint32_t>& roots,
-                        std::vector<std::uint64_t>& cells);
+  /// Smooth cut surfaces (issue 16): extract() and replaceCells() cache, per root, the smooth
+  /// position of every corner they shade (SurfaceShading::smoothCorner) with its guard and the
+  /// render cells of the triangles that used it, and reuse it at the next extraction. A new
+  /// capsule changes only the corners whose guard it passes: this projects those again (call
+  /// after SurfaceShading::addCapsule, with that shading) and, for those whose shown position
+  /// changed, appends their roots and cells (to shade again). The result equals a from-scratch
+  /// extraction bit for bit (tests/app/test_render.cpp).
+  void invalidateSmooth(const core::Capsule& capsule, const SurfaceShading& shading,
+                        std::vector<std::uint32_t>& roots, std::vector<std::uint64_t>& cells);
   /// Forgets every cached smooth corner (capsules removed, smooth cuts switched, new mesh).
   void clearSmoothCache();
   /// Corners projected (cache misses) since the surface was set up (for benchmarks and tests).
   [[nodiscard]] std::size_t smoothProjections() const { return smoothProjections_; }
+  /// For tests: every guard cached from now on is shifted by `mm` (negative: too small, so the
+  /// cache goes stale and must differ from a from-scratch extraction).
+  void setGuardSlack(double mm) { guardSlack_ = mm; }
 
   /// Triangles of all chunks.
   [[nodiscard]] std::size_t totalTriangles() const;
@@ -131,6 +137,7 @@ class ChunkedSurface {
     core::Vec3 p{};
     float moved[3] = {0.0f, 0.0f, 0.0f};
     bool used = false;
+    std::uint8_t simplex = 0;  ///< SurfaceShading::cornerSimplex
     double guard = 0.0;
     std::uint64_t cells = 0;  ///< render cells of the triangles that used it
   };
@@ -143,6 +150,10 @@ class ChunkedSurface {
   };
 
   Chunk& addChunk();
+  /// The smooth positions of t's corners (9 values) from root r's cache `sc`, projected and
+  /// cached on a miss.
+  void smoothPositions(SmoothCorners& sc, const core::VisibleTriangle& t,
+                       const SurfaceShading& shading, float pos[9]);
 
   vtkRenderer* renderer_;
   std::vector<Chunk> chunks_;
@@ -160,6 +171,7 @@ class ChunkedSurface {
   std::vector<std::uint32_t> rootStamp_;
   std::uint32_t stamp_ = 0;
   std::size_t smoothProjections_ = 0;
+  double guardSlack_ = 0.0;
 };
 
 }  // namespace tetdrill::render

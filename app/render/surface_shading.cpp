@@ -2,6 +2,7 @@
 #include "tetdrill/render/surface_shading.h"
 
 #include "tetdrill/core/subdivision_scheme.h"
+#include "tetdrill/core/vec3.h"
 
 #include <algorithm>
 #include <cmath>
@@ -208,10 +209,12 @@ void SurfaceShading::truncateCapsules(std::size_t count) {
 
 namespace {
 
-void rootsNearIn(const std::vector<std::array<core::Vec3, 4>>& rootPts, double band,
+void rootsNearIn(const std::vector<std::array<core::Vec3, 4>>& rootPts, double reach,
                  const core::Capsule& capsule, std::vector<std::uint32_t>& roots,
                  std::vector<std::uint64_t>& cells) {
-  const double pad = capsule.radius + band;
+  // A corner changes only where the capsule's signed distance is at most its guard (<= reach);
+  // the margin covers rounding in the lattice points.
+  const double pad = capsule.radius + reach + 1e-6;
   auto apart = [&](const std::array<core::Vec3, 4>& p) {
     for (int d = 0; d < 3; ++d) {
       double lo = p[0][d], hi = lo;
@@ -224,7 +227,14 @@ void rootsNearIn(const std::vector<std::array<core::Vec3, 4>>& rootPts, double b
         return true;
       }
     }
-    return false;
+    // The tet lies in the ball around its centroid through its farthest vertex: apart when that
+    // ball is farther than pad from the axis (the box test above keeps a corner region of the
+    // padded capsule's box that the capsule does not reach).
+    core::Vec3 c{0.0, 0.0, 0.0};
+    for (const core::Vec3& q : p) c = core::add(c, core::scale(q, 0.25));
+    double rad = 0.0;
+    for (const core::Vec3& q : p) rad = std::max(rad, core::dist(q, c));
+    return core::SmoothProjector::capsuleDistance(c, capsule) + capsule.radius > pad + rad;
   };
   namespace sc = core::scheme;
   const auto root = sc::rootLattice();
@@ -264,16 +274,16 @@ void rootsNearIn(const std::vector<std::array<core::Vec3, 4>>& rootPts, double b
 void SurfaceShading::rootsNear(const core::Capsule& capsule, std::vector<std::uint32_t>& roots,
                                std::vector<std::uint64_t>& cells) const {
   if (!smooth_) return;
-  rootsNearIn(rootPts_, smooth_->band(), capsule, roots, cells);
+  rootsNearIn(rootPts_, smooth_->guardBound(), capsule, roots, cells);
 }
 
 SurfaceShading::RootsNear SurfaceShading::rootsNearCopy() const {
   if (!smooth_ || !smoothOn_) return {};
   auto pts = std::make_shared<const std::vector<std::array<core::Vec3, 4>>>(rootPts_);
-  const double band = smooth_->band();
-  return [pts, band](const core::Capsule& capsule, std::vector<std::uint32_t>& roots,
-                     std::vector<std::uint64_t>& cells) {
-    rootsNearIn(*pts, band, capsule, roots, cells);
+  const double reach = smooth_->guardBound();
+  return [pts, reach](const core::Capsule& capsule, std::vector<std::uint32_t>& roots,
+                      std::vector<std::uint64_t>& cells) {
+    rootsNearIn(*pts, reach, capsule, roots, cells);
   };
 }
 
@@ -303,16 +313,29 @@ void SurfaceShading::cornerPositions(const core::VisibleTriangle& t, float out[9
   }
 }
 
+std::uint8_t SurfaceShading::cornerSimplex(const core::VisibleTriangle& t, int k) {
+  // As cornerPositions() snaps recomputed weights.
+  std::uint8_t mask = 0;
+  for (int j = 0; j < 4; ++j) {
+    if (!(std::abs(t.bary[k][j]) < 1e-9)) mask |= static_cast<std::uint8_t>(1u << j);
+  }
+  return mask;
+}
+
+core::Vec3 SurfaceShading::smoothPoint(std::uint32_t root, const core::Vec3& x,
+                                       std::uint8_t simplex, double& guard) const {
+  // The constraint depends only on which weights are 0 (SmoothProjector::constraintOf).
+  std::array<double, 4> b{};
+  for (int j = 0; j < 4; ++j) b[j] = (simplex >> j) & 1u ? 1.0 : 0.0;
+  core::Vec3 p = x;
+  // As cornerPositions(): with no capsule, move() leaves p (guard: the projector's reach).
+  smooth_->move(p, smooth_->constraintOf(root, b), false, &guard);
+  return p;
+}
+
 core::Vec3 SurfaceShading::smoothCorner(const core::VisibleTriangle& t, int k,
                                         double& guard) const {
-  core::Vec3 p = t.corners[k];
-  std::array<double, 4> b = t.bary[k];
-  for (double& w : b) {
-    if (std::abs(w) < 1e-9) w = 0.0;
-  }
-  // As cornerPositions(): with no capsule, move() leaves p (guard: the projector's reach).
-  smooth_->move(p, smooth_->constraintOf(t.root, b), false, &guard);
-  return p;
+  return smoothPoint(t.root, t.corners[k], cornerSimplex(t, k), guard);
 }
 
 void SurfaceShading::beginRoot(std::uint32_t root) const {

@@ -64,7 +64,8 @@ void SweptBoundary::truncate(std::size_t count) {
 
 void SweptBoundary::insert(std::uint32_t id) {
   const Capsule& c = capsules_[id];
-  const double pad = c.radius + reach_;
+  // Every capsule within reach + 2 reach of a point is in the point's cell (nearCapsules).
+  const double pad = c.radius + 3.0 * reach_;
   long long lo[3], hi[3];
   for (int d = 0; d < 3; ++d) {
     lo[d] = static_cast<long long>(std::floor((std::min(c.a[d], c.b[d]) - pad) / cell_));
@@ -82,15 +83,19 @@ long long SweptBoundary::key(long long i, long long j, long long k) const {
   return ((i + kOff) << 42) ^ ((j + kOff) << 21) ^ (k + kOff);
 }
 
-bool SweptBoundary::signedDistance(const Vec3& p, double& sd, Vec3* grad) const {
-  if (capsules_.empty()) return false;
+const std::vector<std::uint32_t>* SweptBoundary::cellOf(const Vec3& p) const {
+  if (capsules_.empty()) return nullptr;
   const auto it = grid_.find(key(static_cast<long long>(std::floor(p[0] / cell_)),
                                  static_cast<long long>(std::floor(p[1] / cell_)),
                                  static_cast<long long>(std::floor(p[2] / cell_))));
-  if (it == grid_.end()) return false;
+  return it == grid_.end() ? nullptr : &it->second;
+}
+
+bool SweptBoundary::distanceAmong(const Vec3& p, std::span<const std::uint32_t> ids, double& sd,
+                                  Vec3* grad) const {
   double best = std::numeric_limits<double>::infinity();
   Vec3 bestDir{0.0, 0.0, 1.0};
-  for (const std::uint32_t id : it->second) {
+  for (const std::uint32_t id : ids) {
     const Capsule& c = capsules_[id];
     Vec3 q{};
     const double d = segmentDistance(p, c, q) - c.radius;
@@ -107,19 +112,63 @@ bool SweptBoundary::signedDistance(const Vec3& p, double& sd, Vec3* grad) const 
   return true;
 }
 
+bool SweptBoundary::signedDistance(const Vec3& p, double& sd, Vec3* grad) const {
+  // A cell lists its capsules in ascending order, and holds every capsule within reach of its
+  // points: the minimum (the first one on ties) is the same whichever superset is scanned.
+  const std::vector<std::uint32_t>* ids = cellOf(p);
+  return ids != nullptr && distanceAmong(p, *ids, sd, grad);
+}
+
+bool SweptBoundary::nearCapsules(const Vec3& p, double extra, std::vector<std::uint32_t>& ids,
+                                 double& sd) const {
+  ids.clear();
+  const std::vector<std::uint32_t>* cell = cellOf(p);
+  if (cell == nullptr) return false;
+  // d_C(x) >= d_C(p) - |x - p|: a capsule near some x within `extra` of p has d_C(p) <= reach +
+  // extra (a margin for rounding).
+  const double within = reach_ + extra + 1e-9;
+  double best = std::numeric_limits<double>::infinity();
+  for (const std::uint32_t id : *cell) {
+    const Capsule& c = capsules_[id];
+    Vec3 q{};
+    const double d = segmentDistance(p, c, q) - c.radius;
+    best = std::min(best, d);
+    if (d <= within) ids.push_back(id);
+  }
+  if (!(best <= reach_)) return false;
+  sd = best;
+  return true;
+}
+
 bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
                             double* guard) const {
-  // guard: max over the evaluated points x of (f(x), or reach_ where none is near) plus the
-  // farthest x from p (see SmoothProjector::move).
-  double worstF = -std::numeric_limits<double>::infinity(), farthest = 0.0;
+  return projectWith(p, basis, dims, maxMove, guard,
+                     [this](const Vec3& x, double& f, Vec3* g) { return signedDistance(x, f, g); });
+}
+
+bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
+                            double* guard, std::span<const std::uint32_t> near) const {
+  // Every point evaluated is within maxMove of p (see projectWith).
+  return projectWith(
+      p, basis, dims, maxMove, guard,
+      [this, near](const Vec3& x, double& f, Vec3* g) { return distanceAmong(x, near, f, g); });
+}
+
+template <class Eval>
+bool SweptBoundary::projectWith(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
+                                double* guard, const Eval& signedDist) const {
+  // guard: max over the evaluated points x of (f(x), or reach_ where none is near) + |x - p|
+  // (see SmoothProjector::move). A capsule C changes the result only if d_C(x) <= f(x) at some
+  // evaluated x, and d_C(x) >= d_C(p) - |x - p|. The Newton iterates approach the boundary, so f
+  // falls as |x - p| grows: the sum stays near |sd(p)|, about half of max f + max |x - p|.
+  double worst = -std::numeric_limits<double>::infinity();
   auto eval = [&](const Vec3& x, double& f, Vec3* g) {
-    const bool near = signedDistance(x, f, g);
-    worstF = std::max(worstF, near ? f : reach_);
-    farthest = std::max(farthest, dist(x, p));
+    const bool near = signedDist(x, f, g);
+    worst = std::max(worst, (near ? f : reach_) + dist(x, p));
     return near;
   };
   auto done = [&](bool ok) {
-    if (guard) *guard = worstF + farthest;
+    if (guard) *guard = std::max(*guard, worst);
     return ok;
   };
   if (dims <= 0) return done(false);
@@ -137,7 +186,7 @@ bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims,
     const double len = norm(step);
     if (len > maxMove) step = scale(step, maxMove / len);
     x = add(x, step);
-    if (dist(x, p) > maxMove) return done(false);
+    if (dist(x, p) > maxMove) return done(false);  // not evaluated: every x evaluated is within
   }
   double f = 0.0;
   if (!eval(x, f, nullptr) || std::abs(f) > 1e-7) return done(false);
@@ -260,15 +309,19 @@ bool SmoothProjector::move(Vec3& p, const SurfaceConstraint& c, bool rimOutside,
     if (guard) *guard = -std::numeric_limits<double>::infinity();
     return false;
   }
-  double sd = 0.0;
-  const bool near = swept_.signedDistance(p, sd);
-  // Decided by the value at p alone: only a capsule at least as close as that value changes it.
-  if (guard) *guard = near ? sd : swept_.reach();
-  if (!near || std::abs(sd) > band_) return false;
-  if (c.planes > 0 && sd > 0 && !rimOutside) return false;
   // Within the original surface the curve may lie far off where the cut grazes it: at most one
   // band there (no spikes along the rim).
-  return swept_.project(p, basis, dims, dims == 3 ? 2.0 * band_ : band_, guard);
+  const double maxMove = dims == 3 ? 2.0 * band_ : band_;
+  // The capsules that can be near any point the projection evaluates (all within maxMove of p),
+  // found once: the iterations look at those only (the same result, bit for bit).
+  thread_local std::vector<std::uint32_t> near;
+  double sd = 0.0;
+  const bool isNear = swept_.nearCapsules(p, maxMove, near, sd);
+  // Decided by the value at p alone: only a capsule at least as close as that value changes it.
+  if (guard) *guard = isNear ? sd : swept_.reach();
+  if (!isNear || std::abs(sd) > band_) return false;
+  if (c.planes > 0 && sd > 0 && !rimOutside) return false;
+  return swept_.project(p, basis, dims, maxMove, guard, near);
 }
 
 }  // namespace tetdrill::core

@@ -28,12 +28,18 @@ void Simulator::publishStepSurface(double t, const core::StepResult& r,
   }
   auto ss = std::make_unique<StepSurface>();
   ss->t = t;
-  // The step's roots and cells (changedRoots is sorted), merged with what earlier drops owe.
-  std::vector<std::pair<std::uint32_t, std::uint64_t>> work;
+  // The step's roots and cells (changedRoots is sorted), merged with what earlier drops owe:
+  // (root, cells, of them changed).
+  struct Work {
+    std::uint32_t root;
+    std::uint64_t cells, changed;
+  };
+  std::vector<Work> work;
   work.reserve(r.changedRoots.size() + owedRoots_.size());
   for (std::size_t i = 0; i < r.changedRoots.size(); ++i) {
-    work.emplace_back(r.changedRoots[i],
-                      i < r.changedCells.size() ? r.changedCells[i] : core::kAllRenderCells);
+    const std::uint64_t cells =
+        i < r.changedCells.size() ? r.changedCells[i] : core::kAllRenderCells;
+    work.push_back({r.changedRoots[i], cells, cells});
   }
   bool merge = false;
   if (toRenderer && capsule != nullptr && config_.moreRenderCells) {
@@ -41,20 +47,24 @@ void Simulator::publishStepSurface(double t, const core::StepResult& r,
     nearCells_.clear();
     config_.moreRenderCells(*capsule, nearRoots_, nearCells_);
     for (std::size_t i = 0; i < nearRoots_.size() && i < nearCells_.size(); ++i) {
-      if (nearRoots_[i] < owedCells_.size()) work.emplace_back(nearRoots_[i], nearCells_[i]);
+      if (nearRoots_[i] < owedCells_.size()) work.push_back({nearRoots_[i], nearCells_[i], 0});
     }
     merge = !nearRoots_.empty();
   }
   if (toRenderer && !owedRoots_.empty()) {
-    for (std::uint32_t root : owedRoots_) work.emplace_back(root, owedCells_[root]);
+    // Owed cells count as changed (what the dropped entry changed is not kept apart).
+    for (std::uint32_t root : owedRoots_)
+      work.push_back({root, owedCells_[root], owedCells_[root]});
     merge = true;
   }
   if (merge) {
-    std::sort(work.begin(), work.end());
+    std::stable_sort(work.begin(), work.end(),
+                     [](const Work& a, const Work& b) { return a.root < b.root; });
     std::size_t w = 0;
     for (std::size_t i = 0; i < work.size(); ++i) {
-      if (w > 0 && work[w - 1].first == work[i].first) {
-        work[w - 1].second |= work[i].second;
+      if (w > 0 && work[w - 1].root == work[i].root) {
+        work[w - 1].cells |= work[i].cells;
+        work[w - 1].changed |= work[i].changed;
       } else {
         work[w++] = work[i];
       }
@@ -68,15 +78,16 @@ void Simulator::publishStepSurface(double t, const core::StepResult& r,
   Sink sink;
   sink.out = &ss->triangles;
   ss->roots.reserve(work.size());
-  for (const auto& [root, cells] : work) {
+  for (const Work& wk : work) {
     StepSurface::Root sr;
-    sr.root = root;
-    sr.cells = cells;
+    sr.root = wk.root;
+    sr.cells = wk.cells;
+    sr.changed = wk.changed;
     sr.first = static_cast<std::uint32_t>(ss->triangles.size());
-    if (mesh_.isBorderRoot(root)) mesh_.forEachVisibleTriangle(root, cells, sink);
+    if (mesh_.isBorderRoot(wk.root)) mesh_.forEachVisibleTriangle(wk.root, wk.cells, sink);
     sr.count = static_cast<std::uint32_t>(ss->triangles.size()) - sr.first;
     surface_.replaceCells(
-        root, cells,
+        wk.root, wk.cells,
         std::span<const core::VisibleTriangle>(ss->triangles).subspan(sr.first, sr.count));
     ss->roots.push_back(sr);
   }
@@ -131,6 +142,7 @@ StepSurface mergeStepSurfaces(const std::vector<std::unique_ptr<StepSurface>>& s
         if ((fresh >> tri.cell) & 1u) out.triangles.push_back(tri);
       }
       covered |= r.cells;
+      merged.changed |= r.changed;  // changed in an older entry: its newer triangles show it
     }
     merged.cells = covered;
     merged.count = static_cast<std::uint32_t>(out.triangles.size()) - merged.first;

@@ -14,7 +14,7 @@ tetdrill_add_gtest(tetdrill_render_tests
     test_surface_shading.cpp
     test_drill_workspace.cpp
     test_cli_report_session.cpp
-  LIBS tetdrill_render tetdrill_io tetdrill_core nlohmann_json::nlohmann_json
+  LIBS tetdrill_render tetdrill_haptics tetdrill_io tetdrill_core nlohmann_json::nlohmann_json
   LABELS render
   TIMEOUT 300)
 target_compile_definitions(tetdrill_render_tests PRIVATE

@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -22,6 +23,8 @@
 #include "image_compare.h"
 #include "render_scenes.h"
 #include "tetdrill/core/error.h"
+#include "tetdrill/haptics/device.h"
+#include "tetdrill/haptics/simulator.h"
 #include "tetdrill/io/mesh_files.h"
 #include "tetdrill/render/bone_scene.h"
 #include "tetdrill/render/offscreen.h"
@@ -303,6 +306,170 @@ TEST(BoneScene, SmoothCutCacheEqualsFromScratchAfterRandomStrokes) {
     const auto shown = sceneTriangles(scene);
     EXPECT_EQ(shown, sceneTriangles(full)) << "seed " << seed;
     EXPECT_EQ(shown.size(), meshTriangles(mesh).size());
+  }
+}
+
+/// Every triangle the scene's chunks show, bit for bit: the 9 floats the mapper gets (corners
+/// sorted per triangle), as raw bits, sorted.
+std::vector<std::array<std::uint32_t, 9>> sceneBits(const render::BoneScene& scene) {
+  std::vector<std::array<std::uint32_t, 9>> out;
+  for (vtkProp* prop : scene.surfaceProps()) {
+    auto* actor = vtkActor::SafeDownCast(prop);
+    vtkPolyData* pd = vtkPolyData::SafeDownCast(actor->GetMapper()->GetInputDataObject(0, 0));
+    if (pd == nullptr || pd->GetNumberOfPolys() == 0) continue;
+    vtkCellArray* polys = pd->GetPolys();
+    vtkIdType count = 0;
+    const vtkIdType* ids = nullptr;
+    for (polys->InitTraversal(); polys->GetNextCell(count, ids);) {
+      std::array<std::array<std::uint32_t, 3>, 3> c{};
+      for (int k = 0; k < 3; ++k) {
+        double x[3];
+        pd->GetPoint(ids[k], x);
+        for (int d = 0; d < 3; ++d) {
+          const float f = static_cast<float>(x[d]);  // the points are floats: exact
+          std::memcpy(&c[static_cast<std::size_t>(k)][static_cast<std::size_t>(d)], &f, 4);
+        }
+      }
+      std::sort(c.begin(), c.end());
+      std::array<std::uint32_t, 9> t{};
+      for (int k = 0; k < 3; ++k)
+        for (int d = 0; d < 3; ++d) t[3 * k + d] = c[k][d];
+      out.push_back(t);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+/// A device session on cube12 (a plunge, a slide at depth, back up) through the haptics
+/// Simulator, its step surfaces merged and applied every `frameSteps` collision steps as
+/// DeviceDrill does (BoneScene::updateCellsFrom, the mesh never read); a queue of `capacity`
+/// entries (small: entries are dropped and owed). Returns the scene's surface bits and those
+/// of a from-scratch scene of the final mesh with the same capsules.
+struct DeviceRun {
+  std::vector<std::array<std::uint32_t, 9>> shown, full;
+  std::size_t capsules = 0, dropped = 0, stale = 0, projections = 0, shadedCorners = 0;
+};
+DeviceRun runDeviceSession(int frameSteps, std::size_t capacity, double guardSlack) {
+  core::ErosionParams params;
+  params.dMax = 5;
+  core::TetMesh m = core::makeCube12(10.0);
+  core::validateAndOrient(m, "cube12");
+  core::HierarchicalMesh mesh(std::move(m), params);
+  render::BoneScene scene;
+  scene.setSmoothGuardSlack(guardSlack);
+  scene.setMesh(mesh, 2);
+  std::vector<haptics::DeviceSample> rows(5);
+  rows[0].position = {0.3, -0.2, 8.0};
+  rows[1].t = 0.5;
+  rows[1].position = {0.3, -0.2, 3.5};
+  rows[2].t = 1.0;
+  rows[2].position = {2.5, 1.0, 3.0};
+  rows[3].t = 1.3;
+  rows[3].position = {2.0, -1.5, 4.0};
+  rows[4].t = 1.5;
+  rows[4].position = {2.0, -1.5, 8.0};
+  haptics::ScriptedDevice device(rows);
+  haptics::SimulatorConfig cfg;
+  cfg.hapticHz = 1000;
+  cfg.collisionHz = 200;
+  cfg.tool.burrRadiusMm = 1.5;
+  cfg.tool.shaftLengthMm = 10.0;
+  cfg.haptic.forceLimitN = 3.0;
+  cfg.pullStepSurfaces = true;
+  cfg.stepSurfaceQueueCapacity = capacity;
+  cfg.moreRenderCells = scene.rootsNearCopy();
+  DeviceRun out;
+  haptics::Simulator* sim = nullptr;
+  auto drain = [&] {
+    std::vector<std::unique_ptr<haptics::StepSurface>> batch;
+    std::unique_ptr<haptics::StepSurface> one;
+    while (sim->popStepSurface(one)) batch.push_back(std::move(one));
+    if (batch.empty()) return;
+    const haptics::StepSurface merged = haptics::mergeStepSurfaces(batch);
+    for (const core::Capsule& c : merged.capsules) scene.addErodedCapsule(c);
+    std::vector<render::BoneScene::RootCells> changes;
+    for (const haptics::StepSurface::Root& r : merged.roots) {
+      changes.push_back(
+          {r.root, r.cells,
+           std::span<const core::VisibleTriangle>(merged.triangles).subspan(r.first, r.count),
+           r.changed});
+    }
+    scene.updateCellsFrom(changes);
+  };
+  std::size_t steps = 0;
+  cfg.onCollisionStep = [&](const haptics::CollisionStepInfo&) {
+    if (++steps % static_cast<std::size_t>(frameSteps) == 0) drain();
+  };
+  haptics::Simulator simulator(std::move(mesh), device, cfg);
+  sim = &simulator;
+  const haptics::SimulationStats st = simulator.runDeterministic();
+  drain();
+  out.dropped = st.surfacesDropped;
+  out.capsules = scene.erodedCapsuleCount();
+  out.stale = scene.staleSmoothCells();
+  out.projections = scene.smoothProjections();
+  out.shown = sceneBits(scene);
+  render::BoneScene full;
+  for (const core::Capsule& c : scene.erodedCapsules()) full.addErodedCapsule(c);
+  full.setMesh(simulator.mesh(), 2);
+  out.full = sceneBits(full);
+  return out;
+}
+
+// A device session's smooth cut (the GUI default) goes through the same per-corner cache as the
+// mouse: its surface equals a from-scratch scene's bit for bit, applied per step, per GUI frame
+// (merged entries), and with a tiny queue (dropped entries owed to later ones). The check can
+// fail: guards 0.05 mm too small leave stale corners.
+TEST(BoneScene, DeviceSessionSmoothCutEqualsFromScratchBitForBit) {
+  struct Case {
+    int frameSteps;
+    std::size_t capacity;
+  };
+  for (const Case c : {Case{1, 256}, Case{8, 256}, Case{8, 2}}) {
+    const DeviceRun run = runDeviceSession(c.frameSteps, c.capacity, 0.0);
+    SCOPED_TRACE("frame steps " + std::to_string(c.frameSteps) + ", queue " +
+                 std::to_string(c.capacity));
+    ASSERT_GT(run.capsules, 20u);
+    ASSERT_GT(run.shown.size(), 1000u);
+    EXPECT_EQ(run.stale, 0u);
+    EXPECT_TRUE(run.shown == run.full) << run.shown.size() << " vs " << run.full.size();
+    if (c.capacity == 2) {
+      EXPECT_GT(run.dropped, 0u);
+    }
+  }
+  const DeviceRun tooSmall = runDeviceSession(8, 256, -0.05);
+  EXPECT_EQ(tooSmall.shown.size(), tooSmall.full.size());
+  EXPECT_FALSE(tooSmall.shown == tooSmall.full);
+}
+
+// The mouse path's cache, bit for bit (the test above compares to 1e-4 mm), and a guard 0.05 mm
+// too small fails it.
+TEST(BoneScene, SmoothCutCacheIsBitForBitAndATooSmallGuardFails) {
+  for (const double slack : {0.0, -0.05}) {
+    core::ErosionParams params;
+    params.dMax = 5;
+    core::HierarchicalMesh mesh(oracle::makeJitteredKuhnMesh(3, 3, 2, 4.0, {0, 0, 0}, 0.2, 77),
+                                params);
+    render::BoneScene scene;
+    scene.setSmoothGuardSlack(slack);
+    scene.setMesh(mesh, 2);
+    for (const core::Capsule& c :
+         oracle::randomCapsules(16, {0, 0, 5}, {12, 12, 8}, 0.4, 0.4, 1.6, 2.0, 77)) {
+      const core::StepResult r = mesh.erode(c);
+      scene.addErodedCapsule(c);
+      scene.updateRoots(mesh, r.changedRoots, r.changedCells);
+    }
+    render::BoneScene full;
+    for (const core::Capsule& c : scene.erodedCapsules()) full.addErodedCapsule(c);
+    full.setMesh(mesh, 2);
+    const auto shown = sceneBits(scene), truth = sceneBits(full);
+    ASSERT_EQ(shown.size(), truth.size());
+    if (slack == 0.0) {
+      EXPECT_TRUE(shown == truth);
+    } else {
+      EXPECT_FALSE(shown == truth);
+    }
   }
 }
 

@@ -38,3 +38,10 @@ tetdrill_add_gtest(tetdrill_parallel_erosion_tests
   LIBS tetdrill_core
   LABELS core
   TIMEOUT 300)
+
+# The smooth cut's guard (issue 16: what renderers cache smooth corners by), random strokes.
+tetdrill_add_gtest(tetdrill_smooth_guard_tests
+  SOURCES test_smooth_guard.cpp
+  LIBS tetdrill_core
+  LABELS core
+  TIMEOUT 300)

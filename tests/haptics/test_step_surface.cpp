@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstring>
 #include <map>
 #include <string>
@@ -212,6 +213,80 @@ TEST(StepSurface, MergedBatchesApplyAsTheEntriesInOrder) {
   ASSERT_EQ(cache.capsules.size(), changedBurrs.size());
   for (std::size_t i = 0; i < changedBurrs.size(); ++i)
     EXPECT_TRUE(sameBits(cache.capsules[i], changedBurrs[i])) << "capsule " << i;
+}
+
+// Cells an entry carries only because they are near its capsule (moreRenderCells) are not
+// marked changed, and the mesh did not change in them: their triangles are the ones the
+// renderer already has. The changed ones are marked. Also through drops (owed cells count as
+// changed) and merged batches.
+TEST(StepSurface, CellsNotMarkedChangedHoldTheTrianglesTheRendererHas) {
+  for (const std::size_t capacity : {std::size_t{256}, std::size_t{2}}) {
+    ScriptedDevice dev(plungeAndSlide());
+    SimulatorConfig c = testConfig();
+    c.pullStepSurfaces = true;
+    c.stepSurfaceQueueCapacity = capacity;
+    // Every root, every cell, near every capsule (cube12 has 12 roots).
+    c.moreRenderCells = [](const core::Capsule&, std::vector<std::uint32_t>& roots,
+                           std::vector<std::uint64_t>& cells) {
+      for (std::uint32_t r = 0; r < 12; ++r) {
+        roots.push_back(r);
+        cells.push_back(core::kAllRenderCells);
+      }
+    };
+    CellCache cache;
+    Simulator* simPtr = nullptr;
+    std::size_t steps = 0, unchangedCells = 0, changedCells = 0;
+    auto check = [&](const StepSurface& s) {
+      for (const StepSurface::Root& r : s.roots) {
+        EXPECT_EQ(r.changed & ~r.cells, 0u);
+        changedCells += static_cast<std::size_t>(std::popcount(r.changed));
+        const std::uint64_t same = r.cells & ~r.changed;
+        unchangedCells += static_cast<std::size_t>(std::popcount(same));
+        std::vector<TriKey> had, got;
+        for (const auto& t : cache.roots[r.root])
+          if ((same >> t.cell) & 1u) had.push_back(key(t));
+        for (std::uint32_t i = 0; i < r.count; ++i) {
+          const core::VisibleTriangle& t = s.triangles[r.first + i];
+          if ((same >> t.cell) & 1u) got.push_back(key(t));
+        }
+        std::sort(had.begin(), had.end());
+        std::sort(got.begin(), got.end());
+        EXPECT_EQ(had, got) << "root " << r.root;
+      }
+      cache.apply(s);
+    };
+    c.onCollisionStep = [&](const CollisionStepInfo&) {
+      if (++steps % 8 != 0) return;
+      std::vector<std::unique_ptr<StepSurface>> batch;
+      std::unique_ptr<StepSurface> one;
+      while (simPtr->popStepSurface(one)) batch.push_back(std::move(one));
+      if (!batch.empty()) check(mergeStepSurfaces(batch));
+    };
+    const core::HierarchicalMesh initial = cube();
+    // The renderer starts with the whole initial surface.
+    struct Sink final : core::VisibleTriangleSink {
+      std::vector<core::VisibleTriangle>* out = nullptr;
+      void add(const core::VisibleTriangle& t) override { out->push_back(t); }
+    };
+    for (std::uint32_t r = 0; r < 12; ++r) {
+      Sink sink;
+      sink.out = &cache.roots[r];
+      initial.forEachVisibleTriangle(r, core::kAllRenderCells, sink);
+    }
+    Simulator sim(cube(), dev, c);
+    simPtr = &sim;
+    const SimulationStats st = sim.runDeterministic();
+    std::vector<std::unique_ptr<StepSurface>> rest;
+    std::unique_ptr<StepSurface> one;
+    while (sim.popStepSurface(one)) rest.push_back(std::move(one));
+    if (!rest.empty()) check(mergeStepSurfaces(rest));
+    if (capacity == 2) {
+      EXPECT_GT(st.surfacesDropped, 0u);
+    }
+    EXPECT_GT(changedCells, 0u);
+    EXPECT_GT(unchangedCells, 0u);
+    expectCacheIsTheMesh(cache, sim.mesh(), initial);
+  }
 }
 
 TEST(StepSurface, NothingPublishedWithoutAReader) {

@@ -48,13 +48,29 @@ class SweptBoundary {
 
   /// Moves p onto the swept boundary within the affine subspace p + span(basis[0..dims)) (dims 3:
   /// free, 2: a plane, 1: a line), at most `maxMove` away. Returns false (p untouched) when it
-  /// does not converge. `guard` (optional): see SmoothProjector::move.
+  /// does not converge. `guard` (optional): raised to at least the max over the points x it
+  /// evaluated of (the value there, or the reach where no capsule is near) + |x - p|; see
+  /// SmoothProjector::move.
   bool project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
                double* guard = nullptr) const;
+  /// signedDistance(p) that also lists (ascending) every capsule whose signed distance at p is
+  /// at most reach + `extra` (0 <= extra <= 2 reach): the only capsules that can be near any
+  /// point within `extra` of p. project() given that list looks at those capsules only, with
+  /// the same result bit for bit.
+  bool nearCapsules(const Vec3& p, double extra, std::vector<std::uint32_t>& ids, double& sd) const;
+  bool project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove, double* guard,
+               std::span<const std::uint32_t> near) const;
 
  private:
   [[nodiscard]] long long key(long long i, long long j, long long k) const;
   void insert(std::uint32_t id);
+  [[nodiscard]] const std::vector<std::uint32_t>* cellOf(const Vec3& p) const;
+  /// signedDistance() over the capsules `ids` (ascending) only.
+  bool distanceAmong(const Vec3& p, std::span<const std::uint32_t> ids, double& sd,
+                     Vec3* grad) const;
+  template <class Eval>
+  bool projectWith(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
+                   double* guard, const Eval& signedDist) const;
   std::vector<Capsule> capsules_;
   std::unordered_map<long long, std::vector<std::uint32_t>> grid_;
   double cell_ = 1.0;
@@ -76,6 +92,8 @@ class SmoothProjector {
   SmoothProjector(const HierarchicalMesh& mesh, std::span<const Capsule> capsules,
                   double band = 0.0);
   [[nodiscard]] double band() const { return band_; }
+  /// An upper bound of every finite guard of move(): 3 band.
+  [[nodiscard]] double guardBound() const { return 3.0 * band_; }
   [[nodiscard]] const SweptBoundary& swept() const { return swept_; }
   /// The capsule list grows with each step (renderers); see SweptBoundary.
   void addCapsule(const Capsule& capsule) { swept_.addCapsule(capsule); }
@@ -93,11 +111,12 @@ class SmoothProjector {
   ///
   /// `guard` (optional, for caches of the result across added capsules): a capsule C added later
   /// leaves the result unchanged (bit for bit) when C's signed distance at the original p is
-  /// greater than *guard. (The rule only evaluates the swept boundary at points x within
-  /// farthest of p; a capsule that is nowhere the strict minimum there changes nothing, and
-  /// d_C(x) >= d_C(p) - farthest. So guard = the largest value evaluated (the reach where no
-  /// capsule was near) + farthest; -infinity for a fixed vertex.) The guard stays valid while
-  /// such capsules are added.
+  /// greater than *guard. (The rule only evaluates the swept boundary at some points x; a capsule
+  /// that is nowhere the strict minimum there changes nothing, and d_C(x) >= d_C(p) - |x - p|. So
+  /// guard = the largest over the evaluated x of (the value at x, the reach where no capsule was
+  /// near) + |x - p|; -infinity for a fixed vertex. It is at most 3 band: values are at most the
+  /// reach, one band, and x is at most 2 band from p.) The guard stays valid while such capsules
+  /// are added.
   bool move(Vec3& p, const SurfaceConstraint& c, bool rimOutside = true,
             double* guard = nullptr) const;
   /// Signed distance of p to the capsule (distance to its axis segment minus its radius).

@@ -43,6 +43,9 @@ struct StepSurface {
     std::uint64_t cells = 0;  ///< render cells replaced (bit c: cell c)
     std::uint32_t first = 0;  ///< its triangles: triangles[first, first + count)
     std::uint32_t count = 0;
+    /// Of `cells`, those the mesh changed in (or owed by a dropped entry); the others only are
+    /// near the capsules (SimulatorConfig::moreRenderCells).
+    std::uint64_t changed = 0;
   };
   double t = 0.0;           ///< simulation time of the step, s
   std::vector<Root> roots;  ///< sorted by root

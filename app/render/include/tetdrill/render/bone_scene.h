@@ -72,14 +72,19 @@ class BoneScene {
   /// collision thread, haptics::StepSurface): exact corners and barycentrics.
   struct RootCells {
     std::uint32_t root = 0;
-    std::uint64_t cells = 0;  ///< the cells replaced (core::kAllRenderCells: the whole root)
+    std::uint64_t cells = 0;  ///< the cells extracted (core::kAllRenderCells: the whole root)
     std::span<const core::VisibleTriangle> triangles;
+    /// Of them, those the mesh changed in (the rest only may hold smooth corners that the new
+    /// capsules move: haptics::StepSurface::Root::changed).
+    std::uint64_t changed = core::kAllRenderCells;
   };
   /// updateRoots() for a mesh this thread may not read: the cells of each entry are replaced by
   /// its triangles, in order (a root may come several times), then the chunks holding them are
   /// re-assembled once and split when large. The same path as updateRoots() from there on:
-  /// only the changed cells are shaded, with the core's barycentrics. Record the steps' capsules
-  /// (addErodedCapsule) before.
+  /// only the changed cells are shaded, with the core's barycentrics. With smooth cuts, the same
+  /// per-corner cache: of the cells that did not change, only those holding corners the new
+  /// capsules move are shaded again (the entries must carry them: rootsNearCopy()). Record the
+  /// steps' capsules (addErodedCapsule) before.
   SurfaceUpdateInfo updateCellsFrom(std::span<const RootCells> changes);
   /// The render cells a new capsule's smooth cut may move (SurfaceShading::rootsNear) as a
   /// function safe on another thread (it copies the root geometry; empty with smooth cuts off),
@@ -112,6 +117,12 @@ class BoneScene {
   [[nodiscard]] std::size_t triangleCount() const;
   /// Smooth cut corners projected so far (cache misses, see ChunkedSurface::invalidateSmooth).
   [[nodiscard]] std::size_t smoothProjections() const;
+  /// Render cells whose smooth corners a new capsule moved but that no updateCellsFrom() entry
+  /// carried, so they still show the old positions (0 with entries from rootsNearCopy()).
+  [[nodiscard]] std::size_t staleSmoothCells() const;
+  /// For tests: guards of smooth corners cached from now on are shifted by `mm` (negative: too
+  /// small, the cache goes stale).
+  void setSmoothGuardSlack(double mm);
   /// Bounds of the surface (xmin,xmax,ymin,ymax,zmin,zmax); all zero when empty.
   [[nodiscard]] std::array<double, 6> bounds() const;
   /// The surface actors, for picking. They change with setMesh() and when updateRoots() splits

@@ -62,7 +62,8 @@ class SurfaceShading {
   void setSmoothCuts(bool on) { smoothOn_ = on; }
   [[nodiscard]] bool smoothCuts() const { return smoothOn_; }
   /// Appends the roots (of setRoots()) whose corners `capsule` may move, and per root the
-  /// render cells that may hold them (boxes within its reach: radius plus the smooth band;
+  /// render cells that may hold them (boxes within its reach: radius plus the largest guard of
+  /// a smooth corner, core::SmoothProjector::guardBound;
   /// with the first cell of each group and cell 0, see core::kRenderCellDepth).
   void rootsNear(const core::Capsule& capsule, std::vector<std::uint32_t>& roots,
                  std::vector<std::uint64_t>& cells) const;
@@ -82,6 +83,12 @@ class SurfaceShading {
   /// guard of core::SmoothProjector::move: a capsule added later changes it only where the
   /// capsule's signed distance at the exact corner is <= guard.
   [[nodiscard]] core::Vec3 smoothCorner(const core::VisibleTriangle& t, int k, double& guard) const;
+  /// The root simplex corner k of `t` lies on, as a mask of its non-zero weights (bit j: vertex j
+  /// of the root): with its root and exact position, all smoothCorner() depends on.
+  [[nodiscard]] static std::uint8_t cornerSimplex(const core::VisibleTriangle& t, int k);
+  /// smoothCorner() of a corner given by its root, exact position and cornerSimplex().
+  [[nodiscard]] core::Vec3 smoothPoint(std::uint32_t root, const core::Vec3& x,
+                                       std::uint8_t simplex, double& guard) const;
 
   /// Starts shading the triangles of root `root` (one extraction): empties the corner cache and
   /// takes the root's deepest sub-tet size as the least band width. Call before cornerNormals().
