@@ -155,8 +155,8 @@ SurfaceUpdateInfo BoneScene::updateRoots(const core::HierarchicalMesh& mesh,
   }
   if (impl_->shading.smoothCuts()) {
     const auto caps = impl_->shading.capsules();
-    for (std::size_t k = impl_->shownCapsules; k < caps.size(); ++k) {
-      surface.invalidateSmooth(caps[k], impl_->shading, roots, cells);
+    if (impl_->shownCapsules < caps.size()) {
+      surface.invalidateSmooth(caps.subspan(impl_->shownCapsules), impl_->shading, roots, cells);
     }
     impl_->shownCapsules = caps.size();
     // One extraction per root, with the union of its cells.
@@ -214,8 +214,8 @@ SurfaceUpdateInfo BoneScene::updateCellsFrom(std::span<const RootCells> changes)
     std::vector<std::uint32_t> roots;
     std::vector<std::uint64_t> cells;
     const auto caps = impl_->shading.capsules();
-    for (std::size_t k = impl_->shownCapsules; k < caps.size(); ++k) {
-      surface.invalidateSmooth(caps[k], impl_->shading, roots, cells);
+    if (impl_->shownCapsules < caps.size()) {
+      surface.invalidateSmooth(caps.subspan(impl_->shownCapsules), impl_->shading, roots, cells);
     }
     moved.reserve(roots.size());
     for (std::size_t i = 0; i < roots.size(); ++i) moved.emplace_back(roots[i], cells[i]);

@@ -235,17 +235,29 @@ void ChunkedSurface::smoothPositions(SmoothCorners& sc, const core::VisibleTrian
   }
 }
 
-void ChunkedSurface::invalidateSmooth(const core::Capsule& capsule, const SurfaceShading& shading,
+void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
+                                      const SurfaceShading& shading,
                                       std::vector<std::uint32_t>& roots,
                                       std::vector<std::uint64_t>& cells) {
-  // A corner changes only where d_C(p) <= its guard <= maxGuard_: the capsule's box padded by
-  // radius + maxGuard_ holds all of them (margin for rounding in the bound).
+  if (capsules.empty()) return;
+  constexpr std::size_t kBatch = 16;  // a long list (a late renderer catching up): in batches
+  if (capsules.size() > kBatch) {
+    for (std::size_t k = 0; k < capsules.size(); k += kBatch)
+      invalidateSmooth(capsules.subspan(k, std::min(kBatch, capsules.size() - k)), shading, roots,
+                       cells);
+    return;
+  }
+  // A corner changes only where d_C(p) <= its guard <= maxGuard_ for one of the capsules C: their
+  // boxes padded by radius + maxGuard_ hold all of them (margin for rounding in the bound). Each
+  // corner is examined once against all of them (a GUI frame brings several).
   constexpr double kMargin = 1e-9;
-  const double pad = capsule.radius + maxGuard_ + kMargin;
-  core::Vec3 lo{}, hi{};
-  for (int d = 0; d < 3; ++d) {
-    lo[d] = std::min(capsule.a[d], capsule.b[d]) - pad;
-    hi[d] = std::max(capsule.a[d], capsule.b[d]) + pad;
+  core::Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (const core::Capsule& capsule : capsules) {
+    const double pad = capsule.radius + maxGuard_ + kMargin;
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], std::min(capsule.a[d], capsule.b[d]) - pad);
+      hi[d] = std::max(hi[d], std::max(capsule.a[d], capsule.b[d]) + pad);
+    }
   }
   std::vector<std::uint32_t> near;
   ++stamp_;
@@ -280,13 +292,15 @@ void ChunkedSurface::invalidateSmooth(const core::Capsule& capsule, const Surfac
       SmoothCorner& c = sc.slots[i];
       bool inBox = c.used && c.guard > -1e300;
       for (int d = 0; d < 3 && inBox; ++d) inBox = !(c.p[d] < lo[d] || c.p[d] > hi[d]);
-      const double dc = inBox ? core::SmoothProjector::capsuleDistance(c.p, capsule) : 0.0;
+      double dc = 1e300;  // the least signed distance of the capsules
+      for (std::size_t k = 0; inBox && k < capsules.size(); ++k)
+        dc = std::min(dc, core::SmoothProjector::capsuleDistance(c.p, capsules[k]));
       if (!inBox || dc > c.guard + kMargin) {
         ++i;
         continue;
       }
       if (dc > 0.0) {
-        // Outside the capsule, within its guard: projected again here (the shading has every
+        // Outside the capsules, within its guard: projected again here (the shading has every
         // capsule of this update). Where the shown position stays the same bit for bit, only the
         // guard changes and no cell is shaded again.
         double guard = 0.0;
@@ -303,7 +317,7 @@ void ChunkedSurface::invalidateSmooth(const core::Capsule& capsule, const Surfac
         ++dropped;
         continue;
       }
-      // Inside: mostly material this capsule removes, so not projected now. Dropped; its cells
+      // Inside one: mostly material it removes, so not projected now. Dropped; its cells
       // are shaded again, and it is projected there if it is still on the surface.
       mask |= c.cells;
       ++dropped;

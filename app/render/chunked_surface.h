@@ -78,12 +78,12 @@ class ChunkedSurface {
 
   /// Smooth cut surfaces (issue 16): extract() and replaceCells() cache, per root, the smooth
   /// position of every corner they shade (SurfaceShading::smoothCorner) with its guard and the
-  /// render cells of the triangles that used it, and reuse it at the next extraction. A new
-  /// capsule changes only the corners whose guard it passes: this projects those again (call
+  /// render cells of the triangles that used it, and reuse it at the next extraction. New
+  /// capsules change only the corners whose guard one passes: this projects those again (call
   /// after SurfaceShading::addCapsule, with that shading) and, for those whose shown position
   /// changed, appends their roots and cells (to shade again). The result equals a from-scratch
   /// extraction bit for bit (tests/app/test_render.cpp).
-  void invalidateSmooth(const core::Capsule& capsule, const SurfaceShading& shading,
+  void invalidateSmooth(std::span<const core::Capsule> capsules, const SurfaceShading& shading,
                         std::vector<std::uint32_t>& roots, std::vector<std::uint64_t>& cells);
   /// Forgets every cached smooth corner (capsules removed, smooth cuts switched, new mesh).
   void clearSmoothCache();
