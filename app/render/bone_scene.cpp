@@ -205,9 +205,8 @@ SurfaceUpdateInfo BoneScene::updateCellsFrom(std::span<const RootCells> changes)
   dirty.reserve(changes.size());
   // The smooth cut, as updateRoots() does it: the new capsules project again the cached corners
   // they may move, and only the cells of those that moved (and the cells the mesh changed in) are
-  // shaded again,
-  // from the entries' triangles; the other corners come from the cache. The entries carry every
-  // cell a new capsule may move (SurfaceShading::rootsNear), most of them unchanged.
+  // shaded again, from the entries' triangles; the other corners come from the cache. The entries
+  // carry every cell a new capsule may move (SurfaceShading::rootsNear), most of them unchanged.
   const bool smooth = impl_->shading.smoothCuts();
   std::vector<std::pair<std::uint32_t, std::uint64_t>> moved;  // (root, cells), sorted
   if (smooth) {
