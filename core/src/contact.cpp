@@ -54,7 +54,9 @@ Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const V
   if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) {
     return add(b, scale(sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6))));
   }
-  const double denom = 1.0 / (va + vb + vc);
+  const double sum = va + vb + vc;
+  if (!(sum > 0.0)) return a;  // degenerate triangle
+  const double denom = 1.0 / sum;
   return add(a, add(scale(ab, vb * denom), scale(ac, vc * denom)));
 }
 

@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "smooth_surface_internal.h"
+#include "tetdrill/core/contact.h"
 #include "tetdrill/core/smooth_surface.h"
 #include "tetdrill/core/vec3.h"
 
@@ -535,30 +536,6 @@ void separateMidpoints(Work& w, const std::vector<std::vector<std::uint32_t>>& g
 // re-tests only the pairs at the vertices it moved. Local: only triangles with a moved vertex
 // and the triangles whose boxes meet theirs are looked at.
 
-// The point of triangle (a, b, c) closest to p (Ericson, Real-Time Collision Detection, 5.1.5).
-Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
-  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
-  if (d1 <= 0.0 && d2 <= 0.0) return a;
-  const Vec3 bp = sub(p, b);
-  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-  if (d3 >= 0.0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return add(a, scale(ab, d1 / (d1 - d3)));
-  const Vec3 cp = sub(p, c);
-  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
-  if (d6 >= 0.0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return add(a, scale(ac, d2 / (d2 - d6)));
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0) {
-    return add(b, scale(sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6))));
-  }
-  const double denom = va + vb + vc;
-  if (!(denom > 0.0)) return a;  // degenerate triangle
-  return add(a, add(scale(ab, vb / denom), scale(ac, vc / denom)));
-}
-
 // Squared distance between segments [p1, q1] and [p2, q2] (Ericson 5.1.9).
 double segmentDistance2(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2) {
   const Vec3 d1 = sub(q1, p1), d2 = sub(q2, p2), r = sub(p1, p2);
@@ -610,8 +587,8 @@ bool segmentNearTriangle(const Vec3& p, const Vec3& q, const std::array<Vec3, 3>
     }
   }
   if (segmentCrossesTriangle(p, q, t[0], t[1], t[2])) return true;
-  if (dist2(p, closestOnTriangle(p, t[0], t[1], t[2])) <= d2max) return true;
-  if (dist2(q, closestOnTriangle(q, t[0], t[1], t[2])) <= d2max) return true;
+  if (dist2(p, closestPointOnTriangle(p, t[0], t[1], t[2])) <= d2max) return true;
+  if (dist2(q, closestPointOnTriangle(q, t[0], t[1], t[2])) <= d2max) return true;
   for (int k = 0; k < 3; ++k) {
     if (segmentDistance2(p, q, t[k], t[(k + 1) % 3]) <= d2max) return true;
   }
