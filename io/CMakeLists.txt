@@ -27,6 +27,7 @@ add_library(tetdrill_io STATIC
   src/bone_mesher.cpp
   src/ct_carve.cpp
   src/carve_root_peel.cpp
+  src/tet_subset.cpp
   src/label_map.cpp
   src/structure_field.cpp
   src/structure_surfaces.cpp

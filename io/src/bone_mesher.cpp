@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "tet_subset.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/io/cancel.h"
 
@@ -70,28 +71,15 @@ void keepBoneRegions(core::TetMesh& mesh, const LabelMap& labels, MeshingStats& 
     mesh.material.assign(mesh.numTets(), 0);
     return;
   }
-  std::map<std::int32_t, bool> keep;
-  for (const auto& [id, r] : regions) keep[id] = r.first > 0.5 * r.second;
-  core::TetMesh kept;
-  std::vector<std::uint32_t> remap(mesh.numPoints(), core::kNoTet);
+  std::map<std::int32_t, bool> boneRegion;
+  for (const auto& [id, r] : regions) boneRegion[id] = r.first > 0.5 * r.second;
+  std::vector<std::uint8_t> keep(mesh.numTets());
   std::size_t dropped = 0;
   for (std::size_t t = 0; t < mesh.numTets(); ++t) {
-    if (!keep[mesh.material[t]]) {
-      ++dropped;
-      continue;
-    }
-    std::array<std::uint32_t, 4> tet{};
-    for (int k = 0; k < 4; ++k) {
-      const std::uint32_t v = mesh.tets[t][k];
-      if (remap[v] == core::kNoTet) {
-        remap[v] = static_cast<std::uint32_t>(kept.points.size() / 3);
-        const auto p = mesh.point(v);
-        kept.points.insert(kept.points.end(), p.begin(), p.end());
-      }
-      tet[k] = remap[v];
-    }
-    kept.tets.push_back(tet);
+    keep[t] = boneRegion[mesh.material[t]] ? 1 : 0;
+    dropped += 1 - keep[t];
   }
+  core::TetMesh kept = keptTets(mesh, keep);
   if (kept.tets.empty() || dropped == 0) return;  // none classified as bone: keep all
   stats.notes.push_back("removed " + std::to_string(dropped) +
                         " tets filling cavities enclosed by the bone surface");

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "small_linalg.h"
+#include "tet_subset.h"
 #include "tetdrill/io/ct_carve.h"
 
 namespace tetdrill::io {
@@ -184,25 +185,9 @@ core::TetMesh peelBadRoots(const core::TetMesh& mesh, const LabelMap& labels,
     }
   }
   if (peeled == 0) return mesh;
-  core::TetMesh kept;
-  std::vector<std::uint32_t> remap(mesh.numPoints(), core::kNoTet);
-  for (std::size_t t = 0; t < n; ++t) {
-    if (gone[t]) continue;
-    std::array<std::uint32_t, 4> tet{};
-    for (int k = 0; k < 4; ++k) {
-      const std::uint32_t v = mesh.tets[t][k];
-      if (remap[v] == core::kNoTet) {
-        remap[v] = static_cast<std::uint32_t>(kept.numPoints());
-        const core::Vec3 p = mesh.point(v);
-        kept.points.insert(kept.points.end(), p.begin(), p.end());
-      }
-      tet[k] = remap[v];
-    }
-    kept.tets.push_back(tet);
-    if (mesh.density.size() == n) kept.density.push_back(mesh.density[t]);
-    if (mesh.material.size() == n) kept.material.push_back(mesh.material[t]);
-  }
-  return kept;
+  std::vector<std::uint8_t> keep(n);
+  for (std::size_t t = 0; t < n; ++t) keep[t] = gone[t] ? 0 : 1;
+  return keptTets(mesh, keep);
 }
 
 }  // namespace tetdrill::io

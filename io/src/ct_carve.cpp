@@ -7,6 +7,7 @@
 #include <cmath>
 #include <ctime>
 
+#include "tet_subset.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/io/cancel.h"
 
@@ -124,8 +125,7 @@ namespace {
 // the bone.
 core::TetMesh rootsWithMaterial(const core::TetMesh& mesh, const core::CarveField& field,
                                 core::CarveRule rule, std::size_t& dropped) {
-  core::TetMesh kept;
-  std::vector<std::uint32_t> remap(mesh.numPoints(), core::kNoTet);
+  std::vector<std::uint8_t> keep(mesh.numTets(), 0);
   dropped = 0;
   for (std::size_t t = 0; t < mesh.numTets(); ++t) {
     core::Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
@@ -138,25 +138,10 @@ core::TetMesh rootsWithMaterial(const core::TetMesh& mesh, const core::CarveFiel
     }
     double mn = 0.0, mx = 0.0;
     field.bounds(lo, hi, rule, mn, mx);
-    if (mx < 0.0) {
-      ++dropped;
-      continue;
-    }
-    std::array<std::uint32_t, 4> tet{};
-    for (int k = 0; k < 4; ++k) {
-      const std::uint32_t v = mesh.tets[t][k];
-      if (remap[v] == core::kNoTet) {
-        remap[v] = static_cast<std::uint32_t>(kept.numPoints());
-        const core::Vec3 p = mesh.point(v);
-        kept.points.insert(kept.points.end(), p.begin(), p.end());
-      }
-      tet[k] = remap[v];
-    }
-    kept.tets.push_back(tet);
-    if (mesh.density.size() == mesh.numTets()) kept.density.push_back(mesh.density[t]);
-    if (mesh.material.size() == mesh.numTets()) kept.material.push_back(mesh.material[t]);
+    keep[t] = mx < 0.0 ? 0 : 1;
+    dropped += 1 - keep[t];
   }
-  return kept;
+  return keptTets(mesh, keep);
 }
 
 }  // namespace

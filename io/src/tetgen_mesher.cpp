@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "tet_subset.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/io/bone_mesher.h"
 #include "tetdrill/io/cancel.h"
@@ -262,18 +263,7 @@ core::TetMesh tetrahedralizeSurface(const core::SurfaceMesh& surface, const TetG
     }
   }
   // TetGen may leave input points unused (e.g. duplicates): drop them.
-  std::vector<std::uint32_t> remap(mesh.numPoints(), core::kNoTet);
-  std::vector<double> points;
-  for (auto& tet : mesh.tets) {
-    for (auto& v : tet) {
-      if (remap[v] == core::kNoTet) {
-        remap[v] = static_cast<std::uint32_t>(points.size() / 3);
-        points.insert(points.end(), mesh.points.begin() + 3 * v, mesh.points.begin() + 3 * v + 3);
-      }
-      v = remap[v];
-    }
-  }
-  mesh.points = std::move(points);
+  mesh = keptTets(mesh, std::vector<std::uint8_t>(mesh.numTets(), 1));
   core::validateAndOrient(mesh, what);
   return mesh;
 }
