@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "itk_util.h"
+#include "segment_voxels.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/io/structures.h"
 
@@ -34,18 +35,10 @@ std::shared_ptr<const core::DistanceField> structureDistanceField(
   for (std::size_t k = 0; k < box.size[2]; ++k)
     for (std::size_t j = 0; j < box.size[1]; ++j)
       for (std::size_t i = 0; i < box.size[0]; ++i) {
-        const long long q[3] = {start[0] + static_cast<long long>(i),
-                                start[1] + static_cast<long long>(j),
-                                start[2] + static_cast<long long>(k)};
-        bool in = true;
-        for (int a = 0; a < 3; ++a) {
-          in = in && q[a] >= 0 && q[a] < static_cast<long long>(labels.size[a]);
-        }
-        m[box.index(i, j, k)] =
-            in && layer[labels.index(static_cast<std::size_t>(q[0]), static_cast<std::size_t>(q[1]),
-                                     static_cast<std::size_t>(q[2]))] == segment.label
-                ? 1
-                : 0;
+        const std::array<long long, 3> q = {start[0] + static_cast<long long>(i),
+                                            start[1] + static_cast<long long>(j),
+                                            start[2] + static_cast<long long>(k)};
+        m[box.index(i, j, k)] = inSegment(labels, layer, q, segment.label) ? 1 : 0;
       }
   auto maurer = itk::SignedMaurerDistanceMapImageFilter<Mask, Field>::New();
   maurer->SetInput(mask);

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 
+#include "segment_voxels.h"
 #include "tetdrill/core/atomic_file.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/io/structures.h"
@@ -39,15 +40,10 @@ core::SurfaceMesh structureSurface(const LabelVolume& labels, const SegmentInfo&
   for (std::size_t k = 0; k < mask.size[2]; ++k)
     for (std::size_t j = 0; j < mask.size[1]; ++j)
       for (std::size_t i = 0; i < mask.size[0]; ++i) {
-        const long long q[3] = {start[0] + static_cast<long long>(i),
-                                start[1] + static_cast<long long>(j),
-                                start[2] + static_cast<long long>(k)};
-        bool in = true;
-        for (int a = 0; a < 3; ++a) {
-          in = in && q[a] >= 0 && q[a] < static_cast<long long>(labels.size[a]);
-        }
-        if (in && layer[labels.index(static_cast<std::size_t>(q[0]), static_cast<std::size_t>(q[1]),
-                                     static_cast<std::size_t>(q[2]))] == segment.label) {
+        const std::array<long long, 3> q = {start[0] + static_cast<long long>(i),
+                                            start[1] + static_cast<long long>(j),
+                                            start[2] + static_cast<long long>(k)};
+        if (inSegment(labels, layer, q, segment.label)) {
           mask.labels[mask.index(i, j, k)] = 1;
           ++mask.boneVoxels;
         }
