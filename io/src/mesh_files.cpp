@@ -218,30 +218,26 @@ core::SurfaceMesh readSurface(const fs::path& file) {
       throw InputError(file.string() + ": cannot read (" + why() + ")");
     }
   };
+  // Runs a configured reader on the file (its output outlives it, held by `poly`).
+  const auto read = [&](auto* reader) -> vtkPolyData* {
+    catcher->watch(reader);
+    reader->SetFileName(file.c_str());
+    reader->Update();
+    check(reader);
+    return reader->GetOutput();
+  };
   if (ext == ".stl") {
     auto reader = vtkSmartPointer<vtkSTLReader>::New();
-    catcher->watch(reader);
-    reader->SetFileName(file.c_str());
     reader->MergingOn();
-    reader->Update();
-    check(reader);
-    poly = reader->GetOutput();
+    poly = read(reader.Get());
   } else if (ext == ".vtp") {
     auto reader = vtkSmartPointer<vtkXMLPolyDataReader>::New();
-    catcher->watch(reader);
-    reader->SetFileName(file.c_str());
-    reader->Update();
-    check(reader);
-    poly = reader->GetOutput();
+    poly = read(reader.Get());
   } else if (ext == ".obj") {
     auto reader = vtkSmartPointer<vtkOBJReader>::New();
-    catcher->watch(reader);
-    reader->SetFileName(file.c_str());
-    reader->Update();
-    check(reader);
     // OBJ splits vertices by normal/texture index: merge coincident points.
     auto clean = vtkSmartPointer<vtkCleanPolyData>::New();
-    clean->SetInputData(reader->GetOutput());
+    clean->SetInputData(read(reader.Get()));
     clean->PointMergingOn();
     clean->SetTolerance(0.0);
     clean->Update();
