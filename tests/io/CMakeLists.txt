@@ -15,10 +15,13 @@ tetdrill_add_gtest(tetdrill_io_tests
     test_label_map.cpp
     test_cavity_compare.cpp
     test_fuzz_regressions.cpp
+    test_tet_subset.cpp
   LIBS tetdrill_io tetdrill_core ${ITK_LIBRARIES} ZLIB::ZLIB
   LABELS io
   TIMEOUT 600)
 target_include_directories(tetdrill_io_tests PRIVATE ${ITK_INCLUDE_DIRS})
+# io-internal helpers tested directly (tet_subset.h).
+target_include_directories(tetdrill_io_tests PRIVATE ${CMAKE_SOURCE_DIR}/io/src)
 
 # Smooth cut surfaces (issue 16) on the headsq CT mesh: own executable (meshes the CT once).
 tetdrill_add_gtest(tetdrill_smooth_headsq_tests
