@@ -423,6 +423,7 @@ long long SurfaceShading::cellKey(long long i, long long j, long long k) {
 
 void SurfaceShading::rebuildGrid() {
   erodedGrid_.clear();
+  erodedBounds_.clear();
   double rMax = 0.0;
   for (const auto& c : eroded_) rMax = std::max(rMax, c.radius);
   gridCell_ = std::max(2.0 * rMax, 1e-3);
@@ -431,6 +432,9 @@ void SurfaceShading::rebuildGrid() {
 
 void SurfaceShading::insertIntoGrid(std::uint32_t id) {
   const core::Capsule& c = eroded_[id];
+  if (erodedBounds_.size() <= id) erodedBounds_.resize(std::size_t{id} + 1);
+  erodedBounds_[id] = {0.5 * (c.a[0] + c.b[0]), 0.5 * (c.a[1] + c.b[1]), 0.5 * (c.a[2] + c.b[2]),
+                       0.5 * core::dist(c.a, c.b)};
   const double pad = c.radius + 2.0 * (c.radius * kSphereBand + kSphereBandMm + maxLeafSize_);
   long long lo[3], hi[3];
   for (int k = 0; k < 3; ++k) {
@@ -455,6 +459,13 @@ double SurfaceShading::capsuleNormal(const double* x, double* n) const {
     // sub-tets lie), fading to 0 across a second band.
     const double band = std::max(c.radius * kSphereBand + kSphereBandMm, minBand_);
     const double reach = c.radius + 2.0 * band;
+    // Skipped without changing the result: the distance to the axis is at least the distance
+    // to its midpoint minus half its length, so such a capsule is beyond reach (margin 1e-6 mm
+    // for rounding).
+    const auto& bd = erodedBounds_[id];
+    const double mx = x[0] - bd[0], my = x[1] - bd[1], mz = x[2] - bd[2];
+    const double lim = reach + bd[3] + 1e-6;
+    if (mx * mx + my * my + mz * mz > lim * lim) continue;
     double ab[3], ax[3];
     double len2 = 0.0, t = 0.0;
     for (int k = 0; k < 3; ++k) {

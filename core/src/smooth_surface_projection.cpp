@@ -30,6 +30,24 @@ double segmentDistance(const Vec3& p, const Capsule& c, Vec3& closest) {
   return dist(p, closest);
 }
 
+// Margin (mm) of the bound test against rounding: the bound and the distance are computed in
+// double, each off by far less than this for coordinates below 1e6 mm.
+constexpr double kBoundTol = 1e-6;
+
+std::array<double, 4> capsuleBound(const Capsule& c) {
+  const Vec3 m = scale(add(c.a, c.b), 0.5);
+  return {m[0], m[1], m[2], 0.5 * dist(c.a, c.b) + c.radius};
+}
+
+// True when the capsule with bound `b` has signed distance > limit at p for sure:
+// d_C(p) >= |p - mid| - (half length + radius).
+bool beyond(const Vec3& p, const std::array<double, 4>& b, double limit) {
+  const double lim = limit + b[3] + kBoundTol;
+  if (lim < 0.0) return true;
+  const double dx = p[0] - b[0], dy = p[1] - b[1], dz = p[2] - b[2];
+  return dx * dx + dy * dy + dz * dz > lim * lim;
+}
+
 bool addPlane(std::vector<Vec3>& planes, const Vec3& n) {
   for (const Vec3& m : planes) {
     if (dot(m, n) > 1.0 - 1e-9) return false;
@@ -52,12 +70,14 @@ SweptBoundary::SweptBoundary(std::span<const Capsule> capsules, double reach) : 
 
 void SweptBoundary::addCapsule(const Capsule& capsule) {
   capsules_.push_back(capsule);
+  bounds_.push_back(capsuleBound(capsule));
   insert(static_cast<std::uint32_t>(capsules_.size() - 1));
 }
 
 void SweptBoundary::truncate(std::size_t count) {
   if (count >= capsules_.size()) return;
   capsules_.resize(count);
+  bounds_.resize(count);
   grid_.clear();
   for (std::uint32_t id = 0; id < capsules_.size(); ++id) insert(id);
 }
@@ -93,9 +113,28 @@ const std::vector<std::uint32_t>* SweptBoundary::cellOf(const Vec3& p) const {
 
 bool SweptBoundary::distanceAmong(const Vec3& p, std::span<const std::uint32_t> ids, double& sd,
                                   Vec3* grad) const {
+  if (ids.empty()) return false;
+  // Bit for bit the plain scan (ascending, the first minimum on ties), fewer exact distances:
+  // the capsule with the nearest midpoint gives an upper bound u of the minimum, and a capsule
+  // whose lower bound exceeds min(u, reach) can neither be the minimum nor tie with it.
+  std::uint32_t guess = ids[0];
+  double guess2 = std::numeric_limits<double>::infinity();
+  for (const std::uint32_t id : ids) {
+    const auto& b = bounds_[id];
+    const double dx = p[0] - b[0], dy = p[1] - b[1], dz = p[2] - b[2];
+    const double m2 = dx * dx + dy * dy + dz * dz;
+    if (m2 < guess2) {
+      guess2 = m2;
+      guess = id;
+    }
+  }
+  Vec3 q0{};
+  const double limit =
+      std::min(segmentDistance(p, capsules_[guess], q0) - capsules_[guess].radius, reach_);
   double best = std::numeric_limits<double>::infinity();
   Vec3 bestDir{0.0, 0.0, 1.0};
   for (const std::uint32_t id : ids) {
+    if (beyond(p, bounds_[id], limit)) continue;
     const Capsule& c = capsules_[id];
     Vec3 q{};
     const double d = segmentDistance(p, c, q) - c.radius;
@@ -129,6 +168,8 @@ bool SweptBoundary::nearCapsules(const Vec3& p, double extra, std::vector<std::u
   const double within = reach_ + extra + 1e-9;
   double best = std::numeric_limits<double>::infinity();
   for (const std::uint32_t id : *cell) {
+    // A capsule beyond `within` is not listed, and only changes sd when sd > reach (false).
+    if (beyond(p, bounds_[id], within)) continue;
     const Capsule& c = capsules_[id];
     Vec3 q{};
     const double d = segmentDistance(p, c, q) - c.radius;

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -80,6 +81,73 @@ TEST(SmoothGuard, RandomStrokesKeepWhatTheGuardSaysAndStayWithinTheBound) {
   EXPECT_GT(kept, 5 * dropped);
   // Tight: most of what it drops does change (81 % here).
   EXPECT_GT(3 * changedWithin, 2 * dropped);
+}
+
+// SweptBoundary skips capsules by a bound (midpoint distance minus half length and radius): the
+// signed distance, its gradient and the near list must stay those of the plain scan over every
+// capsule (ascending, the first minimum on ties), bit for bit. A dense straight plunge (a
+// capsule every 0.024 mm, as a 250 Hz device gives) and a wobbly one with varying radius.
+TEST(SmoothGuard, SweptBoundarySkipsOnlyWhatThePlainScanWouldNotPick) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (const bool wobble : {false, true}) {
+    std::vector<tc::Capsule> caps;
+    tc::Vec3 at{20.0, 1.0, -3.0};
+    for (int i = 0; i < 600; ++i) {
+      tc::Vec3 next{at[0] - 0.024, at[1], at[2]};
+      double r = 2.0;
+      if (wobble) {
+        next = {at[0] - 0.024 + 0.01 * u(rng), at[1] + 0.01 * u(rng), at[2] + 0.01 * u(rng)};
+        r = 2.0 + 0.3 * u(rng);
+      }
+      caps.push_back({at, next, r});
+      at = next;
+    }
+    const double reach = 0.15;
+    const tc::SweptBoundary swept(caps, reach);
+    std::size_t near = 0;
+    for (int n = 0; n < 4000; ++n) {
+      // Points around the cut's wall and ends, some inside.
+      const double s = 20.0 - 15.0 * (0.5 + 0.5 * u(rng)) - 0.2;
+      const double ang = 3.14159265358979 * u(rng);
+      const double rad = 2.0 + 0.5 * u(rng);
+      const tc::Vec3 p{s, 1.0 + rad * std::cos(ang), -3.0 + rad * std::sin(ang)};
+      double best = std::numeric_limits<double>::infinity();
+      tc::Vec3 bestDir{0.0, 0.0, 1.0};
+      std::vector<std::uint32_t> within;
+      const double extra = 2.0 * reach * (0.5 + 0.5 * u(rng));
+      for (std::uint32_t id = 0; id < caps.size(); ++id) {
+        const tc::Capsule& c = caps[id];
+        const tc::Vec3 ab = tc::sub(c.b, c.a);
+        const double l2 = tc::norm2(ab);
+        double t = 0.0;
+        if (l2 > 0) t = std::clamp(tc::dot(tc::sub(p, c.a), ab) / l2, 0.0, 1.0);
+        const tc::Vec3 q = tc::add(c.a, tc::scale(ab, t));
+        const double d = tc::dist(p, q) - c.radius;
+        ASSERT_EQ(d, tc::SmoothProjector::capsuleDistance(p, c));
+        if (d <= reach + extra + 1e-9) within.push_back(id);
+        if (d < best) {
+          best = d;
+          const tc::Vec3 v = tc::sub(p, q);
+          bestDir = tc::scale(v, 1.0 / tc::norm(v));
+        }
+      }
+      double sd = 0.0;
+      tc::Vec3 g{};
+      const bool found = swept.signedDistance(p, sd, &g);
+      ASSERT_EQ(found, best <= reach) << n;
+      std::vector<std::uint32_t> ids;
+      double sd2 = 0.0;
+      ASSERT_EQ(swept.nearCapsules(p, extra, ids, sd2), found) << n;
+      if (!found) continue;
+      ++near;
+      ASSERT_EQ(sd, best) << n;
+      ASSERT_EQ(sd2, best) << n;
+      for (int d = 0; d < 3; ++d) ASSERT_EQ(g[d], bestDir[d]) << n;
+      ASSERT_EQ(ids, within) << n;
+    }
+    EXPECT_GT(near, 500u);  // the test looks at points near the boundary
+  }
 }
 
 }  // namespace

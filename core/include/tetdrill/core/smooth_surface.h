@@ -72,6 +72,9 @@ class SweptBoundary {
   bool projectWith(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
                    double* guard, const Eval& signedDist) const;
   std::vector<Capsule> capsules_;
+  /// Per capsule: the midpoint of its axis and half its length plus its radius, so
+  /// |p - mid| - that is a lower bound of its signed distance at p (a cheap test that skips it).
+  std::vector<std::array<double, 4>> bounds_;
   std::unordered_map<long long, std::vector<std::uint32_t>> grid_;
   double cell_ = 1.0;
   double reach_ = 0.0;

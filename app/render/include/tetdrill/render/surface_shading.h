@@ -129,6 +129,9 @@ class SurfaceShading {
 
   /// Capsules drilled so far and a uniform grid over them (cell -> capsule ids).
   std::vector<core::Capsule> eroded_;
+  /// Per capsule: the midpoint of its axis and half its length (capsuleNormal skips a capsule
+  /// whose midpoint is beyond its reach plus that).
+  std::vector<std::array<double, 4>> erodedBounds_;
   std::unordered_map<long long, std::vector<std::uint32_t>> erodedGrid_;
   double gridCell_ = 0.0;
 
