@@ -3,8 +3,10 @@
 // boundary shading and barycentrics, each against values worked out by hand in the comments.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "tetdrill/core/hierarchical_mesh.h"
@@ -109,6 +111,68 @@ TEST(SurfaceShading, CapsuleNormalPointsToTheAxisWithinItsBand) {
   shading.truncateCapsules(0);
   EXPECT_EQ(shading.capsuleNormal(p1, n), 0.0);
   EXPECT_TRUE(shading.capsules().empty());
+}
+
+// capsuleNormal skips capsules by a bound (beyond reach, or unable to beat the best score so
+// far): weight and normal must stay those of the plain scan over every capsule, bit for bit.
+// A dense straight plunge (a capsule every 0.024 mm, a 250 Hz device) and a wobbly one with
+// varying radius (some smaller than the band), with points around the cut.
+TEST(SurfaceShading, CapsuleNormalSkipsOnlyWhatThePlainScanWouldNotPick) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (const bool wobble : {false, true}) {
+    SurfaceShading shading;
+    core::Vec3 at{20.0, 1.0, -3.0};
+    for (int i = 0; i < 600; ++i) {
+      core::Capsule c{at, {at[0] - 0.024, at[1], at[2]}, 2.0};
+      if (wobble) {
+        c.b = {at[0] - 0.024 + 0.01 * u(rng), at[1] + 0.01 * u(rng), at[2] + 0.01 * u(rng)};
+        c.radius = i % 50 == 0 ? 0.04 : 2.0 + 0.3 * u(rng);
+      }
+      shading.addCapsule(c);
+      at = c.b;
+    }
+    std::size_t hit = 0;
+    for (int n = 0; n < 4000; ++n) {
+      const double ang = M_PI * u(rng), rad = 2.0 + 0.6 * u(rng);
+      const double x[3] = {20.0 - 15.0 * (0.5 + 0.5 * u(rng)) - 0.2, 1.0 + rad * std::cos(ang),
+                           -3.0 + rad * std::sin(ang)};
+      // The plain scan (surface_shading.cpp before the bound, no root: no least band).
+      double best = -1.0, bestW = 0.0, want[3] = {0.0, 0.0, 0.0};
+      for (const core::Capsule& c : shading.capsules()) {
+        const double band = c.radius * render::kSphereBand + render::kSphereBandMm;
+        const double reach = c.radius + 2.0 * band;
+        double ab[3], ax[3], len2 = 0.0, t = 0.0;
+        for (int k = 0; k < 3; ++k) {
+          ab[k] = c.b[k] - c.a[k];
+          ax[k] = x[k] - c.a[k];
+          len2 += ab[k] * ab[k];
+          t += ab[k] * ax[k];
+        }
+        t = len2 > 0.0 ? std::clamp(t / len2, 0.0, 1.0) : 0.0;
+        double d[3], dist2 = 0.0;
+        for (int k = 0; k < 3; ++k) {
+          d[k] = c.a[k] + t * ab[k] - x[k];
+          dist2 += d[k] * d[k];
+        }
+        if (dist2 > reach * reach || dist2 < 1e-18) continue;
+        const double dist = std::sqrt(dist2);
+        const double w = std::clamp((reach - dist) / band, 0.0, 1.0);
+        const double score = w + dist / c.radius;
+        if (score > best) {
+          best = score;
+          bestW = w;
+          for (int k = 0; k < 3; ++k) want[k] = d[k] / dist;
+        }
+      }
+      double got[3] = {0.0, 0.0, 0.0};
+      const double w = shading.capsuleNormal(x, got);
+      ASSERT_EQ(w, best < 0.0 ? 0.0 : bestW) << n;
+      for (int k = 0; k < 3; ++k) ASSERT_EQ(got[k], want[k]) << n;
+      hit += best >= 0.0 ? 1 : 0;
+    }
+    EXPECT_GT(hit, 1000u);  // most points are near the cut
+  }
 }
 
 /// A triangle exposed by erosion (not on the mesh boundary) in z = 0 of root 0: corners
