@@ -465,18 +465,7 @@ double SurfaceShading::capsuleNormal(const double* x, double* n) const {
     const auto& bd = erodedBounds_[id];
     const double mx = x[0] - bd[0], my = x[1] - bd[1], mz = x[2] - bd[2];
     const double lim = reach + bd[3] + 1e-6;
-    const double m2 = mx * mx + my * my + mz * mz;
-    if (m2 > lim * lim) continue;
-    if (best >= 0.0 && band < c.radius) {
-      // The score (below) of a distance rises up to its peak at reach - band and falls beyond:
-      // its largest value over the distances the bound allows, [md - half, md + half]. A
-      // capsule that cannot beat the best so far is skipped (margin 1e-9 for rounding).
-      const double md = std::sqrt(m2);
-      const double lo = md - bd[3], peak = reach - band;
-      const double ub = lo >= peak ? (reach - lo) / band + lo / c.radius
-                                   : 1.0 + std::min(md + bd[3], peak) / c.radius;
-      if (ub < best - 1e-9) continue;
-    }
+    if (mx * mx + my * my + mz * mz > lim * lim) continue;
     double ab[3], ax[3];
     double len2 = 0.0, t = 0.0;
     for (int k = 0; k < 3; ++k) {
