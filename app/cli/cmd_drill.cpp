@@ -283,7 +283,11 @@ void runDrill(const DrillOptions& o) {
     j["smooth_surface"] = {{"moved_vertices", ss.movedVertices},
                            {"rim_vertices", ss.rimVertices},
                            {"folded_after_projection", ss.flippedAfterMove},
-                           {"folded_at_end", ss.flippedAtEnd}};
+                           {"folded_at_end", ss.flippedAtEnd},
+                           {"added_triangles", ss.addedTriangles},
+                           {"self_contacts_before_separation", ss.offendingBefore},
+                           {"self_contacts_at_end", ss.offendingAtEnd},
+                           {"vertices_moved_back", ss.relaxedVertices}};
   }
   if (rec) {
     rec->hasFragments = true;

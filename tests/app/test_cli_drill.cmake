@@ -272,6 +272,14 @@ else()
   if(moved LESS 100)
     fail("--smooth-surface moved only ${moved} vertices")
   endif()
+  # The ball has touching and crossing sheets before the separation step and none after it
+  # (the brute-force oracle in tests/core checks the same surface pair by pair).
+  string(JSON before GET "${stats}" smooth_surface self_contacts_before_separation)
+  string(JSON left GET "${stats}" smooth_surface self_contacts_at_end)
+  string(JSON back GET "${stats}" smooth_surface vertices_moved_back)
+  if(before LESS 1 OR NOT left EQUAL 0 OR back LESS 1)
+    fail("--smooth-surface separation: ${before} contacts before, ${left} after, ${back} moved back")
+  endif()
 endif()
 foreach(args "--smooth-surface;${OUT}/bad_smooth.obj" "--smooth-surface;${OUT}/bad_same.vtp;--surface;${OUT}/bad_same.vtp")
   execute_process(COMMAND "${TETDRILL}" drill --mesh cube12 --at 1,2,3 --radius 1 ${args}
