@@ -18,6 +18,7 @@
 #include "tetdrill/haptics/device.h"
 #include "tetdrill/haptics/simulator.h"
 #include "tetdrill/render/bone_scene.h"
+#include "tetdrill/render/step_surface_scene.h"
 
 namespace tetdrill::bench {
 
@@ -82,18 +83,12 @@ int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double
     entries += batch.size();
     const double w0 = wallMs(), c0 = cpuMs();
     const haptics::StepSurface s = haptics::mergeStepSurfaces(batch);
-    std::vector<render::BoneScene::RootCells> changes;
     std::size_t nCells = 0;
     for (const haptics::StepSurface::Root& r : s.roots) {
-      changes.push_back(
-          {r.root, r.cells,
-           std::span<const core::VisibleTriangle>(s.triangles).subspan(r.first, r.count),
-           r.changed});
       nCells += static_cast<std::size_t>(std::popcount(r.cells));
     }
-    for (const core::Capsule& cap : s.capsules) scene.addErodedCapsule(cap);
     const std::size_t p0 = scene.smoothProjections();
-    scene.updateCellsFrom(changes);
+    render::showStepSurface(scene, s);
     update.push_back(wallMs() - w0);
     projections.push_back(static_cast<double>(scene.smoothProjections() - p0));
     updateCpu.push_back(cpuMs() - c0);

@@ -14,6 +14,7 @@
 #include "tetdrill/core/vec3.h"
 #include "tetdrill/haptics/device_factory.h"
 #include "tetdrill/haptics/hid.h"
+#include "tetdrill/render/step_surface_scene.h"
 
 namespace tetdrill::gui {
 
@@ -154,17 +155,7 @@ void DeviceDrill::drainSurfaces() {
   render::BoneScene& scene = workspace_->scene();
   // The batch (about 8 steps per frame) as one entry: each cell is shaded once, with the newest
   // triangles; the exact capsules first (they shade the cut), then the cells.
-  const haptics::StepSurface merged = haptics::mergeStepSurfaces(batch);
-  for (const core::Capsule& c : merged.capsules) scene.addErodedCapsule(c);
-  std::vector<render::BoneScene::RootCells> changes;
-  changes.reserve(merged.roots.size());
-  for (const haptics::StepSurface::Root& r : merged.roots) {
-    changes.push_back(
-        {r.root, r.cells,
-         std::span<const core::VisibleTriangle>(merged.triangles).subspan(r.first, r.count),
-         r.changed});
-  }
-  scene.updateCellsFrom(changes);
+  render::showStepSurface(scene, haptics::mergeStepSurfaces(batch));
 }
 
 void DeviceDrill::tick() {

@@ -29,6 +29,7 @@
 #include "tetdrill/render/bone_scene.h"
 #include "tetdrill/render/offscreen.h"
 #include "tetdrill/render/session.h"
+#include "tetdrill/render/step_surface_scene.h"
 
 namespace tetdrill {
 namespace {
@@ -386,16 +387,7 @@ DeviceRun runDeviceSession(int frameSteps, std::size_t capacity, double guardSla
     std::unique_ptr<haptics::StepSurface> one;
     while (sim->popStepSurface(one)) batch.push_back(std::move(one));
     if (batch.empty()) return;
-    const haptics::StepSurface merged = haptics::mergeStepSurfaces(batch);
-    for (const core::Capsule& c : merged.capsules) scene.addErodedCapsule(c);
-    std::vector<render::BoneScene::RootCells> changes;
-    for (const haptics::StepSurface::Root& r : merged.roots) {
-      changes.push_back(
-          {r.root, r.cells,
-           std::span<const core::VisibleTriangle>(merged.triangles).subspan(r.first, r.count),
-           r.changed});
-    }
-    scene.updateCellsFrom(changes);
+    render::showStepSurface(scene, haptics::mergeStepSurfaces(batch));
   };
   std::size_t steps = 0;
   cfg.onCollisionStep = [&](const haptics::CollisionStepInfo&) {
