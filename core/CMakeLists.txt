@@ -13,6 +13,7 @@ add_library(tetdrill_core STATIC
   src/surface_walk.cpp
   src/smooth_surface_cleanup.cpp
   src/smooth_surface_projection.cpp
+  src/smooth_surface_separation.cpp
   src/fragments.cpp
   src/hierarchy_io.cpp
   src/tool_path.cpp
