@@ -4,7 +4,9 @@
 // surface walks take them from the parent's (childRef, one table lookup per face); locate() finds
 // them for a node given by index, through the Tree Table (see doc/02-erosion.md, "Tree Table").
 #pragma once
+#include <algorithm>
 #include <array>
+#include <bit>
 #include <cstdint>
 
 #include "hierarchy_state.h"
@@ -78,6 +80,50 @@ inline std::uint64_t resolve(const HierarchyState& h, const NbRef& ref, int& rea
   }
   reached = depth;
   return slot;
+}
+
+// Depth of a node index, without a loop: the first index of depth d is (8^d - 1) / 7, so
+// 7 i + 1 lies in [8^d, 8^(d+1)).
+inline int indexDepth(std::uint64_t index) {
+  return (static_cast<int>(std::bit_width(7 * index + 1)) - 1) / 3;
+}
+// Index minus the first index of its depth: the node's digits below the root, in base 8.
+inline std::uint64_t indexOffset(std::uint64_t index, int depth) {
+  return index - ((std::uint64_t{1} << (3 * depth)) - 1) / 7;
+}
+
+// resolve() without loops over the digits: walks root -> ref.index as far as instantiated and
+// sets slots[k] to the node at depth k for k <= the depth reached, which it returns; `depth`
+// and `offset` become those of ref.index (the digits are offset's, in base 8).
+inline int resolvePath(const HierarchyState& h, const NbRef& ref, int& depth, std::uint64_t& offset,
+                       std::uint64_t* slots) {
+  depth = indexDepth(ref.index);
+  offset = indexOffset(ref.index, depth);
+  const std::uint64_t nRoots = h.nRoots();
+  std::uint64_t slot = ref.root;
+  slots[0] = slot;
+  int shift = 3 * depth;
+  int k = 0;
+  for (; k < depth; ++k) {
+    const std::uint32_t s = h.pool[slot];
+    if (!isInternal(s)) break;
+    shift -= 3;
+    slot = nRoots + 8 * std::uint64_t{s & kBlockMask} + ((offset >> shift) & 7u);
+    slots[k + 1] = slot;
+  }
+  return k;
+}
+
+// The child number taken below depth k on the path to the node (depth, offset).
+inline int pathDigit(std::uint64_t offset, int depth, int k) {
+  return static_cast<int>(offset >> (3 * (depth - 1 - k)) & 7u);
+}
+
+// The render cells (cellsOfPath) of the depth-d node on the path to (depth, offset).
+inline std::uint64_t cellsOfOffset(std::uint64_t offset, int depth, int d) {
+  if (d <= 0) return kAllRenderCells;
+  if (d == 1) return std::uint64_t{0xFF} << (8 * pathDigit(offset, depth, 0));
+  return std::uint64_t{1} << (8 * pathDigit(offset, depth, 0) + pathDigit(offset, depth, 1));
 }
 
 // Slot and same-level neighbours of node `index` of root r; false when the node is not

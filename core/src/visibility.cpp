@@ -23,15 +23,6 @@ bool ntreeLive(const HierarchyState& h, std::uint64_t slot, int face) {
   return !kAny;
 }
 
-// The Refine rule's visit: NTree(ref) meets no erased leaf (the face on our side is covered).
-bool ntreeCovered(const HierarchyState& h, const NbRef& ref) {
-  int reached = 0, depth = 0;
-  std::array<std::uint8_t, kMaxDepth> digits{};
-  const std::uint64_t slot = resolve(h, ref, reached, depth, digits);
-  if (reached < depth) return (h.pool[slot] & kErased) == 0;
-  return ntreeLive<false>(h, slot, ref.face);
-}
-
 // Sets the visible bit of the live leaves of the NTree below (slot, face); returns whether a
 // bit was new. `live` becomes true when the region has a live leaf at all.
 bool ntreeSetVisible(HierarchyState& h, std::uint64_t slot, int face, bool& live) {
@@ -54,62 +45,90 @@ bool ntreeSetVisible(HierarchyState& h, std::uint64_t slot, int face, bool& live
   return any;
 }
 
-// Erase rule (§2.1) for one face of an erased node: the leaves of NTree(adj(t,i), j) become
+// The node whose Erase rule runs: node `index` of root `root`, at `depth`, in `slot`.
+struct ErasedNode {
+  std::uint32_t root;
+  std::uint64_t slot;
+  std::uint64_t index;
+  int depth;
+  bool ancestorsMayShow = false;  // kMayShow already set on its ancestors
+};
+
+// The visible bit of face `face` of the live leaf in `slot` (state s) is set: any when it is new,
+// grew when it was set already and the face is newly exposed.
+inline void showLeafFace(HierarchyState& h, std::uint64_t slot, std::uint32_t s, int face,
+                         bool exposes, bool& any, bool& grew) {
+  if (!(s & (1u << face))) {
+    h.pool[slot] = s | (1u << face);
+    any = true;
+  } else {
+    grew = exposes;
+  }
+}
+
+// ntreeSetVisible's visit of the same-level neighbour in `slot` (a leaf without the call).
+inline void showNeighbour(HierarchyState& h, std::uint64_t slot, int face, bool exposes, bool& any,
+                          bool& grew) {
+  const std::uint32_t s = h.pool[slot];
+  if (!isInternal(s)) {
+    if (!(s & kErased)) showLeafFace(h, slot, s, face, exposes, any, grew);
+    return;
+  }
+  bool live = false;
+  any = ntreeSetVisible(h, slot, face, live);
+  grew = !any && exposes && live;
+}
+
+// Erase rule (§2.1) for one face of an erased node e: the leaves of NTree(adj(t,i), j) become
 // visible. `exposes`: material on our side of the face was live until now, so the neighbour's
 // exposed part grows even where its visible bits were already set (a face partly exposed
 // before): its render cells change.
-void eraseRule(HierarchyState& h, const NbRef& ref, bool exposes) {
+void eraseRule(HierarchyState& h, ErasedNode& e, const NbRef& ref, bool exposes) {
   if (ref.root == kNoTet) return;
-  int reached = 0, depth = 0;
-  std::array<std::uint8_t, kMaxDepth> digits{};
-  const std::uint64_t slot = resolve(h, ref, reached, depth, digits);
   bool any = false;
   bool grew = false;
+  if (ref.root == e.root && e.depth > 0 &&
+      scheme::parentIndex(ref.index) == scheme::parentIndex(e.index)) {
+    // A sibling (a face inside the parent): in e's block, no walk. Its render cells are e's,
+    // which the caller marked, below kRenderCellDepth; its ancestors are e's.
+    const std::uint64_t slot = e.slot - static_cast<std::uint64_t>(scheme::childNumber(e.index)) +
+                               static_cast<std::uint64_t>(scheme::childNumber(ref.index));
+    showNeighbour(h, slot, ref.face, exposes, any, grew);
+    if ((any || grew) && e.depth <= kRenderCellDepth) {
+      h.markCells(ref.root, cellsOfIndex(ref.index, e.depth));
+    }
+    if (any && !e.ancestorsMayShow) {
+      e.ancestorsMayShow = true;
+      const int depth = e.depth;
+      const std::uint64_t offset = indexOffset(e.index, depth);
+      std::uint64_t p = e.root;
+      for (int k = 0; k < depth; ++k) {
+        h.pool[p] |= kMayShow;
+        p = h.blockBase(h.pool[p]) + static_cast<std::uint64_t>(pathDigit(offset, depth, k));
+      }
+    }
+    return;
+  }
+  std::array<std::uint64_t, kMaxDepth + 1> slots;  // NOLINT: written up to `reached`
+  int depth = 0;
+  std::uint64_t offset = 0;
+  const int reached = resolvePath(h, ref, depth, offset, slots.data());
+  const std::uint64_t slot = slots[reached];
   if (reached < depth) {
     // A coarser leaf covers the neighbour: find its face that contains ours.
     int face = ref.face;
     for (int k = depth - 1; k >= reached; --k) {
-      face = kTab.childFace[digits[k]][face].parentFace;
+      face = kTab.childFace[pathDigit(offset, depth, k)][face].parentFace;
     }
     const std::uint32_t s = h.pool[slot];
-    if (face >= 0 && isLiveLeaf(s)) {
-      if (!(s & (1u << face))) {
-        h.pool[slot] = s | (1u << face);
-        any = true;
-      } else {
-        grew = exposes;
-      }
-    }
+    if (face >= 0 && isLiveLeaf(s)) showLeafFace(h, slot, s, face, exposes, any, grew);
   } else {
-    bool live = false;
-    any = ntreeSetVisible(h, slot, ref.face, live);
-    grew = !any && exposes && live;
+    showNeighbour(h, slot, ref.face, exposes, any, grew);
   }
-  if (any || grew) h.markCells(ref.root, cellsOfPath(digits.data(), std::min(reached, depth)));
+  if (any || grew) h.markCells(ref.root, cellsOfOffset(offset, depth, std::min(reached, depth)));
   if (any) {
-    std::uint64_t p = ref.root;
-    for (int k = 0; k < reached; ++k) {
-      h.pool[p] |= kMayShow;
-      p = h.blockBase(h.pool[p]) + digits[k];
-    }
+    for (int k = 0; k < reached; ++k) h.pool[slots[k]] |= kMayShow;
   }
-}
-
-// Refine rule (§2.1): the visible bits of child c of a node with visible bits `vis`.
-std::uint32_t refineRule(const HierarchyState& h, std::uint32_t r, std::uint64_t idx,
-                         const std::array<NbRef, 4>& refs, std::uint32_t vis, int c) {
-  std::uint32_t bits = 0;
-  for (int f = 0; f < 4; ++f) {
-    const int g = kTab.childFace[c][f].parentFace;
-    // A face inside the parent, or on a hidden face of it, is hidden.
-    if (g < 0 || !(vis & (1u << g))) continue;
-    if (refs[g].root == kNoTet) {
-      bits |= 1u << f;
-      continue;
-    }
-    if (!ntreeCovered(h, childRef(refs, r, idx, c, f))) bits |= 1u << f;
-  }
-  return bits;
 }
 
 // Erases every live leaf below slot, frees the blocks; slot becomes an erased leaf.
@@ -128,14 +147,49 @@ void eraseBelow(HierarchyState& h, std::uint32_t r, std::uint64_t slot, int dept
 
 }  // namespace
 
-void refine(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
+void refine(HierarchyState& h, std::uint32_t /*r*/, std::uint64_t slot, std::uint64_t /*idx*/,
             const std::array<NbRef, 4>& refs) {
   const std::uint32_t vis = h.pool[slot] & kVisMask;
+  // Refine rule (§2.1): a child face inside the node or on a hidden face of it is hidden; one on
+  // a visible face g is visible iff the NTree visit on the other side meets an erased leaf (or g
+  // is on the mesh boundary). That neighbour is a child of the node's neighbour across g, so the
+  // path to the latter is walked once per face: when it is internal, each child's visit is the
+  // subtree below one of its children; else the leaf reached covers all four children's regions
+  // (covered iff it is live).
+  std::array<std::uint64_t, 4> nbBase{};
+  std::uint32_t nbInternal = 0, nbLive = 0;
+  std::array<std::uint64_t, kMaxDepth + 1> slots;  // NOLINT: written up to `reached`
+  for (int g = 0; g < 4; ++g) {
+    if (!(vis & (1u << g)) || refs[g].root == kNoTet) continue;
+    int depth = 0;
+    std::uint64_t offset = 0;
+    const int reached = resolvePath(h, refs[g], depth, offset, slots.data());
+    const std::uint32_t s = h.pool[slots[reached]];
+    if (reached == depth && isInternal(s)) {
+      nbInternal |= 1u << g;
+      nbBase[g] = h.blockBase(s);
+    } else if (!(s & kErased)) {
+      nbLive |= 1u << g;
+    }
+  }
   const std::uint64_t b = h.allocBlock();
   const std::uint64_t base = h.nRoots() + 8 * b;
   std::uint32_t mayShowBit = 0;
   for (int c = 0; c < 8; ++c) {
-    const std::uint32_t bits = refineRule(h, r, idx, refs, vis, c);
+    std::uint32_t bits = 0;
+    for (int f = 0; f < 4; ++f) {
+      const int g = kTab.childFace[c][f].parentFace;
+      if (g < 0 || !(vis & (1u << g))) continue;
+      bool covered = false;
+      if (nbInternal & (1u << g)) {
+        const scheme::CrossLink& link =
+            scheme::crossChildTabled(scheme::vmapCode(refs[g].vmap), c, f);
+        covered = ntreeLive<false>(h, nbBase[g] + link.child, link.vmap[f]);
+      } else {
+        covered = (nbLive & (1u << g)) != 0;
+      }
+      if (!covered) bits |= 1u << f;
+    }
     h.pool[base + c] = bits;
     if (bits) mayShowBit = kMayShow;
   }
@@ -148,7 +202,8 @@ void eraseLeaf(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint
   h.pool[slot] = kErased;
   h.countErased(r, depth);
   h.markCells(r, cellsOfIndex(idx, depth));
-  for (int f = 0; f < 4; ++f) eraseRule(h, refs[f], true);
+  ErasedNode e{r, slot, idx, depth};
+  for (int f = 0; f < 4; ++f) eraseRule(h, e, refs[f], true);
 }
 
 void eraseSubtree(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
@@ -157,7 +212,8 @@ void eraseSubtree(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::u
   for (int f = 0; f < 4; ++f) exposes[f] = ntreeLive<true>(h, slot, f);
   eraseBelow(h, r, slot, depth);
   h.markCells(r, cellsOfIndex(idx, depth));
-  for (int f = 0; f < 4; ++f) eraseRule(h, refs[f], exposes[f]);
+  ErasedNode e{r, slot, idx, depth};
+  for (int f = 0; f < 4; ++f) eraseRule(h, e, refs[f], exposes[f]);
 }
 
 }  // namespace tetdrill::core::hierarchy
