@@ -56,32 +56,6 @@ inline NbRef childRef(const std::array<NbRef, 4>& parentRefs, std::uint32_t ourR
   return ref;
 }
 
-// Walks root -> ref.index as far as instantiated (the first part of NTree(ref): the path from
-// the root). Returns the slot reached and sets `reached` to its depth and `depth` to the depth
-// of ref.index; digits[k] is the child number taken below depth k.
-inline std::uint64_t resolve(const HierarchyState& h, const NbRef& ref, int& reached, int& depth,
-                             std::array<std::uint8_t, kMaxDepth>& digits) {
-  depth = 0;
-  std::uint64_t i = ref.index;
-  std::array<std::uint8_t, kMaxDepth> rev{};
-  while (i > 0) {
-    rev[depth++] = static_cast<std::uint8_t>(scheme::childNumber(i));
-    i = scheme::parentIndex(i);
-  }
-  for (int k = 0; k < depth; ++k) digits[k] = rev[depth - 1 - k];
-  std::uint64_t slot = ref.root;
-  for (int k = 0; k < depth; ++k) {
-    const std::uint32_t s = h.pool[slot];
-    if (!isInternal(s)) {
-      reached = k;
-      return slot;
-    }
-    slot = h.blockBase(s) + digits[k];
-  }
-  reached = depth;
-  return slot;
-}
-
 // Depth of a node index, without a loop: the first index of depth d is (8^d - 1) / 7, so
 // 7 i + 1 lies in [8^d, 8^(d+1)).
 inline int indexDepth(std::uint64_t index) {
@@ -124,6 +98,19 @@ inline std::uint64_t cellsOfOffset(std::uint64_t offset, int depth, int d) {
   if (d <= 0) return kAllRenderCells;
   if (d == 1) return std::uint64_t{0xFF} << (8 * pathDigit(offset, depth, 0));
   return std::uint64_t{1} << (8 * pathDigit(offset, depth, 0) + pathDigit(offset, depth, 1));
+}
+
+// Walks root -> ref.index as far as instantiated (the first part of NTree(ref): the path from
+// the root). Returns the slot reached and sets `reached` to its depth and `depth` to the depth
+// of ref.index; digits[k] is the child number taken below depth k.
+inline std::uint64_t resolve(const HierarchyState& h, const NbRef& ref, int& reached, int& depth,
+                             std::array<std::uint8_t, kMaxDepth>& digits) {
+  std::array<std::uint64_t, kMaxDepth + 1> slots;  // NOLINT: written up to `reached`
+  std::uint64_t offset = 0;
+  reached = resolvePath(h, ref, depth, offset, slots.data());
+  for (int k = 0; k < depth; ++k)
+    digits[k] = static_cast<std::uint8_t>(pathDigit(offset, depth, k));
+  return slots[reached];
 }
 
 // Slot and same-level neighbours of node `index` of root r; false when the node is not

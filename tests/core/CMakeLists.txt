@@ -45,3 +45,11 @@ tetdrill_add_gtest(tetdrill_smooth_guard_tests
   LIBS tetdrill_core
   LABELS core
   TIMEOUT 300)
+
+# The paths the Erase and Refine rules walk (issue 10): internal API, so core/src is on the path.
+tetdrill_add_gtest(tetdrill_resolve_path_tests
+  SOURCES test_resolve_cache.cpp
+  LIBS tetdrill_core
+  LABELS core
+  TIMEOUT 300)
+target_include_directories(tetdrill_resolve_path_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
