@@ -105,12 +105,25 @@ inline std::uint64_t cellsOfOffset(std::uint64_t offset, int depth, int d) {
 // of ref.index; digits[k] is the child number taken below depth k.
 inline std::uint64_t resolve(const HierarchyState& h, const NbRef& ref, int& reached, int& depth,
                              std::array<std::uint8_t, kMaxDepth>& digits) {
-  std::array<std::uint64_t, kMaxDepth + 1> slots;  // NOLINT: written up to `reached`
-  std::uint64_t offset = 0;
-  reached = resolvePath(h, ref, depth, offset, slots.data());
-  for (int k = 0; k < depth; ++k)
-    digits[k] = static_cast<std::uint8_t>(pathDigit(offset, depth, k));
-  return slots[reached];
+  depth = 0;
+  std::uint64_t i = ref.index;
+  std::array<std::uint8_t, kMaxDepth> rev{};
+  while (i > 0) {
+    rev[depth++] = static_cast<std::uint8_t>(scheme::childNumber(i));
+    i = scheme::parentIndex(i);
+  }
+  for (int k = 0; k < depth; ++k) digits[k] = rev[depth - 1 - k];
+  std::uint64_t slot = ref.root;
+  for (int k = 0; k < depth; ++k) {
+    const std::uint32_t s = h.pool[slot];
+    if (!isInternal(s)) {
+      reached = k;
+      return slot;
+    }
+    slot = h.blockBase(s) + digits[k];
+  }
+  reached = depth;
+  return slot;
 }
 
 // Slot and same-level neighbours of node `index` of root r; false when the node is not
