@@ -5,8 +5,10 @@
 //    the other side meets an erased leaf (or the face is on the mesh boundary);
 //  - Erase rule: when a node is erased, the leaves of NTree(adj(t, i), j) become visible.
 // NTree(t, i) (§2.1) is the path from the root to t plus t's subtree restricted to the nodes with
-// a face on (t, i); it is never built, only visited (resolve() walks the path, the ntree*
-// functions of visibility.cpp the subtree).
+// a face on (t, i); it is never built, only visited (resolvePath() walks the path, the ntree*
+// functions of visibility.cpp the subtree). The Erase rule takes a sibling across a face inside
+// the parent from the erased node's block without a walk, and Refine walks to the neighbour
+// across each visible face of the node once for its 8 children.
 #pragma once
 #include <array>
 #include <cstdint>
