@@ -196,10 +196,11 @@ void DeviceDrill::finish() {
   liveTriangles_ = workspace_->scene().triangleCount();
   // The exact capsules of the session, from the collision steps (complete even when entries
   // were dropped): the scene's list is made exactly that before the mesh is shown again, so a
-  // saved session holds the capsules the collision thread eroded with, bit for bit.
+  // saved session holds the capsules the collision thread cut, bit for bit (a budget-limited
+  // step's with its cut radius, core::cutCapsule; the .tdrec keeps the burr and the energy).
   sessionCapsules_.clear();
   for (const haptics::CollisionStepInfo& step : steps_) {
-    if (step.changed) sessionCapsules_.push_back(step.burr);
+    if (step.changed) sessionCapsules_.push_back(step.cut);
   }
   render::BoneScene& scene = workspace_->scene();
   scene.truncateErodedCapsules(capsulesAtStart_);

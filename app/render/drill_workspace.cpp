@@ -47,7 +47,8 @@ StepTiming DrillWorkspace::drill(const core::Capsule& tool, core::ErosionBudget*
   StepTiming t;
   auto t0 = std::chrono::steady_clock::now();
   const core::StepResult r = budget != nullptr ? mesh_.erode(tool, *budget) : mesh_.erode(tool);
-  if (!r.changedRoots.empty()) scene_.addErodedCapsule(tool);
+  // What the step really cut (a budget-limited step: a thinner capsule) shades it.
+  if (!r.changedRoots.empty()) scene_.addErodedCapsule(core::cutCapsule(tool, r));
   t.erodeMs = msSince(t0);
   t.changedRoots = r.changedRoots.size();
   t.removedVolumeMm3 = r.removedVolumeMm3;

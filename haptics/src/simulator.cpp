@@ -176,6 +176,7 @@ void Simulator::collisionStep(double t, CollisionState& cs) {
     if (!r.changedRoots.empty()) {
       info.changed = true;
       const core::Capsule burr = tool_.sweptBurr();
+      info.cut = core::cutCapsule(burr, r);
       publishStepSurface(t, r, &burr);
       for (std::uint32_t root : r.changedRoots) changed_.publish(root);
       if (config_.onErosion) config_.onErosion(mesh_, r);

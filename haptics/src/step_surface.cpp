@@ -17,12 +17,16 @@ bool Simulator::popStepSurface(std::unique_ptr<StepSurface>& out) {
 }
 
 // One extraction per changed render cell, shared: the collision surface is updated from the
-// triangles, then the renderer gets them with the exact capsule. Cells and capsules of entries
-// dropped earlier (a full queue) are owed and extracted again here, so a late renderer catches
-// up with the mesh as it is now.
-void Simulator::publishStepSurface(double t, const core::StepResult& r,
-                                   const core::Capsule* capsule) {
+// triangles, then the renderer gets them with the capsule the step cut. Cells and capsules of
+// entries dropped earlier (a full queue) are owed and extracted again here, so a late renderer
+// catches up with the mesh as it is now.
+void Simulator::publishStepSurface(double t, const core::StepResult& r, const core::Capsule* burr) {
   const bool toRenderer = publishesSurfaces();
+  // What the step really cut: where the energy budget ran out, a thinner capsule than the burr
+  // (its floor lies inside the burr's capsule); the smooth cut and the shading follow it.
+  core::Capsule cut{};
+  if (burr != nullptr) cut = core::cutCapsule(*burr, r);
+  const core::Capsule* capsule = burr != nullptr ? &cut : nullptr;
   if (toRenderer && owedCells_.size() != mesh_.rootMesh().numTets()) {
     owedCells_.assign(mesh_.rootMesh().numTets(), 0);
   }

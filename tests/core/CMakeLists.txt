@@ -27,7 +27,7 @@ tetdrill_add_gtest(tetdrill_core_tests
 
 # Smooth cut surfaces (issue 16): own executable, so it builds without the whole core suite.
 tetdrill_add_gtest(tetdrill_smooth_surface_tests
-  SOURCES test_smooth_surface.cpp test_smooth_surface_selfx.cpp
+  SOURCES test_smooth_surface.cpp test_smooth_surface_selfx.cpp test_smooth_budget.cpp
   LIBS tetdrill_core
   LABELS core
   TIMEOUT 300)

@@ -68,7 +68,23 @@ struct StepResult {
   /// With a Protection: leaves at the deepest level that the step would have eroded but kept
   /// because they may lie within a structure's margin (0 without one).
   std::uint64_t protectedLeaves = 0;
+  /// Material resistance (erode with an ErosionBudget): the energy ran out before every
+  /// candidate was erased. The candidates go nearest the tool axis first, so the step removed
+  /// exactly those whose centroid lies within cutRadiusMm of the axis segment: to within one
+  /// limit sub-tet, the capsule with the tool's axis and this radius (cutCapsule), not the tool.
+  bool budgetLimited = false;
+  /// When budgetLimited: midway between the farthest erased and the nearest kept candidate's
+  /// centroid distance from the axis (mm, at most the tool's radius).
+  double cutRadiusMm = 0.0;
 };
+
+/// The region a step really cut: `tool`, with StepResult::cutRadiusMm as its radius when the
+/// energy budget limited the step (the smooth cut surface and the shading follow this capsule).
+inline Capsule cutCapsule(const Capsule& tool, const StepResult& r) {
+  Capsule c = tool;
+  if (r.budgetLimited && r.cutRadiusMm < c.radius) c.radius = r.cutRadiusMm;
+  return c;
+}
 
 /// Visible surface: the exposed parts of the visible faces of the frontier, as triangles oriented
 /// outward (counter-clockwise seen from outside the material). Points are merged exactly (a

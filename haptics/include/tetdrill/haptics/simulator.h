@@ -50,7 +50,9 @@ struct StepSurface {
   double t = 0.0;           ///< simulation time of the step, s
   std::vector<Root> roots;  ///< sorted by root
   std::vector<core::VisibleTriangle> triangles;
-  std::vector<core::Capsule> capsules;  ///< exact swept burrs that changed the mesh, in order
+  /// The capsules that changed the mesh, in order: each step's exact swept burr, or, where the
+  /// energy budget limited the step, the capsule it really cut (core::cutCapsule).
+  std::vector<core::Capsule> capsules;
 };
 
 /// Several step surfaces (oldest first) as one: every root's cells take the triangles of the
@@ -70,6 +72,10 @@ struct CollisionStepInfo {
   double energyJ = 0.0;  ///< ErosionBudget::energyJ given to it
   Vec3 forceN{};         ///< force of the haptic tick whose sample this step used, N
   double removedMm3 = 0.0;
+  /// Where `changed`: the capsule the step really cut (core::cutCapsule: the burr, with the
+  /// budget's cut radius when the energy ran out). It shades the cut and is what the step
+  /// surface carries; a replay of (burr, energyJ) gives it again bit for bit.
+  core::Capsule cut{};
 };
 
 /// The drill's speed and load (spin.h), off by default (then the burr spins at full speed
@@ -305,7 +311,7 @@ class Simulator {
   void consumeChanged(std::uint64_t& received);
   /// Extracts the changed cells (with what earlier drops still owe) into a StepSurface, updates
   /// the collision surface from it and queues it for the renderer (collision thread).
-  void publishStepSurface(double t, const core::StepResult& r, const core::Capsule* capsule);
+  void publishStepSurface(double t, const core::StepResult& r, const core::Capsule* burr);
   [[nodiscard]] bool publishesSurfaces() const {
     return config_.pullStepSurfaces || static_cast<bool>(config_.onStepSurface);
   }

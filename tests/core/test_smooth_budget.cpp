@@ -1,0 +1,244 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// Smooth cut surfaces (issue 16) of steps the energy budget limits (material resistance, the
+// device sessions' mode): such a step erases its candidates nearest the tool axis first and
+// stops when the energy runs out, so it removes the capsule with the tool's axis and the radius
+// StepResult::cutRadiusMm (core::cutCapsule), not the tool's capsule. Oracles, brute force over
+// every capsule: (1) the removed sub-tets' centroids lie in the union of the cut capsules and the
+// remaining ones outside it to within one limit sub-tet; (2) the smooth corners a renderer shows
+// (SmoothProjector, per corner) and the exported smooth surface lie within a quarter of a limit
+// sub-tet edge of that union's boundary. With the tools' capsules instead (the rule before) the
+// floor stays where the budget left it, well inside them: (2) fails.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+#include "smooth_surface_checks.h"
+#include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/core/smooth_surface.h"
+#include "tetdrill/core/vec3.h"
+
+namespace tc = tetdrill::core;
+using namespace tetdrill::smooth_checks;  // NOLINT(google-build-using-namespace)
+
+namespace {
+
+constexpr double kHalf = 5.0;               // cube12 of side 10
+constexpr double kLeaf = 10.0 / 32.0;       // limit sub-tet edge along the cube's sides, d_max 5
+constexpr double kTolerance = kLeaf / 4.0;  // the bound on the smooth corners
+constexpr double kEnergy = 0.002;           // J per 0.02 mm step: the cut radius falls to ~0.5 mm
+
+// The oracle's own capsule distance (not the projector's): distance to the axis minus radius.
+double capsuleSd(const tc::Vec3& p, const tc::Capsule& c) {
+  const tc::Vec3 ab = tc::sub(c.b, c.a);
+  const double l2 = tc::norm2(ab);
+  const double t = l2 > 0 ? std::clamp(tc::dot(tc::sub(p, c.a), ab) / l2, 0.0, 1.0) : 0.0;
+  return tc::dist(p, tc::add(c.a, tc::scale(ab, t))) - c.radius;
+}
+
+double unionSd(const tc::Vec3& p, const std::vector<tc::Capsule>& caps) {
+  double sd = std::numeric_limits<double>::infinity();
+  for (const tc::Capsule& c : caps) sd = std::min(sd, capsuleSd(p, c));
+  return sd;
+}
+
+// A device-like run on cube12 at radius 1.5: a plunge from above into the top face, then a slide
+// sideways at depth (the GUI test's script), 0.02 mm per step, each step given little energy
+// (what is left carries over): the burr runs ahead of its cut, as a hand pressing a slow burr.
+struct BudgetRun {
+  tc::HierarchicalMesh hm{tc::makeCube12(10.0), tc::ErosionParams{5}};
+  std::vector<tc::Capsule> burrs;  // every step that changed the mesh: the tool
+  std::vector<tc::Capsule> cuts;   // the same steps: what they cut (core::cutCapsule)
+  std::size_t limited = 0;
+  double minCut = 1e9;
+};
+
+BudgetRun budgetRun(double energyPerStep) {
+  BudgetRun run;
+  const tc::Vec3 path[] = {{0.3, -0.2, 8.0}, {0.3, -0.2, 3.0}, {2.3, 0.8, 3.0}};
+  tc::ErosionBudget budget;
+  tc::Vec3 at = path[0];
+  for (int seg = 0; seg < 2; ++seg) {
+    const int n = static_cast<int>(std::ceil(tc::dist(path[seg], path[seg + 1]) / 0.02));
+    for (int i = 1; i <= n; ++i) {
+      const tc::Vec3 next = tc::lerp(path[seg], path[seg + 1], static_cast<double>(i) / n);
+      const tc::Capsule burr{at, next, 1.5};
+      at = next;
+      budget.energyJ = std::min(budget.energyJ + energyPerStep, 0.05);
+      const tc::StepResult r = run.hm.erode(burr, budget);
+      if (r.changedRoots.empty()) continue;
+      run.burrs.push_back(burr);
+      run.cuts.push_back(tc::cutCapsule(burr, r));
+      if (r.budgetLimited) {
+        ++run.limited;
+        run.minCut = std::min(run.minCut, r.cutRadiusMm);
+        EXPECT_LE(r.cutRadiusMm, burr.radius);
+        EXPECT_GE(r.cutRadiusMm, 0.0);
+      }
+    }
+  }
+  return run;
+}
+
+bool onCube(const tc::Vec3& p) {
+  return std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])}) > kHalf - 1e-9;
+}
+
+// `beyond`: corners farther than kTolerance from the union's boundary, except those the rule left
+// at their exact position because no capsule is within one band (`kept`): the faces of a coarse
+// node that a step erased whole (its centroid was within the cut radius, the node reaches
+// beyond it). Those are the removed region's true boundary.
+struct CornerStats {
+  std::size_t corners = 0, beyond = 0, kept = 0;
+  double worst = 0.0;
+  void add(const tc::Vec3& exact, const tc::Vec3& p, const std::vector<tc::Capsule>& truth,
+           double band) {
+    const double d = std::abs(unionSd(p, truth));
+    ++corners;
+    if (d <= kTolerance) return;
+    if (p == exact && std::abs(unionSd(exact, truth)) > band) {
+      ++kept;
+      return;
+    }
+    ++beyond;
+    worst = std::max(worst, d);
+  }
+};
+
+// What a renderer shows: each corner of the exact surface moved by the per-corner rule (rim
+// corners outside the cut stay, as on screen), measured against the union of `truth`.
+CornerStats screenCorners(const tc::HierarchicalMesh& hm, const std::vector<tc::Capsule>& shade,
+                          const std::vector<tc::Capsule>& truth) {
+  const tc::SmoothProjector proj(hm, shade);
+  struct Sink final : tc::VisibleTriangleSink {
+    std::vector<tc::VisibleTriangle> tris;
+    void add(const tc::VisibleTriangle& t) override { tris.push_back(t); }
+  } sink;
+  for (std::uint32_t r = 0; r < hm.rootMesh().numTets(); ++r) {
+    hm.forEachVisibleTriangle(r, tc::kAllRenderCells, sink);
+  }
+  CornerStats s;
+  for (const tc::VisibleTriangle& t : sink.tris) {
+    if (t.onBoundary) continue;  // the original surface
+    for (int k = 0; k < 3; ++k) {
+      tc::Vec3 p = t.corners[k];
+      if (onCube(p)) continue;  // the rim: within the original surface
+      (void)proj.move(p, proj.constraintOf(t.root, t.bary[k]), false);
+      s.add(t.corners[k], p, truth, proj.band());
+    }
+  }
+  return s;
+}
+
+// The exported smooth surface's cut vertices (off the cube's faces) against the union of `truth`.
+// (Vertex ids of the exact surface are kept; the vertices added by subdivision follow.)
+CornerStats exportVertices(const tc::SurfaceMesh& exact, const tc::SurfaceMesh& smooth,
+                           const std::vector<tc::Capsule>& truth, double band) {
+  CornerStats s;
+  for (std::size_t v = 0; v < smooth.points.size() / 3; ++v) {
+    const tc::Vec3 p = pt(smooth, static_cast<std::uint32_t>(v));
+    if (onCube(p)) continue;
+    const tc::Vec3 e = 3 * v < exact.points.size() ? pt(exact, static_cast<std::uint32_t>(v))
+                                                   : tc::Vec3{1e300, 0, 0};
+    s.add(e, p, truth, band);
+  }
+  return s;
+}
+
+TEST(SmoothBudget, CutCapsulesAreTheRemovedRegion) {
+  const BudgetRun run = budgetRun(kEnergy);
+  std::printf("budget run: %zu cutting steps, %zu limited by the energy, cut radius down to %.3f\n",
+              run.cuts.size(), run.limited, run.minCut);
+  ASSERT_GT(run.limited, run.cuts.size() / 2);  // the case of the issue: most steps limited
+  ASSERT_LT(run.minCut, 1.5 - kLeaf);           // and well inside the burr
+  // Every removed sub-tet was a candidate whose centroid lay within the cut radius.
+  const tc::SubTetMesh removed = run.hm.removedSubTets();
+  double worstRemoved = -1e9;
+  for (std::size_t t = 0; t < removed.tets.size(); ++t) {
+    tc::Vec3 c{0, 0, 0};
+    for (const std::uint32_t v : removed.tets[t]) {
+      c = tc::add(c, {removed.points[3 * v], removed.points[3 * v + 1], removed.points[3 * v + 2]});
+    }
+    worstRemoved = std::max(worstRemoved, unionSd(tc::scale(c, 0.25), run.cuts));
+  }
+  std::printf("removed centroids: at most %.3g mm outside the cut capsules\n", worstRemoved);
+  EXPECT_LE(worstRemoved, 1e-9);
+  // No remaining sub-tet reaches into the cut capsules by more than a limit sub-tet; many reach
+  // into the burrs' capsules by far more (the budget left them).
+  const tc::SubTetMesh left = run.hm.remainingSubTets();
+  double deepestCut = 0.0, deepestBurr = 0.0;
+  for (std::size_t t = 0; t < left.tets.size(); ++t) {
+    tc::Vec3 c{0, 0, 0};
+    for (const std::uint32_t v : left.tets[t]) {
+      c = tc::add(c, {left.points[3 * v], left.points[3 * v + 1], left.points[3 * v + 2]});
+    }
+    c = tc::scale(c, 0.25);
+    deepestCut = std::min(deepestCut, unionSd(c, run.cuts));
+    deepestBurr = std::min(deepestBurr, unionSd(c, run.burrs));
+  }
+  std::printf("remaining centroids: %.3f mm into the cut capsules, %.3f into the burrs'\n",
+              -deepestCut, -deepestBurr);
+  EXPECT_GE(deepestCut, -kLeaf);
+  EXPECT_LT(deepestBurr, -kLeaf);
+}
+
+TEST(SmoothBudget, ScreenCornersLieOnTheCutNotInsideTheBurr) {
+  const BudgetRun run = budgetRun(kEnergy);
+  const CornerStats cut = screenCorners(run.hm, run.cuts, run.cuts);
+  const CornerStats burr = screenCorners(run.hm, run.burrs, run.cuts);
+  std::printf(
+      "screen corners off the cut (> %.3f mm): shaded with the cut capsules %zu of %zu (worst "
+      "%.3f mm; %zu on coarse erased nodes); with the burrs' %zu (worst %.3f mm)\n",
+      kTolerance, cut.beyond, cut.corners, cut.worst, cut.kept, burr.beyond, burr.worst);
+  ASSERT_GT(cut.corners, 100u);
+  EXPECT_EQ(cut.beyond, 0u);
+  EXPECT_LE(cut.kept, cut.corners / 200);
+  // The rule before: the burrs' capsules leave the floor where the budget stopped.
+  EXPECT_GT(burr.beyond, cut.corners / 10);
+  EXPECT_GT(burr.worst, kLeaf);
+}
+
+TEST(SmoothBudget, ExportLiesOnTheCutAndStaysClosedAndManifold) {
+  const BudgetRun run = budgetRun(kEnergy);
+  tc::SmoothSurfaceStats st;
+  const tc::SurfaceMesh exact = run.hm.visibleSurface();
+  const tc::SurfaceMesh smooth = tc::smoothSurface(run.hm, exact, run.cuts, {}, &st);
+  const double band = tc::SmoothProjector(run.hm, run.cuts).band();
+  const CornerStats cut = exportVertices(exact, smooth, run.cuts, band);
+  const tc::SurfaceMesh before = tc::smoothSurface(run.hm, exact, run.burrs);
+  const CornerStats burr = exportVertices(exact, before, run.cuts, band);
+  std::printf(
+      "export vertices off the cut (> %.3f mm): %zu of %zu (worst %.3f mm; %zu on coarse erased "
+      "nodes); with the burrs' capsules %zu of %zu (worst %.3f mm)\n",
+      kTolerance, cut.beyond, cut.corners, cut.worst, cut.kept, burr.beyond, burr.corners,
+      burr.worst);
+  EXPECT_EQ(cut.beyond, 0u);
+  EXPECT_LE(cut.kept, cut.corners / 200);
+  EXPECT_GT(burr.beyond, burr.corners / 10);
+  EXPECT_TRUE(closedManifoldOriented(smooth));
+  const PairCounts bad = badPairs(smooth);
+  EXPECT_EQ(bad.crossing, 0u);
+  EXPECT_EQ(bad.touching, 0u);
+  EXPECT_EQ(st.offendingAtEnd, 0u);
+  const double remaining = run.hm.remainingVolumeMm3();
+  EXPECT_NEAR(enclosedVolume(smooth), remaining, 0.005 * remaining);
+}
+
+// Without a budget (or with plenty of energy) nothing is limited and the cut capsule is the tool.
+TEST(SmoothBudget, PlentyOfEnergyCutsTheWholeCapsule) {
+  const BudgetRun run = budgetRun(1.0);
+  EXPECT_EQ(run.limited, 0u);
+  ASSERT_FALSE(run.cuts.empty());
+  for (std::size_t i = 0; i < run.cuts.size(); ++i) {
+    EXPECT_EQ(run.cuts[i].radius, run.burrs[i].radius) << i;
+  }
+  tc::HierarchicalMesh plain(tc::makeCube12(10.0), tc::ErosionParams{5});
+  const tc::StepResult r = plain.erode(tc::Capsule{{0, 0, 6}, {0, 0, 4}, 1.5});
+  EXPECT_FALSE(r.budgetLimited);
+  EXPECT_EQ(tc::cutCapsule(tc::Capsule{{0, 0, 6}, {0, 0, 4}, 1.5}, r).radius, 1.5);
+}
+
+}  // namespace
