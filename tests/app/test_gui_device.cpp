@@ -206,8 +206,8 @@ TEST(GuiDevice, MissingTrajectoryFileNamesIt) {
   EXPECT_NE(r.output.find("nope.csv"), std::string::npos) << r.output;
 }
 
-// One surface path (issue 10 part 4): the capsules that shade a device session's cuts are the
-// collision thread's swept burrs, not guesses from the telemetry. Oracle: the session's
+// One surface path (issue 10 part 4): the capsules that shade a device session's cuts are what
+// the collision thread's swept burrs cut (core::cutCapsule), not guesses from the telemetry. Oracle: the session's
 // recording (every collision step, exact to the bit) replayed on the undrilled cube by the core
 // alone gives the capsules of the steps that changed the surface (the mouse path's rule); the
 // saved session must hold exactly those, bit for bit, with the same volume, and the scene built
@@ -227,7 +227,8 @@ std::vector<core::Capsule> replayedCapsules(const fs::path& rec, double& remaini
       budget.minDensityHu = r.header.minDensityHu;
       res = mesh.erode(s.burr, budget);
     }
-    if (!res.changedRoots.empty()) out.push_back(s.burr);
+    // What the step really cut (a budget-limited step: the burr's axis, a smaller radius).
+    if (!res.changedRoots.empty()) out.push_back(core::cutCapsule(s.burr, res));
   }
   remainingMm3 = mesh.remainingVolumeMm3();
   return out;

@@ -2,8 +2,9 @@
 // One surface path (issue 10 part 4): every eroding collision step publishes the triangles of its
 // changed render cells, extracted once, and its exact capsule. Checked against slow oracles: a
 // renderer that only ever applies the published cells ends with exactly the mesh's visible
-// triangles (corners, barycentrics, cells, bit for bit); the published capsules are the collision
-// steps' burrs; the collision surface fed per cell equals one re-read per root; and a full queue
+// triangles (corners, barycentrics, cells, bit for bit); the published capsules are what the
+// collision steps cut (the burr, or where the energy budget ran out the thinner capsule the step
+// really removed, core::cutCapsule), as a core-only replay of the steps gives them; the collision surface fed per cell equals one re-read per root; and a full queue
 // drops entries, counts them, reports them in the stats JSON and still loses nothing.
 #include <gtest/gtest.h>
 
@@ -126,7 +127,7 @@ TEST(StepSurface, PublishedCellsRebuildTheMeshSurfaceAndCapsulesAreTheSteps) {
   std::vector<core::Capsule> changedBurrs;
   c.onCollisionStep = [&](const CollisionStepInfo& info) {
     ++steps;
-    if (info.changed) changedBurrs.push_back(info.burr);
+    if (info.changed) changedBurrs.push_back(info.cut);
   };
   const core::HierarchicalMesh initial = cube();
   Simulator sim(cube(), dev, c);
@@ -146,6 +147,44 @@ TEST(StepSurface, PublishedCellsRebuildTheMeshSurfaceAndCapsulesAreTheSteps) {
   EXPECT_GT(rootTriangles, 0u);
 }
 
+// The capsules a device session shades with are what its steps really cut: a replay of every
+// eroding step (burr, energy) on the core alone gives the published capsules bit for bit; the
+// plunge's budget limits most steps, whose capsules are the burr's axis with a smaller radius.
+TEST(StepSurface, PublishedCapsulesAreWhatTheBudgetLetTheStepsCut) {
+  ScriptedDevice dev(plungeAndSlide());
+  SimulatorConfig c = testConfig();
+  std::vector<core::Capsule> published;
+  c.onStepSurface = [&](std::unique_ptr<StepSurface> s) {
+    published.insert(published.end(), s->capsules.begin(), s->capsules.end());
+  };
+  std::vector<CollisionStepInfo> steps;
+  c.onCollisionStep = [&](const CollisionStepInfo& info) { steps.push_back(info); };
+  Simulator sim(cube(), dev, c);
+  (void)sim.runDeterministic();
+  core::HierarchicalMesh replay = cube();
+  std::vector<core::Capsule> want;
+  std::size_t limited = 0;
+  for (const CollisionStepInfo& info : steps) {
+    if (!info.eroded) continue;
+    core::ErosionBudget budget = c.budget;
+    budget.energyJ = info.energyJ;
+    const core::StepResult r = replay.erode(info.burr, budget);
+    if (r.changedRoots.empty()) continue;
+    want.push_back(core::cutCapsule(info.burr, r));
+    EXPECT_TRUE(sameBits(want.back(), info.cut)) << "step at t " << info.t;
+    if (r.budgetLimited) {
+      ++limited;
+      EXPECT_LT(want.back().radius, info.burr.radius);
+      EXPECT_EQ(want.back().a, info.burr.a);
+      EXPECT_EQ(want.back().b, info.burr.b);
+    }
+  }
+  ASSERT_EQ(published.size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i)
+    EXPECT_TRUE(sameBits(published[i], want[i])) << "capsule " << i;
+  EXPECT_GT(limited, want.size() / 4);
+}
+
 TEST(StepSurface, AFullQueueDropsEntriesReportsThemAndLosesNothing) {
   ScriptedDevice dev(plungeAndSlide());
   SimulatorConfig c = testConfig();
@@ -157,7 +196,7 @@ TEST(StepSurface, AFullQueueDropsEntriesReportsThemAndLosesNothing) {
   std::size_t steps = 0;
   // A renderer that only looks every 8th collision step (deterministic: the same thread).
   c.onCollisionStep = [&](const CollisionStepInfo& info) {
-    if (info.changed) changedBurrs.push_back(info.burr);
+    if (info.changed) changedBurrs.push_back(info.cut);
     if (++steps % 8 != 0) return;
     std::unique_ptr<StepSurface> s;
     while (simPtr->popStepSurface(s)) cache.apply(*s);
@@ -191,7 +230,7 @@ TEST(StepSurface, MergedBatchesApplyAsTheEntriesInOrder) {
   Simulator* simPtr = nullptr;
   std::size_t steps = 0, merged = 0;
   c.onCollisionStep = [&](const CollisionStepInfo& info) {
-    if (info.changed) changedBurrs.push_back(info.burr);
+    if (info.changed) changedBurrs.push_back(info.cut);
     if (++steps % 8 != 0) return;
     std::vector<std::unique_ptr<StepSurface>> batch;
     std::unique_ptr<StepSurface> s;
