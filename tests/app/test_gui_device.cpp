@@ -207,11 +207,12 @@ TEST(GuiDevice, MissingTrajectoryFileNamesIt) {
 }
 
 // One surface path (issue 10 part 4): the capsules that shade a device session's cuts are what
-// the collision thread's swept burrs cut (core::cutCapsule), not guesses from the telemetry. Oracle: the session's
-// recording (every collision step, exact to the bit) replayed on the undrilled cube by the core
-// alone gives the capsules of the steps that changed the surface (the mouse path's rule); the
-// saved session must hold exactly those, bit for bit, with the same volume, and the scene built
-// from the step surfaces alone must show as many triangles as the reopened session.
+// the collision thread's swept burrs cut (core::cutCapsule), not guesses from the telemetry.
+// Oracle: the session's recording (every collision step, exact to the bit) replayed on the
+// undrilled cube by the core alone gives the capsules of the steps that changed the surface (the
+// mouse path's rule); the saved session must hold exactly those, bit for bit, with the same volume,
+// and the scene built from the step surfaces alone must show as many triangles as the reopened
+// session.
 std::vector<core::Capsule> replayedCapsules(const fs::path& rec, double& remainingMm3) {
   const core::Recording r = core::readRecording(rec);
   core::HierarchicalMesh mesh = render::loadRecordedMesh(rec, r.header);
@@ -277,6 +278,11 @@ void checkSavedDeviceSession(const std::string& env, const std::string& tag, boo
   EXPECT_EQ(d["eroded_capsules"].get<std::size_t>(), want.size());
   const render::Session saved = render::loadSession(session);
   expectSameCapsuleBits(saved.erodedCapsules, want);
+  // The energy budget limited some of the plunge's steps: their capsules are the thinner ones
+  // they really cut (core::cutCapsule), which the smooth floor follows.
+  std::size_t thinner = 0;
+  for (const core::Capsule& c : saved.erodedCapsules) thinner += c.radius < 1.5 ? 1 : 0;
+  EXPECT_GT(thinner, 0u);
   EXPECT_DOUBLE_EQ(saved.mesh.remainingVolumeMm3(), replayedRemaining);
   // The scene built from the step surfaces alone (before the mesh came back) showed what the
   // saved mesh shows: as many triangles as the reopened session.

@@ -4,8 +4,9 @@
 // renderer that only ever applies the published cells ends with exactly the mesh's visible
 // triangles (corners, barycentrics, cells, bit for bit); the published capsules are what the
 // collision steps cut (the burr, or where the energy budget ran out the thinner capsule the step
-// really removed, core::cutCapsule), as a core-only replay of the steps gives them; the collision surface fed per cell equals one re-read per root; and a full queue
-// drops entries, counts them, reports them in the stats JSON and still loses nothing.
+// really removed, core::cutCapsule), as a core-only replay of the steps gives them; the collision
+// surface fed per cell equals one re-read per root; and a full queue drops entries, counts them,
+// reports them in the stats JSON and still loses nothing.
 #include <gtest/gtest.h>
 
 #include <algorithm>
