@@ -58,6 +58,9 @@ struct ReportSource {
   std::optional<core::HierarchicalMesh> mesh;  ///< final state
   std::optional<core::StructureMonitor> monitor;
   ReportContext ctx;
+  /// The capsules that shade the pictures: what each step really cut (a recording's replay, a
+  /// session's capsules).
+  std::vector<core::Capsule> cut;
 };
 
 bool startsWith(const fs::path& file, const std::string& magic) {
@@ -74,7 +77,8 @@ ReportSource fromRecording(const ReportOptions& o) {
   src.available.forces = src.rec.header.forces;
   src.mesh.emplace(render::loadRecordedMesh(file, src.rec.header, o.mesh));
   src.monitor = recordedStructures(file, src.rec.header, o.structures, *src.mesh);
-  const ReplayOutcome r = replaySteps(src.rec, *src.mesh, src.monitor ? &*src.monitor : nullptr);
+  ReplayOutcome r = replaySteps(src.rec, *src.mesh, src.monitor ? &*src.monitor : nullptr);
+  src.cut = std::move(r.cutCapsules);
   src.ctx.inputKind = "recording";
   src.ctx.source = src.rec.header.source;
   src.ctx.mesh = o.mesh.empty() ? src.rec.header.mesh : o.mesh;
@@ -100,6 +104,7 @@ ReportSource fromSession(const ReportOptions& o) {
   for (const core::Capsule& c : session.erodedCapsules) {
     src.rec.steps.push_back(kinematicStep(c, 0.0, 0.0));
   }
+  src.cut = session.erodedCapsules;
   if (wantsStructures(o.structures)) {
     src.monitor.emplace(io::loadStructures(parseStructureInputs(o.structures)));
     for (std::size_t i = 0; i < src.rec.steps.size(); ++i) {
@@ -162,12 +167,9 @@ render::CameraPreset cavityView(const ReportSource& src) {
 std::vector<ReportPicture> renderPictures(const ReportSource& src, render::RenderBackend backend,
                                           const fs::path& outDir) {
   render::BoneScene scene;
-  std::size_t cuts = 0;
-  for (const core::RecordedStep& s : src.rec.steps) cuts += s.erosion != core::StepErosion::None;
-  if (cuts <= 4000) {  // shading the cuts costs per capsule; a long session shows plain bone
-    for (const core::RecordedStep& s : src.rec.steps) {
-      if (s.erosion != core::StepErosion::None) scene.addErodedCapsule(s.burr);
-    }
+  // What the steps really cut (a budget-limited device step: thinner than its burr).
+  if (src.cut.size() <= 4000) {  // shading the cuts costs per capsule; a long session: plain bone
+    for (const core::Capsule& c : src.cut) scene.addErodedCapsule(c);
   }
   scene.setMesh(*src.mesh);
   if (scene.triangleCount() == 0) return {};

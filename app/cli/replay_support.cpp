@@ -69,14 +69,16 @@ ReplayOutcome replaySteps(const core::Recording& rec, core::HierarchicalMesh& me
   for (std::size_t i = 0; i < rec.steps.size(); ++i) {
     const core::RecordedStep& s = rec.steps[i];
     if (monitor != nullptr) monitor->observe(i, s.burr);
-    double removed = 0.0;
+    core::StepResult res;
     if (s.erosion == core::StepErosion::Kinematic) {
-      removed = mesh.erode(s.burr).removedVolumeMm3;
+      res = mesh.erode(s.burr);
     } else if (s.erosion == core::StepErosion::Budget) {
       budget.energyJ = s.energyJ;
       budget.specificEnergyJPerMm3 = core::specificEnergyAtStep(rec, i);  // burr changes
-      removed = mesh.erode(s.burr, budget).removedVolumeMm3;
+      res = mesh.erode(s.burr, budget);
     }
+    const double removed = res.removedVolumeMm3;
+    if (!res.changedRoots.empty()) out.cutCapsules.push_back(core::cutCapsule(s.burr, res));
     out.stepSumMm3 += removed;
     if (!sameBits(removed, s.removedMm3)) {
       if (out.mismatchedSteps == 0) out.firstMismatch = i;

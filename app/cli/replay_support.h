@@ -8,6 +8,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "structure_cli.h"
 #include "tetdrill/core/hierarchical_mesh.h"
@@ -33,6 +34,9 @@ struct ReplayOutcome {
   std::size_t mismatchedSteps = 0;  ///< steps whose removed volume differs in any bit
   std::size_t firstMismatch = std::numeric_limits<std::size_t>::max();
   bool fragmentsMatch = true;
+  /// Per step that changed the mesh, in order: the capsule it really cut (core::cutCapsule: a
+  /// budget-limited step's is thinner than its burr), what shades the replayed cut.
+  std::vector<core::Capsule> cutCapsules;
 };
 
 /// Replays every step of `rec` through `mesh` (erode, erode with the recorded budget, or nothing,
