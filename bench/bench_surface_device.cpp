@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_surface_checksum.h"
 #include "bench_surface_device.h"
 #include "tetdrill/core/percentile.h"
 #include "tetdrill/haptics/device.h"
@@ -38,9 +39,17 @@ double wallMs() {
 
 }  // namespace
 
+std::string checksumField(bool on, std::uint64_t sum) {
+  if (!on) return {};
+  char buf[64];
+  std::snprintf(buf, sizeof buf, ", \"surface_checksum\": \"%016llx\"",
+                static_cast<unsigned long long>(sum));
+  return buf;
+}
+
 int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double radiusMm,
                    double plungeMm, double plungeS, std::size_t rootsPerChunk, bool exactFaces,
-                   int frameSteps) {
+                   int frameSteps, bool checksum) {
   render::BoneScene scene;
   scene.setSmoothCuts(!exactFaces);
   const double t0 = wallMs();
@@ -111,7 +120,7 @@ int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double
       "\"surface_update_ms_p50\": %.3f, \"surface_update_ms_p95\": %.3f, "
       "\"surface_update_cpu_ms_p50\": %.3f, \"surface_update_cpu_ms_p95\": %.3f, "
       "\"smooth_projections_p50\": %.0f, \"stale_smooth_cells\": %zu, "
-      "\"run_wall_s\": %.2f, \"run_cpu_s\": %.2f, \"removed_mm3\": %.2f}\n",
+      "\"run_wall_s\": %.2f, \"run_cpu_s\": %.2f, \"removed_mm3\": %.2f%s}\n",
       input.c_str(), radiusMm, plungeMm, plungeS, frameSteps, update.size(),
       static_cast<unsigned long long>(st.collisionSteps), static_cast<unsigned long long>(entries),
       static_cast<unsigned long long>(st.surfacesDropped), scene.surfaceProps().size(),
@@ -119,7 +128,8 @@ int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double
       percentile(cells, 0.5), percentile(update, 0.5), percentile(update, 0.95),
       percentile(updateCpu, 0.5), percentile(updateCpu, 0.95), percentile(projections, 0.5),
       scene.staleSmoothCells(), runWall / 1e3, runCpu / 1e3,
-      volumeBefore - simulator.mesh().remainingVolumeMm3());
+      volumeBefore - simulator.mesh().remainingVolumeMm3(),
+      checksumField(checksum, checksum ? surfaceChecksum(scene) : 0).c_str());
   return 0;
 }
 

@@ -2,6 +2,7 @@
 // tetdrill-render-bench --device (bench_surface_device.cpp).
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 #include "tetdrill/core/hierarchical_mesh.h"
@@ -11,9 +12,13 @@ namespace tetdrill::bench {
 /// A scripted device plunges a burr of `radiusMm` plungeMm deep into `mesh` (from its +x side) in
 /// plungeS seconds through the haptics Simulator; prints one JSON line with the per-step
 /// render-cell surface update (BoneScene::updateCellsFrom from the step surfaces, the entries of
-/// frameSteps collision steps merged into one update, as the GUI's frame takes them). Returns 0.
+/// frameSteps collision steps merged into one update, as the GUI's frame takes them); with
+/// `checksum`, also the final surface's fingerprint (bench_surface_checksum.h). Returns 0.
 int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double radiusMm,
                    double plungeMm, double plungeS, std::size_t rootsPerChunk, bool exactFaces,
-                   int frameSteps);
+                   int frameSteps, bool checksum);
+
+/// `, "surface_checksum": "HEX"` when `on`, else empty (the JSON lines' last field).
+std::string checksumField(bool on, std::uint64_t sum);
 
 }  // namespace tetdrill::bench

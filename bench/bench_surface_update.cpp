@@ -6,6 +6,9 @@
 // tetdrill-render-bench --device MESH [RADIUS_MM] [--plunge-mm MM] [--plunge-s S]
 // [--frame-steps N]: a device
 // session's render-cell surface update instead (bench_surface_device.cpp).
+// --checksum (either mode): also prints a fingerprint of the shown surface (positions and
+// normals, bit for bit; bench_surface_checksum.h), after every update (folded) for the stroke and
+// at the end for a device session, to compare two builds.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -15,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_surface_checksum.h"
 #include "bench_surface_device.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/percentile.h"
@@ -26,12 +30,15 @@ int main(int argc, char** argv) {
   // --exact-faces (anywhere): the exact sub-tet faces, not the smooth cut (issue 16).
   bool exactFaces = false;
   bool deviceMode = false;
+  bool checksum = false;
   double plungeMm = 12.0, plungeS = 2.0;
   int frameSteps = 8;
   int n = 0;
   for (int i = 0; i < argc; ++i) {
     if (std::string(argv[i]) == "--exact-faces") {
       exactFaces = true;
+    } else if (std::string(argv[i]) == "--checksum") {
+      checksum = true;
     } else if (std::string(argv[i]) == "--device") {
       deviceMode = true;
     } else if (std::string(argv[i]) == "--plunge-mm" && i + 1 < argc) {
@@ -47,7 +54,8 @@ int main(int argc, char** argv) {
   argc = n;
   if (argc < 2) {
     std::cerr << "usage: tetdrill-render-bench MESH.vtu|cube12 [RADIUS_MM] [STEPS] "
-                 "[ROOTS_PER_CHUNK] [--exact-faces] [--device [--plunge-mm MM] [--plunge-s S] "
+                 "[ROOTS_PER_CHUNK] [--exact-faces] [--checksum] [--device [--plunge-mm MM] "
+                 "[--plunge-s S] "
                  "[--frame-steps N]]\n";
     return 2;
   }
@@ -62,7 +70,7 @@ int main(int argc, char** argv) {
         throw InputError(
             "--device: burr radius 0.5..5 mm, --plunge-mm and --plunge-s > 0, --frame-steps >= 1");
       return bench::runDeviceBench(argv[1], std::move(*in.mesh), r, plungeMm, plungeS, chunk,
-                                   exactFaces, frameSteps);
+                                   exactFaces, frameSteps, checksum);
     }
     render::BoneScene scene;
     scene.setSmoothCuts(!exactFaces);
@@ -87,6 +95,7 @@ int main(int argc, char** argv) {
           .count();
     };
     std::vector<double> erode, erodeCpu, update, updateCpu, changed, projected;
+    std::uint64_t sum = 0;  // --checksum: every update's surface, folded
     core::Vec3 prev{b[1] + r, y, z};
     for (int i = 1; i <= steps; ++i) {
       const core::Vec3 c{b[1] + r - 0.4 * r * i, y, z};
@@ -107,6 +116,7 @@ int main(int argc, char** argv) {
       erodeCpu.push_back(ec);
       changed.push_back(static_cast<double>(res.changedRoots.size()));
       projected.push_back(static_cast<double>(scene.smoothProjections() - p0));
+      if (checksum) sum = sum * 0x100000001B3ull + bench::surfaceChecksum(scene);
     }
     using core::percentile;
     const double updateP50 = percentile(update, 0.5), updateCpuP50 = percentile(updateCpu, 0.5);
@@ -123,12 +133,12 @@ int main(int argc, char** argv) {
         "\"smooth_projections_p50\": %.0f, \"removed_mm3\": %.2f, \"changed_roots_median\": %.0f, "
         "\"erode_ms_median\": %.3f, "
         "\"surface_update_ms_median\": %.3f, \"erode_cpu_ms_median\": %.3f, "
-        "\"surface_update_cpu_ms_median\": %.3f}\n",
+        "\"surface_update_cpu_ms_median\": %.3f%s}\n",
         argv[1], r, update.size(), scene.surfaceProps().size(), exactFaces ? "false" : "true",
         setMs, scene.triangleCount(), changedP50, erodeP50, updateP50, percentile(update, 0.95),
         erodeCpuP50, updateCpuP50, percentile(updateCpu, 0.95), percentile(projected, 0.5),
         mesh.initialVolumeMm3() - mesh.remainingVolumeMm3(), changedP50, erodeP50, updateP50,
-        erodeCpuP50, updateCpuP50);
+        erodeCpuP50, updateCpuP50, bench::checksumField(checksum, sum).c_str());
   } catch (const std::exception& e) {
     std::cerr << "tetdrill-render-bench: error: " << e.what() << "\n";
     return 2;
