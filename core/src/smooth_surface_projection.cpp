@@ -34,6 +34,9 @@ double segmentDistance(const Vec3& p, const Capsule& c, Vec3& closest) {
 // double, each off by far less than this for coordinates below 1e6 mm.
 constexpr double kBoundTol = 1e-6;
 
+// distanceAmong scans lists up to this long plainly (the bounds cost more than they skip).
+constexpr std::size_t kPlainScanIds = 4;
+
 std::array<double, 4> capsuleBound(const Capsule& c) {
   const Vec3 m = scale(add(c.a, c.b), 0.5);
   return {m[0], m[1], m[2], 0.5 * dist(c.a, c.b) + c.radius};
@@ -114,6 +117,26 @@ const std::vector<std::uint32_t>* SweptBoundary::cellOf(const Vec3& p) const {
 bool SweptBoundary::distanceAmong(const Vec3& p, std::span<const std::uint32_t> ids, double& sd,
                                   Vec3* grad) const {
   if (ids.empty()) return false;
+  if (ids.size() <= kPlainScanIds) {
+    // A short list (a projection's near capsules): the plain scan itself is cheaper.
+    double best = std::numeric_limits<double>::infinity();
+    Vec3 bestDir{0.0, 0.0, 1.0};
+    for (const std::uint32_t id : ids) {
+      const Capsule& c = capsules_[id];
+      Vec3 q{};
+      const double d = segmentDistance(p, c, q) - c.radius;
+      if (d < best) {
+        best = d;
+        const Vec3 v = sub(p, q);
+        const double n = norm(v);
+        bestDir = n > 1e-12 ? scale(v, 1.0 / n) : perpendicular(sub(c.b, c.a));
+      }
+    }
+    if (!(best <= reach_)) return false;
+    sd = best;
+    if (grad) *grad = bestDir;
+    return true;
+  }
   // Bit for bit the plain scan (ascending, the first minimum on ties), fewer exact distances:
   // the capsule with the nearest midpoint gives an upper bound u of the minimum, and a capsule
   // whose lower bound exceeds min(u, reach) can neither be the minimum nor tie with it.
@@ -160,6 +183,11 @@ bool SweptBoundary::signedDistance(const Vec3& p, double& sd, Vec3* grad) const 
 
 bool SweptBoundary::nearCapsules(const Vec3& p, double extra, std::vector<std::uint32_t>& ids,
                                  double& sd) const {
+  return nearCapsules(p, extra, ids, sd, nullptr);
+}
+
+bool SweptBoundary::nearCapsules(const Vec3& p, double extra, std::vector<std::uint32_t>& ids,
+                                 double& sd, Vec3* grad) const {
   ids.clear();
   const std::vector<std::uint32_t>* cell = cellOf(p);
   if (cell == nullptr) return false;
@@ -167,17 +195,27 @@ bool SweptBoundary::nearCapsules(const Vec3& p, double extra, std::vector<std::u
   // extra (a margin for rounding).
   const double within = reach_ + extra + 1e-9;
   double best = std::numeric_limits<double>::infinity();
+  Vec3 bestDir{0.0, 0.0, 1.0};
   for (const std::uint32_t id : *cell) {
     // A capsule beyond `within` is not listed, and only changes sd when sd > reach (false).
     if (beyond(p, bounds_[id], within)) continue;
     const Capsule& c = capsules_[id];
     Vec3 q{};
     const double d = segmentDistance(p, c, q) - c.radius;
-    best = std::min(best, d);
+    if (d < best) {
+      best = d;
+      // As distanceAmong: the first minimum's direction (it is listed: d <= reach < within).
+      if (grad) {
+        const Vec3 v = sub(p, q);
+        const double n = norm(v);
+        bestDir = n > 1e-12 ? scale(v, 1.0 / n) : perpendicular(sub(c.b, c.a));
+      }
+    }
     if (d <= within) ids.push_back(id);
   }
   if (!(best <= reach_)) return false;
   sd = best;
+  if (grad) *grad = bestDir;
   return true;
 }
 
@@ -195,9 +233,19 @@ bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims,
       [this, near](const Vec3& x, double& f, Vec3* g) { return distanceAmong(x, near, f, g); });
 }
 
+bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
+                            double* guard, std::span<const std::uint32_t> near, double sdAtP,
+                            const Vec3& gradAtP) const {
+  const Eval0 first{sdAtP, gradAtP};
+  return projectWith(
+      p, basis, dims, maxMove, guard,
+      [this, near](const Vec3& x, double& f, Vec3* g) { return distanceAmong(x, near, f, g); },
+      &first);
+}
+
 template <class Eval>
 bool SweptBoundary::projectWith(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
-                                double* guard, const Eval& signedDist) const {
+                                double* guard, const Eval& signedDist, const Eval0* first) const {
   // guard: max over the evaluated points x of (f(x), or reach_ where none is near) + |x - p|
   // (see SmoothProjector::move). A capsule C changes the result only if d_C(x) <= f(x) at some
   // evaluated x, and d_C(x) >= d_C(p) - |x - p|. The Newton iterates approach the boundary, so f
@@ -214,11 +262,22 @@ bool SweptBoundary::projectWith(Vec3& p, const std::array<Vec3, 3>& basis, int d
   };
   if (dims <= 0) return done(false);
   Vec3 x = p;
+  bool converged = false;
   for (int iter = 0; iter < 16; ++iter) {
     double f = 0.0;
     Vec3 g{};
-    if (!eval(x, f, &g)) return done(false);
-    if (std::abs(f) < 1e-10) break;
+    if (iter == 0 && first != nullptr) {
+      // The value at p, known (nearCapsules): what eval(p) gives, bit for bit.
+      f = first->f;
+      g = first->grad;
+      worst = std::max(worst, f + dist(x, p));
+    } else if (!eval(x, f, &g)) {
+      return done(false);
+    }
+    if (std::abs(f) < 1e-10) {
+      converged = true;  // evaluated at x just now: the check below would give the same
+      break;
+    }
     Vec3 gt{0.0, 0.0, 0.0};
     for (int k = 0; k < dims; ++k) gt = add(gt, scale(basis[k], dot(g, basis[k])));
     const double gt2 = norm2(gt);
@@ -230,7 +289,7 @@ bool SweptBoundary::projectWith(Vec3& p, const std::array<Vec3, 3>& basis, int d
     if (dist(x, p) > maxMove) return done(false);  // not evaluated: every x evaluated is within
   }
   double f = 0.0;
-  if (!eval(x, f, nullptr) || std::abs(f) > 1e-7) return done(false);
+  if (!converged && (!eval(x, f, nullptr) || std::abs(f) > 1e-7)) return done(false);
   p = x;
   return done(true);
 }
@@ -357,12 +416,13 @@ bool SmoothProjector::move(Vec3& p, const SurfaceConstraint& c, bool rimOutside,
   // found once: the iterations look at those only (the same result, bit for bit).
   thread_local std::vector<std::uint32_t> near;
   double sd = 0.0;
-  const bool isNear = swept_.nearCapsules(p, maxMove, near, sd);
+  Vec3 grad{};
+  const bool isNear = swept_.nearCapsules(p, maxMove, near, sd, &grad);
   // Decided by the value at p alone: only a capsule at least as close as that value changes it.
   if (guard) *guard = isNear ? sd : swept_.reach();
   if (!isNear || std::abs(sd) > band_) return false;
   if (c.planes > 0 && sd > 0 && !rimOutside) return false;
-  return swept_.project(p, basis, dims, maxMove, guard, near);
+  return swept_.project(p, basis, dims, maxMove, guard, near, sd, grad);
 }
 
 }  // namespace tetdrill::core

@@ -58,8 +58,15 @@ class SweptBoundary {
   /// point within `extra` of p. project() given that list looks at those capsules only, with
   /// the same result bit for bit.
   bool nearCapsules(const Vec3& p, double extra, std::vector<std::uint32_t>& ids, double& sd) const;
+  /// The same, and (when true) the gradient signedDistance() gives at p in `grad`.
+  bool nearCapsules(const Vec3& p, double extra, std::vector<std::uint32_t>& ids, double& sd,
+                    Vec3* grad) const;
   bool project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove, double* guard,
                std::span<const std::uint32_t> near) const;
+  /// The same with the signed distance and gradient at p known (nearCapsules): not evaluated
+  /// again, the same result bit for bit.
+  bool project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove, double* guard,
+               std::span<const std::uint32_t> near, double sdAtP, const Vec3& gradAtP) const;
 
  private:
   [[nodiscard]] long long key(long long i, long long j, long long k) const;
@@ -68,9 +75,14 @@ class SweptBoundary {
   /// signedDistance() over the capsules `ids` (ascending) only.
   bool distanceAmong(const Vec3& p, std::span<const std::uint32_t> ids, double& sd,
                      Vec3* grad) const;
+  /// A value already known at the projection's start point.
+  struct Eval0 {
+    double f;
+    Vec3 grad;
+  };
   template <class Eval>
   bool projectWith(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
-                   double* guard, const Eval& signedDist) const;
+                   double* guard, const Eval& signedDist, const Eval0* first = nullptr) const;
   std::vector<Capsule> capsules_;
   /// Per capsule: the midpoint of its axis and half its length plus its radius, so
   /// |p - mid| - that is a lower bound of its signed distance at p (a cheap test that skips it).
