@@ -34,52 +34,93 @@ void styleBone(vtkActor* actor) {
   p->SetInterpolationToPhong();
 }
 
-// Hash of exact coordinates (+0.0 turns -0.0 into +0.0: equal keys hash equally). Lattice
-// points have mostly zero low mantissa bits, so every word goes through a full 64-bit mixer
-// (splitmix64's finaliser) before the table masks the low bits.
-std::uint64_t mix64(std::uint64_t x) {
-  x ^= x >> 30;
-  x *= 0xBF58476D1CE4E5B9ull;
-  x ^= x >> 27;
-  x *= 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
 long long gridKey(long long i, long long j, long long k) {
   constexpr long long kOff = 1LL << 20;
   return ((i + kOff) << 42) ^ ((j + kOff) << 21) ^ (k + kOff);
 }
 
-std::size_t pointHash(const core::Vec3& p) {
+}  // namespace
+
+// Three independent multiplies (not a chain of mixers: this runs for every corner of every
+// re-extracted triangle) and one xor-shift-multiply; the high half is kept, which depends on every
+// bit of the coordinates (their low mantissa bits are mostly zero).
+std::uint32_t ChunkedSurface::cornerHash(const core::Vec3& p) {
   const double c[3] = {p[0] + 0.0, p[1] + 0.0, p[2] + 0.0};
   std::uint64_t h[3];
   std::memcpy(h, c, sizeof h);
-  return static_cast<std::size_t>(mix64(mix64(mix64(h[0]) ^ h[1]) ^ h[2]));
+  std::uint64_t u =
+      h[0] * 0x9E3779B97F4A7C15ull + h[1] * 0xC2B2AE3D27D4EB4Full + h[2] * 0x165667B19E3779F9ull;
+  u ^= u >> 29;
+  u *= 0xBF58476D1CE4E5B9ull;
+  return static_cast<std::uint32_t>(u >> 32);
 }
 
-}  // namespace
-
-ChunkedSurface::SmoothCorner& ChunkedSurface::SmoothCorners::slot(const core::Vec3& p) {
-  if (2 * (count + 1) > slots.size()) grow();
-  const std::size_t mask = slots.size() - 1;
-  std::size_t i = pointHash(p) & mask;
-  while (slots[i].used &&
-         !(slots[i].p[0] == p[0] && slots[i].p[1] == p[1] && slots[i].p[2] == p[2]))
-    i = (i + 1) & mask;
-  return slots[i];
-}
-
-void ChunkedSurface::SmoothCorners::grow() {
-  std::vector<SmoothCorner> old;
-  old.swap(slots);
-  slots.assign(std::max<std::size_t>(64, 2 * old.size()), SmoothCorner{});
-  const std::size_t mask = slots.size() - 1;
-  for (const SmoothCorner& c : old) {
-    if (!c.used) continue;
-    std::size_t i = pointHash(c.p) & mask;
-    while (slots[i].used) i = (i + 1) & mask;
-    slots[i] = c;
+ChunkedSurface::SmoothCorner* ChunkedSurface::SmoothCorners::find(const core::Vec3& p,
+                                                                  std::uint32_t h) {
+  if (index.empty()) return nullptr;
+  const std::size_t mask = index.size() - 1;
+  for (std::size_t i = h & mask; index[i] != 0; i = (i + 1) & mask) {
+    if (static_cast<std::uint32_t>(index[i] >> 32) != h) continue;
+    SmoothCorner& c = entries[static_cast<std::uint32_t>(index[i]) - 1];
+    if (c.p[0] == p[0] && c.p[1] == p[1] && c.p[2] == p[2]) return &c;
   }
+  return nullptr;
+}
+
+ChunkedSurface::SmoothCorner& ChunkedSurface::SmoothCorners::add(const core::Vec3& p,
+                                                                 std::uint32_t h) {
+  if (2 * (entries.size() + 1) > index.size()) growIndex();
+  const std::size_t mask = index.size() - 1;
+  std::size_t i = h & mask;
+  while (index[i] != 0) i = (i + 1) & mask;
+  index[i] = (std::uint64_t{h} << 32) | (entries.size() + 1);
+  entries.emplace_back();
+  entries.back().p = p;
+  return entries.back();
+}
+
+void ChunkedSurface::SmoothCorners::growIndex() {
+  std::vector<std::uint64_t> old;
+  old.swap(index);
+  index.assign(std::max<std::size_t>(64, 2 * old.size()), 0);
+  const std::size_t mask = index.size() - 1;
+  for (const std::uint64_t v : old) {
+    if (v == 0) continue;
+    std::size_t i = static_cast<std::uint32_t>(v >> 32) & mask;
+    while (index[i] != 0) i = (i + 1) & mask;
+    index[i] = v;
+  }
+  if (entries.capacity() < index.size() / 2) entries.reserve(index.size() / 2);
+}
+
+void ChunkedSurface::SmoothCorners::remove(std::size_t k) {
+  recentCount = 0;
+  recentNext = 0;
+  const std::size_t mask = index.size() - 1;
+  // The index slot of entry k, then backward-shift deletion: later slots of the probe chain
+  // move up.
+  auto slotOf = [&](std::size_t e) {
+    const std::uint32_t h = cornerHash(entries[e].p);
+    std::size_t i = h & mask;
+    while (static_cast<std::uint32_t>(index[i]) != e + 1) i = (i + 1) & mask;
+    return i;
+  };
+  std::size_t hole = slotOf(k);
+  for (std::size_t j = (hole + 1) & mask; index[j] != 0; j = (j + 1) & mask) {
+    const std::size_t home = static_cast<std::uint32_t>(index[j] >> 32) & mask;
+    if (((j - home) & mask) >= ((j - hole) & mask)) {
+      index[hole] = index[j];
+      hole = j;
+    }
+  }
+  index[hole] = 0;
+  const std::size_t last = entries.size() - 1;
+  if (k != last) {
+    const std::size_t i = slotOf(last);
+    index[i] = (index[i] & ~std::uint64_t{0xFFFFFFFFu}) | (k + 1);
+    entries[k] = entries[last];
+  }
+  entries.pop_back();
 }
 
 void ChunkedSurface::RootTris::clear() {
@@ -216,22 +257,39 @@ void ChunkedSurface::extract(const core::HierarchicalMesh& mesh, std::uint32_t r
 void ChunkedSurface::smoothPositions(SmoothCorners& sc, const core::VisibleTriangle& t,
                                      const SurfaceShading& shading, float pos[9]) {
   for (int k = 0; k < 3; ++k) {
-    SmoothCorner* c = &sc.slot(t.corners[k]);
-    if (!c->used) {
+    const core::Vec3& p = t.corners[k];
+    SmoothCorner* c = nullptr;
+    for (unsigned j = 0; j < sc.recentCount; ++j) {
+      const core::Vec3& q = sc.recentP[j];
+      if (q[0] == p[0] && q[1] == p[1] && q[2] == p[2]) {
+        c = &sc.entries[sc.recentEntry[j]];
+        break;
+      }
+    }
+    if (c != nullptr) {
+      c->cells |= std::uint64_t{1} << t.cell;
+      std::memcpy(&pos[3 * k], c->moved, sizeof c->moved);
+      continue;
+    }
+    const std::uint32_t h = cornerHash(p);
+    c = sc.find(p, h);
+    if (c == nullptr) {
       double guard = 0.0;
       const core::Vec3 m = shading.smoothCorner(t, k, guard);
       ++smoothProjections_;
-      c->p = t.corners[k];
+      c = &sc.add(p, h);
       c->simplex = SurfaceShading::cornerSimplex(t, k);
       for (int d = 0; d < 3; ++d) c->moved[d] = static_cast<float>(m[d]);
       c->guard = guard + guardSlack_;
       c->cells = 0;
-      c->used = true;
-      ++sc.count;
       if (std::isfinite(c->guard)) maxGuard_ = std::max(maxGuard_, c->guard);
     }
     c->cells |= std::uint64_t{1} << t.cell;
     std::memcpy(&pos[3 * k], c->moved, sizeof c->moved);
+    sc.recentP[sc.recentNext] = p;
+    sc.recentEntry[sc.recentNext] = static_cast<std::uint32_t>(c - sc.entries.data());
+    sc.recentNext = (sc.recentNext + 1) % SmoothCorners::kRecent;
+    sc.recentCount = std::min(sc.recentCount + 1, SmoothCorners::kRecent);
   }
 }
 
@@ -280,17 +338,16 @@ void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
   std::sort(near.begin(), near.end());
   for (const std::uint32_t r : near) {
     SmoothCorners& sc = smooth_[r];
-    if (sc.count == 0) continue;
+    if (sc.entries.empty()) continue;
     const auto& box = rootBox_[r];
     bool apart = false;
     for (int d = 0; d < 3; ++d) apart = apart || box[1][d] < lo[d] || box[0][d] > hi[d];
     if (apart) continue;
     std::uint64_t mask = 0;
-    std::size_t dropped = 0, gone = 0;
-    const std::size_t m = sc.slots.size() - 1;
-    for (std::size_t i = 0; i < sc.slots.size();) {
-      SmoothCorner& c = sc.slots[i];
-      bool inBox = c.used && c.guard > -1e300;
+    std::size_t dropped = 0;
+    for (std::size_t i = 0; i < sc.entries.size();) {
+      SmoothCorner& c = sc.entries[i];
+      bool inBox = c.guard > -1e300;
       for (int d = 0; d < 3 && inBox; ++d) inBox = !(c.p[d] < lo[d] || c.p[d] > hi[d]);
       double dc = 1e300;  // the least signed distance of the capsules
       for (std::size_t k = 0; inBox && k < capsules.size(); ++k)
@@ -318,23 +375,12 @@ void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
         continue;
       }
       // Inside one: mostly material it removes, so not projected now. Dropped; its cells
-      // are shaded again, and it is projected there if it is still on the surface.
+      // are shaded again, and it is projected there if it is still on the surface. The last
+      // entry moves into slot i and is examined next.
       mask |= c.cells;
       ++dropped;
-      ++gone;
-      // Linear probing, backward-shift deletion: later entries of the probe chain move up. Slot i
-      // is examined again (what moved into it may not have been; examining twice is harmless).
-      std::size_t hole = i;
-      for (std::size_t j = (hole + 1) & m; sc.slots[j].used; j = (j + 1) & m) {
-        const std::size_t home = pointHash(sc.slots[j].p) & m;
-        if (((j - home) & m) >= ((j - hole) & m)) {
-          sc.slots[hole] = sc.slots[j];
-          hole = j;
-        }
-      }
-      sc.slots[hole] = SmoothCorner{};
+      sc.remove(i);
     }
-    sc.count -= gone;
     if (dropped == 0) continue;
     // A shallow leaf's triangles carry the first cell it covers (core::kRenderCellDepth): with
     // the first cell of each group and cell 0 they are dropped whenever the leaf is re-visited.

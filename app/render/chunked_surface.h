@@ -132,23 +132,40 @@ class ChunkedSurface {
     /// The same with the corner positions given (9 values).
     void add(const core::VisibleTriangle& t, const SurfaceShading& shading, const float pos9[9]);
   };
-  /// One root's smooth corners (invalidateSmooth): open addressing on the exact coordinates.
+  /// One smooth corner of a root (invalidateSmooth): its exact position (the key), shown
+  /// position, guard and the render cells of the triangles that used it.
   struct SmoothCorner {
     core::Vec3 p{};
-    float moved[3] = {0.0f, 0.0f, 0.0f};
-    bool used = false;
-    std::uint8_t simplex = 0;  ///< SurfaceShading::cornerSimplex
     double guard = 0.0;
     std::uint64_t cells = 0;  ///< render cells of the triangles that used it
+    float moved[3] = {0.0f, 0.0f, 0.0f};
+    std::uint8_t simplex = 0;  ///< SurfaceShading::cornerSimplex
   };
+  /// One root's smooth corners: a dense array (appended in extraction order, so the corners of
+  /// one extraction share cache lines; removal moves the last one into the hole) and an open
+  /// addressing index over it (linear probing, at most half full). An index slot holds the low 32
+  /// bits of the key's hash and the entry + 1 (0: empty), so probing and growing never touch the
+  /// entries and growing copies 8 bytes per slot.
   struct SmoothCorners {
-    std::vector<SmoothCorner> slots;
-    std::size_t count = 0;
-    /// The slot of p: found (used) or free for it.
-    SmoothCorner& slot(const core::Vec3& p);
-    void grow();
+    std::vector<SmoothCorner> entries;
+    std::vector<std::uint64_t> index;
+    /// The last corners looked up (a triangle shares corners with the ones just before it, of
+    /// the same leaf or the next): compared before hashing. Emptied by remove().
+    static constexpr unsigned kRecent = 6;
+    core::Vec3 recentP[kRecent]{};
+    std::uint32_t recentEntry[kRecent]{};
+    unsigned recentCount = 0, recentNext = 0;
+    /// The entry of p (hash h = cornerHash(p)), or nullptr.
+    [[nodiscard]] SmoothCorner* find(const core::Vec3& p, std::uint32_t h);
+    /// Appends an entry for p (not present; hash h) and returns it.
+    SmoothCorner& add(const core::Vec3& p, std::uint32_t h);
+    /// Removes entry k; the last entry takes its place.
+    void remove(std::size_t k);
+    void growIndex();
   };
 
+  /// Hash of an exact corner position (-0.0 as +0.0), as the smooth corner index keeps it.
+  static std::uint32_t cornerHash(const core::Vec3& p);
   Chunk& addChunk();
   /// The smooth positions of t's corners (9 values) from root r's cache `sc`, projected and
   /// cached on a miss.
