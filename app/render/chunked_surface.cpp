@@ -94,8 +94,6 @@ void ChunkedSurface::SmoothCorners::growIndex() {
 }
 
 void ChunkedSurface::SmoothCorners::remove(std::size_t k) {
-  recentCount = 0;
-  recentNext = 0;
   const std::size_t mask = index.size() - 1;
   // The index slot of entry k, then backward-shift deletion: later slots of the probe chain
   // move up.
@@ -258,21 +256,8 @@ void ChunkedSurface::smoothPositions(SmoothCorners& sc, const core::VisibleTrian
                                      const SurfaceShading& shading, float pos[9]) {
   for (int k = 0; k < 3; ++k) {
     const core::Vec3& p = t.corners[k];
-    SmoothCorner* c = nullptr;
-    for (unsigned j = 0; j < sc.recentCount; ++j) {
-      const core::Vec3& q = sc.recentP[j];
-      if (q[0] == p[0] && q[1] == p[1] && q[2] == p[2]) {
-        c = &sc.entries[sc.recentEntry[j]];
-        break;
-      }
-    }
-    if (c != nullptr) {
-      c->cells |= std::uint64_t{1} << t.cell;
-      std::memcpy(&pos[3 * k], c->moved, sizeof c->moved);
-      continue;
-    }
     const std::uint32_t h = cornerHash(p);
-    c = sc.find(p, h);
+    SmoothCorner* c = sc.find(p, h);
     if (c == nullptr) {
       double guard = 0.0;
       const core::Vec3 m = shading.smoothCorner(t, k, guard);
@@ -286,10 +271,6 @@ void ChunkedSurface::smoothPositions(SmoothCorners& sc, const core::VisibleTrian
     }
     c->cells |= std::uint64_t{1} << t.cell;
     std::memcpy(&pos[3 * k], c->moved, sizeof c->moved);
-    sc.recentP[sc.recentNext] = p;
-    sc.recentEntry[sc.recentNext] = static_cast<std::uint32_t>(c - sc.entries.data());
-    sc.recentNext = (sc.recentNext + 1) % SmoothCorners::kRecent;
-    sc.recentCount = std::min(sc.recentCount + 1, SmoothCorners::kRecent);
   }
 }
 

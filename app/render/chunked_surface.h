@@ -149,12 +149,6 @@ class ChunkedSurface {
   struct SmoothCorners {
     std::vector<SmoothCorner> entries;
     std::vector<std::uint64_t> index;
-    /// The last corners looked up (a triangle shares corners with the ones just before it, of
-    /// the same leaf or the next): compared before hashing. Emptied by remove().
-    static constexpr unsigned kRecent = 6;
-    core::Vec3 recentP[kRecent]{};
-    std::uint32_t recentEntry[kRecent]{};
-    unsigned recentCount = 0, recentNext = 0;
     /// The entry of p (hash h = cornerHash(p)), or nullptr.
     [[nodiscard]] SmoothCorner* find(const core::Vec3& p, std::uint32_t h);
     /// Appends an entry for p (not present; hash h) and returns it.
