@@ -5,6 +5,7 @@
 #include <atomic>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <type_traits>
@@ -87,12 +88,38 @@ void settleNode(HierarchyState& h, std::uint64_t slot, bool allErased, bool coll
 // what the serial walk does.
 inline constexpr std::uint64_t kVirtual = std::uint64_t{1} << 63;
 
+// The expiry skip (doc/02-erosion.md, "Expiry"). kInf: a clearance that never runs out (an
+// erased node), -kInf: none known (expired).
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The largest float not above x (the stored expiry must never exceed the proven bound).
+float floatBelow(double x) {
+  if (!(x == x)) return HierarchyState::kExpired;  // NaN: nothing proven
+  float f = static_cast<float>(x);
+  if (static_cast<double>(f) > x) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  return f;
+}
+
 template <class Strategy, bool kPlan = false>
 class FrontierWalk {
  public:
   FrontierWalk(HierarchyState& h, const CapsuleQuery& tool, Strategy& strategy,
-               const SweepSkip& skip, PlanBuffer* plan = nullptr)
-      : h_(h), tool_(tool), strategy_(strategy), skip_(skip), plan_(plan) {}
+               const SweepSkip& skip, PlanBuffer* plan = nullptr, bool expiry = false)
+      : h_(h), tool_(tool), strategy_(strategy), skip_(skip), plan_(plan), kin_(expiry) {
+    if (kin_) {
+      now_ = h.travelled;
+      double mag = 1.0 + tool.radius + h.coordMag;
+      for (int j = 0; j < 3; ++j) mag += std::max(std::abs(tool.a[j]), std::abs(tool.b[j]));
+      margin_ = 1e-8 * mag;
+      slack_ = h.params.expiryTestSlackMm;
+    }
+  }
+
+  // Whether root r (internal) holds no leaf this step can change (its expiry has not come).
+  [[nodiscard]] bool rootUnexpired(std::uint32_t r) const {
+    const std::uint32_t s = h_.pool[r];
+    return kin_ && isInternal(s) && stored(h_.blockBase(s)) > 0;
+  }
 
   std::uint64_t visited = 0;  // nodes classified or tested (StepResult::visitedNodes)
 
@@ -103,8 +130,12 @@ class FrontierWalk {
              const std::array<Vec3, 4>& p, LazyRefs& lr) {
     const std::uint32_t s = state(slot);
     std::uint64_t base = 0;
+    clear_ = -kInf;  // set below where something better is known
     if (!isInternal(s)) {
-      if (s & kErased) return true;
+      if (s & kErased) {
+        clear_ = kInf;
+        return true;
+      }
       if (cls == Classification::kInside) {
         if (free(p)) return take(r, slot, idx, depth, p, lr);
         // Protected (protection.h): refined like a crossing leaf, kept at the limit.
@@ -114,9 +145,13 @@ class FrontierWalk {
         }
       } else if (!refinable(h_.params, depth, p)) {
         // A crossing leaf at the limit is eroded iff its centroid is inside the capsule.
-        if (segDist2(tool_, centroid(p)) <= tool_.radius * tool_.radius) {
+        const double g2 = segDist2(tool_, centroid(p));
+        if (g2 <= tool_.radius * tool_.radius) {
           if (free(p)) return take(r, slot, idx, depth, p, lr);
           keep();
+        } else if (kin_) {
+          // It changes only once its centroid is inside the capsule.
+          clear_ = std::sqrt(g2) - tool_.radius;
         }
         return false;
       }
@@ -141,10 +176,13 @@ class FrontierWalk {
             const std::array<Vec3, 4>& p, LazyRefs& lr) {
     if constexpr (kPlan) {
       plan_->add(PlanOp::kTake, slot, idx, depth, &lr.get(r));
+      clear_ = kInf;
       return true;
     } else {
       strategy_.take(h_, tool_, ErodeHit{r, slot, idx, depth, p, lr});
-      return isErased(h_.pool[slot]);
+      const bool gone = isErased(h_.pool[slot]);
+      clear_ = gone ? kInf : -kInf;
+      return gone;
     }
   }
 
@@ -190,6 +228,49 @@ class FrontierWalk {
     for (const Vec3& q : p) minV = std::min(minV, dot(sub(mid(g, q), tool_.a), u));
     const double maxS = std::max(0.0, dot(tool_.ab, u));
     return (minV - maxS) / ul > tool_.radius + margin;
+  }
+
+  // ---- the expiry skip (doc/02-erosion.md, "Expiry") -------------------------------------------
+  // A lower bound (mm) of the clearance of the tet p from this step's capsule: of the distance
+  // between any point of it and the axis, minus the radius. A bounding sphere about the centroid,
+  // or the plane normal to the direction from the nearest axis point to the centroid: for x in
+  // the tet and y on the axis, (x - y) . u >= min over vertices of (q - a) . u - max(0, ab . u).
+  [[nodiscard]] double tetClearance(const std::array<Vec3, 4>& p) const {
+    const Vec3 g = centroid(p);
+    double rr = 0.0;
+    for (const Vec3& q : p) rr = std::max(rr, dot(sub(q, g), sub(q, g)));
+    double lb = std::sqrt(segDist2(tool_, g)) - std::sqrt(rr);
+    const Vec3 ag = sub(g, tool_.a);
+    const double t = std::clamp(dot(ag, tool_.ab) * tool_.invL2, 0.0, 1.0);
+    const Vec3 u = {ag[0] - t * tool_.ab[0], ag[1] - t * tool_.ab[1], ag[2] - t * tool_.ab[2]};
+    const double ul = std::sqrt(dot(u, u));
+    if (ul > 0) {
+      double minV = kInf;
+      for (const Vec3& q : p) minV = std::min(minV, dot(sub(q, tool_.a), u));
+      lb = std::max(lb, (minV - std::max(0.0, dot(tool_.ab, u))) / ul);
+    }
+    return lb - tool_.radius;
+  }
+  // The stored expiry of the internal node whose children are at `base`, minus the odometer now
+  // (> 0: no leaf of the node can change this step). A virtual block has none.
+  [[nodiscard]] double stored(std::uint64_t base) const {
+    if (base & kVirtual) return -kInf;
+    const std::uint64_t b = (base - h_.nRoots()) >> 3;
+    return static_cast<double>(h_.expiry[b]) - now_;
+  }
+  // Stores the expiry of the node whose children are at `base`: the odometer now plus the
+  // clearance of its leaves, less the margin, rounded down.
+  void store(std::uint64_t base, double clear) {
+    const float e = floatBelow(clear == kInf ? kInf : now_ + (clear - margin_ + slack_));
+    if (base & kVirtual) {
+      if constexpr (kPlan) {
+        std::uint32_t bits = 0;
+        std::memcpy(&bits, &e, sizeof bits);
+        plan_->add(PlanOp::kExpire, base, bits, 0, nullptr);
+      }
+      return;
+    }
+    h_.expiry[(base - h_.nRoots()) >> 3] = e;
   }
 
   // Without a Protection every node may be eroded (and nothing else is evaluated).
@@ -284,6 +365,18 @@ class FrontierWalk {
     visited += bitCount8(tests);
     const std::uint32_t work = tests & (~leaves | near);
     bool allErased = (nonErased & ~work) == 0;
+    // The expiry: the nearest centroid of the live leaves not visited, and what the visits say.
+    double minG2 = kInf, clear = kInf;
+    if (kin_) {
+      for (int c = 0; c < 8; ++c) {
+        if (!(nonErased >> c & 1u) || (work >> c & 1u)) continue;
+        if (leaves >> c & 1u) {
+          minG2 = std::min(minG2, g2[c]);
+        } else {
+          clear = -kInf;
+        }
+      }
+    }
     std::uint32_t tested = 0, in = 0;  // the points tested so far, and those inside
     const std::array<NbRef, 4>* myRefs = nullptr;
     for (std::uint32_t w = work; w != 0; w &= w - 1) {
@@ -302,6 +395,7 @@ class FrontierWalk {
       }
       if (!allIn && leaf && g2[c] > tool_.r2) {
         allErased = false;
+        minG2 = std::min(minG2, g2[c]);
         continue;  // a limit leaf whose centroid is outside stays: no visit needed
       }
       const Classification ccls = allIn ? Classification::kInside : Classification::kCrossing;
@@ -311,9 +405,17 @@ class FrontierWalk {
       clr.parentIdx = idx;
       clr.child = c;
       const bool gone = visit(ccls, r, base + c, scheme::childIndex(idx, c), depth + 1, cp, clr);
+      clear = std::min(clear, clear_);
       allErased = allErased && gone;
     }
-    return settle(slot, allErased);
+    if (kin_) {
+      // A limit leaf changes only once its centroid is inside the capsule.
+      if (minG2 < kInf) clear = std::min(clear, std::sqrt(minG2) - tool_.radius);
+      store(base, clear);
+    }
+    const bool gone = settle(slot, allErased);
+    clear_ = gone ? kInf : clear;
+    return gone;
   }
 
   bool visitChildren(std::uint32_t r, std::uint64_t slot, std::uint64_t base, std::uint64_t idx,
@@ -327,7 +429,7 @@ class FrontierWalk {
     // by 1/2 about its centroid: when that ball is outside the capsule with a margin far above
     // rounding, no child can change and none is tested (incremental erosion only: the full walk
     // stays the reference that tests every node).
-    if (childAtLimit && h_.params.incremental && centroidsOutside(p)) {
+    if (childAtLimit && h_.params.incremental && !kin_ && centroidsOutside(p)) {
       bool allErased = true;
       for (int c = 0; c < 8; ++c) allErased = allErased && isErased(state(base + c));
       return settle(slot, allErased);
@@ -348,18 +450,33 @@ class FrontierWalk {
     // The children's states before their visits.
     std::array<std::uint32_t, 8> cs;
     for (int c = 0; c < 8; ++c) cs[c] = state(base + c);
+    // The expiry skip: internal children whose expiry has not come hold no leaf this step can
+    // change, and are skipped like the sweep's (their clearance left, in `own`).
+    std::uint32_t unexpired = 0;
+    std::array<double, 8> own;
+    own.fill(-kInf);
+    if (kin_ && !(base & kVirtual)) {
+      for (int c = 0; c < 8; ++c) {
+        if (!isInternal(cs[c])) continue;
+        own[c] = stored(h_.blockBase(cs[c]));
+        unexpired |= static_cast<std::uint32_t>(own[c] > 0) << c;
+      }
+    }
     // Only the points of children with material left are tested (erased children are skipped).
     std::uint32_t needed = 0;
     for (int c = 0; c < 8; ++c) {
-      if (isErased(cs[c]) || (skipped >> c & 1u)) continue;
+      if (isErased(cs[c]) || ((skipped | unexpired) >> c & 1u)) continue;
       for (int k = 0; k < 4; ++k) needed |= 1u << kChildPoint[c][k];
     }
+    double clear = kInf;  // the expiry: the least clearance of the children's leaves
     for (int k = 0; k < 10; ++k) in[k] = (needed >> k & 1u) && segDist2(tool_, pts[k]) <= tool_.r2;
     bool allErased = true;
     for (int c = 0; c < 8; ++c) {
       if (isErased(cs[c])) continue;  // nothing left to erode there
-      if (skipped >> c & 1u) {
+      if ((skipped | unexpired) >> c & 1u) {
         allErased = false;  // not erased, and stays so
+        // A child the sweep skips has no fresh bound: its stored expiry (or none).
+        clear = std::min(clear, own[c]);
         continue;
       }
       ++visited;
@@ -385,10 +502,19 @@ class FrontierWalk {
         clr.parentIdx = idx;
         clr.child = c;
         gone = visit(ccls, r, base + c, scheme::childIndex(idx, c), depth + 1, cp, clr);
+        clear = std::min(clear, clear_);
+      } else if (kin_) {
+        // Outside: every leaf below lies in the tet, so the tet's clearance bounds theirs (a
+        // refinable leaf changes only when the precise classification finds it not outside, a
+        // leaf at the limit only when its centroid is inside).
+        clear = std::min(clear, std::max(own[c], tetClearance(cp)));
       }
       allErased = allErased && gone;
     }
-    return settle(slot, allErased);
+    if (kin_) store(base, clear);
+    const bool gone = settle(slot, allErased);
+    clear_ = gone ? kInf : clear;
+    return gone;
   }
 
   // The end of a node's visit (settleNode); returns whether the node collapsed.
@@ -411,6 +537,13 @@ class FrontierWalk {
   Strategy& strategy_;
   const SweepSkip& skip_;
   PlanBuffer* plan_;
+  // The expiry skip: on, the odometer now, the rounding margin and the test hook's slack (mm).
+  bool kin_ = false;
+  double now_ = 0.0;
+  double margin_ = 0.0;
+  double slack_ = 0.0;
+  // The clearance of the node the last visit() returned for, relative to the odometer now.
+  double clear_ = -kInf;
 };
 
 // The classification of a root that the walk starts from.
@@ -454,6 +587,14 @@ void applyPlan(HierarchyState& h, std::uint32_t r, const PlanBuffer& b, const Ro
       case PlanOp::kCollapse:
         settleNode(h, slot, true, true);
         break;
+      case PlanOp::kExpire: {
+        const std::uint64_t blk = (slot - h.nRoots()) >> 3;
+        const auto bits = static_cast<std::uint32_t>(op.index);
+        float e = HierarchyState::kExpired;
+        std::memcpy(&e, &bits, sizeof e);
+        if (blk < h.expiry.size()) h.expiry[blk] = e;
+        break;
+      }
     }
   }
 }
@@ -462,7 +603,7 @@ void applyPlan(HierarchyState& h, std::uint32_t r, const PlanBuffer& b, const Ro
 // (read-only, any thread may take any root), then applied serially in the order of h.near, so
 // the state is byte for byte that of the serial walk whatever the thread count or the timing
 // (tests/core/test_parallel_erosion.cpp).
-void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip) {
+void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip, bool expiry) {
   const int n = h.params.threads;
   ErosionParallel& par = h.parallel;
   if (!par.pool || par.pool->size() != n) {
@@ -480,9 +621,9 @@ void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& 
   sc.roots.assign(h.near.size(), RootPlan{});
   std::atomic<std::size_t> next{0};
   EraseOnContact strategy;
-  const std::function<void(int)> job = [&h, &tool, &skip, &sc, &next, &strategy](int t) {
+  const std::function<void(int)> job = [&h, &tool, &skip, &sc, &next, &strategy, expiry](int t) {
     PlanBuffer& buf = sc.buffers[static_cast<std::size_t>(t)];
-    FrontierWalk<EraseOnContact, true> walk(h, tool, strategy, skip, &buf);
+    FrontierWalk<EraseOnContact, true> walk(h, tool, strategy, skip, &buf, expiry);
     for (;;) {
       const std::size_t i = next.fetch_add(1, std::memory_order_relaxed);
       if (i >= h.near.size()) break;
@@ -491,7 +632,9 @@ void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& 
       rp.buffer = t;
       rp.begin = buf.ops.size();
       const auto p = h.rootPoints(r);
-      if (skip.mode != SweepSkip::Mode::kHalfSpace || !skip.skips(p)) {
+      if (walk.rootUnexpired(r)) {
+        // nothing this step can change (the expiry skip)
+      } else if (skip.mode != SweepSkip::Mode::kHalfSpace || !skip.skips(p)) {
         ++walk.visited;
         const Classification cls = classifyRoot(h, tool, p);
         if (cls != Classification::kOutside) {
@@ -532,7 +675,7 @@ ErosionParallel::~ErosionParallel() = default;
 
 template <class Strategy>
 bool walkFrontier(HierarchyState& h, const CapsuleQuery& tool, Strategy& strategy,
-                  const SweepSkip& skip) {
+                  const SweepSkip& skip, bool expiry) {
   // A non-finite or empty tool erodes nothing (no exceptions in the haptic loop).
   bool finite = std::isfinite(tool.radius) && tool.radius > 0;
   for (int j = 0; j < 3; ++j)
@@ -542,12 +685,13 @@ bool walkFrontier(HierarchyState& h, const CapsuleQuery& tool, Strategy& strateg
   h.grid.near(tool.a, tool.b, tool.radius, h.near);
   if constexpr (std::is_same_v<Strategy, EraseOnContact>) {
     if (h.params.threads > 1 && h.near.size() > 1) {
-      walkParallel(h, tool, skip);
+      walkParallel(h, tool, skip, expiry);
       return true;
     }
   }
-  FrontierWalk<Strategy> walk(h, tool, strategy, skip);
+  FrontierWalk<Strategy> walk(h, tool, strategy, skip, nullptr, expiry);
   for (const std::uint32_t r : h.near) {
+    if (walk.rootUnexpired(r)) continue;
     const auto p = h.rootPoints(r);
     if (skip.mode == SweepSkip::Mode::kHalfSpace && skip.skips(p)) continue;
     ++walk.visited;
@@ -562,9 +706,9 @@ bool walkFrontier(HierarchyState& h, const CapsuleQuery& tool, Strategy& strateg
 }
 
 template bool walkFrontier<EraseOnContact>(HierarchyState&, const CapsuleQuery&, EraseOnContact&,
-                                           const SweepSkip&);
+                                           const SweepSkip&, bool);
 template bool walkFrontier<CollectForBudget>(HierarchyState&, const CapsuleQuery&,
-                                             CollectForBudget&, const SweepSkip&);
+                                             CollectForBudget&, const SweepSkip&, bool);
 
 namespace {
 
@@ -587,6 +731,53 @@ SweepSkip skipFor(HierarchyState& h, const CapsuleQuery& tool) {
   return sweepSkip(CapsuleQuery(h.swept), tool);
 }
 
+// The expiry skip's odometer (doc/02-erosion.md, "Expiry"): whether this plain step may use it,
+// after advancing h.travelled by D, at least how much closer the capsule C can come to any
+// point than the last one P did: for g anywhere, |g - axisC| >= |g - axisP| - max over C's axis
+// of the distance to P's axis (its ends: the distance to a segment is convex), so
+//   |g - axisC| - rC >= |g - axisP| - rP - (that + max(0, rC - rP)).
+// Stale expiries (anything but a plain step changed the hierarchies, or the skip was off) are
+// all forgotten first.
+bool advanceExpiry(HierarchyState& h, const Capsule& c) {
+  if (!h.params.incremental || !h.params.expirySkip) {
+    h.expiryStale = true;
+    return false;
+  }
+  bool finite = std::isfinite(c.radius) && c.radius > 0;
+  for (int j = 0; j < 3; ++j) finite = finite && std::isfinite(c.a[j]) && std::isfinite(c.b[j]);
+  if (!finite) return false;  // the walk does nothing: the odometer does not count it
+  const std::size_t nBlocks = (h.pool.size() - h.nRoots()) / 8;
+  if (h.expiryStale || h.expiry.size() != nBlocks) {
+    h.expiry.assign(nBlocks, HierarchyState::kExpired);
+    h.travelled = 0.0;
+    h.expiryHavePrev = false;
+    h.expiryStale = false;
+    std::array<double, 3> m{};
+    for (std::size_t i = 0; i < h.mesh.points.size(); ++i) {
+      m[i % 3] = std::max(m[i % 3], std::abs(h.mesh.points[i]));
+    }
+    h.coordMag = m[0] + m[1] + m[2];
+  }
+  if (h.expiryHavePrev) {
+    const CapsuleQuery prev(h.expiryPrev);
+    double mag = 1.0 + c.radius + prev.radius + h.coordMag;
+    for (int j = 0; j < 3; ++j) {
+      mag +=
+          std::max({std::abs(c.a[j]), std::abs(c.b[j]), std::abs(prev.a[j]), std::abs(prev.b[j])});
+    }
+    const double d = std::sqrt(std::max(segDist2(prev, c.a), segDist2(prev, c.b)));
+    h.travelled += d + std::max(0.0, c.radius - prev.radius) + 1e-8 * mag;
+  }
+  h.expiryPrev = c;
+  h.expiryHavePrev = true;
+  // Keep the odometer small, so that floats keep their precision: subtract it from every expiry.
+  if (h.travelled > 32.0) {
+    for (float& e : h.expiry) e = floatBelow(static_cast<double>(e) - h.travelled);
+    h.travelled = 0.0;
+  }
+  return true;
+}
+
 }  // namespace
 
 StepResult erode(HierarchyState& h, const Capsule& capsule) {
@@ -596,7 +787,8 @@ StepResult erode(HierarchyState& h, const Capsule& capsule) {
   h.clearChanged();
   EraseOnContact strategy;
   const SweepSkip skip = skipFor(h, tool);
-  h.sweptValid = walkFrontier(h, tool, strategy, skip);
+  const bool expiry = advanceExpiry(h, capsule);
+  h.sweptValid = walkFrontier(h, tool, strategy, skip, expiry);
   h.swept = capsule;
   h.step = nullptr;
   h.takeChanged(res);

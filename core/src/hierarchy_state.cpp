@@ -79,7 +79,7 @@ HierarchyStats HierarchyState::stats() const {
   for (std::uint32_t r = 0; r < nRoots(); ++r) countLeaves(r, st);
   st.bytes = pool.capacity() * sizeof(std::uint32_t) +
              freeBlocks.capacity() * sizeof(std::uint32_t) +
-             liveUnits.capacity() * sizeof(std::uint64_t);
+             liveUnits.capacity() * sizeof(std::uint64_t) + expiry.capacity() * sizeof(float);
   st.bytesPerNode = st.nodes ? static_cast<double>(st.bytes) / static_cast<double>(st.nodes) : 0.0;
   return st;
 }
