@@ -205,7 +205,9 @@ class FrontierWalk {
   // Whether the centroids of all 8 children of the node with corners p are certainly outside the
   // capsule: they lie within half the node's circumradius about its centroid g (corner child k's
   // centroid is (g + p[k]) / 2, the 4 inner ones are nearer g).
-  bool centroidsOutside(const std::array<Vec3, 4>& p) const {
+  // `clear` (the expiry skip) receives a lower bound of the clearance of those centroids when
+  // they are outside.
+  bool centroidsOutside(const std::array<Vec3, 4>& p, double& clear) const {
     const Vec3 g = centroid(p);
     double rr = 0.0, mag = 1.0 + tool_.radius;
     for (const Vec3& q : p) rr = std::max(rr, dot(sub(q, g), sub(q, g)));
@@ -214,7 +216,11 @@ class FrontierWalk {
     }
     const double margin = 1e-9 * mag;
     const double reach = tool_.radius + 0.5 * std::sqrt(rr) + margin;
-    if (segDist2(tool_, g) > reach * reach) return true;
+    const double g2 = segDist2(tool_, g);
+    if (g2 > reach * reach) {
+      if (kin_) clear = std::sqrt(g2) - 0.5 * std::sqrt(rr) - tool_.radius;
+      return true;
+    }
     // The centroids also lie in the node scaled by 1/2 about g (an inner child's centroid has
     // barycentric coordinates of at least 1/8, like every point of the scaled tet): a plane
     // normal to the direction from the nearest axis point to g that separates that tet from the
@@ -227,7 +233,10 @@ class FrontierWalk {
     double minV = std::numeric_limits<double>::infinity();
     for (const Vec3& q : p) minV = std::min(minV, dot(sub(mid(g, q), tool_.a), u));
     const double maxS = std::max(0.0, dot(tool_.ab, u));
-    return (minV - maxS) / ul > tool_.radius + margin;
+    const double sep = (minV - maxS) / ul;
+    if (!(sep > tool_.radius + margin)) return false;
+    if (kin_) clear = sep - tool_.radius;
+    return true;
   }
 
   // ---- the expiry skip (doc/02-erosion.md, "Expiry") -------------------------------------------
@@ -429,10 +438,14 @@ class FrontierWalk {
     // by 1/2 about its centroid: when that ball is outside the capsule with a margin far above
     // rounding, no child can change and none is tested (incremental erosion only: the full walk
     // stays the reference that tests every node).
-    if (childAtLimit && h_.params.incremental && !kin_ && centroidsOutside(p)) {
+    double outClear = kInf;
+    if (childAtLimit && h_.params.incremental && centroidsOutside(p, outClear)) {
       bool allErased = true;
       for (int c = 0; c < 8; ++c) allErased = allErased && isErased(state(base + c));
-      return settle(slot, allErased);
+      if (kin_) store(base, outClear);
+      const bool gone = settle(slot, allErased);
+      clear_ = gone ? kInf : outClear;
+      return gone;
     }
     // The full walk keeps the plain loop below at the limit too: it is the reference that
     // tests/core/test_incremental_erosion.cpp compares visitLimitChildren against.
