@@ -5,7 +5,6 @@
 #include <atomic>
 #include <bit>
 #include <cmath>
-#include <cstring>
 #include <functional>
 #include <limits>
 #include <type_traits>
@@ -88,37 +87,81 @@ void settleNode(HierarchyState& h, std::uint64_t slot, bool allErased, bool coll
 // what the serial walk does.
 inline constexpr std::uint64_t kVirtual = std::uint64_t{1} << 63;
 
-// The expiry skip (doc/02-erosion.md, "Expiry"). kInf: a clearance that never runs out (an
-// erased node), -kInf: none known (expired).
-inline constexpr double kInf = std::numeric_limits<double>::infinity();
+// The plane skip (doc/02-erosion.md, "Cached separating planes"): a block's plane packs a
+// direction w (an index into an octahedral grid of kDirN x kDirN unit vectors) and a level s,
+// quantized in steps of planeStep(h) from -h.planeRange; q = 0 is "no plane".
+inline constexpr int kDirBits = 6;
+inline constexpr std::uint32_t kDirN = 1u << kDirBits;
+inline constexpr std::uint32_t kDirMask = kDirN * kDirN - 1;
+inline constexpr int kLevelShift = 2 * kDirBits;
+inline constexpr std::uint32_t kLevelMax = (1u << (32 - kLevelShift)) - 1;
+inline double planeStep(const HierarchyState& h) {
+  return 2.0 * h.planeRange / static_cast<double>(kLevelMax);
+}
 
-// The largest float not above x (the stored expiry must never exceed the proven bound).
-float floatBelow(double x) {
-  if (!(x == x)) return HierarchyState::kExpired;  // NaN: nothing proven
-  float f = static_cast<float>(x);
-  if (static_cast<double>(f) > x) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
-  return f;
+// The unit vector of direction index d (any index is a valid direction; the test only needs the
+// stored and the tested w to be the same).
+Vec3 computePlaneDirection(std::uint32_t d) {
+  const double x0 = (static_cast<double>(d % kDirN) + 0.5) * (2.0 / kDirN) - 1.0;
+  const double y0 = (static_cast<double>(d / kDirN) + 0.5) * (2.0 / kDirN) - 1.0;
+  const double z = 1.0 - std::abs(x0) - std::abs(y0);
+  double x = x0, y = y0;
+  if (z < 0) {
+    x = (1.0 - std::abs(y0)) * (x0 < 0 ? -1.0 : 1.0);
+    y = (1.0 - std::abs(x0)) * (y0 < 0 ? -1.0 : 1.0);
+  }
+  const double inv = 1.0 / std::sqrt(x * x + y * y + z * z);
+  return {x * inv, y * inv, z * inv};
+}
+// The same from a table (kDirN^2 entries, made once).
+struct PlaneDirections {
+  std::array<Vec3, kDirN * kDirN> w;
+  PlaneDirections() {
+    for (std::uint32_t d = 0; d < kDirN * kDirN; ++d) w[d] = computePlaneDirection(d);
+  }
+};
+const Vec3& planeDirection(std::uint32_t d) {
+  static const PlaneDirections table;
+  return table.w[d];
+}
+// The direction index nearest u (u != 0).
+std::uint32_t planeDirectionIndex(const Vec3& u) {
+  const double l1 = std::abs(u[0]) + std::abs(u[1]) + std::abs(u[2]);
+  const double inv = 1.0 / l1;
+  double x = u[0] * inv, y = u[1] * inv;
+  if (u[2] < 0) {
+    const double fx = (1.0 - std::abs(y)) * (x < 0 ? -1.0 : 1.0);
+    const double fy = (1.0 - std::abs(x)) * (y < 0 ? -1.0 : 1.0);
+    x = fx;
+    y = fy;
+  }
+  const auto cell = [](double v) {
+    // v in [-1, 1] (NaN-free: u != 0): truncation is the floor of a non-negative number.
+    const int c = static_cast<int>((v + 1.0) * (0.5 * kDirN));
+    return static_cast<std::uint32_t>(std::clamp(c, 0, static_cast<int>(kDirN) - 1));
+  };
+  return cell(y) * kDirN + cell(x);
 }
 
 template <class Strategy, bool kPlan = false>
 class FrontierWalk {
  public:
   FrontierWalk(HierarchyState& h, const CapsuleQuery& tool, Strategy& strategy,
-               const SweepSkip& skip, PlanBuffer* plan = nullptr, bool expiry = false)
-      : h_(h), tool_(tool), strategy_(strategy), skip_(skip), plan_(plan), kin_(expiry) {
-    if (kin_) {
-      now_ = h.travelled;
-      double mag = 1.0 + tool.radius + h.coordMag;
+               const SweepSkip& skip, PlanBuffer* plan = nullptr, bool planes = false)
+      : h_(h), tool_(tool), strategy_(strategy), skip_(skip), plan_(plan), planes_(planes) {
+    if (planes_) {
+      double mag = 1.0 + tool.radius + h.planeRange;
       for (int j = 0; j < 3; ++j) mag += std::max(std::abs(tool.a[j]), std::abs(tool.b[j]));
       margin_ = 1e-8 * mag;
-      slack_ = h.params.expiryTestSlackMm;
+      step_ = planeStep(h);
+      slack_ = h.params.planeTestSlackMm;
     }
   }
 
-  // Whether root r (internal) holds no leaf this step can change (its expiry has not come).
-  [[nodiscard]] bool rootUnexpired(std::uint32_t r) const {
+  // Whether root r (internal) holds no leaf this step can change (its plane separates it).
+  [[nodiscard]] bool rootSeparated(std::uint32_t r) const {
     const std::uint32_t s = h_.pool[r];
-    return kin_ && isInternal(s) && stored(h_.blockBase(s)) > 0;
+    return planes_ && isInternal(s) && separated(h_.planes[s & kBlockMask]);
   }
 
   std::uint64_t visited = 0;  // nodes classified or tested (StepResult::visitedNodes)
@@ -130,12 +173,8 @@ class FrontierWalk {
              const std::array<Vec3, 4>& p, LazyRefs& lr) {
     const std::uint32_t s = state(slot);
     std::uint64_t base = 0;
-    clear_ = -kInf;  // set below where something better is known
     if (!isInternal(s)) {
-      if (s & kErased) {
-        clear_ = kInf;
-        return true;
-      }
+      if (s & kErased) return true;
       if (cls == Classification::kInside) {
         if (free(p)) return take(r, slot, idx, depth, p, lr);
         // Protected (protection.h): refined like a crossing leaf, kept at the limit.
@@ -145,13 +184,9 @@ class FrontierWalk {
         }
       } else if (!refinable(h_.params, depth, p)) {
         // A crossing leaf at the limit is eroded iff its centroid is inside the capsule.
-        const double g2 = segDist2(tool_, centroid(p));
-        if (g2 <= tool_.radius * tool_.radius) {
+        if (segDist2(tool_, centroid(p)) <= tool_.radius * tool_.radius) {
           if (free(p)) return take(r, slot, idx, depth, p, lr);
           keep();
-        } else if (kin_) {
-          // It changes only once its centroid is inside the capsule.
-          clear_ = std::sqrt(g2) - tool_.radius;
         }
         return false;
       }
@@ -176,13 +211,10 @@ class FrontierWalk {
             const std::array<Vec3, 4>& p, LazyRefs& lr) {
     if constexpr (kPlan) {
       plan_->add(PlanOp::kTake, slot, idx, depth, &lr.get(r));
-      clear_ = kInf;
       return true;
     } else {
       strategy_.take(h_, tool_, ErodeHit{r, slot, idx, depth, p, lr});
-      const bool gone = isErased(h_.pool[slot]);
-      clear_ = gone ? kInf : -kInf;
-      return gone;
+      return isErased(h_.pool[slot]);
     }
   }
 
@@ -205,9 +237,7 @@ class FrontierWalk {
   // Whether the centroids of all 8 children of the node with corners p are certainly outside the
   // capsule: they lie within half the node's circumradius about its centroid g (corner child k's
   // centroid is (g + p[k]) / 2, the 4 inner ones are nearer g).
-  // `clear` (the expiry skip) receives a lower bound of the clearance of those centroids when
-  // they are outside.
-  bool centroidsOutside(const std::array<Vec3, 4>& p, double& clear) const {
+  bool centroidsOutside(const std::array<Vec3, 4>& p) const {
     const Vec3 g = centroid(p);
     double rr = 0.0, mag = 1.0 + tool_.radius;
     for (const Vec3& q : p) rr = std::max(rr, dot(sub(q, g), sub(q, g)));
@@ -216,11 +246,7 @@ class FrontierWalk {
     }
     const double margin = 1e-9 * mag;
     const double reach = tool_.radius + 0.5 * std::sqrt(rr) + margin;
-    const double g2 = segDist2(tool_, g);
-    if (g2 > reach * reach) {
-      if (kin_) clear = std::sqrt(g2) - 0.5 * std::sqrt(rr) - tool_.radius;
-      return true;
-    }
+    if (segDist2(tool_, g) > reach * reach) return true;
     // The centroids also lie in the node scaled by 1/2 about g (an inner child's centroid has
     // barycentric coordinates of at least 1/8, like every point of the scaled tet): a plane
     // normal to the direction from the nearest axis point to g that separates that tet from the
@@ -233,53 +259,45 @@ class FrontierWalk {
     double minV = std::numeric_limits<double>::infinity();
     for (const Vec3& q : p) minV = std::min(minV, dot(sub(mid(g, q), tool_.a), u));
     const double maxS = std::max(0.0, dot(tool_.ab, u));
-    const double sep = (minV - maxS) / ul;
-    if (!(sep > tool_.radius + margin)) return false;
-    if (kin_) clear = sep - tool_.radius;
-    return true;
+    return (minV - maxS) / ul > tool_.radius + margin;
   }
 
-  // ---- the expiry skip (doc/02-erosion.md, "Expiry") -------------------------------------------
-  // A lower bound (mm) of the clearance of the tet p from this step's capsule: of the distance
-  // between any point of it and the axis, minus the radius. A bounding sphere about the centroid,
-  // or the plane normal to the direction from the nearest axis point to the centroid: for x in
-  // the tet and y on the axis, (x - y) . u >= min over vertices of (q - a) . u - max(0, ab . u).
-  [[nodiscard]] double tetClearance(const std::array<Vec3, 4>& p) const {
-    const Vec3 g = centroid(p);
-    double rr = 0.0;
-    for (const Vec3& q : p) rr = std::max(rr, dot(sub(q, g), sub(q, g)));
-    double lb = std::sqrt(segDist2(tool_, g)) - std::sqrt(rr);
+  // ---- the plane skip (doc/02-erosion.md, "Cached separating planes") ---------------------------
+  // Whether a stored plane {x : x . w >= s} lies beyond this step's capsule (its largest x . w is
+  // max(a . w, b . w) + radius), with the margin: then nothing of the node can change.
+  [[nodiscard]] bool separated(std::uint32_t plane) const {
+    const std::uint32_t q = plane >> kLevelShift;
+    if (q == 0) return false;
+    const Vec3& w = planeDirection(plane & kDirMask);
+    const double level = static_cast<double>(q) * step_ - h_.planeRange;
+    return level > std::max(dot(tool_.a, w), dot(tool_.b, w)) + tool_.radius + margin_;
+  }
+  // The direction of a new plane for a node with centroid g: from the nearest axis point to g.
+  // False when g is on the axis.
+  bool newDirection(const Vec3& g, std::uint32_t& d, Vec3& w) const {
     const Vec3 ag = sub(g, tool_.a);
     const double t = std::clamp(dot(ag, tool_.ab) * tool_.invL2, 0.0, 1.0);
     const Vec3 u = {ag[0] - t * tool_.ab[0], ag[1] - t * tool_.ab[1], ag[2] - t * tool_.ab[2]};
-    const double ul = std::sqrt(dot(u, u));
-    if (ul > 0) {
-      double minV = kInf;
-      for (const Vec3& q : p) minV = std::min(minV, dot(sub(q, tool_.a), u));
-      lb = std::max(lb, (minV - std::max(0.0, dot(tool_.ab, u))) / ul);
+    if (!(dot(u, u) > 0)) return false;
+    d = planeDirectionIndex(u);
+    w = planeDirection(d);
+    return true;
+  }
+  // Stores the plane (direction d, least x . w of what can change below the node: `level`) of
+  // the node whose children are at `base`, rounded down by the margin and the quantization.
+  void storePlane(std::uint64_t base, std::uint32_t d, double level) {
+    const double q = std::floor((level - margin_ + slack_ + h_.planeRange) / step_);
+    std::uint32_t plane = 0;  // below the range: no plane
+    if (q >= 1.0) {
+      plane = static_cast<std::uint32_t>(std::min(q, static_cast<double>(kLevelMax)))
+                  << kLevelShift |
+              d;
     }
-    return lb - tool_.radius;
-  }
-  // The stored expiry of the internal node whose children are at `base`, minus the odometer now
-  // (> 0: no leaf of the node can change this step). A virtual block has none.
-  [[nodiscard]] double stored(std::uint64_t base) const {
-    if (base & kVirtual) return -kInf;
-    const std::uint64_t b = (base - h_.nRoots()) >> 3;
-    return static_cast<double>(h_.expiry[b]) - now_;
-  }
-  // Stores the expiry of the node whose children are at `base`: the odometer now plus the
-  // clearance of its leaves, less the margin, rounded down.
-  void store(std::uint64_t base, double clear) {
-    const float e = floatBelow(clear == kInf ? kInf : now_ + (clear - margin_ + slack_));
     if (base & kVirtual) {
-      if constexpr (kPlan) {
-        std::uint32_t bits = 0;
-        std::memcpy(&bits, &e, sizeof bits);
-        plan_->add(PlanOp::kExpire, base, bits, 0, nullptr);
-      }
+      if constexpr (kPlan) plan_->add(PlanOp::kPlane, base, plane, 0, nullptr);
       return;
     }
-    h_.expiry[(base - h_.nRoots()) >> 3] = e;
+    h_.planes[(base - h_.nRoots()) >> 3] = plane;
   }
 
   // Without a Protection every node may be eroded (and nothing else is evaluated).
@@ -314,8 +332,9 @@ class FrontierWalk {
   // segDist2(tool_, centroid(child c's corners)) for the 8 children, the same operations in the
   // same order (so the same bits: std::clamp(x, 0, 1) is min(max(x, 0), 1) for a finite x), laid
   // out coordinate by coordinate and without branches so that the compiler can vectorize it.
-  void centroidDist2(const std::array<Vec3, 10>& pts, std::array<double, 8>& out) const {
-    std::array<double, 8> gx, gy, gz;
+  void centroidDist2(const std::array<Vec3, 10>& pts, std::array<double, 8>& out,
+                     std::array<double, 8>& gx, std::array<double, 8>& gy,
+                     std::array<double, 8>& gz) const {
     for (int c = 0; c < 8; ++c) {
       const Vec3& q0 = pts[kChildPoint[c][0]];
       const Vec3& q1 = pts[kChildPoint[c][1]];
@@ -362,8 +381,8 @@ class FrontierWalk {
     const double far2 = far * far;
     // Branch-free first: the 8 centroids' distances and the masks of the children that need
     // no visit (erased, skipped, or a live leaf whose centroid is far outside).
-    std::array<double, 8> g2;
-    centroidDist2(pts, g2);
+    std::array<double, 8> g2, gx, gy, gz;
+    centroidDist2(pts, g2, gx, gy, gz);
     std::uint32_t nonErased = 0, leaves = 0, near = 0;
     for (int c = 0; c < 8; ++c) {
       nonErased |= static_cast<std::uint32_t>(!isErased(cs[c])) << c;
@@ -374,19 +393,8 @@ class FrontierWalk {
     visited += bitCount8(tests);
     const std::uint32_t work = tests & (~leaves | near);
     bool allErased = (nonErased & ~work) == 0;
-    // The expiry: the nearest centroid of the live leaves not visited, and what the visits say.
-    double minG2 = kInf, clear = kInf;
-    if (kin_) {
-      for (int c = 0; c < 8; ++c) {
-        if (!(nonErased >> c & 1u) || (work >> c & 1u)) continue;
-        if (leaves >> c & 1u) {
-          minG2 = std::min(minG2, g2[c]);
-        } else {
-          clear = -kInf;
-        }
-      }
-    }
     std::uint32_t tested = 0, in = 0;  // the points tested so far, and those inside
+    std::uint32_t goneMask = 0;        // children erased by their visits
     const std::array<NbRef, 4>* myRefs = nullptr;
     for (std::uint32_t w = work; w != 0; w &= w - 1) {
       const int c = std::countr_zero(w);
@@ -404,7 +412,6 @@ class FrontierWalk {
       }
       if (!allIn && leaf && g2[c] > tool_.r2) {
         allErased = false;
-        minG2 = std::min(minG2, g2[c]);
         continue;  // a limit leaf whose centroid is outside stays: no visit needed
       }
       const Classification ccls = allIn ? Classification::kInside : Classification::kCrossing;
@@ -414,17 +421,29 @@ class FrontierWalk {
       clr.parentIdx = idx;
       clr.child = c;
       const bool gone = visit(ccls, r, base + c, scheme::childIndex(idx, c), depth + 1, cp, clr);
-      clear = std::min(clear, clear_);
+      goneMask |= static_cast<std::uint32_t>(gone) << c;
       allErased = allErased && gone;
     }
-    if (kin_) {
-      // A limit leaf changes only once its centroid is inside the capsule.
-      if (minG2 < kInf) clear = std::min(clear, std::sqrt(minG2) - tool_.radius);
-      store(base, clear);
+    if (planes_ && !allErased) {
+      // The plane: beyond it lie the centroids of the live leaves (a limit leaf changes only
+      // when its centroid is inside the capsule) and any internal child whole.
+      std::uint32_t d = 0;
+      Vec3 w;
+      if (newDirection(centroid(p), d, w)) {
+        double level = std::numeric_limits<double>::infinity();
+        const std::uint32_t live = nonErased & ~goneMask;
+        for (int c = 0; c < 8; ++c) {
+          if (!(live >> c & 1u)) continue;
+          if (leaves >> c & 1u) {
+            level = std::min(level, gx[c] * w[0] + gy[c] * w[1] + gz[c] * w[2]);
+          } else {
+            for (int k = 0; k < 4; ++k) level = std::min(level, dot(pts[kChildPoint[c][k]], w));
+          }
+        }
+        storePlane(base, d, level);
+      }
     }
-    const bool gone = settle(slot, allErased);
-    clear_ = gone ? kInf : clear;
-    return gone;
+    return settle(slot, allErased);
   }
 
   bool visitChildren(std::uint32_t r, std::uint64_t slot, std::uint64_t base, std::uint64_t idx,
@@ -438,14 +457,19 @@ class FrontierWalk {
     // by 1/2 about its centroid: when that ball is outside the capsule with a margin far above
     // rounding, no child can change and none is tested (incremental erosion only: the full walk
     // stays the reference that tests every node).
-    double outClear = kInf;
-    if (childAtLimit && h_.params.incremental && centroidsOutside(p, outClear)) {
+    if (childAtLimit && h_.params.incremental && centroidsOutside(p)) {
       bool allErased = true;
       for (int c = 0; c < 8; ++c) allErased = allErased && isErased(state(base + c));
-      if (kin_) store(base, outClear);
-      const bool gone = settle(slot, allErased);
-      clear_ = gone ? kInf : outClear;
-      return gone;
+      std::uint32_t d = 0;
+      Vec3 w;
+      const Vec3 g = centroid(p);
+      if (planes_ && !allErased && newDirection(g, d, w)) {
+        // The children's centroids lie in the node scaled by 1/2 about g.
+        double level = std::numeric_limits<double>::infinity();
+        for (const Vec3& q : p) level = std::min(level, dot(mid(g, q), w));
+        storePlane(base, d, level);
+      }
+      return settle(slot, allErased);
     }
     // The full walk keeps the plain loop below at the limit too: it is the reference that
     // tests/core/test_incremental_erosion.cpp compares visitLimitChildren against.
@@ -459,37 +483,29 @@ class FrontierWalk {
     for (int e = 0; e < 6; ++e) pts[4 + e] = mid(p[kEdges[e][0]], p[kEdges[e][1]]);
     // Children the last step decided (erosion_sweep.h) are skipped like erased ones: nothing in
     // them can change.
-    const std::uint32_t skipped = skippedChildren(pts);
+    std::uint32_t skipped = skippedChildren(pts);
     // The children's states before their visits.
     std::array<std::uint32_t, 8> cs;
     for (int c = 0; c < 8; ++c) cs[c] = state(base + c);
-    // The expiry skip: internal children whose expiry has not come hold no leaf this step can
-    // change, and are skipped like the sweep's (their clearance left, in `own`).
-    std::uint32_t unexpired = 0;
-    std::array<double, 8> own;
-    own.fill(-kInf);
-    if (kin_ && !(base & kVirtual)) {
+    // The plane skip: an internal child whose stored plane separates it from the capsule holds
+    // nothing this step can change, and is skipped like the sweep's.
+    if (planes_ && !(base & kVirtual)) {
       for (int c = 0; c < 8; ++c) {
-        if (!isInternal(cs[c])) continue;
-        own[c] = stored(h_.blockBase(cs[c]));
-        unexpired |= static_cast<std::uint32_t>(own[c] > 0) << c;
+        if (isInternal(cs[c]) && separated(h_.planes[cs[c] & kBlockMask])) skipped |= 1u << c;
       }
     }
     // Only the points of children with material left are tested (erased children are skipped).
     std::uint32_t needed = 0;
     for (int c = 0; c < 8; ++c) {
-      if (isErased(cs[c]) || ((skipped | unexpired) >> c & 1u)) continue;
+      if (isErased(cs[c]) || (skipped >> c & 1u)) continue;
       for (int k = 0; k < 4; ++k) needed |= 1u << kChildPoint[c][k];
     }
-    double clear = kInf;  // the expiry: the least clearance of the children's leaves
     for (int k = 0; k < 10; ++k) in[k] = (needed >> k & 1u) && segDist2(tool_, pts[k]) <= tool_.r2;
     bool allErased = true;
     for (int c = 0; c < 8; ++c) {
       if (isErased(cs[c])) continue;  // nothing left to erode there
-      if ((skipped | unexpired) >> c & 1u) {
+      if (skipped >> c & 1u) {
         allErased = false;  // not erased, and stays so
-        // A child the sweep skips has no fresh bound: its stored expiry (or none).
-        clear = std::min(clear, own[c]);
         continue;
       }
       ++visited;
@@ -515,19 +531,20 @@ class FrontierWalk {
         clr.parentIdx = idx;
         clr.child = c;
         gone = visit(ccls, r, base + c, scheme::childIndex(idx, c), depth + 1, cp, clr);
-        clear = std::min(clear, clear_);
-      } else if (kin_) {
-        // Outside: every leaf below lies in the tet, so the tet's clearance bounds theirs (a
-        // refinable leaf changes only when the precise classification finds it not outside, a
-        // leaf at the limit only when its centroid is inside).
-        clear = std::min(clear, std::max(own[c], tetClearance(cp)));
+      } else if (planes_ && isInternal(cs[c]) && !(base & kVirtual)) {
+        // An internal child found outside: the plane through its nearest vertex, normal to the
+        // direction from the tool, holds it whole (cheaper to test than to classify it again).
+        std::uint32_t d = 0;
+        Vec3 w;
+        if (newDirection(centroid(cp), d, w)) {
+          double level = std::numeric_limits<double>::infinity();
+          for (const Vec3& q : cp) level = std::min(level, dot(q, w));
+          storePlane(h_.blockBase(cs[c]), d, level);
+        }
       }
       allErased = allErased && gone;
     }
-    if (kin_) store(base, clear);
-    const bool gone = settle(slot, allErased);
-    clear_ = gone ? kInf : clear;
-    return gone;
+    return settle(slot, allErased);
   }
 
   // The end of a node's visit (settleNode); returns whether the node collapsed.
@@ -550,13 +567,11 @@ class FrontierWalk {
   Strategy& strategy_;
   const SweepSkip& skip_;
   PlanBuffer* plan_;
-  // The expiry skip: on, the odometer now, the rounding margin and the test hook's slack (mm).
-  bool kin_ = false;
-  double now_ = 0.0;
+  // The plane skip: on; the rounding margin, the level quantum and the test hook's slack (mm).
+  bool planes_ = false;
   double margin_ = 0.0;
+  double step_ = 1.0;
   double slack_ = 0.0;
-  // The clearance of the node the last visit() returned for, relative to the odometer now.
-  double clear_ = -kInf;
 };
 
 // The classification of a root that the walk starts from.
@@ -600,12 +615,9 @@ void applyPlan(HierarchyState& h, std::uint32_t r, const PlanBuffer& b, const Ro
       case PlanOp::kCollapse:
         settleNode(h, slot, true, true);
         break;
-      case PlanOp::kExpire: {
+      case PlanOp::kPlane: {
         const std::uint64_t blk = (slot - h.nRoots()) >> 3;
-        const auto bits = static_cast<std::uint32_t>(op.index);
-        float e = HierarchyState::kExpired;
-        std::memcpy(&e, &bits, sizeof e);
-        if (blk < h.expiry.size()) h.expiry[blk] = e;
+        if (blk < h.planes.size()) h.planes[blk] = static_cast<std::uint32_t>(op.index);
         break;
       }
     }
@@ -616,7 +628,7 @@ void applyPlan(HierarchyState& h, std::uint32_t r, const PlanBuffer& b, const Ro
 // (read-only, any thread may take any root), then applied serially in the order of h.near, so
 // the state is byte for byte that of the serial walk whatever the thread count or the timing
 // (tests/core/test_parallel_erosion.cpp).
-void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip, bool expiry) {
+void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip, bool planes) {
   const int n = h.params.threads;
   ErosionParallel& par = h.parallel;
   if (!par.pool || par.pool->size() != n) {
@@ -634,9 +646,9 @@ void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& 
   sc.roots.assign(h.near.size(), RootPlan{});
   std::atomic<std::size_t> next{0};
   EraseOnContact strategy;
-  const std::function<void(int)> job = [&h, &tool, &skip, &sc, &next, &strategy, expiry](int t) {
+  const std::function<void(int)> job = [&h, &tool, &skip, &sc, &next, &strategy, planes](int t) {
     PlanBuffer& buf = sc.buffers[static_cast<std::size_t>(t)];
-    FrontierWalk<EraseOnContact, true> walk(h, tool, strategy, skip, &buf, expiry);
+    FrontierWalk<EraseOnContact, true> walk(h, tool, strategy, skip, &buf, planes);
     for (;;) {
       const std::size_t i = next.fetch_add(1, std::memory_order_relaxed);
       if (i >= h.near.size()) break;
@@ -645,8 +657,8 @@ void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& 
       rp.buffer = t;
       rp.begin = buf.ops.size();
       const auto p = h.rootPoints(r);
-      if (walk.rootUnexpired(r)) {
-        // nothing this step can change (the expiry skip)
+      if (walk.rootSeparated(r)) {
+        // nothing this step can change (the plane skip)
       } else if (skip.mode != SweepSkip::Mode::kHalfSpace || !skip.skips(p)) {
         ++walk.visited;
         const Classification cls = classifyRoot(h, tool, p);
@@ -688,7 +700,7 @@ ErosionParallel::~ErosionParallel() = default;
 
 template <class Strategy>
 bool walkFrontier(HierarchyState& h, const CapsuleQuery& tool, Strategy& strategy,
-                  const SweepSkip& skip, bool expiry) {
+                  const SweepSkip& skip, bool planes) {
   // A non-finite or empty tool erodes nothing (no exceptions in the haptic loop).
   bool finite = std::isfinite(tool.radius) && tool.radius > 0;
   for (int j = 0; j < 3; ++j)
@@ -698,13 +710,13 @@ bool walkFrontier(HierarchyState& h, const CapsuleQuery& tool, Strategy& strateg
   h.grid.near(tool.a, tool.b, tool.radius, h.near);
   if constexpr (std::is_same_v<Strategy, EraseOnContact>) {
     if (h.params.threads > 1 && h.near.size() > 1) {
-      walkParallel(h, tool, skip, expiry);
+      walkParallel(h, tool, skip, planes);
       return true;
     }
   }
-  FrontierWalk<Strategy> walk(h, tool, strategy, skip, nullptr, expiry);
+  FrontierWalk<Strategy> walk(h, tool, strategy, skip, nullptr, planes);
   for (const std::uint32_t r : h.near) {
-    if (walk.rootUnexpired(r)) continue;
+    if (walk.rootSeparated(r)) continue;
     const auto p = h.rootPoints(r);
     if (skip.mode == SweepSkip::Mode::kHalfSpace && skip.skips(p)) continue;
     ++walk.visited;
@@ -744,49 +756,27 @@ SweepSkip skipFor(HierarchyState& h, const CapsuleQuery& tool) {
   return sweepSkip(CapsuleQuery(h.swept), tool);
 }
 
-// The expiry skip's odometer (doc/02-erosion.md, "Expiry"): whether this plain step may use it,
-// after advancing h.travelled by D, at least how much closer the capsule C can come to any
-// point than the last one P did: for g anywhere, |g - axisC| >= |g - axisP| - max over C's axis
-// of the distance to P's axis (its ends: the distance to a segment is convex), so
-//   |g - axisC| - rC >= |g - axisP| - rP - (that + max(0, rC - rP)).
-// Stale expiries (anything but a plain step changed the hierarchies, or the skip was off) are
-// all forgotten first.
-bool advanceExpiry(HierarchyState& h, const Capsule& c) {
-  if (!h.params.incremental || !h.params.expirySkip) {
-    h.expiryStale = true;
+// Whether this plain step may use the cached planes (doc/02-erosion.md, "Cached separating
+// planes"). They stay valid while only plain steps change the hierarchies (erasing only shrinks
+// what lies beyond a plane, refining splits a node inside its own tet); anything else (a budget
+// step, fragment removal, a load, a carve, a protection change: forgetSweep) or a step with the
+// skip off forgets them all, so that a skipped node never holds an uncollapsed erased block that
+// the full walk would collapse.
+bool preparePlanes(HierarchyState& h) {
+  if (!h.params.incremental || !h.params.planeSkip) {
+    h.planesStale = true;
     return false;
   }
-  bool finite = std::isfinite(c.radius) && c.radius > 0;
-  for (int j = 0; j < 3; ++j) finite = finite && std::isfinite(c.a[j]) && std::isfinite(c.b[j]);
-  if (!finite) return false;  // the walk does nothing: the odometer does not count it
   const std::size_t nBlocks = (h.pool.size() - h.nRoots()) / 8;
-  if (h.expiryStale || h.expiry.size() != nBlocks) {
-    h.expiry.assign(nBlocks, HierarchyState::kExpired);
-    h.travelled = 0.0;
-    h.expiryHavePrev = false;
-    h.expiryStale = false;
-    std::array<double, 3> m{};
-    for (std::size_t i = 0; i < h.mesh.points.size(); ++i) {
-      m[i % 3] = std::max(m[i % 3], std::abs(h.mesh.points[i]));
+  if (h.planesStale || h.planes.size() != nBlocks) {
+    h.planes.assign(nBlocks, HierarchyState::kNoPlane);
+    h.planesStale = false;
+    double m2 = 0.0;
+    for (std::size_t i = 0; i + 2 < h.mesh.points.size(); i += 3) {
+      const double* q = &h.mesh.points[i];
+      m2 = std::max(m2, q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
     }
-    h.coordMag = m[0] + m[1] + m[2];
-  }
-  if (h.expiryHavePrev) {
-    const CapsuleQuery prev(h.expiryPrev);
-    double mag = 1.0 + c.radius + prev.radius + h.coordMag;
-    for (int j = 0; j < 3; ++j) {
-      mag +=
-          std::max({std::abs(c.a[j]), std::abs(c.b[j]), std::abs(prev.a[j]), std::abs(prev.b[j])});
-    }
-    const double d = std::sqrt(std::max(segDist2(prev, c.a), segDist2(prev, c.b)));
-    h.travelled += d + std::max(0.0, c.radius - prev.radius) + 1e-8 * mag;
-  }
-  h.expiryPrev = c;
-  h.expiryHavePrev = true;
-  // Keep the odometer small, so that floats keep their precision: subtract it from every expiry.
-  if (h.travelled > 32.0) {
-    for (float& e : h.expiry) e = floatBelow(static_cast<double>(e) - h.travelled);
-    h.travelled = 0.0;
+    h.planeRange = 1.0 + 1.01 * std::sqrt(m2);  // |x . w| < planeRange in every node
   }
   return true;
 }
@@ -800,8 +790,8 @@ StepResult erode(HierarchyState& h, const Capsule& capsule) {
   h.clearChanged();
   EraseOnContact strategy;
   const SweepSkip skip = skipFor(h, tool);
-  const bool expiry = advanceExpiry(h, capsule);
-  h.sweptValid = walkFrontier(h, tool, strategy, skip, expiry);
+  const bool planes = preparePlanes(h);
+  h.sweptValid = walkFrontier(h, tool, strategy, skip, planes);
   h.swept = capsule;
   h.step = nullptr;
   h.takeChanged(res);

@@ -77,9 +77,8 @@ struct CollectForBudget {
 // The parallel step (ErosionParams::threads > 1): each root's walk is planned on a pool thread,
 // read-only, into one of these buffers; a serial pass then applies the plans in root order.
 struct PlanOp {
-  // kExpire: the expiry (erosion.cpp) of the block at `slot` (a virtual one), its float bits in
-  // `index`.
-  enum Kind : std::uint8_t { kRefine, kTake, kKeep, kSettle, kCollapse, kExpire };
+  // kPlane: the cached plane (erosion.cpp) of the block at `slot` (a virtual one) in `index`.
+  enum Kind : std::uint8_t { kRefine, kTake, kKeep, kSettle, kCollapse, kPlane };
   Kind kind;
   std::int8_t depth;
   std::uint32_t refs;  // kRefine, kTake: the node's neighbours, PlanBuffer::refs[refs]
@@ -114,11 +113,11 @@ struct ErosionScratch {
 
 // The frontier walk of one step over the roots near the tool (explicitly instantiated for the
 // two strategies in erosion.cpp), skipping the nodes `skip` says the last step decided and, with
-// `expiry` (plain steps only, erosion.cpp), the nodes whose expiry has not come. A non-finite or
-// empty tool erodes nothing; returns false then.
+// `planes` (plain steps only, erosion.cpp), the nodes whose cached plane separates them from the
+// tool. A non-finite or empty tool erodes nothing; returns false then.
 template <class Strategy>
 bool walkFrontier(HierarchyState& h, const CapsuleQuery& tool, Strategy& strategy,
-                  const SweepSkip& skip = {}, bool expiry = false);
+                  const SweepSkip& skip = {}, bool planes = false);
 
 // A plain step (EraseOnContact).
 StepResult erode(HierarchyState& h, const Capsule& capsule);

@@ -77,9 +77,9 @@ HierarchyStats HierarchyState::stats() const {
   HierarchyStats st;
   st.nodes = pool.size() - 8 * freeBlocks.size();
   for (std::uint32_t r = 0; r < nRoots(); ++r) countLeaves(r, st);
-  st.bytes = pool.capacity() * sizeof(std::uint32_t) +
-             freeBlocks.capacity() * sizeof(std::uint32_t) +
-             liveUnits.capacity() * sizeof(std::uint64_t) + expiry.capacity() * sizeof(float);
+  st.bytes =
+      pool.capacity() * sizeof(std::uint32_t) + freeBlocks.capacity() * sizeof(std::uint32_t) +
+      liveUnits.capacity() * sizeof(std::uint64_t) + planes.capacity() * sizeof(std::uint32_t);
   st.bytesPerNode = st.nodes ? static_cast<double>(st.bytes) / static_cast<double>(st.nodes) : 0.0;
   return st;
 }

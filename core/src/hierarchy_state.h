@@ -22,7 +22,6 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
-#include <limits>
 #include <memory>
 #include <vector>
 
@@ -137,21 +136,17 @@ struct HierarchyState {
     sweptValid = false;
     collapsedUnknown = true;
     collapseScanWait = 0;
-    expiryStale = true;
+    planesStale = true;
   }
 
-  // The expiry skip (doc/02-erosion.md, "Expiry"; erosion.cpp). `travelled` is an odometer (mm)
-  // that every plain step advances by at least how much closer its capsule can come to any point
-  // than the previous one did. expiry[b], for the internal node whose children are block b: a
-  // value of the odometer below which no leaf of that node can change (kExpired: unknown).
-  // Meaningful only while !expiryStale; a new or reused block starts expired.
-  static constexpr float kExpired = -std::numeric_limits<float>::infinity();
-  std::vector<float> expiry;
-  double travelled = 0.0;
-  bool expiryStale = true;
-  bool expiryHavePrev = false;  // expiryPrev is the last capsule the odometer counted
-  Capsule expiryPrev{};
-  double coordMag = 0.0;  // sum over x, y, z of the largest |coordinate| of the mesh
+  // The plane skip (doc/02-erosion.md, "Cached separating planes"; erosion.cpp): per block b,
+  // for the internal node whose children are block b, a half-space {x : x . w >= s} holding all
+  // of that node that a plain step could change (packed direction and level; kNoPlane: none).
+  // Meaningful only while !planesStale; a new or reused block has none.
+  static constexpr std::uint32_t kNoPlane = 0;
+  std::vector<std::uint32_t> planes;
+  bool planesStale = true;
+  double planeRange = 1.0;  // 1 + (a bit more than) the largest |point| of the mesh
 
   // Builds adjacency, root states (boundary faces visible), volumes and the root grid.
   void init();
@@ -173,7 +168,7 @@ struct HierarchyState {
     if (!freeBlocks.empty()) {
       const std::uint32_t b = freeBlocks.back();
       freeBlocks.pop_back();
-      if (b < expiry.size()) expiry[b] = kExpired;
+      if (b < planes.size()) planes[b] = kNoPlane;
       return b;
     }
     const std::uint64_t b = (pool.size() - nRoots()) / 8;
@@ -181,11 +176,11 @@ struct HierarchyState {
     // Grow by 1/8 rather than doubling: bytes per node stays close to 4 (amortised O(1) still).
     if (pool.size() + 8 > pool.capacity()) pool.reserve(pool.capacity() + pool.capacity() / 8 + 64);
     pool.resize(pool.size() + 8, 0);
-    if (expiry.size() == b) {
-      if (expiry.size() + 1 > expiry.capacity()) {
-        expiry.reserve(expiry.capacity() + expiry.capacity() / 8 + 8);
+    if (planes.size() == b) {
+      if (planes.size() + 1 > planes.capacity()) {
+        planes.reserve(planes.capacity() + planes.capacity() / 8 + 8);
       }
-      expiry.push_back(kExpired);
+      planes.push_back(kNoPlane);
     }
     return b;
   }

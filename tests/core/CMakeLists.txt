@@ -17,7 +17,7 @@ tetdrill_add_gtest(tetdrill_core_tests
     test_oracle_determinism.cpp
     test_render_cells.cpp
     test_incremental_erosion.cpp
-    test_expiry_skip.cpp
+    test_plane_skip.cpp
     test_distance_field.cpp
     test_recording.cpp
     test_protect.cpp

@@ -41,13 +41,13 @@ struct ErosionParams {
   /// for byte the same for any count. Not saved (a loaded session erodes on 1 thread). The budget
   /// step (material resistance) stays serial.
   int threads = 1;
-  /// Incremental erosion only: the per-node expiry skip (doc/02-erosion.md, "Expiry"). A node
-  /// none of whose leaves the tool can have reached since its last visit is not visited again.
-  /// Same result either way, byte for byte; false keeps only the sweep skip (for tests).
-  bool expirySkip = true;
-  /// Test hook, must stay 0: added (mm) to every clearance the expiry skip stores. A positive
+  /// Incremental erosion only: the plane skip (doc/02-erosion.md, "Cached separating planes").
+  /// A node whose cached plane still separates what it holds from the tool is not visited. Same
+  /// result either way, byte for byte; false keeps only the sweep skip (for tests).
+  bool planeSkip = true;
+  /// Test hook, must stay 0: added (mm) to the level of every plane the skip caches. A positive
   /// value makes the skip unsafe, which the equivalence tests must catch.
-  double expiryTestSlackMm = 0.0;
+  double planeTestSlackMm = 0.0;
 };
 
 /// Material resistance (haptics issue, off for the kinematic `drill` command): the energy an

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-// The expiry skip of the plain step (issue 10, doc/02-erosion.md, "Expiry"): a node whose stored
-// clearance the tool's odometer has not used up is not visited. The result must be byte for byte
-// that of the walk without it (ErosionParams::expirySkip = false) and of the full reference walk
-// (incremental = false): every StepResult, the saved session bytes, the surface and the counters,
-// on hand-like paths (reversals, zig-zags over the cavity, stops and restarts, radius changes,
-// jumps, 10 um steps at the limit), long enough for the odometer to be rebased, with budget steps,
-// fragment removal, a load and thread changes in between. A deliberately unsafe bound (the test
-// hook's slack) must fail the same comparison.
+// The plane skip of the plain step (issue 10, doc/02-erosion.md, "Cached separating planes"): a
+// node whose cached plane still separates what it holds from the tool is not visited. The result
+// must be byte for byte that of the walk without it (ErosionParams::planeSkip = false) and of the
+// full reference walk (incremental = false): every StepResult, the saved session bytes, the
+// surface and the counters, on hand-like paths (reversals, zig-zags over the cavity, stops and
+// restarts, radius changes, jumps, 10 um steps at the limit), long paths, with budget steps,
+// fragment removal, a load and thread changes in between. A deliberately unsafe plane (the test
+// hook's slack, 0.05 mm and 5 um) must fail the same comparison.
 #include <gtest/gtest.h>
 
 #include <sstream>
@@ -45,7 +45,7 @@ bool sameStep(const core::StepResult& a, const core::StepResult& b) {
          a.refinedNodes == b.refinedNodes && a.protectedLeaves == b.protectedLeaves;
 }
 
-// Three engines on the same path: with the expiry skip, without it, and the full walk.
+// Three engines on the same path: with the plane skip, without it, and the full walk.
 struct Trio {
   core::HierarchicalMesh kin, plain, full;
   std::uint64_t visitedKin = 0, visitedPlain = 0, visitedFull = 0;
@@ -54,13 +54,13 @@ struct Trio {
         plain(make(mesh, p, true, false, 0.0)),
         full(make(mesh, p, false, false, 0.0)) {}
   static core::HierarchicalMesh make(const core::TetMesh& mesh, core::ErosionParams p, bool inc,
-                                     bool expiry, double slack) {
+                                     bool planes, double slack) {
     p.incremental = inc;
-    p.expirySkip = expiry;
-    p.expiryTestSlackMm = slack;
+    p.planeSkip = planes;
+    p.planeTestSlackMm = slack;
     return core::HierarchicalMesh(mesh, p);
   }
-  // Erodes the path on all three; returns the first step (or state check) where the expiry
+  // Erodes the path on all three; returns the first step (or state check) where the plane-skip
   // engine differs, or -1. The states are compared every `every` steps and at the end.
   int run(const std::vector<core::Capsule>& path, int every) {
     for (std::size_t i = 0; i < path.size(); ++i) {
@@ -82,7 +82,7 @@ struct Trio {
   }
 };
 
-TEST(ExpirySkip, HandPathsMatchWithoutItAndTheFullWalk) {
+TEST(PlaneSkip, HandPathsMatchWithoutItAndTheFullWalk) {
   for (const PathCase& c : commonPathCases()) {
     for (std::uint32_t seed : {21u, 22u, 23u}) {
       Trio t(c.mesh, c.params);
@@ -122,7 +122,7 @@ std::vector<core::Capsule> slowPath() {
   return path;
 }
 
-TEST(ExpirySkip, SlowStrokesAtTheLimitMatchOnOneAndTwoThreads) {
+TEST(PlaneSkip, SlowStrokesAtTheLimitMatchOnOneAndTwoThreads) {
   for (int threads : {1, 2}) {
     core::ErosionParams p;
     p.dMax = 5;
@@ -134,9 +134,9 @@ TEST(ExpirySkip, SlowStrokesAtTheLimitMatchOnOneAndTwoThreads) {
   }
 }
 
-// Long jumping paths push the odometer past its rebase (32 mm); budget steps, fragment removal,
-// a thread change and a load in between forget the expiries, which must be noticed.
-TEST(ExpirySkip, RebaseBudgetFragmentsLoadAndThreadsMatch) {
+// Long jumping paths; budget steps, fragment removal, a thread change and a load in between
+// forget the planes, which must be noticed.
+TEST(PlaneSkip, LongPathsBudgetFragmentsLoadAndThreadsMatch) {
   const PathCase c = commonPathCases()[0];
   Trio t(c.mesh, c.params);
   const auto path = handPath(800, c.lo, c.hi, c.rMin, c.rMax, 4242);
@@ -163,13 +163,15 @@ TEST(ExpirySkip, RebaseBudgetFragmentsLoadAndThreadsMatch) {
   EXPECT_EQ(t.run(handPath(60, c.lo, c.hi, c.rMin, c.rMax, 99), 10), -1) << "loaded";
 }
 
-// Negative control: a clearance 0.05 mm larger than proven skips nodes the tool does reach, and
-// the comparison must see it (in the slow regime and on hand paths).
-TEST(ExpirySkip, AnUnsafeBoundIsCaught) {
+// Negative control: a plane 0.05 mm or 5 um beyond the proven level skips nodes the tool does
+// reach, and the comparison must see it (in the slow regime and on hand paths).
+TEST(PlaneSkip, AnUnsafePlaneIsCaught) {
   core::ErosionParams p;
   p.dMax = 5;
-  Trio slow(core::makeCube12(10.0), p, 0.05);
-  EXPECT_NE(slow.run(slowPath(), 25), -1);
+  for (double slack : {0.05, 0.005}) {
+    Trio slow(core::makeCube12(10.0), p, slack);
+    EXPECT_NE(slow.run(slowPath(), 25), -1) << slack;
+  }
   const PathCase c = commonPathCases()[0];
   Trio hand(c.mesh, c.params, 0.05);
   EXPECT_NE(hand.run(handPath(200, c.lo, c.hi, c.rMin, c.rMax, 21 + 400), 20), -1);
