@@ -102,8 +102,9 @@ inline double planeStep(const HierarchyState& h) {
 // The unit vector of direction index d (any index is a valid direction; the test only needs the
 // stored and the tested w to be the same).
 Vec3 computePlaneDirection(std::uint32_t d) {
+  const std::uint32_t row = d / kDirN;  // the grid cell (d % kDirN, row)
   const double x0 = (static_cast<double>(d % kDirN) + 0.5) * (2.0 / kDirN) - 1.0;
-  const double y0 = (static_cast<double>(d / kDirN) + 0.5) * (2.0 / kDirN) - 1.0;
+  const double y0 = (static_cast<double>(row) + 0.5) * (2.0 / kDirN) - 1.0;
   const double z = 1.0 - std::abs(x0) - std::abs(y0);
   double x = x0, y = y0;
   if (z < 0) {
