@@ -159,10 +159,16 @@ class FrontierWalk {
     }
   }
 
-  // Whether root r (internal) holds no leaf this step can change (its plane separates it).
+  // Whether root r (internal) holds no leaf this step can change (its plane separates it: only
+  // a node whose children are at the limit has such a plane).
   [[nodiscard]] bool rootSeparated(std::uint32_t r) const {
     const std::uint32_t s = h_.pool[r];
-    return planes_ && isInternal(s) && separated(h_.planes[s & kBlockMask]);
+    return planes_ && limitParentAt(0) && isInternal(s) && separated(h_.planes[s & kBlockMask]);
+  }
+  // Whether a node at `depth` has its children at the limit (visitLimitChildren): its plane holds
+  // all of it; a node above holds only its live leaf children (visitChildren).
+  [[nodiscard]] bool limitParentAt(int depth) const {
+    return depth + 1 >= h_.params.dMax && h_.params.aMin <= 0.0;
   }
 
   std::uint64_t visited = 0;  // nodes classified or tested (StepResult::visitedNodes)
@@ -488,13 +494,23 @@ class FrontierWalk {
     // The children's states before their visits.
     std::array<std::uint32_t, 8> cs;
     for (int c = 0; c < 8; ++c) cs[c] = state(base + c);
-    // The plane skip: an internal child whose stored plane separates it from the capsule holds
-    // nothing this step can change, and is skipped like the sweep's.
+    // The plane skip. A child with children at the limit whose stored plane separates it from
+    // the capsule holds nothing this step can change, and is skipped like the sweep's. This
+    // node's own plane (above the limit parents: it holds the node's live leaf children whole)
+    // separating says that every live leaf child is outside: none is classified.
+    bool leavesOut = false;
     if (planes_ && !(base & kVirtual)) {
-      for (int c = 0; c < 8; ++c) {
-        if (isInternal(cs[c]) && separated(h_.planes[cs[c] & kBlockMask])) skipped |= 1u << c;
+      leavesOut = separated(h_.planes[(base - h_.nRoots()) >> 3]);
+      if (limitParentAt(depth + 1)) {
+        for (int c = 0; c < 8; ++c) {
+          if (isInternal(cs[c]) && separated(h_.planes[cs[c] & kBlockMask])) skipped |= 1u << c;
+        }
       }
     }
+    std::uint32_t liveLeaves = 0;  // live leaf children before the visits
+    for (int c = 0; c < 8; ++c) liveLeaves |= static_cast<std::uint32_t>(isLiveLeaf(cs[c])) << c;
+    if (leavesOut) skipped |= liveLeaves;
+    std::uint32_t goneMask = 0;
     // Only the points of children with material left are tested (erased children are skipped).
     std::uint32_t needed = 0;
     for (int c = 0; c < 8; ++c) {
@@ -532,6 +548,7 @@ class FrontierWalk {
         clr.parentIdx = idx;
         clr.child = c;
         gone = visit(ccls, r, base + c, scheme::childIndex(idx, c), depth + 1, cp, clr);
+        goneMask |= static_cast<std::uint32_t>(gone) << c;
       } else if (planes_ && isInternal(cs[c]) && !(base & kVirtual)) {
         // An internal child found outside: the plane through its nearest vertex, normal to the
         // direction from the tool, holds it whole (cheaper to test than to classify it again).
@@ -544,6 +561,24 @@ class FrontierWalk {
         }
       }
       allErased = allErased && gone;
+    }
+    std::uint32_t d = 0;
+    Vec3 w;
+    if (planes_ && !leavesOut && !allErased && newDirection(centroid(p), d, w)) {
+      // This node's plane: its live leaf children (as they were before the visits, less those
+      // the visits erased; one refined now lies in its own tet) lie beyond it whole. Leaf
+      // children only shrink (refined, erased), so it stays true.
+      const std::uint32_t held = liveLeaves & ~goneMask;
+      std::uint32_t used = 0;
+      for (int c = 0; c < 8; ++c) {
+        if (!(held >> c & 1u)) continue;
+        for (int k = 0; k < 4; ++k) used |= 1u << kChildPoint[c][k];
+      }
+      double level = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < 10; ++k) {
+        if (used >> k & 1u) level = std::min(level, dot(pts[k], w));
+      }
+      storePlane(base, d, std::min(level, h_.planeRange));
     }
     return settle(slot, allErased);
   }
