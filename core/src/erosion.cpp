@@ -797,8 +797,8 @@ SweepSkip skipFor(HierarchyState& h, const CapsuleQuery& tool) {
 // what lies beyond a plane, refining splits a node inside its own tet); anything else (a budget
 // step, fragment removal, a load, a carve, a protection change: forgetSweep) or a step with the
 // skip off forgets them all, so that a skipped node never holds an uncollapsed erased block that
-// the full walk would collapse.
-bool preparePlanes(HierarchyState& h) {
+// the full walk would collapse. Only short steps use them (planeStepLimit).
+bool preparePlanes(HierarchyState& h, const Capsule& c) {
   if (!h.params.incremental || !h.params.planeSkip) {
     h.planesStale = true;
     return false;
@@ -813,8 +813,22 @@ bool preparePlanes(HierarchyState& h) {
       m2 = std::max(m2, q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
     }
     h.planeRange = 1.0 + 1.01 * std::sqrt(m2);  // |x . w| < planeRange in every node
+    // The mean edge of the limit level: a plane rarely outlives a step much longer than a
+    // fraction of it, and making planes then costs more than they save.
+    double edges = 0.0;
+    for (std::uint32_t r = 0; r < h.nRoots(); ++r) {
+      const auto p = h.rootPoints(r);
+      for (int i = 0; i < 4; ++i) {
+        for (int j = i + 1; j < 4; ++j) edges += std::sqrt(dot(sub(p[i], p[j]), sub(p[i], p[j])));
+      }
+    }
+    const double meanEdge = h.nRoots() ? edges / (6.0 * h.nRoots()) : 0.0;
+    h.planeStepLimit = 0.3 * std::ldexp(meanEdge, -h.params.dMax);
   }
-  return true;
+  // A longer step neither uses nor makes planes. The planes stay true through it all the same
+  // (a plain step only shrinks what they hold), so nothing is forgotten.
+  const Vec3 ab = sub(c.b, c.a);
+  return dot(ab, ab) <= h.planeStepLimit * h.planeStepLimit;
 }
 
 }  // namespace
@@ -826,7 +840,7 @@ StepResult erode(HierarchyState& h, const Capsule& capsule) {
   h.clearChanged();
   EraseOnContact strategy;
   const SweepSkip skip = skipFor(h, tool);
-  const bool planes = preparePlanes(h);
+  const bool planes = preparePlanes(h, capsule);
   h.sweptValid = walkFrontier(h, tool, strategy, skip, planes);
   h.swept = capsule;
   h.step = nullptr;

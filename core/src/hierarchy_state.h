@@ -146,7 +146,8 @@ struct HierarchyState {
   static constexpr std::uint32_t kNoPlane = 0;
   std::vector<std::uint32_t> planes;
   bool planesStale = true;
-  double planeRange = 1.0;  // 1 + (a bit more than) the largest |point| of the mesh
+  double planeRange = 1.0;      // 1 + (a bit more than) the largest |point| of the mesh
+  double planeStepLimit = 0.0;  // the longest step (axis length, mm) that uses the planes
 
   // Builds adjacency, root states (boundary faces visible), volumes and the root grid.
   void init();
