@@ -87,12 +87,89 @@ void settleNode(HierarchyState& h, std::uint64_t slot, bool allErased, bool coll
 // what the serial walk does.
 inline constexpr std::uint64_t kVirtual = std::uint64_t{1} << 63;
 
+// The plane skip (doc/02-erosion.md, "Cached separating planes"): a block's plane packs a
+// direction w (an index into an octahedral grid of kDirN x kDirN unit vectors) and a level s,
+// quantized in steps of planeStep(h) from -h.planeRange; q = 0 is "no plane".
+inline constexpr int kDirBits = 6;
+inline constexpr std::uint32_t kDirN = 1u << kDirBits;
+inline constexpr std::uint32_t kDirMask = kDirN * kDirN - 1;
+inline constexpr int kLevelShift = 2 * kDirBits;
+inline constexpr std::uint32_t kLevelMax = (1u << (32 - kLevelShift)) - 1;
+inline double planeStep(const HierarchyState& h) {
+  return 2.0 * h.planeRange / static_cast<double>(kLevelMax);
+}
+
+// The unit vector of direction index d (any index is a valid direction; the test only needs the
+// stored and the tested w to be the same).
+Vec3 computePlaneDirection(std::uint32_t d) {
+  const std::uint32_t row = d / kDirN;  // the grid cell (d % kDirN, row)
+  const double x0 = (static_cast<double>(d % kDirN) + 0.5) * (2.0 / kDirN) - 1.0;
+  const double y0 = (static_cast<double>(row) + 0.5) * (2.0 / kDirN) - 1.0;
+  const double z = 1.0 - std::abs(x0) - std::abs(y0);
+  double x = x0, y = y0;
+  if (z < 0) {
+    x = (1.0 - std::abs(y0)) * (x0 < 0 ? -1.0 : 1.0);
+    y = (1.0 - std::abs(x0)) * (y0 < 0 ? -1.0 : 1.0);
+  }
+  const double inv = 1.0 / std::sqrt(x * x + y * y + z * z);
+  return {x * inv, y * inv, z * inv};
+}
+// The same from a table (kDirN^2 entries, made once).
+struct PlaneDirections {
+  std::array<Vec3, kDirN * kDirN> w;
+  PlaneDirections() {
+    for (std::uint32_t d = 0; d < kDirN * kDirN; ++d) w[d] = computePlaneDirection(d);
+  }
+};
+const Vec3& planeDirection(std::uint32_t d) {
+  static const PlaneDirections table;
+  return table.w[d];
+}
+// The direction index nearest u (u != 0).
+std::uint32_t planeDirectionIndex(const Vec3& u) {
+  const double l1 = std::abs(u[0]) + std::abs(u[1]) + std::abs(u[2]);
+  const double inv = 1.0 / l1;
+  double x = u[0] * inv, y = u[1] * inv;
+  if (u[2] < 0) {
+    const double fx = (1.0 - std::abs(y)) * (x < 0 ? -1.0 : 1.0);
+    const double fy = (1.0 - std::abs(x)) * (y < 0 ? -1.0 : 1.0);
+    x = fx;
+    y = fy;
+  }
+  const auto cell = [](double v) {
+    // v in [-1, 1] (NaN-free: u != 0): truncation is the floor of a non-negative number.
+    const int c = static_cast<int>((v + 1.0) * (0.5 * kDirN));
+    return static_cast<std::uint32_t>(std::clamp(c, 0, static_cast<int>(kDirN) - 1));
+  };
+  return cell(y) * kDirN + cell(x);
+}
+
 template <class Strategy, bool kPlan = false>
 class FrontierWalk {
  public:
   FrontierWalk(HierarchyState& h, const CapsuleQuery& tool, Strategy& strategy,
-               const SweepSkip& skip, PlanBuffer* plan = nullptr)
-      : h_(h), tool_(tool), strategy_(strategy), skip_(skip), plan_(plan) {}
+               const SweepSkip& skip, PlanBuffer* plan = nullptr, bool planes = false)
+      : h_(h), tool_(tool), strategy_(strategy), skip_(skip), plan_(plan), planes_(planes) {
+    if (planes_) {
+      double mag = 1.0 + tool.radius + h.planeRange;
+      for (int j = 0; j < 3; ++j) mag += std::max(std::abs(tool.a[j]), std::abs(tool.b[j]));
+      margin_ = 1e-8 * mag;
+      step_ = planeStep(h);
+      slack_ = h.params.planeTestSlackMm;
+    }
+  }
+
+  // Whether root r (internal) holds no leaf this step can change (its plane separates it: only
+  // a node whose children are at the limit has such a plane).
+  [[nodiscard]] bool rootSeparated(std::uint32_t r) const {
+    const std::uint32_t s = h_.pool[r];
+    return planes_ && limitParentAt(0) && isInternal(s) && separated(h_.planes[s & kBlockMask]);
+  }
+  // Whether a node at `depth` has its children at the limit (visitLimitChildren): its plane holds
+  // all of it; a node above holds only its live leaf children (visitChildren).
+  [[nodiscard]] bool limitParentAt(int depth) const {
+    return depth + 1 >= h_.params.dMax && h_.params.aMin <= 0.0;
+  }
 
   std::uint64_t visited = 0;  // nodes classified or tested (StepResult::visitedNodes)
 
@@ -192,6 +269,44 @@ class FrontierWalk {
     return (minV - maxS) / ul > tool_.radius + margin;
   }
 
+  // ---- the plane skip (doc/02-erosion.md, "Cached separating planes") ---------------------------
+  // Whether a stored plane {x : x . w >= s} lies beyond this step's capsule (its largest x . w is
+  // max(a . w, b . w) + radius), with the margin: then nothing of the node can change.
+  [[nodiscard]] bool separated(std::uint32_t plane) const {
+    const std::uint32_t q = plane >> kLevelShift;
+    if (q == 0) return false;
+    const Vec3& w = planeDirection(plane & kDirMask);
+    const double level = static_cast<double>(q) * step_ - h_.planeRange;
+    return level > std::max(dot(tool_.a, w), dot(tool_.b, w)) + tool_.radius + margin_;
+  }
+  // The direction of a new plane for a node with centroid g: from the nearest axis point to g.
+  // False when g is on the axis.
+  bool newDirection(const Vec3& g, std::uint32_t& d, Vec3& w) const {
+    const Vec3 ag = sub(g, tool_.a);
+    const double t = std::clamp(dot(ag, tool_.ab) * tool_.invL2, 0.0, 1.0);
+    const Vec3 u = {ag[0] - t * tool_.ab[0], ag[1] - t * tool_.ab[1], ag[2] - t * tool_.ab[2]};
+    if (!(dot(u, u) > 0)) return false;
+    d = planeDirectionIndex(u);
+    w = planeDirection(d);
+    return true;
+  }
+  // Stores the plane (direction d, least x . w of what can change below the node: `level`) of
+  // the node whose children are at `base`, rounded down by the margin and the quantization.
+  void storePlane(std::uint64_t base, std::uint32_t d, double level) {
+    const double q = std::floor((level - margin_ + slack_ + h_.planeRange) / step_);
+    std::uint32_t plane = 0;  // below the range: no plane
+    if (q >= 1.0) {
+      plane = static_cast<std::uint32_t>(std::min(q, static_cast<double>(kLevelMax)))
+                  << kLevelShift |
+              d;
+    }
+    if (base & kVirtual) {
+      if constexpr (kPlan) plan_->add(PlanOp::kPlane, base, plane, 0, nullptr);
+      return;
+    }
+    h_.planes[(base - h_.nRoots()) >> 3] = plane;
+  }
+
   // Without a Protection every node may be eroded (and nothing else is evaluated).
   bool free(const std::array<Vec3, 4>& p) const {
     return h_.protection == nullptr || h_.protection->isFree(p);
@@ -224,8 +339,9 @@ class FrontierWalk {
   // segDist2(tool_, centroid(child c's corners)) for the 8 children, the same operations in the
   // same order (so the same bits: std::clamp(x, 0, 1) is min(max(x, 0), 1) for a finite x), laid
   // out coordinate by coordinate and without branches so that the compiler can vectorize it.
-  void centroidDist2(const std::array<Vec3, 10>& pts, std::array<double, 8>& out) const {
-    std::array<double, 8> gx, gy, gz;
+  void centroidDist2(const std::array<Vec3, 10>& pts, std::array<double, 8>& out,
+                     std::array<double, 8>& gx, std::array<double, 8>& gy,
+                     std::array<double, 8>& gz) const {
     for (int c = 0; c < 8; ++c) {
       const Vec3& q0 = pts[kChildPoint[c][0]];
       const Vec3& q1 = pts[kChildPoint[c][1]];
@@ -272,8 +388,8 @@ class FrontierWalk {
     const double far2 = far * far;
     // Branch-free first: the 8 centroids' distances and the masks of the children that need
     // no visit (erased, skipped, or a live leaf whose centroid is far outside).
-    std::array<double, 8> g2;
-    centroidDist2(pts, g2);
+    std::array<double, 8> g2, gx, gy, gz;
+    centroidDist2(pts, g2, gx, gy, gz);
     std::uint32_t nonErased = 0, leaves = 0, near = 0;
     for (int c = 0; c < 8; ++c) {
       nonErased |= static_cast<std::uint32_t>(!isErased(cs[c])) << c;
@@ -285,6 +401,7 @@ class FrontierWalk {
     const std::uint32_t work = tests & (~leaves | near);
     bool allErased = (nonErased & ~work) == 0;
     std::uint32_t tested = 0, in = 0;  // the points tested so far, and those inside
+    std::uint32_t goneMask = 0;        // children erased by their visits
     const std::array<NbRef, 4>* myRefs = nullptr;
     for (std::uint32_t w = work; w != 0; w &= w - 1) {
       const int c = std::countr_zero(w);
@@ -311,7 +428,27 @@ class FrontierWalk {
       clr.parentIdx = idx;
       clr.child = c;
       const bool gone = visit(ccls, r, base + c, scheme::childIndex(idx, c), depth + 1, cp, clr);
+      goneMask |= static_cast<std::uint32_t>(gone) << c;
       allErased = allErased && gone;
+    }
+    if (planes_ && !allErased) {
+      // The plane: beyond it lie the centroids of the live leaves (a limit leaf changes only
+      // when its centroid is inside the capsule) and any internal child whole.
+      std::uint32_t d = 0;
+      Vec3 w;
+      if (newDirection(centroid(p), d, w)) {
+        double level = std::numeric_limits<double>::infinity();
+        const std::uint32_t live = nonErased & ~goneMask;
+        for (int c = 0; c < 8; ++c) {
+          if (!(live >> c & 1u)) continue;
+          if (leaves >> c & 1u) {
+            level = std::min(level, gx[c] * w[0] + gy[c] * w[1] + gz[c] * w[2]);
+          } else {
+            for (int k = 0; k < 4; ++k) level = std::min(level, dot(pts[kChildPoint[c][k]], w));
+          }
+        }
+        storePlane(base, d, level);
+      }
     }
     return settle(slot, allErased);
   }
@@ -330,6 +467,15 @@ class FrontierWalk {
     if (childAtLimit && h_.params.incremental && centroidsOutside(p)) {
       bool allErased = true;
       for (int c = 0; c < 8; ++c) allErased = allErased && isErased(state(base + c));
+      std::uint32_t d = 0;
+      Vec3 w;
+      const Vec3 g = centroid(p);
+      if (planes_ && !allErased && newDirection(g, d, w)) {
+        // The children's centroids lie in the node scaled by 1/2 about g.
+        double level = std::numeric_limits<double>::infinity();
+        for (const Vec3& q : p) level = std::min(level, dot(mid(g, q), w));
+        storePlane(base, d, level);
+      }
       return settle(slot, allErased);
     }
     // The full walk keeps the plain loop below at the limit too: it is the reference that
@@ -344,10 +490,27 @@ class FrontierWalk {
     for (int e = 0; e < 6; ++e) pts[4 + e] = mid(p[kEdges[e][0]], p[kEdges[e][1]]);
     // Children the last step decided (erosion_sweep.h) are skipped like erased ones: nothing in
     // them can change.
-    const std::uint32_t skipped = skippedChildren(pts);
+    std::uint32_t skipped = skippedChildren(pts);
     // The children's states before their visits.
     std::array<std::uint32_t, 8> cs;
     for (int c = 0; c < 8; ++c) cs[c] = state(base + c);
+    // The plane skip. A child with children at the limit whose stored plane separates it from
+    // the capsule holds nothing this step can change, and is skipped like the sweep's. This
+    // node's own plane (above the limit parents: it holds the node's live leaf children whole)
+    // separating says that every live leaf child is outside: none is classified.
+    bool leavesOut = false;
+    if (planes_ && !(base & kVirtual)) {
+      leavesOut = separated(h_.planes[(base - h_.nRoots()) >> 3]);
+      if (limitParentAt(depth + 1)) {
+        for (int c = 0; c < 8; ++c) {
+          if (isInternal(cs[c]) && separated(h_.planes[cs[c] & kBlockMask])) skipped |= 1u << c;
+        }
+      }
+    }
+    std::uint32_t liveLeaves = 0;  // live leaf children before the visits
+    for (int c = 0; c < 8; ++c) liveLeaves |= static_cast<std::uint32_t>(isLiveLeaf(cs[c])) << c;
+    if (leavesOut) skipped |= liveLeaves;
+    std::uint32_t goneMask = 0;
     // Only the points of children with material left are tested (erased children are skipped).
     std::uint32_t needed = 0;
     for (int c = 0; c < 8; ++c) {
@@ -385,8 +548,37 @@ class FrontierWalk {
         clr.parentIdx = idx;
         clr.child = c;
         gone = visit(ccls, r, base + c, scheme::childIndex(idx, c), depth + 1, cp, clr);
+        goneMask |= static_cast<std::uint32_t>(gone) << c;
+      } else if (planes_ && isInternal(cs[c]) && !(base & kVirtual)) {
+        // An internal child found outside: the plane through its nearest vertex, normal to the
+        // direction from the tool, holds it whole (cheaper to test than to classify it again).
+        std::uint32_t d = 0;
+        Vec3 w;
+        if (newDirection(centroid(cp), d, w)) {
+          double level = std::numeric_limits<double>::infinity();
+          for (const Vec3& q : cp) level = std::min(level, dot(q, w));
+          storePlane(h_.blockBase(cs[c]), d, level);
+        }
       }
       allErased = allErased && gone;
+    }
+    std::uint32_t d = 0;
+    Vec3 w;
+    if (planes_ && !leavesOut && !allErased && newDirection(centroid(p), d, w)) {
+      // This node's plane: its live leaf children (as they were before the visits, less those
+      // the visits erased; one refined now lies in its own tet) lie beyond it whole. Leaf
+      // children only shrink (refined, erased), so it stays true.
+      const std::uint32_t held = liveLeaves & ~goneMask;
+      std::uint32_t used = 0;
+      for (int c = 0; c < 8; ++c) {
+        if (!(held >> c & 1u)) continue;
+        for (int k = 0; k < 4; ++k) used |= 1u << kChildPoint[c][k];
+      }
+      double level = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < 10; ++k) {
+        if (used >> k & 1u) level = std::min(level, dot(pts[k], w));
+      }
+      storePlane(base, d, std::min(level, h_.planeRange));
     }
     return settle(slot, allErased);
   }
@@ -411,6 +603,11 @@ class FrontierWalk {
   Strategy& strategy_;
   const SweepSkip& skip_;
   PlanBuffer* plan_;
+  // The plane skip: on; the rounding margin, the level quantum and the test hook's slack (mm).
+  bool planes_ = false;
+  double margin_ = 0.0;
+  double step_ = 1.0;
+  double slack_ = 0.0;
 };
 
 // The classification of a root that the walk starts from.
@@ -454,6 +651,11 @@ void applyPlan(HierarchyState& h, std::uint32_t r, const PlanBuffer& b, const Ro
       case PlanOp::kCollapse:
         settleNode(h, slot, true, true);
         break;
+      case PlanOp::kPlane: {
+        const std::uint64_t blk = (slot - h.nRoots()) >> 3;
+        if (blk < h.planes.size()) h.planes[blk] = static_cast<std::uint32_t>(op.index);
+        break;
+      }
     }
   }
 }
@@ -462,7 +664,7 @@ void applyPlan(HierarchyState& h, std::uint32_t r, const PlanBuffer& b, const Ro
 // (read-only, any thread may take any root), then applied serially in the order of h.near, so
 // the state is byte for byte that of the serial walk whatever the thread count or the timing
 // (tests/core/test_parallel_erosion.cpp).
-void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip) {
+void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip, bool planes) {
   const int n = h.params.threads;
   ErosionParallel& par = h.parallel;
   if (!par.pool || par.pool->size() != n) {
@@ -480,9 +682,9 @@ void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& 
   sc.roots.assign(h.near.size(), RootPlan{});
   std::atomic<std::size_t> next{0};
   EraseOnContact strategy;
-  const std::function<void(int)> job = [&h, &tool, &skip, &sc, &next, &strategy](int t) {
+  const std::function<void(int)> job = [&h, &tool, &skip, &sc, &next, &strategy, planes](int t) {
     PlanBuffer& buf = sc.buffers[static_cast<std::size_t>(t)];
-    FrontierWalk<EraseOnContact, true> walk(h, tool, strategy, skip, &buf);
+    FrontierWalk<EraseOnContact, true> walk(h, tool, strategy, skip, &buf, planes);
     for (;;) {
       const std::size_t i = next.fetch_add(1, std::memory_order_relaxed);
       if (i >= h.near.size()) break;
@@ -491,7 +693,9 @@ void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& 
       rp.buffer = t;
       rp.begin = buf.ops.size();
       const auto p = h.rootPoints(r);
-      if (skip.mode != SweepSkip::Mode::kHalfSpace || !skip.skips(p)) {
+      if (walk.rootSeparated(r)) {
+        // nothing this step can change (the plane skip)
+      } else if (skip.mode != SweepSkip::Mode::kHalfSpace || !skip.skips(p)) {
         ++walk.visited;
         const Classification cls = classifyRoot(h, tool, p);
         if (cls != Classification::kOutside) {
@@ -532,7 +736,7 @@ ErosionParallel::~ErosionParallel() = default;
 
 template <class Strategy>
 bool walkFrontier(HierarchyState& h, const CapsuleQuery& tool, Strategy& strategy,
-                  const SweepSkip& skip) {
+                  const SweepSkip& skip, bool planes) {
   // A non-finite or empty tool erodes nothing (no exceptions in the haptic loop).
   bool finite = std::isfinite(tool.radius) && tool.radius > 0;
   for (int j = 0; j < 3; ++j)
@@ -542,12 +746,13 @@ bool walkFrontier(HierarchyState& h, const CapsuleQuery& tool, Strategy& strateg
   h.grid.near(tool.a, tool.b, tool.radius, h.near);
   if constexpr (std::is_same_v<Strategy, EraseOnContact>) {
     if (h.params.threads > 1 && h.near.size() > 1) {
-      walkParallel(h, tool, skip);
+      walkParallel(h, tool, skip, planes);
       return true;
     }
   }
-  FrontierWalk<Strategy> walk(h, tool, strategy, skip);
+  FrontierWalk<Strategy> walk(h, tool, strategy, skip, nullptr, planes);
   for (const std::uint32_t r : h.near) {
+    if (walk.rootSeparated(r)) continue;
     const auto p = h.rootPoints(r);
     if (skip.mode == SweepSkip::Mode::kHalfSpace && skip.skips(p)) continue;
     ++walk.visited;
@@ -562,9 +767,9 @@ bool walkFrontier(HierarchyState& h, const CapsuleQuery& tool, Strategy& strateg
 }
 
 template bool walkFrontier<EraseOnContact>(HierarchyState&, const CapsuleQuery&, EraseOnContact&,
-                                           const SweepSkip&);
+                                           const SweepSkip&, bool);
 template bool walkFrontier<CollectForBudget>(HierarchyState&, const CapsuleQuery&,
-                                             CollectForBudget&, const SweepSkip&);
+                                             CollectForBudget&, const SweepSkip&, bool);
 
 namespace {
 
@@ -587,6 +792,45 @@ SweepSkip skipFor(HierarchyState& h, const CapsuleQuery& tool) {
   return sweepSkip(CapsuleQuery(h.swept), tool);
 }
 
+// Whether this plain step may use the cached planes (doc/02-erosion.md, "Cached separating
+// planes"). They stay valid while only plain steps change the hierarchies (erasing only shrinks
+// what lies beyond a plane, refining splits a node inside its own tet); anything else (a budget
+// step, fragment removal, a load, a carve, a protection change: forgetSweep) or a step with the
+// skip off forgets them all, so that a skipped node never holds an uncollapsed erased block that
+// the full walk would collapse. Only short steps use them (planeStepLimit).
+bool preparePlanes(HierarchyState& h, const Capsule& c) {
+  if (!h.params.incremental || !h.params.planeSkip) {
+    h.planesStale = true;
+    return false;
+  }
+  const std::size_t nBlocks = (h.pool.size() - h.nRoots()) / 8;
+  if (h.planesStale || h.planes.size() != nBlocks) {
+    h.planes.assign(nBlocks, HierarchyState::kNoPlane);
+    h.planesStale = false;
+    double m2 = 0.0;
+    for (std::size_t i = 0; i + 2 < h.mesh.points.size(); i += 3) {
+      const double* q = &h.mesh.points[i];
+      m2 = std::max(m2, q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+    }
+    h.planeRange = 1.0 + 1.01 * std::sqrt(m2);  // |x . w| < planeRange in every node
+    // The mean edge of the limit level: a plane rarely outlives a step much longer than a
+    // fraction of it, and making planes then costs more than they save.
+    double edges = 0.0;
+    for (std::uint32_t r = 0; r < h.nRoots(); ++r) {
+      const auto p = h.rootPoints(r);
+      for (int i = 0; i < 4; ++i) {
+        for (int j = i + 1; j < 4; ++j) edges += std::sqrt(dot(sub(p[i], p[j]), sub(p[i], p[j])));
+      }
+    }
+    const double meanEdge = h.nRoots() ? edges / (6.0 * h.nRoots()) : 0.0;
+    h.planeStepLimit = 0.3 * std::ldexp(meanEdge, -h.params.dMax);
+  }
+  // A longer step neither uses nor makes planes. The planes stay true through it all the same
+  // (a plain step only shrinks what they hold), so nothing is forgotten.
+  const Vec3 ab = sub(c.b, c.a);
+  return dot(ab, ab) <= h.planeStepLimit * h.planeStepLimit;
+}
+
 }  // namespace
 
 StepResult erode(HierarchyState& h, const Capsule& capsule) {
@@ -596,7 +840,8 @@ StepResult erode(HierarchyState& h, const Capsule& capsule) {
   h.clearChanged();
   EraseOnContact strategy;
   const SweepSkip skip = skipFor(h, tool);
-  h.sweptValid = walkFrontier(h, tool, strategy, skip);
+  const bool planes = preparePlanes(h, capsule);
+  h.sweptValid = walkFrontier(h, tool, strategy, skip, planes);
   h.swept = capsule;
   h.step = nullptr;
   h.takeChanged(res);

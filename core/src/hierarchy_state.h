@@ -136,7 +136,18 @@ struct HierarchyState {
     sweptValid = false;
     collapsedUnknown = true;
     collapseScanWait = 0;
+    planesStale = true;
   }
+
+  // The plane skip (doc/02-erosion.md, "Cached separating planes"; erosion.cpp): per block b,
+  // for the internal node whose children are block b, a half-space {x : x . w >= s} holding all
+  // of that node that a plain step could change (packed direction and level; kNoPlane: none).
+  // Meaningful only while !planesStale; a new or reused block has none.
+  static constexpr std::uint32_t kNoPlane = 0;
+  std::vector<std::uint32_t> planes;
+  bool planesStale = true;
+  double planeRange = 1.0;      // 1 + (a bit more than) the largest |point| of the mesh
+  double planeStepLimit = 0.0;  // the longest step (axis length, mm) that uses the planes
 
   // Builds adjacency, root states (boundary faces visible), volumes and the root grid.
   void init();
@@ -158,6 +169,7 @@ struct HierarchyState {
     if (!freeBlocks.empty()) {
       const std::uint32_t b = freeBlocks.back();
       freeBlocks.pop_back();
+      if (b < planes.size()) planes[b] = kNoPlane;
       return b;
     }
     const std::uint64_t b = (pool.size() - nRoots()) / 8;
@@ -165,6 +177,12 @@ struct HierarchyState {
     // Grow by 1/8 rather than doubling: bytes per node stays close to 4 (amortised O(1) still).
     if (pool.size() + 8 > pool.capacity()) pool.reserve(pool.capacity() + pool.capacity() / 8 + 64);
     pool.resize(pool.size() + 8, 0);
+    if (planes.size() == b) {
+      if (planes.size() + 1 > planes.capacity()) {
+        planes.reserve(planes.capacity() + planes.capacity() / 8 + 8);
+      }
+      planes.push_back(kNoPlane);
+    }
     return b;
   }
 
