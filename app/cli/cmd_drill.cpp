@@ -73,8 +73,9 @@ struct DrillJob {
   /// --mesh BONE.tdsession: the capsules that cut it before (for --smooth-surface).
   std::vector<core::Capsule> sessionCapsules;
   io::StructureInputs structures;
-  fs::path record;                // --record-session
-  std::vector<double> stepTimes;  // s, per capsule (empty with --at)
+  fs::path record;                   // --record-session
+  std::vector<double> stepTimes;     // s, per capsule (empty with --at)
+  std::vector<core::Vec3> stepAxes;  // the shaft per capsule (empty: the path has no axis columns)
   double startS = 0.0;
 };
 
@@ -136,6 +137,7 @@ DrillJob validate(const DrillOptions& o) {
     // Capsules erode exactly, so splitting only bounds the work per step; nothing is skipped.
     job.capsules = core::sweepCapsules(placements, job.radius, job.radius);
     job.stepTimes = core::sweepCapsuleTimes(placements, job.radius);
+    job.stepAxes = core::sweepCapsuleAxes(placements, job.radius);
     job.startS = placements.front().t;
   }
   job.meshName = o.mesh;
@@ -210,6 +212,7 @@ void runDrill(const DrillOptions& o) {
     if (rec) {
       const double t = i < job.stepTimes.size() ? job.stepTimes[i] : job.startS;
       rec->steps.push_back(kinematicStep(job.capsules[i], t, step.removedVolumeMm3));
+      if (i < job.stepAxes.size()) rec->steps.back().axis = job.stepAxes[i];
     }
   }
   core::StepResult chips;

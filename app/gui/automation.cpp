@@ -28,6 +28,8 @@ void MainWindow::replayDrillPath(const QString& csvFile) {
   const double r = burrRadius_->value();
   const std::vector<core::Capsule> capsules = core::sweepCapsules(path, r, 0.5 * r);
   const std::vector<double> times = core::sweepCapsuleTimes(path, 0.5 * r);
+  // The shaft where the file gives it (dx,dy,dz or qw,qx,qy,qz columns), else along the motion.
+  const std::vector<core::Vec3> axes = core::sweepCapsuleAxes(path, 0.5 * r);
   endReplay();
   beginRecordedStroke();
   lastCenter_.reset();
@@ -39,6 +41,7 @@ void MainWindow::replayDrillPath(const QString& csvFile) {
     observeStructures(c);
     core::Vec3 axis = normalized(sub(c.b, c.a));
     if (detail::dot(axis, axis) < 0.5) axis = {0.0, 0.0, 1.0};
+    if (i < axes.size()) axis = axes[i];
     recordStep(c, axis, true, lastStep_.removedVolumeMm3, t0 + times[i]);
     // Show progress now and then without letting rendering dominate a long path.
     if (++i % 16 == 0) {
@@ -50,7 +53,7 @@ void MainWindow::replayDrillPath(const QString& csvFile) {
     const core::Capsule& last = capsules.back();
     render::DrillPose pose;
     pose.center = last.b;
-    pose.axis = handleAxis(normalized(sub(last.b, last.a)));
+    pose.axis = axes.empty() ? handleAxis(normalized(sub(last.b, last.a))) : axes.back();
     pose.burrRadius = last.radius;
     pose.spinning = true;
     scene_.setDrill(pose);

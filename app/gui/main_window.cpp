@@ -35,6 +35,7 @@
 #include "tetdrill/gui/stats_panel.h"
 #include "tetdrill/gui/structure_watch.h"
 #include "tetdrill/gui/vtk_view.h"
+#include "tetdrill/render/camera_presets.h"
 #include "tetdrill/render/surface_picker.h"
 #include "tetdrill/versions.h"
 #include "window_support.h"
@@ -79,6 +80,8 @@ MainWindow::MainWindow(const WindowOptions& options, QWidget* parent)
   connect(view_, &VtkView::leftPressed, this, &MainWindow::onLeftPressed);
   connect(view_, &VtkView::leftReleased, this, &MainWindow::onLeftReleased);
   connect(view_, &VtkView::tiltWheel, this, &MainWindow::tiltMouseDrill);
+  connect(view_, &VtkView::zoomWheel, this,
+          [this](double steps) { guarded(tr("Microscope"), [&] { wheelMicroscope(steps); }); });
   connect(view_, &VtkView::rendered, this, [this](double ms) {
     lastFrameMs_ = ms;
     ++renders_;
@@ -288,7 +291,10 @@ void MainWindow::showTab(const QString& name) {
 bool MainWindow::hasScene() const { return workspace_ != nullptr || surfaceOnly_; }
 
 void MainWindow::renderView() {
-  if (tabs_->currentWidget() == view_) view_->renderNow();
+  if (tabs_->currentWidget() != view_) return;
+  // The drill moves without the camera: keep its handle inside the near plane.
+  if (scene_.drillVisible()) render::fitClippingRange(scene_.renderer());
+  view_->renderNow();
 }
 
 void MainWindow::guarded(const QString& what, const std::function<void()>& action) {

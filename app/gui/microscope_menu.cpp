@@ -135,12 +135,38 @@ void MainWindow::setMicroscope(double zoom) {
   render::applyMicroscope(scene_.renderer(), v);
   microscopeOn_ = true;
   microscopeZoom_ = v.zoom;
+  view_->setWheelStepsZoom(true);
+  updateMicroscopeStatus();
+  renderView();
+}
+
+void MainWindow::wheelMicroscope(double steps) {
+  if (!microscopeOn_) return;
+  zoomWheelNotches_ += steps;
+  const int whole = static_cast<int>(std::trunc(zoomWheelNotches_));
+  if (whole == 0) return;
+  zoomWheelNotches_ -= whole;
+  // Like the zoom knob of a surgical microscope: only the field changes. The focus (the point
+  // the microscope looks at, kMicroscopeWorkingDistanceMm ahead) and the viewing direction stay.
+  const render::CameraFrame cam = scene_.cameraFrame();
+  const double d = render::kMicroscopeWorkingDistanceMm;
+  render::MicroscopeView v;
+  v.zoom = render::nextMicroscopeZoom(microscopeZoom_, whole);
+  v.focus = {cam.position[0] + d * cam.directionOfProjection[0],
+             cam.position[1] + d * cam.directionOfProjection[1],
+             cam.position[2] + d * cam.directionOfProjection[2]};
+  v.directionOfProjection = cam.directionOfProjection;
+  v.viewUp = cam.viewUp;
+  render::applyMicroscope(scene_.renderer(), v);
+  microscopeZoom_ = v.zoom;
   updateMicroscopeStatus();
   renderView();
 }
 
 void MainWindow::leaveMicroscope() {
   microscopeOn_ = false;
+  zoomWheelNotches_ = 0.0;
+  view_->setWheelStepsZoom(false);
   updateMicroscopeStatus();
 }
 

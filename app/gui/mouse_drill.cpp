@@ -58,6 +58,10 @@ bool MainWindow::pickSurface(QPointF display, core::Vec3& point, core::Vec3& nor
   return picker_->pick(display.x(), display.y(), point, normal);
 }
 
+bool MainWindow::pickInView(QPointF widgetPos, core::Vec3& point, core::Vec3& normal) {
+  return pickSurface(view_->toDisplay(widgetPos), point, normal);
+}
+
 core::Vec3 MainWindow::handleAxis(const core::Vec3& normal) const {
   // Like a handpiece held from above and slightly in front: up the screen, out of the surface
   // and a little towards the viewer, so that shaft and handle are seen from the side.

@@ -168,9 +168,13 @@ void VtkView::wheelEvent(QWheelEvent* e) {
     emit tiltWheel(tiltSteps, (e->modifiers() & Qt::ControlModifier) != 0);
     return;
   }
+  const double steps = e->angleDelta().y() / 120.0;
+  if (wheelStepsZoom_) {
+    emit zoomWheel(steps);
+    return;
+  }
   vtkRenderer* ren = firstRenderer();
   if (ren == nullptr) return;
-  const double steps = e->angleDelta().y() / 120.0;
   ren->GetActiveCamera()->Dolly(std::pow(1.1, steps));
   ren->ResetCameraClippingRange();
   renderNow();

@@ -166,6 +166,8 @@ void applyMicroscope(vtkRenderer* renderer, const MicroscopeView& view) {
   renderer->ResetCameraClippingRange();
 }
 
+void fitClippingRange(vtkRenderer* renderer) { renderer->ResetCameraClippingRange(); }
+
 void setMicroscopeLight(vtkRenderer* renderer, bool on) {
   vtkLightCollection* lights = renderer->GetLights();
   std::vector<vtkLight*> all;

@@ -7,6 +7,7 @@
 
 #include "tetdrill/core/csv.h"
 #include "tetdrill/core/error.h"
+#include "tetdrill/core/tool_path.h"
 #include "tetdrill/core/vec3.h"
 
 namespace tetdrill::haptics {
@@ -55,11 +56,7 @@ bool parseDouble(const std::string& s, double& v) {
 }  // namespace
 
 Vec3 shaftAxisOfRotation(double w, double x, double y, double z) {
-  const double n = std::sqrt(w * w + x * x + y * y + z * z);
-  if (!(n > 0.0) || !std::isfinite(n)) return {0.0, 0.0, 1.0};
-  w /= n, x /= n, y /= n, z /= n;
-  // Third column of the rotation matrix: R * (0, 0, 1).
-  return {2.0 * (x * z + w * y), 2.0 * (y * z - w * x), 1.0 - 2.0 * (x * x + y * y)};
+  return core::shaftAxisOfRotation(w, x, y, z);  // shared with tool paths (core/tool_path.h)
 }
 
 std::vector<DeviceSample> readDeviceCsv(const std::string& csvPath) {
@@ -88,12 +85,9 @@ std::vector<DeviceSample> readDeviceCsv(const std::string& csvPath) {
         for (int k = 0; k < 4; ++k)
           if (col[k] < 0) fail(csvPath, lineNo, std::string("missing column '") + kNames[k] + "'");
         const int nDir = (col[4] >= 0) + (col[5] >= 0) + (col[6] >= 0);
-        if (nDir != 0 && nDir != 3) fail(csvPath, lineNo, "columns dx,dy,dz must come together");
         const int nQ = (col[8] >= 0) + (col[9] >= 0) + (col[10] >= 0) + (col[11] >= 0);
-        if (nQ != 0 && nQ != 4) fail(csvPath, lineNo, "columns qw,qx,qy,qz must come together");
-        if (nQ == 4 && nDir == 3) {
-          fail(csvPath, lineNo, "give the shaft either as dx,dy,dz or as qw,qx,qy,qz, not both");
-        }
+        const std::string bad = core::shaftColumnsProblem(nDir, nQ);
+        if (!bad.empty()) fail(csvPath, lineNo, bad);
         haveLayout = true;
         continue;
       }
@@ -134,19 +128,12 @@ std::vector<DeviceSample> readDeviceCsv(const std::string& csvPath) {
     DeviceSample s;
     s.t = v[0];
     s.position = {v[1], v[2], v[3]};
-    s.axis = {v[4], v[5], v[6]};
-    if (col[8] >= 0) {  // the handpiece's rotation from its home pose (shaft along +z)
-      const double qn = std::sqrt(v[8] * v[8] + v[9] * v[9] + v[10] * v[10] + v[11] * v[11]);
-      if (!(std::abs(qn - 1.0) <= 1e-3)) {
-        fail(csvPath, lineNo,
-             "qw,qx,qy,qz is not a unit quaternion (length " + std::to_string(qn) + ")");
-      }
-      s.axis = shaftAxisOfRotation(v[8], v[9], v[10], v[11]);
-      v[4] = s.axis[0], v[5] = s.axis[1], v[6] = s.axis[2];
-    }
-    const double an = std::sqrt(v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
-    if (!(an > 1e-9)) fail(csvPath, lineNo, "direction dx,dy,dz is zero");
-    for (auto& a : s.axis) a /= an;
+    // The shaft, by the rules tool paths share (core/tool_path.h): the handpiece's rotation from
+    // its home pose (shaft along +z), else the direction (+z without either).
+    std::string bad;
+    s.axis = col[8] >= 0 ? core::shaftAxisOfUnitQuaternion(v[8], v[9], v[10], v[11], bad)
+                         : core::unitShaftDirection({v[4], v[5], v[6]}, bad);
+    if (!bad.empty()) fail(csvPath, lineNo, bad);
     if (v[7] < 0 || v[7] != std::floor(v[7]) || v[7] > 4294967295.0) {
       fail(csvPath, lineNo, "buttons must be a non-negative integer bit mask");
     }

@@ -102,7 +102,7 @@ endif()
 # View ▸ Microscope and View ▸ Stereo in process (issue 13; needs an X display, else skips).
 if(TETDRILL_WITH_GUI)
   tetdrill_add_gtest(tetdrill_gui_microscope_tests
-    SOURCES test_gui_microscope_inprocess.cpp
+    SOURCES test_gui_microscope_inprocess.cpp test_gui_microscope_mouse.cpp
     LIBS tetdrill_gui_lib Qt6::Test
     LABELS app
     TIMEOUT 120

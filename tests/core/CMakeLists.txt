@@ -7,6 +7,7 @@ tetdrill_add_gtest(tetdrill_core_tests
     test_tree_table.cpp
     test_hierarchy.cpp
     test_tool_path.cpp
+    test_tool_path_axis.cpp
     test_toolkit.cpp
     test_spatial_hash.cpp
     test_contact.cpp

@@ -110,6 +110,9 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] core::Vec3 mouseDrillAxis(const core::Vec3& normal) const {
     return handleAxis(normal);
   }
+  /// The surface point (mm) and normal under a position of the 3D view (widget pixels), picked
+  /// as the mouse drill picks it (the eye's half in side-by-side stereo). False over nothing.
+  bool pickInView(QPointF widgetPos, core::Vec3& point, core::Vec3& normal);
   /// Tilts the mouse drill's handpiece by `steps` wheel notches (kTiltStepDeg each, clamped to
   /// +-kMaxTiltDeg): towards/away from the viewer, or sideways.
   void tiltMouseDrill(double steps, bool sideways);
@@ -231,6 +234,9 @@ class MainWindow : public QMainWindow {
   void buildMicroscopeMenu(QMenu* viewMenu);
   [[nodiscard]] core::Vec3 microscopeFocus();
   void leaveMicroscope();
+  /// A plain wheel in the microscope: `steps` notches step the zoom (whole notches, the rest
+  /// kept for the next turn); the focus and the working distance stay.
+  void wheelMicroscope(double steps);
   void updateMicroscopeStatus();
   // drill_kit.cpp: burr rack, drill sound, foot pedal
   void buildBurrRack(QFormLayout* form);
@@ -310,6 +316,7 @@ class MainWindow : public QMainWindow {
   // Microscope and stereo (microscope_menu.cpp).
   bool microscopeOn_ = false;
   double microscopeZoom_ = render::kMicroscopeDefaultZoom;
+  double zoomWheelNotches_ = 0.0;  ///< a turn of less than one notch, kept for the next
   render::StereoMode stereo_ = render::StereoMode::kOff;
   std::vector<QAction*> microscopeZooms_;
   std::vector<QAction*> stereoModes_;

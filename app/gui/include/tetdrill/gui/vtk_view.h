@@ -31,6 +31,9 @@ class VtkView : public QWidget {
   double renderNow();
   /// Left-button drags rotate the camera instead of being reported (navigation mode).
   void setNavigateWithLeftButton(bool on) { navigateLeft_ = on; }
+  /// A plain wheel emits zoomWheel() instead of dollying the camera (the microscope, which
+  /// keeps its working distance and steps its zoom).
+  void setWheelStepsZoom(bool on) { wheelStepsZoom_ = on; }
   /// Converts a widget position into VTK display coordinates (origin bottom-left, device pixels).
   [[nodiscard]] QPointF toDisplay(const QPointF& widgetPos) const;
 
@@ -49,6 +52,8 @@ class VtkView : public QWidget {
   /// Shift+wheel (sideways = false) or Ctrl+Shift+wheel (sideways = true) turned by `steps`
   /// notches: tilt the mouse drill's handpiece instead of zooming.
   void tiltWheel(double steps, bool sideways);
+  /// A plain wheel turned by `steps` notches (+ away from the user) while setWheelStepsZoom(true).
+  void zoomWheel(double steps);
 
  protected:
   void paintEvent(QPaintEvent* event) override;
@@ -68,6 +73,7 @@ class VtkView : public QWidget {
   vtkSmartPointer<vtkRenderWindow> window_;
   bool attached_ = false;
   bool navigateLeft_ = false;
+  bool wheelStepsZoom_ = false;
   enum class Drag { kNone, kRotate, kPan, kReport } drag_ = Drag::kNone;
   QPointF lastPos_;
 };

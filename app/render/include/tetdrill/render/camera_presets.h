@@ -78,6 +78,13 @@ void setMicroscopeLight(vtkRenderer* renderer, bool on);
 /// True when the microscope's headlight is on.
 [[nodiscard]] bool microscopeLightOn(vtkRenderer* renderer);
 
+/// Sets the active camera's near and far planes around every visible prop of `renderer`, the
+/// drill's burr, shaft and handle included (vtkRenderer::ResetCameraClippingRange): a handle
+/// that points at the viewer is not cut off by a near plane fitted to the bone alone. VTK keeps
+/// near >= far / 1000 (24-bit depth), so a handle that reaches past the camera does not cost
+/// the bone its depth precision.
+void fitClippingRange(vtkRenderer* renderer);
+
 /// Where the active camera is and how it is turned (mesh frame, mm; the two directions unit).
 struct CameraFrame {
   core::Vec3 position{};
