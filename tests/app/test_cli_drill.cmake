@@ -113,6 +113,23 @@ else()
   endif()
 endif()
 
+# The same path with the shaft given (the handpiece turned 35 degrees about +y): the shaft never
+# erodes, so the mesh is the same byte for byte.
+file(WRITE "${OUT}/path_q.csv"
+     "t,x,y,z,qw,qx,qy,qz\n0,-3,0,4.5,0.953717,0,0.300706,0\n0.5,0,0,4.5,1,0,0,0\n1.0,3,0,4.5,1,0,0,0\n")
+execute_process(COMMAND "${TETDRILL}" drill --mesh cube12 --path "${OUT}/path_q.csv" --radius 1
+                        --dmax 4 --out "${OUT}/path_q.vtu"
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  fail("path with qw,qx,qy,qz exited ${rc}: ${err}")
+else()
+  file(SHA256 "${OUT}/path.vtu" h_plain)
+  file(SHA256 "${OUT}/path_q.vtu" h_q)
+  if(NOT h_plain STREQUAL h_q)
+    fail("the shaft columns changed the drilled mesh")
+  endif()
+endif()
+
 # ---- --threads: the same VTU, byte for byte, on 1 and 3 threads (issue 10) --------------------
 file(WRITE "${OUT}/zig.csv" "t,x,y,z\n0,-4,-3,4.6\n0.5,3,-1,4.2\n1.0,-3,1,4.4\n1.5,4,3,3.8\n2.0,0,0,4.9\n")
 foreach(n 1 3)
@@ -202,6 +219,10 @@ endforeach()
 # ---- bad input: exit 2, nothing written --------------------------------------------------------
 file(WRITE "${OUT}/bad.csv" "t,x,y,z\n0,1,2\n")
 file(WRITE "${OUT}/nan.csv" "t,x,y,z\n0,1,nan,3\n")
+# The shaft columns of device scripts, by their rules: all four, unit length, not with dx,dy,dz.
+file(WRITE "${OUT}/q3.csv" "t,x,y,z,qw,qx,qy\n0,1,2,3,1,0,0\n")
+file(WRITE "${OUT}/qlong.csv" "t,x,y,z,qw,qx,qy,qz\n0,1,2,3,1,0,0,0\n1,1,2,3,1,1,0,0\n")
+file(WRITE "${OUT}/qmixed.csv" "t,x,y,z,dx,dy,dz,qw,qx,qy,qz\n0,1,2,3,0,0,1,1,0,0,0\n")
 file(WRITE "${OUT}/garbage.vtu" "this is not a VTK file\n")
 # name|arguments (split like a shell command line)
 set(cases
@@ -219,6 +240,9 @@ set(cases
   "garbage_mesh|--mesh ${OUT}/garbage.vtu --at 1,2,3 --radius 1"
   "malformed_csv|--mesh cube12 --path ${OUT}/bad.csv --radius 1"
   "nan_csv|--mesh cube12 --path ${OUT}/nan.csv --radius 1"
+  "quaternion_three_columns|--mesh cube12 --path ${OUT}/q3.csv --radius 1"
+  "quaternion_not_unit|--mesh cube12 --path ${OUT}/qlong.csv --radius 1"
+  "quaternion_and_direction|--mesh cube12 --path ${OUT}/qmixed.csv --radius 1"
   "missing_csv|--mesh cube12 --path ${OUT}/none.csv --radius 1"
   "min_fragment_negative|--mesh cube12 --at 1,2,3 --radius 1 --min-fragment -1"
   "amin_negative|--mesh cube12 --at 1,2,3 --radius 1 --amin -0.5"

@@ -85,6 +85,8 @@ TEST(GuiMicroscopeMouse, WheelStepsTheZoomAndKeepsTheWorkingDistance) {
   expectScope(6.0, "Microscope 6×");
   wheel(view, -60);  // the other half: one step
   expectScope(4.0, "Microscope 4× · field 50 mm · 250 mm working distance");
+  w.saveWindowScreenshot(QString::fromStdString(
+      (fs::path(TETDRILL_TEST_OUTPUT) / "gui_microscope_wheel_4x.png").string()));
   // Shift+wheel is still the handpiece tilt, and leaves the zoom alone.
   wheel(view, 120, Qt::ShiftModifier);
   EXPECT_DOUBLE_EQ(w.mouseDrillTiltDeg(false), 5.0);
@@ -139,6 +141,15 @@ TEST(GuiMicroscopeMouse, SideBySidePicksWhatEachHalfShows) {
   EXPECT_GT(boneLeft, 100);
   EXPECT_GT(boneRight, 100);
   EXPECT_EQ(disagree, 0) << "of " << agree + disagree << " cursor positions";
+  // To look at: the burr under a cursor on the right half's cube (in both halves, as each eye
+  // sees it).
+  const QPoint cursor(static_cast<int>(0.75 * view->width()), view->height() / 2);
+  QTest::mouseMove(view, cursor);
+  QTest::qWait(100);
+  QTest::mouseMove(view, cursor + QPoint(1, 0));
+  QTest::qWait(100);
+  w.saveWindowScreenshot(QString::fromStdString(
+      (fs::path(TETDRILL_TEST_OUTPUT) / "gui_side_by_side_drill.png").string()));
   w.setStereo("off");
 }
 
