@@ -324,7 +324,9 @@ void addDrillCommand(CLI::App& app) {
                   "cube12 (the paper's 12-tet cube, side 10 mm), FILE.vtu or BONE.tdsession (a "
                   "saved session, e.g. mesh --carve; its own dMax and aMin apply)")
       ->required();
-  cmd->add_option("--path", opts->path, "Tool path CSV: header t,x,y,z[,radius] (s, mm)");
+  cmd->add_option("--path", opts->path,
+                  "Tool path CSV: header t,x,y,z[,radius][,dx,dy,dz | qw,qx,qy,qz] (s, mm; the "
+                  "shaft as in device scripts)");
   cmd->add_option("--at", opts->at, "One placement X,Y,Z (mm)");
   cmd->add_option("--radius", opts->radius,
                   "Burr radius (mm), > 0; overrides the radius of --burr (one of the two is "

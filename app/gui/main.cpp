@@ -81,7 +81,8 @@ int main(int argc, char** argv) {
                                "cube12, a .vtu/.vtk mesh, a .vtp surface, a session, or "
                                "a CT (.nii/.nrrd/.mhd file or DICOM folder)",
                                "[INPUT]");
-  const QCommandLineOption drill("drill", "Replay a tool path CSV (t,x,y,z[,radius]).", "PATH.csv");
+  const QCommandLineOption drill(
+      "drill", "Replay a tool path CSV (t,x,y,z[,radius][,dx,dy,dz | qw,qx,qy,qz]).", "PATH.csv");
   const QCommandLineOption screenshot("screenshot", "Write a PNG of the main window.", "OUT.png");
   const QCommandLineOption exportOpt("export",
                                      "Write the drilled mesh (.vtu), surface (.vtp/.stl) or "
