@@ -73,8 +73,9 @@ struct DrillJob {
   /// --mesh BONE.tdsession: the capsules that cut it before (for --smooth-surface).
   std::vector<core::Capsule> sessionCapsules;
   io::StructureInputs structures;
-  fs::path record;                // --record-session
-  std::vector<double> stepTimes;  // s, per capsule (empty with --at)
+  fs::path record;                   // --record-session
+  std::vector<double> stepTimes;     // s, per capsule (empty with --at)
+  std::vector<core::Vec3> stepAxes;  // the shaft per capsule (empty: the path has no axis columns)
   double startS = 0.0;
 };
 
@@ -136,6 +137,7 @@ DrillJob validate(const DrillOptions& o) {
     // Capsules erode exactly, so splitting only bounds the work per step; nothing is skipped.
     job.capsules = core::sweepCapsules(placements, job.radius, job.radius);
     job.stepTimes = core::sweepCapsuleTimes(placements, job.radius);
+    job.stepAxes = core::sweepCapsuleAxes(placements, job.radius);
     job.startS = placements.front().t;
   }
   job.meshName = o.mesh;
@@ -210,6 +212,7 @@ void runDrill(const DrillOptions& o) {
     if (rec) {
       const double t = i < job.stepTimes.size() ? job.stepTimes[i] : job.startS;
       rec->steps.push_back(kinematicStep(job.capsules[i], t, step.removedVolumeMm3));
+      if (i < job.stepAxes.size()) rec->steps.back().axis = job.stepAxes[i];
     }
   }
   core::StepResult chips;
@@ -321,7 +324,9 @@ void addDrillCommand(CLI::App& app) {
                   "cube12 (the paper's 12-tet cube, side 10 mm), FILE.vtu or BONE.tdsession (a "
                   "saved session, e.g. mesh --carve; its own dMax and aMin apply)")
       ->required();
-  cmd->add_option("--path", opts->path, "Tool path CSV: header t,x,y,z[,radius] (s, mm)");
+  cmd->add_option("--path", opts->path,
+                  "Tool path CSV: header t,x,y,z[,radius][,dx,dy,dz | qw,qx,qy,qz] (s, mm; the "
+                  "shaft as in device scripts)");
   cmd->add_option("--at", opts->at, "One placement X,Y,Z (mm)");
   cmd->add_option("--radius", opts->radius,
                   "Burr radius (mm), > 0; overrides the radius of --burr (one of the two is "
