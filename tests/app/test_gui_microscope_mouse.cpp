@@ -7,7 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QCursor>
 #include <QLabel>
+#include <QScreen>
 #include <QTest>
 #include <QWheelEvent>
 
@@ -111,6 +113,17 @@ TEST(GuiMicroscopeMouse, SideBySidePicksWhatEachHalfShows) {
   ASSERT_TRUE(test::showOnCube12(w));
   auto* view = w.findChild<VtkView*>("drillView");
   ASSERT_NE(view, nullptr);
+  // The microscope focuses on the surface under the pointer, which earlier tests on the same X
+  // server leave anywhere: put it outside the view, so that the focus is the cube's middle.
+  const QRect viewRect(view->mapToGlobal(QPoint(0, 0)), view->size());
+  const QRect screen = QGuiApplication::primaryScreen()->geometry();
+  for (const QPoint& corner : {screen.bottomRight(), screen.topRight(), screen.bottomLeft()}) {
+    if (!viewRect.contains(corner)) {
+      QCursor::setPos(corner);
+      break;
+    }
+  }
+  QTest::qWait(50);
   w.setMicroscope(4.0);  // the whole cube and background around it in each half
   w.setStereo("side-by-side");
   view->renderNow();
@@ -140,9 +153,9 @@ TEST(GuiMicroscopeMouse, SideBySidePicksWhatEachHalfShows) {
   }
   EXPECT_GT(boneLeft, 100);
   EXPECT_GT(boneRight, 100);
-  // Alone on the display this is 0 of about 12,900. A CI run of the whole suite once saw 47
-  // (0.4 %), which the 2 px silhouette margin did not explain and which did not come back in
-  // repeated local runs; so up to 1 % is tolerated. Picking over the whole window, the old
+  // 0 here. A CI run of the whole suite, before the pointer was moved away above (the focus, and
+  // so the cube's place in each half, then depended on where an earlier test left the pointer),
+  // saw 47 of 12,907 (0.4 %); up to 1 % is tolerated. Picking over the whole window, the old
   // behaviour, gets about 11 % wrong.
   EXPECT_LE(100 * disagree, agree + disagree)
       << disagree << " of " << agree + disagree << " cursor positions";
