@@ -117,11 +117,12 @@ const std::vector<std::uint32_t>* SweptBoundary::cellOf(const Vec3& p) const {
 bool SweptBoundary::distanceAmong(const Vec3& p, std::span<const std::uint32_t> ids, double& sd,
                                   Vec3* grad) const {
   if (ids.empty()) return false;
-  if (ids.size() <= kPlainScanIds) {
-    // A short list (a projection's near capsules): the plain scan itself is cheaper.
+  // The plain scan (ascending, the first minimum on ties) over the capsules `skip` leaves.
+  const auto scan = [&](const auto& skip) {
     double best = std::numeric_limits<double>::infinity();
     Vec3 bestDir{0.0, 0.0, 1.0};
     for (const std::uint32_t id : ids) {
+      if (skip(id)) continue;
       const Capsule& c = capsules_[id];
       Vec3 q{};
       const double d = segmentDistance(p, c, q) - c.radius;
@@ -136,10 +137,12 @@ bool SweptBoundary::distanceAmong(const Vec3& p, std::span<const std::uint32_t> 
     sd = best;
     if (grad) *grad = bestDir;
     return true;
-  }
-  // Bit for bit the plain scan (ascending, the first minimum on ties), fewer exact distances:
-  // the capsule with the nearest midpoint gives an upper bound u of the minimum, and a capsule
-  // whose lower bound exceeds min(u, reach) can neither be the minimum nor tie with it.
+  };
+  // A short list (a projection's near capsules): the plain scan itself is cheaper.
+  if (ids.size() <= kPlainScanIds) return scan([](std::uint32_t /*id*/) { return false; });
+  // Bit for bit the plain scan, fewer exact distances: the capsule with the nearest midpoint
+  // gives an upper bound u of the minimum, and a capsule whose lower bound exceeds min(u, reach)
+  // can neither be the minimum nor tie with it.
   std::uint32_t guess = ids[0];
   double guess2 = std::numeric_limits<double>::infinity();
   for (const std::uint32_t id : ids) {
@@ -154,24 +157,7 @@ bool SweptBoundary::distanceAmong(const Vec3& p, std::span<const std::uint32_t> 
   Vec3 q0{};
   const double limit =
       std::min(segmentDistance(p, capsules_[guess], q0) - capsules_[guess].radius, reach_);
-  double best = std::numeric_limits<double>::infinity();
-  Vec3 bestDir{0.0, 0.0, 1.0};
-  for (const std::uint32_t id : ids) {
-    if (beyond(p, bounds_[id], limit)) continue;
-    const Capsule& c = capsules_[id];
-    Vec3 q{};
-    const double d = segmentDistance(p, c, q) - c.radius;
-    if (d < best) {
-      best = d;
-      const Vec3 v = sub(p, q);
-      const double n = norm(v);
-      bestDir = n > 1e-12 ? scale(v, 1.0 / n) : perpendicular(sub(c.b, c.a));
-    }
-  }
-  if (!(best <= reach_)) return false;
-  sd = best;
-  if (grad) *grad = bestDir;
-  return true;
+  return scan([&](std::uint32_t id) { return beyond(p, bounds_[id], limit); });
 }
 
 bool SweptBoundary::signedDistance(const Vec3& p, double& sd, Vec3* grad) const {
