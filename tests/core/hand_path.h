@@ -5,6 +5,7 @@
 #pragma once
 #include <algorithm>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -100,6 +101,14 @@ inline std::vector<PathCase> commonPathCases() {
   p.aMin = 0.05;
   out.push_back({"cube12_d5_amin", core::makeCube12(10.0), {-5, -5, -5}, {5, 5, 5}, p, 0.5, 1.2});
   return out;
+}
+
+// The saved bytes of a hierarchy (HierarchicalMesh::save): two engines are in the same state
+// iff these are equal.
+inline std::string saved(const core::HierarchicalMesh& hm) {
+  std::ostringstream os;
+  hm.save(os);
+  return os.str();
 }
 
 }  // namespace tetdrill

@@ -21,12 +21,6 @@ namespace {
 
 using oracle::Vec3;
 
-std::string saved(const core::HierarchicalMesh& hm) {
-  std::ostringstream os;
-  hm.save(os);
-  return os.str();
-}
-
 void expectSameState(const core::HierarchicalMesh& inc, const core::HierarchicalMesh& ref,
                      const std::string& where) {
   ASSERT_TRUE(saved(inc) == saved(ref)) << where << ": node states differ";

@@ -23,12 +23,6 @@
 namespace tetdrill {
 namespace {
 
-std::string saved(const core::HierarchicalMesh& hm) {
-  std::ostringstream os;
-  hm.save(os);
-  return os.str();
-}
-
 // bytes: also the same memory (not after a copy, whose vectors have no spare capacity).
 void expectSameState(const core::HierarchicalMesh& a, const core::HierarchicalMesh& b,
                      const std::string& where, bool bytes = true) {

@@ -22,12 +22,6 @@ namespace {
 
 using oracle::Vec3;
 
-std::string saved(const core::HierarchicalMesh& hm) {
-  std::ostringstream os;
-  hm.save(os);
-  return os.str();
-}
-
 // Whether two engines are in the same state (node states, surface, counters).
 bool sameState(const core::HierarchicalMesh& a, const core::HierarchicalMesh& b) {
   if (saved(a) != saved(b)) return false;
