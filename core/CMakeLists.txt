@@ -8,6 +8,7 @@ add_library(tetdrill_core STATIC
   src/neighbours.cpp
   src/visibility.cpp
   src/erosion.cpp
+  src/erosion_parallel.cpp
   src/erosion_budget.cpp
   src/erosion_threads.cpp
   src/surface_walk.cpp

@@ -125,4 +125,8 @@ StepResult erode(HierarchyState& h, const Capsule& capsule);
 // A step under ErosionBudget (CollectForBudget, then the nearest candidates while energy lasts).
 StepResult erodeWithBudget(HierarchyState& h, const Capsule& capsule, ErosionBudget& budget);
 
+// The plain step on params.threads > 1 threads (erosion_parallel.cpp): the same state, byte for
+// byte, as the serial walk (walkFrontier).
+void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip, bool planes);
+
 }  // namespace tetdrill::core::hierarchy

@@ -1,0 +1,134 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// The parallel erosion step (ErosionParams::threads > 1): the roots near the tool are planned on
+// the pool (erosion_threads.h) with the walk in plan mode (erosion_walk.h), then applied serially.
+#include <atomic>
+#include <functional>
+
+#include "erosion_threads.h"
+#include "erosion_walk.h"
+
+namespace tetdrill::core::hierarchy {
+
+using namespace frontier;  // the frontier walk (erosion_walk.h) is what this file runs
+
+namespace {
+
+// The serial pass of a parallel step: root r's plan, applied as the serial walk would have
+// changed the state (the same calls in the same order).
+void applyPlan(HierarchyState& h, std::uint32_t r, const PlanBuffer& b, const RootPlan& rp,
+               std::vector<std::uint64_t>& vbase) {
+  vbase.clear();
+  const auto real = [&vbase](std::uint64_t slot) {
+    if (!(slot & kVirtual)) return slot;
+    const std::uint64_t v = slot & ~kVirtual;
+    return vbase[v >> 3] + (v & 7);
+  };
+  for (std::size_t i = rp.begin; i < rp.end; ++i) {
+    const PlanOp& op = b.ops[i];
+    const std::uint64_t slot = real(op.slot);
+    switch (op.kind) {
+      case PlanOp::kRefine:
+        refine(h, r, slot, op.index, b.refs[op.refs]);
+        h.markCells(r, cellsOfIndex(op.index, op.depth));
+        vbase.push_back(h.blockBase(h.pool[slot]));
+        break;
+      case PlanOp::kTake:
+        if (isInternal(h.pool[slot])) {
+          eraseSubtree(h, r, slot, op.index, op.depth, b.refs[op.refs]);
+        } else {
+          eraseLeaf(h, r, slot, op.index, op.depth, b.refs[op.refs]);
+        }
+        break;
+      case PlanOp::kKeep:
+        if (h.step) ++h.step->protectedLeaves;
+        break;
+      case PlanOp::kSettle:
+        settleNode(h, slot, false, true);
+        break;
+      case PlanOp::kCollapse:
+        settleNode(h, slot, true, true);
+        break;
+      case PlanOp::kPlane: {
+        const std::uint64_t blk = (slot - h.nRoots()) >> 3;
+        if (blk < h.planes.size()) h.planes[blk] = static_cast<std::uint32_t>(op.index);
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+// A plain step on params.threads threads: the roots near the tool are planned in parallel
+// (read-only, any thread may take any root), then applied serially in the order of h.near, so
+// the state is byte for byte that of the serial walk whatever the thread count or the timing
+// (tests/core/test_parallel_erosion.cpp).
+void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip, bool planes) {
+  const int n = h.params.threads;
+  ErosionParallel& par = h.parallel;
+  if (!par.pool || par.pool->size() != n) {
+    par.pool.reset();
+    par.pool = std::make_unique<ErosionThreads>(n);
+  }
+  if (!par.scratch) par.scratch = std::make_unique<ErosionScratch>();
+  ErosionScratch& sc = *par.scratch;
+  sc.buffers.resize(static_cast<std::size_t>(n));
+  for (PlanBuffer& b : sc.buffers) {
+    b.ops.clear();
+    b.refs.clear();
+    b.visited = 0;
+  }
+  sc.roots.assign(h.near.size(), RootPlan{});
+  std::atomic<std::size_t> next{0};
+  EraseOnContact strategy;
+  const std::function<void(int)> job = [&h, &tool, &skip, &sc, &next, &strategy, planes](int t) {
+    PlanBuffer& buf = sc.buffers[static_cast<std::size_t>(t)];
+    FrontierWalk<EraseOnContact, true> walk(h, tool, strategy, skip, &buf, planes);
+    for (;;) {
+      const std::size_t i = next.fetch_add(1, std::memory_order_relaxed);
+      if (i >= h.near.size()) break;
+      const std::uint32_t r = h.near[i];
+      RootPlan& rp = sc.roots[i];
+      rp.buffer = t;
+      rp.begin = buf.ops.size();
+      const auto p = h.rootPoints(r);
+      if (walk.rootSeparated(r)) {
+        // nothing this step can change (the plane skip)
+      } else if (skip.mode != SweepSkip::Mode::kHalfSpace || !skip.skips(p)) {
+        ++walk.visited;
+        const Classification cls = classifyRoot(h, tool, p);
+        if (cls != Classification::kOutside) {
+          buf.virt.clear();
+          LazyRefs lr;
+          lr.own = rootRefs(h, r);
+          walk.visit(cls, r, r, 0, 0, p, lr);
+        }
+      }
+      rp.end = buf.ops.size();
+    }
+    buf.visited = walk.visited;
+  };
+  par.pool->run(job);
+  std::uint64_t visited = 0;
+  for (const PlanBuffer& b : sc.buffers) visited += b.visited;
+  for (std::size_t i = 0; i < h.near.size(); ++i) {
+    const RootPlan& rp = sc.roots[i];
+    applyPlan(h, h.near[i], sc.buffers[static_cast<std::size_t>(rp.buffer)], rp, sc.vbase);
+  }
+  if (h.step) h.step->visitedNodes += visited;
+}
+
+ErosionParallel::ErosionParallel() = default;
+ErosionParallel::ErosionParallel(const ErosionParallel& /*other*/) {}
+ErosionParallel& ErosionParallel::operator=(const ErosionParallel& other) {
+  if (this != &other) {
+    pool.reset();
+    scratch.reset();
+  }
+  return *this;
+}
+ErosionParallel::ErosionParallel(ErosionParallel&& other) noexcept = default;
+ErosionParallel& ErosionParallel::operator=(ErosionParallel&& other) noexcept = default;
+ErosionParallel::~ErosionParallel() = default;
+
+}  // namespace tetdrill::core::hierarchy

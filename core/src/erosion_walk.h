@@ -1,0 +1,620 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// Internal to core: the frontier walk of one erosion step (paper §3.2), shared by the serial
+// step (erosion.cpp) and the planning pass of the parallel one (erosion_parallel.cpp).
+#pragma once
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "erosion.h"
+
+namespace tetdrill::core::hierarchy::frontier {
+
+// Edges of a tet in the order of the midpoints 4..9 of a node's 10 points, and each child
+// vertex's point among them.
+constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+constexpr int pointOf(scheme::VertexPair v) {
+  if (v.a == v.b) return v.a;
+  for (int e = 0; e < 6; ++e) {
+    if (kEdges[e][0] == v.a && kEdges[e][1] == v.b) return 4 + e;
+  }
+  return -1;
+}
+constexpr std::array<std::array<int, 4>, 8> makeChildPoints() {
+  std::array<std::array<int, 4>, 8> t{};
+  for (int c = 0; c < 8; ++c) {
+    for (int k = 0; k < 4; ++k) t[c][k] = pointOf(scheme::kChildVertices[c][k]);
+  }
+  return t;
+}
+constexpr std::array<std::array<int, 4>, 8> kChildPoint = makeChildPoints();
+
+// The set bits of an 8-bit mask (std::popcount is a libgcc call without -mpopcnt).
+constexpr std::uint64_t bitCount8(std::uint32_t x) {
+  x = x - ((x >> 1) & 0x55u);
+  x = (x & 0x33u) + ((x >> 2) & 0x33u);
+  return (x + (x >> 4)) & 0x0Fu;
+}
+static_assert(bitCount8(0xFFu) == 8 && bitCount8(0xA5u) == 4 && bitCount8(0u) == 0);
+
+inline double maxFaceArea(const std::array<Vec3, 4>& p) {
+  double m = 0.0;
+  for (int f = 0; f < 4; ++f) {
+    const Vec3& q0 = p[scheme::faceSlotToVertex(f, 0)];
+    const Vec3 n = cross(sub(p[scheme::faceSlotToVertex(f, 1)], q0),
+                         sub(p[scheme::faceSlotToVertex(f, 2)], q0));
+    m = std::max(m, 0.5 * std::sqrt(dot(n, n)));
+  }
+  return m;
+}
+
+// §3.2: "the refinement ends when ... d_max has been reached or when their surface area is
+// lower than a given threshold a_min" (the largest face area here).
+inline bool refinable(const ErosionParams& params, int depth, const std::array<Vec3, 4>& p) {
+  if (depth >= params.dMax) return false;
+  return params.aMin <= 0.0 || maxFaceArea(p) >= params.aMin;
+}
+
+// The settle of a node at the end of its visit (FrontierWalk::settle, and the serial apply pass
+// of a parallel step): a node whose 8 children are all erased collapses (when the strategy
+// collapses), else its kMayShow hint learns about its children.
+inline void settleNode(HierarchyState& h, std::uint64_t slot, bool allErased, bool collapses) {
+  std::vector<std::uint32_t>& pool = h.pool;
+  if (allErased && collapses) {
+    // Collapse a fully erased subtree: same region, less memory.
+    h.freeBlocks.push_back(pool[slot] & kBlockMask);
+    pool[slot] = kErased;
+  } else if (!(pool[slot] & kMayShow)) {
+    const std::uint64_t base = h.blockBase(pool[slot]);
+    for (int c = 0; c < 8; ++c) {
+      if (mayShow(pool[base + c])) {
+        pool[slot] |= kMayShow;
+        break;
+      }
+    }
+  }
+}
+
+// Plan mode (kPlan, the parallel pass of erosion_parallel.cpp): the same walk over one root,
+// read-only on the shared state. Every change it would make is written to a PlanBuffer in walk
+// order instead; the nodes it would create are "virtual" slots (kVirtual | 8 v + c: child c of
+// the v-th block this root's walk refines), whose states live in the buffer. The walk's
+// decisions depend only on the root's own tree structure (internal / erased bits, never on
+// visible bits that other roots' erasures set), so applying the plans in root order does exactly
+// what the serial walk does.
+inline constexpr std::uint64_t kVirtual = std::uint64_t{1} << 63;
+
+// The plane skip (doc/02-erosion.md, "Cached separating planes"): a block's plane packs a
+// direction w (an index into an octahedral grid of kDirN x kDirN unit vectors) and a level s,
+// quantized in steps of planeStep(h) from -h.planeRange; q = 0 is "no plane".
+inline constexpr int kDirBits = 6;
+inline constexpr std::uint32_t kDirN = 1u << kDirBits;
+inline constexpr std::uint32_t kDirMask = kDirN * kDirN - 1;
+inline constexpr int kLevelShift = 2 * kDirBits;
+inline constexpr std::uint32_t kLevelMax = (1u << (32 - kLevelShift)) - 1;
+inline double planeStep(const HierarchyState& h) {
+  return 2.0 * h.planeRange / static_cast<double>(kLevelMax);
+}
+
+// The unit vector of direction index d (any index is a valid direction; the test only needs the
+// stored and the tested w to be the same).
+inline Vec3 computePlaneDirection(std::uint32_t d) {
+  const std::uint32_t row = d / kDirN;  // the grid cell (d % kDirN, row)
+  const double x0 = (static_cast<double>(d % kDirN) + 0.5) * (2.0 / kDirN) - 1.0;
+  const double y0 = (static_cast<double>(row) + 0.5) * (2.0 / kDirN) - 1.0;
+  const double z = 1.0 - std::abs(x0) - std::abs(y0);
+  double x = x0, y = y0;
+  if (z < 0) {
+    x = (1.0 - std::abs(y0)) * (x0 < 0 ? -1.0 : 1.0);
+    y = (1.0 - std::abs(x0)) * (y0 < 0 ? -1.0 : 1.0);
+  }
+  const double inv = 1.0 / std::sqrt(x * x + y * y + z * z);
+  return {x * inv, y * inv, z * inv};
+}
+// The same from a table (kDirN^2 entries, made once).
+struct PlaneDirections {
+  std::array<Vec3, kDirN * kDirN> w;
+  PlaneDirections() {
+    for (std::uint32_t d = 0; d < kDirN * kDirN; ++d) w[d] = computePlaneDirection(d);
+  }
+};
+inline const Vec3& planeDirection(std::uint32_t d) {
+  static const PlaneDirections table;
+  return table.w[d];
+}
+// The direction index nearest u (u != 0).
+inline std::uint32_t planeDirectionIndex(const Vec3& u) {
+  const double l1 = std::abs(u[0]) + std::abs(u[1]) + std::abs(u[2]);
+  const double inv = 1.0 / l1;
+  double x = u[0] * inv, y = u[1] * inv;
+  if (u[2] < 0) {
+    const double fx = (1.0 - std::abs(y)) * (x < 0 ? -1.0 : 1.0);
+    const double fy = (1.0 - std::abs(x)) * (y < 0 ? -1.0 : 1.0);
+    x = fx;
+    y = fy;
+  }
+  const auto cell = [](double v) {
+    // v in [-1, 1] (NaN-free: u != 0): truncation is the floor of a non-negative number.
+    const int c = static_cast<int>((v + 1.0) * (0.5 * kDirN));
+    return static_cast<std::uint32_t>(std::clamp(c, 0, static_cast<int>(kDirN) - 1));
+  };
+  return cell(y) * kDirN + cell(x);
+}
+
+template <class Strategy, bool kPlan = false>
+class FrontierWalk {
+ public:
+  FrontierWalk(HierarchyState& h, const CapsuleQuery& tool, Strategy& strategy,
+               const SweepSkip& skip, PlanBuffer* plan = nullptr, bool planes = false)
+      : h_(h), tool_(tool), strategy_(strategy), skip_(skip), plan_(plan), planes_(planes) {
+    if (planes_) {
+      double mag = 1.0 + tool.radius + h.planeRange;
+      for (int j = 0; j < 3; ++j) mag += std::max(std::abs(tool.a[j]), std::abs(tool.b[j]));
+      margin_ = 1e-8 * mag;
+      step_ = planeStep(h);
+      slack_ = h.params.planeTestSlackMm;
+    }
+  }
+
+  // Whether root r (internal) holds no leaf this step can change (its plane separates it: only
+  // a node whose children are at the limit has such a plane).
+  [[nodiscard]] bool rootSeparated(std::uint32_t r) const {
+    const std::uint32_t s = h_.pool[r];
+    return planes_ && limitParentAt(0) && isInternal(s) && separated(h_.planes[s & kBlockMask]);
+  }
+  // Whether a node at `depth` has its children at the limit (visitLimitChildren): its plane holds
+  // all of it; a node above holds only its live leaf children (visitChildren).
+  [[nodiscard]] bool limitParentAt(int depth) const {
+    return depth + 1 >= h_.params.dMax && h_.params.aMin <= 0.0;
+  }
+
+  std::uint64_t visited = 0;  // nodes classified or tested (StepResult::visitedNodes)
+
+  // One node already classified as not outside (§3.2): erode it when inside, else refine a
+  // crossing leaf and recur into the children that are not outside. Returns whether the node is
+  // erased afterwards (plan mode; the serial walk reads the pool).
+  bool visit(Classification cls, std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
+             const std::array<Vec3, 4>& p, LazyRefs& lr) {
+    const std::uint32_t s = state(slot);
+    std::uint64_t base = 0;
+    if (!isInternal(s)) {
+      if (s & kErased) return true;
+      if (cls == Classification::kInside) {
+        if (free(p)) return take(r, slot, idx, depth, p, lr);
+        // Protected (protection.h): refined like a crossing leaf, kept at the limit.
+        if (!refinable(h_.params, depth, p)) {
+          keep();
+          return false;
+        }
+      } else if (!refinable(h_.params, depth, p)) {
+        // A crossing leaf at the limit is eroded iff its centroid is inside the capsule.
+        if (segDist2(tool_, centroid(p)) <= tool_.radius * tool_.radius) {
+          if (free(p)) return take(r, slot, idx, depth, p, lr);
+          keep();
+        }
+        return false;
+      }
+      base = refineNode(r, slot, idx, depth, lr);
+    } else {
+      if (cls == Classification::kInside && free(p)) return take(r, slot, idx, depth, p, lr);
+      base = h_.blockBase(s);
+    }
+    return visitChildren(r, slot, base, idx, depth, p, lr);
+  }
+
+ private:
+  // A node's state: the pool's, or (plan mode) a virtual node's from the buffer.
+  [[nodiscard]] std::uint32_t state(std::uint64_t slot) const {
+    if constexpr (kPlan) {
+      if (slot & kVirtual) return plan_->virt[slot & ~kVirtual];
+    }
+    return h_.pool[slot];
+  }
+
+  bool take(std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
+            const std::array<Vec3, 4>& p, LazyRefs& lr) {
+    if constexpr (kPlan) {
+      plan_->add(PlanOp::kTake, slot, idx, depth, &lr.get(r));
+      return true;
+    } else {
+      strategy_.take(h_, tool_, ErodeHit{r, slot, idx, depth, p, lr});
+      return isErased(h_.pool[slot]);
+    }
+  }
+
+  // Refine of leaf `slot`; returns the base of its new children.
+  std::uint64_t refineNode(std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
+                           LazyRefs& lr) {
+    if constexpr (kPlan) {
+      plan_->add(PlanOp::kRefine, slot, idx, depth, &lr.get(r));
+      const std::uint64_t v = plan_->virt.size();
+      plan_->virt.resize(v + 8, 0);  // 8 live leaves (their visible bits do not matter here)
+      if (slot & kVirtual) plan_->virt[slot & ~kVirtual] = kInternal;
+      return kVirtual | v;
+    } else {
+      refine(h_, r, slot, idx, lr.get(r));
+      h_.markCells(r, cellsOfIndex(idx, depth));
+      return h_.blockBase(h_.pool[slot]);
+    }
+  }
+
+  // Whether the centroids of all 8 children of the node with corners p are certainly outside the
+  // capsule: they lie within half the node's circumradius about its centroid g (corner child k's
+  // centroid is (g + p[k]) / 2, the 4 inner ones are nearer g).
+  bool centroidsOutside(const std::array<Vec3, 4>& p) const {
+    const Vec3 g = centroid(p);
+    double rr = 0.0, mag = 1.0 + tool_.radius;
+    for (const Vec3& q : p) rr = std::max(rr, dot(sub(q, g), sub(q, g)));
+    for (int j = 0; j < 3; ++j) {
+      mag += std::max({std::abs(g[j]), std::abs(tool_.a[j]), std::abs(tool_.b[j])});
+    }
+    const double margin = 1e-9 * mag;
+    const double reach = tool_.radius + 0.5 * std::sqrt(rr) + margin;
+    if (segDist2(tool_, g) > reach * reach) return true;
+    // The centroids also lie in the node scaled by 1/2 about g (an inner child's centroid has
+    // barycentric coordinates of at least 1/8, like every point of the scaled tet): a plane
+    // normal to the direction from the nearest axis point to g that separates that tet from the
+    // capsule with the same margin settles the nodes beside the tool, which the ball misses.
+    const Vec3 ag = sub(g, tool_.a);
+    const double t = std::clamp(dot(ag, tool_.ab) * tool_.invL2, 0.0, 1.0);
+    const Vec3 u = {ag[0] - t * tool_.ab[0], ag[1] - t * tool_.ab[1], ag[2] - t * tool_.ab[2]};
+    const double ul = std::sqrt(dot(u, u));
+    if (!(ul > 0)) return false;
+    double minV = std::numeric_limits<double>::infinity();
+    for (const Vec3& q : p) minV = std::min(minV, dot(sub(mid(g, q), tool_.a), u));
+    const double maxS = std::max(0.0, dot(tool_.ab, u));
+    return (minV - maxS) / ul > tool_.radius + margin;
+  }
+
+  // ---- the plane skip (doc/02-erosion.md, "Cached separating planes") ---------------------------
+  // Whether a stored plane {x : x . w >= s} lies beyond this step's capsule (its largest x . w is
+  // max(a . w, b . w) + radius), with the margin: then nothing of the node can change.
+  [[nodiscard]] bool separated(std::uint32_t plane) const {
+    const std::uint32_t q = plane >> kLevelShift;
+    if (q == 0) return false;
+    const Vec3& w = planeDirection(plane & kDirMask);
+    const double level = static_cast<double>(q) * step_ - h_.planeRange;
+    return level > std::max(dot(tool_.a, w), dot(tool_.b, w)) + tool_.radius + margin_;
+  }
+  // The direction of a new plane for a node with centroid g: from the nearest axis point to g.
+  // False when g is on the axis.
+  bool newDirection(const Vec3& g, std::uint32_t& d, Vec3& w) const {
+    const Vec3 ag = sub(g, tool_.a);
+    const double t = std::clamp(dot(ag, tool_.ab) * tool_.invL2, 0.0, 1.0);
+    const Vec3 u = {ag[0] - t * tool_.ab[0], ag[1] - t * tool_.ab[1], ag[2] - t * tool_.ab[2]};
+    if (!(dot(u, u) > 0)) return false;
+    d = planeDirectionIndex(u);
+    w = planeDirection(d);
+    return true;
+  }
+  // Stores the plane (direction d, least x . w of what can change below the node: `level`) of
+  // the node whose children are at `base`, rounded down by the margin and the quantization.
+  void storePlane(std::uint64_t base, std::uint32_t d, double level) {
+    const double q = std::floor((level - margin_ + slack_ + h_.planeRange) / step_);
+    std::uint32_t plane = 0;  // below the range: no plane
+    if (q >= 1.0) {
+      plane = static_cast<std::uint32_t>(std::min(q, static_cast<double>(kLevelMax)))
+                  << kLevelShift |
+              d;
+    }
+    if (base & kVirtual) {
+      if constexpr (kPlan) plan_->add(PlanOp::kPlane, base, plane, 0, nullptr);
+      return;
+    }
+    h_.planes[(base - h_.nRoots()) >> 3] = plane;
+  }
+
+  // Without a Protection every node may be eroded (and nothing else is evaluated).
+  bool free(const std::array<Vec3, 4>& p) const {
+    return h_.protection == nullptr || h_.protection->isFree(p);
+  }
+  void keep() const {
+    if constexpr (kPlan) {
+      plan_->add(PlanOp::kKeep, 0, 0, 0, nullptr);
+    } else {
+      if (h_.step) ++h_.step->protectedLeaves;
+    }
+  }
+
+  // The children's skip mask (erosion_sweep.h): bit c set when child c's 4 points are in the
+  // skip half-space.
+  std::uint32_t skippedChildren(const std::array<Vec3, 10>& pts) const {
+    std::uint32_t skipped = 0;
+    if (skip_.mode == SweepSkip::Mode::kHalfSpace) {
+      std::uint32_t low = 0;  // points in the skip half-space
+      for (int k = 0; k < 10; ++k)
+        low |= static_cast<std::uint32_t>(skip_.height(pts[k]) <= skip_.h) << k;
+      for (int c = 0; c < 8; ++c) {
+        bool all = true;
+        for (int k = 0; k < 4; ++k) all = all && (low >> kChildPoint[c][k] & 1u);
+        skipped |= static_cast<std::uint32_t>(all) << c;
+      }
+    }
+    return skipped;
+  }
+
+  // segDist2(tool_, centroid(child c's corners)) for the 8 children, the same operations in the
+  // same order (so the same bits: std::clamp(x, 0, 1) is min(max(x, 0), 1) for a finite x), laid
+  // out coordinate by coordinate and without branches so that the compiler can vectorize it.
+  void centroidDist2(const std::array<Vec3, 10>& pts, std::array<double, 8>& out,
+                     std::array<double, 8>& gx, std::array<double, 8>& gy,
+                     std::array<double, 8>& gz) const {
+    for (int c = 0; c < 8; ++c) {
+      const Vec3& q0 = pts[kChildPoint[c][0]];
+      const Vec3& q1 = pts[kChildPoint[c][1]];
+      const Vec3& q2 = pts[kChildPoint[c][2]];
+      const Vec3& q3 = pts[kChildPoint[c][3]];
+      gx[c] = 0.25 * (q0[0] + q1[0] + q2[0] + q3[0]);
+      gy[c] = 0.25 * (q0[1] + q1[1] + q2[1] + q3[1]);
+      gz[c] = 0.25 * (q0[2] + q1[2] + q2[2] + q3[2]);
+    }
+    const double ax = tool_.a[0], ay = tool_.a[1], az = tool_.a[2];
+    const double bx = tool_.ab[0], by = tool_.ab[1], bz = tool_.ab[2];
+    const double inv = tool_.invL2;
+    for (int c = 0; c < 8; ++c) {
+      const double px = gx[c] - ax, py = gy[c] - ay, pz = gz[c] - az;
+      const double t = std::min(std::max((px * bx + py * by + pz * bz) * inv, 0.0), 1.0);
+      const double qx = px - t * bx, qy = py - t * by, qz = pz - t * bz;
+      out[c] = qx * qx + qy * qy + qz * qz;
+    }
+  }
+
+  // visitChildren for children at the limit depth (incremental mode; the full walk keeps the
+  // plain loop of visitChildren as the reference). The same decisions in the same order as the
+  // general loop below, but a live leaf's centroid is tested first: when it is outside the
+  // capsule dilated by a margin far above rounding, its 4 vertices cannot all test inside (the
+  // distance to the axis is convex, so the centroid is no farther than the farthest vertex), the
+  // general loop would leave it too, and its vertices are not tested. The vertices are tested
+  // (each of the 10 points once) only for the children whose centroid is near or inside.
+  bool visitLimitChildren(std::uint32_t r, std::uint64_t slot, std::uint64_t base,
+                          std::uint64_t idx, int depth, const std::array<Vec3, 4>& p,
+                          LazyRefs& lr) {
+    std::array<Vec3, 10> pts;
+    for (int k = 0; k < 4; ++k) pts[k] = p[k];
+    for (int e = 0; e < 6; ++e) pts[4 + e] = mid(p[kEdges[e][0]], p[kEdges[e][1]]);
+    const std::uint32_t skipped = skippedChildren(pts);
+    std::array<std::uint32_t, 8> cs;
+    for (int c = 0; c < 8; ++c) cs[c] = state(base + c);
+    double mag = 1.0 + tool_.radius;
+    for (int j = 0; j < 3; ++j) {
+      double m = std::max(std::abs(tool_.a[j]), std::abs(tool_.b[j]));
+      for (const Vec3& q : p) m = std::max(m, std::abs(q[j]));
+      mag += m;
+    }
+    const double far = tool_.radius + 1e-9 * mag;
+    const double far2 = far * far;
+    // Branch-free first: the 8 centroids' distances and the masks of the children that need
+    // no visit (erased, skipped, or a live leaf whose centroid is far outside).
+    std::array<double, 8> g2, gx, gy, gz;
+    centroidDist2(pts, g2, gx, gy, gz);
+    std::uint32_t nonErased = 0, leaves = 0, near = 0;
+    for (int c = 0; c < 8; ++c) {
+      nonErased |= static_cast<std::uint32_t>(!isErased(cs[c])) << c;
+      leaves |= static_cast<std::uint32_t>(isLiveLeaf(cs[c])) << c;
+      near |= static_cast<std::uint32_t>(g2[c] <= far2) << c;
+    }
+    const std::uint32_t tests = nonErased & ~skipped;
+    visited += bitCount8(tests);
+    const std::uint32_t work = tests & (~leaves | near);
+    bool allErased = (nonErased & ~work) == 0;
+    std::uint32_t tested = 0, in = 0;  // the points tested so far, and those inside
+    std::uint32_t goneMask = 0;        // children erased by their visits
+    const std::array<NbRef, 4>* myRefs = nullptr;
+    for (std::uint32_t w = work; w != 0; w &= w - 1) {
+      const int c = std::countr_zero(w);
+      std::array<Vec3, 4> cp;
+      for (int k = 0; k < 4; ++k) cp[k] = pts[kChildPoint[c][k]];
+      const bool leaf = leaves >> c & 1u;
+      bool allIn = true;
+      for (int k = 0; k < 4; ++k) {
+        const int q = kChildPoint[c][k];
+        if (!(tested >> q & 1u)) {
+          tested |= 1u << q;
+          in |= static_cast<std::uint32_t>(segDist2(tool_, pts[q]) <= tool_.r2) << q;
+        }
+        allIn = allIn && (in >> q & 1u);
+      }
+      if (!allIn && leaf && g2[c] > tool_.r2) {
+        allErased = false;
+        continue;  // a limit leaf whose centroid is outside stays: no visit needed
+      }
+      const Classification ccls = allIn ? Classification::kInside : Classification::kCrossing;
+      if (!myRefs) myRefs = &lr.get(r);
+      LazyRefs clr;
+      clr.parent = myRefs;
+      clr.parentIdx = idx;
+      clr.child = c;
+      const bool gone = visit(ccls, r, base + c, scheme::childIndex(idx, c), depth + 1, cp, clr);
+      goneMask |= static_cast<std::uint32_t>(gone) << c;
+      allErased = allErased && gone;
+    }
+    if (planes_ && !allErased) {
+      // The plane: beyond it lie the centroids of the live leaves (a limit leaf changes only
+      // when its centroid is inside the capsule) and any internal child whole.
+      std::uint32_t d = 0;
+      Vec3 w;
+      if (newDirection(centroid(p), d, w)) {
+        double level = std::numeric_limits<double>::infinity();
+        const std::uint32_t live = nonErased & ~goneMask;
+        for (int c = 0; c < 8; ++c) {
+          if (!(live >> c & 1u)) continue;
+          if (leaves >> c & 1u) {
+            level = std::min(level, gx[c] * w[0] + gy[c] * w[1] + gz[c] * w[2]);
+          } else {
+            for (int k = 0; k < 4; ++k) level = std::min(level, dot(pts[kChildPoint[c][k]], w));
+          }
+        }
+        storePlane(base, d, level);
+      }
+    }
+    return settle(slot, allErased);
+  }
+
+  bool visitChildren(std::uint32_t r, std::uint64_t slot, std::uint64_t base, std::uint64_t idx,
+                     int depth, const std::array<Vec3, 4>& p, LazyRefs& lr) {
+    const std::array<NbRef, 4>* myRefs = nullptr;
+    // At the limit depth "outside" and "crossing" lead to the same centroid test, so the cheap
+    // classification is enough there.
+    const bool childAtLimit = depth + 1 >= h_.params.dMax && h_.params.aMin <= 0.0;
+    // Children at the limit change only when a centroid is inside the capsule (all 4 vertices
+    // inside puts the centroid inside too). The 8 children's centroids lie in this node scaled
+    // by 1/2 about its centroid: when that ball is outside the capsule with a margin far above
+    // rounding, no child can change and none is tested (incremental erosion only: the full walk
+    // stays the reference that tests every node).
+    if (childAtLimit && h_.params.incremental && centroidsOutside(p)) {
+      bool allErased = true;
+      for (int c = 0; c < 8; ++c) allErased = allErased && isErased(state(base + c));
+      std::uint32_t d = 0;
+      Vec3 w;
+      const Vec3 g = centroid(p);
+      if (planes_ && !allErased && newDirection(g, d, w)) {
+        // The children's centroids lie in the node scaled by 1/2 about g.
+        double level = std::numeric_limits<double>::infinity();
+        for (const Vec3& q : p) level = std::min(level, dot(mid(g, q), w));
+        storePlane(base, d, level);
+      }
+      return settle(slot, allErased);
+    }
+    // The full walk keeps the plain loop below at the limit too: it is the reference that
+    // tests/core/test_incremental_erosion.cpp compares visitLimitChildren against.
+    if (childAtLimit && h_.params.incremental) {
+      return visitLimitChildren(r, slot, base, idx, depth, p, lr);
+    }
+    // The 8 children share 10 points (4 vertices, 6 edge midpoints): test each point once.
+    std::array<Vec3, 10> pts;
+    std::array<bool, 10> in;
+    for (int k = 0; k < 4; ++k) pts[k] = p[k];
+    for (int e = 0; e < 6; ++e) pts[4 + e] = mid(p[kEdges[e][0]], p[kEdges[e][1]]);
+    // Children the last step decided (erosion_sweep.h) are skipped like erased ones: nothing in
+    // them can change.
+    std::uint32_t skipped = skippedChildren(pts);
+    // The children's states before their visits.
+    std::array<std::uint32_t, 8> cs;
+    for (int c = 0; c < 8; ++c) cs[c] = state(base + c);
+    // The plane skip. A child with children at the limit whose stored plane separates it from
+    // the capsule holds nothing this step can change, and is skipped like the sweep's. This
+    // node's own plane (above the limit parents: it holds the node's live leaf children whole)
+    // separating says that every live leaf child is outside: none is classified.
+    bool leavesOut = false;
+    if (planes_ && !(base & kVirtual)) {
+      leavesOut = separated(h_.planes[(base - h_.nRoots()) >> 3]);
+      if (limitParentAt(depth + 1)) {
+        for (int c = 0; c < 8; ++c) {
+          if (isInternal(cs[c]) && separated(h_.planes[cs[c] & kBlockMask])) skipped |= 1u << c;
+        }
+      }
+    }
+    std::uint32_t liveLeaves = 0;  // live leaf children before the visits
+    for (int c = 0; c < 8; ++c) liveLeaves |= static_cast<std::uint32_t>(isLiveLeaf(cs[c])) << c;
+    if (leavesOut) skipped |= liveLeaves;
+    std::uint32_t goneMask = 0;
+    // Only the points of children with material left are tested (erased children are skipped).
+    std::uint32_t needed = 0;
+    for (int c = 0; c < 8; ++c) {
+      if (isErased(cs[c]) || (skipped >> c & 1u)) continue;
+      for (int k = 0; k < 4; ++k) needed |= 1u << kChildPoint[c][k];
+    }
+    for (int k = 0; k < 10; ++k) in[k] = (needed >> k & 1u) && segDist2(tool_, pts[k]) <= tool_.r2;
+    bool allErased = true;
+    for (int c = 0; c < 8; ++c) {
+      if (isErased(cs[c])) continue;  // nothing left to erode there
+      if (skipped >> c & 1u) {
+        allErased = false;  // not erased, and stays so
+        continue;
+      }
+      ++visited;
+      std::array<Vec3, 4> cp;
+      bool allIn = true;
+      for (int k = 0; k < 4; ++k) {
+        const int q = kChildPoint[c][k];
+        cp[k] = pts[q];
+        allIn = allIn && in[q];
+      }
+      if (childAtLimit && !allIn && isLiveLeaf(cs[c]) && segDist2(tool_, centroid(cp)) > tool_.r2) {
+        allErased = false;
+        continue;  // a limit leaf whose centroid is outside stays: no visit needed
+      }
+      const Classification ccls = allIn          ? Classification::kInside
+                                  : childAtLimit ? Classification::kCrossing
+                                                 : classifyNotInside(tool_, cp, !isInternal(cs[c]));
+      bool gone = false;
+      if (ccls != Classification::kOutside) {
+        if (!myRefs) myRefs = &lr.get(r);
+        LazyRefs clr;
+        clr.parent = myRefs;
+        clr.parentIdx = idx;
+        clr.child = c;
+        gone = visit(ccls, r, base + c, scheme::childIndex(idx, c), depth + 1, cp, clr);
+        goneMask |= static_cast<std::uint32_t>(gone) << c;
+      } else if (planes_ && isInternal(cs[c]) && !(base & kVirtual)) {
+        // An internal child found outside: the plane through its nearest vertex, normal to the
+        // direction from the tool, holds it whole (cheaper to test than to classify it again).
+        std::uint32_t d = 0;
+        Vec3 w;
+        if (newDirection(centroid(cp), d, w)) {
+          double level = std::numeric_limits<double>::infinity();
+          for (const Vec3& q : cp) level = std::min(level, dot(q, w));
+          storePlane(h_.blockBase(cs[c]), d, level);
+        }
+      }
+      allErased = allErased && gone;
+    }
+    std::uint32_t d = 0;
+    Vec3 w;
+    if (planes_ && !leavesOut && !allErased && newDirection(centroid(p), d, w)) {
+      // This node's plane: its live leaf children (as they were before the visits, less those
+      // the visits erased; one refined now lies in its own tet) lie beyond it whole. Leaf
+      // children only shrink (refined, erased), so it stays true.
+      const std::uint32_t held = liveLeaves & ~goneMask;
+      std::uint32_t used = 0;
+      for (int c = 0; c < 8; ++c) {
+        if (!(held >> c & 1u)) continue;
+        for (int k = 0; k < 4; ++k) used |= 1u << kChildPoint[c][k];
+      }
+      double level = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < 10; ++k) {
+        if (used >> k & 1u) level = std::min(level, dot(pts[k], w));
+      }
+      storePlane(base, d, std::min(level, h_.planeRange));
+    }
+    return settle(slot, allErased);
+  }
+
+  // The end of a node's visit (settleNode); returns whether the node collapsed.
+  bool settle(std::uint64_t slot, bool allErased) {
+    const bool collapse = allErased && Strategy::kCollapsesErasedBlocks;
+    if constexpr (kPlan) {
+      if (collapse) {
+        plan_->add(PlanOp::kCollapse, slot, 0, 0, nullptr);
+      } else if (!(state(slot) & kMayShow) || (slot & kVirtual)) {
+        plan_->add(PlanOp::kSettle, slot, 0, 0, nullptr);
+      }
+    } else {
+      settleNode(h_, slot, allErased, Strategy::kCollapsesErasedBlocks);
+    }
+    return collapse;
+  }
+
+  HierarchyState& h_;
+  const CapsuleQuery& tool_;
+  Strategy& strategy_;
+  const SweepSkip& skip_;
+  PlanBuffer* plan_;
+  // The plane skip: on; the rounding margin, the level quantum and the test hook's slack (mm).
+  bool planes_ = false;
+  double margin_ = 0.0;
+  double step_ = 1.0;
+  double slack_ = 0.0;
+};
+
+// The classification of a root that the walk starts from.
+inline Classification classifyRoot(const HierarchyState& h, const CapsuleQuery& tool,
+                                   const std::array<Vec3, 4>& p) {
+  return h.params.dMax == 0 && h.params.aMin <= 0.0 ? classifyAtLimit(tool, p) : classify(tool, p);
+}
+
+}  // namespace tetdrill::core::hierarchy::frontier
