@@ -82,7 +82,9 @@ ChunkedSurface::SmoothCorner& ChunkedSurface::SmoothCorners::add(const core::Vec
 void ChunkedSurface::SmoothCorners::growIndex() {
   std::vector<std::uint64_t> old;
   old.swap(index);
-  index.assign(std::max<std::size_t>(64, 2 * old.size()), 0);
+  // Four times larger: a root near the burr gains corners on every step, and each growth
+  // rehashes every slot and moves every entry (at most half and at least an eighth full).
+  index.assign(std::max<std::size_t>(64, 4 * old.size()), 0);
   const std::size_t mask = index.size() - 1;
   for (const std::uint64_t v : old) {
     if (v == 0) continue;

@@ -73,6 +73,11 @@ SweptBoundary::SweptBoundary(std::span<const Capsule> capsules, double reach) : 
 
 void SweptBoundary::addCapsule(const Capsule& capsule) {
   capsules_.push_back(capsule);
+  Segment& s = segments_.emplace_back();
+  s.a = capsule.a;
+  s.ab = sub(capsule.b, capsule.a);
+  s.l2 = norm2(s.ab);
+  s.radius = capsule.radius;
   bounds_.push_back(capsuleBound(capsule));
   insert(static_cast<std::uint32_t>(capsules_.size() - 1));
 }
@@ -80,8 +85,10 @@ void SweptBoundary::addCapsule(const Capsule& capsule) {
 void SweptBoundary::truncate(std::size_t count) {
   if (count >= capsules_.size()) return;
   capsules_.resize(count);
+  segments_.resize(count);
   bounds_.resize(count);
   grid_.clear();
+  gridUsed_ = 0;
   for (std::uint32_t id = 0; id < capsules_.size(); ++id) insert(id);
 }
 
@@ -96,9 +103,49 @@ void SweptBoundary::insert(std::uint32_t id) {
   }
   for (long long i = lo[0]; i <= hi[0]; ++i) {
     for (long long j = lo[1]; j <= hi[1]; ++j) {
-      for (long long k = lo[2]; k <= hi[2]; ++k) grid_[key(i, j, k)].push_back(id);
+      for (long long k = lo[2]; k <= hi[2]; ++k) {
+        if (2 * (gridUsed_ + 1) > grid_.size()) {
+          // Grow: every list moves to its slot in a table twice as large.
+          std::vector<GridCell> old;
+          old.swap(grid_);
+          grid_.resize(std::max<std::size_t>(64, 2 * old.size()));
+          for (GridCell& g : old) {
+            if (!g.ids.empty()) grid_[slotOf(g.key)] = std::move(g);
+          }
+        }
+        const long long kk = key(i, j, k);
+        GridCell& g = grid_[slotOf(kk)];
+        if (g.ids.empty()) {
+          g.key = kk;
+          ++gridUsed_;
+        }
+        g.ids.push_back(id);
+      }
     }
   }
+}
+
+std::size_t SweptBoundary::slotOf(long long key) const {
+  // A full 64-bit mixer: the keys differ in a few bits far apart.
+  auto u = static_cast<std::uint64_t>(key);
+  u ^= u >> 31;
+  u *= 0x7FB5D329728EA185ull;
+  u ^= u >> 27;
+  u *= 0x81DADEF4BC2DD44Dull;
+  u ^= u >> 33;
+  const std::size_t mask = grid_.size() - 1;
+  std::size_t i = u & mask;
+  while (!grid_[i].ids.empty() && grid_[i].key != key) i = (i + 1) & mask;
+  return i;
+}
+
+double SweptBoundary::segmentDistance(const Vec3& p, std::uint32_t id, Vec3& closest) const {
+  // The operations of the free segmentDistance() above, in the same order.
+  const Segment& s = segments_[id];
+  double t = 0.0;
+  if (s.l2 > 0) t = std::clamp(dot(sub(p, s.a), s.ab) / s.l2, 0.0, 1.0);
+  closest = add(s.a, scale(s.ab, t));
+  return dist(p, closest);
 }
 
 long long SweptBoundary::key(long long i, long long j, long long k) const {
@@ -107,11 +154,11 @@ long long SweptBoundary::key(long long i, long long j, long long k) const {
 }
 
 const std::vector<std::uint32_t>* SweptBoundary::cellOf(const Vec3& p) const {
-  if (capsules_.empty()) return nullptr;
-  const auto it = grid_.find(key(static_cast<long long>(std::floor(p[0] / cell_)),
-                                 static_cast<long long>(std::floor(p[1] / cell_)),
-                                 static_cast<long long>(std::floor(p[2] / cell_))));
-  return it == grid_.end() ? nullptr : &it->second;
+  if (capsules_.empty() || grid_.empty()) return nullptr;
+  const GridCell& g = grid_[slotOf(key(static_cast<long long>(std::floor(p[0] / cell_)),
+                                       static_cast<long long>(std::floor(p[1] / cell_)),
+                                       static_cast<long long>(std::floor(p[2] / cell_))))];
+  return g.ids.empty() ? nullptr : &g.ids;
 }
 
 bool SweptBoundary::distanceAmong(const Vec3& p, std::span<const std::uint32_t> ids, double& sd,
@@ -123,14 +170,14 @@ bool SweptBoundary::distanceAmong(const Vec3& p, std::span<const std::uint32_t> 
     Vec3 bestDir{0.0, 0.0, 1.0};
     for (const std::uint32_t id : ids) {
       if (skip(id)) continue;
-      const Capsule& c = capsules_[id];
+      const Segment& c = segments_[id];
       Vec3 q{};
-      const double d = segmentDistance(p, c, q) - c.radius;
+      const double d = segmentDistance(p, id, q) - c.radius;
       if (d < best) {
         best = d;
         const Vec3 v = sub(p, q);
         const double n = norm(v);
-        bestDir = n > 1e-12 ? scale(v, 1.0 / n) : perpendicular(sub(c.b, c.a));
+        bestDir = n > 1e-12 ? scale(v, 1.0 / n) : perpendicular(c.ab);
       }
     }
     if (!(best <= reach_)) return false;
@@ -155,8 +202,7 @@ bool SweptBoundary::distanceAmong(const Vec3& p, std::span<const std::uint32_t> 
     }
   }
   Vec3 q0{};
-  const double limit =
-      std::min(segmentDistance(p, capsules_[guess], q0) - capsules_[guess].radius, reach_);
+  const double limit = std::min(segmentDistance(p, guess, q0) - segments_[guess].radius, reach_);
   return scan([&](std::uint32_t id) { return beyond(p, bounds_[id], limit); });
 }
 
@@ -185,16 +231,16 @@ bool SweptBoundary::nearCapsules(const Vec3& p, double extra, std::vector<std::u
   for (const std::uint32_t id : *cell) {
     // A capsule beyond `within` is not listed, and only changes sd when sd > reach (false).
     if (beyond(p, bounds_[id], within)) continue;
-    const Capsule& c = capsules_[id];
+    const Segment& c = segments_[id];
     Vec3 q{};
-    const double d = segmentDistance(p, c, q) - c.radius;
+    const double d = segmentDistance(p, id, q) - c.radius;
     if (d < best) {
       best = d;
       // As distanceAmong: the first minimum's direction (it is listed: d <= reach < within).
       if (grad) {
         const Vec3 v = sub(p, q);
         const double n = norm(v);
-        bestDir = n > 1e-12 ? scale(v, 1.0 / n) : perpendicular(sub(c.b, c.a));
+        bestDir = n > 1e-12 ? scale(v, 1.0 / n) : perpendicular(c.ab);
       }
     }
     if (d <= within) ids.push_back(id);

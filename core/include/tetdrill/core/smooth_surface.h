@@ -83,11 +83,30 @@ class SweptBoundary {
   template <class Eval>
   bool projectWith(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
                    double* guard, const Eval& signedDist, const Eval0* first = nullptr) const;
+  /// Grid cell (i, j, k) -> slot of grid_ (open addressing, linear probing, at most half full;
+  /// a slot is free when its list is empty).
+  [[nodiscard]] std::size_t slotOf(long long key) const;
+  /// Per capsule, what its distance needs (one cache line): a, b - a and |b - a|^2, computed
+  /// once as the distance computed them per query, so every result is the same bit for bit.
+  struct alignas(64) Segment {
+    Vec3 a{};
+    Vec3 ab{};
+    double l2 = 0.0;
+    double radius = 0.0;
+  };
+  /// Distance from p to capsule `id`'s axis segment and the closest point.
+  [[nodiscard]] double segmentDistance(const Vec3& p, std::uint32_t id, Vec3& closest) const;
   std::vector<Capsule> capsules_;
+  std::vector<Segment> segments_;
   /// Per capsule: the midpoint of its axis and half its length plus its radius, so
   /// |p - mid| - that is a lower bound of its signed distance at p (a cheap test that skips it).
   std::vector<std::array<double, 4>> bounds_;
-  std::unordered_map<long long, std::vector<std::uint32_t>> grid_;
+  struct GridCell {
+    long long key = 0;
+    std::vector<std::uint32_t> ids;  ///< ascending; empty: a free slot
+  };
+  std::vector<GridCell> grid_;
+  std::size_t gridUsed_ = 0;
   double cell_ = 1.0;
   double reach_ = 0.0;
 };
