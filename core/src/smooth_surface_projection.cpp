@@ -30,6 +30,17 @@ double segmentDistance(const Vec3& p, const Capsule& c, Vec3& closest) {
   return dist(p, closest);
 }
 
+// The same with a, b - a and |b - a|^2 known: the same operations in the same order. Inlined
+// (the scans call it per capsule: the call and the closest point through memory cost a quarter
+// of a projection).
+[[gnu::always_inline]] inline double segmentDistanceOf(const Vec3& p, const Vec3& a, const Vec3& ab,
+                                                       double l2, Vec3& closest) {
+  double t = 0.0;
+  if (l2 > 0) t = std::clamp(dot(sub(p, a), ab) / l2, 0.0, 1.0);
+  closest = add(a, scale(ab, t));
+  return dist(p, closest);
+}
+
 // Margin (mm) of the bound test against rounding: the bound and the distance are computed in
 // double, each off by far less than this for coordinates below 1e6 mm.
 constexpr double kBoundTol = 1e-6;
@@ -140,12 +151,8 @@ std::size_t SweptBoundary::slotOf(long long key) const {
 }
 
 double SweptBoundary::segmentDistance(const Vec3& p, std::uint32_t id, Vec3& closest) const {
-  // The operations of the free segmentDistance() above, in the same order.
   const Segment& s = segments_[id];
-  double t = 0.0;
-  if (s.l2 > 0) t = std::clamp(dot(sub(p, s.a), s.ab) / s.l2, 0.0, 1.0);
-  closest = add(s.a, scale(s.ab, t));
-  return dist(p, closest);
+  return segmentDistanceOf(p, s.a, s.ab, s.l2, closest);
 }
 
 long long SweptBoundary::key(long long i, long long j, long long k) const {

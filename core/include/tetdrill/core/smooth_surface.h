@@ -94,8 +94,9 @@ class SweptBoundary {
     double l2 = 0.0;
     double radius = 0.0;
   };
-  /// Distance from p to capsule `id`'s axis segment and the closest point.
-  [[nodiscard]] double segmentDistance(const Vec3& p, std::uint32_t id, Vec3& closest) const;
+  /// Distance from p to capsule `id`'s axis segment and the closest point (inlined where the
+  /// .cpp defines it).
+  [[nodiscard]] inline double segmentDistance(const Vec3& p, std::uint32_t id, Vec3& closest) const;
   std::vector<Capsule> capsules_;
   std::vector<Segment> segments_;
   /// Per capsule: the midpoint of its axis and half its length plus its radius, so
