@@ -44,7 +44,8 @@ long long gridKey(long long i, long long j, long long k) {
 // Three independent multiplies (not a chain of mixers: this runs for every corner of every
 // re-extracted triangle) and one xor-shift-multiply; the high half is kept, which depends on every
 // bit of the coordinates (their low mantissa bits are mostly zero).
-std::uint32_t ChunkedSurface::cornerHash(const core::Vec3& p) {
+// Inlined into smoothPositions (called for every corner of every re-extracted triangle).
+[[gnu::always_inline]] inline std::uint32_t ChunkedSurface::cornerHash(const core::Vec3& p) {
   const double c[3] = {p[0] + 0.0, p[1] + 0.0, p[2] + 0.0};
   std::uint64_t h[3];
   std::memcpy(h, c, sizeof h);
@@ -55,8 +56,8 @@ std::uint32_t ChunkedSurface::cornerHash(const core::Vec3& p) {
   return static_cast<std::uint32_t>(u >> 32);
 }
 
-ChunkedSurface::SmoothCorner* ChunkedSurface::SmoothCorners::find(const core::Vec3& p,
-                                                                  std::uint32_t h) {
+[[gnu::always_inline]] inline ChunkedSurface::SmoothCorner* ChunkedSurface::SmoothCorners::find(
+    const core::Vec3& p, std::uint32_t h) {
   if (index.empty()) return nullptr;
   const std::size_t mask = index.size() - 1;
   for (std::size_t i = h & mask; index[i] != 0; i = (i + 1) & mask) {

@@ -150,7 +150,7 @@ class ChunkedSurface {
     std::vector<SmoothCorner> entries;
     std::vector<std::uint64_t> index;
     /// The entry of p (hash h = cornerHash(p)), or nullptr.
-    [[nodiscard]] SmoothCorner* find(const core::Vec3& p, std::uint32_t h);
+    [[nodiscard]] inline SmoothCorner* find(const core::Vec3& p, std::uint32_t h);
     /// Appends an entry for p (not present; hash h) and returns it.
     SmoothCorner& add(const core::Vec3& p, std::uint32_t h);
     /// Removes entry k; the last entry takes its place.
@@ -159,7 +159,7 @@ class ChunkedSurface {
   };
 
   /// Hash of an exact corner position (-0.0 as +0.0), as the smooth corner index keeps it.
-  static std::uint32_t cornerHash(const core::Vec3& p);
+  static inline std::uint32_t cornerHash(const core::Vec3& p);
   Chunk& addChunk();
   /// The smooth positions of t's corners (9 values) from root r's cache `sc`, projected and
   /// cached on a miss.
