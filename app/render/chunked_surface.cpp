@@ -44,7 +44,8 @@ long long gridKey(long long i, long long j, long long k) {
 // Three independent multiplies (not a chain of mixers: this runs for every corner of every
 // re-extracted triangle) and one xor-shift-multiply; the high half is kept, which depends on every
 // bit of the coordinates (their low mantissa bits are mostly zero).
-std::uint32_t ChunkedSurface::cornerHash(const core::Vec3& p) {
+// Inlined into smoothPositions (called for every corner of every re-extracted triangle).
+[[gnu::always_inline]] inline std::uint32_t ChunkedSurface::cornerHash(const core::Vec3& p) {
   const double c[3] = {p[0] + 0.0, p[1] + 0.0, p[2] + 0.0};
   std::uint64_t h[3];
   std::memcpy(h, c, sizeof h);
@@ -55,8 +56,8 @@ std::uint32_t ChunkedSurface::cornerHash(const core::Vec3& p) {
   return static_cast<std::uint32_t>(u >> 32);
 }
 
-ChunkedSurface::SmoothCorner* ChunkedSurface::SmoothCorners::find(const core::Vec3& p,
-                                                                  std::uint32_t h) {
+[[gnu::always_inline]] inline ChunkedSurface::SmoothCorner* ChunkedSurface::SmoothCorners::find(
+    const core::Vec3& p, std::uint32_t h) {
   if (index.empty()) return nullptr;
   const std::size_t mask = index.size() - 1;
   for (std::size_t i = h & mask; index[i] != 0; i = (i + 1) & mask) {
@@ -82,7 +83,9 @@ ChunkedSurface::SmoothCorner& ChunkedSurface::SmoothCorners::add(const core::Vec
 void ChunkedSurface::SmoothCorners::growIndex() {
   std::vector<std::uint64_t> old;
   old.swap(index);
-  index.assign(std::max<std::size_t>(64, 2 * old.size()), 0);
+  // Four times larger: a root near the burr gains corners on every step, and each growth
+  // rehashes every slot and moves every entry (at most half and at least an eighth full).
+  index.assign(std::max<std::size_t>(64, 4 * old.size()), 0);
   const std::size_t mask = index.size() - 1;
   for (const std::uint64_t v : old) {
     if (v == 0) continue;
