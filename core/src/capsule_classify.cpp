@@ -146,15 +146,18 @@ Classification classifyNotInside(const CapsuleQuery& c, const std::array<Vec3, 4
 }
 
 Classification classify(const CapsuleQuery& c, const std::array<Vec3, 4>& p) {
-  const double r2 = c.r2;
+  std::array<double, 4> d2;
   bool all = true;
-  for (const Vec3& q : p) {
-    if (segDist2(c, q) > r2) {
-      all = false;
-      break;
-    }
+  for (int k = 0; k < 4; ++k) {
+    d2[k] = segDist2(c, p[k]);
+    all = all && d2[k] <= c.r2;
   }
   if (all) return Classification::kInside;
+  // A vertex well inside: crossing, as classifyNotInside would find (crossingDist2).
+  const double deep2 = crossingDist2(c, classifyScale(c, p));
+  for (const double d : d2) {
+    if (d < deep2) return Classification::kCrossing;
+  }
   return classifyNotInside(c, p);
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 #include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/core/vec3.h"
@@ -41,6 +42,29 @@ inline Vec3 centroid(const std::array<Vec3, 4>& p) {
 }
 
 enum class Classification { kOutside, kInside, kCrossing };
+
+// The scale of a classification's rounding: 1 + radius + per coordinate the largest |x| of the
+// tool's ends and the points `p` (a node's corners also bound its children's points).
+inline double classifyScale(const CapsuleQuery& c, const std::array<Vec3, 4>& p) {
+  double mag = 1.0 + c.radius;
+  for (int j = 0; j < 3; ++j) {
+    double m = std::max(std::abs(c.a[j]), std::abs(c.b[j]));
+    for (const Vec3& q : p) m = std::max(m, std::abs(q[j]));
+    mag += m;
+  }
+  return mag;
+}
+
+// A vertex whose segDist2 is below this lies inside the capsule by more than 1e-6 * mag (mag:
+// classifyScale of the tet), a margin far above the rounding of every test classifyNotInside
+// runs: that tet is not outside, and each of those tests (bounding sphere, separating planes,
+// face planes, the exact distance) answers so, so classifyNotInside returns kCrossing for it.
+// The walk and classify() skip the tests then: the same answer, cheaper. -1 (no vertex proves
+// it) when the radius is too small for the margin.
+inline double crossingDist2(const CapsuleQuery& c, double mag) {
+  const double inner = c.radius - 1e-6 * mag;
+  return inner > 0.5 * c.radius ? inner * inner : -1.0;
+}
 
 // §3.2 classification against the capsule. Inside: all 4 vertices inside (the capsule is convex).
 // Outside: proven by a bounding sphere or a separating plane (conservative: never wrong,

@@ -32,6 +32,15 @@ constexpr std::array<std::array<int, 4>, 8> makeChildPoints() {
   return t;
 }
 constexpr std::array<std::array<int, 4>, 8> kChildPoint = makeChildPoints();
+// The same as bit masks over the 10 points.
+constexpr std::array<std::uint32_t, 8> makeChildMasks() {
+  std::array<std::uint32_t, 8> m{};
+  for (int c = 0; c < 8; ++c) {
+    for (int k = 0; k < 4; ++k) m[c] |= 1u << kChildPoint[c][k];
+  }
+  return m;
+}
+constexpr std::array<std::uint32_t, 8> kChildMask = makeChildMasks();
 
 // The set bits of an 8-bit mask (std::popcount is a libgcc call without -mpopcnt).
 constexpr std::uint64_t bitCount8(std::uint32_t x) {
@@ -486,7 +495,6 @@ class FrontierWalk {
     }
     // The 8 children share 10 points (4 vertices, 6 edge midpoints): test each point once.
     std::array<Vec3, 10> pts;
-    std::array<bool, 10> in;
     for (int k = 0; k < 4; ++k) pts[k] = p[k];
     for (int e = 0; e < 6; ++e) pts[4 + e] = mid(p[kEdges[e][0]], p[kEdges[e][1]]);
     // Children the last step decided (erosion_sweep.h) are skipped like erased ones: nothing in
@@ -518,7 +526,16 @@ class FrontierWalk {
       if (isErased(cs[c]) || (skipped >> c & 1u)) continue;
       for (int k = 0; k < 4; ++k) needed |= 1u << kChildPoint[c][k];
     }
-    for (int k = 0; k < 10; ++k) in[k] = (needed >> k & 1u) && segDist2(tool_, pts[k]) <= tool_.r2;
+    // in: the points inside the capsule; deep: those inside by the margin of crossingDist2 (a
+    // child with one is crossing: classifyNotInside would say so, it is not run).
+    const double deep2 = childAtLimit ? -1.0 : crossingDist2(tool_, classifyScale(tool_, p));
+    std::uint32_t in = 0, deep = 0;
+    for (int k = 0; k < 10; ++k) {
+      if (!(needed >> k & 1u)) continue;
+      const double d2 = segDist2(tool_, pts[k]);
+      in |= static_cast<std::uint32_t>(d2 <= tool_.r2) << k;
+      deep |= static_cast<std::uint32_t>(d2 < deep2) << k;
+    }
     bool allErased = true;
     for (int c = 0; c < 8; ++c) {
       if (isErased(cs[c])) continue;  // nothing left to erode there
@@ -528,19 +545,17 @@ class FrontierWalk {
       }
       ++visited;
       std::array<Vec3, 4> cp;
-      bool allIn = true;
-      for (int k = 0; k < 4; ++k) {
-        const int q = kChildPoint[c][k];
-        cp[k] = pts[q];
-        allIn = allIn && in[q];
-      }
+      for (int k = 0; k < 4; ++k) cp[k] = pts[kChildPoint[c][k]];
+      const bool allIn = (in & kChildMask[c]) == kChildMask[c];
       if (childAtLimit && !allIn && isLiveLeaf(cs[c]) && segDist2(tool_, centroid(cp)) > tool_.r2) {
         allErased = false;
         continue;  // a limit leaf whose centroid is outside stays: no visit needed
       }
       const Classification ccls = allIn          ? Classification::kInside
                                   : childAtLimit ? Classification::kCrossing
-                                                 : classifyNotInside(tool_, cp, !isInternal(cs[c]));
+                                  : (deep & kChildMask[c])
+                                      ? Classification::kCrossing
+                                      : classifyNotInside(tool_, cp, !isInternal(cs[c]));
       bool gone = false;
       if (ccls != Classification::kOutside) {
         if (!myRefs) myRefs = &lr.get(r);
