@@ -25,10 +25,17 @@ struct LazyRefs {
   const std::array<NbRef, 4>* parent = nullptr;  // null: `own` is set (a root)
   std::uint64_t parentIdx = 0;
   int child = 0;
-  std::array<NbRef, 4> own{};
+  // Left uninitialized until set (a root's walk assigns it, get() fills a child's): every
+  // visited child has a LazyRefs, and zeroing its 96 bytes showed in the profile.
+  union {
+    std::array<NbRef, 4> own;
+  };
+  LazyRefs() {}  // NOLINT(modernize-use-equals-default): `own` stays uninitialized
   const std::array<NbRef, 4>& get(std::uint32_t r) {
     if (parent) {
-      for (int k = 0; k < 4; ++k) own[k] = childRef(*parent, r, parentIdx, child, k);
+      const std::array<NbRef, 4>& pr = *parent;
+      own = {childRef(pr, r, parentIdx, child, 0), childRef(pr, r, parentIdx, child, 1),
+             childRef(pr, r, parentIdx, child, 2), childRef(pr, r, parentIdx, child, 3)};
       parent = nullptr;
     }
     return own;
