@@ -33,9 +33,7 @@ struct LazyRefs {
   LazyRefs() {}  // NOLINT(modernize-use-equals-default): `own` stays uninitialized
   const std::array<NbRef, 4>& get(std::uint32_t r) {
     if (parent) {
-      const std::array<NbRef, 4>& pr = *parent;
-      own = {childRef(pr, r, parentIdx, child, 0), childRef(pr, r, parentIdx, child, 1),
-             childRef(pr, r, parentIdx, child, 2), childRef(pr, r, parentIdx, child, 3)};
+      for (int k = 0; k < 4; ++k) childRefInto(own[k], *parent, r, parentIdx, child, k);
       parent = nullptr;
     }
     return own;

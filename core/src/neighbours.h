@@ -35,24 +35,36 @@ inline std::array<NbRef, 4> rootRefs(const HierarchyState& h, std::uint32_t r) {
 
 // Same-level neighbour of child c across its face f, from the parent's neighbours: a sibling for
 // a face inside the parent, else a child of the parent's neighbour.
-inline NbRef childRef(const std::array<NbRef, 4>& parentRefs, std::uint32_t ourRoot,
-                      std::uint64_t parentIdx, int c, int f) {
+// Written in place, field by field (LazyRefs fills its refs so): a ref built aside and copied
+// whole made every later read of it wait for the partial stores (store-to-load forwarding).
+inline void childRefInto(NbRef& ref, const std::array<NbRef, 4>& parentRefs,
+                         std::uint32_t ourRoot, std::uint64_t parentIdx, int c, int f) {
   const scheme::ChildFace& cf = kTab.childFace[c][f];
-  NbRef ref;
   if (cf.parentFace < 0) {
     ref.root = ourRoot;
-    ref.index = scheme::childIndex(parentIdx, cf.sibling);
-    ref.vmap = cf.siblingMap;
     ref.face = cf.siblingMap[f];
-    return ref;
+    ref.vmap = cf.siblingMap;
+    ref.index = scheme::childIndex(parentIdx, cf.sibling);
+    return;
   }
   const NbRef& p = parentRefs[cf.parentFace];
-  if (p.root == kNoTet) return ref;
+  if (p.root == kNoTet) {
+    ref.root = kNoTet;  // a boundary ref, as NbRef{}
+    ref.face = 0;
+    ref.vmap = {};
+    ref.index = 0;
+    return;
+  }
   const scheme::CrossLink& link = scheme::crossChildTabled(scheme::vmapCode(p.vmap), c, f);
   ref.root = p.root;
-  ref.index = scheme::childIndex(p.index, link.child);
-  ref.vmap = link.vmap;
   ref.face = link.vmap[f];
+  ref.vmap = link.vmap;
+  ref.index = scheme::childIndex(p.index, link.child);
+}
+inline NbRef childRef(const std::array<NbRef, 4>& parentRefs, std::uint32_t ourRoot,
+                      std::uint64_t parentIdx, int c, int f) {
+  NbRef ref;
+  childRefInto(ref, parentRefs, ourRoot, parentIdx, c, f);
   return ref;
 }
 
