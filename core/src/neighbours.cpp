@@ -7,6 +7,24 @@
 
 namespace tetdrill::core::hierarchy {
 
+namespace {
+std::array<scheme::CrossLink, 256 * 8 * 4> flatCrossLinks() {
+  std::array<scheme::CrossLink, 256 * 8 * 4> t{};
+  for (int code = 0; code < 256; ++code) {
+    for (int c = 0; c < 8; ++c) {
+      for (int f = 0; f < 4; ++f) {
+        t[(static_cast<std::size_t>(code) * 8 + static_cast<std::size_t>(c)) * 4 +
+          static_cast<std::size_t>(f)] =
+            scheme::crossChildTabled(static_cast<std::uint8_t>(code), c, f);
+      }
+    }
+  }
+  return t;
+}
+}  // namespace
+
+const std::array<scheme::CrossLink, 256 * 8 * 4> kCrossLinks = flatCrossLinks();
+
 bool locate(const HierarchyState& h, std::uint32_t r, std::uint64_t index, std::uint64_t& slot,
             int& depth, std::array<NbRef, 4>& refs, bool useTable) {
   std::array<std::uint8_t, kMaxDepth> digits{};

@@ -35,10 +35,18 @@ inline std::array<NbRef, 4> rootRefs(const HierarchyState& h, std::uint32_t r) {
 
 // Same-level neighbour of child c across its face f, from the parent's neighbours: a sibling for
 // a face inside the parent, else a child of the parent's neighbour.
+// scheme::crossChildTabled as a flat table here, indexed (pvmapCode * 8 + c) * 4 + f: the hot
+// loops look it up inline (the scheme's is behind a call and a static guard).
+extern const std::array<scheme::CrossLink, 256 * 8 * 4> kCrossLinks;
+inline const scheme::CrossLink& crossLink(std::uint8_t pvmapCode, int c, int f) {
+  return kCrossLinks[(std::size_t{pvmapCode} * 8 + static_cast<std::size_t>(c)) * 4 +
+                     static_cast<std::size_t>(f)];
+}
+
 // Written in place, field by field (LazyRefs fills its refs so): a ref built aside and copied
 // whole made every later read of it wait for the partial stores (store-to-load forwarding).
-inline void childRefInto(NbRef& ref, const std::array<NbRef, 4>& parentRefs,
-                         std::uint32_t ourRoot, std::uint64_t parentIdx, int c, int f) {
+inline void childRefInto(NbRef& ref, const std::array<NbRef, 4>& parentRefs, std::uint32_t ourRoot,
+                         std::uint64_t parentIdx, int c, int f) {
   const scheme::ChildFace& cf = kTab.childFace[c][f];
   if (cf.parentFace < 0) {
     ref.root = ourRoot;
@@ -55,7 +63,7 @@ inline void childRefInto(NbRef& ref, const std::array<NbRef, 4>& parentRefs,
     ref.index = 0;
     return;
   }
-  const scheme::CrossLink& link = scheme::crossChildTabled(scheme::vmapCode(p.vmap), c, f);
+  const scheme::CrossLink& link = crossLink(scheme::vmapCode(p.vmap), c, f);
   ref.root = p.root;
   ref.face = link.vmap[f];
   ref.vmap = link.vmap;

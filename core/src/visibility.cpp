@@ -182,8 +182,7 @@ void refine(HierarchyState& h, std::uint32_t /*r*/, std::uint64_t slot, std::uin
       if (g < 0 || !(vis & (1u << g))) continue;
       bool covered = false;
       if (nbInternal & (1u << g)) {
-        const scheme::CrossLink& link =
-            scheme::crossChildTabled(scheme::vmapCode(refs[g].vmap), c, f);
+        const scheme::CrossLink& link = crossLink(scheme::vmapCode(refs[g].vmap), c, f);
         covered = ntreeLive<false>(h, nbBase[g] + link.child, link.vmap[f]);
       } else {
         covered = (nbLive & (1u << g)) != 0;
