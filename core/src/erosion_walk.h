@@ -437,7 +437,18 @@ class FrontierWalk {
       clr.parent = myRefs;
       clr.parentIdx = idx;
       clr.child = c;
-      const bool gone = visit(ccls, r, base + c, scheme::childIndex(idx, c), depth + 1, cp, clr);
+      bool gone = false;
+      if (leaf) {
+        // visit() of a live limit leaf that is inside or has its centroid inside (g2[c] is its
+        // segDist2, bit for bit): it is eroded unless protected, then kept.
+        if (free(cp)) {
+          gone = take(r, base + c, scheme::childIndex(idx, c), depth + 1, cp, clr);
+        } else {
+          keep();
+        }
+      } else {
+        gone = visit(ccls, r, base + c, scheme::childIndex(idx, c), depth + 1, cp, clr);
+      }
       goneMask |= static_cast<std::uint32_t>(gone) << c;
       allErased = allErased && gone;
     }
