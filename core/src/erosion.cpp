@@ -22,7 +22,7 @@ bool walkFrontier(HierarchyState& h, const CapsuleQuery& tool, Strategy& strateg
   if (skip.mode == SweepSkip::Mode::kAll) return true;
   h.grid.near(tool.a, tool.b, tool.radius, h.near);
   if constexpr (std::is_same_v<Strategy, EraseOnContact>) {
-    if (h.params.threads > 1 && h.near.size() > 1) {
+    if (h.params.threads > 1 && parallelPays(h)) {
       walkParallel(h, tool, skip, planes);
       return true;
     }

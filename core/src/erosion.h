@@ -85,7 +85,8 @@ struct PlanOp {
   std::uint64_t slot;  // a pool slot, or a virtual one (kVirtual in erosion.cpp)
   std::uint64_t index;
 };
-struct PlanBuffer {
+// Aligned: each thread appends to its own; two in one cache line would make both pay for it.
+struct alignas(64) PlanBuffer {
   std::vector<PlanOp> ops;
   std::vector<std::array<NbRef, 4>> refs;
   std::vector<std::uint32_t> virt;  // states of the nodes the root's plan creates
@@ -128,5 +129,16 @@ StepResult erodeWithBudget(HierarchyState& h, const Capsule& capsule, ErosionBud
 // The plain step on params.threads > 1 threads (erosion_parallel.cpp): the same state, byte for
 // byte, as the serial walk (walkFrontier).
 void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip, bool planes);
+
+// Whether a plain step on params.threads > 1 threads is walked in parallel: only when at least
+// kParallelMinRoots roots are near the tool (h.near). With fewer, the work sits in a few roots
+// (cube12: 12 roots at d_max 7), one thread plans nearly all of it and the other only adds the
+// plan-and-apply overhead. Deterministic and cheap; the state is the same either way.
+inline constexpr std::size_t kParallelMinRoots = 24;
+bool parallelPays(const HierarchyState& h);
+// Test hooks (process-wide): the threshold in place of kParallelMinRoots (returns the previous
+// one), and the number of plain steps walked in parallel so far.
+std::size_t setParallelMinRootsForTest(std::size_t roots);
+std::uint64_t parallelStepsForTest();
 
 }  // namespace tetdrill::core::hierarchy

@@ -11,7 +11,14 @@ namespace tetdrill::core::hierarchy {
 
 using namespace frontier;  // the frontier walk (erosion_walk.h) is what this file runs
 
+// The apply pass wakes the pool's workers (ErosionThreads::prewake) when this many ops are left
+// to apply (about 100 us of the box's apply pass: a VM's wake-up takes 50-100 us).
+inline constexpr std::size_t kPrewakeOps = 1500;
+
 namespace {
+
+std::atomic<std::size_t> gParallelMinRoots{kParallelMinRoots};  // parallelPays
+std::atomic<std::uint64_t> gParallelSteps{0};                   // parallelStepsForTest
 
 // The serial pass of a parallel step: root r's plan, applied as the serial walk would have
 // changed the state (the same calls in the same order).
@@ -57,10 +64,30 @@ void applyPlan(HierarchyState& h, std::uint32_t r, const PlanBuffer& b, const Ro
   }
 }
 
+// Takes the next root of a step's near list [front, back): thread 0 from the front, the others
+// from the back. The near list is in ascending root ids, which are spatially coherent on the
+// meshes the simulator uses (a grid's cells, TetGen's order), so from one step to the next each
+// thread mostly plans the roots it planned before and finds their nodes (and the planes it wrote)
+// in its own cache; an atomic counter shared out the roots at random, so every step moved most
+// of them between the cores' caches. Returns false when none is left.
+bool takeRoot(std::atomic<std::uint64_t>& range, bool front, std::size_t& i) {
+  std::uint64_t cur = range.load(std::memory_order_relaxed);
+  for (;;) {
+    const std::uint64_t f = cur >> 32, b = cur & 0xFFFFFFFFu;
+    if (f >= b) return false;
+    const std::uint64_t next = front ? ((f + 1) << 32 | b) : (f << 32 | (b - 1));
+    if (range.compare_exchange_weak(cur, next, std::memory_order_relaxed)) {
+      i = static_cast<std::size_t>(front ? f : b - 1);
+      return true;
+    }
+  }
+}
+
 }  // namespace
 
 // A plain step on params.threads threads: the roots near the tool are planned in parallel
-// (read-only, any thread may take any root), then applied serially in the order of h.near, so
+// (read-only; thread 0 takes them from the front of h.near, the others from the back, each as it
+// becomes free), then applied serially in the order of h.near, so
 // the state is byte for byte that of the serial walk whatever the thread count or the timing
 // (tests/core/test_parallel_erosion.cpp).
 void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip, bool planes) {
@@ -79,14 +106,13 @@ void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& 
     b.visited = 0;
   }
   sc.roots.assign(h.near.size(), RootPlan{});
-  std::atomic<std::size_t> next{0};
+  std::atomic<std::uint64_t> range{std::uint64_t{h.near.size()}};  // [0, near.size())
   EraseOnContact strategy;
-  const std::function<void(int)> job = [&h, &tool, &skip, &sc, &next, &strategy, planes](int t) {
+  const std::function<void(int)> job = [&h, &tool, &skip, &sc, &range, &strategy, planes](int t) {
     PlanBuffer& buf = sc.buffers[static_cast<std::size_t>(t)];
     FrontierWalk<EraseOnContact, true> walk(h, tool, strategy, skip, &buf, planes);
-    for (;;) {
-      const std::size_t i = next.fetch_add(1, std::memory_order_relaxed);
-      if (i >= h.near.size()) break;
+    std::size_t i = 0;
+    while (takeRoot(range, t == 0, i)) {
       const std::uint32_t r = h.near[i];
       RootPlan& rp = sc.roots[i];
       rp.buffer = t;
@@ -110,13 +136,34 @@ void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& 
   };
   par.pool->run(job);
   std::uint64_t visited = 0;
-  for (const PlanBuffer& b : sc.buffers) visited += b.visited;
+  std::size_t left = 0;  // ops not applied yet
+  for (const PlanBuffer& b : sc.buffers) {
+    visited += b.visited;
+    left += b.ops.size();
+  }
+  // The workers are idle now; the next step's plan follows this apply pass. Waking them while
+  // the last kPrewakeOps ops are applied hides their wake-up behind it.
+  bool prewoken = false;
   for (std::size_t i = 0; i < h.near.size(); ++i) {
     const RootPlan& rp = sc.roots[i];
+    if (!prewoken && left <= kPrewakeOps) {
+      par.pool->prewake();
+      prewoken = true;
+    }
     applyPlan(h, h.near[i], sc.buffers[static_cast<std::size_t>(rp.buffer)], rp, sc.vbase);
+    left -= rp.end - rp.begin;
   }
   if (h.step) h.step->visitedNodes += visited;
+  gParallelSteps.fetch_add(1, std::memory_order_relaxed);
 }
+
+bool parallelPays(const HierarchyState& h) {
+  return h.near.size() > 1 && h.near.size() >= gParallelMinRoots.load(std::memory_order_relaxed);
+}
+std::size_t setParallelMinRootsForTest(std::size_t roots) {
+  return gParallelMinRoots.exchange(roots);
+}
+std::uint64_t parallelStepsForTest() { return gParallelSteps.load(); }
 
 ErosionParallel::ErosionParallel() = default;
 ErosionParallel::ErosionParallel(const ErosionParallel& /*other*/) {}

@@ -36,10 +36,12 @@ tetdrill_add_gtest(tetdrill_smooth_surface_tests
 
 # Erosion on several threads (issue 10): own executable, so the TSan preset can build it alone.
 tetdrill_add_gtest(tetdrill_parallel_erosion_tests
-  SOURCES test_parallel_erosion.cpp
+  SOURCES test_parallel_erosion.cpp test_erosion_threads.cpp
   LIBS tetdrill_core
   LABELS core
   TIMEOUT 300)
+# The threshold and pool test hooks (erosion.h, erosion_threads.h) are internal to core.
+target_include_directories(tetdrill_parallel_erosion_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 
 # The smooth cut's guard (issue 16: what renderers cache smooth corners by), random strokes.
 tetdrill_add_gtest(tetdrill_smooth_guard_tests

@@ -5,6 +5,9 @@
 // remaining sub-tets (what the VTU holds) and the visible surface. Random hand-like paths
 // (reversals, zig-zags, stops, radius changes, jumps), the bench's slow regime at the limit, a
 // protected case, budget steps and fragment removal in between, copies and thread-count changes.
+// 2 threads walk every step with several near roots in parallel (the threshold off), 3 threads
+// use the default threshold (core/src/erosion.h, parallelPays); workers that never join (a
+// loaded machine) and a threshold that switches on and off within a path give the same bytes.
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -12,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "erosion.h"
+#include "erosion_threads.h"
 #include "hand_path.h"
 #include "oracle_scenarios.h"
 #include "tetdrill/core/distance_field.h"
@@ -53,6 +58,16 @@ void expectSameStep(const core::StepResult& a, const core::StepResult& b,
   EXPECT_EQ(a.protectedLeaves, b.protectedLeaves) << where;
 }
 
+// The parallel pass's threshold (parallelPays) while in scope.
+struct MinRoots {
+  std::size_t previous;
+  explicit MinRoots(std::size_t roots)
+      : previous(core::hierarchy::setParallelMinRootsForTest(roots)) {}
+  ~MinRoots() { core::hierarchy::setParallelMinRootsForTest(previous); }
+  MinRoots(const MinRoots&) = delete;
+  MinRoots& operator=(const MinRoots&) = delete;
+};
+
 // Erodes `path` with 1, 2 and 3 threads, comparing every step, and the whole state every
 // `every` steps. Returns the largest number of roots one step changed (the parallel pass runs
 // only when several roots are near the tool: the test must reach it).
@@ -72,6 +87,7 @@ std::size_t runThreads(const core::TetMesh& mesh, const core::ErosionParams& par
     const core::StepResult ref = hm[0].erode(path[i]);
     most = std::max(most, ref.changedRoots.size());
     for (std::size_t t = 1; t < hm.size(); ++t) {
+      const MinRoots threshold(t == 1 ? 0 : core::hierarchy::kParallelMinRoots);
       expectSameStep(hm[t].erode(path[i]), ref, where + " threads " + std::to_string(t + 1));
     }
     if ((i + 1) % static_cast<std::size_t>(every) == 0 || i + 1 == path.size()) {
@@ -221,6 +237,76 @@ TEST(ParallelErosion, BudgetFragmentsCopiesAndThreadChanges) {
     expectSameStep(loaded.erode(cap), serial.erode(cap), "loaded");
   }
   expectSameState(loaded, serial, "loaded", false);
+}
+
+// The slow strokes at the limit over a many-root mesh (see above).
+std::vector<core::Capsule> slowStrokes(double dx) {
+  std::vector<core::Capsule> path;
+  Vec3 pos{-4.0, -0.5, 2.2};
+  for (int k = 0; k < 150; ++k) {
+    const Vec3 next = oracle::add(pos, {dx, 0.002, -0.003});
+    path.push_back({pos, next, 1.0});
+    pos = next;
+  }
+  for (int k = 0; k < 60; ++k) {
+    const Vec3 next = oracle::add(pos, {-dx, 0.0, 0.0});
+    path.push_back({pos, next, 1.0});
+    pos = next;
+  }
+  return path;
+}
+
+// A threshold between the smallest and the largest near list of a path: some steps are walked
+// in parallel, some serially, on the same hierarchy, and every step and the final state are
+// those of the serial walk. The thresholds are tried from small to large until one splits the
+// path (the near lists depend on the root grid's cells).
+TEST(ParallelErosion, SerialThresholdSwitchesOnAndOff) {
+  core::ErosionParams p1;
+  p1.dMax = 3;
+  core::ErosionParams p2 = p1;
+  p2.threads = 2;
+  const core::TetMesh mesh = oracle::makeJitteredKuhnMesh(8, 4, 4, 1.25, {-5, -2.5, -2.5}, 0.2, 9);
+  const auto path = slowStrokes(0.02);
+  bool split = false;
+  for (std::size_t roots = 16; roots <= 768 && !split; roots += roots / 4) {
+    core::HierarchicalMesh serial(mesh, p1);
+    core::HierarchicalMesh parallel(mesh, p2);
+    const MinRoots threshold(roots);
+    std::size_t parallelSteps = 0, serialSteps = 0;
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      const std::uint64_t before = core::hierarchy::parallelStepsForTest();
+      const core::StepResult b = parallel.erode(path[i]);
+      const std::uint64_t ran = core::hierarchy::parallelStepsForTest() - before;
+      ASSERT_LE(ran, 1u);
+      ++(ran ? parallelSteps : serialSteps);
+      expectSameStep(b, serial.erode(path[i]), "step " + std::to_string(i));
+    }
+    expectSameState(parallel, serial, "threshold " + std::to_string(roots));
+    if (HasFailure()) return;
+    split = parallelSteps >= 20 && serialSteps >= 20;
+  }
+  EXPECT_TRUE(split) << "no threshold walks some steps in parallel and some serially";
+}
+
+// Workers that never join (as on a machine too loaded for them to wake in time): the caller
+// plans every root alone, and the bytes are the same.
+TEST(ParallelErosion, WorkersThatNeverJoinGiveTheSameBytes) {
+  const Case c = cases()[1];
+  core::ErosionParams p1 = c.params;
+  core::ErosionParams p2 = c.params;
+  p2.threads = 2;
+  core::HierarchicalMesh serial(c.mesh, p1);
+  core::HierarchicalMesh parallel(c.mesh, p2);
+  const MinRoots threshold(0);
+  core::hierarchy::ErosionThreads::setWorkersIdleForTest(true);
+  const std::uint64_t before = core::hierarchy::parallelStepsForTest();
+  const auto path = handPath(80, c.lo, c.hi, c.rMin, c.rMax, 31);
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    expectSameStep(parallel.erode(path[i]), serial.erode(path[i]), "step " + std::to_string(i));
+  }
+  core::hierarchy::ErosionThreads::setWorkersIdleForTest(false);
+  EXPECT_GT(core::hierarchy::parallelStepsForTest() - before, 20u);
+  expectSameState(parallel, serial, "idle workers");
 }
 
 TEST(ParallelErosion, ThreadCountOutOfRangeIsAnInputError) {
