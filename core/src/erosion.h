@@ -140,5 +140,10 @@ bool parallelPays(const HierarchyState& h);
 // one), and the number of plain steps walked in parallel so far.
 std::size_t setParallelMinRootsForTest(std::size_t roots);
 std::uint64_t parallelStepsForTest();
+// Test hooks (process-wide) of the early apply (erosion_parallel.cpp, canApplyEarly): at most
+// `roots` roots per step are applied while the workers plan (0: none; returns the previous
+// limit), as when the pool's capacity runs out mid-step; and the roots applied early so far.
+std::size_t setEarlyApplyLimitForTest(std::size_t roots);
+std::uint64_t earlyAppliedRootsForTest();
 
 }  // namespace tetdrill::core::hierarchy

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 // The parallel erosion step (ErosionParams::threads > 1): the roots near the tool are planned on
 // the pool (erosion_threads.h) with the walk in plan mode (erosion_walk.h), then applied serially.
+#include <algorithm>
 #include <atomic>
 #include <functional>
 
@@ -19,6 +20,8 @@ namespace {
 
 std::atomic<std::size_t> gParallelMinRoots{kParallelMinRoots};  // parallelPays
 std::atomic<std::uint64_t> gParallelSteps{0};                   // parallelStepsForTest
+std::atomic<std::size_t> gEarlyApplyLimit{~std::size_t{0}};     // per step (test hook)
+std::atomic<std::uint64_t> gEarlyApplied{0};                    // roots applied early
 
 // The serial pass of a parallel step: root r's plan, applied as the serial walk would have
 // changed the state (the same calls in the same order).
@@ -62,6 +65,31 @@ void applyPlan(HierarchyState& h, std::uint32_t r, const PlanBuffer& b, const Ro
       }
     }
   }
+}
+
+// Whether thread 0 may apply root near[j]'s plan (its own: j < position, the next in root order)
+// while the workers still plan: the apply changes root near[j] and its face neighbours only
+// (Erase rule, visibility.cpp), so none of those may be a root a worker reads, i.e. one at
+// `position` or beyond in the near list (the workers take theirs from the back, and thread 0 has
+// planned everything before `position` itself); and the pool and the planes must not be
+// reallocated under the workers' reads, so the plan's refines must fit their capacity.
+bool canApplyEarly(const HierarchyState& h, const ErosionScratch& sc, std::size_t j,
+                   std::size_t position) {
+  const std::uint32_t r = h.near[j];
+  for (const Adjacency::Entry& e : h.adj.faces[r]) {
+    if (e.tet == kNoTet) continue;
+    const auto it = std::lower_bound(h.near.begin(), h.near.end(), e.tet);
+    if (it != h.near.end() && *it == e.tet &&
+        static_cast<std::size_t>(it - h.near.begin()) >= position) {
+      return false;
+    }
+  }
+  const RootPlan& rp = sc.roots[j];
+  std::size_t refines = 0;
+  for (std::size_t i = rp.begin; i < rp.end; ++i)
+    refines += sc.buffers[0].ops[i].kind == PlanOp::kRefine;
+  return h.pool.size() + 8 * refines <= h.pool.capacity() &&
+         h.planes.size() + refines <= h.planes.capacity();
 }
 
 // Takes the next root of a step's near list [front, back): thread 0 from the front, the others
@@ -108,7 +136,19 @@ void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& 
   sc.roots.assign(h.near.size(), RootPlan{});
   std::atomic<std::uint64_t> range{std::uint64_t{h.near.size()}};  // [0, near.size())
   EraseOnContact strategy;
-  const std::function<void(int)> job = [&h, &tool, &skip, &sc, &range, &strategy, planes](int t) {
+  // Early apply: thread 0 applies its own roots' plans while the workers still plan theirs
+  // (applyEarly). Roots [0, applied) are applied.
+  std::size_t applied = 0;
+  std::size_t earlyLeft = gEarlyApplyLimit.load(std::memory_order_relaxed);
+  const auto applyEarly = [&h, &sc, &applied, &earlyLeft](std::size_t position) {
+    while (applied < position && earlyLeft > 0 && canApplyEarly(h, sc, applied, position)) {
+      applyPlan(h, h.near[applied], sc.buffers[0], sc.roots[applied], sc.vbase);
+      ++applied;
+      --earlyLeft;
+    }
+  };
+  const std::function<void(int)> job = [&h, &tool, &skip, &sc, &range, &strategy, planes,
+                                        &applyEarly](int t) {
     PlanBuffer& buf = sc.buffers[static_cast<std::size_t>(t)];
     FrontierWalk<EraseOnContact, true> walk(h, tool, strategy, skip, &buf, planes);
     std::size_t i = 0;
@@ -131,20 +171,20 @@ void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& 
         }
       }
       rp.end = buf.ops.size();
+      if (t == 0) applyEarly(i + 1);
     }
     buf.visited = walk.visited;
   };
   par.pool->run(job);
+  gEarlyApplied.fetch_add(applied, std::memory_order_relaxed);
   std::uint64_t visited = 0;
   std::size_t left = 0;  // ops not applied yet
-  for (const PlanBuffer& b : sc.buffers) {
-    visited += b.visited;
-    left += b.ops.size();
-  }
+  for (const PlanBuffer& b : sc.buffers) visited += b.visited;
+  for (std::size_t i = applied; i < h.near.size(); ++i) left += sc.roots[i].end - sc.roots[i].begin;
   // The workers are idle now; the next step's plan follows this apply pass. Waking them while
   // the last kPrewakeOps ops are applied hides their wake-up behind it.
   bool prewoken = false;
-  for (std::size_t i = 0; i < h.near.size(); ++i) {
+  for (std::size_t i = applied; i < h.near.size(); ++i) {
     const RootPlan& rp = sc.roots[i];
     if (!prewoken && left <= kPrewakeOps) {
       par.pool->prewake();
@@ -164,6 +204,10 @@ std::size_t setParallelMinRootsForTest(std::size_t roots) {
   return gParallelMinRoots.exchange(roots);
 }
 std::uint64_t parallelStepsForTest() { return gParallelSteps.load(); }
+std::size_t setEarlyApplyLimitForTest(std::size_t roots) {
+  return gEarlyApplyLimit.exchange(roots);
+}
+std::uint64_t earlyAppliedRootsForTest() { return gEarlyApplied.load(); }
 
 ErosionParallel::ErosionParallel() = default;
 ErosionParallel::ErosionParallel(const ErosionParallel& /*other*/) {}

@@ -288,6 +288,43 @@ TEST(ParallelErosion, SerialThresholdSwitchesOnAndOff) {
   EXPECT_TRUE(split) << "no threshold walks some steps in parallel and some serially";
 }
 
+// Thread 0 applies its own roots' plans while the workers still plan theirs (canApplyEarly);
+// limited to 0, 1 or 3 roots a step (as when the pool's capacity would run out mid-step) or
+// not at all, the bytes are the serial walk's, and without a limit some roots are applied early.
+TEST(ParallelErosion, EarlyApplyStoppedMidStepGivesTheSameBytes) {
+  core::ErosionParams p1;
+  p1.dMax = 3;
+  const core::TetMesh mesh = oracle::makeJitteredKuhnMesh(8, 4, 4, 1.25, {-5, -2.5, -2.5}, 0.2, 9);
+  const auto path = slowStrokes(0.02);
+  for (const std::size_t limit :
+       {std::size_t{0}, std::size_t{1}, std::size_t{3}, ~std::size_t{0}}) {
+    for (const int threads : {2, 3}) {
+      core::ErosionParams p2 = p1;
+      p2.threads = threads;
+      core::HierarchicalMesh serial(mesh, p1);
+      core::HierarchicalMesh parallel(mesh, p2);
+      const MinRoots threshold(0);
+      const std::size_t previous = core::hierarchy::setEarlyApplyLimitForTest(limit);
+      const std::uint64_t before = core::hierarchy::earlyAppliedRootsForTest();
+      for (std::size_t i = 0; i < path.size(); ++i) {
+        expectSameStep(parallel.erode(path[i]), serial.erode(path[i]),
+                       "limit " + std::to_string(limit) + " step " + std::to_string(i));
+      }
+      const std::uint64_t early = core::hierarchy::earlyAppliedRootsForTest() - before;
+      core::hierarchy::setEarlyApplyLimitForTest(previous);
+      expectSameState(parallel, serial, "limit " + std::to_string(limit));
+      if (HasFailure()) return;
+      if (limit == 0) {
+        EXPECT_EQ(early, 0u);
+      } else if (limit == 1) {
+        EXPECT_LE(early, path.size());
+      } else if (limit == ~std::size_t{0}) {
+        EXPECT_GT(early, path.size()) << "threads " << threads;
+      }
+    }
+  }
+}
+
 // Workers that never join (as on a machine too loaded for them to wake in time): the caller
 // plans every root alone, and the bytes are the same.
 TEST(ParallelErosion, WorkersThatNeverJoinGiveTheSameBytes) {
