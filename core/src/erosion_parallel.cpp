@@ -92,20 +92,25 @@ bool canApplyEarly(const HierarchyState& h, const ErosionScratch& sc, std::size_
          h.planes.size() + refines <= h.planes.capacity();
 }
 
-// Takes the next root of a step's near list [front, back): thread 0 from the front, the others
-// from the back. The near list is in ascending root ids, which are spatially coherent on the
-// meshes the simulator uses (a grid's cells, TetGen's order), so from one step to the next each
-// thread mostly plans the roots it planned before and finds their nodes (and the planes it wrote)
-// in its own cache; an atomic counter shared out the roots at random, so every step moved most
-// of them between the cores' caches. Returns false when none is left.
-bool takeRoot(std::atomic<std::uint64_t>& range, bool front, std::size_t& i) {
+// Takes the next roots of a step's near list [front, back), [lo, hi): thread 0 from the front,
+// the others from the back. The near list is in ascending root ids, which are spatially coherent
+// on the meshes the simulator uses (a grid's cells, TetGen's order), so from one step to the next
+// each thread mostly plans the roots it planned before and finds their nodes (and the planes it
+// wrote) in its own cache; an atomic counter shared out the roots at random, so every step moved
+// most of them between the cores' caches. The roots go in shrinking chunks (1/8 of what is left
+// per thread, at least 1): each take moves the word between the cores (about 0.2-0.5 us each on
+// the dev VM), and the box's 2 ms step has ~560 near roots. Returns false when none is left.
+bool takeRoots(std::atomic<std::uint64_t>& range, bool front, int threads, std::size_t& lo,
+               std::size_t& hi) {
   std::uint64_t cur = range.load(std::memory_order_relaxed);
   for (;;) {
     const std::uint64_t f = cur >> 32, b = cur & 0xFFFFFFFFu;
     if (f >= b) return false;
-    const std::uint64_t next = front ? ((f + 1) << 32 | b) : (f << 32 | (b - 1));
+    const std::uint64_t c = std::max<std::uint64_t>(1, (b - f) / (8 * std::uint64_t(threads)));
+    const std::uint64_t next = front ? ((f + c) << 32 | b) : (f << 32 | (b - c));
     if (range.compare_exchange_weak(cur, next, std::memory_order_relaxed)) {
-      i = static_cast<std::size_t>(front ? f : b - 1);
+      lo = static_cast<std::size_t>(front ? f : b - c);
+      hi = static_cast<std::size_t>(front ? f + c : b);
       return true;
     }
   }
@@ -148,30 +153,33 @@ void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& 
     }
   };
   const std::function<void(int)> job = [&h, &tool, &skip, &sc, &range, &strategy, planes,
-                                        &applyEarly](int t) {
+                                        &applyEarly, threads = n](int t) {
     PlanBuffer& buf = sc.buffers[static_cast<std::size_t>(t)];
     FrontierWalk<EraseOnContact, true> walk(h, tool, strategy, skip, &buf, planes);
-    std::size_t i = 0;
-    while (takeRoot(range, t == 0, i)) {
-      const std::uint32_t r = h.near[i];
-      RootPlan& rp = sc.roots[i];
-      rp.buffer = t;
-      rp.begin = buf.ops.size();
-      const auto p = h.rootPoints(r);
-      if (walk.rootSeparated(r)) {
-        // nothing this step can change (the plane skip)
-      } else if (skip.mode != SweepSkip::Mode::kHalfSpace || !skip.skips(p)) {
-        ++walk.visited;
-        const Classification cls = classifyRoot(h, tool, p);
-        if (cls != Classification::kOutside) {
-          buf.virt.clear();
-          LazyRefs lr;
-          lr.own = rootRefs(h, r);
-          walk.visit(cls, r, r, 0, 0, p, lr);
+    std::size_t lo = 0, hi = 0;
+    while (takeRoots(range, t == 0, threads, lo, hi)) {
+      for (std::size_t k = lo; k < hi; ++k) {
+        const std::size_t i = t == 0 ? k : hi - 1 - (k - lo);  // the workers from the back
+        const std::uint32_t r = h.near[i];
+        RootPlan& rp = sc.roots[i];
+        rp.buffer = t;
+        rp.begin = buf.ops.size();
+        const auto p = h.rootPoints(r);
+        if (walk.rootSeparated(r)) {
+          // nothing this step can change (the plane skip)
+        } else if (skip.mode != SweepSkip::Mode::kHalfSpace || !skip.skips(p)) {
+          ++walk.visited;
+          const Classification cls = classifyRoot(h, tool, p);
+          if (cls != Classification::kOutside) {
+            buf.virt.clear();
+            LazyRefs lr;
+            lr.own = rootRefs(h, r);
+            walk.visit(cls, r, r, 0, 0, p, lr);
+          }
         }
+        rp.end = buf.ops.size();
+        if (t == 0) applyEarly(i + 1);
       }
-      rp.end = buf.ops.size();
-      if (t == 0) applyEarly(i + 1);
     }
     buf.visited = walk.visited;
   };
