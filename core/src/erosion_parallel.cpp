@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 // The parallel erosion step (ErosionParams::threads > 1): the roots near the tool are planned on
 // the pool (erosion_threads.h) with the walk in plan mode (erosion_walk.h), then applied serially.
+#include <algorithm>
 #include <atomic>
 #include <functional>
 
@@ -11,7 +12,16 @@ namespace tetdrill::core::hierarchy {
 
 using namespace frontier;  // the frontier walk (erosion_walk.h) is what this file runs
 
+// The apply pass wakes the pool's workers (ErosionThreads::prewake) when this many ops are left
+// to apply (about 100 us of the box's apply pass: a VM's wake-up takes 50-100 us).
+inline constexpr std::size_t kPrewakeOps = 1500;
+
 namespace {
+
+std::atomic<std::size_t> gParallelMinRoots{kParallelMinRoots};  // parallelPays
+std::atomic<std::uint64_t> gParallelSteps{0};                   // parallelStepsForTest
+std::atomic<std::size_t> gEarlyApplyLimit{~std::size_t{0}};     // per step (test hook)
+std::atomic<std::uint64_t> gEarlyApplied{0};                    // roots applied early
 
 // The serial pass of a parallel step: root r's plan, applied as the serial walk would have
 // changed the state (the same calls in the same order).
@@ -57,10 +67,60 @@ void applyPlan(HierarchyState& h, std::uint32_t r, const PlanBuffer& b, const Ro
   }
 }
 
+// Whether thread 0 may apply root near[j]'s plan (its own: j < position, the next in root order)
+// while the workers still plan: the apply changes root near[j] and its face neighbours only
+// (Erase rule, visibility.cpp), so none of those may be a root a worker reads, i.e. one at
+// `position` or beyond in the near list (the workers take theirs from the back, and thread 0 has
+// planned everything before `position` itself); and the pool and the planes must not be
+// reallocated under the workers' reads, so the plan's refines must fit their capacity.
+bool canApplyEarly(const HierarchyState& h, const ErosionScratch& sc, std::size_t j,
+                   std::size_t position) {
+  const std::uint32_t r = h.near[j];
+  for (const Adjacency::Entry& e : h.adj.faces[r]) {
+    if (e.tet == kNoTet) continue;
+    const auto it = std::lower_bound(h.near.begin(), h.near.end(), e.tet);
+    if (it != h.near.end() && *it == e.tet &&
+        static_cast<std::size_t>(it - h.near.begin()) >= position) {
+      return false;
+    }
+  }
+  const RootPlan& rp = sc.roots[j];
+  std::size_t refines = 0;
+  for (std::size_t i = rp.begin; i < rp.end; ++i)
+    refines += sc.buffers[0].ops[i].kind == PlanOp::kRefine;
+  return h.pool.size() + 8 * refines <= h.pool.capacity() &&
+         h.planes.size() + refines <= h.planes.capacity();
+}
+
+// Takes the next roots of a step's near list [front, back), [lo, hi): thread 0 from the front,
+// the others from the back. The near list is in ascending root ids, which are spatially coherent
+// on the meshes the simulator uses (a grid's cells, TetGen's order), so from one step to the next
+// each thread mostly plans the roots it planned before and finds their nodes (and the planes it
+// wrote) in its own cache; an atomic counter shared out the roots at random, so every step moved
+// most of them between the cores' caches. The roots go in shrinking chunks (1/8 of what is left
+// per thread, at least 1): each take moves the word between the cores (about 0.2-0.5 us each on
+// the dev VM), and the box's 2 ms step has ~560 near roots. Returns false when none is left.
+bool takeRoots(std::atomic<std::uint64_t>& range, bool front, int threads, std::size_t& lo,
+               std::size_t& hi) {
+  std::uint64_t cur = range.load(std::memory_order_relaxed);
+  for (;;) {
+    const std::uint64_t f = cur >> 32, b = cur & 0xFFFFFFFFu;
+    if (f >= b) return false;
+    const std::uint64_t c = std::max<std::uint64_t>(1, (b - f) / (8 * std::uint64_t(threads)));
+    const std::uint64_t next = front ? ((f + c) << 32 | b) : (f << 32 | (b - c));
+    if (range.compare_exchange_weak(cur, next, std::memory_order_relaxed)) {
+      lo = static_cast<std::size_t>(front ? f : b - c);
+      hi = static_cast<std::size_t>(front ? f + c : b);
+      return true;
+    }
+  }
+}
+
 }  // namespace
 
 // A plain step on params.threads threads: the roots near the tool are planned in parallel
-// (read-only, any thread may take any root), then applied serially in the order of h.near, so
+// (read-only; thread 0 takes them from the front of h.near, the others from the back, each as it
+// becomes free), then applied serially in the order of h.near, so
 // the state is byte for byte that of the serial walk whatever the thread count or the timing
 // (tests/core/test_parallel_erosion.cpp).
 void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip, bool planes) {
@@ -79,44 +139,83 @@ void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& 
     b.visited = 0;
   }
   sc.roots.assign(h.near.size(), RootPlan{});
-  std::atomic<std::size_t> next{0};
+  std::atomic<std::uint64_t> range{std::uint64_t{h.near.size()}};  // [0, near.size())
   EraseOnContact strategy;
-  const std::function<void(int)> job = [&h, &tool, &skip, &sc, &next, &strategy, planes](int t) {
+  // Early apply: thread 0 applies its own roots' plans while the workers still plan theirs
+  // (applyEarly). Roots [0, applied) are applied.
+  std::size_t applied = 0;
+  std::size_t earlyLeft = gEarlyApplyLimit.load(std::memory_order_relaxed);
+  const auto applyEarly = [&h, &sc, &applied, &earlyLeft](std::size_t position) {
+    while (applied < position && earlyLeft > 0 && canApplyEarly(h, sc, applied, position)) {
+      applyPlan(h, h.near[applied], sc.buffers[0], sc.roots[applied], sc.vbase);
+      ++applied;
+      --earlyLeft;
+    }
+  };
+  const std::function<void(int)> job = [&h, &tool, &skip, &sc, &range, &strategy, planes,
+                                        &applyEarly, threads = n](int t) {
     PlanBuffer& buf = sc.buffers[static_cast<std::size_t>(t)];
     FrontierWalk<EraseOnContact, true> walk(h, tool, strategy, skip, &buf, planes);
-    for (;;) {
-      const std::size_t i = next.fetch_add(1, std::memory_order_relaxed);
-      if (i >= h.near.size()) break;
-      const std::uint32_t r = h.near[i];
-      RootPlan& rp = sc.roots[i];
-      rp.buffer = t;
-      rp.begin = buf.ops.size();
-      const auto p = h.rootPoints(r);
-      if (walk.rootSeparated(r)) {
-        // nothing this step can change (the plane skip)
-      } else if (skip.mode != SweepSkip::Mode::kHalfSpace || !skip.skips(p)) {
-        ++walk.visited;
-        const Classification cls = classifyRoot(h, tool, p);
-        if (cls != Classification::kOutside) {
-          buf.virt.clear();
-          LazyRefs lr;
-          lr.own = rootRefs(h, r);
-          walk.visit(cls, r, r, 0, 0, p, lr);
+    std::size_t lo = 0, hi = 0;
+    while (takeRoots(range, t == 0, threads, lo, hi)) {
+      for (std::size_t k = lo; k < hi; ++k) {
+        const std::size_t i = t == 0 ? k : hi - 1 - (k - lo);  // the workers from the back
+        const std::uint32_t r = h.near[i];
+        RootPlan& rp = sc.roots[i];
+        rp.buffer = t;
+        rp.begin = buf.ops.size();
+        const auto p = h.rootPoints(r);
+        if (walk.rootSeparated(r)) {
+          // nothing this step can change (the plane skip)
+        } else if (skip.mode != SweepSkip::Mode::kHalfSpace || !skip.skips(p)) {
+          ++walk.visited;
+          const Classification cls = classifyRoot(h, tool, p);
+          if (cls != Classification::kOutside) {
+            buf.virt.clear();
+            LazyRefs lr;
+            lr.own = rootRefs(h, r);
+            walk.visit(cls, r, r, 0, 0, p, lr);
+          }
         }
+        rp.end = buf.ops.size();
+        if (t == 0) applyEarly(i + 1);
       }
-      rp.end = buf.ops.size();
     }
     buf.visited = walk.visited;
   };
   par.pool->run(job);
+  gEarlyApplied.fetch_add(applied, std::memory_order_relaxed);
   std::uint64_t visited = 0;
+  std::size_t left = 0;  // ops not applied yet
   for (const PlanBuffer& b : sc.buffers) visited += b.visited;
-  for (std::size_t i = 0; i < h.near.size(); ++i) {
+  for (std::size_t i = applied; i < h.near.size(); ++i) left += sc.roots[i].end - sc.roots[i].begin;
+  // The workers are idle now; the next step's plan follows this apply pass. Waking them while
+  // the last kPrewakeOps ops are applied hides their wake-up behind it.
+  bool prewoken = false;
+  for (std::size_t i = applied; i < h.near.size(); ++i) {
     const RootPlan& rp = sc.roots[i];
+    if (!prewoken && left <= kPrewakeOps) {
+      par.pool->prewake();
+      prewoken = true;
+    }
     applyPlan(h, h.near[i], sc.buffers[static_cast<std::size_t>(rp.buffer)], rp, sc.vbase);
+    left -= rp.end - rp.begin;
   }
   if (h.step) h.step->visitedNodes += visited;
+  gParallelSteps.fetch_add(1, std::memory_order_relaxed);
 }
+
+bool parallelPays(const HierarchyState& h) {
+  return h.near.size() > 1 && h.near.size() >= gParallelMinRoots.load(std::memory_order_relaxed);
+}
+std::size_t setParallelMinRootsForTest(std::size_t roots) {
+  return gParallelMinRoots.exchange(roots);
+}
+std::uint64_t parallelStepsForTest() { return gParallelSteps.load(); }
+std::size_t setEarlyApplyLimitForTest(std::size_t roots) {
+  return gEarlyApplyLimit.exchange(roots);
+}
+std::uint64_t earlyAppliedRootsForTest() { return gEarlyApplied.load(); }
 
 ErosionParallel::ErosionParallel() = default;
 ErosionParallel::ErosionParallel(const ErosionParallel& /*other*/) {}
