@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "tetdrill/render/surface_picker.h"
 
-#include <vtkCamera.h>
 #include <vtkCellPicker.h>
 #include <vtkProp.h>
 #include <vtkRenderWindow.h>
@@ -10,6 +9,7 @@
 #include <cmath>
 
 #include "tetdrill/render/bone_scene.h"
+#include "tetdrill/render/stereo.h"
 
 namespace tetdrill::render {
 
@@ -32,43 +32,17 @@ void SurfacePicker::clear() { picker_->InitializePickList(); }
 
 bool SurfacePicker::stale() const { return scene_.surfaceProps().size() != pickCount_; }
 
-namespace {
-
-/// The world point at display (x, y) and depth z (0 near plane, 1 far plane).
-void displayToWorld(vtkRenderer* ren, double x, double y, double z, double world[3]) {
-  ren->SetDisplayPoint(x, y, z);
-  ren->DisplayToWorld();
-  double w[4];
-  ren->GetWorldPoint(w);
-  const double h = w[3] != 0.0 ? w[3] : 1.0;
-  for (int k = 0; k < 3; ++k) world[k] = w[k] / h;
-}
-
-}  // namespace
-
 bool SurfacePicker::pick(double x, double y, core::Vec3& point, core::Vec3& normal) {
   vtkRenderer* ren = scene_.renderer();
   vtkRenderWindow* window = ren->GetRenderWindow();
   int hit = 0;
   if (window != nullptr && window->GetStereoRender() != 0 &&
       window->GetStereoType() == VTK_STEREO_SPLITVIEWPORT_HORIZONTAL) {
-    // Side by side: VTK renders each eye over the whole viewport and squeezes it into its half
-    // (stereo.h), so a cursor in a half is the point at twice its distance from the half's left
-    // edge in that eye's picture. The ray runs from that eye's near plane to its far plane
-    // through the eye's own (sheared) projection, not from the camera's centre.
-    const int* size = window->GetSize();
-    const double* vp = ren->GetViewport();
-    const double x0 = vp[0] * size[0];
-    const double mid = x0 + 0.5 * (vp[2] - vp[0]) * size[0];
-    const bool leftEye = x < mid;
-    const double eyeX = x0 + 2.0 * (x - (leftEye ? x0 : mid));
-    vtkCamera* cam = ren->GetActiveCamera();
-    const int wasLeft = cam->GetLeftEye();
-    cam->SetLeftEye(leftEye ? 1 : 0);
+    // Side by side: the ray of the eye that the cursor's half shows, with that eye's stereo
+    // shear (VTK's own Pick would use the centre ray, which misses the shear: points off the
+    // focal plane then land a few pixels off, the two halves in opposite directions).
     double nearPoint[3], farPoint[3];
-    displayToWorld(ren, eyeX, y, 0.0, nearPoint);
-    displayToWorld(ren, eyeX, y, 1.0, farPoint);
-    cam->SetLeftEye(wasLeft);
+    if (!sideBySideRay(ren, x, y, nearPoint, farPoint)) return false;
     hit = picker_->Pick3DPoint(nearPoint, farPoint, ren);
   } else {
     hit = picker_->Pick(x, y, 0.0, ren);
