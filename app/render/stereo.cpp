@@ -62,8 +62,8 @@ namespace {
 /// Before every frame of a window in side-by-side stereo: each renderer's camera takes the aspect
 /// ratio of half its viewport. VTK 9.1 draws each eye over the whole viewport, projected with the
 /// whole viewport's aspect, and keeps every other column of it (sideBySideRay), which squeezes
-/// both pictures to half their width (the "half
-/// side-by-side" of 3D TVs); a stereo viewer, or free viewing, needs undistorted halves.
+/// both pictures to half their width (the "half side-by-side" of 3D TVs); a stereo viewer, or
+/// free viewing, needs undistorted halves.
 void halfViewportAspect(vtkObject* caller, unsigned long /*event*/, void* /*client*/,
                         void* /*call*/) {
   auto* window = static_cast<vtkRenderWindow*>(caller);
@@ -104,7 +104,8 @@ void eyeWorldToClip(vtkRenderer* renderer, bool leftEye, double aspect, double m
   vtkCamera* cam = renderer->GetActiveCamera();
   // VTK's projection of an eye is frustum × shear (vtkCamera::ComputeProjectionTransform, the
   // shear applied first, in view coordinates). The composite matrix is the same without the
-  // shear whatever the camera's stereo state, so: composite × view⁻¹ × shear × model-view.
+  // shear whatever the camera's stereo state, so: composite × inverse(view) × shear ×
+  // model-view.
   vtkNew<vtkMatrix4x4> centre;
   centre->DeepCopy(cam->GetCompositeProjectionTransformMatrix(aspect, -1.0, 1.0));
   vtkNew<vtkMatrix4x4> viewInverse;
