@@ -59,18 +59,22 @@ struct EraseOnContact {
   }
 };
 
-// Strategy of the budget step: remember the node and its distance from the tool axis.
+// Strategy of the budget step: remember the node, its distance from the tool axis and its
+// corners (erosion_budget.cpp may split it later).
 struct CollectForBudget {
   struct Candidate {
     double dist2;  // squared distance of the node's centroid from the capsule axis, mm^2
     std::uint32_t root;
     std::uint64_t index;
+    std::uint64_t slot;
+    int depth;
+    std::array<Vec3, 4> p;
   };
   // Nothing is erased during the walk, so there is nothing to collapse.
   static constexpr bool kCollapsesErasedBlocks = false;
   std::vector<Candidate> candidates;
   void take(HierarchyState& /*h*/, const CapsuleQuery& tool, const ErodeHit& n) {
-    candidates.push_back({segDist2(tool, centroid(n.p)), n.root, n.index});
+    candidates.push_back({segDist2(tool, centroid(n.p)), n.root, n.index, n.slot, n.depth, n.p});
   }
 };
 
@@ -122,7 +126,8 @@ bool walkFrontier(HierarchyState& h, const CapsuleQuery& tool, Strategy& strateg
 // A plain step (EraseOnContact).
 StepResult erode(HierarchyState& h, const Capsule& capsule);
 
-// A step under ErosionBudget (CollectForBudget, then the nearest candidates while energy lasts).
+// A step under ErosionBudget (CollectForBudget, then the nearest candidates while energy lasts;
+// when it does not last, a cut radius whose plain cut the energy pays: erosion_budget.cpp).
 StepResult erodeWithBudget(HierarchyState& h, const Capsule& capsule, ErosionBudget& budget);
 
 // The plain step on params.threads > 1 threads (erosion_parallel.cpp): the same state, byte for

@@ -14,11 +14,15 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <sstream>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "smooth_surface_checks.h"
 #include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/core/smooth_surface.h"
+#include "tetdrill/core/subdivision_scheme.h"
 #include "tetdrill/core/vec3.h"
 
 namespace tc = tetdrill::core;
@@ -45,6 +49,77 @@ double unionSd(const tc::Vec3& p, const std::vector<tc::Capsule>& caps) {
   return sd;
 }
 
+// ---- the removed region at the limit depth ------------------------------------------------------
+// A cell of the limit depth (d_max): root, node index and the centroid, computed here from the
+// root tet by the midpoint rule along the node's path (the test's own arithmetic).
+struct LimitCell {
+  std::uint32_t root = 0;
+  std::uint64_t index = 0;
+  tc::Vec3 g{};
+};
+
+std::array<tc::Vec3, 4> childCorners(const std::array<tc::Vec3, 4>& p, int c) {
+  std::array<tc::Vec3, 4> q;
+  for (int k = 0; k < 4; ++k) {
+    const tc::scheme::VertexPair v = tc::scheme::kChildVertices[static_cast<std::size_t>(c)]
+                                                                [static_cast<std::size_t>(k)];
+    q[static_cast<std::size_t>(k)] = v.a == v.b ? p[v.a] : tc::mid(p[v.a], p[v.b]);
+  }
+  return q;
+}
+
+std::array<tc::Vec3, 4> nodeCorners(const tc::TetMesh& m, std::uint32_t root, std::uint64_t index) {
+  std::vector<int> digits;
+  for (std::uint64_t i = index; i != 0; i = tc::scheme::parentIndex(i)) {
+    digits.push_back(tc::scheme::childNumber(i));
+  }
+  std::array<tc::Vec3, 4> p;
+  for (int k = 0; k < 4; ++k) p[static_cast<std::size_t>(k)] = m.point(m.tets[root][k]);
+  for (auto it = digits.rbegin(); it != digits.rend(); ++it) p = childCorners(p, *it);
+  return p;
+}
+
+tc::Vec3 centroidOf(const std::array<tc::Vec3, 4>& p) {
+  return tc::scale(tc::add(tc::add(p[0], p[1]), tc::add(p[2], p[3])), 0.25);
+}
+
+void descend(std::uint32_t root, std::uint64_t index, int depth, const std::array<tc::Vec3, 4>& p,
+             int dMax, std::vector<LimitCell>& out) {
+  if (depth >= dMax) {
+    out.push_back({root, index, centroidOf(p)});
+    return;
+  }
+  for (int c = 0; c < 8; ++c) {
+    descend(root, tc::scheme::childIndex(index, c), depth + 1, childCorners(p, c), dMax, out);
+  }
+}
+
+// The limit cells of the leaves of `leaves` (of hm) whose ball about the centroid comes within
+// `reach` of the union of `caps` (every leaf for an infinite reach), sorted by root and index.
+std::vector<LimitCell> limitCells(const tc::HierarchicalMesh& hm, const tc::SubTetMesh& leaves,
+                                  const std::vector<tc::Capsule>& caps, double reach) {
+  std::vector<LimitCell> out;
+  for (std::size_t t = 0; t < leaves.tets.size(); ++t) {
+    const std::array<tc::Vec3, 4> p =
+        nodeCorners(hm.rootMesh(), leaves.rootId[t], leaves.nodeIndex[t]);
+    const tc::Vec3 g = centroidOf(p);
+    double rr = 0.0;
+    for (const tc::Vec3& q : p) rr = std::max(rr, tc::dist(q, g));
+    if (std::isfinite(reach) && unionSd(g, caps) - rr > reach) continue;
+    descend(leaves.rootId[t], leaves.nodeIndex[t], leaves.depth[t], p, hm.params().dMax, out);
+  }
+  std::sort(out.begin(), out.end(), [](const LimitCell& a, const LimitCell& b) {
+    return a.root != b.root ? a.root < b.root : a.index < b.index;
+  });
+  return out;
+}
+
+std::string saved(const tc::HierarchicalMesh& hm) {
+  std::ostringstream os;
+  hm.save(os);
+  return os.str();
+}
+
 // A device-like run on cube12 at radius 1.5: a plunge from above into the top face, then a slide
 // sideways at depth (the GUI test's script), 0.02 mm per step, each step given little energy
 // (what is left carries over): the burr runs ahead of its cut, as a hand pressing a slow burr.
@@ -54,6 +129,9 @@ struct BudgetRun {
   std::vector<tc::Capsule> cuts;   // the same steps: what they cut (core::cutCapsule)
   std::size_t limited = 0;
   double minCut = 1e9;
+  std::size_t steps = 0;           // every step
+  double worstCharge = 0.0;        // max |energy in - energy out - removed volume x 0.05 J/mm^3|
+  double leastLeftJ = 1e9;         // least energy carried over
 };
 
 BudgetRun budgetRun(double energyPerStep) {
@@ -68,7 +146,13 @@ BudgetRun budgetRun(double energyPerStep) {
       const tc::Capsule burr{at, next, 1.5};
       at = next;
       budget.energyJ = std::min(budget.energyJ + energyPerStep, 0.05);
+      const double in = budget.energyJ;
       const tc::StepResult r = run.hm.erode(burr, budget);
+      ++run.steps;
+      // cube12 has no densities: 1000 HU, 0.05 J per mm^3 removed.
+      run.worstCharge =
+          std::max(run.worstCharge, std::abs(in - budget.energyJ - 0.05 * r.removedVolumeMm3));
+      run.leastLeftJ = std::min(run.leastLeftJ, budget.energyJ);
       if (r.changedRoots.empty()) continue;
       run.burrs.push_back(burr);
       run.cuts.push_back(tc::cutCapsule(burr, r));
@@ -225,6 +309,80 @@ TEST(SmoothBudget, ExportLiesOnTheCutAndStaysClosedAndManifold) {
   EXPECT_EQ(st.offendingAtEnd, 0u);
   const double remaining = run.hm.remainingVolumeMm3();
   EXPECT_NEAR(enclosedVolume(smooth), remaining, 0.005 * remaining);
+}
+
+// The guarantee of a budget-limited step: it removes exactly what a plain step with its cut
+// capsule removes. At the limit depth: every removed cell's centroid lies in a cut capsule, no
+// remaining cell's centroid does, and a second hierarchy eroded plainly, step by step, with the
+// reported cut capsules has removed the same cells (the saved bytes differ: the budget walk
+// refines what crosses the burr's capsule and leaves erased blocks uncollapsed). The rule before
+// (a coarse node erased whole when its centroid was within the cut radius) fails all three.
+TEST(SmoothBudget, RemovalIsThePlainCutOfTheCutCapsules) {
+  const BudgetRun run = budgetRun(kEnergy);
+  ASSERT_GT(run.limited, run.cuts.size() / 2);
+  const std::vector<LimitCell> removed =
+      limitCells(run.hm, run.hm.removedSubTets(), run.cuts, std::numeric_limits<double>::infinity());
+  double worstRemoved = -1e9;
+  std::size_t removedOutside = 0;
+  for (const LimitCell& c : removed) {
+    const double sd = unionSd(c.g, run.cuts);
+    worstRemoved = std::max(worstRemoved, sd);
+    removedOutside += sd > 1e-9 ? 1 : 0;
+  }
+  const std::vector<LimitCell> left = limitCells(run.hm, run.hm.remainingSubTets(), run.cuts, 0.0);
+  double deepestLeft = 1e9;
+  std::size_t leftInside = 0;
+  for (const LimitCell& c : left) {
+    const double sd = unionSd(c.g, run.cuts);
+    deepestLeft = std::min(deepestLeft, sd);
+    leftInside += sd < -1e-9 ? 1 : 0;
+  }
+  std::printf(
+      "limit cells: %zu removed, %zu of them outside the cut capsules (worst %.3g mm); %zu left "
+      "near them, %zu inside (deepest %.3g mm)\n",
+      removed.size(), removedOutside, worstRemoved, left.size(), leftInside, -deepestLeft);
+  ASSERT_GT(removed.size(), 1000u);
+  EXPECT_EQ(removedOutside, 0u);
+  EXPECT_EQ(leftInside, 0u);
+
+  tc::HierarchicalMesh plain(tc::makeCube12(10.0), tc::ErosionParams{5});
+  for (const tc::Capsule& c : run.cuts) (void)plain.erode(c);
+  const std::vector<LimitCell> plainRemoved = limitCells(
+      plain, plain.removedSubTets(), run.cuts, std::numeric_limits<double>::infinity());
+  std::size_t same = 0;  // in both (both lists are sorted by root and index)
+  for (std::size_t i = 0, j = 0; i < removed.size() && j < plainRemoved.size();) {
+    const auto ki = std::make_pair(removed[i].root, removed[i].index);
+    const auto kj = std::make_pair(plainRemoved[j].root, plainRemoved[j].index);
+    if (ki == kj) ++same;
+    if (!(kj < ki)) ++i;
+    if (!(ki < kj)) ++j;
+  }
+  std::printf("plain erosion by the cut capsules: %zu limit cells removed, %zu the same\n",
+              plainRemoved.size(), same);
+  EXPECT_EQ(removed.size(), plainRemoved.size());
+  EXPECT_EQ(same, removed.size());
+  EXPECT_EQ(run.hm.remainingVolumeMm3(), plain.remainingVolumeMm3());
+  EXPECT_NE(saved(run.hm), saved(plain));  // see above: the same region, not the same tree
+}
+
+// Energy: a step charges exactly what it removed (0.05 J per mm^3 at 1000 HU), never more than
+// it has; the rest carries over.
+TEST(SmoothBudget, StepsChargeWhatTheyRemoved) {
+  const BudgetRun run = budgetRun(kEnergy);
+  std::printf("%zu steps: worst charge error %.3g J, least energy left %.3g J\n", run.steps,
+              run.worstCharge, run.leastLeftJ);
+  EXPECT_LE(run.worstCharge, 1e-12);
+  EXPECT_GE(run.leastLeftJ, 0.0);
+}
+
+// The same run twice: the same bytes (the .tdrec replay recomputes every step from the burr and
+// the energy).
+TEST(SmoothBudget, TheSameRunGivesTheSameState) {
+  const BudgetRun a = budgetRun(kEnergy);
+  const BudgetRun b = budgetRun(kEnergy);
+  EXPECT_EQ(saved(a.hm), saved(b.hm));
+  ASSERT_EQ(a.cuts.size(), b.cuts.size());
+  for (std::size_t i = 0; i < a.cuts.size(); ++i) EXPECT_EQ(a.cuts[i].radius, b.cuts[i].radius);
 }
 
 // Without a budget (or with plenty of energy) nothing is limited and the cut capsule is the tool.
