@@ -1,13 +1,16 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 // Smooth cut surfaces (issue 16) of steps the energy budget limits (material resistance, the
-// device sessions' mode): such a step erases its candidates nearest the tool axis first and
-// stops when the energy runs out, so it removes the capsule with the tool's axis and the radius
-// StepResult::cutRadiusMm (core::cutCapsule), not the tool's capsule. Oracles, brute force over
-// every capsule: (1) the removed sub-tets' centroids lie in the union of the cut capsules and the
-// remaining ones outside it to within one limit sub-tet; (2) the smooth corners a renderer shows
-// (SmoothProjector, per corner) and the exported smooth surface lie within a quarter of a limit
-// sub-tet edge of that union's boundary. With the tools' capsules instead (the rule before) the
-// floor stays where the budget left it, well inside them: (2) fails.
+// device sessions' mode): such a step cuts the capsule with the tool's axis and the radius
+// StepResult::cutRadiusMm (core::cutCapsule), not the tool's capsule, and removes exactly what a
+// plain step with that capsule removes (coarse candidates that straddle the radius are split).
+// Oracles, brute force over every capsule: (1) at the limit depth, every removed cell's centroid
+// lies in the union of the cut capsules, no remaining one does, and a plain erosion by the cut
+// capsules removes the same cells; (2) the smooth corners a renderer shows (SmoothProjector, per
+// corner) and the exported smooth surface lie within a quarter of a limit sub-tet edge of that
+// union's boundary, on it at the plunge's entrance; (3) each step charges what it removed. With
+// the tools' capsules instead (the rule of session 7) the floor stays where the budget left it,
+// well inside them: (2) fails; with coarse candidates erased whole (session 8) (1) and the
+// entrance part of (2) fail.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -61,8 +64,8 @@ struct LimitCell {
 std::array<tc::Vec3, 4> childCorners(const std::array<tc::Vec3, 4>& p, int c) {
   std::array<tc::Vec3, 4> q;
   for (int k = 0; k < 4; ++k) {
-    const tc::scheme::VertexPair v = tc::scheme::kChildVertices[static_cast<std::size_t>(c)]
-                                                                [static_cast<std::size_t>(k)];
+    const tc::scheme::VertexPair v =
+        tc::scheme::kChildVertices[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)];
     q[static_cast<std::size_t>(k)] = v.a == v.b ? p[v.a] : tc::mid(p[v.a], p[v.b]);
   }
   return q;
@@ -129,9 +132,9 @@ struct BudgetRun {
   std::vector<tc::Capsule> cuts;   // the same steps: what they cut (core::cutCapsule)
   std::size_t limited = 0;
   double minCut = 1e9;
-  std::size_t steps = 0;           // every step
-  double worstCharge = 0.0;        // max |energy in - energy out - removed volume x 0.05 J/mm^3|
-  double leastLeftJ = 1e9;         // least energy carried over
+  std::size_t steps = 0;     // every step
+  double worstCharge = 0.0;  // max |energy in - energy out - removed volume x 0.05 J/mm^3|
+  double leastLeftJ = 1e9;   // least energy carried over
 };
 
 BudgetRun budgetRun(double energyPerStep) {
@@ -172,16 +175,23 @@ bool onCube(const tc::Vec3& p) {
 }
 
 // `beyond`: corners farther than kTolerance from the union's boundary, except those the rule left
-// at their exact position because no capsule is within one band (`kept`): the faces of a coarse
-// node that a step erased whole (its centroid was within the cut radius, the node reaches
-// beyond it). Those are the removed region's true boundary.
+// at their exact position because no capsule is within one band (`kept`: the faces of a coarse
+// node erased whole, which the rule before left standing beyond the cut). `worstAll`: the largest
+// distance of any corner; `entrance`, `worstEntrance`: the same for the corners of the plunge's
+// entrance walls (z >= kEntranceZ, above the slide's reach).
+constexpr double kEntranceZ = 4.0;
 struct CornerStats {
-  std::size_t corners = 0, beyond = 0, kept = 0;
-  double worst = 0.0;
+  std::size_t corners = 0, beyond = 0, kept = 0, entrance = 0;
+  double worst = 0.0, worstAll = 0.0, worstEntrance = 0.0;
   void add(const tc::Vec3& exact, const tc::Vec3& p, const std::vector<tc::Capsule>& truth,
            double band) {
     const double d = std::abs(unionSd(p, truth));
     ++corners;
+    worstAll = std::max(worstAll, d);
+    if (exact[2] >= kEntranceZ) {
+      ++entrance;
+      worstEntrance = std::max(worstEntrance, d);
+    }
     if (d <= kTolerance) return;
     if (p == exact && std::abs(unionSd(exact, truth)) > band) {
       ++kept;
@@ -250,8 +260,8 @@ TEST(SmoothBudget, CutCapsulesAreTheRemovedRegion) {
   }
   std::printf("removed centroids: at most %.3g mm outside the cut capsules\n", worstRemoved);
   EXPECT_LE(worstRemoved, 1e-9);
-  // No remaining sub-tet reaches into the cut capsules by more than a limit sub-tet; many reach
-  // into the burrs' capsules by far more (the budget left them).
+  // No remaining sub-tet's centroid lies in the cut capsules; many lie deep in the burrs' (the
+  // budget left them).
   const tc::SubTetMesh left = run.hm.remainingSubTets();
   double deepestCut = 0.0, deepestBurr = 0.0;
   for (std::size_t t = 0; t < left.tets.size(); ++t) {
@@ -263,9 +273,9 @@ TEST(SmoothBudget, CutCapsulesAreTheRemovedRegion) {
     deepestCut = std::min(deepestCut, unionSd(c, run.cuts));
     deepestBurr = std::min(deepestBurr, unionSd(c, run.burrs));
   }
-  std::printf("remaining centroids: %.3f mm into the cut capsules, %.3f into the burrs'\n",
+  std::printf("remaining centroids: %.3g mm into the cut capsules, %.3f into the burrs'\n",
               -deepestCut, -deepestBurr);
-  EXPECT_GE(deepestCut, -kLeaf);
+  EXPECT_GE(deepestCut, -1e-9);  // none inside (the rule before: 0.23 mm)
   EXPECT_LT(deepestBurr, -kLeaf);
 }
 
@@ -275,11 +285,19 @@ TEST(SmoothBudget, ScreenCornersLieOnTheCutNotInsideTheBurr) {
   const CornerStats burr = screenCorners(run.hm, run.burrs, run.cuts);
   std::printf(
       "screen corners off the cut (> %.3f mm): shaded with the cut capsules %zu of %zu (worst "
-      "%.3f mm; %zu on coarse erased nodes); with the burrs' %zu (worst %.3f mm)\n",
-      kTolerance, cut.beyond, cut.corners, cut.worst, cut.kept, burr.beyond, burr.worst);
+      "%.3f mm; %zu on coarse erased nodes; worst of all %.2g mm, of the %zu at the entrance "
+      "%.2g mm); with the burrs' %zu (worst %.3f mm)\n",
+      kTolerance, cut.beyond, cut.corners, cut.worst, cut.kept, cut.worstAll, cut.entrance,
+      cut.worstEntrance, burr.beyond, burr.worst);
   ASSERT_GT(cut.corners, 100u);
+  ASSERT_GT(cut.entrance, 100u);
   EXPECT_EQ(cut.beyond, 0u);
-  EXPECT_LE(cut.kept, cut.corners / 200);
+  // The removed region is the union of the cut capsules: no coarse node stands beyond it, and
+  // every corner goes onto its boundary, at the entrance too (the rule before: 6 corners of
+  // coarse nodes erased whole, up to 0.46 mm beyond).
+  EXPECT_EQ(cut.kept, 0u);
+  EXPECT_LE(cut.worstAll, 1e-6);
+  EXPECT_LE(cut.worstEntrance, 1e-6);
   // The rule before: the burrs' capsules leave the floor where the budget stopped.
   EXPECT_GT(burr.beyond, cut.corners / 10);
   EXPECT_GT(burr.worst, kLeaf);
@@ -296,11 +314,14 @@ TEST(SmoothBudget, ExportLiesOnTheCutAndStaysClosedAndManifold) {
   const CornerStats burr = exportVertices(exact, before, run.cuts, band);
   std::printf(
       "export vertices off the cut (> %.3f mm): %zu of %zu (worst %.3f mm; %zu on coarse erased "
-      "nodes); with the burrs' capsules %zu of %zu (worst %.3f mm)\n",
-      kTolerance, cut.beyond, cut.corners, cut.worst, cut.kept, burr.beyond, burr.corners,
-      burr.worst);
+      "nodes; worst of all %.2g mm, of the %zu at the entrance %.2g mm); with the burrs' capsules "
+      "%zu of %zu (worst %.3f mm)\n",
+      kTolerance, cut.beyond, cut.corners, cut.worst, cut.kept, cut.worstAll, cut.entrance,
+      cut.worstEntrance, burr.beyond, burr.corners, burr.worst);
   EXPECT_EQ(cut.beyond, 0u);
-  EXPECT_LE(cut.kept, cut.corners / 200);
+  EXPECT_EQ(cut.kept, 0u);
+  EXPECT_LE(cut.worstAll, kTolerance);
+  EXPECT_LE(cut.worstEntrance, kTolerance / 4);  // the smoothing passes move them a little
   EXPECT_GT(burr.beyond, burr.corners / 10);
   EXPECT_TRUE(closedManifoldOriented(smooth));
   const PairCounts bad = badPairs(smooth);
@@ -320,8 +341,8 @@ TEST(SmoothBudget, ExportLiesOnTheCutAndStaysClosedAndManifold) {
 TEST(SmoothBudget, RemovalIsThePlainCutOfTheCutCapsules) {
   const BudgetRun run = budgetRun(kEnergy);
   ASSERT_GT(run.limited, run.cuts.size() / 2);
-  const std::vector<LimitCell> removed =
-      limitCells(run.hm, run.hm.removedSubTets(), run.cuts, std::numeric_limits<double>::infinity());
+  const std::vector<LimitCell> removed = limitCells(run.hm, run.hm.removedSubTets(), run.cuts,
+                                                    std::numeric_limits<double>::infinity());
   double worstRemoved = -1e9;
   std::size_t removedOutside = 0;
   for (const LimitCell& c : removed) {
@@ -347,8 +368,8 @@ TEST(SmoothBudget, RemovalIsThePlainCutOfTheCutCapsules) {
 
   tc::HierarchicalMesh plain(tc::makeCube12(10.0), tc::ErosionParams{5});
   for (const tc::Capsule& c : run.cuts) (void)plain.erode(c);
-  const std::vector<LimitCell> plainRemoved = limitCells(
-      plain, plain.removedSubTets(), run.cuts, std::numeric_limits<double>::infinity());
+  const std::vector<LimitCell> plainRemoved =
+      limitCells(plain, plain.removedSubTets(), run.cuts, std::numeric_limits<double>::infinity());
   std::size_t same = 0;  // in both (both lists are sorted by root and index)
   for (std::size_t i = 0, j = 0; i < removed.size() && j < plainRemoved.size();) {
     const auto ki = std::make_pair(removed[i].root, removed[i].index);
