@@ -10,6 +10,15 @@ if(TARGET tetdrill_io)  # --mesh-file (real bones, issue 10)
   target_link_libraries(bench_erosion PRIVATE tetdrill_io)
 endif()
 
+# bench_budget: erosion steps under an energy budget (material resistance), a device-like plunge,
+# microseconds per step. Prints JSON.
+add_executable(bench_budget bench_budget.cpp)
+target_link_libraries(bench_budget PRIVATE tetdrill_core tetdrill_build_options)
+if(TARGET tetdrill_io)  # MESH.vtu
+  target_compile_definitions(bench_budget PRIVATE TETDRILL_BENCH_HAS_IO)
+  target_link_libraries(bench_budget PRIVATE tetdrill_io)
+endif()
+
 # bench_haptics: the three-thread simulator in real time (issue 5, Performance): haptic loop
 # timing at 1 kHz and 4 kHz with erosion and a consumer running. Prints JSON.
 if(TARGET tetdrill_haptics)
