@@ -5,6 +5,7 @@
 // is left carries over, capped at 0.5 J like the simulator's maxStoredJ). Times every
 // HierarchicalMesh::erode(burr, budget) call on this thread; prints JSON.
 //
+// Wall and thread CPU time (the CPU time is steadier on a loaded machine).
 //   bench_budget [cube12|MESH.vtu] [--radius MM] [--dmax D] [--energy J] [--step-mm MM]
 //                [--plunge-mm MM]
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -23,6 +25,14 @@
 #endif
 
 namespace tc = tetdrill::core;
+
+namespace {
+double cpuUs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e6 * static_cast<double>(ts.tv_sec) + 1e-3 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   std::string input = "cube12";
@@ -78,7 +88,7 @@ int main(int argc, char** argv) {
   const double travel = radius + 0.5 + plungeMm;
   const int n = static_cast<int>(std::ceil(travel / stepMm));
   tc::ErosionBudget budget;
-  std::vector<double> all, limited, plentiful;
+  std::vector<double> all, limited, plentiful, limitedCpu;
   double removed = 0.0, totalMs = 0.0, minCut = radius;
   tc::Vec3 at = start;
   for (int i = 1; i <= n; ++i) {
@@ -87,7 +97,9 @@ int main(int argc, char** argv) {
     at = next;
     budget.energyJ = std::min(budget.energyJ + energy, 0.5);
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = cpuUs();
     const tc::StepResult r = hm.erode(burr, budget);
+    const double cpu = cpuUs() - c0;
     const double us =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     totalMs += us / 1e3;
@@ -95,7 +107,10 @@ int main(int argc, char** argv) {
     if (r.changedRoots.empty()) continue;  // not touching the mesh yet
     all.push_back(us);
     (r.budgetLimited ? limited : plentiful).push_back(us);
-    if (r.budgetLimited) minCut = std::min(minCut, r.cutRadiusMm);
+    if (r.budgetLimited) {
+      minCut = std::min(minCut, r.cutRadiusMm);
+      limitedCpu.push_back(cpu);
+    }
   }
   using tc::percentile;
   std::printf(
@@ -106,12 +121,14 @@ int main(int argc, char** argv) {
       "\"step_us_p50\": %.1f, \"step_us_p95\": %.1f, \"step_us_max\": %.1f, "
       "\"limited_step_us_p50\": %.1f, \"limited_step_us_p95\": %.1f, \"limited_step_us_max\": "
       "%.1f, "
-      "\"total_ms\": %.1f, \"bbox_mm\": [%.1f, %.1f, %.1f, %.1f, %.1f, %.1f]}\n",
+      "\"limited_step_cpu_us_p50\": %.1f, \"limited_step_cpu_us_p95\": %.1f, \"total_ms\": %.1f, "
+      "\"bbox_mm\": [%.1f, %.1f, %.1f, %.1f, %.1f, %.1f]}\n",
       input.c_str(), radius, dMax, energy, stepMm, plungeMm, n, all.size(), limited.size(), minCut,
       removed, percentile(all, 0.5), percentile(all, 0.95),
       all.empty() ? 0.0 : *std::max_element(all.begin(), all.end()), percentile(limited, 0.5),
       percentile(limited, 0.95),
-      limited.empty() ? 0.0 : *std::max_element(limited.begin(), limited.end()), totalMs, lo[0],
-      hi[0], lo[1], hi[1], lo[2], hi[2]);
+      limited.empty() ? 0.0 : *std::max_element(limited.begin(), limited.end()),
+      percentile(limitedCpu, 0.5), percentile(limitedCpu, 0.95), totalMs, lo[0], hi[0], lo[1],
+      hi[1], lo[2], hi[2]);
   return 0;
 }

@@ -7,11 +7,14 @@
 //
 // When the energy does not reach every candidate, the step cuts the capsule with the tool's axis
 // and a smaller radius rho (StepResult::cutRadiusMm), and removes exactly what a plain step with
-// that capsule would remove: the limit cells whose centroid lies within rho of the axis. A coarse
-// candidate (a node the walk found inside the burr's capsule, erased whole if it fits) that
-// straddles rho is split (refined, or its children taken) until none does; then the candidates
-// nearer than rho are erased, and they cost exactly what the energy pays (README, "Steps the
-// energy budget limits").
+// that capsule would remove: the limit cells whose centroid lies within rho of the axis. The
+// candidates never overlap (the walk stops at a node it takes). A coarse one (internal, or a leaf
+// above the limit: the walk found it inside the burr's capsule) is erased whole only when all of
+// it lies within rho; one that straddles rho, or reaches inside it from farther out, is split
+// (refined, or its children taken) and its children become candidates, until none does. Then
+// rho lies midway between the last candidate the energy pays for (nearest first) and the next,
+// and the step costs exactly what it erased (README, "Steps the energy budget limits"). Only the
+// candidates up to the first that does not fit are ordered (a heap: a step erases few of many).
 #include <algorithm>
 #include <cmath>
 
@@ -131,7 +134,9 @@ class CutSearch {
     }
   }
 
-  // After settle() returned true: the candidates to erase, in order.
+  // After settle(): the candidates to erase, in order (when it returned false without a split:
+  // all of the walk's, nearest first, and `left` is the energy left after them all).
+  [[nodiscard]] bool splitAny() const { return splitAny_; }
   [[nodiscard]] std::size_t takeCount() const { return s_.seq.size(); }
   [[nodiscard]] const Candidate& take(std::size_t i) const { return s_.cands[s_.seq[i]]; }
 
@@ -251,6 +256,7 @@ class CutSearch {
     }
     // Split candidates still on the near heap stay there: order() skips them.
     for (const std::uint32_t i : split) splitNode(i);
+    splitAny_ = splitAny_ || !split.empty();
     return !split.empty();
   }
 
@@ -295,6 +301,7 @@ class CutSearch {
   const ErosionBudget& budget_;
   Scratch& s_;
   double margin_ = 0.0;
+  bool splitAny_ = false;
 };
 
 }  // namespace
@@ -321,8 +328,12 @@ StepResult erodeWithBudget(HierarchyState& h, const Capsule& capsule, ErosionBud
     res.cutRadiusMm = cut;
     for (std::size_t i = 0; i < search.takeCount(); ++i) eraseCandidate(h, search.take(i));
     budget.energyJ = left;
-  } else {
+  } else if (!search.splitAny()) {
     // Enough energy for all the walk's candidates: the step cuts the whole capsule.
+    for (std::size_t i = 0; i < search.takeCount(); ++i) eraseCandidate(h, search.take(i));
+    budget.energyJ = left;
+  } else {
+    // The same after splits (only the rounding of the split costs can do that).
     cands.resize(n);
     std::sort(cands.begin(), cands.end(), nearerFirst);
     for (const Candidate& c : cands) {
