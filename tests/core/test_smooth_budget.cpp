@@ -406,6 +406,30 @@ TEST(SmoothBudget, TheSameRunGivesTheSameState) {
   for (std::size_t i = 0; i < a.cuts.size(); ++i) EXPECT_EQ(a.cuts[i].radius, b.cuts[i].radius);
 }
 
+// A burr held still where the nodes inside its capsule are coarse: the nearest costs more than
+// the energy the step may store (0.05 J here). Whole, it would never fit and the burr would stop
+// for good; split, its nearest parts go first, and the hole grows step by step.
+TEST(SmoothBudget, ACoarseNodeTheEnergyCannotPayIsSplitNotAStop) {
+  tc::HierarchicalMesh hm(tc::makeCube12(10.0), tc::ErosionParams{5});
+  const tc::Capsule burr{{0.4, 0.3, 0.2}, {0.4, 0.3, 0.2}, 2.5};
+  tc::ErosionBudget budget;
+  double removed = 0.0;
+  std::size_t cutting = 0;
+  for (int i = 0; i < 100; ++i) {
+    budget.energyJ = std::min(budget.energyJ + 0.01, 0.05);
+    const tc::StepResult r = hm.erode(burr, budget);
+    removed += r.removedVolumeMm3;
+    cutting += r.removedVolumeMm3 > 0.0 ? 1 : 0;
+    EXPECT_TRUE(r.budgetLimited) << i;
+  }
+  std::printf("a still burr in coarse material: %.3f mm^3 removed in %zu of 100 steps\n", removed,
+              cutting);
+  // 100 steps of 0.01 J at 0.05 J/mm^3: at most 20 mm^3, all but what the last steps left over.
+  EXPECT_GT(removed, 15.0);
+  EXPECT_LE(removed, 20.0 + 1e-9);
+  EXPECT_GT(cutting, 50u);
+}
+
 // Without a budget (or with plenty of energy) nothing is limited and the cut capsule is the tool.
 TEST(SmoothBudget, PlentyOfEnergyCutsTheWholeCapsule) {
   const BudgetRun run = budgetRun(1.0);
