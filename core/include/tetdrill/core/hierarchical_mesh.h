@@ -52,7 +52,8 @@ struct ErosionParams {
 
 /// Material resistance (haptics issue, off for the kinematic `drill` command): the energy an
 /// erosion step may spend. Erasing a node of volume V (mm^3) in a root of density rho (HU) costs
-/// V * specificEnergy * max(rho, minDensityHu) / 1000 (J); unspent energy carries over.
+/// V * specificEnergy * max(rho, minDensityHu) / 1000 (J); unspent energy carries over. A step
+/// spends at most energyJ and exactly the cost of what it erased (energyJ never goes negative).
 struct ErosionBudget {
   double energyJ = 0.0;                 ///< energy delivered this step (in: added; out: left)
   double specificEnergyJPerMm3 = 0.05;  ///< J/mm^3 at 1000 HU
@@ -75,13 +76,17 @@ struct StepResult {
   /// With a Protection: leaves at the deepest level that the step would have eroded but kept
   /// because they may lie within a structure's margin (0 without one).
   std::uint64_t protectedLeaves = 0;
-  /// Material resistance (erode with an ErosionBudget): the energy ran out before every
-  /// candidate was erased. The candidates go nearest the tool axis first, so the step removed
-  /// exactly those whose centroid lies within cutRadiusMm of the axis segment: to within one
-  /// limit sub-tet, the capsule with the tool's axis and this radius (cutCapsule), not the tool.
+  /// Material resistance (erode with an ErosionBudget): the energy did not reach all of the
+  /// tool's capsule. The step then removed exactly what a plain erode(cutCapsule(tool, result))
+  /// of the hierarchy as it was would remove: the material whose limit sub-tets' centroids lie
+  /// within cutRadiusMm of the axis segment (candidates are erased nearest the axis first, and a
+  /// coarse one that straddles the radius is refined or split first), and nothing else
+  /// (tests/core/test_smooth_budget.cpp, without a Protection).
   bool budgetLimited = false;
   /// When budgetLimited: midway between the farthest erased and the nearest kept candidate's
-  /// centroid distance from the axis (mm, at most the tool's radius).
+  /// centroid distance from the axis (mm, less than the tool's radius); when nothing was
+  /// erased, half the nearest kept one's (0 when that lies on the axis: a capsule of radius 0
+  /// cuts nothing).
   double cutRadiusMm = 0.0;
 };
 
@@ -178,6 +183,9 @@ class HierarchicalMesh {
   StepResult erode(const Capsule& tool);
   /// Erosion with material resistance: as erode(), but erasing costs energy (see ErosionBudget);
   /// the nodes nearest the tool axis go first; budget->energyJ is left with what was not spent.
+  /// When the energy does not last, the step cuts a thinner capsule (StepResult::budgetLimited,
+  /// cutRadiusMm, cutCapsule). Deterministic: the same state, tool and energy give the same bytes
+  /// (a .tdrec replay recomputes every step from its burr and energy).
   StepResult erode(const Capsule& tool, ErosionBudget& budget);
 
   /// Safe planning (`--protect`, protection.h): from now on erode() and fragments() remove only
