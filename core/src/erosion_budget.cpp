@@ -208,7 +208,10 @@ class CutSearch {
 
   // The cut radius between candidate k - 1 and candidate k of seq_ (the axis and candidate 0
   // for k = 0): midway, with r^2 >= the one's squared distance and < the other's, as the plain
-  // walk tests (dist2 <= r2). Equal distances cannot be separated: then k moves back over them.
+  // walk tests (dist2 <= r2). Equal distances (rows of sub-tets along a long capsule in a
+  // regular mesh) cannot be separated: then r is their distance, the energy erases as many of
+  // them as it pays for, in node order, and the others stay on the cut capsule's boundary. When
+  // rounding alone defeats the midpoint, k moves back.
   std::size_t separate(std::size_t k, double& r, double& r2) const {
     for (;; --k) {
       const double dk = s_.cands[s_.seq[k]].dist2;
@@ -216,6 +219,11 @@ class CutSearch {
       r = std::min(tool_.radius, 0.5 * (std::sqrt(dPrev) + std::sqrt(dk)));
       r2 = r * r;
       if (dPrev <= r2 && r2 < dk) return k;
+      if (k > 0 && dPrev == dk) {
+        r = std::min(tool_.radius, std::sqrt(dk));
+        r2 = r * r;
+        return k;
+      }
       if (k == 0) {  // candidate 0's centroid on the axis: a radius of 0 cuts nothing
         r = r2 = 0.0;
         return 0;
