@@ -81,7 +81,9 @@ struct StepResult {
   /// of the hierarchy as it was would remove: the material whose limit sub-tets' centroids lie
   /// within cutRadiusMm of the axis segment (candidates are erased nearest the axis first, and a
   /// coarse one that straddles the radius is refined or split first), and nothing else
-  /// (tests/core/test_smooth_budget.cpp, without a Protection).
+  /// (tests/core/test_smooth_budget.cpp, without a Protection). Exception: when several
+  /// candidates lie at the one distance where the energy runs out, those it pays for go (node
+  /// order) and the others stay, exactly on the cut capsule's boundary.
   bool budgetLimited = false;
   /// When budgetLimited: midway between the farthest erased and the nearest kept candidate's
   /// centroid distance from the axis (mm, less than the tool's radius); when nothing was
