@@ -86,12 +86,12 @@ struct CollectForBudget {
 // The parallel step (ErosionParams::threads > 1): each root's walk is planned on a pool thread,
 // read-only, into one of these buffers; a serial pass then applies the plans in root order.
 struct PlanOp {
-  // kPlane: the cached plane (erosion.cpp) of the block at `slot` (a virtual one) in `index`.
+  // kPlane: the cached plane (erosion_walk.h) of the block at `slot` (a virtual one) in `index`.
   enum Kind : std::uint8_t { kRefine, kTake, kKeep, kSettle, kCollapse, kPlane };
   Kind kind;
   std::int8_t depth;
   std::uint32_t refs;  // kRefine, kTake: the node's neighbours, PlanBuffer::refs[refs]
-  std::uint64_t slot;  // a pool slot, or a virtual one (kVirtual in erosion.cpp)
+  std::uint64_t slot;  // a pool slot, or a virtual one (kVirtual in erosion_walk.h)
   std::uint64_t index;
 };
 // Aligned: each thread appends to its own; two in one cache line would make both pay for it.

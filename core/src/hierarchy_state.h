@@ -113,7 +113,7 @@ struct HierarchyState {
   std::shared_ptr<const Protection> protection;
   RootGrid grid;  // an acceleration structure like the Tree Table: not counted in stats().bytes
   std::vector<std::uint32_t> near;  // scratch: the roots near this step's tool
-  // ErosionParams::threads > 1: the thread pool and the plans of the parallel step (erosion.cpp).
+  // ErosionParams::threads > 1: the pool and the plans of the parallel step (erosion_parallel.cpp).
   ErosionParallel parallel;
 
   // Per-step bookkeeping: the counters of the step in progress (null between steps) and the
@@ -139,7 +139,7 @@ struct HierarchyState {
     planesStale = true;
   }
 
-  // The plane skip (doc/02-erosion.md, "Cached separating planes"; erosion.cpp): per block b,
+  // The plane skip (doc/02-erosion.md, "Cached separating planes"; erosion_walk.h): per block b,
   // for the internal node whose children are block b, a half-space {x : x . w >= s} holding all
   // of that node that a plain step could change (packed direction and level; kNoPlane: none).
   // Meaningful only while !planesStale; a new or reused block has none.
