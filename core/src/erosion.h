@@ -137,18 +137,27 @@ StepResult erode(HierarchyState& h, const Capsule& capsule);
 StepResult erodeWithBudget(HierarchyState& h, const Capsule& capsule, ErosionBudget& budget);
 
 // The plain step on params.threads > 1 threads (erosion_parallel.cpp): the same state, byte for
-// byte, as the serial walk (walkFrontier).
+// byte, as the serial walk (walkFrontier). It walks the step in parallel only where that pays,
+// else serially itself: when at least kParallelMinRoots roots are near the tool (h.near) and the
+// last step it walked had at least kParallelMinWork of work (3/4 of it after a parallel step: no
+// flapping). A step's work: the nodes it visited less those it erased or refined (the planning
+// that two threads share; each change is applied serially, and planned and applied it costs more
+// than the serial walk's change). With fewer roots, the work sits in a few of them (cube12: 12
+// roots at d_max 7) and one thread plans nearly all of it; with less work (the femur's 0.1-0.3 ms
+// steps: 900-6,700), waking the worker, the plan buffers and the serial apply cost more than the
+// second core saves (the box's steps: 11,000-32,000). Counts, not clocks: the choice is the same
+// on every run of a path (and the state is the same either way).
 void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip, bool planes);
 
-// Whether a plain step on params.threads > 1 threads is walked in parallel: only when at least
-// kParallelMinRoots roots are near the tool (h.near). With fewer, the work sits in a few roots
-// (cube12: 12 roots at d_max 7), one thread plans nearly all of it and the other only adds the
-// plan-and-apply overhead. Deterministic and cheap; the state is the same either way.
+// Whether a plain step on params.threads > 1 threads goes to walkParallel (which chooses): when
+// more than one root is near the tool.
 inline constexpr std::size_t kParallelMinRoots = 24;
+inline constexpr std::uint64_t kParallelMinWork = 8000;
 bool parallelPays(const HierarchyState& h);
-// Test hooks (process-wide): the threshold in place of kParallelMinRoots (returns the previous
-// one), and the number of plain steps walked in parallel so far.
+// Test hooks (process-wide): the thresholds in place of kParallelMinRoots and kParallelMinWork
+// (each returns the previous one), and the number of plain steps walked in parallel so far.
 std::size_t setParallelMinRootsForTest(std::size_t roots);
+std::uint64_t setParallelMinWorkForTest(std::uint64_t visited);
 std::uint64_t parallelStepsForTest();
 // Test hooks (process-wide) of the early apply (erosion_parallel.cpp, canApplyEarly): at most
 // `roots` roots per step are applied while the workers plan (0: none; returns the previous

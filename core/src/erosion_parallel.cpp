@@ -18,7 +18,8 @@ inline constexpr std::size_t kPrewakeOps = 1500;
 
 namespace {
 
-std::atomic<std::size_t> gParallelMinRoots{kParallelMinRoots};  // parallelPays
+std::atomic<std::size_t> gParallelMinRoots{kParallelMinRoots};  // walkParallel
+std::atomic<std::uint64_t> gParallelMinWork{kParallelMinWork};  // walkParallel
 std::atomic<std::uint64_t> gParallelSteps{0};                   // parallelStepsForTest
 std::atomic<std::size_t> gEarlyApplyLimit{~std::size_t{0}};     // per step (test hook)
 std::atomic<std::uint64_t> gEarlyApplied{0};                    // roots applied early
@@ -116,14 +117,38 @@ bool takeRoots(std::atomic<std::uint64_t>& range, bool front, int threads, std::
   }
 }
 
-}  // namespace
+// The work (ErosionParallel::lastWork) from which the next step is walked in parallel: the
+// threshold, or 3/4 of it after a parallel step (hysteresis: a path whose work hovers about the
+// threshold does not flap between the two, each switch costs a wake-up or a cold cache).
+std::uint64_t workBar(bool inParallel) {
+  const std::uint64_t minWork = gParallelMinWork.load(std::memory_order_relaxed);
+  return inParallel ? minWork - minWork / 4 : minWork;
+}
+
+// Root r's walk (the serial walk's loop body in erosion.cpp, walkFrontier): planned into `buf`
+// in plan mode, applied at once otherwise.
+template <bool kPlan>
+void walkRoot(FrontierWalk<EraseOnContact, kPlan>& walk, HierarchyState& h,
+              const CapsuleQuery& tool, const SweepSkip& skip, std::uint32_t r, PlanBuffer* buf) {
+  if (walk.rootSeparated(r)) return;  // nothing this step can change (the plane skip)
+  const auto p = h.rootPoints(r);
+  if (skip.mode == SweepSkip::Mode::kHalfSpace && skip.skips(p)) return;
+  ++walk.visited;
+  const Classification cls = classifyRoot(h, tool, p);
+  if (cls == Classification::kOutside) return;
+  if constexpr (kPlan) buf->virt.clear();
+  LazyRefs lr;
+  lr.own = rootRefs(h, r);
+  walk.visit(cls, r, r, 0, 0, p, lr);
+}
 
 // A plain step on params.threads threads: the roots near the tool are planned in parallel
 // (read-only; thread 0 takes them from the front of h.near, the others from the back, each as it
 // becomes free), then applied serially in the order of h.near, so
 // the state is byte for byte that of the serial walk whatever the thread count or the timing
 // (tests/core/test_parallel_erosion.cpp).
-void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip, bool planes) {
+std::uint64_t planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip,
+                           bool planes) {
   const int n = h.params.threads;
   ErosionParallel& par = h.parallel;
   if (!par.pool || par.pool->size() != n) {
@@ -160,23 +185,10 @@ void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& 
     while (takeRoots(range, t == 0, threads, lo, hi)) {
       for (std::size_t k = lo; k < hi; ++k) {
         const std::size_t i = t == 0 ? k : hi - 1 - (k - lo);  // the workers from the back
-        const std::uint32_t r = h.near[i];
         RootPlan& rp = sc.roots[i];
         rp.buffer = t;
         rp.begin = buf.ops.size();
-        const auto p = h.rootPoints(r);
-        if (walk.rootSeparated(r)) {
-          // nothing this step can change (the plane skip)
-        } else if (skip.mode != SweepSkip::Mode::kHalfSpace || !skip.skips(p)) {
-          ++walk.visited;
-          const Classification cls = classifyRoot(h, tool, p);
-          if (cls != Classification::kOutside) {
-            buf.virt.clear();
-            LazyRefs lr;
-            lr.own = rootRefs(h, r);
-            walk.visit(cls, r, r, 0, 0, p, lr);
-          }
-        }
+        walkRoot(walk, h, tool, skip, h.near[i], &buf);
         rp.end = buf.ops.size();
         if (t == 0) applyEarly(i + 1);
       }
@@ -192,21 +204,50 @@ void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& 
   // The workers are idle now; the next step's plan follows this apply pass. Waking them while
   // the last kPrewakeOps ops are applied hides their wake-up behind it.
   bool prewoken = false;
+  // Wake the workers only when the next step is likely parallel too (walkParallel; the plan's
+  // ops stand in for the erased and refined nodes, which only the apply pass counts).
+  std::size_t ops = 0;
+  for (const PlanBuffer& b : sc.buffers) ops += b.ops.size();
+  const bool wake = visited >= ops + workBar(true);
   for (std::size_t i = applied; i < h.near.size(); ++i) {
     const RootPlan& rp = sc.roots[i];
-    if (!prewoken && left <= kPrewakeOps) {
+    if (!prewoken && wake && left <= kPrewakeOps) {
       par.pool->prewake();
       prewoken = true;
     }
     applyPlan(h, h.near[i], sc.buffers[static_cast<std::size_t>(rp.buffer)], rp, sc.vbase);
     left -= rp.end - rp.begin;
   }
-  if (h.step) h.step->visitedNodes += visited;
   gParallelSteps.fetch_add(1, std::memory_order_relaxed);
+  return visited;
 }
 
-bool parallelPays(const HierarchyState& h) {
-  return h.near.size() > 1 && h.near.size() >= gParallelMinRoots.load(std::memory_order_relaxed);
+// The serial walk (erosion.cpp, walkFrontier) of the near roots: returns the nodes visited.
+std::uint64_t walkSerial(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip,
+                         bool planes) {
+  EraseOnContact strategy;
+  FrontierWalk<EraseOnContact> walk(h, tool, strategy, skip, nullptr, planes);
+  for (const std::uint32_t r : h.near) walkRoot(walk, h, tool, skip, r, nullptr);
+  return walk.visited;
+}
+
+}  // namespace
+
+void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip, bool planes) {
+  ErosionParallel& par = h.parallel;
+  par.inParallel = h.near.size() >= gParallelMinRoots.load(std::memory_order_relaxed) &&
+                   par.lastWork >= workBar(par.inParallel);
+  const std::uint64_t changes0 = h.step ? h.step->erasedNodes + h.step->refinedNodes : 0;
+  const std::uint64_t visited =
+      par.inParallel ? planAndApply(h, tool, skip, planes) : walkSerial(h, tool, skip, planes);
+  const std::uint64_t changes = h.step ? h.step->erasedNodes + h.step->refinedNodes - changes0 : 0;
+  par.lastWork = visited > changes ? visited - changes : 0;
+  if (h.step) h.step->visitedNodes += visited;
+}
+
+bool parallelPays(const HierarchyState& h) { return h.near.size() > 1; }
+std::uint64_t setParallelMinWorkForTest(std::uint64_t work) {
+  return gParallelMinWork.exchange(work);
 }
 std::size_t setParallelMinRootsForTest(std::size_t roots) {
   return gParallelMinRoots.exchange(roots);

@@ -5,11 +5,13 @@
 // remaining sub-tets (what the VTU holds) and the visible surface. Random hand-like paths
 // (reversals, zig-zags, stops, radius changes, jumps), the bench's slow regime at the limit, a
 // protected case, budget steps and fragment removal in between, copies and thread-count changes.
-// 2 threads walk every step with several near roots in parallel (the threshold off), 3 threads
-// use the default threshold (core/src/erosion.h, parallelPays); workers that never join (a
-// loaded machine) and a threshold that switches on and off within a path give the same bytes.
+// 2 threads walk every step with several near roots in parallel (the thresholds off), 3 threads
+// use the default thresholds (core/src/erosion.h, walkParallel); workers that never join (a
+// loaded machine) and thresholds (near roots, the last step's work) that switch on and off within
+// a path give the same bytes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -58,12 +60,18 @@ void expectSameStep(const core::StepResult& a, const core::StepResult& b,
   EXPECT_EQ(a.protectedLeaves, b.protectedLeaves) << where;
 }
 
-// The parallel pass's threshold (parallelPays) while in scope.
+// The parallel pass's thresholds (walkParallel: near roots, the last step's visited nodes) while
+// in scope; MinRoots(0) walks every step with several near roots in parallel.
 struct MinRoots {
   std::size_t previous;
-  explicit MinRoots(std::size_t roots)
-      : previous(core::hierarchy::setParallelMinRootsForTest(roots)) {}
-  ~MinRoots() { core::hierarchy::setParallelMinRootsForTest(previous); }
+  std::uint64_t previousWork;
+  explicit MinRoots(std::size_t roots, std::uint64_t work = 0)
+      : previous(core::hierarchy::setParallelMinRootsForTest(roots)),
+        previousWork(core::hierarchy::setParallelMinWorkForTest(work)) {}
+  ~MinRoots() {
+    core::hierarchy::setParallelMinRootsForTest(previous);
+    core::hierarchy::setParallelMinWorkForTest(previousWork);
+  }
   MinRoots(const MinRoots&) = delete;
   MinRoots& operator=(const MinRoots&) = delete;
 };
@@ -87,7 +95,8 @@ std::size_t runThreads(const core::TetMesh& mesh, const core::ErosionParams& par
     const core::StepResult ref = hm[0].erode(path[i]);
     most = std::max(most, ref.changedRoots.size());
     for (std::size_t t = 1; t < hm.size(); ++t) {
-      const MinRoots threshold(t == 1 ? 0 : core::hierarchy::kParallelMinRoots);
+      const MinRoots threshold(t == 1 ? 0 : core::hierarchy::kParallelMinRoots,
+                               t == 1 ? 0 : core::hierarchy::kParallelMinWork);
       expectSameStep(hm[t].erode(path[i]), ref, where + " threads " + std::to_string(t + 1));
     }
     if ((i + 1) % static_cast<std::size_t>(every) == 0 || i + 1 == path.size()) {
@@ -286,6 +295,87 @@ TEST(ParallelErosion, SerialThresholdSwitchesOnAndOff) {
     split = parallelSteps >= 20 && serialSteps >= 20;
   }
   EXPECT_TRUE(split) << "no threshold walks some steps in parallel and some serially";
+}
+
+// walkParallel's choice by work along a path, as the rule says: step i is walked in parallel iff
+// the step before had at least minWork of work (3/4 of minWork if that step was parallel). A
+// step's work: the nodes it visited less those it erased or refined (StepResult).
+std::uint64_t work(const core::StepResult& s) {
+  const std::uint64_t changes = s.erasedNodes + s.refinedNodes;
+  return s.visitedNodes > changes ? s.visitedNodes - changes : 0;
+}
+std::vector<bool> parallelByWork(const std::vector<std::uint64_t>& works, std::uint64_t minWork,
+                                 bool hysteresis) {
+  std::vector<bool> out;
+  bool on = false;
+  std::uint64_t last = 0;
+  for (const std::uint64_t w : works) {
+    on = last >= (on && hysteresis ? minWork - minWork / 4 : minWork);
+    out.push_back(on);
+    last = w;
+  }
+  return out;
+}
+
+std::size_t switches(const std::vector<bool>& on) {
+  std::size_t n = 0;
+  for (std::size_t i = 1; i < on.size(); ++i) n += on[i] != on[i - 1];
+  return n;
+}
+
+// The work threshold (walkParallel): along a path whose work per step rises and falls (fresh
+// material, then back over its own groove, faster), the steps go parallel and serial as the rule
+// says from the serial walk's visited nodes (counts, not clocks: the same on every run), the
+// hysteresis shows, and every step and the final state (saved session, the VTU's sub-tets) are
+// the serial walk's (so are the work counts). Negative controls: the rule without hysteresis
+// disagrees with what ran, and one step more on one side makes the compared bytes differ.
+TEST(ParallelErosion, WorkThresholdSwitchesOnAndOffWithHysteresis) {
+  core::ErosionParams p1;
+  p1.dMax = 3;
+  core::ErosionParams p2 = p1;
+  p2.threads = 2;
+  const core::TetMesh mesh = oracle::makeJitteredKuhnMesh(8, 4, 4, 1.25, {-5, -2.5, -2.5}, 0.2, 9);
+  std::vector<core::Capsule> path = slowStrokes(0.02);
+  for (const core::Capsule& c : slowStrokes(0.05)) path.push_back(c);
+  std::vector<std::uint64_t> works;
+  {
+    core::HierarchicalMesh serial(mesh, p1);
+    for (const core::Capsule& c : path) works.push_back(work(serial.erode(c)));
+  }
+  // A threshold that splits the path, with switches both ways and a visible hysteresis.
+  std::vector<std::uint64_t> sorted = works;
+  std::sort(sorted.begin(), sorted.end());
+  std::uint64_t minWork = 0;
+  for (std::size_t q = sorted.size() / 4; q < 3 * sorted.size() / 4 && minWork == 0; ++q) {
+    const std::vector<bool> on = parallelByWork(works, sorted[q], true);
+    const auto n = static_cast<std::size_t>(std::count(on.begin(), on.end(), true));
+    if (n >= 20 && on.size() - n >= 20 && switches(on) >= 4 &&
+        on != parallelByWork(works, sorted[q], false)) {
+      minWork = sorted[q];
+    }
+  }
+  ASSERT_GT(minWork, 0u) << "no threshold splits the path with a visible hysteresis";
+  const std::vector<bool> expected = parallelByWork(works, minWork, true);
+
+  core::HierarchicalMesh serial(mesh, p1);
+  core::HierarchicalMesh parallel(mesh, p2);
+  const MinRoots threshold(0, minWork);
+  std::vector<bool> ran;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const std::uint64_t before = core::hierarchy::parallelStepsForTest();
+    const core::StepResult b = parallel.erode(path[i]);
+    ran.push_back(core::hierarchy::parallelStepsForTest() - before == 1);
+    const core::StepResult a = serial.erode(path[i]);
+    expectSameStep(b, a, "step " + std::to_string(i));
+    EXPECT_EQ(work(a), works[i]) << "step " << i;
+    if ((i + 1) % 40 == 0) expectSameState(parallel, serial, "step " + std::to_string(i));
+    if (HasFailure()) return;
+  }
+  expectSameState(parallel, serial, "work threshold " + std::to_string(minWork));
+  EXPECT_EQ(ran, expected) << "minWork " << minWork;
+  EXPECT_NE(ran, parallelByWork(works, minWork, false));
+  (void)parallel.erode({{0.0, 0.0, 0.0}, {1.0, 0.5, 0.0}, 1.0});
+  EXPECT_NE(saved(parallel), saved(serial));
 }
 
 // Thread 0 applies its own roots' plans while the workers still plan theirs (canApplyEarly);
