@@ -100,6 +100,7 @@ struct alignas(64) PlanBuffer {
   std::vector<std::array<NbRef, 4>> refs;
   std::vector<std::uint32_t> virt;  // states of the nodes the root's plan creates
   std::uint64_t visited = 0;
+  std::uint64_t changes = 0;  // kRefine and kTake ops
   void add(PlanOp::Kind kind, std::uint64_t slot, std::uint64_t index, int depth,
            const std::array<NbRef, 4>* nb) {
     std::uint32_t ri = 0;
@@ -107,6 +108,7 @@ struct alignas(64) PlanBuffer {
       ri = static_cast<std::uint32_t>(refs.size());
       refs.push_back(*nb);
     }
+    changes += kind == PlanOp::kRefine || kind == PlanOp::kTake;
     ops.push_back({kind, static_cast<std::int8_t>(depth), ri, slot, index});
   }
 };

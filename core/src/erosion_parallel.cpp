@@ -162,6 +162,7 @@ std::uint64_t planAndApply(HierarchyState& h, const CapsuleQuery& tool, const Sw
     b.ops.clear();
     b.refs.clear();
     b.visited = 0;
+    b.changes = 0;
   }
   sc.roots.assign(h.near.size(), RootPlan{});
   std::atomic<std::uint64_t> range{std::uint64_t{h.near.size()}};  // [0, near.size())
@@ -205,10 +206,11 @@ std::uint64_t planAndApply(HierarchyState& h, const CapsuleQuery& tool, const Sw
   // the last kPrewakeOps ops are applied hides their wake-up behind it.
   bool prewoken = false;
   // Wake the workers only when the next step is likely parallel too (walkParallel; the plan's
-  // ops stand in for the erased and refined nodes, which only the apply pass counts).
-  std::size_t ops = 0;
-  for (const PlanBuffer& b : sc.buffers) ops += b.ops.size();
-  const bool wake = visited >= ops + workBar(true);
+  // refines and takes stand in for the refined and erased nodes, which the apply pass counts: a
+  // take erases one node or more, so this may wake them for a serial step, never the reverse).
+  std::uint64_t changes = 0;
+  for (const PlanBuffer& b : sc.buffers) changes += b.changes;
+  const bool wake = visited >= changes + workBar(true);
   for (std::size_t i = applied; i < h.near.size(); ++i) {
     const RootPlan& rp = sc.roots[i];
     if (!prewoken && wake && left <= kPrewakeOps) {
