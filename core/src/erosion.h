@@ -100,7 +100,8 @@ struct alignas(64) PlanBuffer {
   std::vector<std::array<NbRef, 4>> refs;
   std::vector<std::uint32_t> virt;  // states of the nodes the root's plan creates
   std::uint64_t visited = 0;
-  std::uint64_t changes = 0;  // kRefine and kTake ops
+  std::uint64_t largestRoot = 0;  // the most nodes one root's plan visited
+  std::uint64_t changes = 0;      // kRefine and kTake ops
   void add(PlanOp::Kind kind, std::uint64_t slot, std::uint64_t index, int depth,
            const std::array<NbRef, 4>* nb) {
     std::uint32_t ri = 0;
@@ -142,25 +143,29 @@ StepResult erodeWithBudget(HierarchyState& h, const Capsule& capsule, ErosionBud
 // byte, as the serial walk (walkFrontier). It walks the step in parallel only where that pays,
 // else serially itself: when at least kParallelMinRoots roots are near the tool (h.near) and the
 // last step it walked had at least kParallelMinWork of work (3/4 of it after a parallel step: no
-// flapping). A step's work: the nodes it visited less those it erased or refined (the planning
-// that two threads share; each change is applied serially, and planned and applied it costs more
-// than the serial walk's change). With fewer roots, the work sits in a few of them (cube12: 12
-// roots at d_max 7) and one thread plans nearly all of it; with less work (the femur's 0.1-0.3 ms
-// steps: 900-6,700), waking the worker, the plan buffers and the serial apply cost more than the
-// second core saves (the box's steps: 11,000-32,000). Counts, not clocks: the choice is the same
-// on every run of a path (and the state is the same either way).
+// flapping). A step's work (erosion_parallel.cpp, stepWork): the visited nodes a second thread
+// could take (at most half, none of the largest root's) less the erased and refined nodes (each
+// change is applied serially, and planned then applied it costs more than the serial walk's).
+// With fewer roots, or with the work in one root (the femur: 95 % of a step's nodes), one thread
+// plans nearly all of it; with less work, waking the worker, the plan buffers and the serial
+// apply cost more than the second core saves. The box's steps: work 4,000-12,000, Philips's
+// 0-8,000, the femur's about 0. Counts, not clocks: the choice is the same on every run of a path
+// (and the state is the same either way).
 void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip, bool planes);
 
 // Whether a plain step on params.threads > 1 threads goes to walkParallel (which chooses): when
 // more than one root is near the tool.
 inline constexpr std::size_t kParallelMinRoots = 24;
-inline constexpr std::uint64_t kParallelMinWork = 8000;
+inline constexpr std::uint64_t kParallelMinWork = 2000;
 bool parallelPays(const HierarchyState& h);
 // Test hooks (process-wide): the thresholds in place of kParallelMinRoots and kParallelMinWork
 // (each returns the previous one), and the number of plain steps walked in parallel so far.
 std::size_t setParallelMinRootsForTest(std::size_t roots);
 std::uint64_t setParallelMinWorkForTest(std::uint64_t visited);
 std::uint64_t parallelStepsForTest();
+// Test hook (process-wide): the work (stepWork) of the last step walkParallel walked, and in
+// *walked (if not null) the number of steps it walked so far.
+std::uint64_t lastStepWorkForTest(std::uint64_t* walked = nullptr);
 // Test hooks (process-wide) of the early apply (erosion_parallel.cpp, canApplyEarly): at most
 // `roots` roots per step are applied while the workers plan (0: none; returns the previous
 // limit), as when the pool's capacity runs out mid-step; and the roots applied early so far.

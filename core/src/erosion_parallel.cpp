@@ -20,6 +20,8 @@ namespace {
 
 std::atomic<std::size_t> gParallelMinRoots{kParallelMinRoots};  // walkParallel
 std::atomic<std::uint64_t> gParallelMinWork{kParallelMinWork};  // walkParallel
+std::atomic<std::uint64_t> gLastWork{0};                        // lastStepWorkForTest
+std::atomic<std::uint64_t> gWalkedSteps{0};                     // lastStepWorkForTest
 std::atomic<std::uint64_t> gParallelSteps{0};                   // parallelStepsForTest
 std::atomic<std::size_t> gEarlyApplyLimit{~std::size_t{0}};     // per step (test hook)
 std::atomic<std::uint64_t> gEarlyApplied{0};                    // roots applied early
@@ -117,9 +119,25 @@ bool takeRoots(std::atomic<std::uint64_t>& range, bool front, int threads, std::
   }
 }
 
-// The work (ErosionParallel::lastWork) from which the next step is walked in parallel: the
-// threshold, or 3/4 of it after a parallel step (hysteresis: a path whose work hovers about the
-// threshold does not flap between the two, each switch costs a wake-up or a cold cache).
+// What a step's walk did: the nodes it visited, and the most in one root.
+struct Walked {
+  std::uint64_t visited = 0;
+  std::uint64_t largestRoot = 0;
+};
+
+// A step's work (ErosionParallel::lastWork) for walkParallel's choice: the visited nodes a
+// second thread could take off thread 0, less the erased and refined ones (changes: applied
+// serially either way, and planned then applied each costs more than the serial walk's change).
+// A second thread can take at most half, and nothing of the largest root's: roots are not split
+// (on the femur one root holds 95 % of a step's nodes).
+std::uint64_t stepWork(std::uint64_t visited, std::uint64_t largestRoot, std::uint64_t changes) {
+  const std::uint64_t share = std::min(visited - largestRoot, visited / 2);
+  return share > changes ? share - changes : 0;
+}
+
+// The work (stepWork) from which the next step is walked in parallel: the threshold, or 3/4 of
+// it after a parallel step (hysteresis: a path whose work hovers about the threshold does not
+// flap between the two, each switch costs a wake-up or a cold cache).
 std::uint64_t workBar(bool inParallel) {
   const std::uint64_t minWork = gParallelMinWork.load(std::memory_order_relaxed);
   return inParallel ? minWork - minWork / 4 : minWork;
@@ -147,8 +165,8 @@ void walkRoot(FrontierWalk<EraseOnContact, kPlan>& walk, HierarchyState& h,
 // becomes free), then applied serially in the order of h.near, so
 // the state is byte for byte that of the serial walk whatever the thread count or the timing
 // (tests/core/test_parallel_erosion.cpp).
-std::uint64_t planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip,
-                           bool planes) {
+Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip,
+                    bool planes) {
   const int n = h.params.threads;
   ErosionParallel& par = h.parallel;
   if (!par.pool || par.pool->size() != n) {
@@ -162,6 +180,7 @@ std::uint64_t planAndApply(HierarchyState& h, const CapsuleQuery& tool, const Sw
     b.ops.clear();
     b.refs.clear();
     b.visited = 0;
+    b.largestRoot = 0;
     b.changes = 0;
   }
   sc.roots.assign(h.near.size(), RootPlan{});
@@ -189,7 +208,9 @@ std::uint64_t planAndApply(HierarchyState& h, const CapsuleQuery& tool, const Sw
         RootPlan& rp = sc.roots[i];
         rp.buffer = t;
         rp.begin = buf.ops.size();
+        const std::uint64_t v0 = walk.visited;
         walkRoot(walk, h, tool, skip, h.near[i], &buf);
+        buf.largestRoot = std::max(buf.largestRoot, walk.visited - v0);
         rp.end = buf.ops.size();
         if (t == 0) applyEarly(i + 1);
       }
@@ -198,9 +219,12 @@ std::uint64_t planAndApply(HierarchyState& h, const CapsuleQuery& tool, const Sw
   };
   par.pool->run(job);
   gEarlyApplied.fetch_add(applied, std::memory_order_relaxed);
-  std::uint64_t visited = 0;
+  Walked w;
   std::size_t left = 0;  // ops not applied yet
-  for (const PlanBuffer& b : sc.buffers) visited += b.visited;
+  for (const PlanBuffer& b : sc.buffers) {
+    w.visited += b.visited;
+    w.largestRoot = std::max(w.largestRoot, b.largestRoot);
+  }
   for (std::size_t i = applied; i < h.near.size(); ++i) left += sc.roots[i].end - sc.roots[i].begin;
   // The workers are idle now; the next step's plan follows this apply pass. Waking them while
   // the last kPrewakeOps ops are applied hides their wake-up behind it.
@@ -210,7 +234,7 @@ std::uint64_t planAndApply(HierarchyState& h, const CapsuleQuery& tool, const Sw
   // take erases one node or more, so this may wake them for a serial step, never the reverse).
   std::uint64_t changes = 0;
   for (const PlanBuffer& b : sc.buffers) changes += b.changes;
-  const bool wake = visited >= changes + workBar(true);
+  const bool wake = stepWork(w.visited, w.largestRoot, changes) >= workBar(true);
   for (std::size_t i = applied; i < h.near.size(); ++i) {
     const RootPlan& rp = sc.roots[i];
     if (!prewoken && wake && left <= kPrewakeOps) {
@@ -221,16 +245,21 @@ std::uint64_t planAndApply(HierarchyState& h, const CapsuleQuery& tool, const Sw
     left -= rp.end - rp.begin;
   }
   gParallelSteps.fetch_add(1, std::memory_order_relaxed);
-  return visited;
+  return w;
 }
 
-// The serial walk (erosion.cpp, walkFrontier) of the near roots: returns the nodes visited.
-std::uint64_t walkSerial(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip,
-                         bool planes) {
+// The serial walk (erosion.cpp, walkFrontier) of the near roots.
+Walked walkSerial(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip, bool planes) {
   EraseOnContact strategy;
   FrontierWalk<EraseOnContact> walk(h, tool, strategy, skip, nullptr, planes);
-  for (const std::uint32_t r : h.near) walkRoot(walk, h, tool, skip, r, nullptr);
-  return walk.visited;
+  Walked w;
+  for (const std::uint32_t r : h.near) {
+    const std::uint64_t v0 = walk.visited;
+    walkRoot(walk, h, tool, skip, r, nullptr);
+    w.largestRoot = std::max(w.largestRoot, walk.visited - v0);
+  }
+  w.visited = walk.visited;
+  return w;
 }
 
 }  // namespace
@@ -240,16 +269,22 @@ void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& 
   par.inParallel = h.near.size() >= gParallelMinRoots.load(std::memory_order_relaxed) &&
                    par.lastWork >= workBar(par.inParallel);
   const std::uint64_t changes0 = h.step ? h.step->erasedNodes + h.step->refinedNodes : 0;
-  const std::uint64_t visited =
+  const Walked w =
       par.inParallel ? planAndApply(h, tool, skip, planes) : walkSerial(h, tool, skip, planes);
   const std::uint64_t changes = h.step ? h.step->erasedNodes + h.step->refinedNodes - changes0 : 0;
-  par.lastWork = visited > changes ? visited - changes : 0;
-  if (h.step) h.step->visitedNodes += visited;
+  par.lastWork = stepWork(w.visited, w.largestRoot, changes);
+  gLastWork.store(par.lastWork, std::memory_order_relaxed);
+  gWalkedSteps.fetch_add(1, std::memory_order_relaxed);
+  if (h.step) h.step->visitedNodes += w.visited;
 }
 
 bool parallelPays(const HierarchyState& h) { return h.near.size() > 1; }
 std::uint64_t setParallelMinWorkForTest(std::uint64_t work) {
   return gParallelMinWork.exchange(work);
+}
+std::uint64_t lastStepWorkForTest(std::uint64_t* walked) {
+  if (walked) *walked = gWalkedSteps.load();
+  return gLastWork.load();
 }
 std::size_t setParallelMinRootsForTest(std::size_t roots) {
   return gParallelMinRoots.exchange(roots);

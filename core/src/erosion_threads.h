@@ -83,8 +83,8 @@ struct ErosionScratch;  // erosion.h
 struct ErosionParallel {
   std::unique_ptr<ErosionThreads> pool;
   std::unique_ptr<ErosionScratch> scratch;
-  // walkParallel's choice: the work of the last step it walked (nodes visited less those erased
-  // and refined), and whether that step was walked in parallel.
+  // walkParallel's choice: the work of the last step it walked (erosion_parallel.cpp, stepWork),
+  // and whether that step was walked in parallel.
   std::uint64_t lastWork = 0;
   bool inParallel = false;
   ErosionParallel();

@@ -298,12 +298,7 @@ TEST(ParallelErosion, SerialThresholdSwitchesOnAndOff) {
 }
 
 // walkParallel's choice by work along a path, as the rule says: step i is walked in parallel iff
-// the step before had at least minWork of work (3/4 of minWork if that step was parallel). A
-// step's work: the nodes it visited less those it erased or refined (StepResult).
-std::uint64_t work(const core::StepResult& s) {
-  const std::uint64_t changes = s.erasedNodes + s.refinedNodes;
-  return s.visitedNodes > changes ? s.visitedNodes - changes : 0;
-}
+// the step before had at least minWork of work (3/4 of minWork if that step was parallel).
 std::vector<bool> parallelByWork(const std::vector<std::uint64_t>& works, std::uint64_t minWork,
                                  bool hysteresis) {
   std::vector<bool> out;
@@ -325,10 +320,11 @@ std::size_t switches(const std::vector<bool>& on) {
 
 // The work threshold (walkParallel): along a path whose work per step rises and falls (fresh
 // material, then back over its own groove, faster), the steps go parallel and serial as the rule
-// says from the serial walk's visited nodes (counts, not clocks: the same on every run), the
-// hysteresis shows, and every step and the final state (saved session, the VTU's sub-tets) are
-// the serial walk's (so are the work counts). Negative controls: the rule without hysteresis
-// disagrees with what ran, and one step more on one side makes the compared bytes differ.
+// says from the work counts of a run walked all serially (counts, not clocks: the same on every
+// run, whatever was walked in parallel), the hysteresis shows, and every step and the final state
+// (saved session, the VTU's sub-tets) are the 1-thread walk's. Negative controls: the rule
+// without hysteresis disagrees with what ran, and one step more on one side makes the compared
+// bytes differ.
 TEST(ParallelErosion, WorkThresholdSwitchesOnAndOffWithHysteresis) {
   core::ErosionParams p1;
   p1.dMax = 3;
@@ -337,11 +333,35 @@ TEST(ParallelErosion, WorkThresholdSwitchesOnAndOffWithHysteresis) {
   const core::TetMesh mesh = oracle::makeJitteredKuhnMesh(8, 4, 4, 1.25, {-5, -2.5, -2.5}, 0.2, 9);
   std::vector<core::Capsule> path = slowStrokes(0.02);
   for (const core::Capsule& c : slowStrokes(0.05)) path.push_back(c);
-  std::vector<std::uint64_t> works;
-  {
-    core::HierarchicalMesh serial(mesh, p1);
-    for (const core::Capsule& c : path) works.push_back(work(serial.erode(c)));
-  }
+  // Each step's work, every step walked serially by walkParallel.
+  const auto erodeWorks = [&path, &mesh, &p2](std::uint64_t minWork, std::vector<bool>* ran,
+                                              core::HierarchicalMesh* serial) {
+    core::HierarchicalMesh hm(mesh, p2);
+    const MinRoots threshold(0, minWork);
+    std::vector<std::uint64_t> works;
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      std::uint64_t walked0 = 0, walked1 = 0;
+      (void)core::hierarchy::lastStepWorkForTest(&walked0);
+      const std::uint64_t before = core::hierarchy::parallelStepsForTest();
+      const core::StepResult b = hm.erode(path[i]);
+      works.push_back(core::hierarchy::lastStepWorkForTest(&walked1));
+      EXPECT_EQ(walked1 - walked0, 1u) << "step " << i << ": not walked by walkParallel";
+      if (ran) ran->push_back(core::hierarchy::parallelStepsForTest() - before == 1);
+      if (serial) expectSameStep(b, serial->erode(path[i]), "step " + std::to_string(i));
+      if (serial && (i + 1) % 40 == 0) expectSameState(hm, *serial, "step " + std::to_string(i));
+      if (::testing::Test::HasFailure()) return works;
+    }
+    if (serial) {
+      expectSameState(hm, *serial, "work threshold " + std::to_string(minWork));
+      (void)hm.erode({{0.0, 0.0, 0.0}, {1.0, 0.5, 0.0}, 1.0});
+      EXPECT_NE(saved(hm), saved(*serial)) << "negative control: one more step";
+    }
+    return works;
+  };
+  std::vector<bool> none;
+  const std::vector<std::uint64_t> works = erodeWorks(~std::uint64_t{0}, &none, nullptr);
+  if (HasFailure()) return;
+  EXPECT_EQ(std::count(none.begin(), none.end(), true), 0);
   // A threshold that splits the path, with switches both ways and a visible hysteresis.
   std::vector<std::uint64_t> sorted = works;
   std::sort(sorted.begin(), sorted.end());
@@ -349,33 +369,17 @@ TEST(ParallelErosion, WorkThresholdSwitchesOnAndOffWithHysteresis) {
   for (std::size_t q = sorted.size() / 4; q < 3 * sorted.size() / 4 && minWork == 0; ++q) {
     const std::vector<bool> on = parallelByWork(works, sorted[q], true);
     const auto n = static_cast<std::size_t>(std::count(on.begin(), on.end(), true));
-    if (n >= 20 && on.size() - n >= 20 && switches(on) >= 4 &&
+    if (sorted[q] > 0 && n >= 20 && on.size() - n >= 20 && switches(on) >= 4 &&
         on != parallelByWork(works, sorted[q], false)) {
       minWork = sorted[q];
     }
   }
   ASSERT_GT(minWork, 0u) << "no threshold splits the path with a visible hysteresis";
-  const std::vector<bool> expected = parallelByWork(works, minWork, true);
-
   core::HierarchicalMesh serial(mesh, p1);
-  core::HierarchicalMesh parallel(mesh, p2);
-  const MinRoots threshold(0, minWork);
   std::vector<bool> ran;
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    const std::uint64_t before = core::hierarchy::parallelStepsForTest();
-    const core::StepResult b = parallel.erode(path[i]);
-    ran.push_back(core::hierarchy::parallelStepsForTest() - before == 1);
-    const core::StepResult a = serial.erode(path[i]);
-    expectSameStep(b, a, "step " + std::to_string(i));
-    EXPECT_EQ(work(a), works[i]) << "step " << i;
-    if ((i + 1) % 40 == 0) expectSameState(parallel, serial, "step " + std::to_string(i));
-    if (HasFailure()) return;
-  }
-  expectSameState(parallel, serial, "work threshold " + std::to_string(minWork));
-  EXPECT_EQ(ran, expected) << "minWork " << minWork;
+  EXPECT_EQ(erodeWorks(minWork, &ran, &serial), works);
+  EXPECT_EQ(ran, parallelByWork(works, minWork, true)) << "minWork " << minWork;
   EXPECT_NE(ran, parallelByWork(works, minWork, false));
-  (void)parallel.erode({{0.0, 0.0, 0.0}, {1.0, 0.5, 0.0}, 1.0});
-  EXPECT_NE(saved(parallel), saved(serial));
 }
 
 // Thread 0 applies its own roots' plans while the workers still plan theirs (canApplyEarly);
