@@ -60,7 +60,7 @@ void expectSameStep(const core::StepResult& a, const core::StepResult& b,
   EXPECT_EQ(a.protectedLeaves, b.protectedLeaves) << where;
 }
 
-// The parallel pass's thresholds (walkParallel: near roots, the last step's visited nodes) while
+// The parallel pass's thresholds (walkParallel: near roots, the last step's work) while
 // in scope; MinRoots(0) walks every step with several near roots in parallel.
 struct MinRoots {
   std::size_t previous;
