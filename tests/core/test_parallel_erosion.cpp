@@ -6,9 +6,10 @@
 // (reversals, zig-zags, stops, radius changes, jumps), the bench's slow regime at the limit, a
 // protected case, budget steps and fragment removal in between, copies and thread-count changes.
 // 2 threads walk every step with several near roots in parallel (the thresholds off), 3 threads
-// use the default thresholds (core/src/erosion.h, walkParallel); workers that never join (a
-// loaded machine) and thresholds (near roots, the last step's work) that switch on and off within
-// a path give the same bytes.
+// use the default near-roots threshold (core/src/erosion.h, walkParallel) and no work threshold
+// (the test meshes' steps have little work: with it, they would walk nearly all serially);
+// workers that never join (a loaded machine) and thresholds (near roots, the last step's work)
+// that switch on and off within a path give the same bytes.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -95,8 +96,7 @@ std::size_t runThreads(const core::TetMesh& mesh, const core::ErosionParams& par
     const core::StepResult ref = hm[0].erode(path[i]);
     most = std::max(most, ref.changedRoots.size());
     for (std::size_t t = 1; t < hm.size(); ++t) {
-      const MinRoots threshold(t == 1 ? 0 : core::hierarchy::kParallelMinRoots,
-                               t == 1 ? 0 : core::hierarchy::kParallelMinWork);
+      const MinRoots threshold(t == 1 ? 0 : core::hierarchy::kParallelMinRoots, 0);
       expectSameStep(hm[t].erode(path[i]), ref, where + " threads " + std::to_string(t + 1));
     }
     if ((i + 1) % static_cast<std::size_t>(every) == 0 || i + 1 == path.size()) {
