@@ -148,15 +148,16 @@ StepResult erodeWithBudget(HierarchyState& h, const Capsule& capsule, ErosionBud
 // change is applied serially, and planned then applied it costs more than the serial walk's).
 // With fewer roots, or with the work in one root (the femur: 95 % of a step's nodes), one thread
 // plans nearly all of it; with less work, waking the worker, the plan buffers and the serial
-// apply cost more than the second core saves. The box's steps: work 4,000-12,000, Philips's
-// 0-8,000, the femur's about 0. Counts, not clocks: the choice is the same on every run of a path
-// (and the state is the same either way).
+// apply cost more than the second core saves. bench_erosion's steps: the box's work 2,500-8,300
+// (0 at 20 ms steps), Philips's 0-9,700, the femur's 0-1,930. Counts, not clocks: the choice is the
+// same on every run of a path (and the state is the same either way).
 void walkParallel(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip, bool planes);
 
-// Whether a plain step on params.threads > 1 threads goes to walkParallel (which chooses): when
-// more than one root is near the tool.
+// walkParallel's thresholds: near roots, and the last step's work.
 inline constexpr std::size_t kParallelMinRoots = 24;
 inline constexpr std::uint64_t kParallelMinWork = 2000;
+// Whether a plain step on params.threads > 1 threads goes to walkParallel (which chooses): when
+// more than one root is near the tool.
 bool parallelPays(const HierarchyState& h);
 // Test hooks (process-wide): the thresholds in place of kParallelMinRoots and kParallelMinWork
 // (each returns the previous one), and the number of plain steps walked in parallel so far.
