@@ -40,6 +40,7 @@ bool walkFrontier(HierarchyState& h, const CapsuleQuery& tool, Strategy& strateg
     walk.visit(cls, r, r, 0, 0, p, lr);
   }
   if (h.step) h.step->visitedNodes += walk.visited;
+  h.planeSettledVisits += walk.planeSettled;
   return true;
 }
 

@@ -126,6 +126,9 @@ class FrontierWalk {
   }
 
   std::uint64_t visited = 0;  // nodes classified or tested (StepResult::visitedNodes)
+  // Visits settled because every child left was skipped by a plane (visitChildren; a test
+  // counter, HierarchyState::planeSettledVisits).
+  std::uint64_t planeSettled = 0;
 
   // One node already classified as not outside (§3.2): erode it when inside, else refine a
   // crossing leaf and recur into the children that are not outside. Returns whether the node is
@@ -448,13 +451,6 @@ class FrontierWalk {
     if (childAtLimit && h_.params.incremental) {
       return visitLimitChildren(r, slot, base, idx, depth, p, lr);
     }
-    // The 8 children share 10 points (4 vertices, 6 edge midpoints): test each point once.
-    std::array<Vec3, 10> pts;
-    for (int k = 0; k < 4; ++k) pts[k] = p[k];
-    for (int e = 0; e < 6; ++e) pts[4 + e] = mid(p[kEdges[e][0]], p[kEdges[e][1]]);
-    // Children the last step decided (erosion_sweep.h) are skipped like erased ones: nothing in
-    // them can change.
-    std::uint32_t skipped = skippedChildren(pts);
     // The children's states before their visits.
     std::array<std::uint32_t, 8> cs;
     for (int c = 0; c < 8; ++c) cs[c] = state(base + c);
@@ -462,6 +458,7 @@ class FrontierWalk {
     // the capsule holds nothing this step can change, and is skipped like the sweep's. This
     // node's own plane (above the limit parents: it holds the node's live leaf children whole)
     // separating says that every live leaf child is outside: none is classified.
+    std::uint32_t skipped = 0;
     bool leavesOut = false;
     if (planes_ && !(base & kVirtual)) {
       leavesOut = separated(h_.planes[(base - h_.nRoots()) >> 3]);
@@ -472,8 +469,31 @@ class FrontierWalk {
       }
     }
     std::uint32_t liveLeaves = 0;  // live leaf children before the visits
-    for (int c = 0; c < 8; ++c) liveLeaves |= static_cast<std::uint32_t>(isLiveLeaf(cs[c])) << c;
+    std::uint32_t nonErased = 0;
+    for (int c = 0; c < 8; ++c) {
+      liveLeaves |= static_cast<std::uint32_t>(isLiveLeaf(cs[c])) << c;
+      nonErased |= static_cast<std::uint32_t>(!isErased(cs[c])) << c;
+    }
     if (leavesOut) skipped |= liveLeaves;
+    if (nonErased != 0 && (nonErased & ~skipped) == 0) {
+      // Every child left is skipped by the planes (about a quarter of the visits above the
+      // limit parents on the box): what the loop below would do, without the 10 points, the
+      // sweep's mask or a test. No child is visited, none changes, none is counted; the node's
+      // plane is what the end of the loop would store (no live leaf child is held when the node's
+      // own plane does not separate: each is skipped by a plane, so none is a leaf).
+      std::uint32_t d = 0;
+      Vec3 w;
+      if (!leavesOut && newDirection(centroid(p), d, w)) storePlane(base, d, h_.planeRange);
+      ++planeSettled;
+      return settle(slot, false);
+    }
+    // The 8 children share 10 points (4 vertices, 6 edge midpoints): test each point once.
+    std::array<Vec3, 10> pts;
+    for (int k = 0; k < 4; ++k) pts[k] = p[k];
+    for (int e = 0; e < 6; ++e) pts[4 + e] = mid(p[kEdges[e][0]], p[kEdges[e][1]]);
+    // Children the last step decided (erosion_sweep.h) are skipped like erased ones: nothing in
+    // them can change.
+    skipped |= skippedChildren(pts);
     std::uint32_t goneMask = 0;
     // Only the points of children with material left are tested (erased children are skipped).
     std::uint32_t needed = 0;

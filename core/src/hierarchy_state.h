@@ -148,6 +148,8 @@ struct HierarchyState {
   bool planesStale = true;
   double planeRange = 1.0;      // 1 + (a bit more than) the largest |point| of the mesh
   double planeStepLimit = 0.0;  // the longest step (axis length, mm) that uses the planes
+  // Serial steps' visits that every child's plane settled (erosion_walk.h; tests only).
+  std::uint64_t planeSettledVisits = 0;
 
   // Builds adjacency, root states (boundary faces visible), volumes and the root grid.
   void init();
