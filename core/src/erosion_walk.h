@@ -476,11 +476,11 @@ class FrontierWalk {
     }
     if (leavesOut) skipped |= liveLeaves;
     if (nonErased != 0 && (nonErased & ~skipped) == 0) {
-      // Every child left is skipped by the planes (about a quarter of the visits above the
-      // limit parents on the box): what the loop below would do, without the 10 points, the
-      // sweep's mask or a test. No child is visited, none changes, none is counted; the node's
-      // plane is what the end of the loop would store (no live leaf child is held when the node's
-      // own plane does not separate: each is skipped by a plane, so none is a leaf).
+      // Every child left is skipped by the planes (on the box about 300 times a step, in a fifth
+      // of the visits two levels above the limit): what the loop below would do, without the 10
+      // points, the sweep's mask or a test. No child is visited, none changes, none is counted; the
+      // node's plane is what the end of the loop would store (no live leaf child is held when the
+      // node's own plane does not separate: each is skipped by a plane, so none is a leaf).
       std::uint32_t d = 0;
       Vec3 w;
       if (!leavesOut && newDirection(centroid(p), d, w)) storePlane(base, d, h_.planeRange);
