@@ -131,6 +131,8 @@ void BoneScene::setMesh(const core::HierarchicalMesh& mesh, std::size_t rootsPer
   for (std::uint32_t r = 0; r < surface.rootCount(); ++r) {
     if (mesh.isBorderRoot(r)) surface.extract(mesh, r, core::kAllRenderCells, impl_->shading);
   }
+  std::vector<std::uint32_t> rimChunks;  // all chunks are assembled below
+  surface.updateRim(impl_->shading, rimChunks);
   for (std::size_t c = 0; c < surface.chunkCount(); ++c) surface.assemble(c);
   impl_->shownCapsules = impl_->shading.capsules().size();
   // Splits while drilling take their actors from here (a quarter of the chunks, at most 512).
@@ -189,6 +191,7 @@ SurfaceUpdateInfo BoneScene::updateRoots(const core::HierarchicalMesh& mesh,
     surface.extract(mesh, r, cells[i], impl_->shading);
     dirty.push_back(surface.chunkOf(r));
   }
+  surface.updateRim(impl_->shading, dirty);  // corners that joined the rim, in every root
   std::sort(dirty.begin(), dirty.end());
   dirty.erase(std::unique(dirty.begin(), dirty.end()), dirty.end());
   std::size_t rebuilt = dirty.size();
@@ -253,6 +256,7 @@ SurfaceUpdateInfo BoneScene::updateCellsFrom(std::span<const RootCells> changes)
     surface.replaceCells(c.root, cells, c.triangles, impl_->shading);
     dirty.push_back(surface.chunkOf(c.root));
   }
+  surface.updateRim(impl_->shading, dirty);  // corners that joined the rim, in every root
   // Cells whose corners moved but that no entry carried stay as they were (none, when the
   // entries come from rootsNear: its reach bounds every guard).
   for (const auto& [root, cells] : moved) {
@@ -306,6 +310,11 @@ std::size_t BoneScene::smoothProjections() const { return impl_->surface.smoothP
 std::size_t BoneScene::staleSmoothCells() const { return impl_->staleSmoothCells; }
 
 void BoneScene::setSmoothGuardSlack(double mm) { impl_->surface.setGuardSlack(mm); }
+
+void BoneScene::setSmoothRimFromCutFaces(bool on) {
+  impl_->shading.setRimFromCutFaces(on);
+  impl_->surface.clearSmoothCache();
+}
 
 void BoneScene::setSmoothCuts(bool on) {
   // Capsules added while off did not invalidate the cache.

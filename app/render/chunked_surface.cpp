@@ -376,6 +376,65 @@ void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
   }
 }
 
+void ChunkedSurface::updateRim(const SurfaceShading& shading,
+                               std::vector<std::uint32_t>& dirtyChunks) {
+  thread_local std::vector<SurfaceShading::RimPoint> points;
+  shading.takeNewRim(points);
+  if (points.empty() || smooth_.empty()) return;
+  struct Patch {
+    std::uint32_t root;
+    float from[3], to[3];
+    std::uint64_t cells;
+  };
+  std::vector<Patch> patches;
+  std::vector<std::uint32_t> around;
+  for (const SurfaceShading::RimPoint& pt : points) {
+    around.clear();
+    shading.rootsSharing(pt.root, pt.simplex, around);
+    const std::uint32_t h = cornerHash(pt.x);
+    for (const std::uint32_t r : around) {
+      if (r >= smooth_.size()) continue;
+      SmoothCorner* c = smooth_[r].find(pt.x, h);
+      if (c == nullptr) continue;  // projected as a rim corner when it is first shaded
+      double guard = 0.0;
+      const core::Vec3 mv = shading.smoothPoint(r, c->p, c->simplex, guard);
+      ++smoothProjections_;
+      c->guard = guard + guardSlack_;
+      if (std::isfinite(c->guard)) maxGuard_ = std::max(maxGuard_, c->guard);
+      Patch pa{r, {}, {}, c->cells};
+      for (int d = 0; d < 3; ++d) pa.to[d] = static_cast<float>(mv[d]);
+      if (std::memcmp(pa.to, c->moved, sizeof pa.to) == 0) continue;
+      std::memcpy(pa.from, c->moved, sizeof pa.from);
+      std::memcpy(c->moved, pa.to, sizeof pa.to);
+      patches.push_back(pa);
+    }
+  }
+  std::sort(patches.begin(), patches.end(),
+            [](const Patch& a, const Patch& b) { return a.root < b.root; });
+  // Per root, one pass over the triangles of the cells that used the patched corners.
+  for (std::size_t i = 0; i < patches.size();) {
+    const std::uint32_t r = patches[i].root;
+    std::size_t e = i;
+    std::uint64_t mask = 0;
+    for (; e < patches.size() && patches[e].root == r; ++e) mask |= patches[e].cells;
+    RootTris& rt = rootTris_[r];
+    for (std::size_t t = 0; t < rt.cell.size(); ++t) {
+      if (!((mask >> rt.cell[t]) & 1u)) continue;
+      for (int k = 0; k < 3; ++k) {
+        float* q = &rt.pos[9 * t + 3 * k];
+        for (std::size_t j = i; j < e; ++j) {
+          if (std::memcmp(q, patches[j].from, sizeof patches[j].from) == 0) {
+            std::memcpy(q, patches[j].to, sizeof patches[j].to);
+            break;
+          }
+        }
+      }
+    }
+    if (r < chunkOfRoot_.size()) dirtyChunks.push_back(chunkOfRoot_[r]);
+    i = e;
+  }
+}
+
 void ChunkedSurface::clearSmoothCache() {
   for (SmoothCorners& sc : smooth_) sc = SmoothCorners{};
   maxGuard_ = 0.0;

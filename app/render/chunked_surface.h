@@ -85,6 +85,12 @@ class ChunkedSurface {
   /// extraction bit for bit (tests/app/test_render.cpp).
   void invalidateSmooth(std::span<const core::Capsule> capsules, const SurfaceShading& shading,
                         std::vector<std::uint32_t>& roots, std::vector<std::uint64_t>& cells);
+  /// The rim of the smooth cut (SurfaceShading::RimPoint): the corners that joined the rim since
+  /// the last call (a cut face used them in extract() or replaceCells()) are projected again in
+  /// every root whose cache holds them, whatever the guard, and the triangles showing them get
+  /// the new position in place (normals do not depend on it); the chunks of those roots are
+  /// appended to `dirtyChunks` (to assemble). Call after the extractions of an update.
+  void updateRim(const SurfaceShading& shading, std::vector<std::uint32_t>& dirtyChunks);
   /// Forgets every cached smooth corner (capsules removed, smooth cuts switched, new mesh).
   void clearSmoothCache();
   /// Corners projected (cache misses) since the surface was set up (for benchmarks and tests).

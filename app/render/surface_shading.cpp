@@ -5,6 +5,7 @@
 #include "tetdrill/core/vec3.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 
@@ -103,8 +104,26 @@ std::vector<float> smoothedCornerNormals(const core::SurfaceMesh& s) {
 
 void SurfaceShading::setRoots(const core::HierarchicalMesh& mesh) {
   smooth_ = std::make_shared<core::SmoothProjector>(mesh, eroded_);
+  clearRim();
   const core::TetMesh& m = mesh.rootMesh();
   const std::size_t n = m.numTets();
+  // The roots around each root-mesh vertex (rootsSharing).
+  rootVerts_.resize(n);
+  vertexRootStart_.assign(m.numPoints() + 1, 0);
+  for (std::size_t r = 0; r < n; ++r) {
+    for (int j = 0; j < 4; ++j) {
+      rootVerts_[r][j] = m.tets[r][j];
+      ++vertexRootStart_[m.tets[r][j] + 1];
+    }
+  }
+  for (std::size_t v = 0; v < m.numPoints(); ++v) vertexRootStart_[v + 1] += vertexRootStart_[v];
+  vertexRoots_.resize(vertexRootStart_.back());
+  {
+    std::vector<std::uint32_t> fill(vertexRootStart_.begin(), vertexRootStart_.end() - 1);
+    for (std::size_t r = 0; r < n; ++r)
+      for (int j = 0; j < 4; ++j)
+        vertexRoots_[fill[m.tets[r][j]]++] = static_cast<std::uint32_t>(r);
+  }
   rootPts_.resize(n);
   for (std::size_t r = 0; r < n; ++r)
     for (int j = 0; j < 4; ++j) rootPts_[r][j] = m.point(m.tets[r][j]);
@@ -159,6 +178,26 @@ void SurfaceShading::setRoots(const core::HierarchicalMesh& mesh) {
       faces.push_back({static_cast<std::uint32_t>(r), f, nn, un});
     }
   }
+  // The simplices of each root on the original surface (rim corners lie on them): only roots
+  // with a vertex on it can have one.
+  {
+    std::vector<std::uint8_t> onSurface(m.numPoints(), 0);
+    for (const Face& fc : faces)
+      for (int j = 0; j < 4; ++j)
+        if (j != fc.f) onSurface[m.tets[fc.root][j]] = 1;
+    rimSimplices_.assign(n, 0);
+    for (std::size_t r = 0; r < n; ++r) {
+      bool any = false;
+      for (int j = 0; j < 4; ++j) any = any || onSurface[m.tets[r][j]] != 0;
+      if (!any) continue;
+      for (unsigned sx = 1; sx < 15; ++sx) {
+        std::array<double, 4> b{};
+        for (int j = 0; j < 4; ++j) b[j] = (sx >> j) & 1u ? 1.0 : 0.0;
+        if (smooth_->constraintOf(static_cast<std::uint32_t>(r), b).planes > 0)
+          rimSimplices_[r] |= static_cast<std::uint16_t>(1u << sx);
+      }
+    }
+  }
   // Boundary faces around each mesh vertex (CSR).
   std::vector<std::uint32_t> start(m.numPoints() + 1, 0);
   for (const Face& fc : faces)
@@ -203,6 +242,7 @@ void SurfaceShading::addCapsule(const core::Capsule& capsule) {
 void SurfaceShading::truncateCapsules(std::size_t count) {
   if (count >= eroded_.size()) return;
   eroded_.resize(count);
+  clearRim();  // the scene is extracted again (fills it from the cut faces left)
   if (smooth_) smooth_->truncateCapsules(count);
   rebuildGrid();
 }
@@ -302,9 +342,7 @@ void SurfaceShading::cornerPositions(const core::VisibleTriangle& t, float out[9
           if (std::abs(w) < 1e-9) w = 0.0;
         }
         e.moved = p;
-        // One triangle does not tell whether an original-surface corner outside the cut is on
-        // the rim: such corners stay (those inside the swept region go to the rim curve).
-        smooth_->move(e.moved, smooth_->constraintOf(t.root, b), false);
+        moveCorner(e.moved, smooth_->constraintOf(t.root, b), nullptr);
         e.hasMoved = true;
       }
       p = e.moved;
@@ -329,8 +367,71 @@ core::Vec3 SurfaceShading::smoothPoint(std::uint32_t root, const core::Vec3& x,
   for (int j = 0; j < 4; ++j) b[j] = (simplex >> j) & 1u ? 1.0 : 0.0;
   core::Vec3 p = x;
   // As cornerPositions(): with no capsule, move() leaves p (guard: the projector's reach).
-  smooth_->move(p, smooth_->constraintOf(root, b), false, &guard);
+  moveCorner(p, smooth_->constraintOf(root, b), &guard);
   return p;
+}
+
+void SurfaceShading::moveCorner(core::Vec3& p, const core::SurfaceConstraint& c,
+                                double* guard) const {
+  if (!rimFromCutFaces_) {
+    smooth_->move(p, c, false, guard);
+    return;
+  }
+  // A corner on the original surface outside the swept region moves onto the rim curve when a
+  // cut face uses it (smoothSurface's rule); asked only for those (one look-up).
+  struct Ask {
+    const RimPoints* rim;
+    core::Vec3 x;
+  };
+  const Ask ask{&rim_, p};
+  smooth_->moveAsking(
+      p, c,
+      [](const void* a) {
+        const auto* q = static_cast<const Ask*>(a);
+        return q->rim->contains(q->x);
+      },
+      &ask, guard);
+}
+
+void SurfaceShading::noteRimCorners(const core::VisibleTriangle& t) const {
+  const std::uint16_t on = t.root < rimSimplices_.size() ? rimSimplices_[t.root] : 0;
+  if (on == 0) return;
+  for (int k = 0; k < 3; ++k) {
+    const std::uint8_t sx = cornerSimplex(t, k);
+    if (!((on >> sx) & 1u)) continue;
+    if (rim_.insert(t.corners[k])) newRim_.push_back({t.corners[k], t.root, sx});
+  }
+}
+
+void SurfaceShading::takeNewRim(std::vector<RimPoint>& out) const {
+  out.clear();
+  out.swap(newRim_);
+}
+
+void SurfaceShading::setRimFromCutFaces(bool on) {
+  rimFromCutFaces_ = on;
+  clearRim();
+}
+
+void SurfaceShading::rootsSharing(std::uint32_t root, std::uint8_t simplex,
+                                  std::vector<std::uint32_t>& out) const {
+  out.push_back(root);
+  const int count = std::popcount(static_cast<unsigned>(simplex));
+  if (count >= 3 || root >= rootVerts_.size()) return;  // a face: a boundary face has one root
+  std::array<std::uint32_t, 2> v{};
+  int c = 0;
+  for (int j = 0; j < 4 && c < count; ++j)
+    if ((simplex >> j) & 1u) v[c++] = rootVerts_[root][j];
+  if (c == 0) return;
+  for (std::uint32_t i = vertexRootStart_[v[0]]; i < vertexRootStart_[v[0] + 1]; ++i) {
+    const std::uint32_t r = vertexRoots_[i];
+    if (r == root) continue;
+    if (count == 2) {
+      const auto& tv = rootVerts_[r];
+      if (tv[0] != v[1] && tv[1] != v[1] && tv[2] != v[1] && tv[3] != v[1]) continue;
+    }
+    out.push_back(r);
+  }
 }
 
 core::Vec3 SurfaceShading::smoothCorner(const core::VisibleTriangle& t, int k,
@@ -344,6 +445,7 @@ void SurfaceShading::beginRoot(std::uint32_t root) const {
 }
 
 void SurfaceShading::cornerNormals(const core::VisibleTriangle& t, float out[9]) const {
+  if (!t.onBoundary && smoothOn_ && smooth_ && rimFromCutFaces_) noteRimCorners(t);
   const auto& c = t.corners;
   const double u[3] = {c[1][0] - c[0][0], c[1][1] - c[0][1], c[1][2] - c[0][2]};
   const double v[3] = {c[2][0] - c[0][0], c[2][1] - c[0][1], c[2][2] - c[0][2]};

@@ -464,4 +464,25 @@ bool SmoothProjector::move(Vec3& p, const SurfaceConstraint& c, bool rimOutside,
   return swept_.project(p, basis, dims, maxMove, guard, near, sd, grad);
 }
 
+bool SmoothProjector::moveAsking(Vec3& p, const SurfaceConstraint& c,
+                                 bool (*rimOutside)(const void* ctx), const void* ctx,
+                                 double* guard) const {
+  // move(), step for step, with the rim question put only where the answer matters.
+  std::array<Vec3, 3> basis{};
+  const int dims = freeBasis(c, basis);
+  if (dims == 0) {
+    if (guard) *guard = -std::numeric_limits<double>::infinity();
+    return false;
+  }
+  const double maxMove = dims == 3 ? 2.0 * band_ : band_;
+  thread_local std::vector<std::uint32_t> near;
+  double sd = 0.0;
+  Vec3 grad{};
+  const bool isNear = swept_.nearCapsules(p, maxMove, near, sd, &grad);
+  if (guard) *guard = isNear ? sd : swept_.reach();
+  if (!isNear || std::abs(sd) > band_) return false;
+  if (c.planes > 0 && sd > 0 && !rimOutside(ctx)) return false;
+  return swept_.project(p, basis, dims, maxMove, guard, near, sd, grad);
+}
+
 }  // namespace tetdrill::core

@@ -154,6 +154,12 @@ class SmoothProjector {
   /// are added.
   bool move(Vec3& p, const SurfaceConstraint& c, bool rimOutside = true,
             double* guard = nullptr) const;
+  /// move() with the rim decision asked rather than given: `rimOutside(ctx)` is called only
+  /// where it changes the result (a vertex on the original surface, outside the swept region
+  /// and within one band of it), so a renderer looks up whether a vertex is on the rim (used by a
+  /// cut face) only for those. The same result and guard as move(p, c, rimOutside(ctx), guard).
+  bool moveAsking(Vec3& p, const SurfaceConstraint& c, bool (*rimOutside)(const void* ctx),
+                  const void* ctx, double* guard = nullptr) const;
   /// Signed distance of p to the capsule (distance to its axis segment minus its radius).
   [[nodiscard]] static double capsuleDistance(const Vec3& p, const Capsule& capsule);
 

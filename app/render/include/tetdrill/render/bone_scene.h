@@ -123,6 +123,10 @@ class BoneScene {
   /// For tests: guards of smooth corners cached from now on are shifted by `mm` (negative: too
   /// small, the cache goes stale).
   void setSmoothGuardSlack(double mm);
+  /// For tests (negative control of the rim, SurfaceShading::setRimFromCutFaces): false keeps
+  /// the corners on the original surface outside the swept region in place, rim or not. Call
+  /// before setMesh().
+  void setSmoothRimFromCutFaces(bool on);
   /// Bounds of the surface (xmin,xmax,ymin,ymax,zmin,zmax); all zero when empty.
   [[nodiscard]] std::array<double, 6> bounds() const;
   /// The surface actors, for picking. They change with setMesh() and when updateRoots() splits

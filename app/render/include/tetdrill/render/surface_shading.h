@@ -19,6 +19,7 @@
 
 #include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/core/smooth_surface.h"
+#include "tetdrill/render/rim_points.h"
 
 namespace tetdrill::render {
 
@@ -59,7 +60,10 @@ class SurfaceShading {
   /// True cut surfaces (issue 16, core/smooth_surface.h), on by default: cornerPositions()
   /// moves the corners of the cut onto the boundary of the recorded capsules (rim corners within
   /// the original surface). Off: the exact sub-tet faces. Takes effect at the next extraction.
-  void setSmoothCuts(bool on) { smoothOn_ = on; }
+  void setSmoothCuts(bool on) {
+    if (on != smoothOn_) clearRim();
+    smoothOn_ = on;
+  }
   [[nodiscard]] bool smoothCuts() const { return smoothOn_; }
   /// Appends the roots (of setRoots()) whose corners `capsule` may move, and per root the
   /// render cells that may hold them (boxes within its reach: radius plus the largest guard of
@@ -89,6 +93,32 @@ class SurfaceShading {
   /// smoothCorner() of a corner given by its root, exact position and cornerSimplex().
   [[nodiscard]] core::Vec3 smoothPoint(std::uint32_t root, const core::Vec3& x,
                                        std::uint8_t simplex, double& guard) const;
+
+  /// The rim of the smooth cut (issue 16), as smoothSurface() has it: a corner on the original
+  /// surface that a cut face (a triangle not on the mesh boundary) uses slides within the
+  /// original surface onto the rim curve even where it lies outside the swept region; one that
+  /// only original-surface triangles use stays. A triangle alone does not tell, so the shading
+  /// keeps the set of such corners renderer-wide (filled by cornerNormals() from every cut
+  /// triangle it shades, emptied by setRoots(), truncateCapsules() and setSmoothCuts()), and
+  /// smoothPoint() looks a corner up only where the answer matters. A corner that joins the set
+  /// after it was moved and cached must be moved again in every root holding it
+  /// (takeNewRim(), rootsSharing(); ChunkedSurface::updateRim).
+  struct RimPoint {
+    core::Vec3 x{};            ///< exact position
+    std::uint32_t root = 0;    ///< the root whose cut triangle used it
+    std::uint8_t simplex = 0;  ///< cornerSimplex() there
+  };
+  /// Moves the corners found on the rim since the last call into `out` (cleared first).
+  void takeNewRim(std::vector<RimPoint>& out) const;
+  /// The roots whose closed tet holds a point lying on simplex `simplex` of root `root` (the root
+  /// itself first; those around a root edge or vertex), appended to `out`.
+  void rootsSharing(std::uint32_t root, std::uint8_t simplex,
+                    std::vector<std::uint32_t>& out) const;
+  /// True when x is a rim corner (used by a cut face so far).
+  [[nodiscard]] bool onRim(const core::Vec3& x) const { return rim_.contains(x); }
+  /// For tests (negative control): false restores the rule of one triangle at a time (corners on
+  /// the original surface outside the swept region stay, rim or not). Empties the rim set.
+  void setRimFromCutFaces(bool on);
 
   /// Starts shading the triangles of root `root` (one extraction): empties the corner cache and
   /// takes the root's deepest sub-tet size as the least band width. Call before cornerNormals().
@@ -120,6 +150,10 @@ class SurfaceShading {
     core::Vec3 moved{};
   };
   CachedNormal& cacheSlot(const core::Vec3& x) const;
+  void clearRim() {
+    rim_.clear();
+    newRim_.clear();
+  }
   static long long cellKey(long long i, long long j, long long k);
   void rebuildGrid();
   void insertIntoGrid(std::uint32_t id);
@@ -148,6 +182,18 @@ class SurfaceShading {
   /// lies within about that distance of the capsule that cut it (a limit leaf is erased by its
   /// centroid), so the shading band is at least that wide; minBand_ is the current root's.
   std::vector<double> leafSize_;
+  /// Rim (see RimPoint): the set, the points added since takeNewRim(), per root the simplex
+  /// masks (cornerSimplex) on the original surface (bit s: simplex s has planes > 0), and the
+  /// roots around each root-mesh vertex (CSR).
+  void noteRimCorners(const core::VisibleTriangle& t) const;
+  /// SmoothProjector::move with the rim rule above.
+  void moveCorner(core::Vec3& p, const core::SurfaceConstraint& c, double* guard) const;
+  bool rimFromCutFaces_ = true;
+  mutable RimPoints rim_;
+  mutable std::vector<RimPoint> newRim_;
+  std::vector<std::uint16_t> rimSimplices_;
+  std::vector<std::uint32_t> vertexRootStart_, vertexRoots_;
+  std::vector<std::array<std::uint32_t, 4>> rootVerts_;
   double maxLeafSize_ = 0.0;
   mutable double minBand_ = 0.0;
 
