@@ -250,5 +250,64 @@ TEST(SmoothRim, BudgetLimitedPlungeClosesTheRim) {
   expectRimClosed("budget plunge", plunge(), 0.05);
 }
 
+// SmoothProjector::moveAsking equals move() with the answer given, bit for bit (position and
+// guard), and asks only where the answer matters (a corner on the original surface outside the
+// swept region, within one band): corners of cube12's top face around a capsule that cuts it.
+TEST(SmoothRim, MoveAskingEqualsMoveAndAsksOnlyOnTheRim) {
+  const core::HierarchicalMesh mesh = cube12(5);
+  const std::vector<core::Capsule> caps = {{{0.3, -0.2, 6.0}, {0.3, -0.2, 3.5}, 1.5}};
+  const core::SmoothProjector proj(mesh, caps);
+  struct Ask {
+    bool answer;
+    int* asked;
+  };
+  int asked = 0, differs = 0, points = 0;
+  for (int i = -40; i <= 40; ++i) {
+    for (int j = -40; j <= 40; ++j) {
+      const core::Vec3 x{0.3 + 0.05 * i, -0.2 + 0.05 * j, 5.0};
+      for (std::uint32_t r = 0; r < mesh.rootMesh().numTets(); ++r) {
+        const auto b = proj.snapBary(r, x);
+        if (*std::min_element(b.begin(), b.end()) < 0.0) continue;
+        const core::SurfaceConstraint c = proj.constraintOf(r, b);
+        ++points;
+        for (const bool answer : {false, true}) {
+          core::Vec3 p = x, q = x;
+          double g1 = 0.0, g2 = 0.0;
+          proj.move(p, c, answer, &g1);
+          const Ask a{answer, &asked};
+          const int before = asked;
+          proj.moveAsking(
+              q, c,
+              [](const void* ctx) {
+                const auto* k = static_cast<const Ask*>(ctx);
+                ++*k->asked;
+                return k->answer;
+              },
+              &a, &g2);
+          EXPECT_EQ(p, q);
+          EXPECT_EQ(g1, g2);
+          if (asked != before) {
+            const double sd = sweptDistance(
+                {static_cast<float>(x[0]), static_cast<float>(x[1]), static_cast<float>(x[2])},
+                caps);
+            EXPECT_GT(c.planes, 0);
+            EXPECT_GT(sd, -1e-6);
+            EXPECT_LT(sd, proj.band() + 1e-6);
+          }
+          core::Vec3 stay = x, slide = x;
+          proj.move(stay, c, false);
+          proj.move(slide, c, true);
+          differs += stay != slide ? 1 : 0;
+        }
+        break;
+      }
+    }
+  }
+  EXPECT_GT(points, 1000);
+  EXPECT_GT(asked, 10);      // the rim ring around the hole
+  EXPECT_LT(asked, points);  // and only there
+  EXPECT_GT(differs, 0);
+}
+
 }  // namespace
 }  // namespace tetdrill
