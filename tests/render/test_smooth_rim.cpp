@@ -17,10 +17,12 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <vector>
 
+#include "../core/oracle_geometry.h"
 #include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/core/smooth_surface.h"
 #include "tetdrill/core/tet_mesh.h"
@@ -132,7 +134,13 @@ RimCheck checkRim(const core::HierarchicalMesh& mesh, const std::vector<core::Ca
     ++out.rimCorners;
     const double sd = sweptDistance(shownAt[x], caps);
     out.worst = std::max(out.worst, sd);
-    if (sd > 0.5 * leafEdge) ++out.outside;
+    if (sd > 0.5 * leafEdge) {
+      ++out.outside;
+      if (std::getenv("TETDRILL_RIM_DEBUG") != nullptr)
+        std::printf("outside: exact %.5f %.5f %.5f shown %.5f %.5f %.5f sd(exact) %.4f sd %.4f\n",
+                    x[0], x[1], x[2], shownAt[x][0], shownAt[x][1], shownAt[x][2],
+                    sweptDistance(x, caps), sd);
+    }
   }
   return out;
 }
@@ -248,6 +256,26 @@ TEST(SmoothRim, BudgetLimitedPlungeClosesTheRim) {
   }
   EXPECT_GT(limited, 0u) << "the budget limits some steps";
   expectRimClosed("budget plunge", plunge(), 0.05);
+}
+
+// Random strokes near the top face (several seeds): the rim set only grows while drilling, so a
+// corner a cut face once used stays on it; the scene still equals a from-scratch one (which sees
+// only the cut faces of now) bit for bit, and the rim is closed. The capsules keep off the cube's
+// edges: a corner on an edge moves only along it (as in smoothSurface), so where a cut comes
+// near an edge without crossing it, the corner stays on the edge (seen with seed 3 reaching the
+// edges: two corners 0.23 and 0.27 mm from the cut, exactly on the original surface).
+TEST(SmoothRim, RandomStrokesOverTheTopEqualAFromScratchScene) {
+  for (const std::uint32_t seed : {3u, 17u, 2025u, 77u}) {
+    core::HierarchicalMesh mesh = cube12(5);
+    const std::vector<core::Capsule> tools =
+        oracle::randomCapsules(16, {-3, -3, 3.8}, {3, 3, 5.6}, 0.0, 0.6, 1.6, 2.5, seed);
+    const Drilled d = drill(mesh, tools, 0.0, true);
+    std::vector<std::array<Pt, 3>> full;
+    const RimCheck now = checkRim(mesh, d.caps, true, &full);
+    EXPECT_EQ(d.incremental, full) << "seed " << seed;
+    EXPECT_EQ(now.outside, 0u) << "seed " << seed << ": worst " << now.worst << " mm";
+    EXPECT_EQ(now.cracked, 0u) << "seed " << seed;
+  }
 }
 
 // SmoothProjector::moveAsking equals move() with the answer given, bit for bit (position and
