@@ -95,6 +95,8 @@ int main(int argc, char** argv) {
           .count();
     };
     std::vector<double> erode, erodeCpu, update, updateCpu, changed, projected;
+    // Work counts per update (issue 16: what the smooth cut adds to the exact faces).
+    std::vector<double> shaded, lookups, dropped, inPlace, movedInPlace;
     std::uint64_t sum = 0;  // --checksum: every update's surface, folded
     core::Vec3 prev{b[1] + r, y, z};
     for (int i = 1; i <= steps; ++i) {
@@ -108,6 +110,7 @@ int main(int argc, char** argv) {
       w0 = wallMs();
       c0 = cpuMs();
       const std::size_t p0 = scene.smoothProjections();
+      const render::SurfaceWorkCounts k0 = scene.workCounts();
       scene.addErodedCapsule(cap);
       scene.updateRoots(mesh, res.changedRoots, res.changedCells);
       update.push_back(wallMs() - w0);
@@ -116,6 +119,12 @@ int main(int argc, char** argv) {
       erodeCpu.push_back(ec);
       changed.push_back(static_cast<double>(res.changedRoots.size()));
       projected.push_back(static_cast<double>(scene.smoothProjections() - p0));
+      const render::SurfaceWorkCounts k1 = scene.workCounts();
+      shaded.push_back(static_cast<double>(k1.shadedTriangles - k0.shadedTriangles));
+      lookups.push_back(static_cast<double>(k1.cornerLookups - k0.cornerLookups));
+      dropped.push_back(static_cast<double>(k1.droppedInside - k0.droppedInside));
+      inPlace.push_back(static_cast<double>(k1.projectedInPlace - k0.projectedInPlace));
+      movedInPlace.push_back(static_cast<double>(k1.movedInPlace - k0.movedInPlace));
       if (checksum) sum = sum * 0x100000001B3ull + bench::surfaceChecksum(scene);
     }
     using core::percentile;
@@ -133,12 +142,16 @@ int main(int argc, char** argv) {
         "\"smooth_projections_p50\": %.0f, \"removed_mm3\": %.2f, \"changed_roots_median\": %.0f, "
         "\"erode_ms_median\": %.3f, "
         "\"surface_update_ms_median\": %.3f, \"erode_cpu_ms_median\": %.3f, "
-        "\"surface_update_cpu_ms_median\": %.3f%s}\n",
+        "\"surface_update_cpu_ms_median\": %.3f, \"shaded_triangles_p50\": %.0f, "
+        "\"corner_lookups_p50\": %.0f, \"dropped_inside_p50\": %.0f, "
+        "\"projected_in_place_p50\": %.0f, \"moved_in_place_p50\": %.0f%s}\n",
         argv[1], r, update.size(), scene.surfaceProps().size(), exactFaces ? "false" : "true",
         setMs, scene.triangleCount(), changedP50, erodeP50, updateP50, percentile(update, 0.95),
         erodeCpuP50, updateCpuP50, percentile(updateCpu, 0.95), percentile(projected, 0.5),
         mesh.initialVolumeMm3() - mesh.remainingVolumeMm3(), changedP50, erodeP50, updateP50,
-        erodeCpuP50, updateCpuP50, bench::checksumField(checksum, sum).c_str());
+        erodeCpuP50, updateCpuP50, percentile(shaded, 0.5), percentile(lookups, 0.5),
+        percentile(dropped, 0.5), percentile(inPlace, 0.5), percentile(movedInPlace, 0.5),
+        bench::checksumField(checksum, sum).c_str());
   } catch (const std::exception& e) {
     std::cerr << "tetdrill-render-bench: error: " << e.what() << "\n";
     return 2;

@@ -303,6 +303,8 @@ void BoneScene::truncateErodedCapsules(std::size_t count) {
 
 std::size_t BoneScene::smoothProjections() const { return impl_->surface.smoothProjections(); }
 
+SurfaceWorkCounts BoneScene::workCounts() const { return impl_->surface.workCounts(); }
+
 std::size_t BoneScene::staleSmoothCells() const { return impl_->staleSmoothCells; }
 
 void BoneScene::setSmoothGuardSlack(double mm) { impl_->surface.setGuardSlack(mm); }

@@ -161,8 +161,12 @@ void ChunkedSurface::RootTris::add(const core::VisibleTriangle& t, const Surface
                                    const float pos9[9]) {
   float out[9];
   shading.cornerNormals(t, out);
-  pos.insert(pos.end(), pos9, pos9 + 9);
-  nrm.insert(nrm.end(), out, out + 9);
+  // Fixed-size copies (a range insert calls memmove per triangle).
+  const std::size_t at = pos.size();
+  pos.resize(at + 9);
+  nrm.resize(at + 9);
+  std::memcpy(&pos[at], pos9, 9 * sizeof(float));
+  std::memcpy(&nrm[at], out, sizeof out);
   cell.push_back(static_cast<std::uint8_t>(t.cell));
 }
 
@@ -183,6 +187,7 @@ void ChunkedSurface::clear() {
   rootStamp_.clear();
   maxGuard_ = 0.0;
   smoothProjections_ = 0;
+  counts_ = {};
 }
 
 ChunkedSurface::Chunk& ChunkedSurface::addChunk() {
@@ -235,7 +240,9 @@ void ChunkedSurface::extract(const core::HierarchicalMesh& mesh, std::uint32_t r
     const SurfaceShading* shading;
     RootTris* rt;
     SmoothCorners* smooth = nullptr;  // smooth cuts: the root's cached corners
+    std::size_t count = 0;
     void add(const core::VisibleTriangle& t) override {
+      ++count;
       if (!smooth) {
         rt->add(t, *shading);
         return;
@@ -252,11 +259,13 @@ void ChunkedSurface::extract(const core::HierarchicalMesh& mesh, std::uint32_t r
   if (shading.smoothCacheable() && r < smooth_.size()) sink.smooth = &smooth_[r];
   shading.beginRoot(r);
   mesh.forEachVisibleTriangle(r, cells, sink);
+  counts_.shadedTriangles += sink.count;
 }
 
 // The one smooth-corner path of extract() (the mouse) and replaceCells() (a device session).
 void ChunkedSurface::smoothPositions(SmoothCorners& sc, const core::VisibleTriangle& t,
                                      const SurfaceShading& shading, float pos[9]) {
+  counts_.cornerLookups += 3;
   for (int k = 0; k < 3; ++k) {
     const core::Vec3& p = t.corners[k];
     const std::uint32_t h = cornerHash(p);
@@ -347,6 +356,7 @@ void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
         double guard = 0.0;
         const core::Vec3 mv = shading.smoothPoint(r, c.p, c.simplex, guard);
         ++smoothProjections_;
+        ++counts_.projectedInPlace;
         c.guard = guard + guardSlack_;
         if (std::isfinite(c.guard)) maxGuard_ = std::max(maxGuard_, c.guard);
         float moved[3];
@@ -354,6 +364,7 @@ void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
         ++i;
         if (std::memcmp(moved, c.moved, sizeof moved) == 0) continue;
         std::memcpy(c.moved, moved, sizeof moved);
+        ++counts_.movedInPlace;
         mask |= c.cells;
         ++dropped;
         continue;
@@ -363,6 +374,7 @@ void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
       // entry moves into slot i and is examined next.
       mask |= c.cells;
       ++dropped;
+      ++counts_.droppedInside;
       sc.remove(i);
     }
     if (dropped == 0) continue;
@@ -394,6 +406,7 @@ void ChunkedSurface::replaceCells(std::uint32_t r, std::uint64_t cells,
   SmoothCorners* sc = shading.smoothCacheable() && r < smooth_.size() ? &smooth_[r] : nullptr;
   for (const core::VisibleTriangle& t : triangles) {
     if (!((cells >> t.cell) & 1u)) continue;  // a cell of the extraction that is not replaced
+    ++counts_.shadedTriangles;
     if (sc == nullptr) {
       rt.add(t, shading);
       continue;

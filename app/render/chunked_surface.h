@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/render/bone_scene.h"
 #include "tetdrill/render/surface_shading.h"
 
 #include <vtkCellArray.h>
@@ -89,6 +90,12 @@ class ChunkedSurface {
   void clearSmoothCache();
   /// Corners projected (cache misses) since the surface was set up (for benchmarks and tests).
   [[nodiscard]] std::size_t smoothProjections() const { return smoothProjections_; }
+  /// Work counts since the surface was set up (BoneScene::workCounts).
+  [[nodiscard]] SurfaceWorkCounts workCounts() const {
+    SurfaceWorkCounts w = counts_;
+    w.projections = smoothProjections_;
+    return w;
+  }
   /// For tests: every guard cached from now on is shifted by `mm` (negative: too small, so the
   /// cache goes stale and must differ from a from-scratch extraction).
   void setGuardSlack(double mm) { guardSlack_ = mm; }
@@ -182,6 +189,7 @@ class ChunkedSurface {
   std::vector<std::uint32_t> rootStamp_;
   std::uint32_t stamp_ = 0;
   std::size_t smoothProjections_ = 0;
+  SurfaceWorkCounts counts_;  ///< projections: smoothProjections_
   double guardSlack_ = 0.0;
 };
 

@@ -12,6 +12,7 @@ tetdrill_add_gtest(tetdrill_render_tests
     test_render_microscope.cpp
     test_render_cli.cpp
     test_surface_shading.cpp
+    test_smooth_work_counts.cpp
     test_drill_workspace.cpp
     test_cli_report_session.cpp
   LIBS tetdrill_render tetdrill_haptics tetdrill_io tetdrill_core nlohmann_json::nlohmann_json

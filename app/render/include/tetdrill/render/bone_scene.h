@@ -38,6 +38,17 @@ struct SurfaceUpdateInfo {
   std::size_t triangles = 0;      ///< triangles of the whole surface after the update
 };
 
+/// Work counts of the surface updates since setMesh() (benchmarks: what the smooth cut adds to
+/// the exact faces, issue 16). Counting only: the surface is the same with or without them.
+struct SurfaceWorkCounts {
+  std::size_t shadedTriangles = 0;   ///< triangles extracted and shaded (all modes)
+  std::size_t cornerLookups = 0;     ///< smooth corners looked up in the per-root cache
+  std::size_t projections = 0;       ///< smooth corners projected (misses and in place)
+  std::size_t droppedInside = 0;     ///< cached corners dropped inside a new capsule
+  std::size_t projectedInPlace = 0;  ///< cached corners within a guard, projected again
+  std::size_t movedInPlace = 0;      ///< of those, whose shown position changed
+};
+
 /// The renderer and the actors of one view of the drilled bone.
 ///
 /// The surface is split into spatial chunks of root tets (about `rootsPerChunk` each), one actor
@@ -117,6 +128,8 @@ class BoneScene {
   [[nodiscard]] std::size_t triangleCount() const;
   /// Smooth cut corners projected so far (cache misses, see ChunkedSurface::invalidateSmooth).
   [[nodiscard]] std::size_t smoothProjections() const;
+  /// The work counts of the updates since setMesh().
+  [[nodiscard]] SurfaceWorkCounts workCounts() const;
   /// Render cells whose smooth corners a new capsule moved but that no updateCellsFrom() entry
   /// carried, so they still show the old positions (0 with entries from rootsNearCopy()).
   [[nodiscard]] std::size_t staleSmoothCells() const;
