@@ -161,12 +161,8 @@ void ChunkedSurface::RootTris::add(const core::VisibleTriangle& t, const Surface
                                    const float pos9[9]) {
   float out[9];
   shading.cornerNormals(t, out);
-  // Fixed-size copies (a range insert calls memmove per triangle).
-  const std::size_t at = pos.size();
-  pos.resize(at + 9);
-  nrm.resize(at + 9);
-  std::memcpy(&pos[at], pos9, 9 * sizeof(float));
-  std::memcpy(&nrm[at], out, sizeof out);
+  pos.insert(pos.end(), pos9, pos9 + 9);
+  nrm.insert(nrm.end(), out, out + 9);
   cell.push_back(static_cast<std::uint8_t>(t.cell));
 }
 
