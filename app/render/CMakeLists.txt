@@ -29,6 +29,7 @@ vtk_module_autoinit(TARGETS tetdrill_render MODULES ${VTK_LIBRARIES})
 target_sources(tetdrill_render PRIVATE
   camera_presets.cpp
   chunked_surface.cpp
+  chunked_surface_smooth.cpp
   drill_actor.cpp
   structure_actors.cpp
   surface_picker.cpp

@@ -165,6 +165,11 @@ class ChunkedSurface {
     void growIndex();
   };
 
+  /// Key of cell (i, j, k) of the root grid (rootGrid_).
+  static long long rootGridKey(long long i, long long j, long long k) {
+    constexpr long long kOff = 1LL << 20;
+    return ((i + kOff) << 42) ^ ((j + kOff) << 21) ^ (k + kOff);
+  }
   /// Hash of an exact corner position (-0.0 as +0.0), as the smooth corner index keeps it.
   static inline std::uint32_t cornerHash(const core::Vec3& p);
   Chunk& addChunk();

@@ -1,0 +1,227 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// ChunkedSurface, part 2: the per-root cache of smooth cut corners (issue 16): its index, the
+// corner path of extract() and replaceCells(), and the invalidation by new capsules. Part 1
+// (chunked_surface.cpp): extraction, chunks and their assembly.
+#include "chunked_surface.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace tetdrill::render {
+
+// Three independent multiplies (not a chain of mixers: this runs for every corner of every
+// re-extracted triangle) and one xor-shift-multiply; the high half is kept, which depends on every
+// bit of the coordinates (their low mantissa bits are mostly zero).
+// Inlined into smoothPositions (called for every corner of every re-extracted triangle).
+[[gnu::always_inline]] inline std::uint32_t ChunkedSurface::cornerHash(const core::Vec3& p) {
+  const double c[3] = {p[0] + 0.0, p[1] + 0.0, p[2] + 0.0};
+  std::uint64_t h[3];
+  std::memcpy(h, c, sizeof h);
+  std::uint64_t u =
+      h[0] * 0x9E3779B97F4A7C15ull + h[1] * 0xC2B2AE3D27D4EB4Full + h[2] * 0x165667B19E3779F9ull;
+  u ^= u >> 29;
+  u *= 0xBF58476D1CE4E5B9ull;
+  return static_cast<std::uint32_t>(u >> 32);
+}
+
+[[gnu::always_inline]] inline ChunkedSurface::SmoothCorner* ChunkedSurface::SmoothCorners::find(
+    const core::Vec3& p, std::uint32_t h) {
+  if (index.empty()) return nullptr;
+  const std::size_t mask = index.size() - 1;
+  for (std::size_t i = h & mask; index[i] != 0; i = (i + 1) & mask) {
+    if (static_cast<std::uint32_t>(index[i] >> 32) != h) continue;
+    SmoothCorner& c = entries[static_cast<std::uint32_t>(index[i]) - 1];
+    if (c.p[0] == p[0] && c.p[1] == p[1] && c.p[2] == p[2]) return &c;
+  }
+  return nullptr;
+}
+
+ChunkedSurface::SmoothCorner& ChunkedSurface::SmoothCorners::add(const core::Vec3& p,
+                                                                 std::uint32_t h) {
+  if (2 * (entries.size() + 1) > index.size()) growIndex();
+  const std::size_t mask = index.size() - 1;
+  std::size_t i = h & mask;
+  while (index[i] != 0) i = (i + 1) & mask;
+  index[i] = (std::uint64_t{h} << 32) | (entries.size() + 1);
+  entries.emplace_back();
+  entries.back().p = p;
+  return entries.back();
+}
+
+void ChunkedSurface::SmoothCorners::growIndex() {
+  std::vector<std::uint64_t> old;
+  old.swap(index);
+  // Four times larger: a root near the burr gains corners on every step, and each growth
+  // rehashes every slot and moves every entry (at most half and at least an eighth full).
+  index.assign(std::max<std::size_t>(64, 4 * old.size()), 0);
+  const std::size_t mask = index.size() - 1;
+  for (const std::uint64_t v : old) {
+    if (v == 0) continue;
+    std::size_t i = static_cast<std::uint32_t>(v >> 32) & mask;
+    while (index[i] != 0) i = (i + 1) & mask;
+    index[i] = v;
+  }
+  if (entries.capacity() < index.size() / 2) entries.reserve(index.size() / 2);
+}
+
+void ChunkedSurface::SmoothCorners::remove(std::size_t k) {
+  const std::size_t mask = index.size() - 1;
+  // The index slot of entry k, then backward-shift deletion: later slots of the probe chain
+  // move up.
+  auto slotOf = [&](std::size_t e) {
+    const std::uint32_t h = cornerHash(entries[e].p);
+    std::size_t i = h & mask;
+    while (static_cast<std::uint32_t>(index[i]) != e + 1) i = (i + 1) & mask;
+    return i;
+  };
+  std::size_t hole = slotOf(k);
+  for (std::size_t j = (hole + 1) & mask; index[j] != 0; j = (j + 1) & mask) {
+    const std::size_t home = static_cast<std::uint32_t>(index[j] >> 32) & mask;
+    if (((j - home) & mask) >= ((j - hole) & mask)) {
+      index[hole] = index[j];
+      hole = j;
+    }
+  }
+  index[hole] = 0;
+  const std::size_t last = entries.size() - 1;
+  if (k != last) {
+    const std::size_t i = slotOf(last);
+    index[i] = (index[i] & ~std::uint64_t{0xFFFFFFFFu}) | (k + 1);
+    entries[k] = entries[last];
+  }
+  entries.pop_back();
+}
+
+// The one smooth-corner path of extract() (the mouse) and replaceCells() (a device session).
+void ChunkedSurface::smoothPositions(SmoothCorners& sc, const core::VisibleTriangle& t,
+                                     const SurfaceShading& shading, float pos[9]) {
+  counts_.cornerLookups += 3;
+  for (int k = 0; k < 3; ++k) {
+    const core::Vec3& p = t.corners[k];
+    const std::uint32_t h = cornerHash(p);
+    SmoothCorner* c = sc.find(p, h);
+    if (c == nullptr) {
+      double guard = 0.0;
+      const core::Vec3 m = shading.smoothCorner(t, k, guard);
+      ++smoothProjections_;
+      c = &sc.add(p, h);
+      c->simplex = SurfaceShading::cornerSimplex(t, k);
+      for (int d = 0; d < 3; ++d) c->moved[d] = static_cast<float>(m[d]);
+      c->guard = guard + guardSlack_;
+      c->cells = 0;
+      if (std::isfinite(c->guard)) maxGuard_ = std::max(maxGuard_, c->guard);
+    }
+    c->cells |= std::uint64_t{1} << t.cell;
+    std::memcpy(&pos[3 * k], c->moved, sizeof c->moved);
+  }
+}
+
+void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
+                                      const SurfaceShading& shading,
+                                      std::vector<std::uint32_t>& roots,
+                                      std::vector<std::uint64_t>& cells) {
+  if (capsules.empty()) return;
+  constexpr std::size_t kBatch = 16;  // a long list (a late renderer catching up): in batches
+  if (capsules.size() > kBatch) {
+    for (std::size_t k = 0; k < capsules.size(); k += kBatch)
+      invalidateSmooth(capsules.subspan(k, std::min(kBatch, capsules.size() - k)), shading, roots,
+                       cells);
+    return;
+  }
+  // A corner changes only where d_C(p) <= its guard <= maxGuard_ for one of the capsules C: their
+  // boxes padded by radius + maxGuard_ hold all of them (margin for rounding in the bound). Each
+  // corner is examined once against all of them (a GUI frame brings several).
+  constexpr double kMargin = 1e-9;
+  core::Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (const core::Capsule& capsule : capsules) {
+    const double pad = capsule.radius + maxGuard_ + kMargin;
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], std::min(capsule.a[d], capsule.b[d]) - pad);
+      hi[d] = std::max(hi[d], std::max(capsule.a[d], capsule.b[d]) + pad);
+    }
+  }
+  std::vector<std::uint32_t> near;
+  ++stamp_;
+  long long c0[3], c1[3];
+  for (int d = 0; d < 3; ++d) {
+    c0[d] = static_cast<long long>(std::floor(lo[d] / rootCell_));
+    c1[d] = static_cast<long long>(std::floor(hi[d] / rootCell_));
+  }
+  for (long long i = c0[0]; i <= c1[0]; ++i)
+    for (long long j = c0[1]; j <= c1[1]; ++j)
+      for (long long k = c0[2]; k <= c1[2]; ++k) {
+        const auto it = rootGrid_.find(rootGridKey(i, j, k));
+        if (it == rootGrid_.end()) continue;
+        for (const std::uint32_t r : it->second) {
+          if (rootStamp_[r] == stamp_) continue;
+          rootStamp_[r] = stamp_;
+          near.push_back(r);
+        }
+      }
+  std::sort(near.begin(), near.end());
+  for (const std::uint32_t r : near) {
+    SmoothCorners& sc = smooth_[r];
+    if (sc.entries.empty()) continue;
+    const auto& box = rootBox_[r];
+    bool apart = false;
+    for (int d = 0; d < 3; ++d) apart = apart || box[1][d] < lo[d] || box[0][d] > hi[d];
+    if (apart) continue;
+    std::uint64_t mask = 0;
+    std::size_t dropped = 0;
+    for (std::size_t i = 0; i < sc.entries.size();) {
+      SmoothCorner& c = sc.entries[i];
+      bool inBox = c.guard > -1e300;
+      for (int d = 0; d < 3 && inBox; ++d) inBox = !(c.p[d] < lo[d] || c.p[d] > hi[d]);
+      double dc = 1e300;  // the least signed distance of the capsules
+      for (std::size_t k = 0; inBox && k < capsules.size(); ++k)
+        dc = std::min(dc, core::SmoothProjector::capsuleDistance(c.p, capsules[k]));
+      if (!inBox || dc > c.guard + kMargin) {
+        ++i;
+        continue;
+      }
+      if (dc > 0.0) {
+        // Outside the capsules, within its guard: projected again here (the shading has every
+        // capsule of this update). Where the shown position stays the same bit for bit, only the
+        // guard changes and no cell is shaded again.
+        double guard = 0.0;
+        const core::Vec3 mv = shading.smoothPoint(r, c.p, c.simplex, guard);
+        ++smoothProjections_;
+        ++counts_.projectedInPlace;
+        c.guard = guard + guardSlack_;
+        if (std::isfinite(c.guard)) maxGuard_ = std::max(maxGuard_, c.guard);
+        float moved[3];
+        for (int d = 0; d < 3; ++d) moved[d] = static_cast<float>(mv[d]);
+        ++i;
+        if (std::memcmp(moved, c.moved, sizeof moved) == 0) continue;
+        std::memcpy(c.moved, moved, sizeof moved);
+        ++counts_.movedInPlace;
+        mask |= c.cells;
+        ++dropped;
+        continue;
+      }
+      // Inside one: mostly material it removes, so not projected now. Dropped; its cells
+      // are shaded again, and it is projected there if it is still on the surface. The last
+      // entry moves into slot i and is examined next.
+      mask |= c.cells;
+      ++dropped;
+      ++counts_.droppedInside;
+      sc.remove(i);
+    }
+    if (dropped == 0) continue;
+    // A shallow leaf's triangles carry the first cell it covers (core::kRenderCellDepth): with
+    // the first cell of each group and cell 0 they are dropped whenever the leaf is re-visited.
+    for (int g = 0; g < 8; ++g) {
+      if ((mask >> (8 * g)) & 0xFFu) mask |= std::uint64_t{1} << (8 * g);
+    }
+    roots.push_back(r);
+    cells.push_back(mask | 1u);
+  }
+}
+
+void ChunkedSurface::clearSmoothCache() {
+  for (SmoothCorners& sc : smooth_) sc = SmoothCorners{};
+  maxGuard_ = 0.0;
+}
+
+}  // namespace tetdrill::render
