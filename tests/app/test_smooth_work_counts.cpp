@@ -14,12 +14,12 @@
 namespace tetdrill {
 namespace {
 
-struct Run {
+struct StrokeRun {
   render::SurfaceWorkCounts afterSetMesh, atEnd;
   std::size_t triangles = 0;
 };
 
-Run strokes(bool smooth) {
+StrokeRun strokes(bool smooth) {
   core::ErosionParams params;
   params.dMax = 4;
   core::HierarchicalMesh mesh(oracle::makeJitteredKuhnMesh(3, 3, 2, 4.0, {0, 0, 0}, 0.2, 31),
@@ -27,7 +27,7 @@ Run strokes(bool smooth) {
   render::BoneScene scene;
   scene.setSmoothCuts(smooth);
   scene.setMesh(mesh, 2);
-  Run run;
+  StrokeRun run;
   run.afterSetMesh = scene.workCounts();
   run.triangles = scene.triangleCount();
   for (const core::Capsule& c :
@@ -41,8 +41,8 @@ Run strokes(bool smooth) {
 }
 
 TEST(SmoothWorkCounts, FollowTheirCodePaths) {
-  const Run exact = strokes(false);
-  const Run smooth = strokes(true);
+  const StrokeRun exact = strokes(false);
+  const StrokeRun smooth = strokes(true);
   // setMesh shades every shown triangle once.
   EXPECT_EQ(exact.afterSetMesh.shadedTriangles, exact.triangles);
   EXPECT_EQ(smooth.afterSetMesh.shadedTriangles, smooth.triangles);
