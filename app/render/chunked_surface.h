@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/render/bone_scene.h"
 #include "tetdrill/render/surface_shading.h"
 
 #include <vtkCellArray.h>
@@ -95,6 +96,12 @@ class ChunkedSurface {
   void clearSmoothCache();
   /// Corners projected (cache misses) since the surface was set up (for benchmarks and tests).
   [[nodiscard]] std::size_t smoothProjections() const { return smoothProjections_; }
+  /// Work counts since the surface was set up (BoneScene::workCounts).
+  [[nodiscard]] SurfaceWorkCounts workCounts() const {
+    SurfaceWorkCounts w = counts_;
+    w.projections = smoothProjections_;
+    return w;
+  }
   /// For tests: every guard cached from now on is shifted by `mm` (negative: too small, so the
   /// cache goes stale and must differ from a from-scratch extraction).
   void setGuardSlack(double mm) { guardSlack_ = mm; }
@@ -164,6 +171,11 @@ class ChunkedSurface {
     void growIndex();
   };
 
+  /// Key of cell (i, j, k) of the root grid (rootGrid_).
+  static long long rootGridKey(long long i, long long j, long long k) {
+    constexpr long long kOff = 1LL << 20;
+    return ((i + kOff) << 42) ^ ((j + kOff) << 21) ^ (k + kOff);
+  }
   /// Hash of an exact corner position (-0.0 as +0.0), as the smooth corner index keeps it.
   static inline std::uint32_t cornerHash(const core::Vec3& p);
   Chunk& addChunk();
@@ -188,6 +200,7 @@ class ChunkedSurface {
   std::vector<std::uint32_t> rootStamp_;
   std::uint32_t stamp_ = 0;
   std::size_t smoothProjections_ = 0;
+  SurfaceWorkCounts counts_;  ///< projections: smoothProjections_
   double guardSlack_ = 0.0;
 };
 
