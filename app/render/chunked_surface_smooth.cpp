@@ -8,21 +8,13 @@
 #include <cmath>
 #include <cstring>
 
+#include "tetdrill/render/rim_points.h"
+
 namespace tetdrill::render {
 
-// Three independent multiplies (not a chain of mixers: this runs for every corner of every
-// re-extracted triangle) and one xor-shift-multiply; the high half is kept, which depends on every
-// bit of the coordinates (their low mantissa bits are mostly zero).
 // Inlined into smoothPositions (called for every corner of every re-extracted triangle).
 [[gnu::always_inline]] inline std::uint32_t ChunkedSurface::cornerHash(const core::Vec3& p) {
-  const double c[3] = {p[0] + 0.0, p[1] + 0.0, p[2] + 0.0};
-  std::uint64_t h[3];
-  std::memcpy(h, c, sizeof h);
-  std::uint64_t u =
-      h[0] * 0x9E3779B97F4A7C15ull + h[1] * 0xC2B2AE3D27D4EB4Full + h[2] * 0x165667B19E3779F9ull;
-  u ^= u >> 29;
-  u *= 0xBF58476D1CE4E5B9ull;
-  return static_cast<std::uint32_t>(u >> 32);
+  return latticePointHash(p);
 }
 
 [[gnu::always_inline]] inline ChunkedSurface::SmoothCorner* ChunkedSurface::SmoothCorners::find(

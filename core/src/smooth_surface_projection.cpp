@@ -441,6 +441,14 @@ double SmoothProjector::capsuleDistance(const Vec3& p, const Capsule& capsule) {
 
 bool SmoothProjector::move(Vec3& p, const SurfaceConstraint& c, bool rimOutside,
                            double* guard) const {
+  // The same steps as moveAsking(), with a fixed answer to the rim question.
+  return moveAsking(
+      p, c, [](const void* ctx) { return *static_cast<const bool*>(ctx); }, &rimOutside, guard);
+}
+
+bool SmoothProjector::moveAsking(Vec3& p, const SurfaceConstraint& c,
+                                 bool (*rimOutside)(const void* ctx), const void* ctx,
+                                 double* guard) const {
   std::array<Vec3, 3> basis{};
   const int dims = freeBasis(c, basis);
   if (dims == 0) {
@@ -460,27 +468,7 @@ bool SmoothProjector::move(Vec3& p, const SurfaceConstraint& c, bool rimOutside,
   // Decided by the value at p alone: only a capsule at least as close as that value changes it.
   if (guard) *guard = isNear ? sd : swept_.reach();
   if (!isNear || std::abs(sd) > band_) return false;
-  if (c.planes > 0 && sd > 0 && !rimOutside) return false;
-  return swept_.project(p, basis, dims, maxMove, guard, near, sd, grad);
-}
-
-bool SmoothProjector::moveAsking(Vec3& p, const SurfaceConstraint& c,
-                                 bool (*rimOutside)(const void* ctx), const void* ctx,
-                                 double* guard) const {
-  // move(), step for step, with the rim question put only where the answer matters.
-  std::array<Vec3, 3> basis{};
-  const int dims = freeBasis(c, basis);
-  if (dims == 0) {
-    if (guard) *guard = -std::numeric_limits<double>::infinity();
-    return false;
-  }
-  const double maxMove = dims == 3 ? 2.0 * band_ : band_;
-  thread_local std::vector<std::uint32_t> near;
-  double sd = 0.0;
-  Vec3 grad{};
-  const bool isNear = swept_.nearCapsules(p, maxMove, near, sd, &grad);
-  if (guard) *guard = isNear ? sd : swept_.reach();
-  if (!isNear || std::abs(sd) > band_) return false;
+  // The rim question, only where the answer matters: an original-surface point outside the cut.
   if (c.planes > 0 && sd > 0 && !rimOutside(ctx)) return false;
   return swept_.project(p, basis, dims, maxMove, guard, near, sd, grad);
 }

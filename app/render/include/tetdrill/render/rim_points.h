@@ -14,6 +14,21 @@
 
 namespace tetdrill::render {
 
+/// A hash of an exact point (-0.0 hashes as +0.0) for the renderer's per-point tables (the rim set,
+/// the smooth-corner cache): three independent multiplies (not a chain of mixers: it runs for
+/// every corner of every re-extracted triangle) and one xor-shift-multiply; the high half is kept,
+/// which depends on every bit of the coordinates (their low mantissa bits are mostly zero).
+[[gnu::always_inline]] inline std::uint32_t latticePointHash(const core::Vec3& p) {
+  const double c[3] = {p[0] + 0.0, p[1] + 0.0, p[2] + 0.0};
+  std::uint64_t h[3];
+  std::memcpy(h, c, sizeof h);
+  std::uint64_t u =
+      h[0] * 0x9E3779B97F4A7C15ull + h[1] * 0xC2B2AE3D27D4EB4Full + h[2] * 0x165667B19E3779F9ull;
+  u ^= u >> 29;
+  u *= 0xBF58476D1CE4E5B9ull;
+  return static_cast<std::uint32_t>(u >> 32);
+}
+
 /// A set of exact points (-0.0 equal to +0.0): open addressing, linear probing, at most half
 /// full; entries in insertion order.
 class RimPoints {
@@ -47,16 +62,7 @@ class RimPoints {
   }
 
  private:
-  static std::size_t hash(const core::Vec3& x) {
-    const double c[3] = {x[0] + 0.0, x[1] + 0.0, x[2] + 0.0};
-    std::uint64_t h[3];
-    std::memcpy(h, c, sizeof h);
-    std::uint64_t u =
-        h[0] * 0x9E3779B97F4A7C15ull + h[1] * 0xC2B2AE3D27D4EB4Full + h[2] * 0x165667B19E3779F9ull;
-    u ^= u >> 29;
-    u *= 0xBF58476D1CE4E5B9ull;
-    return static_cast<std::size_t>(u >> 32);
-  }
+  static std::size_t hash(const core::Vec3& x) { return latticePointHash(x); }
   void grow() {
     index_.assign(std::max<std::size_t>(64, 4 * index_.size()), 0);
     const std::size_t mask = index_.size() - 1;
