@@ -318,6 +318,8 @@ void BoneScene::setSmoothRimFromCutFaces(bool on) {
   impl_->surface.clearSmoothCache();
 }
 
+void BoneScene::setSmoothOrientFolds(bool on) { impl_->shading.setOrientFolds(on); }
+
 void BoneScene::setSmoothCuts(bool on) {
   // Capsules added while off did not invalidate the cache.
   if (on != impl_->shading.smoothCuts()) impl_->surface.clearSmoothCache();

@@ -75,6 +75,7 @@ void ChunkedSurface::RootTris::add(const core::VisibleTriangle& t, const Surface
   shading.cornerNormals(t, out);
   pos.insert(pos.end(), pos9, pos9 + 9);
   nrm.insert(nrm.end(), out, out + 9);
+  shading.orientShown(&pos[pos.size() - 9], &nrm[nrm.size() - 9]);  // a folded smooth triangle
   cell.push_back(static_cast<std::uint8_t>(t.cell));
 }
 

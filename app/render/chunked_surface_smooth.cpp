@@ -263,15 +263,20 @@ void ChunkedSurface::updateRim(const SurfaceShading& shading,
     RootTris& rt = rootTris_[r];
     for (std::size_t t = 0; t < rt.cell.size(); ++t) {
       if (!((mask >> rt.cell[t]) & 1u)) continue;
+      bool patched = false;
       for (int k = 0; k < 3; ++k) {
         float* q = &rt.pos[9 * t + 3 * k];
         for (std::size_t j = i; j < e; ++j) {
           if (std::memcmp(q, patches[j].from, sizeof patches[j].from) == 0) {
             std::memcpy(q, patches[j].to, sizeof patches[j].to);
+            patched = true;
             break;
           }
         }
       }
+      // As RootTris::add: the winding follows the corner normals (a folded triangle, or one
+      // that a moved rim corner unfolds again).
+      if (patched) shading.orientShown(&rt.pos[9 * t], &rt.nrm[9 * t]);
     }
     if (r < chunkOfRoot_.size()) dirtyChunks.push_back(chunkOfRoot_[r]);
     i = e;

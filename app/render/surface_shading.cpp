@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <utility>
 
 namespace tetdrill::render {
 
@@ -481,6 +482,30 @@ void SurfaceShading::cornerNormals(const core::VisibleTriangle& t, float out[9])
     }
     for (int d = 0; d < 3; ++d) out[3 * k + d] = static_cast<float>(n[d] / l);
   }
+}
+
+bool SurfaceShading::windsAgainstNormals(const float pos9[9], const float nrm9[9]) {
+  const double u[3] = {static_cast<double>(pos9[3]) - pos9[0],
+                       static_cast<double>(pos9[4]) - pos9[1],
+                       static_cast<double>(pos9[5]) - pos9[2]};
+  const double v[3] = {static_cast<double>(pos9[6]) - pos9[0],
+                       static_cast<double>(pos9[7]) - pos9[1],
+                       static_cast<double>(pos9[8]) - pos9[2]};
+  const double g[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                       u[0] * v[1] - u[1] * v[0]};
+  double s = 0.0;
+  for (int d = 0; d < 3; ++d)
+    s += g[d] * (static_cast<double>(nrm9[d]) + nrm9[3 + d] + nrm9[6 + d]);
+  return s < 0.0;
+}
+
+bool SurfaceShading::orientShown(float pos9[9], float nrm9[9]) const {
+  if (!orientFolds_ || !smoothOn_ || !windsAgainstNormals(pos9, nrm9)) return false;
+  for (int d = 0; d < 3; ++d) {
+    std::swap(pos9[3 + d], pos9[6 + d]);
+    std::swap(nrm9[3 + d], nrm9[6 + d]);
+  }
+  return true;
 }
 
 core::VisibleTriangle SurfaceShading::triangleOfRoot(

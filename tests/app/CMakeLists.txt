@@ -13,6 +13,7 @@ tetdrill_add_gtest(tetdrill_render_tests
     test_render_cli.cpp
     test_surface_shading.cpp
     test_smooth_rim.cpp
+    test_smooth_fold.cpp
     test_smooth_work_counts.cpp
     test_drill_workspace.cpp
     test_cli_report_session.cpp

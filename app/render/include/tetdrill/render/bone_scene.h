@@ -140,6 +140,9 @@ class BoneScene {
   /// the corners on the original surface outside the swept region in place, rim or not. Call
   /// before setMesh().
   void setSmoothRimFromCutFaces(bool on);
+  /// For tests (negative control, SurfaceShading::setOrientFolds): false keeps the winding of a
+  /// folded smooth triangle (it shows dark). Call before setMesh().
+  void setSmoothOrientFolds(bool on);
   /// Bounds of the surface (xmin,xmax,ymin,ymax,zmin,zmax); all zero when empty.
   [[nodiscard]] std::array<double, 6> bounds() const;
   /// The surface actors, for picking. They change with setMesh() and when updateRoots() splits

@@ -120,6 +120,19 @@ class SurfaceShading {
   /// the original surface outside the swept region stay, rim or not). Empties the rim set.
   void setRimFromCutFaces(bool on);
 
+  /// A folded smooth triangle (issue 16): each corner moves on its own, so a small triangle can
+  /// turn over, its winding against its corner normals (which point out of the cut). Seen from
+  /// outside it is back-facing, and two-sided lighting negates its normals: a dark triangle in
+  /// the groove. When on (default) and smooth cuts are on, the renderer winds such a triangle the
+  /// other way (orientShown); positions and normals stay. A function of the shown triangle
+  /// alone, so the incremental scene still equals a from-scratch one.
+  void setOrientFolds(bool on) { orientFolds_ = on; }
+  /// Swaps corners 1 and 2 of a shown triangle (positions pos9, normals nrm9) when its winding
+  /// points against the sum of its corner normals and orienting folds is on; true when swapped.
+  bool orientShown(float pos9[9], float nrm9[9]) const;
+  /// orientShown's rule alone: the winding of pos9 against the sum of the normals nrm9.
+  [[nodiscard]] static bool windsAgainstNormals(const float pos9[9], const float nrm9[9]);
+
   /// Starts shading the triangles of root `root` (one extraction): empties the corner cache and
   /// takes the root's deepest sub-tet size as the least band width. Call before cornerNormals().
   void beginRoot(std::uint32_t root) const;
@@ -189,6 +202,7 @@ class SurfaceShading {
   /// SmoothProjector::move with the rim rule above.
   void moveCorner(core::Vec3& p, const core::SurfaceConstraint& c, double* guard) const;
   bool rimFromCutFaces_ = true;
+  bool orientFolds_ = true;
   mutable RimPoints rim_;
   mutable std::vector<RimPoint> newRim_;
   std::vector<std::uint16_t> rimSimplices_;
