@@ -252,15 +252,33 @@ void expectNoDarkTriangles(const char* what, double step, double energyJ) {
   EXPECT_EQ(darkTriangles(incremental), 0u) << what << ": the incremental scene";
   EXPECT_EQ(now.dark, 0u) << what;
   EXPECT_EQ(now.againstSwept, 0u) << what;
-  const FoldCount old = countFolds(mesh, caps, false, nullptr);
+  std::vector<Tri> kept;
+  const FoldCount old = countFolds(mesh, caps, false, &kept);
+  // Orienting moves nothing: triangle t is the same with corners 1 and 2 swapped or not (so the
+  // rim and crack checks of test_smooth_rim.cpp, which pair corners by index, hold for both).
+  ASSERT_EQ(full.size(), kept.size());
+  std::size_t swapped = 0, other = 0;
+  for (std::size_t t = 0; t < full.size(); ++t) {
+    const Tri& a = full[t];
+    const Tri& b = kept[t];
+    if (a.p == b.p) continue;
+    if (a.p[0] == b.p[0] && a.p[1] == b.p[2] && a.p[2] == b.p[1] && a.n[1] == b.n[2] &&
+        a.n[2] == b.n[1]) {
+      ++swapped;
+    } else {
+      ++other;
+    }
+  }
+  EXPECT_EQ(other, 0u) << what;
+  EXPECT_EQ(swapped, old.dark) << what;
   EXPECT_GT(old.dark, 0u) << what << ": the negative control";
   EXPECT_GT(old.againstSwept, 0u) << what;
   std::printf(
       "[fold] %s: %zu capsules, %zu triangles (%zu cut ones on the swept boundary); "
       "dark %zu (old %zu); wound against the swept boundary %zu (old %zu); against the "
-      "exact face %zu (old %zu)\n",
+      "exact face %zu (old %zu); wound the other way %zu\n",
       what, caps.size(), now.shown, now.onSwept, now.dark, old.dark, now.againstSwept,
-      old.againstSwept, now.againstExact, old.againstExact);
+      old.againstSwept, now.againstExact, old.againstExact, swapped);
 }
 
 TEST(SmoothFold, PlungeAndStrokeShowNoDarkTriangle) {

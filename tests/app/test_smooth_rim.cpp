@@ -104,6 +104,9 @@ RimCheck checkRim(const core::HierarchicalMesh& mesh, const std::vector<core::Ca
                   bool rimFromCutFaces, std::vector<std::array<Pt, 3>>* fullBits) {
   render::BoneScene smooth, exact;
   smooth.setSmoothRimFromCutFaces(rimFromCutFaces);
+  // Corners pair up by index with the exact scene's: folded triangles keep the extraction's
+  // corner order (orienting them swaps two corners and moves none, test_smooth_fold.cpp).
+  smooth.setSmoothOrientFolds(false);
   exact.setSmoothCuts(false);
   for (const core::Capsule& c : caps) {
     smooth.addErodedCapsule(c);
