@@ -1,14 +1,15 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 // Dark triangles in the groove of a smooth cut on screen (issue 16). Each corner of a cut moves
 // on its own (per-corner projection, no untangling as in the export's smoothSurface), so a small
-// triangle can fold over: its shown winding turns against the exact face's. Its corner normals
+// triangle can fold over: its shown winding turns against the swept boundary. Its corner normals
 // (the capsule's) still point out of the cut, so seen from outside the triangle is back-facing
 // and VTK's two-sided lighting negates its normals: it shows dark. The renderer winds such a
-// triangle the other way (positions unchanged). Checked on cube12 after a plunge and stroke like
-// the scripted device session that showed one (/tmp/rim10-shots/gui.sh): no shown triangle whose
-// corner normals point against its winding, the winding of every shown triangle agrees with its
-// exact face, and the incremental scene equals a from-scratch one bit for bit, winding included.
-// The old rule (winding kept) has dark triangles: the negative control.
+// triangle the other way (positions and normals unchanged). Checked on cube12 after a plunge and
+// stroke like the scripted device session that showed one (/tmp/rim10-shots/gui.sh), plain and
+// budget-limited: no shown triangle whose corner normals point against its winding (from scratch
+// and incremental), none wound clearly against the swept region's outward normal, orienting
+// moves no corner, and the incremental scene's positions equal a from-scratch one's bit for bit.
+// The old rule (winding kept) has hundreds of dark triangles: the negative control.
 #include <gtest/gtest.h>
 
 #include <vtkActor.h>
@@ -22,7 +23,6 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <vector>
 
 #include "tetdrill/core/hierarchical_mesh.h"
