@@ -22,6 +22,7 @@
 #include "../core/oracle_geometry.h"
 #include "image_compare.h"
 #include "render_scenes.h"
+#include "shown_triangles.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/haptics/device.h"
 #include "tetdrill/haptics/simulator.h"
@@ -314,29 +315,17 @@ TEST(BoneScene, SmoothCutCacheEqualsFromScratchAfterRandomStrokes) {
 /// sorted per triangle), as raw bits, sorted.
 std::vector<std::array<std::uint32_t, 9>> sceneBits(const render::BoneScene& scene) {
   std::vector<std::array<std::uint32_t, 9>> out;
-  for (vtkProp* prop : scene.surfaceProps()) {
-    auto* actor = vtkActor::SafeDownCast(prop);
-    vtkPolyData* pd = vtkPolyData::SafeDownCast(actor->GetMapper()->GetInputDataObject(0, 0));
-    if (pd == nullptr || pd->GetNumberOfPolys() == 0) continue;
-    vtkCellArray* polys = pd->GetPolys();
-    vtkIdType count = 0;
-    const vtkIdType* ids = nullptr;
-    for (polys->InitTraversal(); polys->GetNextCell(count, ids);) {
-      std::array<std::array<std::uint32_t, 3>, 3> c{};
-      for (int k = 0; k < 3; ++k) {
-        double x[3];
-        pd->GetPoint(ids[k], x);
-        for (int d = 0; d < 3; ++d) {
-          const float f = static_cast<float>(x[d]);  // the points are floats: exact
-          std::memcpy(&c[static_cast<std::size_t>(k)][static_cast<std::size_t>(d)], &f, 4);
-        }
-      }
-      std::sort(c.begin(), c.end());
-      std::array<std::uint32_t, 9> t{};
-      for (int k = 0; k < 3; ++k)
-        for (int d = 0; d < 3; ++d) t[3 * k + d] = c[k][d];
-      out.push_back(t);
-    }
+  for (const auto& corners : test::shownCorners(scene)) {
+    std::array<std::array<std::uint32_t, 3>, 3> c{};
+    for (int k = 0; k < 3; ++k)
+      for (int d = 0; d < 3; ++d)
+        std::memcpy(&c[static_cast<std::size_t>(k)][static_cast<std::size_t>(d)],
+                    &corners[static_cast<std::size_t>(k)][static_cast<std::size_t>(d)], 4);
+    std::sort(c.begin(), c.end());
+    std::array<std::uint32_t, 9> t{};
+    for (int k = 0; k < 3; ++k)
+      for (int d = 0; d < 3; ++d) t[3 * k + d] = c[k][d];
+    out.push_back(t);
   }
   std::sort(out.begin(), out.end());
   return out;

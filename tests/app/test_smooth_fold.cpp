@@ -25,6 +25,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "shown_triangles.h"
 #include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/core/smooth_surface.h"
 #include "tetdrill/core/tet_mesh.h"
@@ -34,7 +35,7 @@
 namespace tetdrill {
 namespace {
 
-using Pt = std::array<float, 3>;
+using Pt = test::ShownPoint;
 
 constexpr double kHalf = 5.0;  // cube12(10): [-5, 5]^3
 
@@ -48,37 +49,7 @@ bool originalTriangle(const std::array<Pt, 3>& t) {
     }
   return false;
 }
-struct Tri {
-  std::array<Pt, 3> p;
-  std::array<Pt, 3> n;
-};
-
-std::vector<Tri> shownTriangles(const render::BoneScene& scene) {
-  std::vector<Tri> out;
-  for (vtkProp* prop : scene.surfaceProps()) {
-    auto* actor = vtkActor::SafeDownCast(prop);
-    vtkPolyData* pd = vtkPolyData::SafeDownCast(actor->GetMapper()->GetInputDataObject(0, 0));
-    if (pd == nullptr || pd->GetNumberOfPolys() == 0) continue;
-    vtkDataArray* normals = pd->GetPointData()->GetNormals();
-    vtkCellArray* polys = pd->GetPolys();
-    vtkIdType count = 0;
-    const vtkIdType* ids = nullptr;
-    for (polys->InitTraversal(); polys->GetNextCell(count, ids);) {
-      Tri t{};
-      for (int k = 0; k < 3; ++k) {
-        double x[3], n[3];
-        pd->GetPoint(ids[k], x);
-        normals->GetTuple(ids[k], n);
-        for (int d = 0; d < 3; ++d) {
-          t.p[k][d] = static_cast<float>(x[d]);
-          t.n[k][d] = static_cast<float>(n[d]);
-        }
-      }
-      out.push_back(t);
-    }
-  }
-  return out;
-}
+using Tri = test::ShownTriangle;
 
 std::array<double, 3> windingNormal(const std::array<Pt, 3>& p) {
   const double u[3] = {static_cast<double>(p[1][0]) - p[0][0],
@@ -134,15 +105,9 @@ FoldCount countFolds(const core::HierarchicalMesh& mesh, const std::vector<core:
                      bool orient, std::vector<Tri>* tris) {
   render::BoneScene smooth, exact;
   smooth.setSmoothOrientFolds(orient);
-  exact.setSmoothCuts(false);
-  for (const core::Capsule& c : caps) {
-    smooth.addErodedCapsule(c);
-    exact.addErodedCapsule(c);
-  }
-  smooth.setMesh(mesh, 2);
-  exact.setMesh(mesh, 2);
-  const auto s = shownTriangles(smooth);
-  const auto e = shownTriangles(exact);
+  test::buildSmoothAndExact(smooth, exact, mesh, caps);
+  const auto s = test::shownTriangles(smooth);
+  const auto e = test::shownTriangles(exact);
   if (tris != nullptr) *tris = s;
   FoldCount out;
   out.shown = s.size();
@@ -238,7 +203,7 @@ std::vector<core::Capsule> drill(core::HierarchicalMesh& mesh,
     caps.push_back(cut);
     scene.updateRoots(mesh, r.changedRoots, r.changedCells);
   }
-  *tris = shownTriangles(scene);
+  *tris = test::shownTriangles(scene);
   return caps;
 }
 

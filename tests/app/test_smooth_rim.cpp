@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "../core/oracle_geometry.h"
+#include "shown_triangles.h"
 #include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/core/smooth_surface.h"
 #include "tetdrill/core/tet_mesh.h"
@@ -31,30 +32,7 @@
 namespace tetdrill {
 namespace {
 
-using Pt = std::array<float, 3>;
-
-/// The triangles a scene shows, chunk by chunk in poly data order (3 corners each).
-std::vector<std::array<Pt, 3>> shownTriangles(const render::BoneScene& scene) {
-  std::vector<std::array<Pt, 3>> out;
-  for (vtkProp* prop : scene.surfaceProps()) {
-    auto* actor = vtkActor::SafeDownCast(prop);
-    vtkPolyData* pd = vtkPolyData::SafeDownCast(actor->GetMapper()->GetInputDataObject(0, 0));
-    if (pd == nullptr || pd->GetNumberOfPolys() == 0) continue;
-    vtkCellArray* polys = pd->GetPolys();
-    vtkIdType count = 0;
-    const vtkIdType* ids = nullptr;
-    for (polys->InitTraversal(); polys->GetNextCell(count, ids);) {
-      std::array<Pt, 3> t{};
-      for (int k = 0; k < 3; ++k) {
-        double x[3];
-        pd->GetPoint(ids[k], x);
-        for (int d = 0; d < 3; ++d) t[k][d] = static_cast<float>(x[d]);
-      }
-      out.push_back(t);
-    }
-  }
-  return out;
-}
+using Pt = test::ShownPoint;
 
 /// Order-free bits of a scene (as test_render.cpp's sceneBits): corners sorted per triangle.
 std::vector<std::array<Pt, 3>> sortedBits(std::vector<std::array<Pt, 3>> tris) {
@@ -107,15 +85,9 @@ RimCheck checkRim(const core::HierarchicalMesh& mesh, const std::vector<core::Ca
   // Corners pair up by index with the exact scene's: folded triangles keep the extraction's
   // corner order (orienting them swaps two corners and moves none, test_smooth_fold.cpp).
   smooth.setSmoothOrientFolds(false);
-  exact.setSmoothCuts(false);
-  for (const core::Capsule& c : caps) {
-    smooth.addErodedCapsule(c);
-    exact.addErodedCapsule(c);
-  }
-  smooth.setMesh(mesh, 2);
-  exact.setMesh(mesh, 2);
-  const auto s = shownTriangles(smooth);
-  const auto e = shownTriangles(exact);
+  test::buildSmoothAndExact(smooth, exact, mesh, caps);
+  const auto s = test::shownCorners(smooth);
+  const auto e = test::shownCorners(exact);
   if (fullBits != nullptr) *fullBits = sortedBits(s);
   RimCheck out;
   EXPECT_EQ(s.size(), e.size());
@@ -188,7 +160,7 @@ Drilled drill(core::HierarchicalMesh& mesh, const std::vector<core::Capsule>& to
     out.caps.push_back(cut);
     scene.updateRoots(mesh, r.changedRoots, r.changedCells);
   }
-  out.incremental = sortedBits(shownTriangles(scene));
+  out.incremental = sortedBits(test::shownCorners(scene));
   return out;
 }
 

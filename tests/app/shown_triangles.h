@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// The triangles a BoneScene shows, as its mappers get them (float positions and normals, chunk by
+// chunk in poly data order), for the render tests that compare scenes triangle by triangle.
+#pragma once
+#include <vtkActor.h>
+#include <vtkCellArray.h>
+#include <vtkDataArray.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+
+#include <array>
+#include <vector>
+
+#include "tetdrill/core/smooth_surface.h"
+#include "tetdrill/render/bone_scene.h"
+
+namespace tetdrill::test {
+
+using ShownPoint = std::array<float, 3>;
+
+struct ShownTriangle {
+  std::array<ShownPoint, 3> p{};  ///< corners (mm, patient frame)
+  std::array<ShownPoint, 3> n{};  ///< corner normals (zero when the poly data has none)
+};
+
+inline std::vector<ShownTriangle> shownTriangles(const render::BoneScene& scene) {
+  std::vector<ShownTriangle> out;
+  for (vtkProp* prop : scene.surfaceProps()) {
+    auto* actor = vtkActor::SafeDownCast(prop);
+    vtkPolyData* pd = vtkPolyData::SafeDownCast(actor->GetMapper()->GetInputDataObject(0, 0));
+    if (pd == nullptr || pd->GetNumberOfPolys() == 0) continue;
+    vtkDataArray* normals = pd->GetPointData()->GetNormals();
+    vtkCellArray* polys = pd->GetPolys();
+    vtkIdType count = 0;
+    const vtkIdType* ids = nullptr;
+    for (polys->InitTraversal(); polys->GetNextCell(count, ids);) {
+      ShownTriangle t;
+      for (int k = 0; k < 3; ++k) {
+        double x[3], n[3] = {0.0, 0.0, 0.0};
+        pd->GetPoint(ids[k], x);
+        if (normals != nullptr) normals->GetTuple(ids[k], n);
+        for (int d = 0; d < 3; ++d) {
+          t.p[k][d] = static_cast<float>(x[d]);  // the points are floats: exact
+          t.n[k][d] = static_cast<float>(n[d]);
+        }
+      }
+      out.push_back(t);
+    }
+  }
+  return out;
+}
+
+/// The corners only.
+inline std::vector<std::array<ShownPoint, 3>> shownCorners(const render::BoneScene& scene) {
+  std::vector<std::array<ShownPoint, 3>> out;
+  for (const ShownTriangle& t : shownTriangles(scene)) out.push_back(t.p);
+  return out;
+}
+
+/// A smooth scene and an exact-face one built from scratch from the same capsules and mesh: the
+/// same extraction order, so their triangles pair up one to one.
+inline void buildSmoothAndExact(render::BoneScene& smooth, render::BoneScene& exact,
+                                const core::HierarchicalMesh& mesh,
+                                const std::vector<core::Capsule>& caps) {
+  exact.setSmoothCuts(false);
+  for (const core::Capsule& c : caps) {
+    smooth.addErodedCapsule(c);
+    exact.addErodedCapsule(c);
+  }
+  smooth.setMesh(mesh, 2);
+  exact.setMesh(mesh, 2);
+}
+
+}  // namespace tetdrill::test
