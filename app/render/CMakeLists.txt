@@ -34,4 +34,5 @@ target_sources(tetdrill_render PRIVATE
   structure_actors.cpp
   surface_picker.cpp
   surface_shading.cpp
+  surface_shading_smooth.cpp
 )

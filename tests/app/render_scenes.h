@@ -16,6 +16,14 @@ inline core::HierarchicalMesh cube() {
   core::validateAndOrient(m, "cube12");
   return core::HierarchicalMesh(std::move(m));
 }
+/// The same cube (10 mm) refined down to `dMax`.
+inline core::HierarchicalMesh cube(int dMax) {
+  core::ErosionParams params;
+  params.dMax = dMax;
+  core::TetMesh m = core::makeCube12();
+  core::validateAndOrient(m, "cube12");
+  return core::HierarchicalMesh(std::move(m), params);
+}
 
 /// The known stroke: across the top face (z = 5) into the front-left corner region seen by the
 /// iso camera, 2 mm burr, in short capsules as the GUI produces them.

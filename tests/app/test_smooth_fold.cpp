@@ -25,6 +25,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "render_scenes.h"
 #include "shown_triangles.h"
 #include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/core/smooth_surface.h"
@@ -37,7 +38,7 @@ namespace {
 
 using Pt = test::ShownPoint;
 
-constexpr double kHalf = 5.0;  // cube12(10): [-5, 5]^3
+constexpr double kHalf = 5.0;  // cube12 (10 mm): [-5, 5]^3
 
 /// A triangle of the original surface: all three corners on one face of the cube.
 bool originalTriangle(const std::array<Pt, 3>& t) {
@@ -150,14 +151,6 @@ FoldCount countFolds(const core::HierarchicalMesh& mesh, const std::vector<core:
   return out;
 }
 
-core::HierarchicalMesh cube12(int dMax) {
-  core::ErosionParams params;
-  params.dMax = dMax;
-  core::TetMesh m = core::makeCube12(10.0);
-  core::validateAndOrient(m, "cube12");
-  return core::HierarchicalMesh(std::move(m), params);
-}
-
 /// The scripted device path of /tmp/rim10-shots/stroke.csv: down at (-3, -1.5) from z = 7 to
 /// 4.3, across to (3, -0.5), up again; burr radius 1.5 mm, steps of `step` mm.
 std::vector<core::Capsule> plungeAndStroke(double step) {
@@ -208,7 +201,7 @@ std::vector<core::Capsule> drill(core::HierarchicalMesh& mesh,
 }
 
 void expectNoDarkTriangles(const char* what, double step, double energyJ) {
-  core::HierarchicalMesh mesh = cube12(5);
+  core::HierarchicalMesh mesh = test::cube(5);
   std::vector<Tri> incremental, full;
   const std::vector<core::Capsule> caps = drill(mesh, plungeAndStroke(step), energyJ, &incremental);
   const FoldCount now = countFolds(mesh, caps, true, &full);

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "../core/oracle_geometry.h"
+#include "render_scenes.h"
 #include "shown_triangles.h"
 #include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/core/smooth_surface.h"
@@ -41,7 +42,7 @@ std::vector<std::array<Pt, 3>> sortedBits(std::vector<std::array<Pt, 3>> tris) {
   return tris;
 }
 
-constexpr double kHalf = 5.0;  // cube12(10): [-5, 5]^3
+constexpr double kHalf = 5.0;  // cube12 (10 mm): [-5, 5]^3
 
 bool onCubeFace(const Pt& p, int axis, double side) {
   return std::abs(static_cast<double>(p[axis]) - side) < 1e-5;
@@ -120,14 +121,6 @@ RimCheck checkRim(const core::HierarchicalMesh& mesh, const std::vector<core::Ca
   return out;
 }
 
-core::HierarchicalMesh cube12(int dMax) {
-  core::ErosionParams params;
-  params.dMax = dMax;
-  core::TetMesh m = core::makeCube12(10.0);
-  core::validateAndOrient(m, "cube12");
-  return core::HierarchicalMesh(std::move(m), params);
-}
-
 /// Runs `tools` (erode, with an energy budget per step when energyJ > 0) through an incremental
 /// scene; returns the capsules shown (the cut ones) and checks the scene against a from-scratch
 /// one bit for bit.
@@ -196,7 +189,7 @@ std::vector<core::Capsule> plunge() {
 }
 
 void expectRimClosed(const char* what, const std::vector<core::Capsule>& tools, double energyJ) {
-  core::HierarchicalMesh mesh = cube12(5);
+  core::HierarchicalMesh mesh = test::cube(5);
   const Drilled d = drill(mesh, tools, energyJ, true);
   std::vector<std::array<Pt, 3>> full;
   const RimCheck now = checkRim(mesh, d.caps, true, &full);
@@ -222,7 +215,7 @@ TEST(SmoothRim, PlungeClosesTheRim) { expectRimClosed("plunge", plunge(), 0.0); 
 // Material resistance: each step's energy cuts a thinner capsule than the burr (as the walls9
 // device session did); the scene shows the cut capsules.
 TEST(SmoothRim, BudgetLimitedPlungeClosesTheRim) {
-  core::HierarchicalMesh probe = cube12(5);
+  core::HierarchicalMesh probe = test::cube(5);
   std::size_t limited = 0;
   for (const core::Capsule& tool : plunge()) {
     core::ErosionBudget budget;
@@ -241,7 +234,7 @@ TEST(SmoothRim, BudgetLimitedPlungeClosesTheRim) {
 // edges: two corners 0.23 and 0.27 mm from the cut, exactly on the original surface).
 TEST(SmoothRim, RandomStrokesOverTheTopEqualAFromScratchScene) {
   for (const std::uint32_t seed : {3u, 17u, 2025u, 77u}) {
-    core::HierarchicalMesh mesh = cube12(5);
+    core::HierarchicalMesh mesh = test::cube(5);
     const std::vector<core::Capsule> tools =
         oracle::randomCapsules(16, {-3, -3, 3.8}, {3, 3, 5.6}, 0.0, 0.6, 1.6, 2.5, seed);
     const Drilled d = drill(mesh, tools, 0.0, true);
@@ -257,7 +250,7 @@ TEST(SmoothRim, RandomStrokesOverTheTopEqualAFromScratchScene) {
 // guard), and asks only where the answer matters (a corner on the original surface outside the
 // swept region, within one band): corners of cube12's top face around a capsule that cuts it.
 TEST(SmoothRim, MoveAskingEqualsMoveAndAsksOnlyOnTheRim) {
-  const core::HierarchicalMesh mesh = cube12(5);
+  const core::HierarchicalMesh mesh = test::cube(5);
   const std::vector<core::Capsule> caps = {{{0.3, -0.2, 6.0}, {0.3, -0.2, 3.5}, 1.5}};
   const core::SmoothProjector proj(mesh, caps);
   struct Ask {
