@@ -49,8 +49,8 @@ void ErosionThreads::run(const std::function<void(int)>& job) {
     error_ = nullptr;
   }
   job_.store(&job);
-  open_.store(true);
-  generation_.fetch_add(1);
+  const std::uint64_t open = state_.load() + 3;  // the next generation, open (state_ is even)
+  state_.store(open);
   if (sleepers_.load() > 0) {
     // A worker that counted itself a sleeper checks the generation under m_ before it blocks:
     // taking m_ here orders this notify after that check (no lost wake-up).
@@ -66,9 +66,9 @@ void ErosionThreads::run(const std::function<void(int)>& job) {
   // A worker that has not joined by now is not waited for (on a loaded machine its wake-up can
   // take a scheduler quantum): the job shares its work through an atomic counter, so it is done
   // by whoever ran it. Only the workers that joined are waited for. A worker joins by counting
-  // itself in active_ and then checking open_; with both sequentially consistent, either it sees
-  // open_ false (and leaves the job alone) or the load of active_ below sees it.
-  open_.store(false);
+  // itself in active_ and then checking state_; with both sequentially consistent, either it
+  // sees the job closed (and leaves it alone) or the load of active_ below sees it.
+  state_.store(open - 1);
   const Clock::time_point t0 = Clock::now();
   for (int i = 0; active_.load() != 0; ++i) {
     if ((i & 15) == 15 && Clock::now() - t0 > kDoneSpin) {
@@ -106,7 +106,7 @@ void ErosionThreads::loop(int t) {
     std::chrono::microseconds limit = kWakeSpin;
     for (int i = 0;; ++i) {
       if (stop_.load()) return;
-      if (generation_.load() != seen) break;
+      if (state_.load() >> 1 != seen) break;
       if ((i & 15) != 15) {
         cpuRelax();
         continue;
@@ -122,7 +122,7 @@ void ErosionThreads::loop(int t) {
       std::unique_lock<std::mutex> lock(m_);
       sleepers_.fetch_add(1);
       wake_.wait(lock, [&] {
-        return stop_.load() || generation_.load() != seen || prewakes_.load() != hints;
+        return stop_.load() || state_.load() >> 1 != seen || prewakes_.load() != hints;
       });
       sleepers_.fetch_sub(1);
       if (stop_.load()) return;
@@ -130,9 +130,11 @@ void ErosionThreads::loop(int t) {
       t0 = Clock::now();
       limit = kPrewakeSpin;
     }
-    seen = generation_.load();
+    seen = state_.load() >> 1;
+    if (void (*hook)(int) = beforeJoinForTest_.load()) hook(t);
     active_.fetch_add(1);
-    if (!open_.load() || idleForTest_.load()) {
+    // Job `seen` only, still open: a later job is left for the next turn of the loop.
+    if (state_.load() != (seen << 1 | 1) || idleForTest_.load()) {
       finishWorker();  // the caller finished this job alone
       continue;
     }

@@ -40,7 +40,8 @@ class ErosionThreads {
   // Runs job(t) on the caller (t = 0) and on each worker t that wakes before the caller is done
   // with it, and returns when all that started have finished: the job must share its work among
   // however many threads run it (a worker that has not started when the caller is done is not
-  // waited for). The first exception a job throws is rethrown here.
+  // waited for). Each thread runs a job at most once. The first exception a job throws is
+  // rethrown here.
   void run(const std::function<void(int)>& job);
   // A hint that run() follows soon: a sleeping worker is woken now and spins for the job (for
   // at most kPrewakeSpin, then it blocks again), so that it joins without a wake-up's delay.
@@ -51,6 +52,9 @@ class ErosionThreads {
   // Test hook (every pool of the process): workers never join a job, as on a machine too loaded
   // for them to wake in time (the caller runs every job alone).
   static void setWorkersIdleForTest(bool idle) { idleForTest_.store(idle); }
+  // Test hook (every pool of the process): called by a worker between seeing a new job and
+  // joining it (to stall it there, as a preempted worker would be); nullptr for none.
+  static void setBeforeJoinForTest(void (*hook)(int)) { beforeJoinForTest_.store(hook); }
   // Jobs a worker joined (statistics for tests and benchmarks).
   [[nodiscard]] std::uint64_t joinedJobs() const { return joined_.load(); }
 
@@ -62,14 +66,18 @@ class ErosionThreads {
   std::condition_variable wake_;
   std::condition_variable done_;
   std::atomic<const std::function<void(int)>*> job_{nullptr};
-  std::atomic<std::uint64_t> generation_{0};  // ++ per run()
-  std::atomic<std::uint64_t> prewakes_{0};    // ++ per prewake()
-  std::atomic<bool> open_{false};             // workers may still join the current job
-  std::atomic<int> active_{0};                // workers joining or running a job
-  std::atomic<int> sleepers_{0};              // workers blocked on wake_
-  std::atomic<bool> callerWaiting_{false};    // the caller blocked on done_
+  // The job's generation (++ per run()) times 2, plus 1 while workers may still join it: one
+  // word, so that a worker that saw generation g joins job g only, and only once (a worker that
+  // read g and then lost the core until run() g + 1 had opened must not take that job for g,
+  // run it, and then run it again as g + 1).
+  std::atomic<std::uint64_t> state_{0};
+  std::atomic<std::uint64_t> prewakes_{0};  // ++ per prewake()
+  std::atomic<int> active_{0};              // workers joining or running a job
+  std::atomic<int> sleepers_{0};            // workers blocked on wake_
+  std::atomic<bool> callerWaiting_{false};  // the caller blocked on done_
   std::atomic<bool> stop_{false};
   static inline std::atomic<bool> idleForTest_{false};
+  static inline std::atomic<void (*)(int)> beforeJoinForTest_{nullptr};
   std::atomic<std::uint64_t> joined_{0};
   std::exception_ptr error_;  // under m_
   std::vector<std::thread> workers_;

@@ -103,6 +103,62 @@ TEST(ErosionThreads, CallerAloneWhenNoWorkerJoins) {
   EXPECT_TRUE(joined.load());
 }
 
+// A worker that sees a job and then loses the core before it joins (a preempted thread): the
+// caller finishes that job alone and starts the next one before the worker wakes. The worker
+// must run the next job once, not once for the job it saw and again for the new one (a job run
+// twice by one thread overwrote that thread's share of a step's counts: CI saw a 3-thread step
+// report 0 visited nodes).
+std::atomic<bool> gStallArmed{false};
+std::atomic<bool> gStalled{false};
+std::atomic<bool> gRelease{false};
+void stallOnce(int /*t*/) {
+  if (!gStallArmed.exchange(false)) return;
+  gStalled.store(true);
+  while (!gRelease.load()) std::this_thread::yield();
+}
+
+TEST(ErosionThreads, AWorkerStalledBeforeJoiningRunsTheNextJobOnce) {
+  using Clock = std::chrono::steady_clock;
+  ErosionThreads pool(2);
+  gStallArmed.store(true);
+  gStalled.store(false);
+  gRelease.store(false);
+  ErosionThreads::setBeforeJoinForTest(&stallOnce);
+  std::atomic<int> first{0};
+  const std::function<void(int)> a = [&first](int t) {
+    if (t > 0) {
+      first.fetch_add(1);
+      return;
+    }
+    // The caller's share lasts until the worker has stalled (it saw this job).
+    const auto t0 = Clock::now();
+    while (!gStalled.load() && Clock::now() - t0 < std::chrono::seconds(20)) {
+      std::this_thread::yield();
+    }
+  };
+  pool.run(a);
+  ASSERT_TRUE(gStalled.load()) << "the worker never saw the job";
+  std::atomic<int> second{0};
+  const std::function<void(int)> b = [&second](int t) {
+    if (t > 0) {
+      second.fetch_add(1);
+      return;
+    }
+    gRelease.store(true);
+    // Wait for the worker's first run of this job, then long enough for a second one (which
+    // would follow within microseconds).
+    const auto t0 = Clock::now();
+    while (second.load() == 0 && Clock::now() - t0 < std::chrono::seconds(20)) {
+      std::this_thread::yield();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  };
+  pool.run(b);
+  ErosionThreads::setBeforeJoinForTest(nullptr);
+  EXPECT_EQ(first.load(), 0) << "the worker ran a job that had closed";
+  EXPECT_EQ(second.load(), 1) << "the worker ran the next job other than once";
+}
+
 TEST(ErosionThreads, ExceptionsReachTheCaller) {
   ErosionThreads pool(2);
   // The caller's own.
