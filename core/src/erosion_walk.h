@@ -11,45 +11,10 @@
 #include <vector>
 
 #include "erosion.h"
+#include "erosion_children.h"
 #include "erosion_planes.h"
 
 namespace tetdrill::core::hierarchy::frontier {
-
-// Edges of a tet in the order of the midpoints 4..9 of a node's 10 points, and each child
-// vertex's point among them.
-constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
-constexpr int pointOf(scheme::VertexPair v) {
-  if (v.a == v.b) return v.a;
-  for (int e = 0; e < 6; ++e) {
-    if (kEdges[e][0] == v.a && kEdges[e][1] == v.b) return 4 + e;
-  }
-  return -1;
-}
-constexpr std::array<std::array<int, 4>, 8> makeChildPoints() {
-  std::array<std::array<int, 4>, 8> t{};
-  for (int c = 0; c < 8; ++c) {
-    for (int k = 0; k < 4; ++k) t[c][k] = pointOf(scheme::kChildVertices[c][k]);
-  }
-  return t;
-}
-constexpr std::array<std::array<int, 4>, 8> kChildPoint = makeChildPoints();
-// The same as bit masks over the 10 points.
-constexpr std::array<std::uint32_t, 8> makeChildMasks() {
-  std::array<std::uint32_t, 8> m{};
-  for (int c = 0; c < 8; ++c) {
-    for (int k = 0; k < 4; ++k) m[c] |= 1u << kChildPoint[c][k];
-  }
-  return m;
-}
-constexpr std::array<std::uint32_t, 8> kChildMask = makeChildMasks();
-
-// The set bits of an 8-bit mask (std::popcount is a libgcc call without -mpopcnt).
-constexpr std::uint64_t bitCount8(std::uint32_t x) {
-  x = x - ((x >> 1) & 0x55u);
-  x = (x & 0x33u) + ((x >> 2) & 0x33u);
-  return (x + (x >> 4)) & 0x0Fu;
-}
-static_assert(bitCount8(0xFFu) == 8 && bitCount8(0xA5u) == 4 && bitCount8(0u) == 0);
 
 inline double maxFaceArea(const std::array<Vec3, 4>& p) {
   double m = 0.0;
@@ -111,6 +76,16 @@ class FrontierWalk {
       step_ = planeStep(h);
       slack_ = h.params.planeTestSlackMm;
     }
+    // The rounding scale of the tests near the limit: 1 + radius + per coordinate the largest |x|
+    // of the tool's ends and of every node's points (coordBound bounds them all), so at least
+    // what a per-node scale would be: the margins it sets are only wider.
+    mag_ = 1.0 + tool.radius;
+    for (int j = 0; j < 3; ++j) {
+      mag_ += std::max({std::abs(tool.a[j]), std::abs(tool.b[j]), h.coordBound});
+    }
+    const double far = tool.radius + 1e-9 * mag_;
+    far2_ = far * far;
+    skipClear_ = skipClearance(skip, h.coordBound);
   }
 
   // Whether root r (internal) holds no leaf this step can change (its plane separates it: only
@@ -203,12 +178,9 @@ class FrontierWalk {
   // centroid is (g + p[k]) / 2, the 4 inner ones are nearer g).
   bool centroidsOutside(const std::array<Vec3, 4>& p) const {
     const Vec3 g = centroid(p);
-    double rr = 0.0, mag = 1.0 + tool_.radius;
+    double rr = 0.0;
     for (const Vec3& q : p) rr = std::max(rr, dot(sub(q, g), sub(q, g)));
-    for (int j = 0; j < 3; ++j) {
-      mag += std::max({std::abs(g[j]), std::abs(tool_.a[j]), std::abs(tool_.b[j])});
-    }
-    const double margin = 1e-9 * mag;
+    const double margin = 1e-9 * mag_;
     const double reach = tool_.radius + 0.5 * std::sqrt(rr) + margin;
     if (segDist2(tool_, g) > reach * reach) return true;
     // The centroids also lie in the node scaled by 1/2 about g (an inner child's centroid has
@@ -276,47 +248,9 @@ class FrontierWalk {
     }
   }
 
-  // The children's skip mask (erosion_sweep.h): bit c set when child c's 4 points are in the
-  // skip half-space.
+  // The children's skip mask (skipMask, erosion_children.h).
   std::uint32_t skippedChildren(const std::array<Vec3, 10>& pts) const {
-    std::uint32_t skipped = 0;
-    if (skip_.mode == SweepSkip::Mode::kHalfSpace) {
-      std::uint32_t low = 0;  // points in the skip half-space
-      for (int k = 0; k < 10; ++k)
-        low |= static_cast<std::uint32_t>(skip_.height(pts[k]) <= skip_.h) << k;
-      for (int c = 0; c < 8; ++c) {
-        bool all = true;
-        for (int k = 0; k < 4; ++k) all = all && (low >> kChildPoint[c][k] & 1u);
-        skipped |= static_cast<std::uint32_t>(all) << c;
-      }
-    }
-    return skipped;
-  }
-
-  // segDist2(tool_, centroid(child c's corners)) for the 8 children, the same operations in the
-  // same order (so the same bits: std::clamp(x, 0, 1) is min(max(x, 0), 1) for a finite x), laid
-  // out coordinate by coordinate and without branches so that the compiler can vectorize it.
-  void centroidDist2(const std::array<Vec3, 10>& pts, std::array<double, 8>& out,
-                     std::array<double, 8>& gx, std::array<double, 8>& gy,
-                     std::array<double, 8>& gz) const {
-    for (int c = 0; c < 8; ++c) {
-      const Vec3& q0 = pts[kChildPoint[c][0]];
-      const Vec3& q1 = pts[kChildPoint[c][1]];
-      const Vec3& q2 = pts[kChildPoint[c][2]];
-      const Vec3& q3 = pts[kChildPoint[c][3]];
-      gx[c] = 0.25 * (q0[0] + q1[0] + q2[0] + q3[0]);
-      gy[c] = 0.25 * (q0[1] + q1[1] + q2[1] + q3[1]);
-      gz[c] = 0.25 * (q0[2] + q1[2] + q2[2] + q3[2]);
-    }
-    const double ax = tool_.a[0], ay = tool_.a[1], az = tool_.a[2];
-    const double bx = tool_.ab[0], by = tool_.ab[1], bz = tool_.ab[2];
-    const double inv = tool_.invL2;
-    for (int c = 0; c < 8; ++c) {
-      const double px = gx[c] - ax, py = gy[c] - ay, pz = gz[c] - az;
-      const double t = std::min(std::max((px * bx + py * by + pz * bz) * inv, 0.0), 1.0);
-      const double qx = px - t * bx, qy = py - t * by, qz = pz - t * bz;
-      out[c] = qx * qx + qy * qy + qz * qz;
-    }
+    return skipMask(skip_, skipClear_, pts);
   }
 
   // visitChildren for children at the limit depth (incremental mode; the full walk keeps the
@@ -334,50 +268,41 @@ class FrontierWalk {
     for (int e = 0; e < 6; ++e) pts[4 + e] = mid(p[kEdges[e][0]], p[kEdges[e][1]]);
     const std::uint32_t skipped = skippedChildren(pts);
     std::array<std::uint32_t, 8> cs;
-    for (int c = 0; c < 8; ++c) cs[c] = state(base + c);
-    double mag = 1.0 + tool_.radius;
-    for (int j = 0; j < 3; ++j) {
-      double m = std::max(std::abs(tool_.a[j]), std::abs(tool_.b[j]));
-      for (const Vec3& q : p) m = std::max(m, std::abs(q[j]));
-      mag += m;
-    }
-    const double far = tool_.radius + 1e-9 * mag;
-    const double far2 = far * far;
-    // Branch-free first: the 8 centroids' distances and the masks of the children that need
-    // no visit (erased, skipped, or a live leaf whose centroid is far outside).
-    std::array<double, 8> g2, gx, gy, gz;
-    centroidDist2(pts, g2, gx, gy, gz);
     std::uint32_t nonErased = 0, leaves = 0, near = 0;
     for (int c = 0; c < 8; ++c) {
+      cs[c] = state(base + c);
       nonErased |= static_cast<std::uint32_t>(!isErased(cs[c])) << c;
       leaves |= static_cast<std::uint32_t>(isLiveLeaf(cs[c])) << c;
-      near |= static_cast<std::uint32_t>(g2[c] <= far2) << c;
     }
+    // The centroids' distances of the children left (the others' are never read), and the mask
+    // of the children that need no visit (erased, skipped, or a live leaf whose centroid is
+    // outside the capsule dilated by the margin).
+    std::array<double, 8> g2{}, gx{}, gy{}, gz{};
+    centroidDist2(tool_, pts, nonErased, g2, gx, gy, gz);
+    for (int c = 0; c < 8; ++c) near |= static_cast<std::uint32_t>(g2[c] <= far2_) << c;
     const std::uint32_t tests = nonErased & ~skipped;
     visited += bitCount8(tests);
     const std::uint32_t work = tests & (~leaves | near);
     bool allErased = (nonErased & ~work) == 0;
-    std::uint32_t tested = 0, in = 0;  // the points tested so far, and those inside
-    std::uint32_t goneMask = 0;        // children erased by their visits
+    // The points of the children to visit, each tested once, and those inside.
+    std::uint32_t points = 0, in = 0;
+    for (std::uint32_t w = work; w != 0; w &= w - 1) points |= kChildMask[std::countr_zero(w)];
+    for (std::uint32_t m = points; m != 0; m &= m - 1) {
+      const int q = std::countr_zero(m);
+      in |= static_cast<std::uint32_t>(segDist2(tool_, pts[q]) <= tool_.r2) << q;
+    }
+    std::uint32_t goneMask = 0;  // children erased by their visits
     const std::array<NbRef, 4>* myRefs = nullptr;
     for (std::uint32_t w = work; w != 0; w &= w - 1) {
       const int c = std::countr_zero(w);
-      std::array<Vec3, 4> cp;
-      for (int k = 0; k < 4; ++k) cp[k] = pts[kChildPoint[c][k]];
       const bool leaf = leaves >> c & 1u;
-      bool allIn = true;
-      for (int k = 0; k < 4; ++k) {
-        const int q = kChildPoint[c][k];
-        if (!(tested >> q & 1u)) {
-          tested |= 1u << q;
-          in |= static_cast<std::uint32_t>(segDist2(tool_, pts[q]) <= tool_.r2) << q;
-        }
-        allIn = allIn && (in >> q & 1u);
-      }
+      const bool allIn = (in & kChildMask[c]) == kChildMask[c];
       if (!allIn && leaf && g2[c] > tool_.r2) {
         allErased = false;
         continue;  // a limit leaf whose centroid is outside stays: no visit needed
       }
+      std::array<Vec3, 4> cp;
+      for (int k = 0; k < 4; ++k) cp[k] = pts[kChildPoint[c][k]];
       const Classification ccls = allIn ? Classification::kInside : Classification::kCrossing;
       if (!myRefs) myRefs = &lr.get(r);
       LazyRefs clr;
@@ -407,8 +332,8 @@ class FrontierWalk {
       if (newDirection(centroid(p), d, w)) {
         double level = std::numeric_limits<double>::infinity();
         const std::uint32_t live = nonErased & ~goneMask;
-        for (int c = 0; c < 8; ++c) {
-          if (!(live >> c & 1u)) continue;
+        for (std::uint32_t m = live; m != 0; m &= m - 1) {
+          const int c = std::countr_zero(m);
           if (leaves >> c & 1u) {
             level = std::min(level, gx[c] * w[0] + gy[c] * w[1] + gz[c] * w[2]);
           } else {
@@ -498,27 +423,25 @@ class FrontierWalk {
     // Only the points of children with material left are tested (erased children are skipped).
     std::uint32_t needed = 0;
     for (int c = 0; c < 8; ++c) {
-      if (isErased(cs[c]) || (skipped >> c & 1u)) continue;
-      for (int k = 0; k < 4; ++k) needed |= 1u << kChildPoint[c][k];
+      const bool left = !isErased(cs[c]) && !(skipped >> c & 1u);
+      needed |= left ? kChildMask[c] : 0u;
     }
     // in: the points inside the capsule; deep: those inside by the margin of crossingDist2 (a
     // child with one is crossing: classifyNotInside would say so, it is not run).
     const double deep2 = childAtLimit ? -1.0 : crossingDist2(tool_, classifyScale(tool_, p));
     std::uint32_t in = 0, deep = 0;
-    for (int k = 0; k < 10; ++k) {
-      if (!(needed >> k & 1u)) continue;
+    for (std::uint32_t m = needed; m != 0; m &= m - 1) {
+      const int k = std::countr_zero(m);
       const double d2 = segDist2(tool_, pts[k]);
       in |= static_cast<std::uint32_t>(d2 <= tool_.r2) << k;
       deep |= static_cast<std::uint32_t>(d2 < deep2) << k;
     }
-    bool allErased = true;
-    for (int c = 0; c < 8; ++c) {
-      if (isErased(cs[c])) continue;  // nothing left to erode there
-      if (skipped >> c & 1u) {
-        allErased = false;  // not erased, and stays so
-        continue;
-      }
-      ++visited;
+    // Erased children have nothing left to erode; skipped ones are not erased and stay so.
+    const std::uint32_t toVisit = nonErased & ~skipped;
+    bool allErased = (nonErased & skipped) == 0;
+    visited += bitCount8(toVisit);
+    for (std::uint32_t m = toVisit; m != 0; m &= m - 1) {
+      const int c = std::countr_zero(m);
       std::array<Vec3, 4> cp;
       for (int k = 0; k < 4; ++k) cp[k] = pts[kChildPoint[c][k]];
       const bool allIn = (in & kChildMask[c]) == kChildMask[c];
@@ -599,6 +522,13 @@ class FrontierWalk {
   double margin_ = 0.0;
   double step_ = 1.0;
   double slack_ = 0.0;
+  // skippedChildren: how far above the skip half-space a node's corners must be to skip testing
+  // its midpoints.
+  double skipClear_ = 0.0;
+  // The rounding scale near the limit (centroidsOutside, visitLimitChildren) and the squared
+  // distance beyond which a limit leaf's centroid is certainly outside the capsule.
+  double mag_ = 1.0;
+  double far2_ = 0.0;
 };
 
 // The classification of a root that the walk starts from.

@@ -2,6 +2,8 @@
 // The shared state of the erosion engine: set-up and the counters read from it (hierarchy_state.h).
 #include "hierarchy_state.h"
 
+#include <cmath>
+
 namespace tetdrill::core::hierarchy {
 
 void HierarchyState::init() {
@@ -24,6 +26,8 @@ void HierarchyState::init() {
     pool[r] = vis;
   }
   grid.build(mesh);
+  coordBound = 0.0;
+  for (const double x : mesh.points) coordBound = std::max(coordBound, std::abs(x));
 }
 
 std::uint64_t HierarchyState::liveUnitsBelow(std::uint64_t slot, int depth) const {

@@ -109,6 +109,9 @@ struct HierarchyState {
   std::vector<std::uint64_t> liveUnits;  // per root, in units of rootVolume / 8^kMaxDepth
   std::vector<double> rootVolume;
   double initialVolume = 0.0;
+  // The largest |coordinate| of the mesh's points (init): it bounds every node's points too (a
+  // rounded midpoint is never farther from 0 than its ends), so rounding margins can use it.
+  double coordBound = 0.0;
   // Safe planning (protection.h): nodes it cannot prove outside every margin are not eroded.
   std::shared_ptr<const Protection> protection;
   RootGrid grid;  // an acceleration structure like the Tree Table: not counted in stats().bytes

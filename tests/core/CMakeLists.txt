@@ -50,10 +50,12 @@ tetdrill_add_gtest(tetdrill_smooth_guard_tests
   LABELS core
   TIMEOUT 300)
 
-# The Erase and Refine rules' paths, the classification's shortcut, the plane settle (issue 10):
+# The Erase and Refine rules' paths, the classification's shortcut, the plane settle, the walk's
+# per-children shortcuts (issue 10):
 # internal API, so core/src is on the path.
 tetdrill_add_gtest(tetdrill_resolve_path_tests
   SOURCES test_resolve_cache.cpp test_classify_shortcut.cpp test_plane_settle.cpp
+          test_walk_children.cpp
   LIBS tetdrill_core
   LABELS core
   TIMEOUT 300)
