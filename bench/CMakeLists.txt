@@ -41,3 +41,10 @@ if(TARGET tetdrill_render)
   target_link_libraries(tetdrill-render-bench PRIVATE tetdrill_render tetdrill_haptics
                         tetdrill_build_options)
 endif()
+
+# bench_smooth_projection: nanoseconds per smooth projection of the corners the render bench's
+# stroke projects (issue 16; SmoothProjector::move). JSON.
+if(TARGET tetdrill_render)
+  add_executable(bench_smooth_projection bench_smooth_projection.cpp)
+  target_link_libraries(bench_smooth_projection PRIVATE tetdrill_render tetdrill_build_options)
+endif()
