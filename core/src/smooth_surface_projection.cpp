@@ -168,28 +168,34 @@ const std::vector<std::uint32_t>* SweptBoundary::cellOf(const Vec3& p) const {
   return g.ids.empty() ? nullptr : &g.ids;
 }
 
+Vec3 SweptBoundary::direction(const Nearest& nearest) const {
+  return nearest.n > 1e-12 ? scale(nearest.v, 1.0 / nearest.n)
+                           : perpendicular(segments_[nearest.id].ab);
+}
+
 bool SweptBoundary::distanceAmong(const Vec3& p, std::span<const std::uint32_t> ids, double& sd,
-                                  Vec3* grad) const {
+                                  Nearest* nearest) const {
   if (ids.empty()) return false;
-  // The plain scan (ascending, the first minimum on ties) over the capsules `skip` leaves.
+  // The plain scan (ascending, the first minimum on ties) over the capsules `skip` leaves. Only
+  // the minimum's offset is kept: its direction (a division) is formed once, by the caller.
   const auto scan = [&](const auto& skip) {
     double best = std::numeric_limits<double>::infinity();
-    Vec3 bestDir{0.0, 0.0, 1.0};
+    Nearest found;
     for (const std::uint32_t id : ids) {
       if (skip(id)) continue;
-      const Segment& c = segments_[id];
       Vec3 q{};
-      const double d = segmentDistance(p, id, q) - c.radius;
+      const double n = segmentDistance(p, id, q);
+      const double d = n - segments_[id].radius;
       if (d < best) {
         best = d;
-        const Vec3 v = sub(p, q);
-        const double n = norm(v);
-        bestDir = n > 1e-12 ? scale(v, 1.0 / n) : perpendicular(c.ab);
+        found.id = id;
+        found.v = sub(p, q);
+        found.n = n;
       }
     }
     if (!(best <= reach_)) return false;
     sd = best;
-    if (grad) *grad = bestDir;
+    if (nearest) *nearest = found;
     return true;
   };
   // A short list (a projection's near capsules): the plain scan itself is cheaper.
@@ -217,7 +223,10 @@ bool SweptBoundary::signedDistance(const Vec3& p, double& sd, Vec3* grad) const 
   // A cell lists its capsules in ascending order, and holds every capsule within reach of its
   // points: the minimum (the first one on ties) is the same whichever superset is scanned.
   const std::vector<std::uint32_t>* ids = cellOf(p);
-  return ids != nullptr && distanceAmong(p, *ids, sd, grad);
+  Nearest nearest;
+  if (ids == nullptr || !distanceAmong(p, *ids, sd, grad ? &nearest : nullptr)) return false;
+  if (grad) *grad = direction(nearest);
+  return true;
 }
 
 bool SweptBoundary::nearCapsules(const Vec3& p, double extra, std::vector<std::uint32_t>& ids,
@@ -234,34 +243,34 @@ bool SweptBoundary::nearCapsules(const Vec3& p, double extra, std::vector<std::u
   // extra (a margin for rounding).
   const double within = reach_ + extra + 1e-9;
   double best = std::numeric_limits<double>::infinity();
-  Vec3 bestDir{0.0, 0.0, 1.0};
+  Nearest found;
   for (const std::uint32_t id : *cell) {
     // A capsule beyond `within` is not listed, and only changes sd when sd > reach (false).
     if (beyond(p, bounds_[id], within)) continue;
-    const Segment& c = segments_[id];
     Vec3 q{};
-    const double d = segmentDistance(p, id, q) - c.radius;
+    const double n = segmentDistance(p, id, q);
+    const double d = n - segments_[id].radius;
     if (d < best) {
+      // As distanceAmong: the first minimum (it is listed: d <= reach < within).
       best = d;
-      // As distanceAmong: the first minimum's direction (it is listed: d <= reach < within).
-      if (grad) {
-        const Vec3 v = sub(p, q);
-        const double n = norm(v);
-        bestDir = n > 1e-12 ? scale(v, 1.0 / n) : perpendicular(c.ab);
-      }
+      found.id = id;
+      found.v = sub(p, q);
+      found.n = n;
     }
     if (d <= within) ids.push_back(id);
   }
   if (!(best <= reach_)) return false;
   sd = best;
-  if (grad) *grad = bestDir;
+  if (grad) *grad = direction(found);
   return true;
 }
 
 bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
                             double* guard) const {
-  return projectWith(p, basis, dims, maxMove, guard,
-                     [this](const Vec3& x, double& f, Vec3* g) { return signedDistance(x, f, g); });
+  return projectWith(p, basis, dims, maxMove, guard, [this](const Vec3& x, double& f, Nearest* g) {
+    const std::vector<std::uint32_t>* ids = cellOf(x);
+    return ids != nullptr && distanceAmong(x, *ids, f, g);
+  });
 }
 
 bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
@@ -269,7 +278,7 @@ bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims,
   // Every point evaluated is within maxMove of p (see projectWith).
   return projectWith(
       p, basis, dims, maxMove, guard,
-      [this, near](const Vec3& x, double& f, Vec3* g) { return distanceAmong(x, near, f, g); });
+      [this, near](const Vec3& x, double& f, Nearest* g) { return distanceAmong(x, near, f, g); });
 }
 
 bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
@@ -278,7 +287,7 @@ bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims,
   const Eval0 first{sdAtP, gradAtP};
   return projectWith(
       p, basis, dims, maxMove, guard,
-      [this, near](const Vec3& x, double& f, Vec3* g) { return distanceAmong(x, near, f, g); },
+      [this, near](const Vec3& x, double& f, Nearest* g) { return distanceAmong(x, near, f, g); },
       &first);
 }
 
@@ -290,7 +299,7 @@ bool SweptBoundary::projectWith(Vec3& p, const std::array<Vec3, 3>& basis, int d
   // evaluated x, and d_C(x) >= d_C(p) - |x - p|. The Newton iterates approach the boundary, so f
   // falls as |x - p| grows: the sum stays near |sd(p)|, about half of max f + max |x - p|.
   double worst = -std::numeric_limits<double>::infinity();
-  auto eval = [&](const Vec3& x, double& f, Vec3* g) {
+  auto eval = [&](const Vec3& x, double& f, Nearest* g) {
     const bool near = signedDist(x, f, g);
     worst = std::max(worst, (near ? f : reach_) + dist(x, p));
     return near;
@@ -305,18 +314,21 @@ bool SweptBoundary::projectWith(Vec3& p, const std::array<Vec3, 3>& basis, int d
   for (int iter = 0; iter < 16; ++iter) {
     double f = 0.0;
     Vec3 g{};
-    if (iter == 0 && first != nullptr) {
+    Nearest nearest;
+    const bool known = iter == 0 && first != nullptr;
+    if (known) {
       // The value at p, known (nearCapsules): what eval(p) gives, bit for bit.
       f = first->f;
       g = first->grad;
       worst = std::max(worst, f + dist(x, p));
-    } else if (!eval(x, f, &g)) {
+    } else if (!eval(x, f, &nearest)) {
       return done(false);
     }
     if (std::abs(f) < 1e-10) {
       converged = true;  // evaluated at x just now: the check below would give the same
       break;
     }
+    if (!known) g = direction(nearest);  // only now: a converged step never needs it
     Vec3 gt{0.0, 0.0, 0.0};
     for (int k = 0; k < dims; ++k) gt = add(gt, scale(basis[k], dot(g, basis[k])));
     const double gt2 = norm2(gt);

@@ -72,9 +72,20 @@ class SweptBoundary {
   [[nodiscard]] long long key(long long i, long long j, long long k) const;
   void insert(std::uint32_t id);
   [[nodiscard]] const std::vector<std::uint32_t>* cellOf(const Vec3& p) const;
-  /// signedDistance() over the capsules `ids` (ascending) only.
+  /// The minimising capsule of a scan, kept so that its unit gradient is computed only where a
+  /// caller uses it (a converged projection does not): p - q for its closest axis point q, and
+  /// |p - q| (the segment distance, the same bits as norm(p - q)).
+  struct Nearest {
+    std::uint32_t id = 0;
+    Vec3 v{};
+    double n = 0.0;
+  };
+  /// The gradient signedDistance() gives from a scan's minimum.
+  [[nodiscard]] Vec3 direction(const Nearest& nearest) const;
+  /// signedDistance() over the capsules `ids` (ascending) only; `nearest` (optional): the
+  /// minimising capsule.
   bool distanceAmong(const Vec3& p, std::span<const std::uint32_t> ids, double& sd,
-                     Vec3* grad) const;
+                     Nearest* nearest) const;
   /// A value already known at the projection's start point.
   struct Eval0 {
     double f;
