@@ -41,6 +41,14 @@ double segmentDistance(const Vec3& p, const Capsule& c, Vec3& closest) {
   return dist(p, closest);
 }
 
+// static_cast<long long>(std::floor(x)) for finite x within the range of long long, without the
+// call into libm (x86-64 has no rounding instruction before SSE4.1): the grid look-up starts
+// every projection, and three calls serialise its divisions.
+[[gnu::always_inline]] inline long long floorIndex(double x) {
+  const auto i = static_cast<long long>(x);  // truncated towards zero
+  return static_cast<double>(i) > x ? i - 1 : i;
+}
+
 // Margin (mm) of the bound test against rounding: the bound and the distance are computed in
 // double, each off by far less than this for coordinates below 1e6 mm.
 constexpr double kBoundTol = 1e-6;
@@ -73,6 +81,35 @@ bool addPlane(std::vector<Vec3>& planes, const Vec3& n) {
 }  // namespace
 
 // ---- SweptBoundary -----------------------------------------------------------------------
+
+// The grid look-up, inlined into every query (a call each cost more than the look-up).
+[[gnu::always_inline]] inline std::size_t SweptBoundary::slotOf(long long key) const {
+  // A full 64-bit mixer: the keys differ in a few bits far apart.
+  auto u = static_cast<std::uint64_t>(key);
+  u ^= u >> 31;
+  u *= 0x7FB5D329728EA185ull;
+  u ^= u >> 27;
+  u *= 0x81DADEF4BC2DD44Dull;
+  u ^= u >> 33;
+  const std::size_t mask = grid_.size() - 1;
+  std::size_t i = u & mask;
+  while (!grid_[i].ids.empty() && grid_[i].key != key) i = (i + 1) & mask;
+  return i;
+}
+
+[[gnu::always_inline]] inline long long SweptBoundary::key(long long i, long long j,
+                                                           long long k) const {
+  constexpr long long kOff = 1LL << 20;
+  return ((i + kOff) << 42) ^ ((j + kOff) << 21) ^ (k + kOff);
+}
+
+[[gnu::always_inline]] inline const std::vector<std::uint32_t>* SweptBoundary::cellOf(
+    const Vec3& p) const {
+  if (capsules_.empty() || grid_.empty()) return nullptr;
+  const GridCell& g = grid_[slotOf(
+      key(floorIndex(p[0] / cell_), floorIndex(p[1] / cell_), floorIndex(p[2] / cell_)))];
+  return g.ids.empty() ? nullptr : &g.ids;
+}
 
 SweptBoundary::SweptBoundary(std::span<const Capsule> capsules, double reach) : reach_(reach) {
   double maxR = 1.0;
@@ -109,8 +146,8 @@ void SweptBoundary::insert(std::uint32_t id) {
   const double pad = c.radius + 3.0 * reach_;
   long long lo[3], hi[3];
   for (int d = 0; d < 3; ++d) {
-    lo[d] = static_cast<long long>(std::floor((std::min(c.a[d], c.b[d]) - pad) / cell_));
-    hi[d] = static_cast<long long>(std::floor((std::max(c.a[d], c.b[d]) + pad) / cell_));
+    lo[d] = floorIndex((std::min(c.a[d], c.b[d]) - pad) / cell_);
+    hi[d] = floorIndex((std::max(c.a[d], c.b[d]) + pad) / cell_);
   }
   for (long long i = lo[0]; i <= hi[0]; ++i) {
     for (long long j = lo[1]; j <= hi[1]; ++j) {
@@ -136,36 +173,9 @@ void SweptBoundary::insert(std::uint32_t id) {
   }
 }
 
-std::size_t SweptBoundary::slotOf(long long key) const {
-  // A full 64-bit mixer: the keys differ in a few bits far apart.
-  auto u = static_cast<std::uint64_t>(key);
-  u ^= u >> 31;
-  u *= 0x7FB5D329728EA185ull;
-  u ^= u >> 27;
-  u *= 0x81DADEF4BC2DD44Dull;
-  u ^= u >> 33;
-  const std::size_t mask = grid_.size() - 1;
-  std::size_t i = u & mask;
-  while (!grid_[i].ids.empty() && grid_[i].key != key) i = (i + 1) & mask;
-  return i;
-}
-
 double SweptBoundary::segmentDistance(const Vec3& p, std::uint32_t id, Vec3& closest) const {
   const Segment& s = segments_[id];
   return segmentDistanceOf(p, s.a, s.ab, s.l2, closest);
-}
-
-long long SweptBoundary::key(long long i, long long j, long long k) const {
-  constexpr long long kOff = 1LL << 20;
-  return ((i + kOff) << 42) ^ ((j + kOff) << 21) ^ (k + kOff);
-}
-
-const std::vector<std::uint32_t>* SweptBoundary::cellOf(const Vec3& p) const {
-  if (capsules_.empty() || grid_.empty()) return nullptr;
-  const GridCell& g = grid_[slotOf(key(static_cast<long long>(std::floor(p[0] / cell_)),
-                                       static_cast<long long>(std::floor(p[1] / cell_)),
-                                       static_cast<long long>(std::floor(p[2] / cell_))))];
-  return g.ids.empty() ? nullptr : &g.ids;
 }
 
 Vec3 SweptBoundary::direction(const Nearest& nearest) const {

@@ -69,9 +69,9 @@ class SweptBoundary {
                std::span<const std::uint32_t> near, double sdAtP, const Vec3& gradAtP) const;
 
  private:
-  [[nodiscard]] long long key(long long i, long long j, long long k) const;
+  [[nodiscard]] inline long long key(long long i, long long j, long long k) const;
   void insert(std::uint32_t id);
-  [[nodiscard]] const std::vector<std::uint32_t>* cellOf(const Vec3& p) const;
+  [[nodiscard]] inline const std::vector<std::uint32_t>* cellOf(const Vec3& p) const;
   /// The minimising capsule of a scan, kept so that its unit gradient is computed only where a
   /// caller uses it (a converged projection does not): p - q for its closest axis point q, and
   /// |p - q| (the segment distance, the same bits as norm(p - q)).
@@ -96,7 +96,7 @@ class SweptBoundary {
                    double* guard, const Eval& signedDist, const Eval0* first = nullptr) const;
   /// Grid cell (i, j, k) -> slot of grid_ (open addressing, linear probing, at most half full;
   /// a slot is free when its list is empty).
-  [[nodiscard]] std::size_t slotOf(long long key) const;
+  [[nodiscard]] inline std::size_t slotOf(long long key) const;
   /// Per capsule, what its distance needs (one cache line): a, b - a and |b - a|^2, computed
   /// once as the distance computed them per query, so every result is the same bit for bit.
   struct alignas(64) Segment {
