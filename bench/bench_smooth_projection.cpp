@@ -2,15 +2,15 @@
 // bench_smooth_projection MESH.vtu|cube12 [RADIUS_MM] [STEPS] [REPEATS]: nanoseconds per smooth
 // projection (SmoothProjector::move) of the corners a renderer projects on the stroke of
 // tetdrill-render-bench (issue 16). The stroke is the same (+x side, mid height and depth, steps
-// of 0.4 radius); after each step the corners of the visible triangles in the changed render
-// cells that no earlier step showed in the same root (the new cut wall, what the renderer's
-// corner cache misses) are recorded with their constraint. Then the steps are replayed: per
-// step the capsule is added and that step's corners are projected (with a guard, as the
-// renderer's cache asks), timed in this thread's CPU time. The first step that changes the
-// surface is left out (it projects every original-surface corner of its roots once, as the
-// renderer's first update does). Prints one JSON line with the median over the repeats and a
-// fingerprint of every result (position and guard bits) to compare two builds. Never fails on
-// timing.
+// of 0.4 radius); after each step the capsule is recorded (when it changed the surface, as the
+// renderer does) and the corners of the visible triangles in the changed render cells that no
+// earlier step showed in the same root (the new cut wall, what the renderer's corner cache misses)
+// are recorded with their constraint. Then the steps are replayed: per step the capsule is added
+// and that step's corners are projected (with a guard, as the renderer's cache asks), timed in this
+// thread's CPU time. The first step that changes the surface is left out (it projects every
+// original-surface corner of its roots once, as the renderer's first update does). Prints one JSON
+// line with the median over the repeats and a fingerprint of every result (position and guard bits)
+// to compare two builds. Never fails on timing.
 #include <time.h>
 
 #include <algorithm>
@@ -122,6 +122,8 @@ int main(int argc, char** argv) {
       const core::Capsule cap{prev, c, r};
       prev = c;
       const core::StepResult res = mesh.erode(cap);
+      // As the renderer: a step that changes no root adds no capsule.
+      if (res.changedRoots.empty()) continue;
       caps.push_back(cap);
       scratch.clear();
       for (std::size_t k = 0; k < res.changedRoots.size(); ++k)
