@@ -4,6 +4,7 @@
 // cut vertices onto that boundary, rim vertices within the original surface).
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "smooth_surface_internal.h"
@@ -229,6 +230,41 @@ bool SweptBoundary::distanceAmong(const Vec3& p, std::span<const std::uint32_t> 
   return scan([&](std::uint32_t id) { return beyond(p, bounds_[id], limit); });
 }
 
+bool SweptBoundary::distanceBounded(const Vec3& x, double r, std::span<const std::uint32_t> ids,
+                                    std::span<const double> atP, std::size_t seed, double& sd,
+                                    Nearest* nearest) const {
+  if (ids.empty()) return false;
+  // The signed distance of a capsule is 1-Lipschitz: d_C(x) >= d_C(p) - |x - p|. The seed's exact
+  // value at x bounds the minimum from above, and a capsule whose lower bound exceeds it (with
+  // a margin for rounding) is above the minimum: the plain scan over the rest picks the same
+  // first minimum.
+  Vec3 q0{};
+  const double n0 = segmentDistance(x, ids[seed], q0);
+  const double d0 = n0 - segments_[ids[seed]].radius;
+  const double skipAbove = d0 + r + kBoundTol;
+  double best = std::numeric_limits<double>::infinity();
+  Nearest found;
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    Vec3 q = q0;
+    double n = n0;
+    if (i != seed) {
+      if (atP[i] > skipAbove) continue;
+      n = segmentDistance(x, ids[i], q);
+    }
+    const double d = n - segments_[ids[i]].radius;
+    if (d < best) {
+      best = d;
+      found.id = ids[i];
+      found.v = sub(x, q);
+      found.n = n;
+    }
+  }
+  if (!(best <= reach_)) return false;
+  sd = best;
+  if (nearest) *nearest = found;
+  return true;
+}
+
 bool SweptBoundary::signedDistance(const Vec3& p, double& sd, Vec3* grad) const {
   // A cell lists its capsules in ascending order, and holds every capsule within reach of its
   // points: the minimum (the first one on ties) is the same whichever superset is scanned.
@@ -246,6 +282,18 @@ bool SweptBoundary::nearCapsules(const Vec3& p, double extra, std::vector<std::u
 
 bool SweptBoundary::nearCapsules(const Vec3& p, double extra, std::vector<std::uint32_t>& ids,
                                  double& sd, Vec3* grad) const {
+  return nearCapsulesWith(p, extra, ids, sd, grad, [](double /*d*/) {});
+}
+
+bool SweptBoundary::nearCapsules(const Vec3& p, double extra, std::vector<std::uint32_t>& ids,
+                                 std::vector<double>& distances, double& sd, Vec3* grad) const {
+  distances.clear();
+  return nearCapsulesWith(p, extra, ids, sd, grad, [&](double d) { distances.push_back(d); });
+}
+
+template <class Listed>
+bool SweptBoundary::nearCapsulesWith(const Vec3& p, double extra, std::vector<std::uint32_t>& ids,
+                                     double& sd, Vec3* grad, const Listed& listed) const {
   ids.clear();
   const std::vector<std::uint32_t>* cell = cellOf(p);
   if (cell == nullptr) return false;
@@ -267,7 +315,10 @@ bool SweptBoundary::nearCapsules(const Vec3& p, double extra, std::vector<std::u
       found.v = sub(p, q);
       found.n = n;
     }
-    if (d <= within) ids.push_back(id);
+    if (d <= within) {
+      ids.push_back(id);
+      listed(d);
+    }
   }
   if (!(best <= reach_)) return false;
   sd = best;
@@ -301,6 +352,24 @@ bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims,
       &first);
 }
 
+bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
+                            double* guard, std::span<const std::uint32_t> near,
+                            std::span<const double> nearAtP, double sdAtP,
+                            const Vec3& gradAtP) const {
+  // p's nearest capsule (the first with its value) is the seed: near x it is usually the
+  // nearest again, so its value skips the others.
+  std::size_t seed = 0;
+  while (seed + 1 < nearAtP.size() && !(nearAtP[seed] == sdAtP)) ++seed;
+  const Eval0 first{sdAtP, gradAtP};
+  const Vec3 start = p;
+  return projectWith(
+      p, basis, dims, maxMove, guard,
+      [this, near, nearAtP, seed, &start](const Vec3& x, double& f, Nearest* g) {
+        return distanceBounded(x, dist(x, start), near, nearAtP, seed, f, g);
+      },
+      &first);
+}
+
 template <class Eval>
 bool SweptBoundary::projectWith(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
                                 double* guard, const Eval& signedDist, const Eval0* first) const {
@@ -319,6 +388,12 @@ bool SweptBoundary::projectWith(Vec3& p, const std::array<Vec3, 3>& basis, int d
     return ok;
   };
   if (dims <= 0) return done(false);
+  // A free vertex (the three axes, as freeBasis() gives them): the component of g in the space,
+  // sum_k basis[k] (g . basis[k]), is g_i * 1 plus zeros in each coordinate, so exactly g_i + 0
+  // (the sum of zeros is +0 whatever their signs). Formed so, it takes three dependent
+  // products and sums off the chain every Newton step waits on.
+  constexpr std::array<Vec3, 3> kAxes{Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}};
+  const bool axes = dims == 3 && std::memcmp(basis.data(), kAxes.data(), sizeof basis) == 0;
   Vec3 x = p;
   bool converged = false;
   for (int iter = 0; iter < 16; ++iter) {
@@ -340,7 +415,11 @@ bool SweptBoundary::projectWith(Vec3& p, const std::array<Vec3, 3>& basis, int d
     }
     if (!known) g = direction(nearest);  // only now: a converged step never needs it
     Vec3 gt{0.0, 0.0, 0.0};
-    for (int k = 0; k < dims; ++k) gt = add(gt, scale(basis[k], dot(g, basis[k])));
+    if (axes) {
+      gt = {g[0] + 0.0, g[1] + 0.0, g[2] + 0.0};
+    } else {
+      for (int k = 0; k < dims; ++k) gt = add(gt, scale(basis[k], dot(g, basis[k])));
+    }
     const double gt2 = norm2(gt);
     if (gt2 < 1e-4) return done(false);  // the subspace grazes the boundary
     Vec3 step = scale(gt, -f / gt2);
@@ -484,15 +563,16 @@ bool SmoothProjector::moveAsking(Vec3& p, const SurfaceConstraint& c,
   // The capsules that can be near any point the projection evaluates (all within maxMove of p),
   // found once: the iterations look at those only (the same result, bit for bit).
   thread_local std::vector<std::uint32_t> near;
+  thread_local std::vector<double> nearAtP;
   double sd = 0.0;
   Vec3 grad{};
-  const bool isNear = swept_.nearCapsules(p, maxMove, near, sd, &grad);
+  const bool isNear = swept_.nearCapsules(p, maxMove, near, nearAtP, sd, &grad);
   // Decided by the value at p alone: only a capsule at least as close as that value changes it.
   if (guard) *guard = isNear ? sd : swept_.reach();
   if (!isNear || std::abs(sd) > band_) return false;
   // The rim question, only where the answer matters: an original-surface point outside the cut.
   if (c.planes > 0 && sd > 0 && !rimOutside(ctx)) return false;
-  return swept_.project(p, basis, dims, maxMove, guard, near, sd, grad);
+  return swept_.project(p, basis, dims, maxMove, guard, near, nearAtP, sd, grad);
 }
 
 }  // namespace tetdrill::core

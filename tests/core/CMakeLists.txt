@@ -43,12 +43,14 @@ tetdrill_add_gtest(tetdrill_parallel_erosion_tests
 # The threshold and pool test hooks (erosion.h, erosion_threads.h) are internal to core.
 target_include_directories(tetdrill_parallel_erosion_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 
-# The smooth cut's guard (issue 16: what renderers cache smooth corners by), random strokes.
+# The smooth cut's guard (issue 16: what renderers cache smooth corners by), random strokes, and
+# one projection's fast paths against the plain rule (its oracle uses core/src's helpers).
 tetdrill_add_gtest(tetdrill_smooth_guard_tests
-  SOURCES test_smooth_guard.cpp
+  SOURCES test_smooth_guard.cpp test_smooth_projection_fast.cpp
   LIBS tetdrill_core
   LABELS core
   TIMEOUT 300)
+target_include_directories(tetdrill_smooth_guard_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 
 # The Erase and Refine rules' paths, the classification's shortcut, the plane settle (issue 10):
 # internal API, so core/src is on the path.
