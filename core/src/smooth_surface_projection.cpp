@@ -3,8 +3,9 @@
 // capsules: signed distance and constrained projection) and the per-vertex rule (SmoothProjector:
 // cut vertices onto that boundary, rim vertices within the original surface).
 #include <algorithm>
+#include <bit>
 #include <cmath>
-#include <cstring>
+#include <cstdint>
 #include <limits>
 
 #include "smooth_surface_internal.h"
@@ -48,6 +49,18 @@ double segmentDistance(const Vec3& p, const Capsule& c, Vec3& closest) {
 [[gnu::always_inline]] inline long long floorIndex(double x) {
   const auto i = static_cast<long long>(x);  // truncated towards zero
   return static_cast<double>(i) > x ? i - 1 : i;
+}
+
+// Whether `basis` is the three axes bit for bit (-0 is not 0 here), inlined: a call to memcmp
+// cost a tenth of a projection.
+[[gnu::always_inline]] inline bool isAxes(const std::array<Vec3, 3>& basis) {
+  bool same = true;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j)
+      same &= std::bit_cast<std::uint64_t>(basis[i][j]) ==
+              std::bit_cast<std::uint64_t>(i == j ? 1.0 : 0.0);
+  }
+  return same;
 }
 
 // Margin (mm) of the bound test against rounding: the bound and the distance are computed in
@@ -392,8 +405,7 @@ bool SweptBoundary::projectWith(Vec3& p, const std::array<Vec3, 3>& basis, int d
   // sum_k basis[k] (g . basis[k]), is g_i * 1 plus zeros in each coordinate, so exactly g_i + 0
   // (the sum of zeros is +0 whatever their signs). Formed so, it takes three dependent
   // products and sums off the chain every Newton step waits on.
-  constexpr std::array<Vec3, 3> kAxes{Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}};
-  const bool axes = dims == 3 && std::memcmp(basis.data(), kAxes.data(), sizeof basis) == 0;
+  const bool axes = dims == 3 && isAxes(basis);
   Vec3 x = p;
   bool converged = false;
   for (int iter = 0; iter < 16; ++iter) {
