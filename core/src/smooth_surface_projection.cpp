@@ -96,6 +96,11 @@ bool addPlane(std::vector<Vec3>& planes, const Vec3& n) {
 
 // ---- SweptBoundary -----------------------------------------------------------------------
 
+[[gnu::always_inline]] inline Vec3 SweptBoundary::direction(const Nearest& nearest) const {
+  return nearest.n > 1e-12 ? scale(nearest.v, 1.0 / nearest.n)
+                           : perpendicular(segments_[nearest.id].ab);
+}
+
 // The grid look-up, inlined into every query (a call each cost more than the look-up).
 [[gnu::always_inline]] inline std::size_t SweptBoundary::slotOf(long long key) const {
   // A full 64-bit mixer: the keys differ in a few bits far apart.
@@ -190,11 +195,6 @@ void SweptBoundary::insert(std::uint32_t id) {
 double SweptBoundary::segmentDistance(const Vec3& p, std::uint32_t id, Vec3& closest) const {
   const Segment& s = segments_[id];
   return segmentDistanceOf(p, s.a, s.ab, s.l2, closest);
-}
-
-Vec3 SweptBoundary::direction(const Nearest& nearest) const {
-  return nearest.n > 1e-12 ? scale(nearest.v, 1.0 / nearest.n)
-                           : perpendicular(segments_[nearest.id].ab);
 }
 
 bool SweptBoundary::distanceAmong(const Vec3& p, std::span<const std::uint32_t> ids, double& sd,

@@ -92,7 +92,7 @@ class SweptBoundary {
     double n = 0.0;
   };
   /// The gradient signedDistance() gives from a scan's minimum.
-  [[nodiscard]] Vec3 direction(const Nearest& nearest) const;
+  [[nodiscard]] inline Vec3 direction(const Nearest& nearest) const;
   /// signedDistance() over the capsules `ids` (ascending) only; `nearest` (optional): the
   /// minimising capsule.
   bool distanceAmong(const Vec3& p, std::span<const std::uint32_t> ids, double& sd,
