@@ -243,9 +243,9 @@ bool SweptBoundary::distanceAmong(const Vec3& p, std::span<const std::uint32_t> 
   return scan([&](std::uint32_t id) { return beyond(p, bounds_[id], limit); });
 }
 
-bool SweptBoundary::distanceBounded(const Vec3& x, double r, std::span<const std::uint32_t> ids,
-                                    std::span<const double> atP, std::size_t seed, double& sd,
-                                    Nearest* nearest) const {
+[[gnu::always_inline]] inline bool SweptBoundary::distanceBounded(
+    const Vec3& x, double r, std::span<const std::uint32_t> ids, std::span<const double> atP,
+    std::size_t seed, double& sd, Nearest* nearest) const {
   if (ids.empty()) return false;
   // The signed distance of a capsule is 1-Lipschitz: d_C(x) >= d_C(p) - |x - p|. The seed's exact
   // value at x bounds the minimum from above, and a capsule whose lower bound exceeds it (with

@@ -99,9 +99,9 @@ class SweptBoundary {
                      Nearest* nearest) const;
   /// distanceAmong() at x, |x - p| = `r`, given each capsule's distance at p (`atP`): the
   /// capsule ids[seed] first, then only those whose bound atP - r does not exceed its value.
-  bool distanceBounded(const Vec3& x, double r, std::span<const std::uint32_t> ids,
-                       std::span<const double> atP, std::size_t seed, double& sd,
-                       Nearest* nearest) const;
+  inline bool distanceBounded(const Vec3& x, double r, std::span<const std::uint32_t> ids,
+                              std::span<const double> atP, std::size_t seed, double& sd,
+                              Nearest* nearest) const;
   /// A value already known at the projection's start point.
   struct Eval0 {
     double f;
