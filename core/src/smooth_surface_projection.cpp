@@ -243,31 +243,33 @@ bool SweptBoundary::distanceAmong(const Vec3& p, std::span<const std::uint32_t> 
   return scan([&](std::uint32_t id) { return beyond(p, bounds_[id], limit); });
 }
 
-[[gnu::always_inline]] inline bool SweptBoundary::distanceBounded(
-    const Vec3& x, double r, std::span<const std::uint32_t> ids, std::span<const double> atP,
-    std::size_t seed, double& sd, Nearest* nearest) const {
-  if (ids.empty()) return false;
+[[gnu::always_inline]] inline bool SweptBoundary::distanceBounded(const Vec3& x, double r,
+                                                                  std::span<const NearCapsule> near,
+                                                                  std::size_t seed, double& sd,
+                                                                  Nearest* nearest) const {
+  if (near.empty()) return false;
   // The signed distance of a capsule is 1-Lipschitz: d_C(x) >= d_C(p) - |x - p|. The seed's exact
   // value at x bounds the minimum from above, and a capsule whose lower bound exceeds it (with
   // a margin for rounding) is above the minimum: the plain scan over the rest picks the same
   // first minimum.
   Vec3 q0{};
-  const double n0 = segmentDistance(x, ids[seed], q0);
-  const double d0 = n0 - segments_[ids[seed]].radius;
+  const double n0 = segmentDistance(x, near[seed].id, q0);
+  const double d0 = n0 - segments_[near[seed].id].radius;
   const double skipAbove = d0 + r + kBoundTol;
   double best = std::numeric_limits<double>::infinity();
   Nearest found;
-  for (std::size_t i = 0; i < ids.size(); ++i) {
+  for (std::size_t i = 0; i < near.size(); ++i) {
+    const std::uint32_t id = near[i].id;
     Vec3 q = q0;
     double n = n0;
     if (i != seed) {
-      if (atP[i] > skipAbove) continue;
-      n = segmentDistance(x, ids[i], q);
+      if (near[i].distance > skipAbove) continue;
+      n = segmentDistance(x, id, q);
     }
-    const double d = n - segments_[ids[i]].radius;
+    const double d = n - segments_[id].radius;
     if (d < best) {
       best = d;
-      found.id = ids[i];
+      found.id = id;
       found.v = sub(x, q);
       found.n = n;
     }
@@ -295,19 +297,22 @@ bool SweptBoundary::nearCapsules(const Vec3& p, double extra, std::vector<std::u
 
 bool SweptBoundary::nearCapsules(const Vec3& p, double extra, std::vector<std::uint32_t>& ids,
                                  double& sd, Vec3* grad) const {
-  return nearCapsulesWith(p, extra, ids, sd, grad, [](double /*d*/) {});
-}
-
-bool SweptBoundary::nearCapsules(const Vec3& p, double extra, std::vector<std::uint32_t>& ids,
-                                 std::vector<double>& distances, double& sd, Vec3* grad) const {
-  distances.clear();
-  return nearCapsulesWith(p, extra, ids, sd, grad, [&](double d) { distances.push_back(d); });
-}
-
-template <class Listed>
-bool SweptBoundary::nearCapsulesWith(const Vec3& p, double extra, std::vector<std::uint32_t>& ids,
-                                     double& sd, Vec3* grad, const Listed& listed) const {
   ids.clear();
+  return nearCapsulesWith(p, extra, sd, grad,
+                          [&](std::uint32_t id, double /*d*/) { ids.push_back(id); });
+}
+
+bool SweptBoundary::nearCapsules(const Vec3& p, double extra, std::vector<NearCapsule>& near,
+                                 double& sd, Vec3* grad) const {
+  near.clear();
+  return nearCapsulesWith(p, extra, sd, grad, [&](std::uint32_t id, double d) {
+    near.push_back({id, d});
+  });
+}
+
+template <class List>
+bool SweptBoundary::nearCapsulesWith(const Vec3& p, double extra, double& sd, Vec3* grad,
+                                     const List& list) const {
   const std::vector<std::uint32_t>* cell = cellOf(p);
   if (cell == nullptr) return false;
   // d_C(x) >= d_C(p) - |x - p|: a capsule near some x within `extra` of p has d_C(p) <= reach +
@@ -328,10 +333,7 @@ bool SweptBoundary::nearCapsulesWith(const Vec3& p, double extra, std::vector<st
       found.v = sub(p, q);
       found.n = n;
     }
-    if (d <= within) {
-      ids.push_back(id);
-      listed(d);
-    }
+    if (d <= within) list(id, d);
   }
   if (!(best <= reach_)) return false;
   sd = best;
@@ -366,19 +368,18 @@ bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims,
 }
 
 bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
-                            double* guard, std::span<const std::uint32_t> near,
-                            std::span<const double> nearAtP, double sdAtP,
+                            double* guard, std::span<const NearCapsule> near, double sdAtP,
                             const Vec3& gradAtP) const {
   // p's nearest capsule (the first with its value) is the seed: near x it is usually the
   // nearest again, so its value skips the others.
   std::size_t seed = 0;
-  while (seed + 1 < nearAtP.size() && !(nearAtP[seed] == sdAtP)) ++seed;
+  while (seed + 1 < near.size() && !(near[seed].distance == sdAtP)) ++seed;
   const Eval0 first{sdAtP, gradAtP};
   const Vec3 start = p;
   return projectWith(
       p, basis, dims, maxMove, guard,
-      [this, near, nearAtP, seed, &start](const Vec3& x, double& f, Nearest* g) {
-        return distanceBounded(x, dist(x, start), near, nearAtP, seed, f, g);
+      [this, near, seed, &start](const Vec3& x, double& f, Nearest* g) {
+        return distanceBounded(x, dist(x, start), near, seed, f, g);
       },
       &first);
 }
@@ -574,17 +575,16 @@ bool SmoothProjector::moveAsking(Vec3& p, const SurfaceConstraint& c,
   const double maxMove = dims == 3 ? 2.0 * band_ : band_;
   // The capsules that can be near any point the projection evaluates (all within maxMove of p),
   // found once: the iterations look at those only (the same result, bit for bit).
-  thread_local std::vector<std::uint32_t> near;
-  thread_local std::vector<double> nearAtP;
+  thread_local std::vector<SweptBoundary::NearCapsule> near;
   double sd = 0.0;
   Vec3 grad{};
-  const bool isNear = swept_.nearCapsules(p, maxMove, near, nearAtP, sd, &grad);
+  const bool isNear = swept_.nearCapsules(p, maxMove, near, sd, &grad);
   // Decided by the value at p alone: only a capsule at least as close as that value changes it.
   if (guard) *guard = isNear ? sd : swept_.reach();
   if (!isNear || std::abs(sd) > band_) return false;
   // The rim question, only where the answer matters: an original-surface point outside the cut.
   if (c.planes > 0 && sd > 0 && !rimOutside(ctx)) return false;
-  return swept_.project(p, basis, dims, maxMove, guard, near, nearAtP, sd, grad);
+  return swept_.project(p, basis, dims, maxMove, guard, near, sd, grad);
 }
 
 }  // namespace tetdrill::core

@@ -67,17 +67,20 @@ class SweptBoundary {
   /// again, the same result bit for bit.
   bool project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove, double* guard,
                std::span<const std::uint32_t> near, double sdAtP, const Vec3& gradAtP) const;
-  /// nearCapsules() that also gives each listed capsule's signed distance at p (`distances`,
-  /// parallel to `ids`).
-  bool nearCapsules(const Vec3& p, double extra, std::vector<std::uint32_t>& ids,
-                    std::vector<double>& distances, double& sd, Vec3* grad) const;
-  /// project() given that list and its distances at p: at a point x it evaluates, a capsule
-  /// whose distance at p minus |x - p| (a lower bound of its distance at x) exceeds the value
-  /// of p's nearest capsule at x is not computed (it can neither be the minimum nor tie with
-  /// it). The same result and guard bit for bit.
+  /// A capsule nearCapsules() lists, with its signed distance at the query point.
+  struct NearCapsule {
+    std::uint32_t id = 0;
+    double distance = 0.0;
+  };
+  /// nearCapsules() that also gives each listed capsule's signed distance at p.
+  bool nearCapsules(const Vec3& p, double extra, std::vector<NearCapsule>& near, double& sd,
+                    Vec3* grad) const;
+  /// project() given that list: at a point x it evaluates, a capsule whose distance at p minus
+  /// |x - p| (a lower bound of its distance at x) exceeds the value of p's nearest capsule at x
+  /// is not computed (it can neither be the minimum nor tie with it). The same result and guard
+  /// bit for bit.
   bool project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove, double* guard,
-               std::span<const std::uint32_t> near, std::span<const double> nearAtP, double sdAtP,
-               const Vec3& gradAtP) const;
+               std::span<const NearCapsule> near, double sdAtP, const Vec3& gradAtP) const;
 
  private:
   [[nodiscard]] inline long long key(long long i, long long j, long long k) const;
@@ -97,20 +100,20 @@ class SweptBoundary {
   /// minimising capsule.
   bool distanceAmong(const Vec3& p, std::span<const std::uint32_t> ids, double& sd,
                      Nearest* nearest) const;
-  /// distanceAmong() at x, |x - p| = `r`, given each capsule's distance at p (`atP`): the
-  /// capsule ids[seed] first, then only those whose bound atP - r does not exceed its value.
-  inline bool distanceBounded(const Vec3& x, double r, std::span<const std::uint32_t> ids,
-                              std::span<const double> atP, std::size_t seed, double& sd,
-                              Nearest* nearest) const;
+  /// distanceAmong() at x, |x - p| = `r`, over `near` (listed at p with their distances there):
+  /// the capsule near[seed] first, then only those whose bound distance - r does not exceed its
+  /// value.
+  inline bool distanceBounded(const Vec3& x, double r, std::span<const NearCapsule> near,
+                              std::size_t seed, double& sd, Nearest* nearest) const;
   /// A value already known at the projection's start point.
   struct Eval0 {
     double f;
     Vec3 grad;
   };
-  /// nearCapsules() calling `listed(d)` with each listed capsule's signed distance at p.
-  template <class Listed>
-  bool nearCapsulesWith(const Vec3& p, double extra, std::vector<std::uint32_t>& ids, double& sd,
-                        Vec3* grad, const Listed& listed) const;
+  /// nearCapsules() calling `list(id, d)` for each listed capsule and its signed distance at p.
+  template <class List>
+  bool nearCapsulesWith(const Vec3& p, double extra, double& sd, Vec3* grad,
+                        const List& list) const;
   template <class Eval>
   bool projectWith(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
                    double* guard, const Eval& signedDist, const Eval0* first = nullptr) const;
