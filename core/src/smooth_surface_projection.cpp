@@ -3,7 +3,9 @@
 // capsules: signed distance and constrained projection) and the per-vertex rule (SmoothProjector:
 // cut vertices onto that boundary, rim vertices within the original surface).
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "smooth_surface_internal.h"
@@ -41,6 +43,26 @@ double segmentDistance(const Vec3& p, const Capsule& c, Vec3& closest) {
   return dist(p, closest);
 }
 
+// static_cast<long long>(std::floor(x)) for finite x within the range of long long, without the
+// call into libm (x86-64 has no rounding instruction before SSE4.1): the grid look-up starts
+// every projection, and three calls serialise its divisions.
+[[gnu::always_inline]] inline long long floorIndex(double x) {
+  const auto i = static_cast<long long>(x);  // truncated towards zero
+  return static_cast<double>(i) > x ? i - 1 : i;
+}
+
+// Whether `basis` is the three axes bit for bit (-0 is not 0 here), inlined: a call to memcmp
+// cost a tenth of a projection.
+[[gnu::always_inline]] inline bool isAxes(const std::array<Vec3, 3>& basis) {
+  bool same = true;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j)
+      same &= std::bit_cast<std::uint64_t>(basis[i][j]) ==
+              std::bit_cast<std::uint64_t>(i == j ? 1.0 : 0.0);
+  }
+  return same;
+}
+
 // Margin (mm) of the bound test against rounding: the bound and the distance are computed in
 // double, each off by far less than this for coordinates below 1e6 mm.
 constexpr double kBoundTol = 1e-6;
@@ -73,6 +95,40 @@ bool addPlane(std::vector<Vec3>& planes, const Vec3& n) {
 }  // namespace
 
 // ---- SweptBoundary -----------------------------------------------------------------------
+
+[[gnu::always_inline]] inline Vec3 SweptBoundary::direction(const Nearest& nearest) const {
+  return nearest.n > 1e-12 ? scale(nearest.v, 1.0 / nearest.n)
+                           : perpendicular(segments_[nearest.id].ab);
+}
+
+// The grid look-up, inlined into every query (a call each cost more than the look-up).
+[[gnu::always_inline]] inline std::size_t SweptBoundary::slotOf(long long key) const {
+  // A full 64-bit mixer: the keys differ in a few bits far apart.
+  auto u = static_cast<std::uint64_t>(key);
+  u ^= u >> 31;
+  u *= 0x7FB5D329728EA185ull;
+  u ^= u >> 27;
+  u *= 0x81DADEF4BC2DD44Dull;
+  u ^= u >> 33;
+  const std::size_t mask = grid_.size() - 1;
+  std::size_t i = u & mask;
+  while (!grid_[i].ids.empty() && grid_[i].key != key) i = (i + 1) & mask;
+  return i;
+}
+
+[[gnu::always_inline]] inline long long SweptBoundary::key(long long i, long long j,
+                                                           long long k) const {
+  constexpr long long kOff = 1LL << 20;
+  return ((i + kOff) << 42) ^ ((j + kOff) << 21) ^ (k + kOff);
+}
+
+[[gnu::always_inline]] inline const std::vector<std::uint32_t>* SweptBoundary::cellOf(
+    const Vec3& p) const {
+  if (capsules_.empty() || grid_.empty()) return nullptr;
+  const GridCell& g = grid_[slotOf(
+      key(floorIndex(p[0] / cell_), floorIndex(p[1] / cell_), floorIndex(p[2] / cell_)))];
+  return g.ids.empty() ? nullptr : &g.ids;
+}
 
 SweptBoundary::SweptBoundary(std::span<const Capsule> capsules, double reach) : reach_(reach) {
   double maxR = 1.0;
@@ -109,8 +165,8 @@ void SweptBoundary::insert(std::uint32_t id) {
   const double pad = c.radius + 3.0 * reach_;
   long long lo[3], hi[3];
   for (int d = 0; d < 3; ++d) {
-    lo[d] = static_cast<long long>(std::floor((std::min(c.a[d], c.b[d]) - pad) / cell_));
-    hi[d] = static_cast<long long>(std::floor((std::max(c.a[d], c.b[d]) + pad) / cell_));
+    lo[d] = floorIndex((std::min(c.a[d], c.b[d]) - pad) / cell_);
+    hi[d] = floorIndex((std::max(c.a[d], c.b[d]) + pad) / cell_);
   }
   for (long long i = lo[0]; i <= hi[0]; ++i) {
     for (long long j = lo[1]; j <= hi[1]; ++j) {
@@ -136,60 +192,34 @@ void SweptBoundary::insert(std::uint32_t id) {
   }
 }
 
-std::size_t SweptBoundary::slotOf(long long key) const {
-  // A full 64-bit mixer: the keys differ in a few bits far apart.
-  auto u = static_cast<std::uint64_t>(key);
-  u ^= u >> 31;
-  u *= 0x7FB5D329728EA185ull;
-  u ^= u >> 27;
-  u *= 0x81DADEF4BC2DD44Dull;
-  u ^= u >> 33;
-  const std::size_t mask = grid_.size() - 1;
-  std::size_t i = u & mask;
-  while (!grid_[i].ids.empty() && grid_[i].key != key) i = (i + 1) & mask;
-  return i;
-}
-
 double SweptBoundary::segmentDistance(const Vec3& p, std::uint32_t id, Vec3& closest) const {
   const Segment& s = segments_[id];
   return segmentDistanceOf(p, s.a, s.ab, s.l2, closest);
 }
 
-long long SweptBoundary::key(long long i, long long j, long long k) const {
-  constexpr long long kOff = 1LL << 20;
-  return ((i + kOff) << 42) ^ ((j + kOff) << 21) ^ (k + kOff);
-}
-
-const std::vector<std::uint32_t>* SweptBoundary::cellOf(const Vec3& p) const {
-  if (capsules_.empty() || grid_.empty()) return nullptr;
-  const GridCell& g = grid_[slotOf(key(static_cast<long long>(std::floor(p[0] / cell_)),
-                                       static_cast<long long>(std::floor(p[1] / cell_)),
-                                       static_cast<long long>(std::floor(p[2] / cell_))))];
-  return g.ids.empty() ? nullptr : &g.ids;
-}
-
 bool SweptBoundary::distanceAmong(const Vec3& p, std::span<const std::uint32_t> ids, double& sd,
-                                  Vec3* grad) const {
+                                  Nearest* nearest) const {
   if (ids.empty()) return false;
-  // The plain scan (ascending, the first minimum on ties) over the capsules `skip` leaves.
+  // The plain scan (ascending, the first minimum on ties) over the capsules `skip` leaves. Only
+  // the minimum's offset is kept: its direction (a division) is formed once, by the caller.
   const auto scan = [&](const auto& skip) {
     double best = std::numeric_limits<double>::infinity();
-    Vec3 bestDir{0.0, 0.0, 1.0};
+    Nearest found;
     for (const std::uint32_t id : ids) {
       if (skip(id)) continue;
-      const Segment& c = segments_[id];
       Vec3 q{};
-      const double d = segmentDistance(p, id, q) - c.radius;
+      const double n = segmentDistance(p, id, q);
+      const double d = n - segments_[id].radius;
       if (d < best) {
         best = d;
-        const Vec3 v = sub(p, q);
-        const double n = norm(v);
-        bestDir = n > 1e-12 ? scale(v, 1.0 / n) : perpendicular(c.ab);
+        found.id = id;
+        found.v = sub(p, q);
+        found.n = n;
       }
     }
     if (!(best <= reach_)) return false;
     sd = best;
-    if (grad) *grad = bestDir;
+    if (nearest) *nearest = found;
     return true;
   };
   // A short list (a projection's near capsules): the plain scan itself is cheaper.
@@ -213,11 +243,51 @@ bool SweptBoundary::distanceAmong(const Vec3& p, std::span<const std::uint32_t> 
   return scan([&](std::uint32_t id) { return beyond(p, bounds_[id], limit); });
 }
 
+[[gnu::always_inline]] inline bool SweptBoundary::distanceBounded(const Vec3& x, double r,
+                                                                  std::span<const NearCapsule> near,
+                                                                  std::size_t seed, double& sd,
+                                                                  Nearest* nearest) const {
+  if (near.empty()) return false;
+  // The signed distance of a capsule is 1-Lipschitz: d_C(x) >= d_C(p) - |x - p|. The seed's exact
+  // value at x bounds the minimum from above, and a capsule whose lower bound exceeds it (with
+  // a margin for rounding) is above the minimum: the plain scan over the rest picks the same
+  // first minimum.
+  Vec3 q0{};
+  const double n0 = segmentDistance(x, near[seed].id, q0);
+  const double d0 = n0 - segments_[near[seed].id].radius;
+  const double skipAbove = d0 + r + kBoundTol;
+  double best = std::numeric_limits<double>::infinity();
+  Nearest found;
+  for (std::size_t i = 0; i < near.size(); ++i) {
+    const std::uint32_t id = near[i].id;
+    Vec3 q = q0;
+    double n = n0;
+    if (i != seed) {
+      if (near[i].distance > skipAbove) continue;
+      n = segmentDistance(x, id, q);
+    }
+    const double d = n - segments_[id].radius;
+    if (d < best) {
+      best = d;
+      found.id = id;
+      found.v = sub(x, q);
+      found.n = n;
+    }
+  }
+  if (!(best <= reach_)) return false;
+  sd = best;
+  if (nearest) *nearest = found;
+  return true;
+}
+
 bool SweptBoundary::signedDistance(const Vec3& p, double& sd, Vec3* grad) const {
   // A cell lists its capsules in ascending order, and holds every capsule within reach of its
   // points: the minimum (the first one on ties) is the same whichever superset is scanned.
   const std::vector<std::uint32_t>* ids = cellOf(p);
-  return ids != nullptr && distanceAmong(p, *ids, sd, grad);
+  Nearest nearest;
+  if (ids == nullptr || !distanceAmong(p, *ids, sd, grad ? &nearest : nullptr)) return false;
+  if (grad) *grad = direction(nearest);
+  return true;
 }
 
 bool SweptBoundary::nearCapsules(const Vec3& p, double extra, std::vector<std::uint32_t>& ids,
@@ -228,40 +298,55 @@ bool SweptBoundary::nearCapsules(const Vec3& p, double extra, std::vector<std::u
 bool SweptBoundary::nearCapsules(const Vec3& p, double extra, std::vector<std::uint32_t>& ids,
                                  double& sd, Vec3* grad) const {
   ids.clear();
+  return nearCapsulesWith(p, extra, sd, grad,
+                          [&](std::uint32_t id, double /*d*/) { ids.push_back(id); });
+}
+
+bool SweptBoundary::nearCapsules(const Vec3& p, double extra, std::vector<NearCapsule>& near,
+                                 double& sd, Vec3* grad) const {
+  near.clear();
+  return nearCapsulesWith(p, extra, sd, grad, [&](std::uint32_t id, double d) {
+    near.push_back({id, d});
+  });
+}
+
+template <class List>
+bool SweptBoundary::nearCapsulesWith(const Vec3& p, double extra, double& sd, Vec3* grad,
+                                     const List& list) const {
   const std::vector<std::uint32_t>* cell = cellOf(p);
   if (cell == nullptr) return false;
   // d_C(x) >= d_C(p) - |x - p|: a capsule near some x within `extra` of p has d_C(p) <= reach +
   // extra (a margin for rounding).
   const double within = reach_ + extra + 1e-9;
   double best = std::numeric_limits<double>::infinity();
-  Vec3 bestDir{0.0, 0.0, 1.0};
+  Nearest found;
   for (const std::uint32_t id : *cell) {
     // A capsule beyond `within` is not listed, and only changes sd when sd > reach (false).
     if (beyond(p, bounds_[id], within)) continue;
-    const Segment& c = segments_[id];
     Vec3 q{};
-    const double d = segmentDistance(p, id, q) - c.radius;
+    const double n = segmentDistance(p, id, q);
+    const double d = n - segments_[id].radius;
     if (d < best) {
+      // As distanceAmong: the first minimum (it is listed: d <= reach < within).
       best = d;
-      // As distanceAmong: the first minimum's direction (it is listed: d <= reach < within).
-      if (grad) {
-        const Vec3 v = sub(p, q);
-        const double n = norm(v);
-        bestDir = n > 1e-12 ? scale(v, 1.0 / n) : perpendicular(c.ab);
-      }
+      found.id = id;
+      found.v = sub(p, q);
+      found.n = n;
     }
-    if (d <= within) ids.push_back(id);
+    if (d <= within) list(id, d);
   }
   if (!(best <= reach_)) return false;
   sd = best;
-  if (grad) *grad = bestDir;
+  if (grad) *grad = direction(found);
   return true;
 }
 
 bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
                             double* guard) const {
-  return projectWith(p, basis, dims, maxMove, guard,
-                     [this](const Vec3& x, double& f, Vec3* g) { return signedDistance(x, f, g); });
+  return projectWith(p, basis, dims, maxMove, guard, [this](const Vec3& x, double& f, Nearest* g) {
+    const std::vector<std::uint32_t>* ids = cellOf(x);
+    return ids != nullptr && distanceAmong(x, *ids, f, g);
+  });
 }
 
 bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
@@ -269,7 +354,7 @@ bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims,
   // Every point evaluated is within maxMove of p (see projectWith).
   return projectWith(
       p, basis, dims, maxMove, guard,
-      [this, near](const Vec3& x, double& f, Vec3* g) { return distanceAmong(x, near, f, g); });
+      [this, near](const Vec3& x, double& f, Nearest* g) { return distanceAmong(x, near, f, g); });
 }
 
 bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
@@ -278,7 +363,24 @@ bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims,
   const Eval0 first{sdAtP, gradAtP};
   return projectWith(
       p, basis, dims, maxMove, guard,
-      [this, near](const Vec3& x, double& f, Vec3* g) { return distanceAmong(x, near, f, g); },
+      [this, near](const Vec3& x, double& f, Nearest* g) { return distanceAmong(x, near, f, g); },
+      &first);
+}
+
+bool SweptBoundary::project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
+                            double* guard, std::span<const NearCapsule> near, double sdAtP,
+                            const Vec3& gradAtP) const {
+  // p's nearest capsule (the first with its value) is the seed: near x it is usually the
+  // nearest again, so its value skips the others.
+  std::size_t seed = 0;
+  while (seed + 1 < near.size() && !(near[seed].distance == sdAtP)) ++seed;
+  const Eval0 first{sdAtP, gradAtP};
+  const Vec3 start = p;
+  return projectWith(
+      p, basis, dims, maxMove, guard,
+      [this, near, seed, &start](const Vec3& x, double& f, Nearest* g) {
+        return distanceBounded(x, dist(x, start), near, seed, f, g);
+      },
       &first);
 }
 
@@ -290,7 +392,7 @@ bool SweptBoundary::projectWith(Vec3& p, const std::array<Vec3, 3>& basis, int d
   // evaluated x, and d_C(x) >= d_C(p) - |x - p|. The Newton iterates approach the boundary, so f
   // falls as |x - p| grows: the sum stays near |sd(p)|, about half of max f + max |x - p|.
   double worst = -std::numeric_limits<double>::infinity();
-  auto eval = [&](const Vec3& x, double& f, Vec3* g) {
+  auto eval = [&](const Vec3& x, double& f, Nearest* g) {
     const bool near = signedDist(x, f, g);
     worst = std::max(worst, (near ? f : reach_) + dist(x, p));
     return near;
@@ -300,25 +402,37 @@ bool SweptBoundary::projectWith(Vec3& p, const std::array<Vec3, 3>& basis, int d
     return ok;
   };
   if (dims <= 0) return done(false);
+  // A free vertex (the three axes, as freeBasis() gives them): the component of g in the space,
+  // sum_k basis[k] (g . basis[k]), is g_i * 1 plus zeros in each coordinate, so exactly g_i + 0
+  // (the sum of zeros is +0 whatever their signs). Formed so, it takes three dependent
+  // products and sums off the chain every Newton step waits on.
+  const bool axes = dims == 3 && isAxes(basis);
   Vec3 x = p;
   bool converged = false;
   for (int iter = 0; iter < 16; ++iter) {
     double f = 0.0;
     Vec3 g{};
-    if (iter == 0 && first != nullptr) {
+    Nearest nearest;
+    const bool known = iter == 0 && first != nullptr;
+    if (known) {
       // The value at p, known (nearCapsules): what eval(p) gives, bit for bit.
       f = first->f;
       g = first->grad;
       worst = std::max(worst, f + dist(x, p));
-    } else if (!eval(x, f, &g)) {
+    } else if (!eval(x, f, &nearest)) {
       return done(false);
     }
     if (std::abs(f) < 1e-10) {
       converged = true;  // evaluated at x just now: the check below would give the same
       break;
     }
+    if (!known) g = direction(nearest);  // only now: a converged step never needs it
     Vec3 gt{0.0, 0.0, 0.0};
-    for (int k = 0; k < dims; ++k) gt = add(gt, scale(basis[k], dot(g, basis[k])));
+    if (axes) {
+      gt = {g[0] + 0.0, g[1] + 0.0, g[2] + 0.0};
+    } else {
+      for (int k = 0; k < dims; ++k) gt = add(gt, scale(basis[k], dot(g, basis[k])));
+    }
     const double gt2 = norm2(gt);
     if (gt2 < 1e-4) return done(false);  // the subspace grazes the boundary
     Vec3 step = scale(gt, -f / gt2);
@@ -461,7 +575,7 @@ bool SmoothProjector::moveAsking(Vec3& p, const SurfaceConstraint& c,
   const double maxMove = dims == 3 ? 2.0 * band_ : band_;
   // The capsules that can be near any point the projection evaluates (all within maxMove of p),
   // found once: the iterations look at those only (the same result, bit for bit).
-  thread_local std::vector<std::uint32_t> near;
+  thread_local std::vector<SweptBoundary::NearCapsule> near;
   double sd = 0.0;
   Vec3 grad{};
   const bool isNear = swept_.nearCapsules(p, maxMove, near, sd, &grad);

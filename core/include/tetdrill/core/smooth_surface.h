@@ -67,25 +67,59 @@ class SweptBoundary {
   /// again, the same result bit for bit.
   bool project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove, double* guard,
                std::span<const std::uint32_t> near, double sdAtP, const Vec3& gradAtP) const;
+  /// A capsule nearCapsules() lists, with its signed distance at the query point.
+  struct NearCapsule {
+    std::uint32_t id = 0;
+    double distance = 0.0;
+  };
+  /// nearCapsules() that also gives each listed capsule's signed distance at p.
+  bool nearCapsules(const Vec3& p, double extra, std::vector<NearCapsule>& near, double& sd,
+                    Vec3* grad) const;
+  /// project() given that list: at a point x it evaluates, a capsule whose distance at p minus
+  /// |x - p| (a lower bound of its distance at x) exceeds the value of p's nearest capsule at x
+  /// is not computed (it can neither be the minimum nor tie with it). The same result and guard
+  /// bit for bit.
+  bool project(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove, double* guard,
+               std::span<const NearCapsule> near, double sdAtP, const Vec3& gradAtP) const;
 
  private:
-  [[nodiscard]] long long key(long long i, long long j, long long k) const;
+  [[nodiscard]] inline long long key(long long i, long long j, long long k) const;
   void insert(std::uint32_t id);
-  [[nodiscard]] const std::vector<std::uint32_t>* cellOf(const Vec3& p) const;
-  /// signedDistance() over the capsules `ids` (ascending) only.
+  [[nodiscard]] inline const std::vector<std::uint32_t>* cellOf(const Vec3& p) const;
+  /// The minimising capsule of a scan, kept so that its unit gradient is computed only where a
+  /// caller uses it (a converged projection does not): p - q for its closest axis point q, and
+  /// |p - q| (the segment distance, the same bits as norm(p - q)).
+  struct Nearest {
+    std::uint32_t id = 0;
+    Vec3 v{};
+    double n = 0.0;
+  };
+  /// The gradient signedDistance() gives from a scan's minimum.
+  [[nodiscard]] inline Vec3 direction(const Nearest& nearest) const;
+  /// signedDistance() over the capsules `ids` (ascending) only; `nearest` (optional): the
+  /// minimising capsule.
   bool distanceAmong(const Vec3& p, std::span<const std::uint32_t> ids, double& sd,
-                     Vec3* grad) const;
+                     Nearest* nearest) const;
+  /// distanceAmong() at x, |x - p| = `r`, over `near` (listed at p with their distances there):
+  /// the capsule near[seed] first, then only those whose bound distance - r does not exceed its
+  /// value.
+  inline bool distanceBounded(const Vec3& x, double r, std::span<const NearCapsule> near,
+                              std::size_t seed, double& sd, Nearest* nearest) const;
   /// A value already known at the projection's start point.
   struct Eval0 {
     double f;
     Vec3 grad;
   };
+  /// nearCapsules() calling `list(id, d)` for each listed capsule and its signed distance at p.
+  template <class List>
+  bool nearCapsulesWith(const Vec3& p, double extra, double& sd, Vec3* grad,
+                        const List& list) const;
   template <class Eval>
   bool projectWith(Vec3& p, const std::array<Vec3, 3>& basis, int dims, double maxMove,
                    double* guard, const Eval& signedDist, const Eval0* first = nullptr) const;
   /// Grid cell (i, j, k) -> slot of grid_ (open addressing, linear probing, at most half full;
   /// a slot is free when its list is empty).
-  [[nodiscard]] std::size_t slotOf(long long key) const;
+  [[nodiscard]] inline std::size_t slotOf(long long key) const;
   /// Per capsule, what its distance needs (one cache line): a, b - a and |b - a|^2, computed
   /// once as the distance computed them per query, so every result is the same bit for bit.
   struct alignas(64) Segment {
