@@ -313,6 +313,8 @@ std::size_t BoneScene::staleSmoothCells() const { return impl_->staleSmoothCells
 
 void BoneScene::setSmoothGuardSlack(double mm) { impl_->surface.setGuardSlack(mm); }
 
+void BoneScene::setSmoothCornerMemos(bool on) { impl_->surface.setCornerMemos(on); }
+
 void BoneScene::setSmoothRimFromCutFaces(bool on) {
   impl_->shading.setRimFromCutFaces(on);
   impl_->surface.clearSmoothCache();

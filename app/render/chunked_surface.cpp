@@ -70,9 +70,13 @@ void ChunkedSurface::RootTris::add(const core::VisibleTriangle& t, const Surface
 }
 
 void ChunkedSurface::RootTris::add(const core::VisibleTriangle& t, const SurfaceShading& shading,
-                                   const float pos9[9]) {
+                                   const float pos9[9], SurfaceShading::CornerMemo* const memo[3]) {
   float out[9];
-  shading.cornerNormals(t, out);
+  if (memo[0] != nullptr) {
+    shading.cornerNormals(t, out, memo);
+  } else {
+    shading.cornerNormals(t, out);
+  }
   pos.insert(pos.end(), pos9, pos9 + 9);
   nrm.insert(nrm.end(), out, out + 9);
   shading.orientShown(&pos[pos.size() - 9], &nrm[nrm.size() - 9]);  // a folded smooth triangle
@@ -157,8 +161,10 @@ void ChunkedSurface::extract(const core::HierarchicalMesh& mesh, std::uint32_t r
         return;
       }
       float pos[9];
-      self->smoothPositions(*smooth, t, *shading, pos);
-      rt->add(t, *shading, pos);
+      SurfaceShading::CornerMemo* memo[3];
+      self->smoothPositions(*smooth, t, *shading, pos, memo);
+      if (!self->cornerMemos_) memo[0] = nullptr;
+      rt->add(t, *shading, pos, memo);
     }
   };
   CacheSink sink;
@@ -190,8 +196,10 @@ void ChunkedSurface::replaceCells(std::uint32_t r, std::uint64_t cells,
       continue;
     }
     float pos[9];
-    smoothPositions(*sc, t, shading, pos);
-    rt.add(t, shading, pos);
+    SurfaceShading::CornerMemo* memo[3];
+    smoothPositions(*sc, t, shading, pos, memo);
+    if (!cornerMemos_) memo[0] = nullptr;
+    rt.add(t, shading, pos, memo);
   }
 }
 

@@ -105,6 +105,9 @@ class ChunkedSurface {
   /// For tests: every guard cached from now on is shifted by `mm` (negative: too small, so the
   /// cache goes stale and must differ from a from-scratch extraction).
   void setGuardSlack(double mm) { guardSlack_ = mm; }
+  /// For tests: false shades every smooth triangle without the cached corners' memos
+  /// (SurfaceShading::CornerMemo), as the exact faces are shaded; the same result bit for bit.
+  void setCornerMemos(bool on) { cornerMemos_ = on; }
 
   /// Triangles of all chunks.
   [[nodiscard]] std::size_t totalTriangles() const;
@@ -142,17 +145,20 @@ class ChunkedSurface {
     void drop(std::uint64_t cells);
     /// Shades `t` and appends it.
     void add(const core::VisibleTriangle& t, const SurfaceShading& shading);
-    /// The same with the corner positions given (9 values).
-    void add(const core::VisibleTriangle& t, const SurfaceShading& shading, const float pos9[9]);
+    /// The same with the corner positions given (9 values) and the corners' memos (none when
+    /// memo[0] is null).
+    void add(const core::VisibleTriangle& t, const SurfaceShading& shading, const float pos9[9],
+             SurfaceShading::CornerMemo* const memo[3]);
   };
   /// One smooth corner of a root (invalidateSmooth): its exact position (the key), shown
-  /// position, guard and the render cells of the triangles that used it.
+  /// position, guard, the render cells of the triangles that used it, and what the shading
+  /// keeps of it (its capsule normal; memo.simplex: SurfaceShading::cornerSimplex).
   struct SmoothCorner {
     core::Vec3 p{};
     double guard = 0.0;
     std::uint64_t cells = 0;  ///< render cells of the triangles that used it
     float moved[3] = {0.0f, 0.0f, 0.0f};
-    std::uint8_t simplex = 0;  ///< SurfaceShading::cornerSimplex
+    SurfaceShading::CornerMemo memo;
   };
   /// One root's smooth corners: a dense array (appended in extraction order, so the corners of
   /// one extraction share cache lines; removal moves the last one into the hole) and an open
@@ -180,9 +186,10 @@ class ChunkedSurface {
   static inline std::uint32_t cornerHash(const core::Vec3& p);
   Chunk& addChunk();
   /// The smooth positions of t's corners (9 values) from root r's cache `sc`, projected and
-  /// cached on a miss.
+  /// cached on a miss, and their memos (valid until the next call).
   void smoothPositions(SmoothCorners& sc, const core::VisibleTriangle& t,
-                       const SurfaceShading& shading, float pos[9]);
+                       const SurfaceShading& shading, float pos[9],
+                       SurfaceShading::CornerMemo* memo[3]);
 
   vtkRenderer* renderer_;
   std::vector<Chunk> chunks_;
@@ -202,6 +209,7 @@ class ChunkedSurface {
   std::size_t smoothProjections_ = 0;
   SurfaceWorkCounts counts_;  ///< projections: smoothProjections_
   double guardSlack_ = 0.0;
+  bool cornerMemos_ = true;
 };
 
 }  // namespace tetdrill::render

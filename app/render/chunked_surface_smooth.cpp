@@ -87,8 +87,12 @@ void ChunkedSurface::SmoothCorners::remove(std::size_t k) {
 
 // The one smooth-corner path of extract() (the mouse) and replaceCells() (a device session).
 void ChunkedSurface::smoothPositions(SmoothCorners& sc, const core::VisibleTriangle& t,
-                                     const SurfaceShading& shading, float pos[9]) {
+                                     const SurfaceShading& shading, float pos[9],
+                                     SurfaceShading::CornerMemo* memo[3]) {
   counts_.cornerLookups += 3;
+  // Room for three more entries first: no miss below grows the index (and with it the entries),
+  // so the memo pointers stay valid.
+  if (2 * (sc.entries.size() + 3) > sc.index.size()) sc.growIndex();
   for (int k = 0; k < 3; ++k) {
     const core::Vec3& p = t.corners[k];
     const std::uint32_t h = cornerHash(p);
@@ -98,7 +102,7 @@ void ChunkedSurface::smoothPositions(SmoothCorners& sc, const core::VisibleTrian
       const core::Vec3 m = shading.smoothCorner(t, k, guard);
       ++smoothProjections_;
       c = &sc.add(p, h);
-      c->simplex = SurfaceShading::cornerSimplex(t, k);
+      c->memo.simplex = SurfaceShading::cornerSimplex(t, k);
       for (int d = 0; d < 3; ++d) c->moved[d] = static_cast<float>(m[d]);
       c->guard = guard + guardSlack_;
       c->cells = 0;
@@ -106,6 +110,7 @@ void ChunkedSurface::smoothPositions(SmoothCorners& sc, const core::VisibleTrian
     }
     c->cells |= std::uint64_t{1} << t.cell;
     std::memcpy(&pos[3 * k], c->moved, sizeof c->moved);
+    memo[k] = &c->memo;
   }
 }
 
@@ -177,7 +182,7 @@ void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
         // capsule of this update). Where the shown position stays the same bit for bit, only the
         // guard changes and no cell is shaded again.
         double guard = 0.0;
-        const core::Vec3 mv = shading.smoothPoint(r, c.p, c.simplex, guard);
+        const core::Vec3 mv = shading.smoothPoint(r, c.p, c.memo.simplex, guard);
         ++smoothProjections_;
         ++counts_.projectedInPlace;
         c.guard = guard + guardSlack_;
@@ -232,7 +237,7 @@ void ChunkedSurface::updateRim(const SurfaceShading& shading,
       SmoothCorner* c = smooth_[r].find(pt.x, h);
       if (c == nullptr) continue;  // projected as a rim corner when it is first shaded
       double guard = 0.0;
-      const core::Vec3 mv = shading.smoothPoint(r, c->p, c->simplex, guard);
+      const core::Vec3 mv = shading.smoothPoint(r, c->p, c->memo.simplex, guard);
       ++smoothProjections_;
       c->guard = guard + guardSlack_;
       if (std::isfinite(c->guard)) maxGuard_ = std::max(maxGuard_, c->guard);

@@ -254,7 +254,24 @@ void SurfaceShading::beginRoot(std::uint32_t root) const {
 }
 
 void SurfaceShading::cornerNormals(const core::VisibleTriangle& t, float out[9]) const {
-  if (!t.onBoundary && smoothOn_ && smooth_ && rimFromCutFaces_) noteRimCorners(t);
+  shadeCorners<false>(t, out, nullptr);
+}
+
+void SurfaceShading::cornerNormals(const core::VisibleTriangle& t, float out[9],
+                                   CornerMemo* const memo[3]) const {
+  shadeCorners<true>(t, out, memo);
+}
+
+template <bool kMemo>
+void SurfaceShading::shadeCorners(const core::VisibleTriangle& t, float out[9],
+                                  CornerMemo* const memo[3]) const {
+  if (!t.onBoundary && smoothOn_ && smooth_ && rimFromCutFaces_) {
+    if constexpr (kMemo) {
+      noteRimCorners(t, memo);
+    } else {
+      noteRimCorners(t);
+    }
+  }
   const auto& c = t.corners;
   const double u[3] = {c[1][0] - c[0][0], c[1][1] - c[0][1], c[1][2] - c[0][2]};
   const double v[3] = {c[2][0] - c[0][0], c[2][1] - c[0][1], c[2][2] - c[0][2]};
@@ -279,9 +296,22 @@ void SurfaceShading::cornerNormals(const core::VisibleTriangle& t, float out[9])
         for (int d = 0; d < 3; ++d) n[d] += t.bary[k][j] * bn[j][d];
       }
     } else if (!eroded_.empty()) {
-      const CachedNormal& h = cachedCapsuleNormal(c[k]);
-      if (h.weight > 0.0)
-        for (int d = 0; d < 3; ++d) n[d] = (1.0 - h.weight) * fn[d] + h.weight * h.normal[d];
+      // The capsule normal of the exact corner: per extraction (cachedCapsuleNormal), or once
+      // in the corner's memo.
+      const double* hn = nullptr;
+      double hw = 0.0;
+      if constexpr (kMemo) {
+        CornerMemo& m = *memo[k];
+        if (m.capsules != eroded_.size()) updateMemoNormal(m, c[k]);
+        hw = m.weight;
+        hn = m.normal;
+      } else {
+        const CachedNormal& h = cachedCapsuleNormal(c[k]);
+        hw = h.weight;
+        hn = h.normal;
+      }
+      if (hw > 0.0)
+        for (int d = 0; d < 3; ++d) n[d] = (1.0 - hw) * fn[d] + hw * hn[d];
     }
     double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     if (l <= 1e-12) {
@@ -357,52 +387,88 @@ void SurfaceShading::insertIntoGrid(std::uint32_t id) {
       for (long long k = lo[2]; k <= hi[2]; ++k) erodedGrid_[cellKey(i, j, k)].push_back(id);
 }
 
-double SurfaceShading::capsuleNormal(const double* x, double* n) const {
+[[gnu::always_inline]] inline void SurfaceShading::foldCapsuleNormal(const double* x,
+                                                                     std::uint32_t id,
+                                                                     double minBand, double& best,
+                                                                     double& bestW,
+                                                                     double* n) const {
+  const core::Capsule& c = eroded_[id];
+  // Full weight up to one band outside the capsule (where the vertices of kept limit
+  // sub-tets lie), fading to 0 across a second band.
+  const double band = std::max(c.radius * kSphereBand + kSphereBandMm, minBand);
+  const double reach = c.radius + 2.0 * band;
+  // Skipped without changing the result: the distance to the axis is at least the distance
+  // to its midpoint minus half its length, so such a capsule is beyond reach (margin 1e-6 mm
+  // for rounding).
+  const auto& bd = erodedBounds_[id];
+  const double mx = x[0] - bd[0], my = x[1] - bd[1], mz = x[2] - bd[2];
+  const double lim = reach + bd[3] + 1e-6;
+  if (mx * mx + my * my + mz * mz > lim * lim) return;
+  double ab[3], ax[3];
+  double len2 = 0.0, t = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    ab[k] = c.b[k] - c.a[k];
+    ax[k] = x[k] - c.a[k];
+    len2 += ab[k] * ab[k];
+    t += ab[k] * ax[k];
+  }
+  t = len2 > 0.0 ? std::clamp(t / len2, 0.0, 1.0) : 0.0;
+  double d[3], dist2 = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    d[k] = c.a[k] + t * ab[k] - x[k];  // towards the axis: out of the material
+    dist2 += d[k] * d[k];
+  }
+  if (dist2 > reach * reach || dist2 < 1e-18) return;
+  const double dist = std::sqrt(dist2);
+  const double w = std::clamp((reach - dist) / band, 0.0, 1.0);
+  // The capsule whose surface the vertex is closest to (largest dist/r) made the cut; the first
+  // of equal ones (capsules in the order they came).
+  const double score = w + dist / c.radius;
+  if (score > best) {
+    best = score;
+    bestW = w;
+    for (int k = 0; k < 3; ++k) n[k] = d[k] / dist;
+  }
+}
+
+[[gnu::always_inline]] inline double SurfaceShading::capsuleNormalScored(const double* x, double* n,
+                                                                         double& best) const {
+  best = -1.0;
   const auto it = erodedGrid_.find(cellKey(static_cast<long long>(std::floor(x[0] / gridCell_)),
                                            static_cast<long long>(std::floor(x[1] / gridCell_)),
                                            static_cast<long long>(std::floor(x[2] / gridCell_))));
   if (it == erodedGrid_.end()) return 0.0;
-  double best = -1.0;
   double bestW = 0.0;
-  for (std::uint32_t id : it->second) {
-    const core::Capsule& c = eroded_[id];
-    // Full weight up to one band outside the capsule (where the vertices of kept limit
-    // sub-tets lie), fading to 0 across a second band.
-    const double band = std::max(c.radius * kSphereBand + kSphereBandMm, minBand_);
-    const double reach = c.radius + 2.0 * band;
-    // Skipped without changing the result: the distance to the axis is at least the distance
-    // to its midpoint minus half its length, so such a capsule is beyond reach (margin 1e-6 mm
-    // for rounding).
-    const auto& bd = erodedBounds_[id];
-    const double mx = x[0] - bd[0], my = x[1] - bd[1], mz = x[2] - bd[2];
-    const double lim = reach + bd[3] + 1e-6;
-    if (mx * mx + my * my + mz * mz > lim * lim) continue;
-    double ab[3], ax[3];
-    double len2 = 0.0, t = 0.0;
-    for (int k = 0; k < 3; ++k) {
-      ab[k] = c.b[k] - c.a[k];
-      ax[k] = x[k] - c.a[k];
-      len2 += ab[k] * ab[k];
-      t += ab[k] * ax[k];
-    }
-    t = len2 > 0.0 ? std::clamp(t / len2, 0.0, 1.0) : 0.0;
-    double d[3], dist2 = 0.0;
-    for (int k = 0; k < 3; ++k) {
-      d[k] = c.a[k] + t * ab[k] - x[k];  // towards the axis: out of the material
-      dist2 += d[k] * d[k];
-    }
-    if (dist2 > reach * reach || dist2 < 1e-18) continue;
-    const double dist = std::sqrt(dist2);
-    const double w = std::clamp((reach - dist) / band, 0.0, 1.0);
-    // The capsule whose surface the vertex is closest to (largest dist/r) made the cut.
-    const double score = w + dist / c.radius;
-    if (score > best) {
-      best = score;
-      bestW = w;
-      for (int k = 0; k < 3; ++k) n[k] = d[k] / dist;
-    }
-  }
+  for (std::uint32_t id : it->second) foldCapsuleNormal(x, id, minBand_, best, bestW, n);
   return best < 0.0 ? 0.0 : bestW;
+}
+
+double SurfaceShading::capsuleNormal(const double* x, double* n) const {
+  double best = -1.0;
+  return capsuleNormalScored(x, n, best);
+}
+
+void SurfaceShading::updateMemoNormal(CornerMemo& m, const core::Vec3& x) const {
+  const auto count = static_cast<std::uint32_t>(eroded_.size());
+  if (m.capsules == 0 || m.capsules > count) {  // none yet, or capsules were removed since
+    m.weight = capsuleNormalScored(x.data(), m.normal, m.best);
+    m.capsules = count;
+    return;
+  }
+  // The capsules within reach of x are all in its grid cell's list, in the order they came (a
+  // capsule appears there once, or twice where two cells share a key: a second turn changes
+  // nothing); those from m.capsules on take their turns after the ones already seen.
+  const auto it = erodedGrid_.find(cellKey(static_cast<long long>(std::floor(x[0] / gridCell_)),
+                                           static_cast<long long>(std::floor(x[1] / gridCell_)),
+                                           static_cast<long long>(std::floor(x[2] / gridCell_))));
+  if (it != erodedGrid_.end()) {
+    const std::vector<std::uint32_t>& ids = it->second;
+    std::size_t from = ids.size();
+    while (from > 0 && ids[from - 1] >= m.capsules) --from;
+    for (std::size_t i = from; i < ids.size(); ++i)
+      foldCapsuleNormal(x.data(), ids[i], minBand_, m.best, m.weight, m.normal);
+  }
+  m.capsules = count;
 }
 
 void SurfaceShading::newNormalCache() const {

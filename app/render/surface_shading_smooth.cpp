@@ -168,6 +168,21 @@ void SurfaceShading::noteRimCorners(const core::VisibleTriangle& t) const {
   }
 }
 
+void SurfaceShading::noteRimCorners(const core::VisibleTriangle& t,
+                                    CornerMemo* const memo[3]) const {
+  // As above, from the memos: a corner whose memo has seen the current rim set is in it already
+  // (or not on the original surface), so only a corner new to this set is looked up.
+  const std::uint16_t on = t.root < rimSimplices_.size() ? rimSimplices_[t.root] : 0;
+  if (on == 0) return;
+  for (int k = 0; k < 3; ++k) {
+    CornerMemo& m = *memo[k];
+    if (m.rimGeneration == rimGeneration_) continue;
+    m.rimGeneration = rimGeneration_;
+    if (!((on >> m.simplex) & 1u)) continue;
+    if (rim_.insert(t.corners[k])) newRim_.push_back({t.corners[k], t.root, m.simplex});
+  }
+}
+
 void SurfaceShading::takeNewRim(std::vector<RimPoint>& out) const {
   out.clear();
   out.swap(newRim_);

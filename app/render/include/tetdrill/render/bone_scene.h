@@ -136,6 +136,9 @@ class BoneScene {
   /// For tests: guards of smooth corners cached from now on are shifted by `mm` (negative: too
   /// small, the cache goes stale).
   void setSmoothGuardSlack(double mm);
+  /// For tests (the corner memos of the smooth cut, SurfaceShading::CornerMemo): false shades
+  /// every triangle without them, as the exact faces are shaded (the same surface bit for bit).
+  void setSmoothCornerMemos(bool on);
   /// For tests (negative control of the rim, SurfaceShading::setRimFromCutFaces): false keeps
   /// the corners on the original surface outside the swept region in place, rim or not. Call
   /// before setMesh().

@@ -138,6 +138,26 @@ class SurfaceShading {
   void beginRoot(std::uint32_t root) const;
   /// The unit normals of the 3 corners of `t` (9 values, corner k at 3k), per the rules above.
   void cornerNormals(const core::VisibleTriangle& t, float out[9]) const;
+
+  /// What shading a triangle computes from one of its corners alone, kept by a renderer that
+  /// caches its corners per root across extractions (ChunkedSurface's smooth cache, issue 16):
+  /// the capsule normal there (capsuleNormal) with the number of capsules it has seen, and
+  /// whether the rim set has been told about the corner. A memo belongs to one root and one
+  /// exact corner position; a new one is all zero but `simplex` (cornerSimplex()).
+  struct CornerMemo {
+    double weight = 0.0;                 ///< capsuleNormal()'s weight over the first `capsules`
+    double normal[3] = {0.0, 0.0, 0.0};  ///< and its normal
+    double best = -1.0;                  ///< and the score of the capsule that gave it
+    std::uint32_t capsules = 0;          ///< capsules() seen (0: no normal yet)
+    std::uint32_t rimGeneration = 0;     ///< rim set generation the corner was noted in (0: none)
+    std::uint8_t simplex = 0;            ///< cornerSimplex()
+  };
+  /// cornerNormals() with memo[k] the memo of corner k (all of the same root as `t`), the same
+  /// normals and the same rim set bit for bit: the capsule normal is computed once per memo and
+  /// later only brought up to date with the capsules added since (capsuleNormal keeps the
+  /// capsule of the highest score, the first of equal ones, so a newer capsule wins only with a
+  /// higher score); a corner already noted in the current rim set is not looked up there again.
+  void cornerNormals(const core::VisibleTriangle& t, float out[9], CornerMemo* const memo[3]) const;
   /// The VisibleTriangle (cell 0) of a triangle of root `root` given by its corners (a copy made
   /// elsewhere, as appendVisibleTriangles writes them): barycentrics are recomputed from the
   /// root's vertices, and a triangle lying (to 1e-9) on a boundary face of the root is marked
@@ -163,10 +183,22 @@ class SurfaceShading {
     core::Vec3 moved{};
   };
   CachedNormal& cacheSlot(const core::Vec3& x) const;
+  /// capsuleNormal() that also gives the winning score (-1: none).
+  double capsuleNormalScored(const double* x, double* n, double& best) const;
+  /// The memo's capsule normal at x, over every capsule (see CornerMemo).
+  void updateMemoNormal(CornerMemo& m, const core::Vec3& x) const;
+  /// One capsule's turn in capsuleNormal() (band at least minBand).
+  void foldCapsuleNormal(const double* x, std::uint32_t id, double minBand, double& best,
+                         double& bestW, double* n) const;
   void clearRim() {
     rim_.clear();
     newRim_.clear();
+    // A memo's rimGeneration names the set it was noted in; 0 is never a generation.
+    if (++rimGeneration_ == 0) rimGeneration_ = 1;
   }
+  template <bool kMemo>
+  void shadeCorners(const core::VisibleTriangle& t, float out[9], CornerMemo* const memo[3]) const;
+  void noteRimCorners(const core::VisibleTriangle& t, CornerMemo* const memo[3]) const;
   static long long cellKey(long long i, long long j, long long k);
   void rebuildGrid();
   void insertIntoGrid(std::uint32_t id);
@@ -205,6 +237,7 @@ class SurfaceShading {
   bool orientFolds_ = true;
   mutable RimPoints rim_;
   mutable std::vector<RimPoint> newRim_;
+  std::uint32_t rimGeneration_ = 1;  ///< changes whenever rim_ is emptied (CornerMemo)
   std::vector<std::uint16_t> rimSimplices_;
   std::vector<std::uint32_t> vertexRootStart_, vertexRoots_;
   std::vector<std::array<std::uint32_t, 4>> rootVerts_;

@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// The corner memos of the smooth cut (issue 16, SurfaceShading::CornerMemo): the smooth-corner
+// cache of each root also keeps the capsule normal of the corner (brought up to date with the
+// capsules added since, not computed again) and whether the rim set has seen it. A scene with
+// them must show what a scene without them shows, positions and normals bit for bit, after every
+// update: the same cells are shaded again in both, so the normals of the incremental scene are
+// comparable (they are not equal to a from-scratch scene's: cells a capsule only reaches keep
+// their normals, as with exact faces). Label `render`.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "../core/oracle_geometry.h"
+#include "render_scenes.h"
+#include "shown_triangles.h"
+#include "tetdrill/render/bone_scene.h"
+
+namespace tetdrill {
+namespace {
+
+/// The raw bits of every shown position and normal, in the scene's order.
+std::vector<std::uint32_t> shownBits(const render::BoneScene& scene) {
+  std::vector<std::uint32_t> out;
+  for (const test::ShownTriangle& t : test::shownTriangles(scene)) {
+    for (int k = 0; k < 3; ++k)
+      for (int d = 0; d < 3; ++d) {
+        std::uint32_t p = 0, n = 0;
+        std::memcpy(&p, &t.p[k][d], 4);
+        std::memcpy(&n, &t.n[k][d], 4);
+        out.push_back(p);
+        out.push_back(n);
+      }
+  }
+  return out;
+}
+
+/// Applies `path` to two scenes of `mesh` (with and without memos), `perUpdate` capsules per
+/// update; returns the number of updates after which they differed.
+int updatesThatDiffer(core::HierarchicalMesh mesh, const std::vector<core::Capsule>& path,
+                      std::size_t perUpdate, int& updates) {
+  render::BoneScene memo, plain;
+  plain.setSmoothCornerMemos(false);
+  memo.setMesh(mesh, 2);
+  plain.setMesh(mesh, 2);
+  int differ = 0;
+  updates = 0;
+  std::vector<std::uint32_t> roots;
+  std::vector<std::uint64_t> cells;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const core::StepResult r = mesh.erode(path[i]);
+    roots.insert(roots.end(), r.changedRoots.begin(), r.changedRoots.end());
+    cells.insert(cells.end(), r.changedCells.begin(), r.changedCells.end());
+    memo.addErodedCapsule(path[i]);
+    plain.addErodedCapsule(path[i]);
+    if ((i + 1) % perUpdate != 0 && i + 1 != path.size()) continue;
+    memo.updateRoots(mesh, roots, cells);
+    plain.updateRoots(mesh, roots, cells);
+    roots.clear();
+    cells.clear();
+    ++updates;
+    if (shownBits(memo) != shownBits(plain)) ++differ;
+  }
+  return differ;
+}
+
+TEST(SmoothCornerMemo, ShowsTheSameSurfaceAsShadingWithoutMemos) {
+  for (const std::uint32_t seed : {5u, 31u, 977u}) {
+    core::ErosionParams params;
+    params.dMax = 4;
+    core::HierarchicalMesh mesh(oracle::makeJitteredKuhnMesh(3, 3, 2, 4.0, {0, 0, 0}, 0.2, seed),
+                                params);
+    const std::vector<core::Capsule> path =
+        oracle::randomCapsules(18, {0, 0, 5}, {12, 12, 8}, 0.5, 0.4, 1.8, 2.5, seed);
+    for (const std::size_t perUpdate : {std::size_t{1}, std::size_t{3}}) {
+      int updates = 0;
+      EXPECT_EQ(updatesThatDiffer(mesh, path, perUpdate, updates), 0)
+          << "seed " << seed << ", " << perUpdate << " capsules per update";
+      EXPECT_GT(updates, 5);
+    }
+  }
+}
+
+// A stroke in short steps into cube12 at d_max 5 (as the mouse makes it): most re-shaded corners
+// have a memo whose normal the later capsules of the stroke bring up to date.
+TEST(SmoothCornerMemo, StrokeAcrossCube12MatchesShadingWithoutMemos) {
+  std::vector<core::Capsule> path;
+  const core::Vec3 a{-4.0, -2.5, 5.2}, b{3.0, 2.0, 3.5};
+  constexpr int kSteps = 14;
+  for (int i = 0; i < kSteps; ++i) {
+    core::Capsule c;
+    for (int k = 0; k < 3; ++k) {
+      c.a[k] = a[k] + (b[k] - a[k]) * i / kSteps;
+      c.b[k] = a[k] + (b[k] - a[k]) * (i + 1) / kSteps;
+    }
+    c.radius = 1.5;
+    path.push_back(c);
+  }
+  int updates = 0;
+  EXPECT_EQ(updatesThatDiffer(test::cube(5), path, 1, updates), 0);
+  EXPECT_EQ(updates, kSteps);
+}
+
+}  // namespace
+}  // namespace tetdrill
