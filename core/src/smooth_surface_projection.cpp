@@ -197,30 +197,41 @@ double SweptBoundary::segmentDistance(const Vec3& p, std::uint32_t id, Vec3& clo
   return segmentDistanceOf(p, s.a, s.ab, s.l2, closest);
 }
 
+// The scans' minimum: the first of equal signed distances (capsules offered in ascending order),
+// with the offset of its closest axis point (its direction is formed once, by the caller).
+struct SweptBoundary::FirstMinimum {
+  double best = std::numeric_limits<double>::infinity();
+  Nearest found;
+  void offer(std::uint32_t id, double d, double n, const Vec3& p, const Vec3& q) {
+    if (d < best) {
+      best = d;
+      found.id = id;
+      found.v = sub(p, q);
+      found.n = n;
+    }
+  }
+  bool finish(double reach, double& sd, Nearest* nearest) const {
+    if (!(best <= reach)) return false;
+    sd = best;
+    if (nearest) *nearest = found;
+    return true;
+  }
+};
+
 bool SweptBoundary::distanceAmong(const Vec3& p, std::span<const std::uint32_t> ids, double& sd,
                                   Nearest* nearest) const {
   if (ids.empty()) return false;
   // The plain scan (ascending, the first minimum on ties) over the capsules `skip` leaves. Only
   // the minimum's offset is kept: its direction (a division) is formed once, by the caller.
   const auto scan = [&](const auto& skip) {
-    double best = std::numeric_limits<double>::infinity();
-    Nearest found;
+    FirstMinimum m;
     for (const std::uint32_t id : ids) {
       if (skip(id)) continue;
       Vec3 q{};
       const double n = segmentDistance(p, id, q);
-      const double d = n - segments_[id].radius;
-      if (d < best) {
-        best = d;
-        found.id = id;
-        found.v = sub(p, q);
-        found.n = n;
-      }
+      m.offer(id, n - segments_[id].radius, n, p, q);
     }
-    if (!(best <= reach_)) return false;
-    sd = best;
-    if (nearest) *nearest = found;
-    return true;
+    return m.finish(reach_, sd, nearest);
   };
   // A short list (a projection's near capsules): the plain scan itself is cheaper.
   if (ids.size() <= kPlainScanIds) return scan([](std::uint32_t /*id*/) { return false; });
@@ -256,8 +267,7 @@ bool SweptBoundary::distanceAmong(const Vec3& p, std::span<const std::uint32_t> 
   const double n0 = segmentDistance(x, near[seed].id, q0);
   const double d0 = n0 - segments_[near[seed].id].radius;
   const double skipAbove = d0 + r + kBoundTol;
-  double best = std::numeric_limits<double>::infinity();
-  Nearest found;
+  FirstMinimum m;
   for (std::size_t i = 0; i < near.size(); ++i) {
     const std::uint32_t id = near[i].id;
     Vec3 q = q0;
@@ -266,18 +276,9 @@ bool SweptBoundary::distanceAmong(const Vec3& p, std::span<const std::uint32_t> 
       if (near[i].distance > skipAbove) continue;
       n = segmentDistance(x, id, q);
     }
-    const double d = n - segments_[id].radius;
-    if (d < best) {
-      best = d;
-      found.id = id;
-      found.v = sub(x, q);
-      found.n = n;
-    }
+    m.offer(id, n - segments_[id].radius, n, x, q);
   }
-  if (!(best <= reach_)) return false;
-  sd = best;
-  if (nearest) *nearest = found;
-  return true;
+  return m.finish(reach_, sd, nearest);
 }
 
 bool SweptBoundary::signedDistance(const Vec3& p, double& sd, Vec3* grad) const {

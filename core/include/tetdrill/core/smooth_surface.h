@@ -94,6 +94,7 @@ class SweptBoundary {
     Vec3 v{};
     double n = 0.0;
   };
+  struct FirstMinimum;  // a scan's first minimum (smooth_surface_projection.cpp)
   /// The gradient signedDistance() gives from a scan's minimum.
   [[nodiscard]] inline Vec3 direction(const Nearest& nearest) const;
   /// signedDistance() over the capsules `ids` (ascending) only; `nearest` (optional): the
