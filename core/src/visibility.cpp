@@ -196,13 +196,23 @@ void refine(HierarchyState& h, std::uint32_t /*r*/, std::uint64_t slot, std::uin
   if (h.step) ++h.step->refinedNodes;
 }
 
+std::uint32_t eraseRuleFaces(std::uint32_t state, int depth, int dMax) {
+  // A visible face of a leaf at d_max: a single leaf covers the region across it (a same-level
+  // node at d_max has no children, else a coarser leaf covers it), and the face is visible
+  // because that leaf is erased (exact visible bits, §2.1), or it is on the mesh boundary.
+  return depth >= dMax ? ~state & kVisMask : kVisMask;
+}
+
 void eraseLeaf(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
                const std::array<NbRef, 4>& refs) {
+  const std::uint32_t faces = eraseRuleFaces(h.pool[slot], depth, h.params.dMax);
   h.pool[slot] = kErased;
   h.countErased(r, depth);
   h.markCells(r, cellsOfIndex(idx, depth));
   ErasedNode e{r, slot, idx, depth};
-  for (int f = 0; f < 4; ++f) eraseRule(h, e, refs[f], true);
+  for (int f = 0; f < 4; ++f) {
+    if (faces & (1u << f)) eraseRule(h, e, refs[f], true);
+  }
 }
 
 void eraseSubtree(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
