@@ -205,7 +205,11 @@ std::uint32_t eraseRuleFaces(std::uint32_t state, int depth, int dMax) {
 
 void eraseLeaf(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
                const std::array<NbRef, 4>& refs) {
-  const std::uint32_t faces = eraseRuleFaces(h.pool[slot], depth, h.params.dMax);
+  eraseLeafFaces(h, r, slot, idx, depth, refs, eraseRuleFaces(h.pool[slot], depth, h.params.dMax));
+}
+
+void eraseLeafFaces(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
+                    int depth, const std::array<NbRef, 4>& refs, std::uint32_t faces) {
   h.pool[slot] = kErased;
   h.countErased(r, depth);
   h.markCells(r, cellsOfIndex(idx, depth));

@@ -29,6 +29,10 @@ void eraseLeaf(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint
 // The faces of a live leaf (state, depth) whose Erase rule can change anything: all 4, except
 // at d_max, where a visible face has only erased material (or the mesh boundary) across it.
 std::uint32_t eraseRuleFaces(std::uint32_t state, int depth, int dMax);
+// eraseLeaf with the Erase rule on the faces of `faces` only (kVisMask: the general rule, the
+// tests' reference for the skip).
+void eraseLeafFaces(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
+                    int depth, const std::array<NbRef, 4>& refs, std::uint32_t faces);
 
 // Erase of an internal node: every live leaf below it at once (the blocks are freed and the node
 // becomes one erased leaf), then the Erase rule on its 4 faces.
