@@ -69,8 +69,15 @@ inline double skipClearance(const SweepSkip& skip, double coordBound) {
 // lies between its ends', less the rounding of its position and of its height, which the
 // clearance covers many times over. No child is skipped then (on the box, 98 % of the limit
 // parents and 84 % of the nodes above them). clear = +infinity tests every point.
-inline std::uint32_t skipMask(const SweepSkip& skip, double clear,
-                              const std::array<Vec3, 10>& pts) {
+//
+// `cleared` is set when the mask is 0 for that reason (or there is no half-space): then every
+// descendant's mask is 0 too, and the walk does not compute them. A descendant's point is a
+// convex combination of the node's corners up to one rounding of a midpoint per level (at most
+// 2^-53 coordBound per coordinate each), so its computed height is at least the least corner's
+// less (8 + levels) 2^-53 times the clearance's scale: far above h for any depth.
+inline std::uint32_t skipMask(const SweepSkip& skip, double clear, const std::array<Vec3, 10>& pts,
+                              bool& cleared) {
+  cleared = true;
   if (skip.mode != SweepSkip::Mode::kHalfSpace) return 0;
   std::uint32_t low = 0;  // points in the skip half-space
   bool above = true;
@@ -79,6 +86,7 @@ inline std::uint32_t skipMask(const SweepSkip& skip, double clear,
     low |= static_cast<std::uint32_t>(hk <= skip.h) << k;
     above = above && hk > skip.h + clear;
   }
+  cleared = above;
   if (above) return 0;
   for (int k = 4; k < 10; ++k)
     low |= static_cast<std::uint32_t>(skip.height(pts[k]) <= skip.h) << k;
@@ -87,6 +95,12 @@ inline std::uint32_t skipMask(const SweepSkip& skip, double clear,
     skipped |= static_cast<std::uint32_t>((low & kChildMask[c]) == kChildMask[c]) << c;
   }
   return skipped;
+}
+
+inline std::uint32_t skipMask(const SweepSkip& skip, double clear,
+                              const std::array<Vec3, 10>& pts) {
+  bool cleared = false;
+  return skipMask(skip, clear, pts, cleared);
 }
 
 // segDist2(tool, centroid(child c's corners)) for the children c in `which`, the same operations

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "erosion.h"
@@ -174,19 +175,16 @@ class FrontierWalk {
   }
 
   // Whether the centroids of all 8 children of the node with corners p are certainly outside the
-  // capsule: they lie within half the node's circumradius about its centroid g (corner child k's
-  // centroid is (g + p[k]) / 2, the 4 inner ones are nearer g).
+  // capsule. They lie in the node scaled by 1/2 about its centroid g (an inner child's centroid
+  // has barycentric coordinates of at least 1/8, like every point of the scaled tet): true when
+  // a plane normal to the direction from the nearest axis point to g separates that tet from the
+  // capsule with a margin far above rounding. (This plane test holds whenever the ball of half
+  // the circumradius about g clears the capsule, the test it once came after: the scaled tet
+  // lies in that ball, and the ball's own plane is this one. The ball test cost every call ~65
+  // instructions; without it the box's visited-node counts are the same.)
   bool centroidsOutside(const std::array<Vec3, 4>& p) const {
     const Vec3 g = centroid(p);
-    double rr = 0.0;
-    for (const Vec3& q : p) rr = std::max(rr, dot(sub(q, g), sub(q, g)));
     const double margin = 1e-9 * mag_;
-    const double reach = tool_.radius + 0.5 * std::sqrt(rr) + margin;
-    if (segDist2(tool_, g) > reach * reach) return true;
-    // The centroids also lie in the node scaled by 1/2 about g (an inner child's centroid has
-    // barycentric coordinates of at least 1/8, like every point of the scaled tet): a plane
-    // normal to the direction from the nearest axis point to g that separates that tet from the
-    // capsule with the same margin settles the nodes beside the tool, which the ball misses.
     const Vec3 ag = sub(g, tool_.a);
     const double t = std::clamp(dot(ag, tool_.ab) * tool_.invL2, 0.0, 1.0);
     const Vec3 u = {ag[0] - t * tool_.ab[0], ag[1] - t * tool_.ab[1], ag[2] - t * tool_.ab[2]};
@@ -248,9 +246,17 @@ class FrontierWalk {
     }
   }
 
-  // The children's skip mask (skipMask, erosion_children.h).
-  std::uint32_t skippedChildren(const std::array<Vec3, 10>& pts) const {
-    return skipMask(skip_, skipClear_, pts);
+  // Whether a take reads the node's corners (ErodeHit::p): EraseOnContact's does not, in either
+  // mode (a plan records the node, not its corners).
+  static constexpr bool kTakeReadsPoints = !std::is_same_v<Strategy, EraseOnContact>;
+
+  // The children's skip mask (skipMask, erosion_children.h), 0 without a test below a node
+  // whose corners cleared the half-space (belowClear_). Sets belowClear_ for the visits of the
+  // children; the caller restores the returned value after them.
+  bool skippedChildren(const std::array<Vec3, 10>& pts, std::uint32_t& skipped) {
+    const bool before = belowClear_;
+    if (!before) skipped |= skipMask(skip_, skipClear_, pts, belowClear_);
+    return before;
   }
 
   // visitChildren for children at the limit depth (incremental mode; the full walk keeps the
@@ -266,7 +272,8 @@ class FrontierWalk {
     std::array<Vec3, 10> pts;
     for (int k = 0; k < 4; ++k) pts[k] = p[k];
     for (int e = 0; e < 6; ++e) pts[4 + e] = mid(p[kEdges[e][0]], p[kEdges[e][1]]);
-    const std::uint32_t skipped = skippedChildren(pts);
+    std::uint32_t skipped = 0;
+    const bool clearBefore = skippedChildren(pts, skipped);
     std::array<std::uint32_t, 8> cs;
     std::uint32_t nonErased = 0, leaves = 0, near = 0;
     for (int c = 0; c < 8; ++c) {
@@ -277,16 +284,25 @@ class FrontierWalk {
     // The centroids' distances of the children left (the others' are never read), and the mask
     // of the children that need no visit (erased, skipped, or a live leaf whose centroid is
     // outside the capsule dilated by the margin).
-    std::array<double, 8> g2{}, gx{}, gy{}, gz{};
+    // (Only the entries of the children in nonErased are written and read.)
+    std::array<double, 8> g2, gx, gy, gz;
     centroidDist2(tool_, pts, nonErased, g2, gx, gy, gz);
-    for (int c = 0; c < 8; ++c) near |= static_cast<std::uint32_t>(g2[c] <= far2_) << c;
+    std::uint32_t inside = 0;  // children whose centroid is inside the capsule
+    for (std::uint32_t m = nonErased; m != 0; m &= m - 1) {
+      const int c = std::countr_zero(m);
+      near |= static_cast<std::uint32_t>(g2[c] <= far2_) << c;
+      inside |= static_cast<std::uint32_t>(g2[c] <= tool_.r2) << c;
+    }
     const std::uint32_t tests = nonErased & ~skipped;
     visited += bitCount8(tests);
     const std::uint32_t work = tests & (~leaves | near);
     bool allErased = (nonErased & ~work) == 0;
-    // The points of the children to visit, each tested once, and those inside.
+    // The points of the children whose vertex test decides, each tested once, and those
+    // inside. A live leaf whose centroid is inside is taken whatever its vertices say (visit()
+    // takes it as inside or by the centroid rule alike), so its points are not tested.
+    const std::uint32_t decides = work & ~(leaves & inside);
     std::uint32_t points = 0, in = 0;
-    for (std::uint32_t w = work; w != 0; w &= w - 1) points |= kChildMask[std::countr_zero(w)];
+    for (std::uint32_t w = decides; w != 0; w &= w - 1) points |= kChildMask[std::countr_zero(w)];
     for (std::uint32_t m = points; m != 0; m &= m - 1) {
       const int q = std::countr_zero(m);
       in |= static_cast<std::uint32_t>(segDist2(tool_, pts[q]) <= tool_.r2) << q;
@@ -297,13 +313,15 @@ class FrontierWalk {
       const int c = std::countr_zero(w);
       const bool leaf = leaves >> c & 1u;
       const bool allIn = (in & kChildMask[c]) == kChildMask[c];
-      if (!allIn && leaf && g2[c] > tool_.r2) {
+      if (leaf && !(inside >> c & 1u) && !allIn) {
         allErased = false;
         continue;  // a limit leaf whose centroid is outside stays: no visit needed
       }
+      // The child's corners: read by a Protection and by a strategy that keeps them.
       std::array<Vec3, 4> cp;
-      for (int k = 0; k < 4; ++k) cp[k] = pts[kChildPoint[c][k]];
-      const Classification ccls = allIn ? Classification::kInside : Classification::kCrossing;
+      if (!leaf || kTakeReadsPoints || h_.protection != nullptr) {
+        for (int k = 0; k < 4; ++k) cp[k] = pts[kChildPoint[c][k]];
+      }
       if (!myRefs) myRefs = &lr.get(r);
       LazyRefs clr;
       clr.parent = myRefs;
@@ -319,11 +337,13 @@ class FrontierWalk {
           keep();
         }
       } else {
+        const Classification ccls = allIn ? Classification::kInside : Classification::kCrossing;
         gone = visit(ccls, r, base + c, scheme::childIndex(idx, c), depth + 1, cp, clr);
       }
       goneMask |= static_cast<std::uint32_t>(gone) << c;
       allErased = allErased && gone;
     }
+    belowClear_ = clearBefore;
     if (planes_ && !allErased) {
       // The plane: beyond it lie the centroids of the live leaves (a limit leaf changes only
       // when its centroid is inside the capsule) and any internal child whole.
@@ -418,7 +438,7 @@ class FrontierWalk {
     for (int e = 0; e < 6; ++e) pts[4 + e] = mid(p[kEdges[e][0]], p[kEdges[e][1]]);
     // Children the last step decided (erosion_sweep.h) are skipped like erased ones: nothing in
     // them can change.
-    skipped |= skippedChildren(pts);
+    const bool clearBefore = skippedChildren(pts, skipped);
     std::uint32_t goneMask = 0;
     // Only the points of children with material left are tested (erased children are skipped).
     std::uint32_t needed = 0;
@@ -476,6 +496,7 @@ class FrontierWalk {
       }
       allErased = allErased && gone;
     }
+    belowClear_ = clearBefore;
     std::uint32_t d = 0;
     Vec3 w;
     if (planes_ && !leavesOut && !allErased && newDirection(centroid(p), d, w)) {
@@ -525,6 +546,9 @@ class FrontierWalk {
   // skippedChildren: how far above the skip half-space a node's corners must be to skip testing
   // its midpoints.
   double skipClear_ = 0.0;
+  // Whether the walk is below a node whose corners cleared the skip half-space (skipMask's
+  // `cleared`): every node there has a mask of 0, not computed.
+  bool belowClear_ = false;
   // The rounding scale near the limit (centroidsOutside, visitLimitChildren) and the squared
   // distance beyond which a limit leaf's centroid is certainly outside the capsule.
   double mag_ = 1.0;
