@@ -182,12 +182,12 @@ class FrontierWalk {
   // the circumradius about g clears the capsule, the test it once came after: the scaled tet
   // lies in that ball, and the ball's own plane is this one. The ball test cost every call ~65
   // instructions; without it the box's visited-node counts are the same.)
-  bool centroidsOutside(const std::array<Vec3, 4>& p) const {
-    const Vec3 g = centroid(p);
+  // g and u: the centroid and the direction from the nearest axis point to it (axisOffset), which
+  // newDirection would compute again.
+  bool centroidsOutside(const std::array<Vec3, 4>& p, Vec3& g, Vec3& u) const {
+    g = centroid(p);
     const double margin = 1e-9 * mag_;
-    const Vec3 ag = sub(g, tool_.a);
-    const double t = std::clamp(dot(ag, tool_.ab) * tool_.invL2, 0.0, 1.0);
-    const Vec3 u = {ag[0] - t * tool_.ab[0], ag[1] - t * tool_.ab[1], ag[2] - t * tool_.ab[2]};
+    u = axisOffset(g);
     const double ul = std::sqrt(dot(u, u));
     if (!(ul > 0)) return false;
     double minV = std::numeric_limits<double>::infinity();
@@ -209,9 +209,16 @@ class FrontierWalk {
   // The direction of a new plane for a node with centroid g: from the nearest axis point to g.
   // False when g is on the axis.
   bool newDirection(const Vec3& g, std::uint32_t& d, Vec3& w) const {
+    return directionOf(axisOffset(g), d, w);
+  }
+  // g less its nearest point on the axis.
+  [[nodiscard]] Vec3 axisOffset(const Vec3& g) const {
     const Vec3 ag = sub(g, tool_.a);
     const double t = std::clamp(dot(ag, tool_.ab) * tool_.invL2, 0.0, 1.0);
-    const Vec3 u = {ag[0] - t * tool_.ab[0], ag[1] - t * tool_.ab[1], ag[2] - t * tool_.ab[2]};
+    return {ag[0] - t * tool_.ab[0], ag[1] - t * tool_.ab[1], ag[2] - t * tool_.ab[2]};
+  }
+  // newDirection from axisOffset(g).
+  static bool directionOf(const Vec3& u, std::uint32_t& d, Vec3& w) {
     if (!(dot(u, u) > 0)) return false;
     d = planeDirectionIndex(u);
     w = planeDirection(d);
@@ -266,9 +273,10 @@ class FrontierWalk {
   // distance to the axis is convex, so the centroid is no farther than the farthest vertex), the
   // general loop would leave it too, and its vertices are not tested. The vertices are tested
   // (each of the 10 points once) only for the children whose centroid is near or inside.
+  // u: axisOffset of the node's centroid.
   bool visitLimitChildren(std::uint32_t r, std::uint64_t slot, std::uint64_t base,
-                          std::uint64_t idx, int depth, const std::array<Vec3, 4>& p,
-                          LazyRefs& lr) {
+                          std::uint64_t idx, int depth, const std::array<Vec3, 4>& p, LazyRefs& lr,
+                          const Vec3& u) {
     std::array<Vec3, 10> pts;
     for (int k = 0; k < 4; ++k) pts[k] = p[k];
     for (int e = 0; e < 6; ++e) pts[4 + e] = mid(p[kEdges[e][0]], p[kEdges[e][1]]);
@@ -349,7 +357,7 @@ class FrontierWalk {
       // when its centroid is inside the capsule) and any internal child whole.
       std::uint32_t d = 0;
       Vec3 w;
-      if (newDirection(centroid(p), d, w)) {
+      if (directionOf(u, d, w)) {
         double level = std::numeric_limits<double>::infinity();
         const std::uint32_t live = nonErased & ~goneMask;
         for (std::uint32_t m = live; m != 0; m &= m - 1) {
@@ -377,13 +385,13 @@ class FrontierWalk {
     // by 1/2 about its centroid: when that ball is outside the capsule with a margin far above
     // rounding, no child can change and none is tested (incremental erosion only: the full walk
     // stays the reference that tests every node).
-    if (childAtLimit && h_.params.incremental && centroidsOutside(p)) {
+    Vec3 g, u;
+    if (childAtLimit && h_.params.incremental && centroidsOutside(p, g, u)) {
       bool allErased = true;
       for (int c = 0; c < 8; ++c) allErased = allErased && isErased(state(base + c));
       std::uint32_t d = 0;
       Vec3 w;
-      const Vec3 g = centroid(p);
-      if (planes_ && !allErased && newDirection(g, d, w)) {
+      if (planes_ && !allErased && directionOf(u, d, w)) {
         // The children's centroids lie in the node scaled by 1/2 about g.
         double level = std::numeric_limits<double>::infinity();
         for (const Vec3& q : p) level = std::min(level, dot(mid(g, q), w));
@@ -394,7 +402,7 @@ class FrontierWalk {
     // The full walk keeps the plain loop below at the limit too: it is the reference that
     // tests/core/test_incremental_erosion.cpp compares visitLimitChildren against.
     if (childAtLimit && h_.params.incremental) {
-      return visitLimitChildren(r, slot, base, idx, depth, p, lr);
+      return visitLimitChildren(r, slot, base, idx, depth, p, lr, u);
     }
     // The children's states before their visits.
     std::array<std::uint32_t, 8> cs;
