@@ -61,11 +61,11 @@ void ChunkedSurface::RootTris::drop(std::uint64_t cells) {
 void ChunkedSurface::RootTris::add(const core::VisibleTriangle& t, const SurfaceShading& shading) {
   float out[9];
   shading.cornerNormals(t, out);
-  const std::size_t at = pos.size();
-  pos.resize(at + 9);
-  nrm.resize(at + 9);
-  shading.cornerPositions(t, &pos[at]);  // smooth cut surfaces, or the exact corners
-  std::memcpy(&nrm[at], out, sizeof out);
+  float xyz[9];
+  shading.cornerPositions(t, xyz);  // smooth cut surfaces, or the exact corners
+  // Appended without zero-filling first (resize would): the same values.
+  pos.insert(pos.end(), xyz, xyz + 9);
+  nrm.insert(nrm.end(), out, out + 9);
   cell.push_back(static_cast<std::uint8_t>(t.cell));
 }
 

@@ -306,7 +306,7 @@ void SurfaceShading::shadeCorners(const core::VisibleTriangle& t, float out[9],
         hw = m.weight;
         hn = m.normal;
       } else {
-        const CachedNormal& h = cachedCapsuleNormal(c[k]);
+        const ExactNormal& h = cachedCapsuleNormal(c[k]);
         hw = h.weight;
         hn = h.normal;
       }
@@ -481,6 +481,11 @@ void SurfaceShading::newNormalCache() const {
     normalGen_ = 1;
   }
   normalCount_ = 0;
+  if (++exactGen_ == 0) {  // wrapped: really clear once
+    for (ExactNormal& e : exactSlots_) e.stamp = 0;
+    exactGen_ = 1;
+  }
+  exactCount_ = 0;
 }
 
 SurfaceShading::CachedNormal& SurfaceShading::cacheSlot(const core::Vec3& x) const {
@@ -499,13 +504,60 @@ SurfaceShading::CachedNormal& SurfaceShading::cacheSlot(const core::Vec3& x) con
   return e;
 }
 
-const SurfaceShading::CachedNormal& SurfaceShading::cachedCapsuleNormal(const core::Vec3& x) const {
-  CachedNormal& e = cacheSlot(x);
-  if (!e.hasNormal) {
-    e.weight = capsuleNormal(x.data(), e.normal);
-    e.hasNormal = true;
+namespace {
+
+/// The slot hash of cachedCapsuleNormal's table: the top bits of one golden-ratio product (they
+/// depend on every bit of the key, and lattice points differ in their high mantissa bits).
+/// -0.0 hashes as +0.0 (the keys compare equal).
+[[gnu::always_inline]] inline std::uint64_t exactKeyWord(const core::Vec3& x) {
+  const double c[3] = {x[0] + 0.0, x[1] + 0.0, x[2] + 0.0};
+  std::uint64_t b[3];
+  std::memcpy(b, c, sizeof b);
+  return (b[0] ^ std::rotl(b[1], 21) ^ std::rotl(b[2], 42)) * 0x9E3779B97F4A7C15ull;
+}
+
+}  // namespace
+
+const SurfaceShading::ExactNormal& SurfaceShading::cachedCapsuleNormal(const core::Vec3& x) const {
+  if (2 * (exactCount_ + 1) > exactSlots_.size()) growExactCache();
+  const std::size_t mask = exactSlots_.size() - 1;
+  std::size_t i = static_cast<std::size_t>(exactKeyWord(x) >> exactShift_);
+  for (;; i = (i + 1) & mask) {
+    ExactNormal& e = exactSlots_[i];
+    if (e.stamp != exactGen_) {
+      // The first corner of its position in this extraction: as the shared table did it, the
+      // normal is computed at the asking corner.
+      e.stamp = exactGen_;
+      e.x[0] = x[0];
+      e.x[1] = x[1];
+      e.x[2] = x[2];
+      e.weight = capsuleNormal(x.data(), e.normal);
+      ++exactCount_;
+      return e;
+    }
+    if (e.x[0] == x[0] && e.x[1] == x[1] && e.x[2] == x[2]) return e;
   }
-  return e;
+}
+
+void SurfaceShading::growExactCache() const {
+  std::vector<ExactNormal> old;
+  old.swap(exactSlots_);
+  const std::uint32_t gen = exactGen_;
+  const std::size_t size = old.empty() ? 4096 : 2 * old.size();
+  exactSlots_.assign(size, ExactNormal{});
+  exactShift_ = 64 - std::countr_zero(size);
+  exactGen_ = 1;
+  exactCount_ = 0;
+  const std::size_t mask = size - 1;
+  for (const ExactNormal& o : old) {
+    if (o.stamp != gen || gen == 0) continue;
+    const core::Vec3 x{o.x[0], o.x[1], o.x[2]};
+    std::size_t i = static_cast<std::size_t>(exactKeyWord(x) >> exactShift_);
+    while (exactSlots_[i].stamp == exactGen_) i = (i + 1) & mask;
+    exactSlots_[i] = o;
+    exactSlots_[i].stamp = exactGen_;
+    ++exactCount_;
+  }
 }
 
 void SurfaceShading::growNormalCache() const {

@@ -95,8 +95,7 @@ void emitVisible(const HierarchyState& h, const LeafVisit& v, Emit& emit) {
       continue;
     }
     int reached = 0, depth = 0;
-    std::array<std::uint8_t, kMaxDepth> digits{};
-    const std::uint64_t slot = resolve(h, ref, reached, depth, digits);
+    const std::uint64_t slot = resolveSlot(h, ref, reached, depth);
     if (reached < depth) {
       if (h.pool[slot] & kErased) emitTri(f, v.sign, v.lat, emit);
       continue;

@@ -183,6 +183,14 @@ class SurfaceShading {
     core::Vec3 moved{};
   };
   CachedNormal& cacheSlot(const core::Vec3& x) const;
+  /// The capsule normal of one distinct exact corner of an extraction (cachedCapsuleNormal):
+  /// one cache line, the generation stamp inside, so that a probe reads one line.
+  struct alignas(64) ExactNormal {
+    double x[3] = {0.0, 0.0, 0.0};
+    double normal[3] = {0.0, 0.0, 0.0};
+    double weight = 0.0;
+    std::uint32_t stamp = 0;
+  };
   /// capsuleNormal() that also gives the winning score (-1: none).
   double capsuleNormalScored(const double* x, double* n, double& best) const;
   /// The memo's capsule normal at x, over every capsule (see CornerMemo).
@@ -203,8 +211,9 @@ class SurfaceShading {
   void rebuildGrid();
   void insertIntoGrid(std::uint32_t id);
   void newNormalCache() const;
-  const CachedNormal& cachedCapsuleNormal(const core::Vec3& x) const;
+  const ExactNormal& cachedCapsuleNormal(const core::Vec3& x) const;
   void growNormalCache() const;
+  void growExactCache() const;
 
   /// Capsules drilled so far and a uniform grid over them (cell -> capsule ids).
   std::vector<core::Capsule> eroded_;
@@ -251,6 +260,13 @@ class SurfaceShading {
   mutable std::vector<std::uint32_t> normalStamp_;
   mutable std::uint32_t normalGen_ = 0;
   mutable std::size_t normalCount_ = 0;
+  // cachedCapsuleNormal's own table (the exact faces' shading, and the smooth cut's without
+  // memos): the same rule, keyed by the exact corner as well, emptied by beginRoot(); a slot
+  // is (hash * golden) >> exactShift_.
+  mutable std::vector<ExactNormal> exactSlots_;
+  mutable std::uint32_t exactGen_ = 0;
+  mutable std::size_t exactCount_ = 0;
+  mutable int exactShift_ = 64;
 };
 
 }  // namespace tetdrill::render
