@@ -62,7 +62,13 @@ void ChunkedSurface::RootTris::add(const core::VisibleTriangle& t, const Surface
   float out[9];
   shading.cornerNormals(t, out);
   float xyz[9];
-  shading.cornerPositions(t, xyz);  // smooth cut surfaces, or the exact corners
+  if (shading.smoothCacheable()) {
+    shading.cornerPositions(t, xyz);  // smooth cut surfaces (or the exact corners)
+  } else {
+    // The exact corners, as cornerPositions() gives them when it moves none.
+    for (int k = 0; k < 3; ++k)
+      for (int d = 0; d < 3; ++d) xyz[3 * k + d] = static_cast<float>(t.corners[k][d]);
+  }
   // Appended without zero-filling first (resize would): the same values.
   pos.insert(pos.end(), xyz, xyz + 9);
   nrm.insert(nrm.end(), out, out + 9);

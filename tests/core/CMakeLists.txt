@@ -57,7 +57,7 @@ target_include_directories(tetdrill_smooth_guard_tests PRIVATE ${PROJECT_SOURCE_
 # internal API, so core/src is on the path.
 tetdrill_add_gtest(tetdrill_resolve_path_tests
   SOURCES test_resolve_cache.cpp test_classify_shortcut.cpp test_plane_settle.cpp
-          test_walk_children.cpp
+          test_walk_children.cpp test_surface_walk_resolve.cpp
   LIBS tetdrill_core
   LABELS core
   TIMEOUT 300)
