@@ -12,6 +12,7 @@ tetdrill_add_gtest(tetdrill_render_tests
     test_render_microscope.cpp
     test_render_cli.cpp
     test_surface_shading.cpp
+    test_exact_normal_cache.cpp
     test_smooth_rim.cpp
     test_smooth_fold.cpp
     test_smooth_work_counts.cpp
