@@ -14,11 +14,6 @@ namespace tetdrill::render {
 
 namespace {
 
-/// The capsule grid's cell over the largest radius. Any size gives the same normals: every
-/// capsule is in each cell within its reach (insertIntoGrid's pad), and a cell lists capsules in
-/// the order they came; smaller cells list fewer capsules beyond reach.
-constexpr double kGridCellPerRadius = 1.0;
-
 struct PointKey {
   double x, y, z;
   bool operator==(const PointKey& o) const { return x == o.x && y == o.y && z == o.z; }
@@ -238,7 +233,7 @@ void SurfaceShading::setRoots(const core::HierarchicalMesh& mesh) {
 void SurfaceShading::addCapsule(const core::Capsule& capsule) {
   eroded_.push_back(capsule);
   if (smooth_) smooth_->addCapsule(capsule);
-  if (eroded_.size() == 1 || kGridCellPerRadius * capsule.radius > gridCell_) {
+  if (eroded_.size() == 1 || 2.0 * capsule.radius > gridCell_) {
     rebuildGrid();
   } else {
     insertIntoGrid(static_cast<std::uint32_t>(eroded_.size() - 1));
@@ -372,7 +367,7 @@ void SurfaceShading::rebuildGrid() {
   erodedBounds_.clear();
   double rMax = 0.0;
   for (const auto& c : eroded_) rMax = std::max(rMax, c.radius);
-  gridCell_ = std::max(kGridCellPerRadius * rMax, 1e-3);
+  gridCell_ = std::max(2.0 * rMax, 1e-3);
   for (std::uint32_t i = 0; i < eroded_.size(); ++i) insertIntoGrid(i);
 }
 
