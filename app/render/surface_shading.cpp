@@ -250,6 +250,7 @@ void SurfaceShading::truncateCapsules(std::size_t count) {
 
 void SurfaceShading::beginRoot(std::uint32_t root) const {
   newNormalCache();
+  newExactCache();
   minBand_ = leafSize_[root];
 }
 
@@ -481,6 +482,9 @@ void SurfaceShading::newNormalCache() const {
     normalGen_ = 1;
   }
   normalCount_ = 0;
+}
+
+void SurfaceShading::newExactCache() const {
   if (++exactGen_ == 0) {  // wrapped: really clear once
     for (ExactNormal& e : exactSlots_) e.stamp = 0;
     exactGen_ = 1;

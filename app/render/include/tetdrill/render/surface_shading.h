@@ -178,7 +178,6 @@ class SurfaceShading {
     core::Vec3 x{};
     double weight = 0.0;
     double normal[3] = {0.0, 0.0, 0.0};
-    bool hasNormal = false;
     bool hasMoved = false;  ///< `moved` is the smooth position (cornerPositions)
     core::Vec3 moved{};
   };
@@ -214,6 +213,7 @@ class SurfaceShading {
   const ExactNormal& cachedCapsuleNormal(const core::Vec3& x) const;
   void growNormalCache() const;
   void growExactCache() const;
+  void newExactCache() const;
 
   /// Capsules drilled so far and a uniform grid over them (cell -> capsule ids).
   std::vector<core::Capsule> eroded_;
