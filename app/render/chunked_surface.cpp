@@ -61,11 +61,17 @@ void ChunkedSurface::RootTris::drop(std::uint64_t cells) {
 void ChunkedSurface::RootTris::add(const core::VisibleTriangle& t, const SurfaceShading& shading) {
   float out[9];
   shading.cornerNormals(t, out);
-  const std::size_t at = pos.size();
-  pos.resize(at + 9);
-  nrm.resize(at + 9);
-  shading.cornerPositions(t, &pos[at]);  // smooth cut surfaces, or the exact corners
-  std::memcpy(&nrm[at], out, sizeof out);
+  float xyz[9];
+  if (shading.smoothCacheable()) {
+    shading.cornerPositions(t, xyz);  // smooth cut surfaces (or the exact corners)
+  } else {
+    // The exact corners, as cornerPositions() gives them when it moves none.
+    for (int k = 0; k < 3; ++k)
+      for (int d = 0; d < 3; ++d) xyz[3 * k + d] = static_cast<float>(t.corners[k][d]);
+  }
+  // Appended without zero-filling first (resize would): the same values.
+  pos.insert(pos.end(), xyz, xyz + 9);
+  nrm.insert(nrm.end(), out, out + 9);
   cell.push_back(static_cast<std::uint8_t>(t.cell));
 }
 
