@@ -129,10 +129,14 @@ void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
   // A corner changes only where d_C(p) <= its guard <= maxGuard_ for one of the capsules C: their
   // boxes padded by radius + maxGuard_ hold all of them (margin for rounding in the bound). Each
   // corner is examined once against all of them (a GUI frame brings several).
+  // A corner's capsule normal changes only where d_C(p) <= normalReach (SurfaceShading::
+  // capsuleNormal's bands): the boxes are padded by the larger of the two.
   constexpr double kMargin = 1e-9;
   core::Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  double normalReach = 0.0;
   for (const core::Capsule& capsule : capsules) {
-    const double pad = capsule.radius + maxGuard_ + kMargin;
+    normalReach = std::max(normalReach, shading.normalReach(capsule.radius));
+    const double pad = capsule.radius + std::max(maxGuard_, normalReach) + kMargin;
     for (int d = 0; d < 3; ++d) {
       lo[d] = std::min(lo[d], std::min(capsule.a[d], capsule.b[d]) - pad);
       hi[d] = std::max(hi[d], std::max(capsule.a[d], capsule.b[d]) + pad);
@@ -168,12 +172,23 @@ void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
     std::size_t dropped = 0;
     for (std::size_t i = 0; i < sc.entries.size();) {
       SmoothCorner& c = sc.entries[i];
-      bool inBox = c.guard > -1e300;
+      bool inBox = true;  // a fixed corner (guard -infinity) too: its capsule normal may change
       for (int d = 0; d < 3 && inBox; ++d) inBox = !(c.p[d] < lo[d] || c.p[d] > hi[d]);
       double dc = 1e300;  // the least signed distance of the capsules
       for (std::size_t k = 0; inBox && k < capsules.size(); ++k)
         dc = std::min(dc, core::SmoothProjector::capsuleDistance(c.p, capsules[k]));
+      // The capsule normal of a corner that stays (the shading's, brought up to date here):
+      // where it changed, the triangles using the corner are shaded again.
+      // Without memos (a test's reference) every such corner counts as changed.
+      auto normalChanged = [&] {
+        return dc <= normalReach + kMargin &&
+               (!cornerMemos_ || shading.refreshMemoNormal(r, c.memo, c.p));
+      };
       if (!inBox || dc > c.guard + kMargin) {
+        if (inBox && normalChanged()) {
+          mask |= c.cells;
+          ++dropped;
+        }
         ++i;
         continue;
       }
@@ -190,7 +205,13 @@ void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
         float moved[3];
         for (int d = 0; d < 3; ++d) moved[d] = static_cast<float>(mv[d]);
         ++i;
-        if (std::memcmp(moved, c.moved, sizeof moved) == 0) continue;
+        if (std::memcmp(moved, c.moved, sizeof moved) == 0) {
+          if (normalChanged()) {
+            mask |= c.cells;
+            ++dropped;
+          }
+          continue;
+        }
         std::memcpy(c.moved, moved, sizeof moved);
         ++counts_.movedInPlace;
         mask |= c.cells;
@@ -213,6 +234,37 @@ void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
     }
     roots.push_back(r);
     cells.push_back(mask | 1u);
+  }
+}
+
+void ChunkedSurface::cellsInNormalReach(std::span<const core::Capsule> capsules,
+                                        const SurfaceShading& shading,
+                                        std::vector<std::uint32_t>& roots,
+                                        std::vector<std::uint64_t>& cells) {
+  for (const core::Capsule& capsule : capsules) {
+    const double pad = capsule.radius + shading.normalReach(capsule.radius) + 1e-6;
+    ++stamp_;
+    long long c0[3], c1[3];
+    for (int d = 0; d < 3; ++d) {
+      c0[d] = static_cast<long long>(
+          std::floor((std::min(capsule.a[d], capsule.b[d]) - pad) / rootCell_));
+      c1[d] = static_cast<long long>(
+          std::floor((std::max(capsule.a[d], capsule.b[d]) + pad) / rootCell_));
+    }
+    for (long long i = c0[0]; i <= c1[0]; ++i)
+      for (long long j = c0[1]; j <= c1[1]; ++j)
+        for (long long k = c0[2]; k <= c1[2]; ++k) {
+          const auto it = rootGrid_.find(rootGridKey(i, j, k));
+          if (it == rootGrid_.end()) continue;
+          for (const std::uint32_t r : it->second) {
+            if (rootStamp_[r] == stamp_) continue;
+            rootStamp_[r] = stamp_;
+            const std::uint64_t mask = shading.normalCellsNear(r, capsule);
+            if (mask == 0) continue;
+            roots.push_back(r);
+            cells.push_back(mask);
+          }
+        }
   }
 }
 

@@ -4,6 +4,7 @@
 // winding of folded triangles. Part 1 (surface_shading.cpp): roots, capsules and normals.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <utility>
 
 #include "tetdrill/core/subdivision_scheme.h"
@@ -14,12 +15,15 @@ namespace tetdrill::render {
 
 namespace {
 
-void rootsNearIn(const std::vector<std::array<core::Vec3, 4>>& rootPts, double reach,
-                 const core::Capsule& capsule, std::vector<std::uint32_t>& roots,
-                 std::vector<std::uint64_t>& cells) {
-  // A corner changes only where the capsule's signed distance is at most its guard (<= reach);
-  // the margin covers rounding in the lattice points.
-  const double pad = capsule.radius + reach + 1e-6;
+/// capsuleNormal's reach outside a capsule of radius `radius` (SurfaceShading::normalReach).
+double normalReachOf(double radius, double maxLeaf) {
+  return 2.0 * std::max(radius * kSphereBand + kSphereBandMm, maxLeaf);
+}
+
+/// The render cells of the root with vertices `rootPts` within `pad` of the capsule's axis
+/// (0: none).
+std::uint64_t cellsNearIn(const std::array<core::Vec3, 4>& rootPts, double pad,
+                          const core::Capsule& capsule) {
   auto apart = [&](const std::array<core::Vec3, 4>& p) {
     for (int d = 0; d < 3; ++d) {
       double lo = p[0][d], hi = lo;
@@ -41,36 +45,48 @@ void rootsNearIn(const std::vector<std::array<core::Vec3, 4>>& rootPts, double r
     for (const core::Vec3& q : p) rad = std::max(rad, core::dist(q, c));
     return core::SmoothProjector::capsuleDistance(c, capsule) + capsule.radius > pad + rad;
   };
+  if (apart(rootPts)) return 0;
   namespace sc = core::scheme;
   const auto root = sc::rootLattice();
-  for (std::uint32_t r = 0; r < rootPts.size(); ++r) {
-    if (apart(rootPts[r])) continue;
-    // The render cells (depth kRenderCellDepth = 2) within reach, with the first cell of each
-    // group and cell 0: a shallow leaf's triangles are tagged with the first cell it covers,
-    // so they are always dropped when the leaf is visited again.
-    std::uint64_t mask = 0;
-    for (int c1 = 0; c1 < 8; ++c1) {
-      const auto l1 = sc::childLattice(root, c1);
-      bool any = false;
-      for (int c2 = 0; c2 < 8; ++c2) {
-        const auto l2 = sc::childLattice(l1, c2);
-        std::array<core::Vec3, 4> p{};
-        for (int k = 0; k < 4; ++k) {
-          for (int j = 0; j < 4; ++j) {
-            const double w = static_cast<double>(l2[k][j]) / static_cast<double>(sc::kLatticeOne);
-            for (int d = 0; d < 3; ++d) p[k][d] += w * rootPts[r][j][d];
-          }
-        }
-        if (!apart(p)) {
-          mask |= std::uint64_t{1} << (8 * c1 + c2);
-          any = true;
+  // The render cells (depth kRenderCellDepth = 2) within reach, with the first cell of each
+  // group and cell 0: a shallow leaf's triangles are tagged with the first cell it covers,
+  // so they are always dropped when the leaf is visited again.
+  std::uint64_t mask = 0;
+  for (int c1 = 0; c1 < 8; ++c1) {
+    const auto l1 = sc::childLattice(root, c1);
+    bool any = false;
+    for (int c2 = 0; c2 < 8; ++c2) {
+      const auto l2 = sc::childLattice(l1, c2);
+      std::array<core::Vec3, 4> p{};
+      for (int k = 0; k < 4; ++k) {
+        for (int j = 0; j < 4; ++j) {
+          const double w = static_cast<double>(l2[k][j]) / static_cast<double>(sc::kLatticeOne);
+          for (int d = 0; d < 3; ++d) p[k][d] += w * rootPts[j][d];
         }
       }
-      if (any) mask |= std::uint64_t{1} << (8 * c1);  // a depth-1 leaf's tag
+      if (!apart(p)) {
+        mask |= std::uint64_t{1} << (8 * c1 + c2);
+        any = true;
+      }
     }
+    if (any) mask |= std::uint64_t{1} << (8 * c1);  // a depth-1 leaf's tag
+  }
+  return mask == 0 ? 0 : mask | 1u;
+}
+
+void rootsNearIn(const std::vector<std::array<core::Vec3, 4>>& rootPts, double guardReach,
+                 double maxLeaf, const core::Capsule& capsule, std::vector<std::uint32_t>& roots,
+                 std::vector<std::uint64_t>& cells) {
+  // A corner's smooth position changes only where the capsule's signed distance is at most its
+  // guard (<= guardReach), its capsule normal only within normalReachOf; the margin covers
+  // rounding in the lattice points.
+  const double reach = std::max(guardReach, normalReachOf(capsule.radius, maxLeaf));
+  const double pad = capsule.radius + reach + 1e-6;
+  for (std::uint32_t r = 0; r < rootPts.size(); ++r) {
+    const std::uint64_t mask = cellsNearIn(rootPts[r], pad, capsule);
     if (mask == 0) continue;
     roots.push_back(r);
-    cells.push_back(mask | 1u);
+    cells.push_back(mask);
   }
 }
 
@@ -79,16 +95,25 @@ void rootsNearIn(const std::vector<std::array<core::Vec3, 4>>& rootPts, double r
 void SurfaceShading::rootsNear(const core::Capsule& capsule, std::vector<std::uint32_t>& roots,
                                std::vector<std::uint64_t>& cells) const {
   if (!smooth_) return;
-  rootsNearIn(rootPts_, smooth_->guardBound(), capsule, roots, cells);
+  rootsNearIn(rootPts_, smoothOn_ ? smooth_->guardBound() : 0.0, maxLeafSize_, capsule, roots,
+              cells);
+}
+
+std::uint64_t SurfaceShading::normalCellsNear(std::uint32_t root,
+                                              const core::Capsule& capsule) const {
+  if (root >= rootPts_.size()) return 0;
+  return cellsNearIn(rootPts_[root], capsule.radius + normalReach(capsule.radius) + 1e-6, capsule);
 }
 
 SurfaceShading::RootsNear SurfaceShading::rootsNearCopy() const {
-  if (!smooth_ || !smoothOn_) return {};
+  if (!smooth_) return {};
   auto pts = std::make_shared<const std::vector<std::array<core::Vec3, 4>>>(rootPts_);
-  const double reach = smooth_->guardBound();
-  return [pts, reach](const core::Capsule& capsule, std::vector<std::uint32_t>& roots,
-                      std::vector<std::uint64_t>& cells) {
-    rootsNearIn(*pts, reach, capsule, roots, cells);
+  // Exact faces: only the capsule normal reaches beyond the cells the capsule erodes.
+  const double reach = smoothOn_ ? smooth_->guardBound() : 0.0;
+  const double maxLeaf = maxLeafSize_;
+  return [pts, reach, maxLeaf](const core::Capsule& capsule, std::vector<std::uint32_t>& roots,
+                               std::vector<std::uint64_t>& cells) {
+    rootsNearIn(*pts, reach, maxLeaf, capsule, roots, cells);
   };
 }
 
@@ -217,6 +242,20 @@ void SurfaceShading::rootsSharing(std::uint32_t root, std::uint8_t simplex,
 core::Vec3 SurfaceShading::smoothCorner(const core::VisibleTriangle& t, int k,
                                         double& guard) const {
   return smoothPoint(t.root, t.corners[k], cornerSimplex(t, k), guard);
+}
+
+bool SurfaceShading::refreshMemoNormal(std::uint32_t root, CornerMemo& m,
+                                       const core::Vec3& x) const {
+  if (m.capsules == 0 || m.capsules == eroded_.size()) return false;
+  const CornerMemo before = m;
+  minBand_ = leafSize_[root];  // as beginRoot(): the band of the corner's root
+  updateMemoNormal(m, x);
+  return std::memcmp(&before.weight, &m.weight, sizeof m.weight) != 0 ||
+         std::memcmp(before.normal, m.normal, sizeof m.normal) != 0;
+}
+
+double SurfaceShading::normalReach(double radius) const {
+  return normalReachOf(radius, maxLeafSize_);
 }
 
 bool SurfaceShading::windsAgainstNormals(const float pos9[9], const float nrm9[9]) {
