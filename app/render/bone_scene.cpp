@@ -155,16 +155,10 @@ SurfaceUpdateInfo BoneScene::updateRoots(const core::HierarchicalMesh& mesh,
   if (changedCells.size() == changedRoots.size()) {
     cells.assign(changedCells.begin(), changedCells.end());
   }
-  {
+  if (impl_->shading.smoothCuts()) {
     const auto caps = impl_->shading.capsules();
     if (impl_->shownCapsules < caps.size()) {
-      if (impl_->shading.smoothCuts()) {
-        surface.invalidateSmooth(caps.subspan(impl_->shownCapsules), impl_->shading, roots, cells);
-      } else {
-        // Exact faces: the cells within a new capsule's normal reach (their corner normals).
-        surface.cellsInNormalReach(caps.subspan(impl_->shownCapsules), impl_->shading, roots,
-                                   cells);
-      }
+      surface.invalidateSmooth(caps.subspan(impl_->shownCapsules), impl_->shading, roots, cells);
     }
     impl_->shownCapsules = caps.size();
     // One extraction per root, with the union of its cells.

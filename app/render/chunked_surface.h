@@ -92,11 +92,6 @@ class ChunkedSurface {
   /// the new position in place (normals do not depend on it); the chunks of those roots are
   /// appended to `dirtyChunks` (to assemble). Call after the extractions of an update.
   void updateRim(const SurfaceShading& shading, std::vector<std::uint32_t>& dirtyChunks);
-  /// Exact faces (no corner cache): appends the roots and render cells within the capsule
-  /// normal's reach of `capsules` (SurfaceShading::normalCellsNear), whose corner normals they
-  /// may change, to be shaded again (roots may repeat).
-  void cellsInNormalReach(std::span<const core::Capsule> capsules, const SurfaceShading& shading,
-                          std::vector<std::uint32_t>& roots, std::vector<std::uint64_t>& cells);
   /// Forgets every cached smooth corner (capsules removed, smooth cuts switched, new mesh).
   void clearSmoothCache();
   /// Corners projected (cache misses) since the surface was set up (for benchmarks and tests).

@@ -111,6 +111,9 @@ void ChunkedSurface::smoothPositions(SmoothCorners& sc, const core::VisibleTrian
     c->cells |= std::uint64_t{1} << t.cell;
     std::memcpy(&pos[3 * k], c->moved, sizeof c->moved);
     memo[k] = &c->memo;
+    // Shading without memos (a test's reference) still keeps the memo's capsule normal, as
+    // cornerNormals() with memos does, for invalidateSmooth to tell which corners it changes.
+    if (!cornerMemos_ && !t.onBoundary) shading.refreshMemoNormal(t.root, c->memo, p, true);
   }
 }
 
@@ -179,10 +182,8 @@ void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
         dc = std::min(dc, core::SmoothProjector::capsuleDistance(c.p, capsules[k]));
       // The capsule normal of a corner that stays (the shading's, brought up to date here):
       // where it changed, the triangles using the corner are shaded again.
-      // Without memos (a test's reference) every such corner counts as changed.
       auto normalChanged = [&] {
-        return dc <= normalReach + kMargin &&
-               (!cornerMemos_ || shading.refreshMemoNormal(r, c.memo, c.p));
+        return dc <= normalReach + kMargin && shading.refreshMemoNormal(r, c.memo, c.p);
       };
       if (!inBox || dc > c.guard + kMargin) {
         if (inBox && normalChanged()) {
@@ -234,37 +235,6 @@ void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
     }
     roots.push_back(r);
     cells.push_back(mask | 1u);
-  }
-}
-
-void ChunkedSurface::cellsInNormalReach(std::span<const core::Capsule> capsules,
-                                        const SurfaceShading& shading,
-                                        std::vector<std::uint32_t>& roots,
-                                        std::vector<std::uint64_t>& cells) {
-  for (const core::Capsule& capsule : capsules) {
-    const double pad = capsule.radius + shading.normalReach(capsule.radius) + 1e-6;
-    ++stamp_;
-    long long c0[3], c1[3];
-    for (int d = 0; d < 3; ++d) {
-      c0[d] = static_cast<long long>(
-          std::floor((std::min(capsule.a[d], capsule.b[d]) - pad) / rootCell_));
-      c1[d] = static_cast<long long>(
-          std::floor((std::max(capsule.a[d], capsule.b[d]) + pad) / rootCell_));
-    }
-    for (long long i = c0[0]; i <= c1[0]; ++i)
-      for (long long j = c0[1]; j <= c1[1]; ++j)
-        for (long long k = c0[2]; k <= c1[2]; ++k) {
-          const auto it = rootGrid_.find(rootGridKey(i, j, k));
-          if (it == rootGrid_.end()) continue;
-          for (const std::uint32_t r : it->second) {
-            if (rootStamp_[r] == stamp_) continue;
-            rootStamp_[r] = stamp_;
-            const std::uint64_t mask = shading.normalCellsNear(r, capsule);
-            if (mask == 0) continue;
-            roots.push_back(r);
-            cells.push_back(mask);
-          }
-        }
   }
 }
 

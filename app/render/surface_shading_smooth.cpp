@@ -95,21 +95,13 @@ void rootsNearIn(const std::vector<std::array<core::Vec3, 4>>& rootPts, double g
 void SurfaceShading::rootsNear(const core::Capsule& capsule, std::vector<std::uint32_t>& roots,
                                std::vector<std::uint64_t>& cells) const {
   if (!smooth_) return;
-  rootsNearIn(rootPts_, smoothOn_ ? smooth_->guardBound() : 0.0, maxLeafSize_, capsule, roots,
-              cells);
-}
-
-std::uint64_t SurfaceShading::normalCellsNear(std::uint32_t root,
-                                              const core::Capsule& capsule) const {
-  if (root >= rootPts_.size()) return 0;
-  return cellsNearIn(rootPts_[root], capsule.radius + normalReach(capsule.radius) + 1e-6, capsule);
+  rootsNearIn(rootPts_, smooth_->guardBound(), maxLeafSize_, capsule, roots, cells);
 }
 
 SurfaceShading::RootsNear SurfaceShading::rootsNearCopy() const {
-  if (!smooth_) return {};
+  if (!smooth_ || !smoothOn_) return {};
   auto pts = std::make_shared<const std::vector<std::array<core::Vec3, 4>>>(rootPts_);
-  // Exact faces: only the capsule normal reaches beyond the cells the capsule erodes.
-  const double reach = smoothOn_ ? smooth_->guardBound() : 0.0;
+  const double reach = smooth_->guardBound();
   const double maxLeaf = maxLeafSize_;
   return [pts, reach, maxLeaf](const core::Capsule& capsule, std::vector<std::uint32_t>& roots,
                                std::vector<std::uint64_t>& cells) {
@@ -244,9 +236,9 @@ core::Vec3 SurfaceShading::smoothCorner(const core::VisibleTriangle& t, int k,
   return smoothPoint(t.root, t.corners[k], cornerSimplex(t, k), guard);
 }
 
-bool SurfaceShading::refreshMemoNormal(std::uint32_t root, CornerMemo& m,
-                                       const core::Vec3& x) const {
-  if (m.capsules == 0 || m.capsules == eroded_.size()) return false;
+bool SurfaceShading::refreshMemoNormal(std::uint32_t root, CornerMemo& m, const core::Vec3& x,
+                                       bool start) const {
+  if ((m.capsules == 0 && !start) || m.capsules == eroded_.size()) return false;
   const CornerMemo before = m;
   minBand_ = leafSize_[root];  // as beginRoot(): the band of the corner's root
   updateMemoNormal(m, x);

@@ -160,16 +160,13 @@ class SurfaceShading {
   void cornerNormals(const core::VisibleTriangle& t, float out[9], CornerMemo* const memo[3]) const;
   /// Brings the capsule normal of memo `m` (root `root`, exact corner x) up to date with every
   /// capsule, as cornerNormals() would; true when its weight or normal changed (then the cached
-  /// triangles using the corner must be shaded again). A memo with no normal yet stays.
-  bool refreshMemoNormal(std::uint32_t root, CornerMemo& m, const core::Vec3& x) const;
+  /// triangles using the corner must be shaded again). A memo with no normal yet stays, unless
+  /// `start` (then it gets one).
+  bool refreshMemoNormal(std::uint32_t root, CornerMemo& m, const core::Vec3& x,
+                         bool start = false) const;
   /// How far outside a capsule of radius `radius` its normal reaches (capsuleNormal's two
   /// bands, with the largest least band of any root): a capsule changes no corner normal farther.
   [[nodiscard]] double normalReach(double radius) const;
-  /// The render cells of root `root` (with the first cell of each group and cell 0, as
-  /// rootsNear()) within normalReach() of `capsule`: with exact faces, the cells whose corner
-  /// normals it may change (0: none).
-  [[nodiscard]] std::uint64_t normalCellsNear(std::uint32_t root,
-                                              const core::Capsule& capsule) const;
   /// The VisibleTriangle (cell 0) of a triangle of root `root` given by its corners (a copy made
   /// elsewhere, as appendVisibleTriangles writes them): barycentrics are recomputed from the
   /// root's vertices, and a triangle lying (to 1e-9) on a boundary face of the root is marked
