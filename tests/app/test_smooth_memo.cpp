@@ -3,9 +3,8 @@
 // cache of each root also keeps the capsule normal of the corner (brought up to date with the
 // capsules added since, not computed again) and whether the rim set has seen it. A scene with
 // them must show what a scene without them shows, positions and normals bit for bit, after every
-// update: the same cells are shaded again in both, so the normals of the incremental scene are
-// comparable (they are not equal to a from-scratch scene's: cells a capsule only reaches keep
-// their normals, as with exact faces). Label `render`.
+// update: the same cells are shaded again in both (and both equal a from-scratch scene's,
+// test_smooth_normals.cpp). Label `render`.
 #include <gtest/gtest.h>
 
 #include <cstdint>

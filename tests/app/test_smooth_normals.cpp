@@ -290,8 +290,8 @@ INSTANTIATE_TEST_SUITE_P(Smooth, IncrementalNormals, ::testing::Values(true),
 
 // Exact faces: not fixed. Measured on a6dfe5d and here (the exact path is unchanged): cube12
 // stroke 1,246 of 3,356 triangles with other normals (up to 95 degrees), random strokes 704 to
-// 1,768 of 9,681 to 14,477 (up to 180 degrees: a thin wall that a later capsule cuts from the
-// other side), the device session 712 / 782 of 2,295. The cause is the one fixed for smooth
+// 1,768 of 9,681 to 14,477 (up to 180 degrees; probably a thin wall that a later capsule cuts from
+// the other side), the device session 712 / 782 of 2,295. The cause is the one fixed for smooth
 // cuts: a new capsule changes the capsule normal of corners within its reach
 // (SurfaceShading::normalReach) in cells it does not erode, and the exact path shades only the
 // eroded cells again. Shading every cell in reach again (tried: all 6 cases pass) shades more
