@@ -102,6 +102,7 @@ struct alignas(64) PlanBuffer {
   std::uint64_t visited = 0;
   std::uint64_t largestRoot = 0;  // the most nodes one root's plan visited
   std::uint64_t changes = 0;      // kRefine and kTake ops
+  std::uint64_t refines = 0;      // kRefine ops
   void add(PlanOp::Kind kind, std::uint64_t slot, std::uint64_t index, int depth,
            const std::array<NbRef, 4>* nb) {
     std::uint32_t ri = 0;
@@ -110,13 +111,15 @@ struct alignas(64) PlanBuffer {
       refs.push_back(*nb);
     }
     changes += kind == PlanOp::kRefine || kind == PlanOp::kTake;
+    refines += kind == PlanOp::kRefine;
     ops.push_back({kind, static_cast<std::int8_t>(depth), ri, slot, index});
   }
 };
-// Where root near[i]'s plan lies: ops [begin, end) of buffer `buffer`.
+// Where root near[i]'s plan lies: ops [begin, end) of buffer `buffer`, `refines` of them kRefine.
 struct RootPlan {
   int buffer = 0;
   std::size_t begin = 0, end = 0;
+  std::size_t refines = 0;
 };
 struct ErosionScratch {
   std::vector<PlanBuffer> buffers;   // one per thread
@@ -167,8 +170,8 @@ std::uint64_t parallelStepsForTest();
 // Test hook (process-wide): the work (stepWork) of the last step walkParallel walked, and in
 // *walked (if not null) the number of steps it walked so far.
 std::uint64_t lastStepWorkForTest(std::uint64_t* walked = nullptr);
-// Test hooks (process-wide) of the early apply (erosion_parallel.cpp, canApplyEarly): at most
-// `roots` roots per step are applied while the workers plan (0: none; returns the previous
+// Test hooks (process-wide) of the early apply (erosion_parallel.cpp, earlyBar, fitsCapacity): at
+// most `roots` roots per step are applied while the workers plan (0: none; returns the previous
 // limit), as when the pool's capacity runs out mid-step; and the roots applied early so far.
 std::size_t setEarlyApplyLimitForTest(std::size_t roots);
 std::uint64_t earlyAppliedRootsForTest();

@@ -74,25 +74,31 @@ void applyPlan(HierarchyState& h, std::uint32_t r, const PlanBuffer& b, const Ro
 // while the workers still plan: the apply changes root near[j] and its face neighbours only
 // (Erase rule, visibility.cpp), so none of those may be a root a worker reads, i.e. one at
 // `position` or beyond in the near list (the workers take theirs from the back, and thread 0 has
-// planned everything before `position` itself); and the pool and the planes must not be
-// reallocated under the workers' reads, so the plan's refines must fit their capacity.
-bool canApplyEarly(const HierarchyState& h, const ErosionScratch& sc, std::size_t j,
-                   std::size_t position) {
+// planned everything before `position` itself): earlyBar(h, j) <= position. And the pool and the
+// planes must not be reallocated under the workers' reads, so the plan's refines must fit their
+// capacity (fitsCapacity).
+//
+// earlyBar: one more than the largest position in h.near of root near[j]'s face neighbours (at
+// least j + 1). Computed once per root: the check is repeated for every root thread 0 plans while
+// near[j] waits for its last neighbour, and its binary searches were ~5 % of thread 0's time on
+// the box (perf, session 12). A neighbour with a smaller id than near[j] lies before j (h.near is
+// ascending) and never holds it back, so only the others are searched for, after j.
+std::size_t earlyBar(const HierarchyState& h, std::size_t j) {
   const std::uint32_t r = h.near[j];
+  std::size_t bar = j + 1;
   for (const Adjacency::Entry& e : h.adj.faces[r]) {
-    if (e.tet == kNoTet) continue;
-    const auto it = std::lower_bound(h.near.begin(), h.near.end(), e.tet);
-    if (it != h.near.end() && *it == e.tet &&
-        static_cast<std::size_t>(it - h.near.begin()) >= position) {
-      return false;
+    if (e.tet == kNoTet || e.tet < r) continue;
+    const auto first = h.near.begin() + static_cast<std::ptrdiff_t>(j + 1);
+    const auto it = std::lower_bound(first, h.near.end(), e.tet);
+    if (it != h.near.end() && *it == e.tet) {
+      bar = std::max(bar, static_cast<std::size_t>(it - h.near.begin()) + 1);
     }
   }
-  const RootPlan& rp = sc.roots[j];
-  std::size_t refines = 0;
-  for (std::size_t i = rp.begin; i < rp.end; ++i)
-    refines += sc.buffers[0].ops[i].kind == PlanOp::kRefine;
-  return h.pool.size() + 8 * refines <= h.pool.capacity() &&
-         h.planes.size() + refines <= h.planes.capacity();
+  return bar;
+}
+bool fitsCapacity(const HierarchyState& h, const RootPlan& rp) {
+  return h.pool.size() + 8 * rp.refines <= h.pool.capacity() &&
+         h.planes.size() + rp.refines <= h.planes.capacity();
 }
 
 // Takes the next roots of a step's near list [front, back), [lo, hi): thread 0 from the front,
@@ -182,18 +188,24 @@ Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip
     b.visited = 0;
     b.largestRoot = 0;
     b.changes = 0;
+    b.refines = 0;
   }
   sc.roots.assign(h.near.size(), RootPlan{});
   std::atomic<std::uint64_t> range{std::uint64_t{h.near.size()}};  // [0, near.size())
   EraseOnContact strategy;
   // Early apply: thread 0 applies its own roots' plans while the workers still plan theirs
   // (applyEarly). Roots [0, applied) are applied.
+  // bar: earlyBar of root `applied` (0: not computed yet).
   std::size_t applied = 0;
+  std::size_t bar = 0;
   std::size_t earlyLeft = gEarlyApplyLimit.load(std::memory_order_relaxed);
-  const auto applyEarly = [&h, &sc, &applied, &earlyLeft](std::size_t position) {
-    while (applied < position && earlyLeft > 0 && canApplyEarly(h, sc, applied, position)) {
+  const auto applyEarly = [&h, &sc, &applied, &bar, &earlyLeft](std::size_t position) {
+    while (applied < position && earlyLeft > 0) {
+      if (bar == 0) bar = earlyBar(h, applied);
+      if (bar > position || !fitsCapacity(h, sc.roots[applied])) return;
       applyPlan(h, h.near[applied], sc.buffers[0], sc.roots[applied], sc.vbase);
       ++applied;
+      bar = 0;
       --earlyLeft;
     }
   };
@@ -208,10 +220,11 @@ Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip
         RootPlan& rp = sc.roots[i];
         rp.buffer = t;
         rp.begin = buf.ops.size();
-        const std::uint64_t v0 = walk.visited;
+        const std::uint64_t v0 = walk.visited, refines0 = buf.refines;
         walkRoot(walk, h, tool, skip, h.near[i], &buf);
         buf.largestRoot = std::max(buf.largestRoot, walk.visited - v0);
         rp.end = buf.ops.size();
+        rp.refines = buf.refines - refines0;
         if (t == 0) applyEarly(i + 1);
       }
     }

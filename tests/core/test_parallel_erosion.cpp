@@ -382,9 +382,10 @@ TEST(ParallelErosion, WorkThresholdSwitchesOnAndOffWithHysteresis) {
   EXPECT_NE(ran, parallelByWork(works, minWork, false));
 }
 
-// Thread 0 applies its own roots' plans while the workers still plan theirs (canApplyEarly);
-// limited to 0, 1 or 3 roots a step (as when the pool's capacity would run out mid-step) or
-// not at all, the bytes are the serial walk's, and without a limit some roots are applied early.
+// Thread 0 applies its own roots' plans while the workers still plan theirs (earlyBar,
+// fitsCapacity); limited to 0, 1 or 3 roots a step (as when the pool's capacity would run out
+// mid-step) or not at all, the bytes are the serial walk's, and without a limit some roots are
+// applied early.
 TEST(ParallelErosion, EarlyApplyStoppedMidStepGivesTheSameBytes) {
   core::ErosionParams p1;
   p1.dMax = 3;
