@@ -175,5 +175,10 @@ std::uint64_t lastStepWorkForTest(std::uint64_t* walked = nullptr);
 // limit), as when the pool's capacity runs out mid-step; and the roots applied early so far.
 std::size_t setEarlyApplyLimitForTest(std::size_t roots);
 std::uint64_t earlyAppliedRootsForTest();
+// Test hooks (process-wide): with the check on (returns the previous setting), every parallel
+// step compares each near root's early-apply bar (erosion_parallel.cpp, earlyBar) with a plain
+// search of h.near at every position; the mismatches so far, and in *checked the roots checked.
+bool setEarlyBarCheckForTest(bool on);
+std::uint64_t earlyBarMismatchesForTest(std::uint64_t* checked = nullptr);
 
 }  // namespace tetdrill::core::hierarchy

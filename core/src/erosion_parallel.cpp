@@ -25,6 +25,9 @@ std::atomic<std::uint64_t> gWalkedSteps{0};                     // lastStepWorkF
 std::atomic<std::uint64_t> gParallelSteps{0};                   // parallelStepsForTest
 std::atomic<std::size_t> gEarlyApplyLimit{~std::size_t{0}};     // per step (test hook)
 std::atomic<std::uint64_t> gEarlyApplied{0};                    // roots applied early
+std::atomic<bool> gCheckEarlyBar{false};                        // earlyBarMismatchesForTest
+std::atomic<std::uint64_t> gEarlyBarChecks{0};
+std::atomic<std::uint64_t> gEarlyBarMismatches{0};
 
 // The serial pass of a parallel step: root r's plan, applied as the serial walk would have
 // changed the state (the same calls in the same order).
@@ -95,6 +98,30 @@ std::size_t earlyBar(const HierarchyState& h, std::size_t j) {
     }
   }
   return bar;
+}
+// The test oracle of earlyBar (the check it replaced, once per position): whether a face
+// neighbour of root near[j] lies at `position` or beyond in h.near.
+bool heldBackSlow(const HierarchyState& h, std::size_t j, std::size_t position) {
+  for (const Adjacency::Entry& e : h.adj.faces[h.near[j]]) {
+    if (e.tet == kNoTet) continue;
+    const auto it = std::find(h.near.begin(), h.near.end(), e.tet);
+    if (it != h.near.end() && static_cast<std::size_t>(it - h.near.begin()) >= position) {
+      return true;
+    }
+  }
+  return false;
+}
+// With the test hook on: earlyBar against heldBackSlow for every root and position of the step.
+void checkEarlyBars(const HierarchyState& h) {
+  std::uint64_t mismatches = 0;
+  for (std::size_t j = 0; j < h.near.size(); ++j) {
+    const std::size_t bar = earlyBar(h, j);
+    for (std::size_t position = j + 1; position <= h.near.size(); ++position) {
+      mismatches += (bar > position) != heldBackSlow(h, j, position);
+    }
+  }
+  gEarlyBarChecks.fetch_add(h.near.size(), std::memory_order_relaxed);
+  gEarlyBarMismatches.fetch_add(mismatches, std::memory_order_relaxed);
 }
 bool fitsCapacity(const HierarchyState& h, const RootPlan& rp) {
   return h.pool.size() + 8 * rp.refines <= h.pool.capacity() &&
@@ -191,6 +218,7 @@ Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip
     b.refines = 0;
   }
   sc.roots.assign(h.near.size(), RootPlan{});
+  if (gCheckEarlyBar.load(std::memory_order_relaxed)) checkEarlyBars(h);
   std::atomic<std::uint64_t> range{std::uint64_t{h.near.size()}};  // [0, near.size())
   EraseOnContact strategy;
   // Early apply: thread 0 applies its own roots' plans while the workers still plan theirs
@@ -307,6 +335,11 @@ std::size_t setEarlyApplyLimitForTest(std::size_t roots) {
   return gEarlyApplyLimit.exchange(roots);
 }
 std::uint64_t earlyAppliedRootsForTest() { return gEarlyApplied.load(); }
+bool setEarlyBarCheckForTest(bool on) { return gCheckEarlyBar.exchange(on); }
+std::uint64_t earlyBarMismatchesForTest(std::uint64_t* checked) {
+  if (checked) *checked = gEarlyBarChecks.load();
+  return gEarlyBarMismatches.load();
+}
 
 ErosionParallel::ErosionParallel() = default;
 ErosionParallel::ErosionParallel(const ErosionParallel& /*other*/) {}

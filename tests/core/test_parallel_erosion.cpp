@@ -420,6 +420,28 @@ TEST(ParallelErosion, EarlyApplyStoppedMidStepGivesTheSameBytes) {
   }
 }
 
+// The early apply's bar (earlyBar: computed once per root, one more than the last position of its
+// face neighbours in the near list) holds a root back at exactly the positions where a plain
+// search of the near list finds one of its neighbours at or beyond the position (the check it
+// replaced), on every root of every parallel step of a hand path.
+TEST(ParallelErosion, EarlyApplyBarMatchesAPlainSearch) {
+  const Case c = cases()[1];
+  core::ErosionParams p2 = c.params;
+  p2.threads = 2;
+  core::HierarchicalMesh parallel(c.mesh, p2);
+  const MinRoots threshold(0);
+  const bool previous = core::hierarchy::setEarlyBarCheckForTest(true);
+  std::uint64_t checked0 = 0, checked1 = 0;
+  const std::uint64_t mismatches0 = core::hierarchy::earlyBarMismatchesForTest(&checked0);
+  for (const core::Capsule& capsule : handPath(60, c.lo, c.hi, c.rMin, c.rMax, 17)) {
+    parallel.erode(capsule);
+  }
+  const std::uint64_t mismatches1 = core::hierarchy::earlyBarMismatchesForTest(&checked1);
+  core::hierarchy::setEarlyBarCheckForTest(previous);
+  EXPECT_GT(checked1 - checked0, 500u);
+  EXPECT_EQ(mismatches1 - mismatches0, 0u);
+}
+
 // Workers that never join (as on a machine too loaded for them to wake in time): the caller
 // plans every root alone, and the bytes are the same.
 TEST(ParallelErosion, WorkersThatNeverJoinGiveTheSameBytes) {
