@@ -47,4 +47,22 @@ inline std::vector<std::uint32_t> knownStroke(core::HierarchicalMesh& mesh,
   return changed;
 }
 
+/// A groove in short steps across cube12's top (1.5 mm burr, 14 capsules, as the mouse makes
+/// it), for the smooth-cut tests that compare an incremental scene with another.
+inline std::vector<core::Capsule> cube12GrooveStroke() {
+  std::vector<core::Capsule> path;
+  const core::Vec3 a{-4.0, -2.5, 5.2}, b{3.0, 2.0, 3.5};
+  constexpr int kSteps = 14;
+  for (int i = 0; i < kSteps; ++i) {
+    core::Capsule c;
+    for (int k = 0; k < 3; ++k) {
+      c.a[k] = a[k] + (b[k] - a[k]) * i / kSteps;
+      c.b[k] = a[k] + (b[k] - a[k]) * (i + 1) / kSteps;
+    }
+    c.radius = 1.5;
+    path.push_back(c);
+  }
+  return path;
+}
+
 }  // namespace tetdrill::test

@@ -20,6 +20,7 @@
 #include <iterator>
 
 #include "../core/oracle_geometry.h"
+#include "device_scenes.h"
 #include "image_compare.h"
 #include "render_scenes.h"
 #include "shown_triangles.h"
@@ -341,60 +342,21 @@ struct DeviceRun {
   std::size_t capsules = 0, dropped = 0, stale = 0, projections = 0, shadedCorners = 0;
 };
 DeviceRun runDeviceSession(int frameSteps, std::size_t capacity, double guardSlack) {
-  core::ErosionParams params;
-  params.dMax = 5;
-  core::TetMesh m = core::makeCube12(10.0);
-  core::validateAndOrient(m, "cube12");
-  core::HierarchicalMesh mesh(std::move(m), params);
   render::BoneScene scene;
   scene.setSmoothGuardSlack(guardSlack);
-  scene.setMesh(mesh, 2);
-  std::vector<haptics::DeviceSample> rows(5);
-  rows[0].position = {0.3, -0.2, 8.0};
-  rows[1].t = 0.5;
-  rows[1].position = {0.3, -0.2, 3.5};
-  rows[2].t = 1.0;
-  rows[2].position = {2.5, 1.0, 3.0};
-  rows[3].t = 1.3;
-  rows[3].position = {2.0, -1.5, 4.0};
-  rows[4].t = 1.5;
-  rows[4].position = {2.0, -1.5, 8.0};
-  haptics::ScriptedDevice device(rows);
-  haptics::SimulatorConfig cfg;
-  cfg.hapticHz = 1000;
-  cfg.collisionHz = 200;
-  cfg.tool.burrRadiusMm = 1.5;
-  cfg.tool.shaftLengthMm = 10.0;
-  cfg.haptic.forceLimitN = 3.0;
-  cfg.pullStepSurfaces = true;
-  cfg.stepSurfaceQueueCapacity = capacity;
-  cfg.moreRenderCells = scene.rootsNearCopy();
   DeviceRun out;
-  haptics::Simulator* sim = nullptr;
-  auto drain = [&] {
-    std::vector<std::unique_ptr<haptics::StepSurface>> batch;
-    std::unique_ptr<haptics::StepSurface> one;
-    while (sim->popStepSurface(one)) batch.push_back(std::move(one));
-    if (batch.empty()) return;
-    render::showStepSurface(scene, haptics::mergeStepSurfaces(batch));
-  };
-  std::size_t steps = 0;
-  cfg.onCollisionStep = [&](const haptics::CollisionStepInfo&) {
-    if (++steps % static_cast<std::size_t>(frameSteps) == 0) drain();
-  };
-  haptics::Simulator simulator(std::move(mesh), device, cfg);
-  sim = &simulator;
-  const haptics::SimulationStats st = simulator.runDeterministic();
-  drain();
+  const haptics::SimulationStats st = test::runCube12DeviceSession(
+      scene, frameSteps, capacity, [&](const core::HierarchicalMesh& finalMesh) {
+        render::BoneScene full;
+        for (const core::Capsule& c : scene.erodedCapsules()) full.addErodedCapsule(c);
+        full.setMesh(finalMesh, 2);
+        out.full = sceneBits(full);
+      });
   out.dropped = st.surfacesDropped;
   out.capsules = scene.erodedCapsuleCount();
   out.stale = scene.staleSmoothCells();
   out.projections = scene.smoothProjections();
   out.shown = sceneBits(scene);
-  render::BoneScene full;
-  for (const core::Capsule& c : scene.erodedCapsules()) full.addErodedCapsule(c);
-  full.setMesh(simulator.mesh(), 2);
-  out.full = sceneBits(full);
   return out;
 }
 

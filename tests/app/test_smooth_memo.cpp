@@ -85,21 +85,10 @@ TEST(SmoothCornerMemo, ShowsTheSameSurfaceAsShadingWithoutMemos) {
 // A stroke in short steps into cube12 at d_max 5 (as the mouse makes it): most re-shaded corners
 // have a memo whose normal the later capsules of the stroke bring up to date.
 TEST(SmoothCornerMemo, StrokeAcrossCube12MatchesShadingWithoutMemos) {
-  std::vector<core::Capsule> path;
-  const core::Vec3 a{-4.0, -2.5, 5.2}, b{3.0, 2.0, 3.5};
-  constexpr int kSteps = 14;
-  for (int i = 0; i < kSteps; ++i) {
-    core::Capsule c;
-    for (int k = 0; k < 3; ++k) {
-      c.a[k] = a[k] + (b[k] - a[k]) * i / kSteps;
-      c.b[k] = a[k] + (b[k] - a[k]) * (i + 1) / kSteps;
-    }
-    c.radius = 1.5;
-    path.push_back(c);
-  }
+  const std::vector<core::Capsule> path = test::cube12GrooveStroke();
   int updates = 0;
   EXPECT_EQ(updatesThatDiffer(test::cube(5), path, 1, updates), 0);
-  EXPECT_EQ(updates, kSteps);
+  EXPECT_EQ(updates, static_cast<int>(path.size()));
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "../core/oracle_geometry.h"
+#include "device_scenes.h"
 #include "render_scenes.h"
 #include "shown_triangles.h"
 #include "tetdrill/haptics/device.h"
@@ -178,72 +179,16 @@ NormalDiff incrementalVsScratch(core::HierarchicalMesh mesh, const std::vector<c
   return d;
 }
 
-std::vector<core::Capsule> cube12Stroke() {
-  std::vector<core::Capsule> path;
-  const core::Vec3 a{-4.0, -2.5, 5.2}, b{3.0, 2.0, 3.5};
-  constexpr int kSteps = 14;
-  for (int i = 0; i < kSteps; ++i) {
-    core::Capsule c;
-    for (int k = 0; k < 3; ++k) {
-      c.a[k] = a[k] + (b[k] - a[k]) * i / kSteps;
-      c.b[k] = a[k] + (b[k] - a[k]) * (i + 1) / kSteps;
-    }
-    c.radius = 1.5;
-    path.push_back(c);
-  }
-  return path;
-}
-
 /// A device session on cube12 as test_render.cpp's DeviceSessionSmoothCutEqualsFromScratch runs
 /// it (the step surfaces merged every `frameSteps` collision steps, BoneScene::updateCellsFrom).
 NormalDiff deviceVsScratch(bool smooth, int frameSteps) {
-  core::ErosionParams params;
-  params.dMax = 5;
-  core::TetMesh m = core::makeCube12(10.0);
-  core::validateAndOrient(m, "cube12");
-  core::HierarchicalMesh mesh(std::move(m), params);
   render::BoneScene scene;
   scene.setSmoothCuts(smooth);
-  scene.setMesh(mesh, 2);
-  std::vector<haptics::DeviceSample> rows(5);
-  rows[0].position = {0.3, -0.2, 8.0};
-  rows[1].t = 0.5;
-  rows[1].position = {0.3, -0.2, 3.5};
-  rows[2].t = 1.0;
-  rows[2].position = {2.5, 1.0, 3.0};
-  rows[3].t = 1.3;
-  rows[3].position = {2.0, -1.5, 4.0};
-  rows[4].t = 1.5;
-  rows[4].position = {2.0, -1.5, 8.0};
-  haptics::ScriptedDevice device(rows);
-  haptics::SimulatorConfig cfg;
-  cfg.hapticHz = 1000;
-  cfg.collisionHz = 200;
-  cfg.tool.burrRadiusMm = 1.5;
-  cfg.tool.shaftLengthMm = 10.0;
-  cfg.haptic.forceLimitN = 3.0;
-  cfg.pullStepSurfaces = true;
-  cfg.stepSurfaceQueueCapacity = 256;
-  cfg.moreRenderCells = scene.rootsNearCopy();
-  haptics::Simulator* sim = nullptr;
-  auto drain = [&] {
-    std::vector<std::unique_ptr<haptics::StepSurface>> batch;
-    std::unique_ptr<haptics::StepSurface> one;
-    while (sim->popStepSurface(one)) batch.push_back(std::move(one));
-    if (batch.empty()) return;
-    render::showStepSurface(scene, haptics::mergeStepSurfaces(batch));
-  };
-  std::size_t steps = 0;
-  cfg.onCollisionStep = [&](const haptics::CollisionStepInfo&) {
-    if (++steps % static_cast<std::size_t>(frameSteps) == 0) drain();
-  };
-  haptics::Simulator simulator(std::move(mesh), device, cfg);
-  sim = &simulator;
-  simulator.runDeterministic();
-  drain();
-  EXPECT_GT(scene.erodedCapsuleCount(), 20u);
   render::BoneScene full;
-  buildFromScratch(full, scene, simulator.mesh());
+  test::runCube12DeviceSession(
+      scene, frameSteps, 256,
+      [&](const core::HierarchicalMesh& finalMesh) { buildFromScratch(full, scene, finalMesh); });
+  EXPECT_GT(scene.erodedCapsuleCount(), 20u);
   return compareScenes(scene, full);
 }
 
@@ -269,7 +214,7 @@ TEST_P(IncrementalNormals, RandomStrokesEqualFromScratch) {
 
 TEST_P(IncrementalNormals, Cube12StrokeEqualsFromScratch) {
   const bool smooth = GetParam();
-  const NormalDiff d = incrementalVsScratch(test::cube(5), cube12Stroke(), smooth, 1,
+  const NormalDiff d = incrementalVsScratch(test::cube(5), test::cube12GrooveStroke(), smooth, 1,
                                             smooth ? "cube12-stroke" : "cube12-stroke-exact");
   EXPECT_GT(d.triangles, 1000u);
   EXPECT_TRUE(d.equal()) << describe(d);
