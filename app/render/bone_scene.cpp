@@ -155,7 +155,9 @@ SurfaceUpdateInfo BoneScene::updateRoots(const core::HierarchicalMesh& mesh,
   if (changedCells.size() == changedRoots.size()) {
     cells.assign(changedCells.begin(), changedCells.end());
   }
-  if (impl_->shading.smoothCuts()) {
+  // The exact faces too: a new capsule changes the capsule normal of cut corners near it
+  // (SurfaceShading::normalReach), and the cells of those whose normal changed are shaded again.
+  {
     const auto caps = impl_->shading.capsules();
     if (impl_->shownCapsules < caps.size()) {
       surface.invalidateSmooth(caps.subspan(impl_->shownCapsules), impl_->shading, roots, cells);
@@ -210,9 +212,9 @@ SurfaceUpdateInfo BoneScene::updateCellsFrom(std::span<const RootCells> changes)
   // they may move, and only the cells of those that moved (and the cells the mesh changed in) are
   // shaded again, from the entries' triangles; the other corners come from the cache. The entries
   // carry every cell a new capsule may move (SurfaceShading::rootsNear), most of them unchanged.
-  const bool smooth = impl_->shading.smoothCuts();
+  // The exact faces as well: their cut corners' capsule normals (invalidateSmooth).
   std::vector<std::pair<std::uint32_t, std::uint64_t>> moved;  // (root, cells), sorted
-  if (smooth) {
+  {
     std::vector<std::uint32_t> roots;
     std::vector<std::uint64_t> cells;
     const auto caps = impl_->shading.capsules();
@@ -241,7 +243,7 @@ SurfaceUpdateInfo BoneScene::updateCellsFrom(std::span<const RootCells> changes)
   for (const RootCells& c : changes) {
     if (c.root >= surface.chunkedRootCount() || c.root >= surface.rootCount()) continue;
     std::uint64_t cells = c.cells;
-    if (smooth) {
+    {
       std::uint64_t* m = movedIn(c.root);
       std::uint64_t want = c.changed | (m != nullptr ? *m : 0);
       // With the first cell of each group and cell 0 (a shallow leaf's tags, kRenderCellDepth).

@@ -159,9 +159,17 @@ void ChunkedSurface::extract(const core::HierarchicalMesh& mesh, std::uint32_t r
     const SurfaceShading* shading;
     RootTris* rt;
     SmoothCorners* smooth = nullptr;  // smooth cuts: the root's cached corners
+    SmoothCorners* exact = nullptr;   // exact faces: the root's cut corners (exactCorners)
     std::size_t count = 0;
     void add(const core::VisibleTriangle& t) override {
       ++count;
+      if (exact != nullptr && !t.onBoundary) {  // a cut face of the exact faces
+        float pos[9];
+        SurfaceShading::CornerMemo* memo[3];
+        self->exactCorners(*exact, t, pos, memo);
+        rt->add(t, *shading, pos, memo);
+        return;
+      }
       if (!smooth) {
         rt->add(t, *shading);
         return;
@@ -178,6 +186,7 @@ void ChunkedSurface::extract(const core::HierarchicalMesh& mesh, std::uint32_t r
   sink.shading = &shading;
   sink.rt = &rt;
   if (shading.smoothCacheable() && r < smooth_.size()) sink.smooth = &smooth_[r];
+  if (!shading.smoothCacheable() && cornerMemos_ && r < smooth_.size()) sink.exact = &smooth_[r];
   shading.beginRoot(r);
   mesh.forEachVisibleTriangle(r, cells, sink);
   counts_.shadedTriangles += sink.count;
@@ -194,9 +203,18 @@ void ChunkedSurface::replaceCells(std::uint32_t r, std::uint64_t cells,
   }
   shading.beginRoot(r);
   SmoothCorners* sc = shading.smoothCacheable() && r < smooth_.size() ? &smooth_[r] : nullptr;
+  SmoothCorners* ec =
+      !shading.smoothCacheable() && cornerMemos_ && r < smooth_.size() ? &smooth_[r] : nullptr;
   for (const core::VisibleTriangle& t : triangles) {
     if (!((cells >> t.cell) & 1u)) continue;  // a cell of the extraction that is not replaced
     ++counts_.shadedTriangles;
+    if (ec != nullptr && !t.onBoundary) {  // a cut face of the exact faces
+      float pos[9];
+      SurfaceShading::CornerMemo* memo[3];
+      exactCorners(*ec, t, pos, memo);
+      rt.add(t, shading, pos, memo);
+      continue;
+    }
     if (sc == nullptr) {
       rt.add(t, shading);
       continue;

@@ -83,7 +83,10 @@ class ChunkedSurface {
   /// capsules change only the corners whose guard one passes: this projects those again (call
   /// after SurfaceShading::addCapsule, with that shading) and, for those whose shown position
   /// changed, appends their roots and cells (to shade again). The result equals a from-scratch
-  /// extraction bit for bit (tests/app/test_render.cpp).
+  /// extraction bit for bit (tests/app/test_render.cpp). Exact faces: the cache holds the cut
+  /// faces' corners (exactCorners) and only their capsule normals are brought up to date (a
+  /// corner inside a new capsule is dropped, its cells shaded again), so that the exact faces
+  /// too equal a from-scratch extraction (tests/app/test_smooth_normals.cpp).
   void invalidateSmooth(std::span<const core::Capsule> capsules, const SurfaceShading& shading,
                         std::vector<std::uint32_t>& roots, std::vector<std::uint64_t>& cells);
   /// The rim of the smooth cut (SurfaceShading::RimPoint): the corners that joined the rim since
@@ -187,6 +190,11 @@ class ChunkedSurface {
   Chunk& addChunk();
   /// The smooth positions of t's corners (9 values) from root r's cache `sc`, projected and
   /// cached on a miss, and their memos (valid until the next call).
+  /// Exact faces: the exact positions of t's corners (9 values) and their memos from root r's
+  /// cache `sc` (its cut corners, added on a miss; guard 0, never projected), so that
+  /// invalidateSmooth() finds the corners whose capsule normal a new capsule changes.
+  void exactCorners(SmoothCorners& sc, const core::VisibleTriangle& t, float pos[9],
+                    SurfaceShading::CornerMemo* memo[3]);
   void smoothPositions(SmoothCorners& sc, const core::VisibleTriangle& t,
                        const SurfaceShading& shading, float pos[9],
                        SurfaceShading::CornerMemo* memo[3]);

@@ -117,6 +117,27 @@ void ChunkedSurface::smoothPositions(SmoothCorners& sc, const core::VisibleTrian
   }
 }
 
+void ChunkedSurface::exactCorners(SmoothCorners& sc, const core::VisibleTriangle& t, float pos[9],
+                                  SurfaceShading::CornerMemo* memo[3]) {
+  counts_.exactCornerLookups += 3;
+  if (2 * (sc.entries.size() + 3) > sc.index.size()) sc.growIndex();  // memo pointers stay valid
+  for (int k = 0; k < 3; ++k) {
+    const core::Vec3& p = t.corners[k];
+    const std::uint32_t h = cornerHash(p);
+    SmoothCorner* c = sc.find(p, h);
+    if (c == nullptr) {
+      c = &sc.add(p, h);
+      c->memo.simplex = SurfaceShading::cornerSimplex(t, k);
+      for (int d = 0; d < 3; ++d) c->moved[d] = static_cast<float>(p[d]);
+      c->guard = 0.0;  // never projected (invalidateSmooth: exact faces)
+      c->cells = 0;
+    }
+    c->cells |= std::uint64_t{1} << t.cell;
+    std::memcpy(&pos[3 * k], c->moved, sizeof c->moved);
+    memo[k] = &c->memo;
+  }
+}
+
 void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
                                       const SurfaceShading& shading,
                                       std::vector<std::uint32_t>& roots,
@@ -164,6 +185,8 @@ void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
         }
       }
   std::sort(near.begin(), near.end());
+  // Exact faces: the entries are the cut corners (exactCorners), never projected.
+  const bool exact = !shading.smoothCacheable();
   for (const std::uint32_t r : near) {
     SmoothCorners& sc = smooth_[r];
     if (sc.entries.empty()) continue;
@@ -185,7 +208,7 @@ void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
       auto normalChanged = [&] {
         return dc <= normalReach + kMargin && shading.refreshMemoNormal(r, c.memo, c.p);
       };
-      if (!inBox || dc > c.guard + kMargin) {
+      if (!inBox || (exact && dc > 0.0) || (!exact && dc > c.guard + kMargin)) {
         if (inBox && normalChanged()) {
           mask |= c.cells;
           ++dropped;
@@ -193,7 +216,7 @@ void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
         ++i;
         continue;
       }
-      if (dc > 0.0) {
+      if (dc > 0.0 && !exact) {
         // Outside the capsules, within its guard: projected again here (the shading has every
         // capsule of this update). Where the shown position stays the same bit for bit, only the
         // guard changes and no cell is shaded again.

@@ -99,9 +99,10 @@ void SurfaceShading::rootsNear(const core::Capsule& capsule, std::vector<std::ui
 }
 
 SurfaceShading::RootsNear SurfaceShading::rootsNearCopy() const {
-  if (!smooth_ || !smoothOn_) return {};
+  if (!smooth_) return {};
   auto pts = std::make_shared<const std::vector<std::array<core::Vec3, 4>>>(rootPts_);
-  const double reach = smooth_->guardBound();
+  // The exact faces: the cells within the capsule normal's reach alone (no guards).
+  const double reach = smoothOn_ ? smooth_->guardBound() : 0.0;
   const double maxLeaf = maxLeafSize_;
   return [pts, reach, maxLeaf](const core::Capsule& capsule, std::vector<std::uint32_t>& roots,
                                std::vector<std::uint64_t>& cells) {

@@ -233,16 +233,12 @@ INSTANTIATE_TEST_SUITE_P(Smooth, IncrementalNormals, ::testing::Values(true),
                            return std::string("Smooth");
                          });
 
-// Exact faces: not fixed. Measured on a6dfe5d and here (the exact path is unchanged): cube12
-// stroke 1,246 of 3,356 triangles with other normals (up to 95 degrees), random strokes 704 to
-// 1,768 of 9,681 to 14,477 (up to 180 degrees; probably a thin wall that a later capsule cuts from
-// the other side), the device session 712 / 782 of 2,295. The cause is the one fixed for smooth
-// cuts: a new capsule changes the capsule normal of corners within its reach
-// (SurfaceShading::normalReach) in cells it does not erode, and the exact path shades only the
-// eroded cells again. Shading every cell in reach again (tried: all 6 cases pass) shades more
-// triangles than the smooth cut does (11,389 against 9,243 in SmoothWorkCounts' strokes), so it
-// was not kept; the exact faces need a per-corner normal memo like the smooth cache's.
-INSTANTIATE_TEST_SUITE_P(DISABLED_ExactFaces, IncrementalNormals, ::testing::Values(false),
+// Exact faces: the same cause as for smooth cuts (a new capsule changes the capsule normal of cut
+// corners within SurfaceShading::normalReach in cells it does not erode). Before the exact faces
+// kept a per-corner normal memo (ChunkedSurface::exactCorners, on e7da76e): cube12 stroke 1,246 of
+// 3,356 triangles with other normals (up to 95 degrees), random strokes 704 to 1,768 of 9,681 to
+// 14,477, the device session 712 / 782 of 2,295.
+INSTANTIATE_TEST_SUITE_P(ExactFaces, IncrementalNormals, ::testing::Values(false),
                          [](const ::testing::TestParamInfo<bool>&) {
                            return std::string("ExactFaces");
                          });

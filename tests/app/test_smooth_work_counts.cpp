@@ -2,8 +2,8 @@
 // BoneScene::workCounts (issue 16, tetdrill-render-bench): what the smooth cut's update does on
 // top of the exact faces, counted. The counts follow the code paths they name: every shaded
 // triangle looks up its 3 corners, a projection is a miss or an in-place projection, the exact
-// faces look nothing up, and the smooth cut shades at least the exact faces' triangles (the
-// invalidation only adds cells). Label `render`.
+// faces look up only their cut corners' normal memos, and the smooth cut shades at least the exact
+// faces' triangles (the invalidation only adds cells). Label `render`.
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -48,6 +48,11 @@ TEST(SmoothWorkCounts, FollowTheirCodePaths) {
   EXPECT_EQ(smooth.afterSetMesh.shadedTriangles, smooth.triangles);
   EXPECT_EQ(exact.atEnd.cornerLookups, 0U);
   EXPECT_EQ(exact.atEnd.projections, 0U);
+  // The exact faces look up only their cut faces' corners (their capsule normals' memos), at
+  // most 3 per shaded triangle; the smooth cut keeps no such separate record.
+  EXPECT_GT(exact.atEnd.exactCornerLookups, 0U);
+  EXPECT_LE(exact.atEnd.exactCornerLookups, 3 * exact.atEnd.shadedTriangles);
+  EXPECT_EQ(smooth.atEnd.exactCornerLookups, 0U);
   // Each shaded triangle of the smooth cut looks up its 3 corners.
   EXPECT_EQ(smooth.atEnd.cornerLookups, 3 * smooth.atEnd.shadedTriangles);
   // A projection is a miss of a look-up or a cached corner projected again in place.

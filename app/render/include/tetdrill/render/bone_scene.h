@@ -47,6 +47,8 @@ struct SurfaceWorkCounts {
   std::size_t droppedInside = 0;     ///< cached corners dropped inside a new capsule
   std::size_t projectedInPlace = 0;  ///< cached corners within a guard, projected again
   std::size_t movedInPlace = 0;      ///< of those, whose shown position changed
+  /// Exact faces: cut-face corners looked up in the per-root cache of their capsule normals
+  std::size_t exactCornerLookups = 0;
 };
 
 /// The renderer and the actors of one view of the drilled bone.
