@@ -20,6 +20,7 @@
 #include "erosion.h"
 #include "hand_path.h"
 #include "hierarchy_state.h"
+#include "live_leaves.h"
 #include "neighbours.h"
 #include "oracle_geometry.h"
 #include "tetdrill/core/subdivision_scheme.h"
@@ -32,28 +33,8 @@ namespace {
 namespace hc = core::hierarchy;
 namespace sc = core::scheme;
 
-struct Leaf {
-  std::uint32_t root;
-  std::uint64_t slot, index;
-  int depth;
-};
-
-std::vector<Leaf> liveLeaves(const hc::HierarchyState& h) {
-  std::vector<Leaf> out, stack;
-  for (std::uint32_t r = 0; r < h.nRoots(); ++r) stack.push_back({r, r, 0, 0});
-  while (!stack.empty()) {
-    const Leaf n = stack.back();
-    stack.pop_back();
-    const std::uint32_t s = h.pool[n.slot];
-    if (hc::isInternal(s)) {
-      for (int c = 0; c < 8; ++c)
-        stack.push_back({n.root, h.blockBase(s) + c, sc::childIndex(n.index, c), n.depth + 1});
-    } else if (hc::isLiveLeaf(s)) {
-      out.push_back(n);
-    }
-  }
-  return out;
-}
+using test::Leaf;
+using test::liveLeaves;
 
 // Whether live leaves cover all of face `face` of the node in `slot` (slow: every sub-triangle).
 bool coveredBelow(const hc::HierarchyState& h, std::uint64_t slot, int face) {

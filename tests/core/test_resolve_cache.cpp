@@ -16,6 +16,7 @@
 #include "erosion.h"
 #include "hand_path.h"
 #include "hierarchy_state.h"
+#include "live_leaves.h"
 #include "neighbours.h"
 #include "oracle_geometry.h"
 #include "tetdrill/core/subdivision_scheme.h"
@@ -80,30 +81,8 @@ void expectResolvesLikeOracle(const hc::HierarchyState& h, const hc::NbRef& ref,
   ++checked;
 }
 
-struct Leaf {
-  std::uint32_t root;
-  std::uint64_t slot, index;
-  int depth;
-};
-
-std::vector<Leaf> liveLeaves(const hc::HierarchyState& h) {
-  std::vector<Leaf> out, stack;
-  for (std::uint32_t r = 0; r < h.nRoots(); ++r) stack.push_back({r, r, 0, 0});
-  while (!stack.empty()) {
-    const Leaf n = stack.back();
-    stack.pop_back();
-    const std::uint32_t s = h.pool[n.slot];
-    if (hc::isInternal(s)) {
-      for (int c = 0; c < 8; ++c) {
-        stack.push_back(
-            {n.root, h.blockBase(s) + c, core::scheme::childIndex(n.index, c), n.depth + 1});
-      }
-    } else if (hc::isLiveLeaf(s)) {
-      out.push_back(n);
-    }
-  }
-  return out;
-}
+using test::Leaf;
+using test::liveLeaves;
 
 // Every live leaf's neighbours (from locate, the Tree Table and the path) resolve like the
 // oracle; a sibling's slot is the leaf's block base plus its child number, as the Erase rule
