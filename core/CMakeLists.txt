@@ -7,6 +7,7 @@ add_library(tetdrill_core STATIC
   src/capsule_classify.cpp
   src/neighbours.cpp
   src/visibility.cpp
+  src/visibility_check.cpp
   src/erosion.cpp
   src/erosion_parallel.cpp
   src/erosion_budget.cpp

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "hierarchy_state.h"
+#include "visibility_check.h"
 
 namespace tetdrill::core {
 
@@ -23,7 +24,8 @@ namespace {
 // Session format (little-endian, the host's layout): magic "TDRLSESS", u32 version, i32 dMax,
 // f64 aMin, i32 treeTableDepth, then arrays as u64 count + raw elements: points (f64), tets
 // (4 x u32), density (f32), material (i32), node pool (u32 states), free blocks (u32). load()
-// re-validates the mesh and the tree structure and recomputes the live volume counters.
+// re-validates the mesh, the tree structure and the visible bits (visibility_check.h) and
+// recomputes the live volume counters.
 // Version 2 (a carved hierarchy, whose initial volume is not the roots' volume) appends one f64:
 // the initial volume in mm^3. Every other hierarchy is still written as version 1, byte for byte
 // as before; load() reads both.
@@ -179,6 +181,9 @@ HierarchicalMesh HierarchicalMesh::load(std::istream& in, const char* what) {
     if (!(v > 0.0) || !(v <= roots * (1.0 + 1e-9))) rd.fail("corrupt (initial volume)");
     m.initialVolume = v;
   }
+  // The visible bits must follow from the tree: the erosion relies on them being exact.
+  std::string why;
+  if (!hierarchy::visibleBitsConsistent(m, &why)) rd.fail("corrupt (" + why + ")");
   return h;
 }
 
