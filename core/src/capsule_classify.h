@@ -66,6 +66,14 @@ inline double crossingDist2(const CapsuleQuery& c, double mag) {
   return inner > 0.5 * c.radius ? inner * inner : -1.0;
 }
 
+// Whether the plane normal to the direction from x's nearest axis point to x (none when x is on
+// the axis) separates the tet p from the capsule with a margin of 1e-9 * scale (classifyNotInside's
+// plane tests: scale must bound the rounding scale of p, x and the tool's ends).
+bool planeSeparates(const CapsuleQuery& c, const std::array<Vec3, 4>& p, const Vec3& x,
+                    double scale);
+// The vertex of p nearest the capsule's axis (the first of equals).
+const Vec3& nearestVertex(const CapsuleQuery& c, const std::array<Vec3, 4>& p);
+
 // §3.2 classification against the capsule. Inside: all 4 vertices inside (the capsule is convex).
 // Outside: proven by a bounding sphere or a separating plane (conservative: never wrong,
 // possibly "crossing" for a tet that just misses the tool).

@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "capsule_classify.h"
 #include "erosion_sweep.h"
@@ -130,6 +131,29 @@ inline void centroidDist2(const CapsuleQuery& tool, const std::array<Vec3, 10>& 
     const double qx = px - t * bx, qy = py - t * by, qz = pz - t * bz;
     out[c] = qx * qx + qy * qy + qz * qz;
   }
+}
+
+// FrontierWalk::centroidsOutside (erosion_walk.h): whether the plane normal to u, the direction
+// from the axis point nearest the centroid g of the node p, separates the node scaled by 1/2
+// about g (it holds the 8 children's centroids) from the capsule, with a margin of 1e-9 * mag.
+// Sets g and u (u as FrontierWalk::axisOffset computes it).
+inline bool childCentroidsOutside(const CapsuleQuery& tool, double mag,
+                                  const std::array<Vec3, 4>& p, Vec3& g, Vec3& u) {
+  g = centroid(p);
+  const Vec3 ag = sub(g, tool.a);
+  const double t = std::clamp(dot(ag, tool.ab) * tool.invL2, 0.0, 1.0);
+  u = {ag[0] - t * tool.ab[0], ag[1] - t * tool.ab[1], ag[2] - t * tool.ab[2]};
+  const double u2 = dot(u, u);
+  // g inside the capsule (on the box, 46 % of the calls): the plane cannot separate. The mean of
+  // the 4 heights below is g's, (g - a) . u = |u|^2 + t ab . u <= |u|^2 + maxS, so the test's
+  // left side is at most |u| <= radius, up to a rounding (relative to mag, times |u|) far below
+  // the margin. The same answer without the square root, the 4 heights and the division.
+  if (!(u2 > tool.r2)) return false;
+  const double ul = std::sqrt(u2);
+  double minV = std::numeric_limits<double>::infinity();
+  for (const Vec3& q : p) minV = std::min(minV, dot(sub(mid(g, q), tool.a), u));
+  const double maxS = std::max(0.0, dot(tool.ab, u));
+  return (minV - maxS) / ul > tool.radius + 1e-9 * mag;
 }
 
 }  // namespace tetdrill::core::hierarchy::frontier

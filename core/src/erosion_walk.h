@@ -185,15 +185,7 @@ class FrontierWalk {
   // g and u: the centroid and the direction from the nearest axis point to it (axisOffset), which
   // newDirection would compute again.
   bool centroidsOutside(const std::array<Vec3, 4>& p, Vec3& g, Vec3& u) const {
-    g = centroid(p);
-    const double margin = 1e-9 * mag_;
-    u = axisOffset(g);
-    const double ul = std::sqrt(dot(u, u));
-    if (!(ul > 0)) return false;
-    double minV = std::numeric_limits<double>::infinity();
-    for (const Vec3& q : p) minV = std::min(minV, dot(sub(mid(g, q), tool_.a), u));
-    const double maxS = std::max(0.0, dot(tool_.ab, u));
-    return (minV - maxS) / ul > tool_.radius + margin;
+    return childCentroidsOutside(tool_, mag_, p, g, u);
   }
 
   // ---- the plane skip (doc/02-erosion.md, "Cached separating planes") ---------------------------
@@ -292,7 +284,6 @@ class FrontierWalk {
     // The centroids' distances of the children left (the others' are never read), and the mask
     // of the children that need no visit (erased, skipped, or a live leaf whose centroid is
     // outside the capsule dilated by the margin).
-    // (Only the entries of the children in nonErased are written and read.)
     std::array<double, 8> g2, gx, gy, gz;
     centroidDist2(tool_, pts, nonErased, g2, gx, gy, gz);
     std::uint32_t inside = 0;  // children whose centroid is inside the capsule
