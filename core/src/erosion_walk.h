@@ -398,6 +398,7 @@ class FrontierWalk {
     // The children's states before their visits.
     std::array<std::uint32_t, 8> cs;
     for (int c = 0; c < 8; ++c) cs[c] = state(base + c);
+    prefetchChildBlocks(base, cs);
     // The plane skip. A child with children at the limit whose stored plane separates it from
     // the capsule holds nothing this step can change, and is skipped like the sweep's. This
     // node's own plane (above the limit parents: it holds the node's live leaf children whole)
@@ -515,6 +516,19 @@ class FrontierWalk {
       storePlane(base, d, std::min(level, h_.planeRange));
     }
     return settle(slot, allErased);
+  }
+
+  // Asks the cache for what the visits of the internal children read first, their planes and
+  // their children's states: blocks lie anywhere in the pool, and on the box these reads were
+  // the walk's hottest instructions (cache misses). A hint only: nothing is read or changed.
+  void prefetchChildBlocks(std::uint64_t base, const std::array<std::uint32_t, 8>& cs) const {
+    if (base & kVirtual) return;  // (plan mode) a virtual node's children have no block yet
+    for (int c = 0; c < 8; ++c) {
+      if (!isInternal(cs[c])) continue;
+      const std::uint32_t b = cs[c] & kBlockMask;
+      __builtin_prefetch(h_.pool.data() + h_.blockBase(cs[c]));
+      if (planes_) __builtin_prefetch(h_.planes.data() + b);
+    }
   }
 
   // The end of a node's visit (settleNode); returns whether the node collapsed.
