@@ -185,15 +185,7 @@ class FrontierWalk {
   // g and u: the centroid and the direction from the nearest axis point to it (axisOffset), which
   // newDirection would compute again.
   bool centroidsOutside(const std::array<Vec3, 4>& p, Vec3& g, Vec3& u) const {
-    g = centroid(p);
-    const double margin = 1e-9 * mag_;
-    u = axisOffset(g);
-    const double ul = std::sqrt(dot(u, u));
-    if (!(ul > 0)) return false;
-    double minV = std::numeric_limits<double>::infinity();
-    for (const Vec3& q : p) minV = std::min(minV, dot(sub(mid(g, q), tool_.a), u));
-    const double maxS = std::max(0.0, dot(tool_.ab, u));
-    return (minV - maxS) / ul > tool_.radius + margin;
+    return childCentroidsOutside(tool_, mag_, p, g, u);
   }
 
   // ---- the plane skip (doc/02-erosion.md, "Cached separating planes") ---------------------------
@@ -292,7 +284,6 @@ class FrontierWalk {
     // The centroids' distances of the children left (the others' are never read), and the mask
     // of the children that need no visit (erased, skipped, or a live leaf whose centroid is
     // outside the capsule dilated by the margin).
-    // (Only the entries of the children in nonErased are written and read.)
     std::array<double, 8> g2, gx, gy, gz;
     centroidDist2(tool_, pts, nonErased, g2, gx, gy, gz);
     std::uint32_t inside = 0;  // children whose centroid is inside the capsule
@@ -407,6 +398,7 @@ class FrontierWalk {
     // The children's states before their visits.
     std::array<std::uint32_t, 8> cs;
     for (int c = 0; c < 8; ++c) cs[c] = state(base + c);
+    prefetchChildBlocks(base, cs);
     // The plane skip. A child with children at the limit whose stored plane separates it from
     // the capsule holds nothing this step can change, and is skipped like the sweep's. This
     // node's own plane (above the limit parents: it holds the node's live leaf children whole)
@@ -524,6 +516,19 @@ class FrontierWalk {
       storePlane(base, d, std::min(level, h_.planeRange));
     }
     return settle(slot, allErased);
+  }
+
+  // Asks the cache for what the visits of the internal children read first, their planes and
+  // their children's states: blocks lie anywhere in the pool, and on the box these reads were
+  // the walk's hottest instructions (cache misses). A hint only: nothing is read or changed.
+  void prefetchChildBlocks(std::uint64_t base, const std::array<std::uint32_t, 8>& cs) const {
+    if (base & kVirtual) return;  // (plan mode) a virtual node's children have no block yet
+    for (int c = 0; c < 8; ++c) {
+      if (!isInternal(cs[c])) continue;
+      const std::uint32_t b = cs[c] & kBlockMask;
+      __builtin_prefetch(h_.pool.data() + h_.blockBase(cs[c]));
+      if (planes_) __builtin_prefetch(h_.planes.data() + b);
+    }
   }
 
   // The end of a node's visit (settleNode); returns whether the node collapsed.
