@@ -6,6 +6,12 @@
 
 namespace tetdrill::core::hierarchy {
 
+void HierarchyState::markCellsSizing(std::uint32_t r, std::uint64_t cells) {
+  markChanged(r);
+  if (changedCellBits.size() != nRoots()) changedCellBits.assign(nRoots(), 0);
+  changedCellBits[r] |= cells;
+}
+
 void HierarchyState::init() {
   adj = buildAdjacency(mesh);
   const std::uint32_t n = nRoots();

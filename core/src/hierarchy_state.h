@@ -208,12 +208,23 @@ struct HierarchyState {
     changedFlag[r] = 1;
     changed.push_back(r);
   }
-  // Marks root r changed in the render cells of `cells` (kRenderCellDepth).
+  // Marks root r changed in the render cells of `cells` (kRenderCellDepth). Called once or more
+  // per erased node (6M calls on the box's 2 s stroke): once both lists are sized, the flag and
+  // the bits only, inline (the general path was ~45 instructions behind a call).
   void markCells(std::uint32_t r, std::uint64_t cells) {
-    markChanged(r);
-    if (changedCellBits.size() != nRoots()) changedCellBits.assign(nRoots(), 0);
+    const std::size_t n = nRoots();
+    if (changedFlag.size() != n || changedCellBits.size() != n) [[unlikely]] {
+      markCellsSizing(r, cells);
+      return;
+    }
+    if (!changedFlag[r]) {
+      changedFlag[r] = 1;
+      changed.push_back(r);
+    }
     changedCellBits[r] |= cells;
   }
+  // markCells while a list is not sized yet (hierarchy_state.cpp).
+  void markCellsSizing(std::uint32_t r, std::uint64_t cells);
   void clearChanged() {
     for (const std::uint32_t r : changed) {
       changedFlag[r] = 0;
