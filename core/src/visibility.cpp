@@ -45,6 +45,13 @@ bool ntreeSetVisible(HierarchyState& h, std::uint64_t slot, int face, bool& live
   return any;
 }
 
+// The first node index of each depth, (8^d - 1) / 7 (indexOffset without the division).
+constexpr std::array<std::uint64_t, kMaxDepth + 1> kFirstIndex = [] {
+  std::array<std::uint64_t, kMaxDepth + 1> t{};
+  for (int d = 1; d <= kMaxDepth; ++d) t[static_cast<std::size_t>(d)] = 8 * t[d - 1] + 1;
+  return t;
+}();
+
 // The node whose Erase rule runs: node `index` of root `root`, at `depth`, in `slot`.
 struct ErasedNode {
   std::uint32_t root;
@@ -109,11 +116,27 @@ void eraseRule(HierarchyState& h, ErasedNode& e, const NbRef& ref, bool exposes)
     }
     return;
   }
+  // resolvePath for a same-level neighbour: its depth is e's (no depth from the index), and the
+  // walk stops at d_max at the latest.
   std::array<std::uint64_t, kMaxDepth + 1> slots;  // NOLINT: written up to `reached`
-  int depth = 0;
-  std::uint64_t offset = 0;
-  const int reached = resolvePath(h, ref, depth, offset, slots.data());
-  const std::uint64_t slot = slots[reached];
+  const int depth = e.depth;
+  const std::uint64_t offset = ref.index - kFirstIndex[static_cast<std::size_t>(depth)];
+  int reached = 0;
+  {
+    const std::uint64_t nRoots = h.nRoots();
+    const std::uint32_t* pool = h.pool.data();
+    std::uint64_t at = ref.root;
+    slots[0] = at;
+    int shift = 3 * depth;
+    for (; reached < depth; ++reached) {
+      const std::uint32_t s = pool[at];
+      if (!isInternal(s)) break;
+      shift -= 3;
+      at = nRoots + 8 * std::uint64_t{s & kBlockMask} + ((offset >> shift) & 7u);
+      slots[static_cast<std::size_t>(reached) + 1] = at;
+    }
+  }
+  const std::uint64_t slot = slots[static_cast<std::size_t>(reached)];
   if (reached < depth) {
     // A coarser leaf covers the neighbour: find its face that contains ours.
     int face = ref.face;
@@ -128,6 +151,18 @@ void eraseRule(HierarchyState& h, ErasedNode& e, const NbRef& ref, bool exposes)
   if (any || grew) h.markCells(ref.root, cellsOfOffset(offset, depth, std::min(reached, depth)));
   if (any) {
     for (int k = 0; k < reached; ++k) h.pool[slots[k]] |= kMayShow;
+  }
+}
+
+// eraseLeafFaces, inlined into eraseLeaf (the walk's call per erased leaf).
+inline void eraseLeafBody(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
+                          int depth, const std::array<NbRef, 4>& refs, std::uint32_t faces) {
+  h.pool[slot] = kErased;
+  h.countErased(r, depth);
+  h.markCells(r, cellsOfIndex(idx, depth));
+  ErasedNode e{r, slot, idx, depth};
+  for (int f = 0; f < 4; ++f) {
+    if (faces & (1u << f)) eraseRule(h, e, refs[f], true);
   }
 }
 
@@ -205,18 +240,12 @@ std::uint32_t eraseRuleFaces(std::uint32_t state, int depth, int dMax) {
 
 void eraseLeaf(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
                const std::array<NbRef, 4>& refs) {
-  eraseLeafFaces(h, r, slot, idx, depth, refs, eraseRuleFaces(h.pool[slot], depth, h.params.dMax));
+  eraseLeafBody(h, r, slot, idx, depth, refs, eraseRuleFaces(h.pool[slot], depth, h.params.dMax));
 }
 
 void eraseLeafFaces(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
                     int depth, const std::array<NbRef, 4>& refs, std::uint32_t faces) {
-  h.pool[slot] = kErased;
-  h.countErased(r, depth);
-  h.markCells(r, cellsOfIndex(idx, depth));
-  ErasedNode e{r, slot, idx, depth};
-  for (int f = 0; f < 4; ++f) {
-    if (faces & (1u << f)) eraseRule(h, e, refs[f], true);
-  }
+  eraseLeafBody(h, r, slot, idx, depth, refs, faces);
 }
 
 void eraseSubtree(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
