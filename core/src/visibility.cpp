@@ -2,6 +2,9 @@
 // Refine and Erase with the paper's visibility rules (visibility.h, §2.1).
 #include "visibility.h"
 
+#include <algorithm>
+#include <bit>
+
 #include "neighbours.h"
 
 namespace tetdrill::core::hierarchy {
@@ -51,6 +54,24 @@ constexpr std::array<std::uint64_t, kMaxDepth + 1> kFirstIndex = [] {
   for (int d = 1; d <= kMaxDepth; ++d) t[static_cast<std::size_t>(d)] = 8 * t[d - 1] + 1;
   return t;
 }();
+
+// onParentFaces()[c][m]: the faces of child c that lie on a parent face in the mask m.
+using OnParentFaces = std::array<std::array<std::uint32_t, 16>, 8>;
+const OnParentFaces& onParentFaces() {
+  static const OnParentFaces table = [] {
+    OnParentFaces t{};
+    for (int c = 0; c < 8; ++c) {
+      for (std::uint32_t m = 0; m < 16; ++m) {
+        for (int f = 0; f < 4; ++f) {
+          const int g = kTab.childFace[c][f].parentFace;
+          if (g >= 0 && (m & (1u << g))) t[static_cast<std::size_t>(c)][m] |= 1u << f;
+        }
+      }
+    }
+    return t;
+  }();
+  return table;
+}
 
 // The node whose Erase rule runs: node `index` of root `root`, at `depth`, in `slot`.
 struct ErasedNode {
@@ -154,6 +175,38 @@ void eraseRule(HierarchyState& h, ErasedNode& e, const NbRef& ref, bool exposes)
   }
 }
 
+// The Erase rule's neighbour walk as it was before session 13 (resolvePath: the depth from the
+// index): eraseRule with it is the tests' reference (eraseLeafFacesReference).
+void eraseRuleReference(HierarchyState& h, ErasedNode& e, const NbRef& ref) {
+  if (ref.root == kNoTet) return;
+  if (ref.root == e.root && e.depth > 0 &&
+      scheme::parentIndex(ref.index) == scheme::parentIndex(e.index)) {
+    eraseRule(h, e, ref, true);  // the sibling's case has no walk
+    return;
+  }
+  bool any = false;
+  bool grew = false;
+  std::array<std::uint64_t, kMaxDepth + 1> slots;  // NOLINT: written up to `reached`
+  int depth = 0;
+  std::uint64_t offset = 0;
+  const int reached = resolvePath(h, ref, depth, offset, slots.data());
+  const std::uint64_t slot = slots[static_cast<std::size_t>(reached)];
+  if (reached < depth) {
+    int face = ref.face;
+    for (int k = depth - 1; k >= reached; --k) {
+      face = kTab.childFace[pathDigit(offset, depth, k)][face].parentFace;
+    }
+    const std::uint32_t s = h.pool[slot];
+    if (face >= 0 && isLiveLeaf(s)) showLeafFace(h, slot, s, face, true, any, grew);
+  } else {
+    showNeighbour(h, slot, ref.face, true, any, grew);
+  }
+  if (any || grew) h.markCells(ref.root, cellsOfOffset(offset, depth, std::min(reached, depth)));
+  if (any) {
+    for (int k = 0; k < reached; ++k) h.pool[slots[static_cast<std::size_t>(k)]] |= kMayShow;
+  }
+}
+
 // eraseLeafFaces, inlined into eraseLeaf (the walk's call per erased leaf).
 inline void eraseLeafBody(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
                           int depth, const std::array<NbRef, 4>& refs, std::uint32_t faces) {
@@ -210,6 +263,51 @@ void refine(HierarchyState& h, std::uint32_t /*r*/, std::uint64_t slot, std::uin
   const std::uint64_t b = h.allocBlock();
   const std::uint64_t base = h.nRoots() + 8 * b;
   std::uint32_t mayShowBit = 0;
+  // Across the visible faces with no internal neighbour a child face is visible iff the
+  // neighbour is not live: those faces' bits come from a table; only the faces on a parent face
+  // with an internal neighbour are visited one by one.
+  const OnParentFaces& onParent = onParentFaces();
+  const std::uint32_t open = vis & ~nbLive & ~nbInternal;
+  const std::uint32_t visit = vis & nbInternal;
+  for (int c = 0; c < 8; ++c) {
+    std::uint32_t bits = onParent[static_cast<std::size_t>(c)][open];
+    for (std::uint32_t todo = onParent[static_cast<std::size_t>(c)][visit]; todo;
+         todo &= todo - 1) {
+      const int f = std::countr_zero(todo);
+      const int g = kTab.childFace[c][f].parentFace;
+      const scheme::CrossLink& link = crossLink(scheme::vmapCode(refs[g].vmap), c, f);
+      if (!ntreeLive<false>(h, nbBase[g] + link.child, link.vmap[f])) bits |= 1u << f;
+    }
+    h.pool[base + c] = bits;
+    if (bits) mayShowBit = kMayShow;
+  }
+  h.pool[slot] = kInternal | mayShowBit | static_cast<std::uint32_t>(b);
+  if (h.step) ++h.step->refinedNodes;
+}
+
+void refineReference(HierarchyState& h, std::uint32_t /*r*/, std::uint64_t slot,
+                     std::uint64_t /*idx*/, const std::array<NbRef, 4>& refs) {
+  const std::uint32_t vis = h.pool[slot] & kVisMask;
+  // The Refine rule as refine() was before session 13 (every child face looked up).
+  std::array<std::uint64_t, 4> nbBase{};
+  std::uint32_t nbInternal = 0, nbLive = 0;
+  std::array<std::uint64_t, kMaxDepth + 1> slots;  // NOLINT: written up to `reached`
+  for (int g = 0; g < 4; ++g) {
+    if (!(vis & (1u << g)) || refs[g].root == kNoTet) continue;
+    int depth = 0;
+    std::uint64_t offset = 0;
+    const int reached = resolvePath(h, refs[g], depth, offset, slots.data());
+    const std::uint32_t s = h.pool[slots[reached]];
+    if (reached == depth && isInternal(s)) {
+      nbInternal |= 1u << g;
+      nbBase[g] = h.blockBase(s);
+    } else if (!(s & kErased)) {
+      nbLive |= 1u << g;
+    }
+  }
+  const std::uint64_t b = h.allocBlock();
+  const std::uint64_t base = h.nRoots() + 8 * b;
+  std::uint32_t mayShowBit = 0;
   for (int c = 0; c < 8; ++c) {
     std::uint32_t bits = 0;
     for (int f = 0; f < 4; ++f) {
@@ -246,6 +344,18 @@ void eraseLeaf(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint
 void eraseLeafFaces(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
                     int depth, const std::array<NbRef, 4>& refs, std::uint32_t faces) {
   eraseLeafBody(h, r, slot, idx, depth, refs, faces);
+}
+
+void eraseLeafFacesReference(HierarchyState& h, std::uint32_t r, std::uint64_t slot,
+                             std::uint64_t idx, int depth, const std::array<NbRef, 4>& refs,
+                             std::uint32_t faces) {
+  h.pool[slot] = kErased;
+  h.countErased(r, depth);
+  h.markCells(r, cellsOfIndex(idx, depth));
+  ErasedNode e{r, slot, idx, depth};
+  for (int f = 0; f < 4; ++f) {
+    if (faces & (1u << f)) eraseRuleReference(h, e, refs[f]);
+  }
 }
 
 void eraseSubtree(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,

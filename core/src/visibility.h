@@ -22,6 +22,11 @@ namespace tetdrill::core::hierarchy {
 void refine(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
             const std::array<NbRef, 4>& refs);
 
+// refine with the Refine rule as it was before session 13 (every child face looked up one by
+// one): the tests' reference for refine's table.
+void refineReference(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
+                     const std::array<NbRef, 4>& refs);
+
 // Erase (§2.1) of a live leaf: it is marked erased and the Erase rule updates its neighbours.
 void eraseLeaf(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
                const std::array<NbRef, 4>& refs);
@@ -33,6 +38,12 @@ std::uint32_t eraseRuleFaces(std::uint32_t state, int depth, int dMax);
 // tests' reference for the skip).
 void eraseLeafFaces(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
                     int depth, const std::array<NbRef, 4>& refs, std::uint32_t faces);
+
+// eraseLeafFaces with the neighbour walks as they were before session 13 (resolvePath from the
+// neighbour's root, its depth from the index): the tests' reference.
+void eraseLeafFacesReference(HierarchyState& h, std::uint32_t r, std::uint64_t slot,
+                             std::uint64_t idx, int depth, const std::array<NbRef, 4>& refs,
+                             std::uint32_t faces);
 
 // Erase of an internal node: every live leaf below it at once (the blocks are freed and the node
 // becomes one erased leaf), then the Erase rule on its 4 faces.

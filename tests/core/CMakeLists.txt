@@ -59,6 +59,7 @@ tetdrill_add_gtest(tetdrill_resolve_path_tests
   SOURCES test_resolve_cache.cpp test_classify_shortcut.cpp test_plane_settle.cpp
           test_walk_children.cpp test_erase_faces.cpp test_walk_clearance.cpp
           test_surface_walk_resolve.cpp
+          test_erase13_rules.cpp
   LIBS tetdrill_core
   LABELS core
   TIMEOUT 300)

@@ -1,0 +1,203 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// Session 13's shortcuts in the Refine and Erase rules (core/src/visibility.cpp; issue 10), each
+// against the rule as it was before (the *Reference functions, kept for this test):
+//  - refine: the child faces across visible parent faces without an internal neighbour take
+//    their visible bits from a table, only those with one are visited (refineReference: every
+//    child face looked up);
+//  - eraseLeafFaces: the neighbour's path is walked with the erased node's depth and a table's
+//    offset (eraseLeafFacesReference: resolvePath, the depth from the index).
+// After the steps of random hand paths on cube12, a jittered Kuhn grid and an a_min case, both
+// run on copies of the same state for random live leaves (and, for the erase, random face
+// masks); they must write the same pool, free list, planes, live volume and changed cells.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "erosion.h"
+#include "hand_path.h"
+#include "hierarchy_state.h"
+#include "live_leaves.h"
+#include "neighbours.h"
+#include "oracle_geometry.h"
+#include "tetdrill/core/tree_table.h"
+#include "visibility.h"
+
+namespace tetdrill {
+namespace {
+
+namespace hc = core::hierarchy;
+
+using test::Leaf;
+using test::liveLeaves;
+
+hc::HierarchyState makeState(const PathCase& c) {
+  hc::HierarchyState h;
+  h.mesh = c.mesh;
+  h.params = c.params;
+  h.treeTable = core::TreeTable::shared(c.params.treeTableDepth);
+  h.init();
+  return h;
+}
+
+std::vector<PathCase> cases() {
+  std::vector<PathCase> out = commonPathCases();
+  core::ErosionParams p;
+  p.dMax = 5;
+  out.push_back({"kuhn3_d5",
+                 oracle::makeJitteredKuhnMesh(3, 3, 3, 1.0, {0, 0, 0}, 0.25, 9),
+                 {0, 0, 0},
+                 {3, 3, 3},
+                 p,
+                 0.2,
+                 0.6});
+  return out;
+}
+
+// What a rule wrote.
+struct Written {
+  std::vector<std::uint32_t> pool, freeBlocks, planes;
+  std::vector<std::uint64_t> liveUnits;
+  std::vector<std::pair<std::uint32_t, std::uint64_t>> changed;
+  bool operator==(const Written& o) const {
+    return pool == o.pool && freeBlocks == o.freeBlocks && planes == o.planes &&
+           liveUnits == o.liveUnits && changed == o.changed;
+  }
+};
+
+Written written(const hc::HierarchyState& h) {
+  Written w{h.pool, h.freeBlocks, h.planes, h.liveUnits, {}};
+  std::vector<std::uint32_t> roots = h.changed;
+  std::sort(roots.begin(), roots.end());
+  for (const std::uint32_t r : roots) w.changed.emplace_back(r, h.changedCellBits[r]);
+  return w;
+}
+
+// Runs `fast` and `slow` on copies of h's state (h is left as it was); true when they agree.
+template <class Fast, class Slow>
+bool sameWrites(hc::HierarchyState& h, Fast fast, Slow slow) {
+  const Written before = written(h);
+  const auto restore = [&] {
+    h.pool = before.pool;
+    h.freeBlocks = before.freeBlocks;
+    h.planes = before.planes;
+    h.liveUnits = before.liveUnits;
+    h.clearChanged();
+  };
+  restore();
+  fast();
+  const Written a = written(h);
+  restore();
+  slow();
+  const Written b = written(h);
+  restore();
+  return a == b;
+}
+
+// Whether the neighbour across a visible face of the leaf is an internal node (refine's path
+// that visits the child faces one by one).
+bool hasInternalNeighbour(const hc::HierarchyState& h, std::uint64_t slot,
+                          const std::array<hc::NbRef, 4>& refs) {
+  for (int g = 0; g < 4; ++g) {
+    if (!(h.pool[slot] & (1u << g)) || refs[g].root == core::kNoTet) continue;
+    std::array<std::uint64_t, hc::kMaxDepth + 1> slots{};
+    int depth = 0;
+    std::uint64_t offset = 0;
+    const int reached = hc::resolvePath(h, refs[g], depth, offset, slots.data());
+    if (reached == depth && hc::isInternal(h.pool[slots[reached]])) return true;
+  }
+  return false;
+}
+
+TEST(Erase13Rules, RefineTableWritesWhatTheReferenceWrites) {
+  for (const PathCase& c : cases()) {
+    hc::HierarchyState h = makeState(c);
+    std::mt19937_64 rng(31 + static_cast<std::uint64_t>(c.params.dMax));
+    std::uint64_t compared = 0, visible = 0, internalNb = 0;
+    const auto path = handPath(45, c.lo, c.hi, c.rMin, c.rMax, 307 + c.params.dMax);
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      hc::erode(h, path[i]);
+      if (i % 5 != 4) continue;
+      const std::vector<Leaf> leaves = liveLeaves(h);
+      // Leaves with a visible face, and those with an internal node across one (rare at random).
+      std::vector<Leaf> shown, nextToInternal;
+      for (const Leaf& l : leaves) {
+        if (!(h.pool[l.slot] & hc::kVisMask)) continue;
+        shown.push_back(l);
+        std::uint64_t slot = 0;
+        int depth = 0;
+        std::array<hc::NbRef, 4> refs;
+        ASSERT_TRUE(hc::locate(h, l.root, l.index, slot, depth, refs));
+        if (hasInternalNeighbour(h, slot, refs)) nextToInternal.push_back(l);
+      }
+      for (int k = 0; k < 60; ++k) {
+        const std::vector<Leaf>& from = k % 4 == 3 || shown.empty()             ? leaves
+                                        : k % 4 == 2 && !nextToInternal.empty() ? nextToInternal
+                                                                                : shown;
+        if (from.empty()) continue;
+        const Leaf l = from[rng() % from.size()];
+        std::uint64_t slot = 0;
+        int depth = 0;
+        std::array<hc::NbRef, 4> refs;
+        ASSERT_TRUE(hc::locate(h, l.root, l.index, slot, depth, refs));
+        if (depth >= hc::kMaxDepth) continue;
+        visible += (h.pool[slot] & hc::kVisMask) != 0;
+        internalNb += hasInternalNeighbour(h, slot, refs);
+        ASSERT_TRUE(sameWrites(
+            h, [&] { hc::refine(h, l.root, slot, l.index, refs); },
+            [&] { hc::refineReference(h, l.root, slot, l.index, refs); }))
+            << c.name << " step " << i << " root " << l.root << " index " << l.index;
+        ++compared;
+      }
+    }
+    EXPECT_GT(compared, 200u) << c.name;
+    EXPECT_GT(visible, 100u) << c.name;
+    EXPECT_GT(internalNb, 50u) << c.name << ": the per-face visit was hardly taken";
+  }
+}
+
+TEST(Erase13Rules, EraseWalkWritesWhatTheReferenceWrites) {
+  for (const PathCase& c : cases()) {
+    hc::HierarchyState h = makeState(c);
+    std::mt19937_64 rng(37 + static_cast<std::uint64_t>(c.params.dMax));
+    std::uint64_t compared = 0, coarser = 0;
+    const auto path = handPath(45, c.lo, c.hi, c.rMin, c.rMax, 401 + c.params.dMax);
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      hc::erode(h, path[i]);
+      if (i % 5 != 4) continue;
+      const std::vector<Leaf> leaves = liveLeaves(h);
+      for (int k = 0; k < 60 && !leaves.empty(); ++k) {
+        const Leaf l = leaves[rng() % leaves.size()];
+        std::uint64_t slot = 0;
+        int depth = 0;
+        std::array<hc::NbRef, 4> refs;
+        ASSERT_TRUE(hc::locate(h, l.root, l.index, slot, depth, refs));
+        // All faces, the d_max skip's faces, or a random mask.
+        const std::uint32_t faces = k % 3 == 0 ? hc::kVisMask
+                                    : k % 3 == 1
+                                        ? hc::eraseRuleFaces(h.pool[slot], depth, c.params.dMax)
+                                        : static_cast<std::uint32_t>(rng() % 16);
+        for (int f = 0; f < 4; ++f) {
+          if (!(faces & (1u << f)) || refs[f].root == core::kNoTet) continue;
+          std::array<std::uint64_t, hc::kMaxDepth + 1> slots{};
+          int d = 0;
+          std::uint64_t offset = 0;
+          coarser += hc::resolvePath(h, refs[f], d, offset, slots.data()) < d;
+        }
+        ASSERT_TRUE(sameWrites(
+            h, [&] { hc::eraseLeafFaces(h, l.root, slot, l.index, depth, refs, faces); },
+            [&] { hc::eraseLeafFacesReference(h, l.root, slot, l.index, depth, refs, faces); }))
+            << c.name << " step " << i << " root " << l.root << " index " << l.index;
+        ++compared;
+      }
+    }
+    EXPECT_GT(compared, 200u) << c.name;
+    EXPECT_GT(coarser, 20u) << c.name << ": a coarser neighbour was hardly met";
+  }
+}
+
+}  // namespace
+}  // namespace tetdrill
