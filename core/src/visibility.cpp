@@ -158,6 +158,8 @@ void eraseRule(HierarchyState& h, ErasedNode& e, const NbRef& ref, bool exposes)
     }
   }
   const std::uint64_t slot = slots[static_cast<std::size_t>(reached)];
+  // A leaf that shows a face already has kMayShow on its ancestors (see eraseLeafBody).
+  const bool pathMarked = isLiveLeaf(h.pool[slot]) && (h.pool[slot] & kVisMask) != 0;
   if (reached < depth) {
     // A coarser leaf covers the neighbour: find its face that contains ours.
     int face = ref.face;
@@ -170,7 +172,7 @@ void eraseRule(HierarchyState& h, ErasedNode& e, const NbRef& ref, bool exposes)
     showNeighbour(h, slot, ref.face, exposes, any, grew);
   }
   if (any || grew) h.markCells(ref.root, cellsOfOffset(offset, depth, std::min(reached, depth)));
-  if (any) {
+  if (any && !pathMarked) {
     for (int k = 0; k < reached; ++k) h.pool[slots[k]] |= kMayShow;
   }
 }
@@ -210,10 +212,14 @@ void eraseRuleReference(HierarchyState& h, ErasedNode& e, const NbRef& ref) {
 // eraseLeafFaces, inlined into eraseLeaf (the walk's call per erased leaf).
 inline void eraseLeafBody(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
                           int depth, const std::array<NbRef, 4>& refs, std::uint32_t faces) {
+  const bool shown = (h.pool[slot] & kVisMask) != 0;
   h.pool[slot] = kErased;
   h.countErased(r, depth);
   h.markCells(r, cellsOfIndex(idx, depth));
   ErasedNode e{r, slot, idx, depth};
+  // A live leaf with a visible face has kMayShow on all its ancestors (the surface walks skip
+  // the internal nodes without it): a sibling's rule need not walk them again.
+  e.ancestorsMayShow = shown;
   for (int f = 0; f < 4; ++f) {
     if (faces & (1u << f)) eraseRule(h, e, refs[f], true);
   }

@@ -5,7 +5,9 @@
 //    their visible bits from a table, only those with one are visited (refineReference: every
 //    child face looked up);
 //  - eraseLeafFaces: the neighbour's path is walked with the erased node's depth and a table's
-//    offset (eraseLeafFacesReference: resolvePath, the depth from the index).
+//    offset (eraseLeafFacesReference: resolvePath, the depth from the index), and a leaf with a
+//    visible face skips the walk that sets kMayShow on its ancestors (they have it: checked
+//    after every step of the paths below).
 // After the steps of random hand paths on cube12, a jittered Kuhn grid and an a_min case, both
 // run on copies of the same state for random live leaves (and, for the erase, random face
 // masks); they must write the same pool, free list, planes, live volume and changed cells.
@@ -196,6 +198,35 @@ TEST(Erase13Rules, EraseWalkWritesWhatTheReferenceWrites) {
     }
     EXPECT_GT(compared, 200u) << c.name;
     EXPECT_GT(coarser, 20u) << c.name << ": a coarser neighbour was hardly met";
+  }
+}
+
+// The premise of eraseLeaf's skip of the ancestors' kMayShow walk: after every step, every
+// internal ancestor of a live leaf with a visible face has kMayShow.
+TEST(Erase13Rules, AncestorsOfAShownLeafMayShow) {
+  for (const PathCase& c : cases()) {
+    hc::HierarchyState h = makeState(c);
+    std::uint64_t checked = 0;
+    const auto path = handPath(45, c.lo, c.hi, c.rMin, c.rMax, 503 + c.params.dMax);
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      hc::erode(h, path[i]);
+      for (const Leaf& l : liveLeaves(h)) {
+        if (!(h.pool[l.slot] & hc::kVisMask)) continue;
+        std::vector<int> digits;
+        for (std::uint64_t x = l.index; x > 0; x = (x - 1) / 8) {
+          digits.insert(digits.begin(), static_cast<int>((x - 1) % 8));
+        }
+        std::uint64_t s = l.root;
+        for (const int d : digits) {
+          ASSERT_TRUE(hc::isInternal(h.pool[s]));
+          ASSERT_NE(h.pool[s] & hc::kMayShow, 0u)
+              << c.name << " step " << i << " root " << l.root << " index " << l.index;
+          s = h.blockBase(h.pool[s]) + static_cast<std::uint64_t>(d);
+        }
+        ++checked;
+      }
+    }
+    EXPECT_GT(checked, 1000u) << c.name;
   }
 }
 
