@@ -2,6 +2,9 @@
 // Refine and Erase with the paper's visibility rules (visibility.h, §2.1).
 #include "visibility.h"
 
+#include <algorithm>
+#include <bit>
+
 #include "neighbours.h"
 
 namespace tetdrill::core::hierarchy {
@@ -43,6 +46,31 @@ bool ntreeSetVisible(HierarchyState& h, std::uint64_t slot, int face, bool& live
   }
   if (any) h.pool[slot] |= kMayShow;
   return any;
+}
+
+// The first node index of each depth, (8^d - 1) / 7 (indexOffset without the division).
+constexpr std::array<std::uint64_t, kMaxDepth + 1> kFirstIndex = [] {
+  std::array<std::uint64_t, kMaxDepth + 1> t{};
+  for (int d = 1; d <= kMaxDepth; ++d) t[static_cast<std::size_t>(d)] = 8 * t[d - 1] + 1;
+  return t;
+}();
+
+// onParentFaces()[c][m]: the faces of child c that lie on a parent face in the mask m.
+using OnParentFaces = std::array<std::array<std::uint32_t, 16>, 8>;
+const OnParentFaces& onParentFaces() {
+  static const OnParentFaces table = [] {
+    OnParentFaces t{};
+    for (int c = 0; c < 8; ++c) {
+      for (std::uint32_t m = 0; m < 16; ++m) {
+        for (int f = 0; f < 4; ++f) {
+          const int g = kTab.childFace[c][f].parentFace;
+          if (g >= 0 && (m & (1u << g))) t[static_cast<std::size_t>(c)][m] |= 1u << f;
+        }
+      }
+    }
+    return t;
+  }();
+  return table;
 }
 
 // The node whose Erase rule runs: node `index` of root `root`, at `depth`, in `slot`.
@@ -109,11 +137,29 @@ void eraseRule(HierarchyState& h, ErasedNode& e, const NbRef& ref, bool exposes)
     }
     return;
   }
+  // resolvePath for a same-level neighbour: its depth is e's (no depth from the index), and the
+  // walk stops at d_max at the latest.
   std::array<std::uint64_t, kMaxDepth + 1> slots;  // NOLINT: written up to `reached`
-  int depth = 0;
-  std::uint64_t offset = 0;
-  const int reached = resolvePath(h, ref, depth, offset, slots.data());
-  const std::uint64_t slot = slots[reached];
+  const int depth = e.depth;
+  const std::uint64_t offset = ref.index - kFirstIndex[static_cast<std::size_t>(depth)];
+  int reached = 0;
+  {
+    const std::uint64_t nRoots = h.nRoots();
+    const std::uint32_t* pool = h.pool.data();
+    std::uint64_t at = ref.root;
+    slots[0] = at;
+    int shift = 3 * depth;
+    for (; reached < depth; ++reached) {
+      const std::uint32_t s = pool[at];
+      if (!isInternal(s)) break;
+      shift -= 3;
+      at = nRoots + 8 * std::uint64_t{s & kBlockMask} + ((offset >> shift) & 7u);
+      slots[static_cast<std::size_t>(reached) + 1] = at;
+    }
+  }
+  const std::uint64_t slot = slots[static_cast<std::size_t>(reached)];
+  // A leaf that shows a face already has kMayShow on its ancestors (see eraseLeafBody).
+  const bool pathMarked = isLiveLeaf(h.pool[slot]) && (h.pool[slot] & kVisMask) != 0;
   if (reached < depth) {
     // A coarser leaf covers the neighbour: find its face that contains ours.
     int face = ref.face;
@@ -126,8 +172,56 @@ void eraseRule(HierarchyState& h, ErasedNode& e, const NbRef& ref, bool exposes)
     showNeighbour(h, slot, ref.face, exposes, any, grew);
   }
   if (any || grew) h.markCells(ref.root, cellsOfOffset(offset, depth, std::min(reached, depth)));
-  if (any) {
+  if (any && !pathMarked) {
     for (int k = 0; k < reached; ++k) h.pool[slots[k]] |= kMayShow;
+  }
+}
+
+// The Erase rule's neighbour walk as it was before session 13 (resolvePath: the depth from the
+// index): eraseRule with it is the tests' reference (eraseLeafFacesReference).
+void eraseRuleReference(HierarchyState& h, ErasedNode& e, const NbRef& ref) {
+  if (ref.root == kNoTet) return;
+  if (ref.root == e.root && e.depth > 0 &&
+      scheme::parentIndex(ref.index) == scheme::parentIndex(e.index)) {
+    eraseRule(h, e, ref, true);  // the sibling's case has no walk
+    return;
+  }
+  bool any = false;
+  bool grew = false;
+  std::array<std::uint64_t, kMaxDepth + 1> slots;  // NOLINT: written up to `reached`
+  int depth = 0;
+  std::uint64_t offset = 0;
+  const int reached = resolvePath(h, ref, depth, offset, slots.data());
+  const std::uint64_t slot = slots[static_cast<std::size_t>(reached)];
+  if (reached < depth) {
+    int face = ref.face;
+    for (int k = depth - 1; k >= reached; --k) {
+      face = kTab.childFace[pathDigit(offset, depth, k)][face].parentFace;
+    }
+    const std::uint32_t s = h.pool[slot];
+    if (face >= 0 && isLiveLeaf(s)) showLeafFace(h, slot, s, face, true, any, grew);
+  } else {
+    showNeighbour(h, slot, ref.face, true, any, grew);
+  }
+  if (any || grew) h.markCells(ref.root, cellsOfOffset(offset, depth, std::min(reached, depth)));
+  if (any) {
+    for (int k = 0; k < reached; ++k) h.pool[slots[static_cast<std::size_t>(k)]] |= kMayShow;
+  }
+}
+
+// eraseLeafFaces, inlined into eraseLeaf (the walk's call per erased leaf).
+inline void eraseLeafBody(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
+                          int depth, const std::array<NbRef, 4>& refs, std::uint32_t faces) {
+  const bool shown = (h.pool[slot] & kVisMask) != 0;
+  h.pool[slot] = kErased;
+  h.countErased(r, depth);
+  h.markCells(r, cellsOfIndex(idx, depth));
+  ErasedNode e{r, slot, idx, depth};
+  // A live leaf with a visible face has kMayShow on all its ancestors (the surface walks skip
+  // the internal nodes without it): a sibling's rule need not walk them again.
+  e.ancestorsMayShow = shown;
+  for (int f = 0; f < 4; ++f) {
+    if (faces & (1u << f)) eraseRule(h, e, refs[f], true);
   }
 }
 
@@ -156,6 +250,51 @@ void refine(HierarchyState& h, std::uint32_t /*r*/, std::uint64_t slot, std::uin
   // path to the latter is walked once per face: when it is internal, each child's visit is the
   // subtree below one of its children; else the leaf reached covers all four children's regions
   // (covered iff it is live).
+  std::array<std::uint64_t, 4> nbBase{};
+  std::uint32_t nbInternal = 0, nbLive = 0;
+  std::array<std::uint64_t, kMaxDepth + 1> slots;  // NOLINT: written up to `reached`
+  for (int g = 0; g < 4; ++g) {
+    if (!(vis & (1u << g)) || refs[g].root == kNoTet) continue;
+    int depth = 0;
+    std::uint64_t offset = 0;
+    const int reached = resolvePath(h, refs[g], depth, offset, slots.data());
+    const std::uint32_t s = h.pool[slots[reached]];
+    if (reached == depth && isInternal(s)) {
+      nbInternal |= 1u << g;
+      nbBase[g] = h.blockBase(s);
+    } else if (!(s & kErased)) {
+      nbLive |= 1u << g;
+    }
+  }
+  const std::uint64_t b = h.allocBlock();
+  const std::uint64_t base = h.nRoots() + 8 * b;
+  std::uint32_t mayShowBit = 0;
+  // Across the visible faces with no internal neighbour a child face is visible iff the
+  // neighbour is not live: those faces' bits come from a table; only the faces on a parent face
+  // with an internal neighbour are visited one by one.
+  const OnParentFaces& onParent = onParentFaces();
+  const std::uint32_t open = vis & ~nbLive & ~nbInternal;
+  const std::uint32_t visit = vis & nbInternal;
+  for (int c = 0; c < 8; ++c) {
+    std::uint32_t bits = onParent[static_cast<std::size_t>(c)][open];
+    for (std::uint32_t todo = onParent[static_cast<std::size_t>(c)][visit]; todo;
+         todo &= todo - 1) {
+      const int f = std::countr_zero(todo);
+      const int g = kTab.childFace[c][f].parentFace;
+      const scheme::CrossLink& link = crossLink(scheme::vmapCode(refs[g].vmap), c, f);
+      if (!ntreeLive<false>(h, nbBase[g] + link.child, link.vmap[f])) bits |= 1u << f;
+    }
+    h.pool[base + c] = bits;
+    if (bits) mayShowBit = kMayShow;
+  }
+  h.pool[slot] = kInternal | mayShowBit | static_cast<std::uint32_t>(b);
+  if (h.step) ++h.step->refinedNodes;
+}
+
+void refineReference(HierarchyState& h, std::uint32_t /*r*/, std::uint64_t slot,
+                     std::uint64_t /*idx*/, const std::array<NbRef, 4>& refs) {
+  const std::uint32_t vis = h.pool[slot] & kVisMask;
+  // The Refine rule as refine() was before session 13 (every child face looked up).
   std::array<std::uint64_t, 4> nbBase{};
   std::uint32_t nbInternal = 0, nbLive = 0;
   std::array<std::uint64_t, kMaxDepth + 1> slots;  // NOLINT: written up to `reached`
@@ -205,17 +344,23 @@ std::uint32_t eraseRuleFaces(std::uint32_t state, int depth, int dMax) {
 
 void eraseLeaf(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx, int depth,
                const std::array<NbRef, 4>& refs) {
-  eraseLeafFaces(h, r, slot, idx, depth, refs, eraseRuleFaces(h.pool[slot], depth, h.params.dMax));
+  eraseLeafBody(h, r, slot, idx, depth, refs, eraseRuleFaces(h.pool[slot], depth, h.params.dMax));
 }
 
 void eraseLeafFaces(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
                     int depth, const std::array<NbRef, 4>& refs, std::uint32_t faces) {
+  eraseLeafBody(h, r, slot, idx, depth, refs, faces);
+}
+
+void eraseLeafFacesReference(HierarchyState& h, std::uint32_t r, std::uint64_t slot,
+                             std::uint64_t idx, int depth, const std::array<NbRef, 4>& refs,
+                             std::uint32_t faces) {
   h.pool[slot] = kErased;
   h.countErased(r, depth);
   h.markCells(r, cellsOfIndex(idx, depth));
   ErasedNode e{r, slot, idx, depth};
   for (int f = 0; f < 4; ++f) {
-    if (faces & (1u << f)) eraseRule(h, e, refs[f], true);
+    if (faces & (1u << f)) eraseRuleReference(h, e, refs[f]);
   }
 }
 
