@@ -37,26 +37,6 @@ inline LeafVisit childVisit(const LeafVisit& v, std::uint64_t base, int c, bool 
   return cv;
 }
 
-// resolve() for a walk that needs only the slot reached, its depth and ref.index's depth: the
-// digits are taken from ref.index's offset (resolvePath) rather than written out and reversed.
-// The same slot, reached and depth as resolve() (tests/app/test_surface_walk_resolve.cpp).
-inline std::uint64_t resolveSlot(const HierarchyState& h, const NbRef& ref, int& reached,
-                                 int& depth) {
-  depth = indexDepth(ref.index);
-  const std::uint64_t offset = indexOffset(ref.index, depth);
-  std::uint64_t slot = ref.root;
-  int shift = 3 * depth;
-  int k = 0;
-  for (; k < depth; ++k) {
-    const std::uint32_t s = h.pool[slot];
-    if (!isInternal(s)) break;
-    shift -= 3;
-    slot = h.blockBase(s) + ((offset >> shift) & 7u);
-  }
-  reached = k;
-  return slot;
-}
-
 // Calls fn(visit) for each live leaf below v. onlyShowing: skip subtrees without visible faces
 // (the kMayShow hint).
 template <class Fn>
