@@ -4,8 +4,8 @@
 // erased leaf (or the mesh boundary) across it, so its rule is skipped. Two checks, after the
 // steps of random hand paths on cube12, a jittered Kuhn grid and an a_min case:
 //  - the premise: every live leaf's visible bits, recomputed from the node states alone (a slow
-//    walk from the neighbour's root, then the leaves below it on the shared face), equal the
-//    pool's;
+//    walk from the neighbour's root, oracle_path.h, then the leaves below it on the shared face),
+//    equal the pool's;
 //  - the result: eraseLeaf (the skip) and eraseLeafFaces with all 4 faces (the general rule) on
 //    copies of the same state write the same pool, live volume and changed roots and cells, for
 //    random live leaves, most of them at d_max with a visible face.
@@ -22,9 +22,8 @@
 #include "hierarchy_state.h"
 #include "live_leaves.h"
 #include "neighbours.h"
-#include "oracle_geometry.h"
+#include "oracle_path.h"
 #include "tetdrill/core/subdivision_scheme.h"
-#include "tetdrill/core/tree_table.h"
 #include "visibility.h"
 
 namespace tetdrill {
@@ -35,6 +34,7 @@ namespace sc = core::scheme;
 
 using test::Leaf;
 using test::liveLeaves;
+using test::makeState;
 
 // Whether live leaves cover all of face `face` of the node in `slot` (slow: every sub-triangle).
 bool coveredBelow(const hc::HierarchyState& h, std::uint64_t slot, int face) {
@@ -62,33 +62,13 @@ std::uint32_t visibleFromStates(const hc::HierarchyState& h, const Leaf& l) {
       bits |= 1u << f;
       continue;
     }
-    std::vector<int> digits;
-    for (std::uint64_t i = ref.index; i > 0; i = (i - 1) / 8)
-      digits.insert(digits.begin(), static_cast<int>((i - 1) % 8));
-    std::uint64_t s = ref.root;
-    bool covered = false;
-    bool leafAbove = false;
-    for (const int d : digits) {
-      if (!hc::isInternal(h.pool[s])) {
-        covered = hc::isLiveLeaf(h.pool[s]);  // a coarser leaf covers the whole region
-        leafAbove = true;
-        break;
-      }
-      s = h.blockBase(h.pool[s]) + static_cast<std::uint64_t>(d);
-    }
-    if (!leafAbove) covered = coveredBelow(h, s, ref.face);
+    // The slow walk to the neighbour; a coarser leaf reached above it covers the whole region.
+    const test::OraclePath o = test::oraclePath(h, ref.root, ref.index);
+    const bool covered = o.reached < o.depth ? hc::isLiveLeaf(h.pool[o.slot()])
+                                             : coveredBelow(h, o.slot(), ref.face);
     if (!covered) bits |= 1u << f;
   }
   return bits;
-}
-
-hc::HierarchyState makeState(const PathCase& c) {
-  hc::HierarchyState h;
-  h.mesh = c.mesh;
-  h.params = c.params;
-  h.treeTable = core::TreeTable::shared(c.params.treeTableDepth);
-  h.init();
-  return h;
 }
 
 // What an erasure wrote: the pool, the live volume and the changed roots with their cells.
@@ -108,15 +88,7 @@ Written written(hc::HierarchyState& h) {
 
 std::vector<PathCase> cases() {
   std::vector<PathCase> out = commonPathCases();
-  core::ErosionParams p;
-  p.dMax = 5;
-  out.push_back({"kuhn3_d5",
-                 oracle::makeJitteredKuhnMesh(3, 3, 3, 1.0, {0, 0, 0}, 0.25, 9),
-                 {0, 0, 0},
-                 {3, 3, 3},
-                 p,
-                 0.2,
-                 0.6});
+  out.push_back(test::kuhn3Case(5));
   return out;
 }
 

@@ -2,7 +2,7 @@
 // The paths the Erase and Refine rules walk (core/src/neighbours.h, visibility.cpp; issue 10):
 // resolvePath() finds a node index's depth and digits without loops and keeps the slots of the
 // walk, and the Erase rule finds a sibling in the erased node's block without a walk. Both are
-// compared with a slow oracle written here (digits by repeated division, a walk from the root)
+// compared with a slow oracle (oracle_path.h: digits by repeated division, a walk from the root)
 // after every step of random hand paths on cube12 and jittered Kuhn grids, for the neighbours of
 // every live leaf and for random indices, instantiated or not. A negative control shows that
 // the comparison catches a stale path: paths kept from before a step no longer match after it
@@ -18,45 +18,24 @@
 #include "hierarchy_state.h"
 #include "live_leaves.h"
 #include "neighbours.h"
-#include "oracle_geometry.h"
+#include "oracle_path.h"
 #include "tetdrill/core/subdivision_scheme.h"
-#include "tetdrill/core/tree_table.h"
 
 namespace tetdrill {
 namespace {
 
 namespace hc = core::hierarchy;
 
-// The slow oracle: the digits of `index` by repeated division, then the walk from the root.
-struct OraclePath {
-  int depth = 0;
-  int reached = 0;
-  std::vector<int> digits;
-  std::vector<std::uint64_t> slots;  // slots[k], k <= reached
-};
-
-OraclePath oracleResolve(const hc::HierarchyState& h, std::uint32_t root, std::uint64_t index) {
-  OraclePath p;
-  for (std::uint64_t i = index; i > 0; i = (i - 1) / 8)
-    p.digits.insert(p.digits.begin(), (i - 1) % 8);
-  p.depth = static_cast<int>(p.digits.size());
-  std::uint64_t slot = root;
-  p.slots.push_back(slot);
-  for (int k = 0; k < p.depth; ++k) {
-    const std::uint32_t s = h.pool[slot];
-    if (!(s & hc::kInternal)) break;
-    slot = h.nRoots() + 8 * std::uint64_t{s & hc::kBlockMask} +
-           static_cast<std::uint64_t>(p.digits[k]);
-    p.slots.push_back(slot);
-    p.reached = k + 1;
-  }
-  return p;
-}
+using test::Leaf;
+using test::liveLeaves;
+using test::makeState;
+using test::OraclePath;
+using test::oraclePath;
 
 // resolvePath() and resolve() against the oracle; counts the comparisons.
 void expectResolvesLikeOracle(const hc::HierarchyState& h, const hc::NbRef& ref,
                               const std::string& where, std::uint64_t& checked) {
-  const OraclePath o = oracleResolve(h, ref.root, ref.index);
+  const OraclePath o = oraclePath(h, ref.root, ref.index);
   std::array<std::uint64_t, core::scheme::kMaxDepth + 1> slots{};
   int depth = -1;
   std::uint64_t offset = 0;
@@ -68,7 +47,7 @@ void expectResolvesLikeOracle(const hc::HierarchyState& h, const hc::NbRef& ref,
   std::array<std::uint8_t, core::scheme::kMaxDepth> digits{};
   int r2 = -1, d2 = -1;
   const std::uint64_t slot = hc::resolve(h, ref, r2, d2, digits);
-  ASSERT_EQ(slot, o.slots[o.reached]) << where;
+  ASSERT_EQ(slot, o.slot()) << where;
   ASSERT_EQ(r2, o.reached) << where;
   ASSERT_EQ(d2, o.depth) << where;
   for (int k = 0; k < d2; ++k) ASSERT_EQ(digits[k], o.digits[k]) << where;
@@ -80,9 +59,6 @@ void expectResolvesLikeOracle(const hc::HierarchyState& h, const hc::NbRef& ref,
       << where;
   ++checked;
 }
-
-using test::Leaf;
-using test::liveLeaves;
 
 // Every live leaf's neighbours (from locate, the Tree Table and the path) resolve like the
 // oracle; a sibling's slot is the leaf's block base plus its child number, as the Erase rule
@@ -106,9 +82,9 @@ std::uint64_t checkAllNeighbours(const hc::HierarchyState& h, const std::string&
         const std::uint64_t sib = l.slot -
                                   static_cast<std::uint64_t>(core::scheme::childNumber(l.index)) +
                                   static_cast<std::uint64_t>(core::scheme::childNumber(ref.index));
-        const OraclePath o = oracleResolve(h, ref.root, ref.index);
+        const OraclePath o = oraclePath(h, ref.root, ref.index);
         EXPECT_EQ(o.reached, o.depth) << where;
-        EXPECT_EQ(sib, o.slots[o.reached]) << where;
+        EXPECT_EQ(sib, o.slot()) << where;
         ++siblings;
       }
     }
@@ -130,15 +106,6 @@ void checkRandomIndices(const hc::HierarchyState& h, std::mt19937_64& rng, int c
     expectResolvesLikeOracle(h, ref, where, checked);
     if (::testing::Test::HasFatalFailure()) return;
   }
-}
-
-hc::HierarchyState makeState(const PathCase& c) {
-  hc::HierarchyState h;
-  h.mesh = c.mesh;
-  h.params = c.params;
-  h.treeTable = core::TreeTable::shared(c.params.treeTableDepth);
-  h.init();
-  return h;
 }
 
 TEST(ResolvePath, DepthAndDigitsOfEveryDepthMatchTheLoops) {
@@ -164,15 +131,7 @@ TEST(ResolvePath, DepthAndDigitsOfEveryDepthMatchTheLoops) {
 
 TEST(ResolvePath, MatchesTheOracleAfterEveryStepOfRandomPaths) {
   std::vector<PathCase> cases = commonPathCases();
-  core::ErosionParams p;
-  p.dMax = 6;
-  cases.push_back({"kuhn3_d6",
-                   oracle::makeJitteredKuhnMesh(3, 3, 3, 1.0, {0, 0, 0}, 0.25, 9),
-                   {0, 0, 0},
-                   {3, 3, 3},
-                   p,
-                   0.2,
-                   0.6});
+  cases.push_back(test::kuhn3Case(6));
   for (const PathCase& c : cases) {
     hc::HierarchyState h = makeState(c);
     std::mt19937_64 rng(17);
@@ -230,9 +189,9 @@ TEST(ResolvePath, StalePathsFromBeforeAStepAreCaught) {
     }
     hc::erode(h, cap);
     for (const Kept& k : before) {
-      const OraclePath o = oracleResolve(h, k.ref.root, k.ref.index);
+      const OraclePath o = oraclePath(h, k.ref.root, k.ref.index);
       ++kept;
-      if (o.reached != k.reached || o.slots[o.reached] != k.slot) ++stale;
+      if (o.reached != k.reached || o.slot() != k.slot) ++stale;
     }
   }
   EXPECT_GT(kept, 1000u);

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-// The visible-surface walk's neighbour resolution (core/src/surface_walk.h, resolveSlot; issue 16,
+// The visible-surface walk's neighbour resolution (core/src/neighbours.h, resolveSlot; issue 16,
 // the exact faces' update cost): resolveSlot() takes a face neighbour's digits from its index's
 // offset instead of writing them out and reversing them as resolve() does. Both are compared with
-// a slow oracle written here (digits by repeated division, a walk from the root) after steps of
+// a slow oracle (oracle_path.h: digits by repeated division, a walk from the root) after steps of
 // random hand paths on cube12 and a jittered Kuhn grid: for the neighbours of every live leaf
 // and for random indices, instantiated or not. The slot reached, its depth and the index's depth
 // are all emitVisible() uses.
@@ -16,47 +16,23 @@
 #include "hand_path.h"
 #include "hierarchy_state.h"
 #include "neighbours.h"
-#include "oracle_geometry.h"
+#include "oracle_path.h"
 #include "surface_walk.h"
 #include "tetdrill/core/subdivision_scheme.h"
-#include "tetdrill/core/tree_table.h"
 
 namespace tetdrill {
 namespace {
 
 namespace hc = core::hierarchy;
 
-struct Oracle {
-  std::uint64_t slot = 0;
-  int reached = 0;
-  int depth = 0;
-};
-
-Oracle oracleResolve(const hc::HierarchyState& h, const hc::NbRef& ref) {
-  std::vector<int> digits;
-  for (std::uint64_t i = ref.index; i > 0; i = (i - 1) / 8)
-    digits.insert(digits.begin(), static_cast<int>((i - 1) % 8));
-  Oracle o;
-  o.depth = static_cast<int>(digits.size());
-  o.slot = ref.root;
-  for (int k = 0; k < o.depth; ++k) {
-    const std::uint32_t s = h.pool[o.slot];
-    if (!(s & hc::kInternal)) break;
-    o.slot = h.nRoots() + 8 * std::uint64_t{s & hc::kBlockMask} +
-             static_cast<std::uint64_t>(digits[static_cast<std::size_t>(k)]);
-    o.reached = k + 1;
-  }
-  return o;
-}
-
 // resolveSlot() and resolve() agree with the oracle; counts the refs checked and those whose
 // walk stopped above the index (a leaf reached first).
 void expectLikeOracle(const hc::HierarchyState& h, const hc::NbRef& ref, const std::string& where,
                       std::uint64_t& checked, std::uint64_t& stoppedAbove) {
-  const Oracle o = oracleResolve(h, ref);
+  const test::OraclePath o = test::oraclePath(h, ref.root, ref.index);
   int reached = -1, depth = -1;
   const std::uint64_t slot = hc::resolveSlot(h, ref, reached, depth);
-  ASSERT_EQ(slot, o.slot) << where << " index " << ref.index;
+  ASSERT_EQ(slot, o.slot()) << where << " index " << ref.index;
   ASSERT_EQ(reached, o.reached) << where << " index " << ref.index;
   ASSERT_EQ(depth, o.depth) << where << " index " << ref.index;
   std::array<std::uint8_t, core::scheme::kMaxDepth> digits{};
@@ -96,21 +72,9 @@ void checkState(const hc::HierarchyState& h, std::mt19937_64& rng, const std::st
 
 TEST(SurfaceWalkResolve, ResolveSlotMatchesTheOracleAfterStepsOfRandomPaths) {
   std::vector<PathCase> cases = commonPathCases();
-  core::ErosionParams p;
-  p.dMax = 6;
-  cases.push_back({"kuhn3_d6",
-                   oracle::makeJitteredKuhnMesh(3, 3, 3, 1.0, {0, 0, 0}, 0.25, 9),
-                   {0, 0, 0},
-                   {3, 3, 3},
-                   p,
-                   0.2,
-                   0.6});
+  cases.push_back(test::kuhn3Case(6));
   for (const PathCase& c : cases) {
-    hc::HierarchyState h;
-    h.mesh = c.mesh;
-    h.params = c.params;
-    h.treeTable = core::TreeTable::shared(c.params.treeTableDepth);
-    h.init();
+    hc::HierarchyState h = test::makeState(c);
     std::mt19937_64 rng(23);
     std::uint64_t checked = 0, stoppedAbove = 0;
     const auto path = handPath(40, c.lo, c.hi, c.rMin, c.rMax, 41 + c.params.dMax);
