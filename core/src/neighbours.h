@@ -86,16 +86,19 @@ inline std::uint64_t indexOffset(std::uint64_t index, int depth) {
   return index - ((std::uint64_t{1} << (3 * depth)) - 1) / 7;
 }
 
-// The walk root -> the node (depth, offset) as far as instantiated (the digits are offset's, in
-// base 8), written once for resolvePath() and resolveSlot(): returns the depth reached and sets
-// `slot` to the slot there. kRecordSlots: also sets slots[k] to the node at depth k for k <= the
-// depth reached (without it the stores compile away and `slots` is not read).
+// The walk root -> ref.index as far as instantiated, written once for resolvePath() and
+// resolveSlot(): returns the depth reached; `depth` and `offset` become those of ref.index (the
+// digits are offset's, in base 8). kRecordSlots: out[k] is set to the node at depth k for each
+// k <= the depth reached; otherwise only out[0], to the node reached (the stores on the way
+// compile away).
 template <bool kRecordSlots>
-inline int walkPath(const HierarchyState& h, std::uint64_t rootSlot, int depth,
-                    std::uint64_t offset, std::uint64_t& slot, std::uint64_t* slots) {
+inline int walkPath(const HierarchyState& h, const NbRef& ref, int& depth, std::uint64_t& offset,
+                    std::uint64_t* out) {
+  depth = indexDepth(ref.index);
+  offset = indexOffset(ref.index, depth);
   const std::uint64_t nRoots = h.nRoots();
-  slot = rootSlot;
-  if constexpr (kRecordSlots) slots[0] = slot;
+  std::uint64_t slot = ref.root;
+  if constexpr (kRecordSlots) out[0] = slot;
   int shift = 3 * depth;
   int k = 0;
   for (; k < depth; ++k) {
@@ -103,8 +106,9 @@ inline int walkPath(const HierarchyState& h, std::uint64_t rootSlot, int depth,
     if (!isInternal(s)) break;
     shift -= 3;
     slot = nRoots + 8 * std::uint64_t{s & kBlockMask} + ((offset >> shift) & 7u);
-    if constexpr (kRecordSlots) slots[k + 1] = slot;
+    if constexpr (kRecordSlots) out[k + 1] = slot;
   }
+  if constexpr (!kRecordSlots) out[0] = slot;
   return k;
 }
 
@@ -113,20 +117,16 @@ inline int walkPath(const HierarchyState& h, std::uint64_t rootSlot, int depth,
 // and `offset` become those of ref.index (the digits are offset's, in base 8).
 inline int resolvePath(const HierarchyState& h, const NbRef& ref, int& depth, std::uint64_t& offset,
                        std::uint64_t* slots) {
-  depth = indexDepth(ref.index);
-  offset = indexOffset(ref.index, depth);
-  std::uint64_t slot = 0;
-  return walkPath<true>(h, ref.root, depth, offset, slot, slots);
+  return walkPath<true>(h, ref, depth, offset, slots);
 }
 
 // resolve() for a walk that needs only the slot reached, its depth and ref.index's depth (the
-// visible-surface walk's neighbours): resolvePath() without keeping the slots. The same slot,
-// reached and depth as resolve() (tests/core/test_surface_walk_resolve.cpp).
+// visible-surface walk's neighbours): resolvePath() without keeping the slots on the way. The
+// same slot, reached and depth as resolve() (tests/core/test_surface_walk_resolve.cpp).
 inline std::uint64_t resolveSlot(const HierarchyState& h, const NbRef& ref, int& reached,
                                  int& depth) {
-  depth = indexDepth(ref.index);
-  std::uint64_t slot = 0;
-  reached = walkPath<false>(h, ref.root, depth, indexOffset(ref.index, depth), slot, nullptr);
+  std::uint64_t offset = 0, slot = 0;
+  reached = walkPath<false>(h, ref, depth, offset, &slot);
   return slot;
 }
 
