@@ -1,17 +1,19 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-// The slow reference for the path from a root to a node index, and the case and state the
-// path tests (test_resolve_cache, test_surface_walk_resolve, test_erase_faces) run on. The
+// The slow reference for the path from a root to a node index, and the random refs, case and
+// state the path tests (test_resolve_cache, test_surface_walk_resolve, test_erase_faces) use. The
 // oracle is written apart from core/src/neighbours.h on purpose: the digits by repeated
 // division, then a walk from the root on the pool's state bits; it calls none of the walks
 // (resolve, resolvePath, resolveSlot) that it checks.
 #pragma once
 #include <cstdint>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "hand_path.h"
 #include "hierarchy_state.h"
 #include "oracle_geometry.h"
+#include "tetdrill/core/subdivision_scheme.h"
 #include "tetdrill/core/tree_table.h"
 
 namespace tetdrill::test {
@@ -44,6 +46,20 @@ inline OraclePath oraclePath(const core::hierarchy::HierarchyState& h, std::uint
     p.reached = k + 1;
   }
   return p;
+}
+
+/// A ref to a random node: a random root, a random index of depth 0 to d_max + 2 (most of
+/// them not instantiated), for the path tests' random indices.
+inline core::hierarchy::NbRef randomRef(const core::hierarchy::HierarchyState& h,
+                                        std::mt19937_64& rng) {
+  core::hierarchy::NbRef ref;
+  ref.root = static_cast<std::uint32_t>(rng() % h.nRoots());
+  const int depth = static_cast<int>(rng() % static_cast<std::uint64_t>(h.params.dMax + 3));
+  std::uint64_t index = 0;
+  for (int k = 0; k < depth; ++k)
+    index = core::scheme::childIndex(index, static_cast<int>(rng() % 8));
+  ref.index = index;
+  return ref;
 }
 
 /// A jittered Kuhn grid of 3 x 3 x 3 cubes of 1 mm at `dMax`, 0.2-0.6 mm burrs: the case each

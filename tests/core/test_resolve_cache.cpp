@@ -96,14 +96,7 @@ std::uint64_t checkAllNeighbours(const hc::HierarchyState& h, const std::string&
 void checkRandomIndices(const hc::HierarchyState& h, std::mt19937_64& rng, int count,
                         const std::string& where, std::uint64_t& checked) {
   for (int i = 0; i < count; ++i) {
-    hc::NbRef ref;
-    ref.root = static_cast<std::uint32_t>(rng() % h.nRoots());
-    const int depth = static_cast<int>(rng() % static_cast<std::uint64_t>(h.params.dMax + 3));
-    std::uint64_t index = 0;
-    for (int k = 0; k < depth; ++k)
-      index = core::scheme::childIndex(index, static_cast<int>(rng() % 8));
-    ref.index = index;
-    expectResolvesLikeOracle(h, ref, where, checked);
+    expectResolvesLikeOracle(h, test::randomRef(h, rng), where, checked);
     if (::testing::Test::HasFatalFailure()) return;
   }
 }

@@ -58,14 +58,7 @@ void checkState(const hc::HierarchyState& h, std::mt19937_64& rng, const std::st
     if (::testing::Test::HasFatalFailure()) return;
   }
   for (int i = 0; i < 300; ++i) {
-    hc::NbRef ref;
-    ref.root = static_cast<std::uint32_t>(rng() % h.nRoots());
-    const int depth = static_cast<int>(rng() % static_cast<std::uint64_t>(h.params.dMax + 3));
-    std::uint64_t index = 0;
-    for (int k = 0; k < depth; ++k)
-      index = core::scheme::childIndex(index, static_cast<int>(rng() % 8));
-    ref.index = index;
-    expectLikeOracle(h, ref, where, checked, stoppedAbove);
+    expectLikeOracle(h, test::randomRef(h, rng), where, checked, stoppedAbove);
     if (::testing::Test::HasFatalFailure()) return;
   }
 }
