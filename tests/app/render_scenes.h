@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
-// The scenes the rendering tests draw: the paper's cube before and after a known stroke.
+// The scenes the rendering tests draw: the paper's cube before and after a known stroke, and the
+// drilling step (erode, record the capsule, update the scenes) their incremental scenes take.
 #pragma once
 #include <cstdint>
 #include <utility>
@@ -25,11 +26,40 @@ inline core::HierarchicalMesh cube(int dMax) {
   return core::HierarchicalMesh(std::move(m), params);
 }
 
+/// The roots and render cells that the steps since the scenes' last update changed, as
+/// BoneScene::updateRoots takes them (one update may carry several steps, as a GUI frame does
+/// when drawing falls behind the erosion).
+struct PendingChanges {
+  std::vector<std::uint32_t> roots;
+  std::vector<std::uint64_t> cells;
+};
+
+/// One drilling step: erodes `c` on `mesh`, adds it to each scene's capsules (before the update
+/// that shows its cut) and keeps what it changed in `pending` for updateScenes().
+inline core::StepResult erodeStep(core::HierarchicalMesh& mesh, const core::Capsule& c,
+                                  PendingChanges& pending,
+                                  const std::vector<render::BoneScene*>& scenes) {
+  const core::StepResult r = mesh.erode(c);
+  pending.roots.insert(pending.roots.end(), r.changedRoots.begin(), r.changedRoots.end());
+  pending.cells.insert(pending.cells.end(), r.changedCells.begin(), r.changedCells.end());
+  for (render::BoneScene* scene : scenes) scene->addErodedCapsule(c);
+  return r;
+}
+
+/// Updates each scene with the pending changes, then forgets them.
+inline void updateScenes(const core::HierarchicalMesh& mesh, PendingChanges& pending,
+                         const std::vector<render::BoneScene*>& scenes) {
+  for (render::BoneScene* scene : scenes) scene->updateRoots(mesh, pending.roots, pending.cells);
+  pending.roots.clear();
+  pending.cells.clear();
+}
+
 /// The known stroke: across the top face (z = 5) into the front-left corner region seen by the
-/// iso camera, 2 mm burr, in short capsules as the GUI produces them.
+/// iso camera, 2 mm burr, in short capsules as the GUI produces them. Returns the changed roots
+/// of its steps (the caller updates the scenes).
 inline std::vector<std::uint32_t> knownStroke(core::HierarchicalMesh& mesh,
                                               std::vector<render::BoneScene*> scenes = {}) {
-  std::vector<std::uint32_t> changed;
+  PendingChanges pending;
   const core::Vec3 a{-3.0, -3.0, 5.0};
   const core::Vec3 b{3.5, 1.0, 4.0};
   constexpr int kSteps = 8;
@@ -40,11 +70,9 @@ inline std::vector<std::uint32_t> knownStroke(core::HierarchicalMesh& mesh,
       c.b[k] = a[k] + (b[k] - a[k]) * (i + 1) / kSteps;
     }
     c.radius = 2.0;
-    const core::StepResult r = mesh.erode(c);
-    for (render::BoneScene* scene : scenes) scene->addErodedCapsule(c);
-    changed.insert(changed.end(), r.changedRoots.begin(), r.changedRoots.end());
+    erodeStep(mesh, c, pending, scenes);
   }
-  return changed;
+  return pending.roots;
 }
 
 /// A groove in short steps across cube12's top (1.5 mm burr, 14 capsules, as the mouse makes

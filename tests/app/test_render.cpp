@@ -290,19 +290,13 @@ TEST(BoneScene, SmoothCutCacheEqualsFromScratchAfterRandomStrokes) {
     scene.setMesh(mesh, 2);
     const std::vector<core::Capsule> path =
         oracle::randomCapsules(18, {0, 0, 5}, {12, 12, 8}, 0.5, 0.4, 1.8, 2.5, seed);
-    std::vector<std::uint32_t> roots;
-    std::vector<std::uint64_t> cells;
+    test::PendingChanges pending;
     for (std::size_t i = 0; i < path.size(); ++i) {
-      const core::StepResult r = mesh.erode(path[i]);
-      roots.insert(roots.end(), r.changedRoots.begin(), r.changedRoots.end());
-      cells.insert(cells.end(), r.changedCells.begin(), r.changedCells.end());
-      scene.addErodedCapsule(path[i]);
+      test::erodeStep(mesh, path[i], pending, {&scene});
       if (i % 3 == 1) continue;  // some updates carry two capsules
-      scene.updateRoots(mesh, roots, cells);
-      roots.clear();
-      cells.clear();
+      test::updateScenes(mesh, pending, {&scene});
     }
-    scene.updateRoots(mesh, roots, cells);
+    test::updateScenes(mesh, pending, {&scene});
     render::BoneScene full;
     for (const core::Capsule& c : scene.erodedCapsules()) full.addErodedCapsule(c);
     full.setMesh(mesh, 2);
@@ -397,11 +391,11 @@ TEST(BoneScene, SmoothCutCacheIsBitForBitAndATooSmallGuardFails) {
     render::BoneScene scene;
     scene.setSmoothGuardSlack(slack);
     scene.setMesh(mesh, 2);
+    test::PendingChanges pending;
     for (const core::Capsule& c :
          oracle::randomCapsules(16, {0, 0, 5}, {12, 12, 8}, 0.4, 0.4, 1.6, 2.0, 77)) {
-      const core::StepResult r = mesh.erode(c);
-      scene.addErodedCapsule(c);
-      scene.updateRoots(mesh, r.changedRoots, r.changedCells);
+      test::erodeStep(mesh, c, pending, {&scene});
+      test::updateScenes(mesh, pending, {&scene});
     }
     render::BoneScene full;
     for (const core::Capsule& c : scene.erodedCapsules()) full.addErodedCapsule(c);

@@ -46,19 +46,11 @@ int updatesThatDiffer(core::HierarchicalMesh mesh, const std::vector<core::Capsu
   plain.setMesh(mesh, 2);
   int differ = 0;
   updates = 0;
-  std::vector<std::uint32_t> roots;
-  std::vector<std::uint64_t> cells;
+  test::PendingChanges pending;
   for (std::size_t i = 0; i < path.size(); ++i) {
-    const core::StepResult r = mesh.erode(path[i]);
-    roots.insert(roots.end(), r.changedRoots.begin(), r.changedRoots.end());
-    cells.insert(cells.end(), r.changedCells.begin(), r.changedCells.end());
-    memo.addErodedCapsule(path[i]);
-    plain.addErodedCapsule(path[i]);
+    test::erodeStep(mesh, path[i], pending, {&memo, &plain});
     if ((i + 1) % perUpdate != 0 && i + 1 != path.size()) continue;
-    memo.updateRoots(mesh, roots, cells);
-    plain.updateRoots(mesh, roots, cells);
-    roots.clear();
-    cells.clear();
+    test::updateScenes(mesh, pending, {&memo, &plain});
     ++updates;
     if (shownBits(memo) != shownBits(plain)) ++differ;
   }

@@ -159,18 +159,12 @@ NormalDiff incrementalVsScratch(core::HierarchicalMesh mesh, const std::vector<c
   render::BoneScene scene;
   scene.setSmoothCuts(smooth);
   scene.setMesh(mesh, 2);
-  std::vector<std::uint32_t> roots;
-  std::vector<std::uint64_t> cells;
+  test::PendingChanges pending;
   for (std::size_t i = 0; i < path.size(); ++i) {
-    const core::StepResult r = mesh.erode(path[i]);
-    roots.insert(roots.end(), r.changedRoots.begin(), r.changedRoots.end());
-    cells.insert(cells.end(), r.changedCells.begin(), r.changedCells.end());
-    scene.addErodedCapsule(path[i]);
+    test::erodeStep(mesh, path[i], pending, {&scene});
     const bool wait = perUpdate == 0 ? i % 3 == 1 : (i + 1) % perUpdate != 0;
     if (wait && i + 1 != path.size()) continue;
-    scene.updateRoots(mesh, roots, cells);
-    roots.clear();
-    cells.clear();
+    test::updateScenes(mesh, pending, {&scene});
   }
   render::BoneScene full;
   buildFromScratch(full, scene, mesh);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "../core/oracle_geometry.h"
+#include "render_scenes.h"
 #include "tetdrill/render/bone_scene.h"
 
 namespace tetdrill {
@@ -30,11 +31,11 @@ StrokeRun strokes(bool smooth) {
   StrokeRun run;
   run.afterSetMesh = scene.workCounts();
   run.triangles = scene.triangleCount();
+  test::PendingChanges pending;
   for (const core::Capsule& c :
        oracle::randomCapsules(12, {0, 0, 5}, {12, 12, 8}, 0.5, 0.4, 1.8, 2.5, 31)) {
-    const core::StepResult r = mesh.erode(c);
-    scene.addErodedCapsule(c);
-    scene.updateRoots(mesh, r.changedRoots, r.changedCells);
+    test::erodeStep(mesh, c, pending, {&scene});
+    test::updateScenes(mesh, pending, {&scene});
   }
   run.atEnd = scene.workCounts();
   return run;
