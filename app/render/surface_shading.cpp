@@ -274,6 +274,22 @@ void SurfaceShading::shadeCorners(const core::VisibleTriangle& t, float out[9],
     }
   }
   const auto& c = t.corners;
+  if constexpr (kMemo) {
+    // A cut triangle whose three corners take their capsule normals alone (CornerMemo::unit):
+    // the normals below, bit for bit, without the face normal.
+    if (!t.onBoundary && !eroded_.empty()) {
+      bool unit = true;
+      for (int k = 0; k < 3; ++k) {
+        CornerMemo& m = *memo[k];
+        if (m.capsules != eroded_.size()) updateMemoNormal(m, c[k]);
+        unit = unit && m.unit;
+      }
+      if (unit) {
+        for (int k = 0; k < 3; ++k) std::memcpy(&out[3 * k], memo[k]->shown, sizeof memo[k]->shown);
+        return;
+      }
+    }
+  }
   const double u[3] = {c[1][0] - c[0][0], c[1][1] - c[0][1], c[1][2] - c[0][2]};
   const double v[3] = {c[2][0] - c[0][0], c[2][1] - c[0][1], c[2][2] - c[0][2]};
   double fn[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
@@ -304,6 +320,10 @@ void SurfaceShading::shadeCorners(const core::VisibleTriangle& t, float out[9],
       if constexpr (kMemo) {
         CornerMemo& m = *memo[k];
         if (m.capsules != eroded_.size()) updateMemoNormal(m, c[k]);
+        if (m.unit) {  // the blend and normalisation below, done once (CornerMemo::unit)
+          std::memcpy(&out[3 * k], m.shown, sizeof m.shown);
+          continue;
+        }
         hw = m.weight;
         hn = m.normal;
       } else {
@@ -449,11 +469,24 @@ double SurfaceShading::capsuleNormal(const double* x, double* n) const {
   return capsuleNormalScored(x, n, best);
 }
 
+void SurfaceShading::setShownNormal(CornerMemo& m) {
+  // shadeCorners' blend (1 - w) fn + w hn with w = 1: +-0 + hn, which is hn exactly where no
+  // component of hn is 0 (the sign of a zero would follow fn); then the same normalisation.
+  m.unit = false;
+  if (!(m.weight == 1.0) || m.normal[0] == 0.0 || m.normal[1] == 0.0 || m.normal[2] == 0.0) return;
+  const double* n = m.normal;
+  const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  if (l <= 1e-12) return;
+  for (int d = 0; d < 3; ++d) m.shown[d] = static_cast<float>(n[d] / l);
+  m.unit = true;
+}
+
 void SurfaceShading::updateMemoNormal(CornerMemo& m, const core::Vec3& x) const {
   const auto count = static_cast<std::uint32_t>(eroded_.size());
   if (m.capsules == 0 || m.capsules > count) {  // none yet, or capsules were removed since
     m.weight = capsuleNormalScored(x.data(), m.normal, m.best);
     m.capsules = count;
+    setShownNormal(m);
     return;
   }
   // The capsules within reach of x are all in its grid cell's list, in the order they came (a
@@ -470,6 +503,7 @@ void SurfaceShading::updateMemoNormal(CornerMemo& m, const core::Vec3& x) const 
       foldCapsuleNormal(x.data(), ids[i], minBand_, m.best, m.weight, m.normal);
   }
   m.capsules = count;
+  setShownNormal(m);
 }
 
 void SurfaceShading::newNormalCache() const {

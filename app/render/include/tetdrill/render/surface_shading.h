@@ -151,6 +151,11 @@ class SurfaceShading {
     std::uint32_t capsules = 0;          ///< capsules() seen (0: no normal yet)
     std::uint32_t rimGeneration = 0;     ///< rim set generation the corner was noted in (0: none)
     std::uint8_t simplex = 0;            ///< cornerSimplex()
+    /// True when the capsule normal alone shades the corner (weight exactly 1, no component
+    /// 0): then every triangle using it shows the corner normal `shown` (cornerNormals' blend
+    /// and normalisation, done once here; the face normal does not enter).
+    bool unit = false;
+    float shown[3] = {0.0f, 0.0f, 0.0f};
   };
   /// cornerNormals() with memo[k] the memo of corner k (all of the same root as `t`), the same
   /// normals and the same rim set bit for bit: the capsule normal is computed once per memo and
@@ -203,6 +208,8 @@ class SurfaceShading {
   double capsuleNormalScored(const double* x, double* n, double& best) const;
   /// The memo's capsule normal at x, over every capsule (see CornerMemo).
   void updateMemoNormal(CornerMemo& m, const core::Vec3& x) const;
+  /// CornerMemo::unit and shown from the memo's weight and normal.
+  static void setShownNormal(CornerMemo& m);
   /// One capsule's turn in capsuleNormal() (band at least minBand).
   void foldCapsuleNormal(const double* x, std::uint32_t id, double minBand, double& best,
                          double& bestW, double* n) const;
