@@ -239,6 +239,34 @@ void eraseBelow(HierarchyState& h, std::uint32_t r, std::uint64_t slot, int dept
   h.pool[slot] = kErased;
 }
 
+// What refine() meets across the node's visible faces: the faces whose same-level neighbour is
+// internal (with its children's base) and those whose neighbour, or the coarser leaf reached
+// first, is live. The path to each neighbour is walked once.
+struct AcrossVisible {
+  std::array<std::uint64_t, 4> nbBase{};
+  std::uint32_t internal = 0, live = 0;
+};
+[[gnu::always_inline]] inline AcrossVisible acrossVisibleFaces(const HierarchyState& h,
+                                                               std::uint32_t vis,
+                                                               const std::array<NbRef, 4>& refs) {
+  AcrossVisible out;
+  std::array<std::uint64_t, kMaxDepth + 1> slots;  // NOLINT: written up to `reached`
+  for (int g = 0; g < 4; ++g) {
+    if (!(vis & (1u << g)) || refs[g].root == kNoTet) continue;
+    int depth = 0;
+    std::uint64_t offset = 0;
+    const int reached = resolvePath(h, refs[g], depth, offset, slots.data());
+    const std::uint32_t s = h.pool[slots[reached]];
+    if (reached == depth && isInternal(s)) {
+      out.internal |= 1u << g;
+      out.nbBase[g] = h.blockBase(s);
+    } else if (!(s & kErased)) {
+      out.live |= 1u << g;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 void refine(HierarchyState& h, std::uint32_t /*r*/, std::uint64_t slot, std::uint64_t /*idx*/,
@@ -250,22 +278,9 @@ void refine(HierarchyState& h, std::uint32_t /*r*/, std::uint64_t slot, std::uin
   // path to the latter is walked once per face: when it is internal, each child's visit is the
   // subtree below one of its children; else the leaf reached covers all four children's regions
   // (covered iff it is live).
-  std::array<std::uint64_t, 4> nbBase{};
-  std::uint32_t nbInternal = 0, nbLive = 0;
-  std::array<std::uint64_t, kMaxDepth + 1> slots;  // NOLINT: written up to `reached`
-  for (int g = 0; g < 4; ++g) {
-    if (!(vis & (1u << g)) || refs[g].root == kNoTet) continue;
-    int depth = 0;
-    std::uint64_t offset = 0;
-    const int reached = resolvePath(h, refs[g], depth, offset, slots.data());
-    const std::uint32_t s = h.pool[slots[reached]];
-    if (reached == depth && isInternal(s)) {
-      nbInternal |= 1u << g;
-      nbBase[g] = h.blockBase(s);
-    } else if (!(s & kErased)) {
-      nbLive |= 1u << g;
-    }
-  }
+  const AcrossVisible across = acrossVisibleFaces(h, vis, refs);
+  const std::array<std::uint64_t, 4>& nbBase = across.nbBase;
+  const std::uint32_t nbInternal = across.internal, nbLive = across.live;
   const std::uint64_t b = h.allocBlock();
   const std::uint64_t base = h.nRoots() + 8 * b;
   std::uint32_t mayShowBit = 0;
@@ -295,22 +310,9 @@ void refineReference(HierarchyState& h, std::uint32_t /*r*/, std::uint64_t slot,
                      std::uint64_t /*idx*/, const std::array<NbRef, 4>& refs) {
   const std::uint32_t vis = h.pool[slot] & kVisMask;
   // The Refine rule as refine() was before session 13 (every child face looked up).
-  std::array<std::uint64_t, 4> nbBase{};
-  std::uint32_t nbInternal = 0, nbLive = 0;
-  std::array<std::uint64_t, kMaxDepth + 1> slots;  // NOLINT: written up to `reached`
-  for (int g = 0; g < 4; ++g) {
-    if (!(vis & (1u << g)) || refs[g].root == kNoTet) continue;
-    int depth = 0;
-    std::uint64_t offset = 0;
-    const int reached = resolvePath(h, refs[g], depth, offset, slots.data());
-    const std::uint32_t s = h.pool[slots[reached]];
-    if (reached == depth && isInternal(s)) {
-      nbInternal |= 1u << g;
-      nbBase[g] = h.blockBase(s);
-    } else if (!(s & kErased)) {
-      nbLive |= 1u << g;
-    }
-  }
+  const AcrossVisible across = acrossVisibleFaces(h, vis, refs);
+  const std::array<std::uint64_t, 4>& nbBase = across.nbBase;
+  const std::uint32_t nbInternal = across.internal, nbLive = across.live;
   const std::uint64_t b = h.allocBlock();
   const std::uint64_t base = h.nRoots() + 8 * b;
   std::uint32_t mayShowBit = 0;

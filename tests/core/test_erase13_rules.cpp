@@ -25,6 +25,7 @@
 #include "live_leaves.h"
 #include "neighbours.h"
 #include "oracle_geometry.h"
+#include "oracle_path.h"
 #include "tetdrill/core/tree_table.h"
 #include "visibility.h"
 
@@ -36,26 +37,11 @@ namespace hc = core::hierarchy;
 using test::Leaf;
 using test::liveLeaves;
 
-hc::HierarchyState makeState(const PathCase& c) {
-  hc::HierarchyState h;
-  h.mesh = c.mesh;
-  h.params = c.params;
-  h.treeTable = core::TreeTable::shared(c.params.treeTableDepth);
-  h.init();
-  return h;
-}
+using test::makeState;
 
 std::vector<PathCase> cases() {
   std::vector<PathCase> out = commonPathCases();
-  core::ErosionParams p;
-  p.dMax = 5;
-  out.push_back({"kuhn3_d5",
-                 oracle::makeJitteredKuhnMesh(3, 3, 3, 1.0, {0, 0, 0}, 0.25, 9),
-                 {0, 0, 0},
-                 {3, 3, 3},
-                 p,
-                 0.2,
-                 0.6});
+  out.push_back(test::kuhn3Case(5));
   return out;
 }
 

@@ -18,9 +18,9 @@
 #include "hand_path.h"
 #include "hierarchy_state.h"
 #include "live_leaves.h"
+#include "oracle_path.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/hierarchical_mesh.h"
-#include "tetdrill/core/tree_table.h"
 #include "visibility_check.h"
 
 namespace tetdrill {
@@ -28,14 +28,7 @@ namespace {
 
 namespace hc = core::hierarchy;
 
-hc::HierarchyState makeState(const PathCase& c) {
-  hc::HierarchyState h;
-  h.mesh = c.mesh;
-  h.params = c.params;
-  h.treeTable = core::TreeTable::shared(c.params.treeTableDepth);
-  h.init();
-  return h;
-}
+using test::makeState;
 
 TEST(SessionVisibility, EveryErodedStatePassesAndFlipsAreFound) {
   for (const PathCase& c : commonPathCases()) {
