@@ -86,18 +86,16 @@ inline std::uint64_t indexOffset(std::uint64_t index, int depth) {
   return index - ((std::uint64_t{1} << (3 * depth)) - 1) / 7;
 }
 
-// The walk root -> ref.index as far as instantiated, written once for resolvePath() and
-// resolveSlot(): returns the depth reached; `depth` and `offset` become those of ref.index (the
-// digits are offset's, in base 8). kRecordSlots: out[k] is set to the node at depth k for each
-// k <= the depth reached; otherwise only out[0], to the node reached (the stores on the way
-// compile away).
+// The walk from `root` to its node (depth, offset) as far as instantiated, written once for
+// resolvePath(), resolveSlot() and the Erase rule (which knows the depth): returns the depth
+// reached (the digits are offset's, in base 8). kRecordSlots: out[k] is set to the node at depth k
+// for each k <= the depth reached; otherwise only out[0], to the node reached (the stores on the
+// way compile away).
 template <bool kRecordSlots>
-inline int walkPath(const HierarchyState& h, const NbRef& ref, int& depth, std::uint64_t& offset,
-                    std::uint64_t* out) {
-  depth = indexDepth(ref.index);
-  offset = indexOffset(ref.index, depth);
+inline int walkPathFrom(const HierarchyState& h, std::uint32_t root, int depth,
+                        std::uint64_t offset, std::uint64_t* out) {
   const std::uint64_t nRoots = h.nRoots();
-  std::uint64_t slot = ref.root;
+  std::uint64_t slot = root;
   if constexpr (kRecordSlots) out[0] = slot;
   int shift = 3 * depth;
   int k = 0;
@@ -110,6 +108,14 @@ inline int walkPath(const HierarchyState& h, const NbRef& ref, int& depth, std::
   }
   if constexpr (!kRecordSlots) out[0] = slot;
   return k;
+}
+// walkPathFrom to ref.index, whose depth and offset it sets.
+template <bool kRecordSlots>
+inline int walkPath(const HierarchyState& h, const NbRef& ref, int& depth, std::uint64_t& offset,
+                    std::uint64_t* out) {
+  depth = indexDepth(ref.index);
+  offset = indexOffset(ref.index, depth);
+  return walkPathFrom<kRecordSlots>(h, ref.root, depth, offset, out);
 }
 
 // resolve() without loops over the digits: walks root -> ref.index as far as instantiated and

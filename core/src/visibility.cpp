@@ -107,6 +107,25 @@ inline void showNeighbour(HierarchyState& h, std::uint64_t slot, int face, bool 
   grew = !any && exposes && live;
 }
 
+// The Erase rule past the walk to the neighbour across `ref` (node (depth, offset), walked to
+// `slot` at depth `reached`): the neighbour's NTree, or the face of the coarser leaf reached that
+// holds ours, becomes visible, and the render cells of what changed are marked.
+inline void showAcross(HierarchyState& h, const NbRef& ref, std::uint64_t slot, int reached,
+                       int depth, std::uint64_t offset, bool exposes, bool& any, bool& grew) {
+  if (reached < depth) {
+    // A coarser leaf covers the neighbour: find its face that contains ours.
+    int face = ref.face;
+    for (int k = depth - 1; k >= reached; --k) {
+      face = kTab.childFace[pathDigit(offset, depth, k)][face].parentFace;
+    }
+    const std::uint32_t s = h.pool[slot];
+    if (face >= 0 && isLiveLeaf(s)) showLeafFace(h, slot, s, face, exposes, any, grew);
+  } else {
+    showNeighbour(h, slot, ref.face, exposes, any, grew);
+  }
+  if (any || grew) h.markCells(ref.root, cellsOfOffset(offset, depth, std::min(reached, depth)));
+}
+
 // Erase rule (§2.1) for one face of an erased node e: the leaves of NTree(adj(t,i), j) become
 // visible. `exposes`: material on our side of the face was live until now, so the neighbour's
 // exposed part grows even where its visible bits were already set (a face partly exposed
@@ -137,41 +156,16 @@ void eraseRule(HierarchyState& h, ErasedNode& e, const NbRef& ref, bool exposes)
     }
     return;
   }
-  // resolvePath for a same-level neighbour: its depth is e's (no depth from the index), and the
+  // The path to a same-level neighbour: its depth is e's (none taken from the index), and the
   // walk stops at d_max at the latest.
   std::array<std::uint64_t, kMaxDepth + 1> slots;  // NOLINT: written up to `reached`
   const int depth = e.depth;
   const std::uint64_t offset = ref.index - kFirstIndex[static_cast<std::size_t>(depth)];
-  int reached = 0;
-  {
-    const std::uint64_t nRoots = h.nRoots();
-    const std::uint32_t* pool = h.pool.data();
-    std::uint64_t at = ref.root;
-    slots[0] = at;
-    int shift = 3 * depth;
-    for (; reached < depth; ++reached) {
-      const std::uint32_t s = pool[at];
-      if (!isInternal(s)) break;
-      shift -= 3;
-      at = nRoots + 8 * std::uint64_t{s & kBlockMask} + ((offset >> shift) & 7u);
-      slots[static_cast<std::size_t>(reached) + 1] = at;
-    }
-  }
+  const int reached = walkPathFrom<true>(h, ref.root, depth, offset, slots.data());
   const std::uint64_t slot = slots[static_cast<std::size_t>(reached)];
   // A leaf that shows a face already has kMayShow on its ancestors (see eraseLeafBody).
   const bool pathMarked = isLiveLeaf(h.pool[slot]) && (h.pool[slot] & kVisMask) != 0;
-  if (reached < depth) {
-    // A coarser leaf covers the neighbour: find its face that contains ours.
-    int face = ref.face;
-    for (int k = depth - 1; k >= reached; --k) {
-      face = kTab.childFace[pathDigit(offset, depth, k)][face].parentFace;
-    }
-    const std::uint32_t s = h.pool[slot];
-    if (face >= 0 && isLiveLeaf(s)) showLeafFace(h, slot, s, face, exposes, any, grew);
-  } else {
-    showNeighbour(h, slot, ref.face, exposes, any, grew);
-  }
-  if (any || grew) h.markCells(ref.root, cellsOfOffset(offset, depth, std::min(reached, depth)));
+  showAcross(h, ref, slot, reached, depth, offset, exposes, any, grew);
   if (any && !pathMarked) {
     for (int k = 0; k < reached; ++k) h.pool[slots[k]] |= kMayShow;
   }
@@ -193,17 +187,7 @@ void eraseRuleReference(HierarchyState& h, ErasedNode& e, const NbRef& ref) {
   std::uint64_t offset = 0;
   const int reached = resolvePath(h, ref, depth, offset, slots.data());
   const std::uint64_t slot = slots[static_cast<std::size_t>(reached)];
-  if (reached < depth) {
-    int face = ref.face;
-    for (int k = depth - 1; k >= reached; --k) {
-      face = kTab.childFace[pathDigit(offset, depth, k)][face].parentFace;
-    }
-    const std::uint32_t s = h.pool[slot];
-    if (face >= 0 && isLiveLeaf(s)) showLeafFace(h, slot, s, face, true, any, grew);
-  } else {
-    showNeighbour(h, slot, ref.face, true, any, grew);
-  }
-  if (any || grew) h.markCells(ref.root, cellsOfOffset(offset, depth, std::min(reached, depth)));
+  showAcross(h, ref, slot, reached, depth, offset, true, any, grew);
   if (any) {
     for (int k = 0; k < reached; ++k) h.pool[slots[static_cast<std::size_t>(k)]] |= kMayShow;
   }
