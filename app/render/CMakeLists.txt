@@ -34,5 +34,6 @@ target_sources(tetdrill_render PRIVATE
   structure_actors.cpp
   surface_picker.cpp
   surface_shading.cpp
+  surface_shading_capsules.cpp
   surface_shading_smooth.cpp
 )

@@ -230,24 +230,6 @@ void SurfaceShading::setRoots(const core::HierarchicalMesh& mesh) {
   }
 }
 
-void SurfaceShading::addCapsule(const core::Capsule& capsule) {
-  eroded_.push_back(capsule);
-  if (smooth_) smooth_->addCapsule(capsule);
-  if (eroded_.size() == 1 || 2.0 * capsule.radius > gridCell_) {
-    rebuildGrid();
-  } else {
-    insertIntoGrid(static_cast<std::uint32_t>(eroded_.size() - 1));
-  }
-}
-
-void SurfaceShading::truncateCapsules(std::size_t count) {
-  if (count >= eroded_.size()) return;
-  eroded_.resize(count);
-  clearRim();  // the scene is extracted again (fills it from the cut faces left)
-  if (smooth_) smooth_->truncateCapsules(count);
-  rebuildGrid();
-}
-
 void SurfaceShading::beginRoot(std::uint32_t root) const {
   newNormalCache();
   newExactCache();
@@ -377,35 +359,6 @@ core::VisibleTriangle SurfaceShading::triangleOfRoot(
     }
   }
   return t;
-}
-
-long long SurfaceShading::cellKey(long long i, long long j, long long k) {
-  return (i * 73856093LL) ^ (j * 19349663LL) ^ (k * 83492791LL);
-}
-
-void SurfaceShading::rebuildGrid() {
-  erodedGrid_.clear();
-  erodedBounds_.clear();
-  double rMax = 0.0;
-  for (const auto& c : eroded_) rMax = std::max(rMax, c.radius);
-  gridCell_ = std::max(2.0 * rMax, 1e-3);
-  for (std::uint32_t i = 0; i < eroded_.size(); ++i) insertIntoGrid(i);
-}
-
-void SurfaceShading::insertIntoGrid(std::uint32_t id) {
-  const core::Capsule& c = eroded_[id];
-  if (erodedBounds_.size() <= id) erodedBounds_.resize(std::size_t{id} + 1);
-  erodedBounds_[id] = {0.5 * (c.a[0] + c.b[0]), 0.5 * (c.a[1] + c.b[1]), 0.5 * (c.a[2] + c.b[2]),
-                       0.5 * core::dist(c.a, c.b)};
-  const double pad = c.radius + 2.0 * (c.radius * kSphereBand + kSphereBandMm + maxLeafSize_);
-  long long lo[3], hi[3];
-  for (int k = 0; k < 3; ++k) {
-    lo[k] = static_cast<long long>(std::floor((std::min(c.a[k], c.b[k]) - pad) / gridCell_));
-    hi[k] = static_cast<long long>(std::floor((std::max(c.a[k], c.b[k]) + pad) / gridCell_));
-  }
-  for (long long i = lo[0]; i <= hi[0]; ++i)
-    for (long long j = lo[1]; j <= hi[1]; ++j)
-      for (long long k = lo[2]; k <= hi[2]; ++k) erodedGrid_[cellKey(i, j, k)].push_back(id);
 }
 
 [[gnu::always_inline]] inline void SurfaceShading::foldCapsuleNormal(const double* x,

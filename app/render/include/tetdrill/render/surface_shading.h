@@ -222,7 +222,9 @@ class SurfaceShading {
   template <bool kMemo>
   void shadeCorners(const core::VisibleTriangle& t, float out[9], CornerMemo* const memo[3]) const;
   void noteRimCorners(const core::VisibleTriangle& t, CornerMemo* const memo[3]) const;
-  static long long cellKey(long long i, long long j, long long k);
+  static long long cellKey(long long i, long long j, long long k) {
+    return (i * 73856093LL) ^ (j * 19349663LL) ^ (k * 83492791LL);
+  }
   void rebuildGrid();
   void insertIntoGrid(std::uint32_t id);
   void newNormalCache() const;
