@@ -77,7 +77,14 @@ struct DrillJob {
   std::vector<double> stepTimes;     // s, per capsule (empty with --at)
   std::vector<core::Vec3> stepAxes;  // the shaft per capsule (empty: the path has no axis columns)
   double startS = 0.0;
+  /// Wall time to read --mesh (a session: its whole load, with the check of its visible bits);
+  /// runDrill adds the hierarchy's construction from a plain mesh.
+  double loadUs = 0.0;
 };
+
+double microsecondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+}
 
 DrillJob validate(const DrillOptions& o) {
   DrillJob job;
@@ -141,6 +148,7 @@ DrillJob validate(const DrillOptions& o) {
     job.startS = placements.front().t;
   }
   job.meshName = o.mesh;
+  const auto loadStart = std::chrono::steady_clock::now();
   if (o.mesh == "cube12") {
     job.mesh = core::makeCube12(10.0);
   } else {
@@ -157,6 +165,7 @@ DrillJob validate(const DrillOptions& o) {
       const int nThreads = job.params.threads;
       job.session->setThreads(nThreads);
       job.params = job.session->params();
+      job.loadUs = microsecondsSince(loadStart);
       return job;
     }
     if (ext != ".vtu" && ext != ".vtk") {
@@ -165,13 +174,16 @@ DrillJob validate(const DrillOptions& o) {
     }
     job.mesh = io::readTetMesh(o.mesh);  // validated and oriented
   }
+  job.loadUs = microsecondsSince(loadStart);
   return job;
 }
 
 void runDrill(const DrillOptions& o) {
   DrillJob job = validate(o);
+  const auto buildStart = std::chrono::steady_clock::now();
   core::HierarchicalMesh hm = job.session ? std::move(*job.session)
                                           : core::HierarchicalMesh(std::move(job.mesh), job.params);
+  job.loadUs += microsecondsSince(buildStart);
   std::cerr << "tetdrill drill: " << hm.rootMesh().numTets() << " root tets, "
             << job.capsules.size() << " tool step(s), radius " << job.radius << " mm, dMax "
             << job.params.dMax << "\n";
@@ -249,6 +261,7 @@ void runDrill(const DrillOptions& o) {
   j["visible_faces"] = st.visibleFaces;
   j["bytes"] = st.bytes;
   j["bytes_per_node"] = st.bytesPerNode;
+  j["mesh_load_us"] = job.loadUs;
   j["steps"] = stepUs.size();
   // "median" is the old spelling of p50, kept as an alias for one release (doc/03-formats.md).
   const double p50 = core::percentileOfSorted(sorted, 0.5);

@@ -60,6 +60,11 @@ string(JSON visitedP99 ERROR_VARIABLE jerr2 GET "${json}" visited_nodes p99)
 if(jerr OR jerr2 OR visitedP99 LESS 1 OR visitedP99 LESS visitedMedian)
   fail("good.json: visited_nodes median ${visitedMedian} / p99 ${visitedP99} missing or wrong")
 endif()
+# The mesh's load time (wall, us): read and built before the first step, so above zero.
+string(JSON loadUs ERROR_VARIABLE jerr GET "${json}" mesh_load_us)
+if(jerr OR NOT loadUs GREATER 0)
+  fail("good.json: mesh_load_us '${loadUs}' missing or not positive")
+endif()
 string(JSON units GET "${json}" units volume)
 # Exact octant: (1/8)(4/3) pi 3^3 = 14.137 mm^3. Any sub-tet at dMax 6 is shorter than
 # h = 1.5 * 14.14 mm / 2^6 = 0.33 mm, so (centroid rule) the removed set contains the octant of the
