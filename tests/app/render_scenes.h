@@ -54,6 +54,15 @@ inline void updateScenes(const core::HierarchicalMesh& mesh, PendingChanges& pen
   pending.cells.clear();
 }
 
+/// `full` built from scratch from `scene`'s capsules on `mesh` (cells of `cellDepth`), in
+/// `scene`'s mode: what the incremental `scene` must equal after its updates.
+inline void buildFromScratch(render::BoneScene& full, const render::BoneScene& scene,
+                             const core::HierarchicalMesh& mesh, int cellDepth) {
+  full.setSmoothCuts(scene.smoothCuts());
+  for (const core::Capsule& c : scene.erodedCapsules()) full.addErodedCapsule(c);
+  full.setMesh(mesh, cellDepth);
+}
+
 /// The known stroke: across the top face (z = 5) into the front-left corner region seen by the
 /// iso camera, 2 mm burr, in short capsules as the GUI produces them. Returns the changed roots
 /// of its steps (the caller updates the scenes).

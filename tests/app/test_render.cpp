@@ -257,8 +257,7 @@ TEST(BoneScene, SmoothCutIncrementalEqualsFull) {
     scene.updateRoots(mesh, r.changedRoots, r.changedCells);
   }
   render::BoneScene full;
-  for (const core::Capsule& c : scene.erodedCapsules()) full.addErodedCapsule(c);
-  full.setMesh(mesh, 3);
+  test::buildFromScratch(full, scene, mesh, 3);
   const auto shown = sceneTriangles(scene);
   EXPECT_EQ(shown, sceneTriangles(full));
   const auto exact = meshTriangles(mesh);
@@ -298,8 +297,7 @@ TEST(BoneScene, SmoothCutCacheEqualsFromScratchAfterRandomStrokes) {
     }
     test::updateScenes(mesh, pending, {&scene});
     render::BoneScene full;
-    for (const core::Capsule& c : scene.erodedCapsules()) full.addErodedCapsule(c);
-    full.setMesh(mesh, 2);
+    test::buildFromScratch(full, scene, mesh, 2);
     const auto shown = sceneTriangles(scene);
     EXPECT_EQ(shown, sceneTriangles(full)) << "seed " << seed;
     EXPECT_EQ(shown.size(), meshTriangles(mesh).size());
@@ -342,8 +340,7 @@ DeviceRun runDeviceSession(int frameSteps, std::size_t capacity, double guardSla
   const haptics::SimulationStats st = test::runCube12DeviceSession(
       scene, frameSteps, capacity, [&](const core::HierarchicalMesh& finalMesh) {
         render::BoneScene full;
-        for (const core::Capsule& c : scene.erodedCapsules()) full.addErodedCapsule(c);
-        full.setMesh(finalMesh, 2);
+        test::buildFromScratch(full, scene, finalMesh, 2);
         out.full = sceneBits(full);
       });
   out.dropped = st.surfacesDropped;
@@ -398,8 +395,7 @@ TEST(BoneScene, SmoothCutCacheIsBitForBitAndATooSmallGuardFails) {
       test::updateScenes(mesh, pending, {&scene});
     }
     render::BoneScene full;
-    for (const core::Capsule& c : scene.erodedCapsules()) full.addErodedCapsule(c);
-    full.setMesh(mesh, 2);
+    test::buildFromScratch(full, scene, mesh, 2);
     const auto shown = sceneBits(scene), truth = sceneBits(full);
     ASSERT_EQ(shown.size(), truth.size());
     if (slack == 0.0) {

@@ -119,14 +119,6 @@ NormalDiff compareScenes(const render::BoneScene& scene, const render::BoneScene
   return d;
 }
 
-/// A scene built from scratch from `scene`'s capsules on `mesh`, in `scene`'s mode.
-void buildFromScratch(render::BoneScene& full, const render::BoneScene& scene,
-                      const core::HierarchicalMesh& mesh) {
-  full.setSmoothCuts(scene.smoothCuts());
-  for (const core::Capsule& c : scene.erodedCapsules()) full.addErodedCapsule(c);
-  full.setMesh(mesh, 2);
-}
-
 /// With TETDRILL_NORMALS_PNG set to a folder: writes NAME-live.png (the incremental scene),
 /// NAME-reopened.png (from scratch) and NAME-diff.png (their difference, times 8), iso view.
 void writeImages(render::BoneScene& live, render::BoneScene& full, const std::string& name) {
@@ -167,7 +159,7 @@ NormalDiff incrementalVsScratch(core::HierarchicalMesh mesh, const std::vector<c
     test::updateScenes(mesh, pending, {&scene});
   }
   render::BoneScene full;
-  buildFromScratch(full, scene, mesh);
+  test::buildFromScratch(full, scene, mesh, 2);
   const NormalDiff d = compareScenes(scene, full);
   if (!imageName.empty()) writeImages(scene, full, imageName);
   return d;
@@ -179,9 +171,10 @@ NormalDiff deviceVsScratch(bool smooth, int frameSteps) {
   render::BoneScene scene;
   scene.setSmoothCuts(smooth);
   render::BoneScene full;
-  test::runCube12DeviceSession(
-      scene, frameSteps, 256,
-      [&](const core::HierarchicalMesh& finalMesh) { buildFromScratch(full, scene, finalMesh); });
+  test::runCube12DeviceSession(scene, frameSteps, 256,
+                               [&](const core::HierarchicalMesh& finalMesh) {
+                                 test::buildFromScratch(full, scene, finalMesh, 2);
+                               });
   EXPECT_GT(scene.erodedCapsuleCount(), 20u);
   return compareScenes(scene, full);
 }
