@@ -6,6 +6,8 @@
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
 #include <vtkObject.h>
+#include <vtkObjectFactory.h>
+#include <vtkOutputWindow.h>
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 #include <vtkTransform.h>
@@ -57,21 +59,45 @@ TEST(EglContext, ReportsRealOpenGlErrors) {
   EXPECT_EQ(ctx.takeGlErrors(), "");  // drained
 }
 
+/// An output window that keeps what reaches it: the test installs it for its duration, so what
+/// the filter forwards does not depend on the window an earlier test left installed (io's
+/// routeLibraryMessages replaces VTK's for the whole process).
+class RecordingOutputWindow : public vtkOutputWindow {
+ public:
+  static RecordingOutputWindow* New();
+  vtkTypeMacro(RecordingOutputWindow, vtkOutputWindow) void DisplayText(const char* t) override {
+    text += t;
+  }
+  void DisplayErrorText(const char* t) override { errors += t; }
+  std::string text, errors;
+
+ protected:
+  RecordingOutputWindow() = default;
+  ~RecordingOutputWindow() override = default;
+};
+vtkStandardNewMacro(RecordingOutputWindow);
+
 TEST(VtkErrorFilter, DropsOnlyTheGlewLineAndForwardsOtherErrors) {
   EXPECT_TRUE(render::isHarmlessGlewMessage(
       "ERROR: In vtkOpenGLRenderWindow.cxx, line 1\nvtkGenericOpenGLRenderWindow (0x1): GLEW "
       "could not be initialized: Unknown error\n"));
   EXPECT_FALSE(render::isHarmlessGlewMessage("failed to create framebuffer"));
+  const vtkSmartPointer<vtkOutputWindow> previous = vtkOutputWindow::GetInstance();
+  const auto window = vtkSmartPointer<RecordingOutputWindow>::New();
+  vtkOutputWindow::SetInstance(window);
   auto source = vtkSmartPointer<vtkTransform>::New();
-  render::VtkErrorFilter filter(source);
-  ::testing::internal::CaptureStderr();
-  vtkErrorWithObjectMacro(source, << "GLEW could not be initialized: Unknown error");
-  vtkErrorWithObjectMacro(source, << "GL_INVALID_OPERATION after glDrawArrays");
-  const std::string printed = ::testing::internal::GetCapturedStderr();
-  EXPECT_EQ(printed.find("GLEW"), std::string::npos) << printed;
-  EXPECT_NE(printed.find("GL_INVALID_OPERATION after glDrawArrays"), std::string::npos) << printed;
-  EXPECT_EQ(filter.dropped(), 1);
-  EXPECT_NE(filter.firstError().find("GL_INVALID_OPERATION"), std::string::npos);
+  {
+    render::VtkErrorFilter filter(source);
+    vtkErrorWithObjectMacro(source, << "GLEW could not be initialized: Unknown error");
+    vtkErrorWithObjectMacro(source, << "GL_INVALID_OPERATION after glDrawArrays");
+    EXPECT_EQ(filter.dropped(), 1);
+    EXPECT_NE(filter.firstError().find("GL_INVALID_OPERATION"), std::string::npos);
+  }
+  vtkOutputWindow::SetInstance(previous);
+  const std::string shown = window->text + window->errors;
+  EXPECT_EQ(shown.find("GLEW"), std::string::npos) << shown;
+  EXPECT_NE(window->errors.find("GL_INVALID_OPERATION after glDrawArrays"), std::string::npos)
+      << shown;
 }
 
 TEST(RenderBackend, AutoUsesEglWithoutADisplayAndPrintsNothing) {
