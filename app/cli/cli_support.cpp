@@ -11,6 +11,7 @@
 
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/file_names.h"
+#include "tetdrill/core/hierarchical_mesh.h"
 
 namespace tetdrill::cli {
 
@@ -25,6 +26,17 @@ double parseNumber(const std::string& text, const std::string& option) {
   }
   if (!std::isfinite(v)) throw InputError(option + ": '" + text + "' is not a finite number");
   return v;
+}
+
+int parseThreads(const std::string& text, const std::string& option) {
+  if (text == "auto") return core::autoErosionThreads();
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  const double v = std::strtod(begin, &end);
+  if (text.empty() || end == begin || *end != '\0' || v != std::floor(v) || v < 1 || v > 64) {
+    throw InputError(option + ": must be auto or an integer in 1..64, got '" + text + "'");
+  }
+  return static_cast<int>(v);
 }
 
 std::vector<double> parseList(const std::string& text, const std::string& option, char sep) {

@@ -20,6 +20,10 @@ double parseNumber(const std::string& text, const std::string& option);
 
 /// Numbers separated by `sep` ("1:2", "0,0,0,1,1,1"); an empty text gives none. InputError naming
 /// the option for a non-number or a trailing separator.
+/// Erosion threads: "auto" (core::autoErosionThreads) or an integer in 1..64. InputError naming
+/// the option otherwise.
+int parseThreads(const std::string& text, const std::string& option);
+
 std::vector<double> parseList(const std::string& text, const std::string& option, char sep);
 
 /// X,Y,Z (mm). InputError "OPTION: 'TEXT' is not X,Y,Z (three comma-separated numbers)".

@@ -50,7 +50,7 @@ struct DrillOptions {
   std::string smoothSurface;
   std::string stats;
   std::string minFragment = "0";
-  std::string threads = "1";
+  std::string threads = "auto";
   StructureCliOptions structures;
   std::string recordSession;
   std::string burr;   ///< --burr TYPE:MM (burr_options.h)
@@ -108,11 +108,7 @@ DrillJob validate(const DrillOptions& o) {
   job.params.dMax = static_cast<int>(dmax);
   job.params.aMin = parseNumber(o.amin, "--amin");
   if (job.params.aMin < 0) throw InputError("--amin: must be >= 0 mm^2, got " + o.amin);
-  const double threads = parseNumber(o.threads, "--threads");
-  if (threads != std::floor(threads) || threads < 1 || threads > 64) {
-    throw InputError("--threads: must be an integer in 1..64, got " + o.threads);
-  }
-  job.params.threads = static_cast<int>(threads);
+  job.params.threads = parseThreads(o.threads, "--threads");
   job.minFragment = parseNumber(o.minFragment, "--min-fragment");
   if (job.minFragment < 0) {
     throw InputError("--min-fragment: must be >= 0 mm^3, got " + o.minFragment);
@@ -361,7 +357,8 @@ void addDrillCommand(CLI::App& app) {
   cmd->add_option("--min-fragment", opts->minFragment,
                   "Delete loose fragments smaller than this (mm^3; default 0: keep all)");
   cmd->add_option("--threads", opts->threads,
-                  "Erosion threads, 1..64 (default 1); the result is the same for any count");
+                  "Erosion threads, auto or 1..64 (default auto: 2 with at least 4 hardware "
+                  "threads, else 1); the result is the same for any count");
   addStructureOptions(cmd, opts->structures);
   addRecordSessionOption(cmd, opts->recordSession);
   cmd->callback([opts] { runDrill(*opts); });

@@ -55,6 +55,7 @@ struct SimulateOptions {
   std::string collisionHz = "250";
   std::string radius = "2";
   std::string dmax = "5";
+  std::string threads = "auto";
   std::string forceLimit;
   std::string profiles;
   std::string record;
@@ -89,6 +90,7 @@ void runSimulate(const SimulateOptions& o) {
   if (dmax != std::floor(dmax) || dmax < 0 || dmax > 20) {
     throw InputError("--dmax: must be an integer in 0..20, got " + o.dmax);
   }
+  const int erosionThreads = parseThreads(o.threads, "--threads");
   double forceLimit = cfg.haptic.forceLimitN;
   if (!o.forceLimit.empty()) {
     forceLimit = parseNumber(o.forceLimit, "--force-limit");
@@ -171,10 +173,12 @@ void runSimulate(const SimulateOptions& o) {
   };
   core::ErosionParams ep;
   ep.dMax = static_cast<int>(dmax);
+  ep.threads = erosionThreads;
   std::optional<haptics::Simulator> simulator;
   withCliWording([&] {
     core::HierarchicalMesh hm =
         session ? std::move(*session) : core::HierarchicalMesh(std::move(mesh), ep);
+    hm.setThreads(erosionThreads);  // a session's file does not hold it
     if (monitor) hm.setProtection(protectionFor(o.structures, *monitor));
     simulator.emplace(std::move(hm), *device, cfg);
   });
@@ -208,8 +212,9 @@ void runSimulate(const SimulateOptions& o) {
   }
   if (!out.empty()) io::writeSubTetsVtu(sim.mesh().remainingSubTets(), staged.stage(out));
   if (!stats.empty()) {
+    auto j = nlohmann::ordered_json::parse(haptics::statsToJson(s));
+    j["erosion_threads"] = erosionThreads;
     if (monitor) {
-      auto j = nlohmann::ordered_json::parse(haptics::statsToJson(s));
       j["virtual_fixture"] = !o.noFixture;
       const auto sj = structuresJson(*monitor);
       j["frame"] = sj["frame"];
@@ -217,10 +222,8 @@ void runSimulate(const SimulateOptions& o) {
       j["warning_events"] = sj["warning_events"];
       j["protect"] = o.structures.protect;
       addRemovedWithinMargin(j["structures"], sim.mesh(), *monitor);
-      staged.writeText(stats, j.dump(2) + "\n");
-    } else {
-      staged.writeText(stats, haptics::statsToJson(s));
     }
+    staged.writeText(stats, j.dump(2) + "\n");
   }
   if (!recordSession.empty()) {
     writeSimulateRecording(staged.stage(recordSession), o.mesh, sim.mesh(), cfg, s.forceLimitN,
@@ -260,6 +263,9 @@ void addSimulateCommand(CLI::App& app) {
                   "Collision/erosion loop rate cap, 1..5000 (default 250)");
   cmd->add_option("--radius", opts->radius, "Burr radius, 0.5..5 mm (default 2)");
   cmd->add_option("--dmax", opts->dmax, "Deepest refinement level, 0..20 (default 5)");
+  cmd->add_option("--threads", opts->threads,
+                  "Erosion threads of the collision loop, auto or 1..64 (default auto: 2 with at "
+                  "least 4 hardware threads, else 1); the result is the same for any count");
   cmd->add_option("--force-limit", opts->forceLimit,
                   "Force limit in N (default 3; never above the device's own)");
   cmd->add_option("--profiles", opts->profiles, "Folder of HID device profiles (*.json)");

@@ -158,13 +158,15 @@ QString MainWindow::statsJson() const {
   if (!structures.isEmpty()) device += ", \"structures\": " + structures;
   return QString(
              "{\"mesh\": true, \"roots\": %1, \"nodes\": %2, \"visible_faces\": %3, "
-             "\"triangles\": %4, \"initial_volume_mm3\": %5, \"removed_volume_mm3\": %6%7}")
+             "\"triangles\": %4, \"initial_volume_mm3\": %5, \"removed_volume_mm3\": %6, "
+             "\"erosion_threads\": %7%8}")
       .arg(m.rootMesh().numTets())
       .arg(s.nodes)
       .arg(s.visibleFaces)
       .arg(scene_.triangleCount())
       .arg(m.initialVolumeMm3(), 0, 'f', 4)
       .arg(workspace_->removedVolumeMm3(), 0, 'f', 4)
+      .arg(m.params().threads)
       .arg(device);
 }
 

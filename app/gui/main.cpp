@@ -9,6 +9,7 @@
 #include <QTimer>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -97,6 +98,10 @@ int main(int argc, char** argv) {
   const QCommandLineOption upper("upper-hu", "Bone threshold, upper end (HU).", "HU");
   const QCommandLineOption radius("burr-radius", "Burr radius (mm).", "MM", "1.5");
   const QCommandLineOption dmax("dmax", "Deepest subdivision level d_max.", "N", "5");
+  const QCommandLineOption threads(
+      "threads",
+      "Erosion threads, auto or 1..64 (auto: 2 with at least 4 hardware threads, else 1).", "N",
+      "auto");
   const QCommandLineOption camera(
       "camera", "Camera preset: iso|front|back|left|right|top|bottom|microscope.", "NAME");
   const QCommandLineOption zoom("zoom",
@@ -129,9 +134,10 @@ int main(int argc, char** argv) {
       "autosave-now",
       "Autosave once after the drilling steps, as the 60 s timer does (for scripted runs, which "
       "have no timer).");
-  parser.addOptions({drill,  screenshot, exportOpt, quit,          huOffset,   lower,      upper,
-                     radius, dmax,       camera,    zoom,          stereo,     size,       bench,
-                     report, chunk,      device,    deviceSeconds, replaySeek, autosaveNow});
+  parser.addOptions({drill,      screenshot,  exportOpt, quit,   huOffset, lower,
+                     upper,      radius,      dmax,      camera, zoom,     stereo,
+                     size,       bench,       report,    chunk,  device,   deviceSeconds,
+                     replaySeek, autosaveNow, threads});
   // Structures at risk beside the mesh: the option names of `tetdrill mesh/drill/simulate`.
   const QCommandLineOption structures(
       "structures",
@@ -179,6 +185,15 @@ int main(int argc, char** argv) {
   double d = 5.0;
   number(dmax, d);
   options.dMax = static_cast<int>(d);
+  if (parser.value(threads) != "auto") {
+    double t = 0.0;
+    number(threads, t);
+    if (ok && !(t >= 1 && t <= 64 && t == std::floor(t))) {
+      std::cerr << "tetdrill-gui: error: --threads: must be auto or an integer in 1..64\n";
+      ok = false;
+    }
+    options.erosionThreads = static_cast<int>(t);
+  }
   double chunkRoots = 0.0;
   number(chunk, chunkRoots);
   options.rootsPerChunk = static_cast<std::size_t>(std::max(0.0, chunkRoots));

@@ -323,6 +323,9 @@ void MainWindow::showMesh(core::HierarchicalMesh mesh, const QString& source,
   stopDevice();
   replay_.reset();
   replayPanel_->clear();
+  // Not saved in a session: every mesh shown erodes on the window's threads.
+  mesh.setThreads(options_.erosionThreads > 0 ? options_.erosionThreads
+                                              : core::autoErosionThreads());
   workspace_ = std::make_unique<render::DrillWorkspace>(std::move(mesh), scene_, 16,
                                                         options_.rootsPerChunk, erodedCapsules);
   restartRecording(erodedCapsules.empty() && meshIsItsRoots());

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <string>
+#include <thread>
 #include <utility>
 
 #include "carve_walk.h"
@@ -62,6 +63,10 @@ HierarchicalMesh::~HierarchicalMesh() = default;
 const TetMesh& HierarchicalMesh::rootMesh() const { return impl_->mesh; }
 const Adjacency& HierarchicalMesh::adjacency() const { return impl_->adj; }
 const ErosionParams& HierarchicalMesh::params() const { return impl_->params; }
+int autoErosionThreads(unsigned hardwareThreads) { return hardwareThreads >= 4 ? 2 : 1; }
+
+int autoErosionThreads() { return autoErosionThreads(std::thread::hardware_concurrency()); }
+
 void HierarchicalMesh::setThreads(int threads) {
   checkThreads(threads);
   impl_->params.threads = threads;

@@ -61,6 +61,20 @@ TEST(SimulateBurrs, DiamondRemovesLessThanCuttingOnTheSameScript) {
   fs::remove_all(d);
 }
 
+// The collision loop's erosion threads: as given, or auto (1 or 2) by default; in the stats.
+TEST(SimulateBurrs, ErosionThreadsAreInTheStats) {
+  const fs::path d = dirFor("threads");
+  writeFile(d / "device.csv", kScript);
+  const auto three = simulate(d, "three", "--threads 3");
+  const auto byDefault = simulate(d, "auto", "");
+  ASSERT_TRUE(three.is_object() && byDefault.is_object());
+  EXPECT_EQ(three.value("erosion_threads", -1), 3);
+  const int a = byDefault.value("erosion_threads", -1);
+  EXPECT_TRUE(a == 1 || a == 2) << a;
+  EXPECT_GT(three["removed_volume_mm3"].get<double>(), 0.0);
+  fs::remove_all(d);
+}
+
 TEST(SimulateBurrs, TheBurrIsRecordedAndTheSessionReplays) {
   const fs::path d = dirFor("record");
   writeFile(d / "device.csv", kScript);
@@ -139,6 +153,7 @@ TEST(SimulateBurrs, BadInputIsOneLineExit2AndNoOutput) {
       {"--pedal scripted:" + (d / "none.csv").string(), "--pedal: script '"},
       {"--pedal usb", "--pedal: unknown pedal 'usb'"},
       {"--max-rpm 90000", "--max-rpm: needs --burr or --pedal"},
+      {"--threads 0", "--threads: must be auto or an integer in 1..64, got '0'"},
   };
   for (const auto& [args, msg] : cases) {
     const CliRun r = run(base + args, d);

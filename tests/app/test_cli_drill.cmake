@@ -135,9 +135,9 @@ else()
   endif()
 endif()
 
-# ---- --threads: the same VTU, byte for byte, on 1 and 3 threads (issue 10) --------------------
+# ---- --threads: the same VTU, byte for byte, on 1, 3 and auto threads (issue 10) -------------
 file(WRITE "${OUT}/zig.csv" "t,x,y,z\n0,-4,-3,4.6\n0.5,3,-1,4.2\n1.0,-3,1,4.4\n1.5,4,3,3.8\n2.0,0,0,4.9\n")
-foreach(n 1 3)
+foreach(n 1 3 auto)
   execute_process(COMMAND "${TETDRILL}" drill --mesh cube12 --path "${OUT}/zig.csv" --radius 1.2
                           --dmax 5 --threads ${n} --out "${OUT}/zig${n}.vtu" --stats "${OUT}/zig${n}.json"
                   RESULT_VARIABLE rc ERROR_VARIABLE err)
@@ -154,6 +154,15 @@ file(READ "${OUT}/zig3.json" zjson)
 string(JSON zthreads GET "${zjson}" parameters threads)
 if(NOT zthreads EQUAL 3)
   fail("stats parameters.threads is ${zthreads}, not 3")
+endif()
+# The default, auto: 2 threads where the machine has at least 4 hardware threads, else 1.
+file(SHA256 "${OUT}/zigauto.vtu" hauto)
+file(READ "${OUT}/zigauto.json" ajson)
+string(JSON athreads GET "${ajson}" parameters threads)
+cmake_host_system_information(RESULT ncpu QUERY NUMBER_OF_LOGICAL_CORES)
+if(NOT hauto STREQUAL h1 OR NOT (athreads EQUAL 1 OR athreads EQUAL 2)
+   OR (ncpu GREATER_EQUAL 4 AND NOT athreads EQUAL 2) OR (ncpu LESS_EQUAL 2 AND NOT athreads EQUAL 1))
+  fail("--threads auto: ${athreads} thread(s) on ${ncpu} logical cores, or another VTU")
 endif()
 
 # ---- fragments: a raster cut (radius 0.7) along the plane x+y+z = 10.5 frees the corner chip,
@@ -254,6 +263,7 @@ set(cases
   "threads_zero|--mesh cube12 --at 1,2,3 --radius 1 --threads 0"
   "threads_high|--mesh cube12 --at 1,2,3 --radius 1 --threads 65"
   "threads_fraction|--mesh cube12 --at 1,2,3 --radius 1 --threads 1.5"
+  "threads_word|--mesh cube12 --at 1,2,3 --radius 1 --threads many"
 )
 foreach(c IN LISTS cases)
   string(FIND "${c}" "|" bar)

@@ -80,6 +80,28 @@ bool inside(const core::TetMesh& m, const core::Vec3& p) {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// --threads: the mesh shown erodes on that many threads, before and after a device session
+// (the simulator's collision loop erodes the lent mesh); auto (the default) gives 1 or 2; a
+// count outside 1..64 is one line and exit 2.
+TEST(GuiDevice, ErosionThreadsReachTheMeshAndSurviveADeviceSession) {
+  REQUIRE_DISPLAY();
+  const fs::path csv = outDir() / "threads_plunge.csv";
+  std::ofstream(csv) << "t,x,y,z\n0,0.3,-0.2,7\n0.3,0.3,-0.2,4\n";
+  RunResult r = runGui("cube12 --threads 3 --device scripted:" + csv.string() + " --report --quit");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  nlohmann::json rep = reportOf(r.output);
+  EXPECT_EQ(rep.value("erosion_threads", -1), 3) << r.output;
+  EXPECT_TRUE(rep.contains("device_session")) << r.output;
+  r = runGui("cube12 --report --quit");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  rep = reportOf(r.output);
+  const int autoThreads = rep.value("erosion_threads", -1);
+  EXPECT_TRUE(autoThreads == 1 || autoThreads == 2) << r.output;
+  r = runGui("cube12 --threads 0 --report --quit");
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("--threads"), std::string::npos) << r.output;
+}
+
 TEST(GuiDevice, ScriptedTrajectoryErodesThroughTheSimulator) {
   REQUIRE_DISPLAY();
   const fs::path vtu = fresh("device_drilled.vtu");

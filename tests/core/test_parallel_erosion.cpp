@@ -127,6 +127,19 @@ std::vector<Case> cases() {
   return out;
 }
 
+// The default of the GUI and the CLI (auto): a second erosion thread only where the haptic,
+// render and GUI threads still have a core each.
+TEST(ParallelErosion, AutoThreadsTakeASecondCoreFromFourHardwareThreads) {
+  EXPECT_EQ(core::autoErosionThreads(0u), 1);  // unknown
+  EXPECT_EQ(core::autoErosionThreads(1u), 1);
+  EXPECT_EQ(core::autoErosionThreads(2u), 1);
+  EXPECT_EQ(core::autoErosionThreads(3u), 1);
+  EXPECT_EQ(core::autoErosionThreads(4u), 2);
+  EXPECT_EQ(core::autoErosionThreads(128u), 2);
+  const int here = core::autoErosionThreads();
+  EXPECT_TRUE(here == 1 || here == 2) << here;
+}
+
 TEST(ParallelErosion, HandPathsAreByteIdenticalFor1To3Threads) {
   for (const Case& c : cases()) {
     for (std::uint32_t seed : {21u, 22u}) {

@@ -161,6 +161,13 @@ struct FragmentReport {
   std::vector<double> volumesMm3;  ///< one per component, largest first
 };
 
+/// The erosion threads that the GUI, `tetdrill drill` and `tetdrill simulate` use unless told
+/// (`auto`): 2 on a machine with at least 4 hardware threads, so that the haptic, render and GUI
+/// threads keep a core each, else 1. The result of a step is the same for any count.
+int autoErosionThreads(unsigned hardwareThreads);
+/// autoErosionThreads of this machine (std::thread::hardware_concurrency).
+int autoErosionThreads();
+
 /// Root tets plus their hierarchies. Value semantics: copying gives an independent snapshot
 /// (used for undo).
 class HierarchicalMesh {

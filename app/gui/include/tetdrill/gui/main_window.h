@@ -57,6 +57,8 @@ struct WindowOptions {
   std::optional<double> upperHu;
   double burrRadiusMm = 1.5;
   int dMax = 5;
+  /// Erosion threads of every mesh shown (mouse and device drilling; 0: core::autoErosionThreads).
+  int erosionThreads = 0;
   std::size_t rootsPerChunk = 0;  ///< BoneScene chunking (0: automatic)
   bool automation = false;        ///< errors go to stderr (no dialogs), no autosave
   /// The drill sound at start: unset, the persisted View ▸ Drill sound setting, but off in
