@@ -98,11 +98,14 @@ void ChunkedSurface::smoothPositions(SmoothCorners& sc, const core::VisibleTrian
     const std::uint32_t h = cornerHash(p);
     SmoothCorner* c = sc.find(p, h);
     if (c == nullptr) {
+      // smoothCorner(t, k) is smoothPoint() of the corner's root, position and simplex: the
+      // simplex computed once, for the memo as well.
+      const std::uint8_t simplex = SurfaceShading::cornerSimplex(t, k);
       double guard = 0.0;
-      const core::Vec3 m = shading.smoothCorner(t, k, guard);
+      const core::Vec3 m = shading.smoothPoint(t.root, p, simplex, guard);
       ++smoothProjections_;
       c = &sc.add(p, h);
-      c->memo.simplex = SurfaceShading::cornerSimplex(t, k);
+      c->memo.simplex = simplex;
       for (int d = 0; d < 3; ++d) c->moved[d] = static_cast<float>(m[d]);
       c->guard = guard + guardSlack_;
       c->cells = 0;

@@ -146,11 +146,9 @@ std::uint8_t SurfaceShading::cornerSimplex(const core::VisibleTriangle& t, int k
 core::Vec3 SurfaceShading::smoothPoint(std::uint32_t root, const core::Vec3& x,
                                        std::uint8_t simplex, double& guard) const {
   // The constraint depends only on which weights are 0 (SmoothProjector::constraintOf).
-  std::array<double, 4> b{};
-  for (int j = 0; j < 4; ++j) b[j] = (simplex >> j) & 1u ? 1.0 : 0.0;
   core::Vec3 p = x;
   // As cornerPositions(): with no capsule, move() leaves p (guard: the projector's reach).
-  moveCorner(p, smooth_->constraintOf(root, b), &guard);
+  moveCorner(p, smooth_->constraintOfSimplex(root, simplex), &guard);
   return p;
 }
 
@@ -251,7 +249,11 @@ double SurfaceShading::normalReach(double radius) const {
   return normalReachOf(radius, maxLeafSize_);
 }
 
-bool SurfaceShading::windsAgainstNormals(const float pos9[9], const float nrm9[9]) {
+namespace {
+
+// SurfaceShading::windsAgainstNormals, inlined into orientShown (called for every smooth
+// triangle shaded).
+[[gnu::always_inline]] inline bool windsAgainst(const float pos9[9], const float nrm9[9]) {
   const double u[3] = {static_cast<double>(pos9[3]) - pos9[0],
                        static_cast<double>(pos9[4]) - pos9[1],
                        static_cast<double>(pos9[5]) - pos9[2]};
@@ -266,13 +268,32 @@ bool SurfaceShading::windsAgainstNormals(const float pos9[9], const float nrm9[9
   return s < 0.0;
 }
 
-bool SurfaceShading::orientShown(float pos9[9], float nrm9[9]) const {
-  if (!orientFolds_ || !smoothOn_ || !windsAgainstNormals(pos9, nrm9)) return false;
+}  // namespace
+
+bool SurfaceShading::windsAgainstNormals(const float pos9[9], const float nrm9[9]) {
+  return windsAgainst(pos9, nrm9);
+}
+
+namespace {
+
+// orientShown past its switches: the winding inlined, one call per triangle (a call of its own
+// from orientShown keeps the exact faces' early return cheap; the shading pointer, unused, keeps
+// the arguments in orientShown's registers, so the call is a plain jump).
+[[gnu::noinline]] bool orientWinding(const SurfaceShading* /*shading*/, float pos9[9],
+                                     float nrm9[9]) {
+  if (!windsAgainst(pos9, nrm9)) return false;
   for (int d = 0; d < 3; ++d) {
     std::swap(pos9[3 + d], pos9[6 + d]);
     std::swap(nrm9[3 + d], nrm9[6 + d]);
   }
   return true;
+}
+
+}  // namespace
+
+bool SurfaceShading::orientShown(float pos9[9], float nrm9[9]) const {
+  if (!orientFolds_ || !smoothOn_) return false;
+  return orientWinding(this, pos9, nrm9);
 }
 
 }  // namespace tetdrill::render

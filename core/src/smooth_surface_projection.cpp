@@ -549,6 +549,38 @@ SurfaceConstraint SmoothProjector::constraintOf(std::uint32_t root,
   return c;
 }
 
+SurfaceConstraint SmoothProjector::constraintOfSimplex(std::uint32_t root,
+                                                       std::uint8_t simplex) const {
+  // constraintOf() with `bary[j] != 0.0` read from bit j: the same steps otherwise.
+  SurfaceConstraint c;
+  const auto& t = roots_.tets[root];
+  const int count = std::popcount(static_cast<unsigned>(simplex & 0xFu));
+  if (count == 3) {
+    const int f = std::countr_zero(static_cast<unsigned>(~simplex & 0xFu));  // the 0 weight
+    if (boundaryFace_[root][f]) {
+      c.planes = 1;
+      c.normal[0] = faceNormal_[4 * std::size_t{root} + f];
+    }
+    return c;
+  }
+  const std::vector<Vec3>* planes = nullptr;
+  if (count == 2) {
+    const int j0 = std::countr_zero(static_cast<unsigned>(simplex));
+    const int j1 = std::countr_zero(static_cast<unsigned>(simplex & (simplex - 1u)));
+    const std::uint32_t lo = std::min(t[j0], t[j1]);
+    const std::uint32_t hi = std::max(t[j0], t[j1]);
+    const auto it = edgePlanes_.find(lo * static_cast<std::uint64_t>(roots_.numPoints()) + hi);
+    if (it != edgePlanes_.end()) planes = &it->second;
+  } else if (count == 1) {
+    const auto it = vertexPlanes_.find(t[std::countr_zero(static_cast<unsigned>(simplex))]);
+    if (it != vertexPlanes_.end()) planes = &it->second;
+  }
+  if (!planes) return c;
+  c.planes = static_cast<int>(std::min<std::size_t>(planes->size(), 3));
+  for (int k = 0; k < std::min(c.planes, 2); ++k) c.normal[k] = (*planes)[k];
+  return c;
+}
+
 double SmoothProjector::capsuleDistance(const Vec3& p, const Capsule& capsule) {
   Vec3 q{};
   return segmentDistance(p, capsule, q) - capsule.radius;

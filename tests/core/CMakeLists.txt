@@ -47,6 +47,7 @@ target_include_directories(tetdrill_parallel_erosion_tests PRIVATE ${PROJECT_SOU
 # one projection's fast paths against the plain rule (its oracle uses core/src's helpers).
 tetdrill_add_gtest(tetdrill_smooth_guard_tests
   SOURCES test_smooth_guard.cpp test_smooth_projection_fast.cpp
+          test_smooth14_constraint.cpp
   LIBS tetdrill_core
   LABELS core
   TIMEOUT 300)

@@ -173,6 +173,10 @@ class SmoothProjector {
   /// on; use snapBary() for recomputed weights).
   [[nodiscard]] SurfaceConstraint constraintOf(std::uint32_t root,
                                                const std::array<double, 4>& bary) const;
+  /// constraintOf() given the simplex as a mask (bit j: weight j is not 0), without the weights:
+  /// the same constraint, bit for bit (constraintOf reads only which weights are 0).
+  [[nodiscard]] SurfaceConstraint constraintOfSimplex(std::uint32_t root,
+                                                      std::uint8_t simplex) const;
   /// Barycentric weights of p in root `root`, weights below 1e-9 set to exactly 0.
   [[nodiscard]] std::array<double, 4> snapBary(std::uint32_t root, const Vec3& p) const;
   /// Moves p per the rules (returns true when it moved). `rimOutside` false: a vertex on the
