@@ -250,7 +250,14 @@ void SurfaceShading::shadeCorners(const core::VisibleTriangle& t, float out[9],
                                   CornerMemo* const memo[3]) const {
   if (!t.onBoundary && smoothOn_ && smooth_ && rimFromCutFaces_) {
     if constexpr (kMemo) {
-      noteRimCorners(t, memo);
+      // noteRimCorners(t, memo) does nothing for a root with no simplex on the original surface
+      // or when every memo has seen the current rim set: the call only where it may note one.
+      const std::uint16_t on = t.root < rimSimplices_.size() ? rimSimplices_[t.root] : 0;
+      if (on != 0 &&
+          (memo[0]->rimGeneration != rimGeneration_ || memo[1]->rimGeneration != rimGeneration_ ||
+           memo[2]->rimGeneration != rimGeneration_)) {
+        noteRimCorners(t, memo);
+      }
     } else {
       noteRimCorners(t);
     }
