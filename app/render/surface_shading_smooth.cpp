@@ -279,8 +279,13 @@ namespace {
 // orientShown past its switches: the winding inlined, one call per triangle (a call of its own
 // from orientShown keeps the exact faces' early return cheap; the shading pointer, unused, keeps
 // the arguments in orientShown's registers, so the call is a plain jump).
-[[gnu::noinline]] bool orientWinding(const SurfaceShading* /*shading*/, float pos9[9],
-                                     float nrm9[9]) {
+#if defined(__GNUC__) && !defined(__clang__)
+#define TETDRILL_NO_IPA __attribute__((noipa))  // keeps the unused argument (no clone)
+#else
+#define TETDRILL_NO_IPA __attribute__((noinline))
+#endif
+TETDRILL_NO_IPA bool orientWinding(const SurfaceShading* /*shading*/, float pos9[9],
+                                   float nrm9[9]) {
   if (!windsAgainst(pos9, nrm9)) return false;
   for (int d = 0; d < 3; ++d) {
     std::swap(pos9[3 + d], pos9[6 + d]);

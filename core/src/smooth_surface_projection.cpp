@@ -554,7 +554,9 @@ SurfaceConstraint SmoothProjector::constraintOfSimplex(std::uint32_t root,
   // constraintOf() with `bary[j] != 0.0` read from bit j: the same steps otherwise.
   SurfaceConstraint c;
   const auto& t = roots_.tets[root];
-  const int count = std::popcount(static_cast<unsigned>(simplex & 0xFu));
+  // The number of bits of the 4-bit mask, from a table in one word (std::popcount is a call
+  // into libgcc without -mpopcnt).
+  const int count = static_cast<int>((0x4332322132212110ull >> (4 * (simplex & 0xFu))) & 0xFu);
   if (count == 3) {
     const int f = std::countr_zero(static_cast<unsigned>(~simplex & 0xFu));  // the 0 weight
     if (boundaryFace_[root][f]) {
