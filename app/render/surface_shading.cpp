@@ -192,9 +192,8 @@ void SurfaceShading::setRoots(const core::HierarchicalMesh& mesh) {
       for (int j = 0; j < 4; ++j) any = any || onSurface[m.tets[r][j]] != 0;
       if (!any) continue;
       for (unsigned sx = 1; sx < 15; ++sx) {
-        std::array<double, 4> b{};
-        for (int j = 0; j < 4; ++j) b[j] = (sx >> j) & 1u ? 1.0 : 0.0;
-        if (smooth_->constraintOf(static_cast<std::uint32_t>(r), b).planes > 0)
+        const auto root = static_cast<std::uint32_t>(r);
+        if (smooth_->constraintOfSimplex(root, static_cast<std::uint8_t>(sx)).planes > 0)
           rimSimplices_[r] |= static_cast<std::uint16_t>(1u << sx);
       }
     }

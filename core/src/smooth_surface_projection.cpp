@@ -517,41 +517,18 @@ std::array<double, 4> SmoothProjector::snapBary(std::uint32_t root, const Vec3& 
 
 SurfaceConstraint SmoothProjector::constraintOf(std::uint32_t root,
                                                 const std::array<double, 4>& bary) const {
-  SurfaceConstraint c;
-  std::array<int, 4> nz{};
-  int count = 0;
+  // Only which weights are 0 matters: the simplex of p in the root.
+  unsigned simplex = 0;
   for (int j = 0; j < 4; ++j) {
-    if (bary[j] != 0.0) nz[count++] = j;
+    if (bary[j] != 0.0) simplex |= 1u << j;
   }
-  const auto& t = roots_.tets[root];
-  const std::vector<Vec3>* planes = nullptr;
-  if (count == 3) {
-    int f = 0;
-    while (bary[f] != 0.0) ++f;
-    if (boundaryFace_[root][f]) {
-      c.planes = 1;
-      c.normal[0] = faceNormal_[4 * std::size_t{root} + f];
-    }
-    return c;
-  }
-  if (count == 2) {
-    const std::uint32_t lo = std::min(t[nz[0]], t[nz[1]]);
-    const std::uint32_t hi = std::max(t[nz[0]], t[nz[1]]);
-    const auto it = edgePlanes_.find(lo * static_cast<std::uint64_t>(roots_.numPoints()) + hi);
-    if (it != edgePlanes_.end()) planes = &it->second;
-  } else if (count == 1) {
-    const auto it = vertexPlanes_.find(t[nz[0]]);
-    if (it != vertexPlanes_.end()) planes = &it->second;
-  }
-  if (!planes) return c;
-  c.planes = static_cast<int>(std::min<std::size_t>(planes->size(), 3));
-  for (int k = 0; k < std::min(c.planes, 2); ++k) c.normal[k] = (*planes)[k];
-  return c;
+  return constraintOfSimplex(root, static_cast<std::uint8_t>(simplex));
 }
 
 SurfaceConstraint SmoothProjector::constraintOfSimplex(std::uint32_t root,
                                                        std::uint8_t simplex) const {
-  // constraintOf() with `bary[j] != 0.0` read from bit j: the same steps otherwise.
+  // Bit j: weight j is not 0. Three: the face opposite the 0 weight; two: the edge's planes;
+  // one: the vertex's planes.
   SurfaceConstraint c;
   const auto& t = roots_.tets[root];
   // The number of bits of the 4-bit mask, from a table in one word (std::popcount is a call

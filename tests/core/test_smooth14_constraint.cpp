@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 // SmoothProjector::constraintOfSimplex (issue 16's update cost, session 14: a renderer's corner
-// knows its root simplex as a mask, SurfaceShading::cornerSimplex) against constraintOf with the
-// weights it replaces (1 where the mask has a bit, exactly 0 elsewhere), bit for bit: the number
-// of planes and both normals, for every root of jittered meshes (boundary faces, boundary edges
-// with one or two planes, boundary vertices with up to three) and every mask 1..15.
+// knows its root simplex as a mask, SurfaceShading::cornerSimplex) and constraintOf, which takes
+// the mask from the weights: weights with the mask's zero pattern and any other values (negative,
+// tiny, large) give the same constraint bit for bit (the number of planes and both normals), for
+// every root of jittered meshes (boundary faces, boundary edges with one or two planes, boundary
+// vertices with up to three) and every mask 1..15. What each constraint holds is checked through
+// constraintOf by test_smooth_surface.cpp and test_smooth_guard.cpp.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -28,8 +30,12 @@ TEST(Smooth14Constraint, SimplexMaskEqualsWeights) {
     const tc::SmoothProjector proj(mesh, {});
     for (std::uint32_t r = 0; r < mesh.rootMesh().numTets(); ++r) {
       for (unsigned mask = 1; mask < 16; ++mask) {
+        // Non-zero weights of every sign and size: only which ones are 0 may matter.
+        constexpr std::array<double, 5> kNonZero = {1.0, -0.25, 1e-300, 0.7, -3.0};
         std::array<double, 4> b{};
-        for (int j = 0; j < 4; ++j) b[j] = (mask >> j) & 1u ? 1.0 : 0.0;
+        for (int j = 0; j < 4; ++j) {
+          b[j] = (mask >> j) & 1u ? kNonZero[(r + mask + static_cast<unsigned>(j)) % 5] : 0.0;
+        }
         const tc::SurfaceConstraint want = proj.constraintOf(r, b);
         const tc::SurfaceConstraint got =
             proj.constraintOfSimplex(r, static_cast<std::uint8_t>(mask));
