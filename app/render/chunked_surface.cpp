@@ -53,15 +53,23 @@ void ChunkedSurface::RootTris::drop(std::uint64_t cells) {
     }
     ++w;
   }
-  pos.resize(9 * w);
-  nrm.resize(9 * w);
+  pos.shrink(9 * w);
+  nrm.shrink(9 * w);
   cell.resize(w);
 }
 
+void ChunkedSurface::Floats::grow() {
+  const std::size_t cap = std::max<std::size_t>(2 * cap_, 9 * 64);
+  std::unique_ptr<float[]> q(new float[cap]);  // not value-initialised: only [0, n_) is read
+  if (n_ > 0) std::memcpy(q.get(), p_.get(), n_ * sizeof(float));
+  p_ = std::move(q);
+  cap_ = cap;
+}
+
+// Both append in place (Floats::append9): the shading writes the normals into the array.
 void ChunkedSurface::RootTris::add(const core::VisibleTriangle& t, const SurfaceShading& shading) {
-  float out[9];
-  shading.cornerNormals(t, out);
-  float xyz[9];
+  shading.cornerNormals(t, nrm.append9());
+  float* xyz = pos.append9();
   if (shading.smoothCacheable()) {
     shading.cornerPositions(t, xyz);  // smooth cut surfaces (or the exact corners)
   } else {
@@ -69,23 +77,20 @@ void ChunkedSurface::RootTris::add(const core::VisibleTriangle& t, const Surface
     for (int k = 0; k < 3; ++k)
       for (int d = 0; d < 3; ++d) xyz[3 * k + d] = static_cast<float>(t.corners[k][d]);
   }
-  // Appended without zero-filling first (resize would): the same values.
-  pos.insert(pos.end(), xyz, xyz + 9);
-  nrm.insert(nrm.end(), out, out + 9);
   cell.push_back(static_cast<std::uint8_t>(t.cell));
 }
 
 void ChunkedSurface::RootTris::add(const core::VisibleTriangle& t, const SurfaceShading& shading,
                                    const float pos9[9], SurfaceShading::CornerMemo* const memo[3]) {
-  float out[9];
+  float* out = nrm.append9();
   if (memo[0] != nullptr) {
     shading.cornerNormals(t, out, memo);
   } else {
     shading.cornerNormals(t, out);
   }
-  pos.insert(pos.end(), pos9, pos9 + 9);
-  nrm.insert(nrm.end(), out, out + 9);
-  shading.orientShown(&pos[pos.size() - 9], &nrm[nrm.size() - 9]);  // a folded smooth triangle
+  float* xyz = pos.append9();
+  std::memcpy(xyz, pos9, 9 * sizeof(float));
+  shading.orientShown(xyz, out);  // a folded smooth triangle
   cell.push_back(static_cast<std::uint8_t>(t.cell));
 }
 
@@ -333,7 +338,8 @@ std::size_t ChunkedSurface::totalTriangles() const {
 
 void ChunkedSurface::assignChunks(const core::TetMesh& roots, std::size_t rootsPerChunk) {
   const std::size_t n = roots.numTets();
-  rootTris_.assign(n, RootTris{});
+  rootTris_.clear();
+  rootTris_.resize(n);
   rootCentroid_.assign(n, core::Vec3{});
   smooth_.assign(n, SmoothCorners{});
   rootBox_.assign(n, {core::Vec3{1e300, 1e300, 1e300}, core::Vec3{-1e300, -1e300, -1e300}});

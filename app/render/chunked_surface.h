@@ -5,6 +5,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <unordered_map>
 #include <vector>
@@ -138,10 +139,36 @@ class ChunkedSurface {
     vtkSmartPointer<vtkPolyDataMapper> mapper;
     vtkSmartPointer<vtkActor> actor;
   };
+  /// A growing float array that appends a triangle's 9 values in place: no zero-filling (as
+  /// std::vector::resize would) and no out-of-line copy call per triangle (as insert makes).
+  /// Shrinking keeps the storage; growth doubles it.
+  class Floats {
+   public:
+    [[nodiscard]] std::size_t size() const { return n_; }
+    [[nodiscard]] float* data() { return p_.get(); }
+    [[nodiscard]] const float* data() const { return p_.get(); }
+    float& operator[](std::size_t i) { return p_[i]; }
+    const float& operator[](std::size_t i) const { return p_[i]; }
+    void clear() { n_ = 0; }
+    /// Keeps the first m values (m <= size()).
+    void shrink(std::size_t m) { n_ = m; }
+    /// Appends 9 values, returned for the caller to write (valid until the next append).
+    float* append9() {
+      if (n_ + 9 > cap_) grow();
+      float* q = p_.get() + n_;
+      n_ += 9;
+      return q;
+    }
+
+   private:
+    void grow();
+    std::unique_ptr<float[]> p_;
+    std::size_t n_ = 0, cap_ = 0;
+  };
   /// One root's shaded triangles.
   struct RootTris {
-    std::vector<float> pos;  ///< 9 per triangle
-    std::vector<float> nrm;  ///< 9 per triangle
+    Floats pos;  ///< 9 per triangle
+    Floats nrm;  ///< 9 per triangle
     std::vector<std::uint8_t> cell;
     void clear();
     /// Drops the triangles of the cells in `cells`.
