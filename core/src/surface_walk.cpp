@@ -12,6 +12,36 @@ Lattice latticeMid(const Lattice& a, const Lattice& b) {
   return {(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2, (a[3] + b[3]) / 2};
 }
 
+// walkLiveLeaves(h, childVisit(v, base, c, true), true, fn, true) for a child that may show,
+// except that a leaf gets the neighbour refs of its visible faces only: emitVisible reads no
+// other (the leaves are most of the visits, and most show one face).
+template <class Fn>
+void walkShowingChild(const HierarchyState& h, const LeafVisit& v, std::uint64_t base, int c,
+                      Fn& fn) {
+  const std::uint32_t s = h.pool[base + c];
+  LeafVisit cv;
+  cv.root = v.root;
+  cv.slot = base + c;
+  cv.index = scheme::childIndex(v.index, c);
+  cv.depth = v.depth + 1;
+  cv.sign = v.sign * kTab.childSign[c];
+  cv.lat = scheme::childLattice(v.lat, c);
+  if (!isInternal(s)) {
+    if (s & kErased) return;
+    for (int f = 0; f < 4; ++f) {
+      if (s & (1u << f)) childRefInto(cv.refs[f], v.refs, v.root, v.index, c, f);
+    }
+    fn(cv);
+    return;
+  }
+  if (!(s & kMayShow)) return;
+  for (int f = 0; f < 4; ++f) childRefInto(cv.refs[f], v.refs, v.root, v.index, c, f);
+  const std::uint64_t b = h.blockBase(s);
+  for (int k = 0; k < 8; ++k) {
+    if (mayShow(h.pool[b + k])) walkShowingChild(h, cv, b, k, fn);
+  }
+}
+
 // The live leaves that may show, of the render cells in `cells` (kRenderCellDepth), with
 // their cell: the walk of appendVisible restricted to those cells.
 template <class Fn>
@@ -40,7 +70,7 @@ void forEachShowingLeafInCells(const HierarchyState& h, std::uint32_t r, std::ui
       if (!((byte >> c2) & 1u) || !mayShow(h.pool[base1 + c2])) continue;
       const int cell = 8 * c1 + c2;
       auto inCell = [&](const LeafVisit& leaf) { fn(leaf, cell); };
-      walkLiveLeaves(h, childVisit(v1, base1, c2, true), true, inCell, true);
+      walkShowingChild(h, v1, base1, c2, inCell);
     }
   }
 }
