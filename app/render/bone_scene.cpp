@@ -197,8 +197,7 @@ SurfaceUpdateInfo BoneScene::updateRoots(const core::HierarchicalMesh& mesh,
   std::sort(dirty.begin(), dirty.end());
   dirty.erase(std::unique(dirty.begin(), dirty.end()), dirty.end());
   std::size_t rebuilt = dirty.size();
-  for (std::uint32_t c : dirty) surface.assemble(c);
-  for (std::uint32_t c : dirty) surface.splitIfLarge(c, rebuilt);
+  for (std::uint32_t c : dirty) surface.assembleOrSplit(c, rebuilt);
   impl_->last = {(seconds() - t0) * 1e3, rebuilt, surface.totalTriangles()};
   return impl_->last;
 }
@@ -267,8 +266,7 @@ SurfaceUpdateInfo BoneScene::updateCellsFrom(std::span<const RootCells> changes)
   std::sort(dirty.begin(), dirty.end());
   dirty.erase(std::unique(dirty.begin(), dirty.end()), dirty.end());
   std::size_t rebuilt = dirty.size();
-  for (std::uint32_t c : dirty) surface.assemble(c);
-  for (std::uint32_t c : dirty) surface.splitIfLarge(c, rebuilt);
+  for (std::uint32_t c : dirty) surface.assembleOrSplit(c, rebuilt);
   impl_->last = {(seconds() - t0) * 1e3, rebuilt, surface.totalTriangles()};
   return impl_->last;
 }

@@ -330,6 +330,18 @@ void ChunkedSurface::splitIfLarge(std::size_t idx, std::size_t& rebuilt) {
   splitIfLarge(other, rebuilt);
 }
 
+void ChunkedSurface::assembleOrSplit(std::size_t idx, std::size_t& rebuilt) {
+  Chunk& c = chunks_[idx];
+  std::size_t nt = 0;
+  for (std::uint32_t r : c.roots) nt += rootTris_[r].cell.size();
+  if (nt <= kMaxChunkTriangles || c.roots.size() < 2) {
+    assemble(idx);
+    return;
+  }
+  c.triangles = nt;  // what assemble() would set: splitIfLarge splits and assembles the halves
+  splitIfLarge(idx, rebuilt);
+}
+
 std::size_t ChunkedSurface::totalTriangles() const {
   std::size_t n = 0;
   for (const auto& c : chunks_) n += c.triangles;

@@ -72,6 +72,9 @@ class ChunkedSurface {
   /// Halves chunk `idx` while it holds more than kMaxChunkTriangles (counting the chunks
   /// re-assembled in `rebuilt`).
   void splitIfLarge(std::size_t idx, std::size_t& rebuilt);
+  /// assemble(idx), then splitIfLarge(idx, rebuilt), without the assembly of the whole chunk
+  /// that a split replaces (its two halves are assembled instead): the same chunks.
+  void assembleOrSplit(std::size_t idx, std::size_t& rebuilt);
   /// Keeps `count` hidden actors in the renderer for the chunks that splits create while
   /// drilling (adding an actor to a renderer with a thousand props is a linear search).
   void makeSpares(std::size_t count);
