@@ -5,6 +5,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <unordered_map>
 #include <vector>
@@ -71,6 +72,9 @@ class ChunkedSurface {
   /// Halves chunk `idx` while it holds more than kMaxChunkTriangles (counting the chunks
   /// re-assembled in `rebuilt`).
   void splitIfLarge(std::size_t idx, std::size_t& rebuilt);
+  /// assemble(idx), then splitIfLarge(idx, rebuilt), without the assembly of the whole chunk
+  /// that a split replaces (its two halves are assembled instead): the same chunks.
+  void assembleOrSplit(std::size_t idx, std::size_t& rebuilt);
   /// Keeps `count` hidden actors in the renderer for the chunks that splits create while
   /// drilling (adding an actor to a renderer with a thousand props is a linear search).
   void makeSpares(std::size_t count);
@@ -138,10 +142,36 @@ class ChunkedSurface {
     vtkSmartPointer<vtkPolyDataMapper> mapper;
     vtkSmartPointer<vtkActor> actor;
   };
+  /// A growing float array that appends a triangle's 9 values in place: no zero-filling (as
+  /// std::vector::resize would) and no out-of-line copy call per triangle (as insert makes).
+  /// Shrinking keeps the storage; growth doubles it.
+  class Floats {
+   public:
+    [[nodiscard]] std::size_t size() const { return n_; }
+    [[nodiscard]] float* data() { return p_.get(); }
+    [[nodiscard]] const float* data() const { return p_.get(); }
+    float& operator[](std::size_t i) { return p_[i]; }
+    const float& operator[](std::size_t i) const { return p_[i]; }
+    void clear() { n_ = 0; }
+    /// Keeps the first m values (m <= size()).
+    void shrink(std::size_t m) { n_ = m; }
+    /// Appends 9 values, returned for the caller to write (valid until the next append).
+    float* append9() {
+      if (n_ + 9 > cap_) grow();
+      float* q = p_.get() + n_;
+      n_ += 9;
+      return q;
+    }
+
+   private:
+    void grow();
+    std::unique_ptr<float[]> p_;
+    std::size_t n_ = 0, cap_ = 0;
+  };
   /// One root's shaded triangles.
   struct RootTris {
-    std::vector<float> pos;  ///< 9 per triangle
-    std::vector<float> nrm;  ///< 9 per triangle
+    Floats pos;  ///< 9 per triangle
+    Floats nrm;  ///< 9 per triangle
     std::vector<std::uint8_t> cell;
     void clear();
     /// Drops the triangles of the cells in `cells`.
