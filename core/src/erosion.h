@@ -8,7 +8,9 @@
 //    energy lasts.
 #pragma once
 #include <array>
+#include <atomic>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "capsule_classify.h"
@@ -94,6 +96,20 @@ struct PlanOp {
   std::uint64_t slot;  // a pool slot, or a virtual one (kVirtual in erosion_walk.h)
   std::uint64_t index;
 };
+// Thread 0 applies the workers' finished plans while they still plan (erosion_parallel.cpp,
+// planAndApply): a worker's buffer must not move then. Before a worker's buffer grows, the worker
+// raises `stop` and waits while thread 0 is `reading` one of its plans; thread 0 raises `reading`
+// before such an apply and, when it sees `stop`, applies no more of the workers' plans this step.
+// Both sides are seq_cst (a store then a load of the other's flag: at least one sees the other).
+struct PlanGuard {
+  std::atomic<bool> stop{false};
+  std::atomic<bool> reading{false};
+  void beforeGrow() {
+    stop.store(true);
+    while (reading.load()) {
+    }
+  }
+};
 // Aligned: each thread appends to its own; two in one cache line would make both pay for it.
 struct alignas(64) PlanBuffer {
   std::vector<PlanOp> ops;
@@ -103,8 +119,13 @@ struct alignas(64) PlanBuffer {
   std::uint64_t largestRoot = 0;  // the most nodes one root's plan visited
   std::uint64_t changes = 0;      // kRefine and kTake ops
   std::uint64_t refines = 0;      // kRefine ops
+  PlanGuard* guard = nullptr;     // a worker's buffer: its growth waits for thread 0's reads
   void add(PlanOp::Kind kind, std::uint64_t slot, std::uint64_t index, int depth,
            const std::array<NbRef, 4>* nb) {
+    if (guard && (ops.size() == ops.capacity() || (nb && refs.size() == refs.capacity())))
+        [[unlikely]] {
+      guard->beforeGrow();
+    }
     std::uint32_t ri = 0;
     if (nb) {
       ri = static_cast<std::uint32_t>(refs.size());
@@ -122,8 +143,13 @@ struct RootPlan {
   std::size_t refines = 0;
 };
 struct ErosionScratch {
-  std::vector<PlanBuffer> buffers;   // one per thread
-  std::vector<RootPlan> roots;       // one per near root
+  std::vector<PlanBuffer> buffers;  // one per thread
+  std::vector<RootPlan> roots;      // one per near root
+  // Per near root: its plan is complete (stored with release by the thread that planned it).
+  std::unique_ptr<std::atomic<std::uint8_t>[]> done;
+  std::size_t doneSize = 0;
+  PlanGuard guard;
+  std::atomic<bool> failed{false};   // a worker's plan threw: thread 0 stops waiting for plans
   std::vector<std::uint64_t> vbase;  // apply pass: base of the v-th block a root's plan refined
 };
 
@@ -173,8 +199,14 @@ std::uint64_t lastStepWorkForTest(std::uint64_t* walked = nullptr);
 // Test hooks (process-wide) of the early apply (erosion_parallel.cpp, earlyBar, fitsCapacity): at
 // most `roots` roots per step are applied while the workers plan (0: none; returns the previous
 // limit), as when the pool's capacity runs out mid-step; and the roots applied early so far.
+// *workers (if not null): of those, the roots a worker planned.
 std::size_t setEarlyApplyLimitForTest(std::size_t roots);
-std::uint64_t earlyAppliedRootsForTest();
+std::uint64_t earlyAppliedRootsForTest(std::uint64_t* workers = nullptr);
+// Test hooks (process-wide): with it on (returns the previous setting), every parallel step
+// starts with plan buffers of no capacity, so the workers' buffers grow while thread 0 applies
+// their plans (PlanGuard); the steps in which a worker's buffer grew so far.
+bool setShrinkPlanBuffersForTest(bool on);
+std::uint64_t planBufferGrowStopsForTest();
 // Test hooks (process-wide): with the check on (returns the previous setting), every parallel
 // step compares each near root's early-apply bar (erosion_parallel.cpp, earlyBar) with a plain
 // search of h.near at every position; the mismatches so far, and in *checked the roots checked.

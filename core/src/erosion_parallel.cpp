@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 // The parallel erosion step (ErosionParams::threads > 1): the roots near the tool are planned on
-// the pool (erosion_threads.h) with the walk in plan mode (erosion_walk.h), then applied serially.
+// the pool (erosion_threads.h) with the walk in plan mode (erosion_walk.h) and applied by thread 0
+// alone, in root order: while the workers plan, as their plans complete, and after the join.
 #include <algorithm>
 #include <atomic>
 #include <functional>
@@ -25,6 +26,9 @@ std::atomic<std::uint64_t> gWalkedSteps{0};                     // lastStepWorkF
 std::atomic<std::uint64_t> gParallelSteps{0};                   // parallelStepsForTest
 std::atomic<std::size_t> gEarlyApplyLimit{~std::size_t{0}};     // per step (test hook)
 std::atomic<std::uint64_t> gEarlyApplied{0};                    // roots applied early
+std::atomic<std::uint64_t> gEarlyAppliedWorkers{0};             // of them, workers' plans
+std::atomic<std::uint64_t> gGuardStops{0};                      // steps a worker's buffer grew in
+std::atomic<bool> gShrinkPlanBuffers{false};                    // per step (test hook)
 std::atomic<bool> gCheckEarlyBar{false};                        // earlyBarMismatchesForTest
 std::atomic<std::uint64_t> gEarlyBarChecks{0};
 std::atomic<std::uint64_t> gEarlyBarMismatches{0};
@@ -73,13 +77,13 @@ void applyPlan(HierarchyState& h, std::uint32_t r, const PlanBuffer& b, const Ro
   }
 }
 
-// Whether thread 0 may apply root near[j]'s plan (its own: j < position, the next in root order)
-// while the workers still plan: the apply changes root near[j] and its face neighbours only
-// (Erase rule, visibility.cpp), so none of those may be a root a worker reads, i.e. one at
-// `position` or beyond in the near list (the workers take theirs from the back, and thread 0 has
-// planned everything before `position` itself): earlyBar(h, j) <= position. And the pool and the
-// planes must not be reallocated under the workers' reads, so the plan's refines must fit their
-// capacity (fitsCapacity).
+// Whether thread 0 may apply root near[j]'s plan (the next in root order) while the workers still
+// plan: the apply changes root near[j] and its face neighbours only (Erase rule, visibility.cpp),
+// so none of those may be a root a thread reads or will read, i.e. all of them must be planned:
+// earlyBar(h, j) <= position, where the near roots before `position` are planned (planAndApply:
+// the prefix whose plans are complete). Then no root is planned after a neighbour's apply, as in
+// session 12's order. And the pool and the planes must not be reallocated under the workers'
+// reads, so the plan's refines must fit their capacity (fitsCapacity).
 //
 // earlyBar: one more than the largest position in h.near of root near[j]'s face neighbours (at
 // least j + 1). Computed once per root: the check is repeated for every root thread 0 plans while
@@ -128,8 +132,9 @@ bool fitsCapacity(const HierarchyState& h, const RootPlan& rp) {
          h.planes.size() + rp.refines <= h.planes.capacity();
 }
 
-// Takes the next roots of a step's near list [front, back), [lo, hi): thread 0 from the front,
-// the others from the back. The near list is in ascending root ids, which are spatially coherent
+// Takes the next roots of a step's near list [front, back), [lo, hi): the workers from the front,
+// thread 0 from the back (thread 0 applies the workers' plans, in root order, while it plans its
+// own: planAndApply). The near list is in ascending root ids, which are spatially coherent
 // on the meshes the simulator uses (a grid's cells, TetGen's order), so from one step to the next
 // each thread mostly plans the roots it planned before and finds their nodes (and the planes it
 // wrote) in its own cache; an atomic counter shared out the roots at random, so every step moved
@@ -194,10 +199,14 @@ void walkRoot(FrontierWalk<EraseOnContact, kPlan>& walk, HierarchyState& h,
 }
 
 // A plain step on params.threads threads: the roots near the tool are planned in parallel
-// (read-only; thread 0 takes them from the front of h.near, the others from the back, each as it
-// becomes free), then applied serially in the order of h.near, so
-// the state is byte for byte that of the serial walk whatever the thread count or the timing
-// (tests/core/test_parallel_erosion.cpp).
+// (read-only; the workers take them from the front of h.near, thread 0 from the back, each as it
+// becomes free), and thread 0 alone applies the plans in the order of h.near (the workers' as they
+// complete, between its own roots and after it has taken its last, then the rest after the
+// join), so the state is byte for byte that of the serial walk whatever the thread count or the
+// timing (tests/core/test_parallel_erosion.cpp, test_apply14_worker_plans.cpp). Session 12's
+// order (thread 0 from the front, applying only its own plans early) left ~3/4 of the ops to a
+// serial apply after the join while the worker idled; now thread 0 applies while the workers plan
+// and what is left after the join is mostly thread 0's own plans, in its own cache.
 Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip,
                     bool planes) {
   const int n = h.params.threads;
@@ -209,57 +218,120 @@ Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip
   if (!par.scratch) par.scratch = std::make_unique<ErosionScratch>();
   ErosionScratch& sc = *par.scratch;
   sc.buffers.resize(static_cast<std::size_t>(n));
+  const bool shrink = gShrinkPlanBuffers.load(std::memory_order_relaxed);
   for (PlanBuffer& b : sc.buffers) {
     b.ops.clear();
     b.refs.clear();
+    if (shrink) {
+      b.ops.shrink_to_fit();
+      b.refs.shrink_to_fit();
+    }
     b.visited = 0;
     b.largestRoot = 0;
     b.changes = 0;
     b.refines = 0;
   }
   sc.roots.assign(h.near.size(), RootPlan{});
+  const std::size_t nearSize = h.near.size();
+  if (sc.doneSize < nearSize) {
+    sc.done = std::make_unique<std::atomic<std::uint8_t>[]>(nearSize);
+    sc.doneSize = nearSize;
+  }
+  for (std::size_t i = 0; i < nearSize; ++i) sc.done[i].store(0, std::memory_order_relaxed);
+  sc.guard.stop.store(false, std::memory_order_relaxed);
+  sc.guard.reading.store(false, std::memory_order_relaxed);
+  sc.failed.store(false, std::memory_order_relaxed);
+  for (std::size_t t = 1; t < sc.buffers.size(); ++t) sc.buffers[t].guard = &sc.guard;
   if (gCheckEarlyBar.load(std::memory_order_relaxed)) checkEarlyBars(h);
-  std::atomic<std::uint64_t> range{std::uint64_t{h.near.size()}};  // [0, near.size())
+  std::atomic<std::uint64_t> range{std::uint64_t{nearSize}};  // [0, near.size())
   EraseOnContact strategy;
-  // Early apply: thread 0 applies its own roots' plans while the workers still plan theirs
-  // (applyEarly). Roots [0, applied) are applied.
-  // bar: earlyBar of root `applied` (0: not computed yet).
+  // Early apply: thread 0 applies the plans in root order while the workers still plan (the
+  // workers take their roots from the front of h.near, thread 0 from the back, so most of what
+  // thread 0 applies early is the workers' and what is left after the join is mostly its own).
+  // Roots [0, applied) are applied; [0, donePrefix) are planned. bar: earlyBar of root `applied`
+  // (0: not computed yet). stopped: no more early applies this step (capacity, a worker's buffer
+  // grew, or a worker failed).
   std::size_t applied = 0;
+  std::size_t appliedWorkers = 0;  // of them, workers' plans
+  std::size_t donePrefix = 0;
   std::size_t bar = 0;
+  bool stopped = false;
   std::size_t earlyLeft = gEarlyApplyLimit.load(std::memory_order_relaxed);
-  const auto applyEarly = [&h, &sc, &applied, &bar, &earlyLeft](std::size_t position) {
-    while (applied < position && earlyLeft > 0) {
+  // Returns false when root `applied` must wait for more plans.
+  const auto applyEarly = [&h, &sc, &applied, &appliedWorkers, &donePrefix, &bar, &stopped,
+                           &earlyLeft, nearSize]() {
+    while (applied < nearSize && !stopped) {
+      if (earlyLeft == 0) {
+        stopped = true;
+        break;
+      }
+      while (donePrefix < nearSize && sc.done[donePrefix].load(std::memory_order_acquire)) {
+        ++donePrefix;
+      }
       if (bar == 0) bar = earlyBar(h, applied);
-      if (bar > position || !fitsCapacity(h, sc.roots[applied])) return;
-      applyPlan(h, h.near[applied], sc.buffers[0], sc.roots[applied], sc.vbase);
+      // Root near[applied] and its face neighbours (what its apply changes) are planned: no
+      // worker reads them any more.
+      if (bar > donePrefix) return false;
+      const RootPlan& rp = sc.roots[applied];
+      if (!fitsCapacity(h, rp)) {
+        stopped = true;
+        break;
+      }
+      if (rp.buffer != 0) {
+        sc.guard.reading.store(true);
+        if (sc.guard.stop.load()) {
+          sc.guard.reading.store(false);
+          stopped = true;
+          break;
+        }
+      }
+      applyPlan(h, h.near[applied], sc.buffers[static_cast<std::size_t>(rp.buffer)], rp, sc.vbase);
+      if (rp.buffer != 0) sc.guard.reading.store(false, std::memory_order_release);
+      appliedWorkers += rp.buffer != 0;
       ++applied;
       bar = 0;
       --earlyLeft;
     }
+    return true;
   };
   const std::function<void(int)> job = [&h, &tool, &skip, &sc, &range, &strategy, planes,
-                                        &applyEarly, threads = n](int t) {
+                                        &applyEarly, &applied, &stopped, nearSize,
+                                        threads = n](int t) {
     PlanBuffer& buf = sc.buffers[static_cast<std::size_t>(t)];
     FrontierWalk<EraseOnContact, true> walk(h, tool, strategy, skip, &buf, planes);
     std::size_t lo = 0, hi = 0;
-    while (takeRoots(range, t == 0, threads, lo, hi)) {
-      for (std::size_t k = lo; k < hi; ++k) {
-        const std::size_t i = t == 0 ? k : hi - 1 - (k - lo);  // the workers from the back
-        RootPlan& rp = sc.roots[i];
-        rp.buffer = t;
-        rp.begin = buf.ops.size();
-        const std::uint64_t v0 = walk.visited, refines0 = buf.refines;
-        walkRoot(walk, h, tool, skip, h.near[i], &buf);
-        buf.largestRoot = std::max(buf.largestRoot, walk.visited - v0);
-        rp.end = buf.ops.size();
-        rp.refines = buf.refines - refines0;
-        if (t == 0) applyEarly(i + 1);
+    try {
+      while (takeRoots(range, t != 0, threads, lo, hi)) {
+        for (std::size_t k = lo; k < hi; ++k) {
+          const std::size_t i = t != 0 ? k : hi - 1 - (k - lo);  // thread 0 from the back
+          RootPlan& rp = sc.roots[i];
+          rp.buffer = t;
+          rp.begin = buf.ops.size();
+          const std::uint64_t v0 = walk.visited, refines0 = buf.refines;
+          walkRoot(walk, h, tool, skip, h.near[i], &buf);
+          buf.largestRoot = std::max(buf.largestRoot, walk.visited - v0);
+          rp.end = buf.ops.size();
+          rp.refines = buf.refines - refines0;
+          sc.done[i].store(1, std::memory_order_release);
+          if (t == 0) applyEarly();
+        }
       }
+    } catch (...) {
+      sc.failed.store(true, std::memory_order_release);
+      throw;
     }
     buf.visited = walk.visited;
+    if (t != 0) return;
+    // Nothing left to take: apply the workers' plans as they finish, until all are applied.
+    while (applied < nearSize && !stopped && !applyEarly()) {
+      if (sc.failed.load(std::memory_order_acquire)) break;
+      cpuRelax();
+    }
   };
   par.pool->run(job);
   gEarlyApplied.fetch_add(applied, std::memory_order_relaxed);
+  gEarlyAppliedWorkers.fetch_add(appliedWorkers, std::memory_order_relaxed);
+  if (sc.guard.stop.load(std::memory_order_relaxed)) gGuardStops.fetch_add(1);
   Walked w;
   std::size_t left = 0;  // ops not applied yet
   for (const PlanBuffer& b : sc.buffers) {
@@ -334,7 +406,12 @@ std::uint64_t parallelStepsForTest() { return gParallelSteps.load(); }
 std::size_t setEarlyApplyLimitForTest(std::size_t roots) {
   return gEarlyApplyLimit.exchange(roots);
 }
-std::uint64_t earlyAppliedRootsForTest() { return gEarlyApplied.load(); }
+std::uint64_t earlyAppliedRootsForTest(std::uint64_t* workers) {
+  if (workers) *workers = gEarlyAppliedWorkers.load();
+  return gEarlyApplied.load();
+}
+bool setShrinkPlanBuffersForTest(bool on) { return gShrinkPlanBuffers.exchange(on); }
+std::uint64_t planBufferGrowStopsForTest() { return gGuardStops.load(); }
 bool setEarlyBarCheckForTest(bool on) { return gCheckEarlyBar.exchange(on); }
 std::uint64_t earlyBarMismatchesForTest(std::uint64_t* checked) {
   if (checked) *checked = gEarlyBarChecks.load();

@@ -8,16 +8,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// One step of a spin: tells the core that this is a busy wait (less power, and the other
-// hyperthread of the core, if any, runs faster).
-inline void cpuRelax() {
-#if defined(__x86_64__) || defined(__i386__)
-  __builtin_ia32_pause();
-#elif defined(__aarch64__)
-  asm volatile("yield");
-#endif
-}
-
 }  // namespace
 
 ErosionThreads::ErosionThreads(int threads) {

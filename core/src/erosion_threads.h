@@ -24,6 +24,16 @@
 
 namespace tetdrill::core::hierarchy {
 
+// One step of a spin: tells the core that this is a busy wait (less power, and the other
+// hyperthread of the core, if any, runs faster).
+inline void cpuRelax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__)
+  asm volatile("yield");
+#endif
+}
+
 class ErosionThreads {
  public:
   // The spins (a job arrives every step, ~1 ms apart at 2 ms steps; the caller's wait is for a

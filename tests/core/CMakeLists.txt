@@ -37,6 +37,7 @@ tetdrill_add_gtest(tetdrill_smooth_surface_tests
 # Erosion on several threads (issue 10): own executable, so the TSan preset can build it alone.
 tetdrill_add_gtest(tetdrill_parallel_erosion_tests
   SOURCES test_parallel_erosion.cpp test_erosion_threads.cpp
+          test_apply14_worker_plans.cpp
   LIBS tetdrill_core
   LABELS core
   TIMEOUT 300)

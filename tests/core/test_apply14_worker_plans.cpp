@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: AGPL-3.0-or-later
+// Issue 10, session 14: in a parallel step the workers plan the near roots from the front of the
+// near list and thread 0 from the back, and thread 0 applies the workers' finished plans, in root
+// order, while they still plan (erosion_parallel.cpp, planAndApply: a plan is applied once it and
+// its root's face neighbours are planned; a worker's buffer that must grow waits while thread 0
+// reads it, PlanGuard). Every step and the whole state (the saved session: every block and every
+// visible bit, the free list, the memory) must be the serial walk's, with 2 and 3 threads, on
+// random hand paths walked in parallel at every step (the thresholds off), also when every step
+// starts with empty plan buffers so that the workers' buffers grow while thread 0 applies them.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "erosion.h"
+#include "hand_path.h"
+#include "oracle_scenarios.h"
+#include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/core/tet_mesh.h"
+
+namespace tetdrill {
+namespace {
+
+void expectSameStep14(const core::StepResult& a, const core::StepResult& b,
+                      const std::string& where) {
+  EXPECT_EQ(a.changedRoots, b.changedRoots) << where;
+  EXPECT_EQ(a.changedCells, b.changedCells) << where;
+  EXPECT_EQ(a.removedVolumeMm3, b.removedVolumeMm3) << where;
+  EXPECT_EQ(a.erasedNodes, b.erasedNodes) << where;
+  EXPECT_EQ(a.refinedNodes, b.refinedNodes) << where;
+  EXPECT_EQ(a.visitedNodes, b.visitedNodes) << where;
+  EXPECT_EQ(a.protectedLeaves, b.protectedLeaves) << where;
+}
+
+void expectSameState14(const core::HierarchicalMesh& a, const core::HierarchicalMesh& b,
+                       const std::string& where) {
+  ASSERT_TRUE(saved(a) == saved(b)) << where << ": saved sessions differ";
+  const core::HierarchyStats ta = a.stats(), tb = b.stats();
+  EXPECT_EQ(ta.nodes, tb.nodes) << where;
+  EXPECT_EQ(ta.bytes, tb.bytes) << where;
+  EXPECT_EQ(a.remainingVolumeMm3(), b.remainingVolumeMm3()) << where;
+  const core::SurfaceMesh sa = a.visibleSurface(), sb = b.visibleSurface();
+  EXPECT_EQ(sa.triangles, sb.triangles) << where;
+}
+
+// Every step in parallel (no near-roots or work threshold) while in scope; the buffers' hook.
+struct EveryStepParallel {
+  std::size_t roots;
+  std::uint64_t work;
+  bool shrink;
+  explicit EveryStepParallel(bool shrinkBuffers)
+      : roots(core::hierarchy::setParallelMinRootsForTest(0)),
+        work(core::hierarchy::setParallelMinWorkForTest(0)),
+        shrink(core::hierarchy::setShrinkPlanBuffersForTest(shrinkBuffers)) {}
+  ~EveryStepParallel() {
+    core::hierarchy::setParallelMinRootsForTest(roots);
+    core::hierarchy::setParallelMinWorkForTest(work);
+    core::hierarchy::setShrinkPlanBuffersForTest(shrink);
+  }
+  EveryStepParallel(const EveryStepParallel&) = delete;
+  EveryStepParallel& operator=(const EveryStepParallel&) = delete;
+};
+
+std::vector<PathCase> cases14() {
+  std::vector<PathCase> out = commonPathCases();
+  core::ErosionParams p;
+  p.dMax = 3;
+  out.push_back({"kuhn8x4x4_d3",
+                 oracle::makeJitteredKuhnMesh(8, 4, 4, 1.25, {-5, -2.5, -2.5}, 0.2, 9),
+                 {-5, -2.5, -2.5},
+                 {5, 2.5, 2.5},
+                 p,
+                 0.6,
+                 1.6});
+  return out;
+}
+
+TEST(Apply14, WorkersPlansAppliedEarlyGiveTheSerialBytes) {
+  std::uint64_t workers0 = 0;
+  core::hierarchy::earlyAppliedRootsForTest(&workers0);
+  const std::uint64_t steps0 = core::hierarchy::parallelStepsForTest();
+  const std::uint64_t stops0 = core::hierarchy::planBufferGrowStopsForTest();
+  std::uint64_t shrinkStops = 0;
+  std::size_t pathSteps = 0;
+  for (const bool shrink : {false, true}) {
+    const EveryStepParallel on(shrink);
+    const std::uint64_t stopsBefore = core::hierarchy::planBufferGrowStopsForTest();
+    for (const PathCase& c : cases14()) {
+      for (const int threads : {2, 3}) {
+        for (const std::uint32_t seed : {3u, 41u}) {
+          core::ErosionParams pn = c.params;
+          pn.threads = threads;
+          core::HierarchicalMesh serial(c.mesh, c.params);
+          core::HierarchicalMesh parallel(c.mesh, pn);
+          const auto path = handPath(90, c.lo, c.hi, c.rMin, c.rMax, seed + 13 * threads);
+          pathSteps += path.size();
+          const std::string name = c.name + " threads " + std::to_string(threads) + " seed " +
+                                   std::to_string(seed) + (shrink ? " shrunk" : "");
+          for (std::size_t i = 0; i < path.size(); ++i) {
+            const std::string where = name + " step " + std::to_string(i);
+            expectSameStep14(parallel.erode(path[i]), serial.erode(path[i]), where);
+            if (i % 15 == 14) expectSameState14(parallel, serial, where);
+            if (HasFailure()) return;
+          }
+          expectSameState14(parallel, serial, name);
+          if (HasFailure()) return;
+        }
+      }
+    }
+    if (shrink) shrinkStops = core::hierarchy::planBufferGrowStopsForTest() - stopsBefore;
+  }
+  std::uint64_t workers1 = 0;
+  core::hierarchy::earlyAppliedRootsForTest(&workers1);
+  const std::uint64_t parallelSteps = core::hierarchy::parallelStepsForTest() - steps0;
+  // The paths are walked in parallel at most steps, the workers' plans are applied early, and
+  // with empty buffers the workers' buffers grow during steps.
+  EXPECT_GT(parallelSteps, pathSteps / 2);
+  EXPECT_GT(workers1 - workers0, parallelSteps);
+  EXPECT_GT(shrinkStops, 10u);
+  EXPECT_GE(core::hierarchy::planBufferGrowStopsForTest() - stops0, shrinkStops);
+}
+
+}  // namespace
+}  // namespace tetdrill
