@@ -294,40 +294,45 @@ Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip
     }
     return true;
   };
-  const std::function<void(int)> job = [&h, &tool, &skip, &sc, &range, &strategy, planes,
-                                        &applyEarly, &applied, &stopped, nearSize,
-                                        threads = n](int t) {
-    PlanBuffer& buf = sc.buffers[static_cast<std::size_t>(t)];
-    FrontierWalk<EraseOnContact, true> walk(h, tool, strategy, skip, &buf, planes);
-    std::size_t lo = 0, hi = 0;
-    try {
-      while (takeRoots(range, t != 0, threads, lo, hi)) {
-        for (std::size_t k = lo; k < hi; ++k) {
-          const std::size_t i = t != 0 ? k : hi - 1 - (k - lo);  // thread 0 from the back
-          RootPlan& rp = sc.roots[i];
-          rp.buffer = t;
-          rp.begin = buf.ops.size();
-          const std::uint64_t v0 = walk.visited, refines0 = buf.refines;
-          walkRoot(walk, h, tool, skip, h.near[i], &buf);
-          buf.largestRoot = std::max(buf.largestRoot, walk.visited - v0);
-          rp.end = buf.ops.size();
-          rp.refines = buf.refines - refines0;
-          sc.done[i].store(1, std::memory_order_release);
-          if (t == 0) applyEarly();
+  const std::function<void(int)> job =
+      [&h, &tool, &skip, &sc, &range, &strategy, planes, &applyEarly, &applied, &stopped, nearSize,
+       prewake = par.lastWork >= workBar(true), &pool = *par.pool, threads = n](int t) {
+        PlanBuffer& buf = sc.buffers[static_cast<std::size_t>(t)];
+        FrontierWalk<EraseOnContact, true> walk(h, tool, strategy, skip, &buf, planes);
+        std::size_t lo = 0, hi = 0;
+        try {
+          while (takeRoots(range, t != 0, threads, lo, hi)) {
+            for (std::size_t k = lo; k < hi; ++k) {
+              const std::size_t i = t != 0 ? k : hi - 1 - (k - lo);  // thread 0 from the back
+              RootPlan& rp = sc.roots[i];
+              rp.buffer = t;
+              rp.begin = buf.ops.size();
+              const std::uint64_t v0 = walk.visited, refines0 = buf.refines;
+              walkRoot(walk, h, tool, skip, h.near[i], &buf);
+              buf.largestRoot = std::max(buf.largestRoot, walk.visited - v0);
+              rp.end = buf.ops.size();
+              rp.refines = buf.refines - refines0;
+              sc.done[i].store(1, std::memory_order_release);
+              if (t == 0) applyEarly();
+            }
+          }
+        } catch (...) {
+          sc.failed.store(true, std::memory_order_release);
+          throw;
         }
-      }
-    } catch (...) {
-      sc.failed.store(true, std::memory_order_release);
-      throw;
-    }
-    buf.visited = walk.visited;
-    if (t != 0) return;
-    // Nothing left to take: apply the workers' plans as they finish, until all are applied.
-    while (applied < nearSize && !stopped && !applyEarly()) {
-      if (sc.failed.load(std::memory_order_acquire)) break;
-      cpuRelax();
-    }
-  };
+        buf.visited = walk.visited;
+        if (t != 0) return;
+        // Nothing left to take: the workers finish their last roots now and would then sleep
+        // through the rest of this apply (kWakeSpin); when this step was likely not the last
+        // parallel one (the last step's work, walkParallel), they spin for the next step's job
+        // instead (a VM's wake-up takes 50-100 us).
+        if (prewake) pool.prewake();
+        // Apply the workers' plans as they finish, until all are applied.
+        while (applied < nearSize && !stopped && !applyEarly()) {
+          if (sc.failed.load(std::memory_order_acquire)) break;
+          cpuRelax();
+        }
+      };
   par.pool->run(job);
   gEarlyApplied.fetch_add(applied, std::memory_order_relaxed);
   gEarlyAppliedWorkers.fetch_add(appliedWorkers, std::memory_order_relaxed);
