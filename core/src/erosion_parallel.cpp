@@ -4,6 +4,7 @@
 // alone, in root order: while the workers plan, as their plans complete, and after the join.
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <functional>
 
 #include "erosion_threads.h"
@@ -327,10 +328,23 @@ Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip
         // parallel one (the last step's work, walkParallel), they spin for the next step's job
         // instead (a VM's wake-up takes 50-100 us).
         if (prewake) pool.prewake();
-        // Apply the workers' plans as they finish, until all are applied.
-        while (applied < nearSize && !stopped && !applyEarly()) {
+        // Apply the workers' plans as they finish, until all are applied. A worker that has
+        // lost its core (a loaded machine) holds back every root after its own: after
+        // kDoneSpin without a plan to apply, the rest waits for the join (which blocks, and
+        // leaves this core to the worker).
+        auto since = std::chrono::steady_clock::now();
+        std::size_t last = applied;
+        for (int i = 0; applied < nearSize && !stopped && !applyEarly(); ++i) {
           if (sc.failed.load(std::memory_order_acquire)) break;
           cpuRelax();
+          if ((i & 15) != 15) continue;
+          const auto now = std::chrono::steady_clock::now();
+          if (applied != last) {
+            last = applied;
+            since = now;
+          } else if (now - since > ErosionThreads::kDoneSpin) {
+            break;
+          }
         }
       };
   par.pool->run(job);
