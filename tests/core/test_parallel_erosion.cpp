@@ -395,10 +395,10 @@ TEST(ParallelErosion, WorkThresholdSwitchesOnAndOffWithHysteresis) {
   EXPECT_NE(ran, parallelByWork(works, minWork, false));
 }
 
-// Thread 0 applies its own roots' plans while the workers still plan theirs (earlyBar,
-// fitsCapacity); limited to 0, 1 or 3 roots a step (as when the pool's capacity would run out
-// mid-step) or not at all, the bytes are the serial walk's, and without a limit some roots are
-// applied early.
+// Thread 0 applies the plans in root order while the workers still plan (the workers' as they
+// complete, then its own; earlyBar, fitsCapacity); limited to 0, 1 or 3 roots a step (as when the
+// pool's capacity would run out mid-step) or not at all, the bytes are the serial walk's, and
+// without a limit some roots are applied early.
 TEST(ParallelErosion, EarlyApplyStoppedMidStepGivesTheSameBytes) {
   core::ErosionParams p1;
   p1.dMax = 3;
