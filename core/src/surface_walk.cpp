@@ -19,13 +19,7 @@ template <class Fn>
 void walkShowingChild(const HierarchyState& h, const LeafVisit& v, std::uint64_t base, int c,
                       Fn& fn) {
   const std::uint32_t s = h.pool[base + c];
-  LeafVisit cv;
-  cv.root = v.root;
-  cv.slot = base + c;
-  cv.index = scheme::childIndex(v.index, c);
-  cv.depth = v.depth + 1;
-  cv.sign = v.sign * kTab.childSign[c];
-  cv.lat = scheme::childLattice(v.lat, c);
+  LeafVisit cv = childVisit(v, base, c, false);
   if (!isInternal(s)) {
     if (s & kErased) return;
     for (int f = 0; f < 4; ++f) {
