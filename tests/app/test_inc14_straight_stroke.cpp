@@ -62,7 +62,8 @@ enum class Steps {
 };
 
 /// Drills the bench stroke on cube12 into an incremental scene, one update per `perUpdate`
-/// capsules (and one after the last), and returns its difference from a from-scratch scene.
+/// capsules (and one after the last), and returns its differences from a from-scratch scene
+/// after each update, summed.
 std::size_t strokeDifference(bool smooth, int perUpdate, Steps steps, std::size_t& triangles) {
   core::HierarchicalMesh mesh = test::cube();
   render::BoneScene scene;
@@ -71,6 +72,7 @@ std::size_t strokeDifference(bool smooth, int perUpdate, Steps steps, std::size_
   const double r = 1.5;
   core::Vec3 prev{5.0 + r, 0.0, 0.0};
   test::PendingChanges pending;
+  std::size_t different = 0;
   for (int i = 1; i <= 30; ++i) {
     const core::Vec3 c{5.0 + r - 0.4 * r * i, 0.0, 0.0};
     const core::Capsule cap{prev, c, r};
@@ -87,8 +89,9 @@ std::size_t strokeDifference(bool smooth, int perUpdate, Steps steps, std::size_
     }
     if (i % perUpdate != 0 && i != 30) continue;
     test::updateScenes(mesh, pending, {&scene});
+    different += differenceFromScratch(scene, mesh, triangles);  // after every update
   }
-  return differenceFromScratch(scene, mesh, triangles);
+  return different;
 }
 
 void expectStrokeEqualsFromScratch(bool smooth) {
