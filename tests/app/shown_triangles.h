@@ -9,7 +9,10 @@
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 
+#include <algorithm>
 #include <array>
+#include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "tetdrill/core/smooth_surface.h"
@@ -48,6 +51,37 @@ inline std::vector<ShownTriangle> shownTriangles(const render::BoneScene& scene)
       out.push_back(t);
     }
   }
+  return out;
+}
+
+/// A shown triangle as raw bits: corners rotated so that the least position comes first (the
+/// winding kept), each corner its position then its normal. Scenes that agree bit for bit agree
+/// on these, whatever the order of their chunks, triangles or corners.
+using TriangleBits = std::array<std::uint32_t, 18>;
+
+inline TriangleBits triangleBits(const ShownTriangle& t) {
+  std::array<std::array<std::uint32_t, 6>, 3> c{};
+  for (int k = 0; k < 3; ++k) {
+    std::memcpy(&c[k][0], t.p[k].data(), sizeof t.p[k]);
+    std::memcpy(&c[k][3], t.n[k].data(), sizeof t.n[k]);
+  }
+  auto pos = [&](int k) { return std::array<std::uint32_t, 3>{c[k][0], c[k][1], c[k][2]}; };
+  int first = 0;
+  for (int k = 1; k < 3; ++k) {
+    if (pos(k) < pos(first)) first = k;
+  }
+  TriangleBits out{};
+  for (int k = 0; k < 3; ++k) {
+    for (int d = 0; d < 6; ++d) out[6 * k + d] = c[(first + k) % 3][d];
+  }
+  return out;
+}
+
+/// triangleBits of every triangle `scene` shows, sorted.
+inline std::vector<TriangleBits> sceneTriangleBits(const render::BoneScene& scene) {
+  std::vector<TriangleBits> out;
+  for (const ShownTriangle& t : shownTriangles(scene)) out.push_back(triangleBits(t));
+  std::sort(out.begin(), out.end());
   return out;
 }
 

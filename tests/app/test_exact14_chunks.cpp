@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
-#include <cstring>
 #include <vector>
 
 #include "render_scenes.h"
@@ -21,30 +20,7 @@
 namespace tetdrill {
 namespace {
 
-/// A shown triangle as raw bits, each corner its position then its normal, rotated so that the
-/// least position comes first (the winding kept), as test_smooth_normals.cpp compares them.
-using TriBits = std::array<std::uint32_t, 18>;
-
-std::vector<TriBits> sceneBits(const render::BoneScene& scene) {
-  std::vector<TriBits> out;
-  for (const test::ShownTriangle& t : test::shownTriangles(scene)) {
-    std::array<std::array<std::uint32_t, 6>, 3> c{};
-    for (int k = 0; k < 3; ++k) {
-      std::memcpy(&c[k][0], t.p[k].data(), 12);
-      std::memcpy(&c[k][3], t.n[k].data(), 12);
-    }
-    auto pos = [&](int k) { return std::array<std::uint32_t, 3>{c[k][0], c[k][1], c[k][2]}; };
-    int first = 0;
-    for (int k = 1; k < 3; ++k)
-      if (pos(k) < pos(first)) first = k;
-    TriBits b{};
-    for (int k = 0; k < 3; ++k)
-      for (int d = 0; d < 6; ++d) b[6 * k + d] = c[(first + k) % 3][d];
-    out.push_back(b);
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
+using TriBits = test::TriangleBits;
 
 struct ChunkRun {
   std::vector<TriBits> shown, full;
@@ -71,12 +47,12 @@ ChunkRun runStroke(bool smooth, const std::vector<core::Capsule>& path,
   }
   out.chunksAfter = scene.surfaceProps().size();
   out.triangles = scene.triangleCount();
-  out.shown = sceneBits(scene);
+  out.shown = test::sceneTriangleBits(scene);
   render::BoneScene full;
   full.setSmoothCuts(smooth);
   for (const core::Capsule& c : scene.erodedCapsules()) full.addErodedCapsule(c);
   full.setMesh(mesh, 2);
-  out.full = sceneBits(full);
+  out.full = test::sceneTriangleBits(full);
   return out;
 }
 

@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
-#include <cstring>
 #include <iterator>
 #include <vector>
 
@@ -19,26 +18,7 @@
 namespace tetdrill {
 namespace {
 
-/// A triangle's raw bits: its corners (position then normal) sorted, so that the comparison does
-/// not depend on the order of the chunks, of the triangles or of their corners.
-using TriangleBits = std::array<std::uint32_t, 18>;
-
-std::vector<TriangleBits> triangleBits(const render::BoneScene& scene) {
-  std::vector<TriangleBits> out;
-  for (const test::ShownTriangle& t : test::shownTriangles(scene)) {
-    std::array<std::array<std::uint32_t, 6>, 3> c{};
-    for (int k = 0; k < 3; ++k) {
-      std::memcpy(c[k].data(), t.p[k].data(), sizeof t.p[k]);
-      std::memcpy(c[k].data() + 3, t.n[k].data(), sizeof t.n[k]);
-    }
-    std::sort(c.begin(), c.end());
-    TriangleBits b{};
-    for (int k = 0; k < 3; ++k) std::copy(c[k].begin(), c[k].end(), b.begin() + 6 * k);
-    out.push_back(b);
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
+using test::TriangleBits;
 
 /// Triangles of `scene` and of a scene built from scratch from its capsules on `mesh` that the
 /// other does not have (both ways); `triangles`: the from-scratch scene's count.
@@ -46,7 +26,8 @@ std::size_t differenceFromScratch(const render::BoneScene& scene,
                                   const core::HierarchicalMesh& mesh, std::size_t& triangles) {
   render::BoneScene full;
   test::buildFromScratch(full, scene, mesh, 2);
-  const std::vector<TriangleBits> a = triangleBits(scene), b = triangleBits(full);
+  const std::vector<TriangleBits> a = test::sceneTriangleBits(scene),
+                                  b = test::sceneTriangleBits(full);
   triangles = b.size();
   std::vector<TriangleBits> d;
   std::set_symmetric_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(d));

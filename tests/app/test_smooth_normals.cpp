@@ -31,25 +31,8 @@
 namespace tetdrill {
 namespace {
 
-/// A shown triangle as raw bits: corners rotated so that the least position comes first (the
-/// winding kept), each corner its position then its normal.
-using TriBits = std::array<std::uint32_t, 18>;
-
-TriBits triBits(const test::ShownTriangle& t) {
-  std::array<std::array<std::uint32_t, 6>, 3> c{};
-  for (int k = 0; k < 3; ++k) {
-    std::memcpy(&c[k][0], t.p[k].data(), 12);
-    std::memcpy(&c[k][3], t.n[k].data(), 12);
-  }
-  auto pos = [&](int k) { return std::array<std::uint32_t, 3>{c[k][0], c[k][1], c[k][2]}; };
-  int first = 0;
-  for (int k = 1; k < 3; ++k)
-    if (pos(k) < pos(first)) first = k;
-  TriBits out{};
-  for (int k = 0; k < 3; ++k)
-    for (int d = 0; d < 6; ++d) out[6 * k + d] = c[(first + k) % 3][d];
-  return out;
-}
+using TriBits = test::TriangleBits;
+using test::triangleBits;
 
 /// How an incremental scene differs from a from-scratch one.
 struct NormalDiff {
@@ -76,8 +59,8 @@ float bitsFloat(std::uint32_t b) {
 /// order) and compares their normals.
 NormalDiff compareScenes(const render::BoneScene& scene, const render::BoneScene& full) {
   std::vector<TriBits> a, b;
-  for (const test::ShownTriangle& t : test::shownTriangles(scene)) a.push_back(triBits(t));
-  for (const test::ShownTriangle& t : test::shownTriangles(full)) b.push_back(triBits(t));
+  for (const test::ShownTriangle& t : test::shownTriangles(scene)) a.push_back(triangleBits(t));
+  for (const test::ShownTriangle& t : test::shownTriangles(full)) b.push_back(triangleBits(t));
   auto posKey = [](const TriBits& t) {
     std::array<std::uint32_t, 9> k{};
     for (int c = 0; c < 3; ++c)
