@@ -85,7 +85,7 @@ constexpr double kPi = 3.14159265358979323846;
 // count outside 1..64 is one line and exit 2.
 TEST(GuiDevice, ErosionThreadsReachTheMeshAndSurviveADeviceSession) {
   REQUIRE_DISPLAY();
-  const fs::path csv = outDir() / "threads_plunge.csv";
+  const fs::path csv = fresh("threads_plunge.csv");  // the folder made on a fresh build
   std::ofstream(csv) << "t,x,y,z\n0,0.3,-0.2,7\n0.3,0.3,-0.2,4\n";
   RunResult r = runGui("cube12 --threads 3 --device scripted:" + csv.string() + " --report --quit");
   ASSERT_EQ(r.exitCode, 0) << r.output;
