@@ -31,6 +31,9 @@ int main(int argc, char** argv) {
   bool exactFaces = false;
   bool deviceMode = false;
   bool checksum = false;
+  // --no-reshade: re-extract the cells of corners whose normal or position changed (the update
+  // before in-place shading; the same surface), for a comparison in one build.
+  bool reshade = true;
   double plungeMm = 12.0, plungeS = 2.0;
   int frameSteps = 8;
   int n = 0;
@@ -39,6 +42,8 @@ int main(int argc, char** argv) {
       exactFaces = true;
     } else if (std::string(argv[i]) == "--checksum") {
       checksum = true;
+    } else if (std::string(argv[i]) == "--no-reshade") {
+      reshade = false;
     } else if (std::string(argv[i]) == "--device") {
       deviceMode = true;
     } else if (std::string(argv[i]) == "--plunge-mm" && i + 1 < argc) {
@@ -54,7 +59,8 @@ int main(int argc, char** argv) {
   argc = n;
   if (argc < 2) {
     std::cerr << "usage: tetdrill-render-bench MESH.vtu|cube12 [RADIUS_MM] [STEPS] "
-                 "[ROOTS_PER_CHUNK] [--exact-faces] [--checksum] [--device [--plunge-mm MM] "
+                 "[ROOTS_PER_CHUNK] [--exact-faces] [--checksum] [--no-reshade] [--device "
+                 "[--plunge-mm MM] "
                  "[--plunge-s S] "
                  "[--frame-steps N]]\n";
     return 2;
@@ -74,6 +80,7 @@ int main(int argc, char** argv) {
     }
     render::BoneScene scene;
     scene.setSmoothCuts(!exactFaces);
+    scene.setSmoothReshadeInPlace(reshade);
     core::HierarchicalMesh mesh = std::move(*in.mesh);
     const auto t0 = std::chrono::steady_clock::now();
     scene.setMesh(mesh, chunk);
@@ -96,7 +103,7 @@ int main(int argc, char** argv) {
     };
     std::vector<double> erode, erodeCpu, update, updateCpu, changed, projected;
     // Work counts per update (issue 16: what the smooth cut adds to the exact faces).
-    std::vector<double> shaded, lookups, dropped, inPlace, movedInPlace;
+    std::vector<double> shaded, lookups, dropped, inPlace, movedInPlace, reshaded;
     std::uint64_t sum = 0;  // --checksum: every update's surface, folded
     core::Vec3 prev{b[1] + r, y, z};
     for (int i = 1; i <= steps; ++i) {
@@ -125,6 +132,7 @@ int main(int argc, char** argv) {
       dropped.push_back(static_cast<double>(k1.droppedInside - k0.droppedInside));
       inPlace.push_back(static_cast<double>(k1.projectedInPlace - k0.projectedInPlace));
       movedInPlace.push_back(static_cast<double>(k1.movedInPlace - k0.movedInPlace));
+      reshaded.push_back(static_cast<double>(k1.reshadedInPlace - k0.reshadedInPlace));
       if (checksum) sum = sum * 0x100000001B3ull + bench::surfaceChecksum(scene);
     }
     using core::percentile;
@@ -144,14 +152,15 @@ int main(int argc, char** argv) {
         "\"surface_update_ms_median\": %.3f, \"erode_cpu_ms_median\": %.3f, "
         "\"surface_update_cpu_ms_median\": %.3f, \"shaded_triangles_p50\": %.0f, "
         "\"corner_lookups_p50\": %.0f, \"dropped_inside_p50\": %.0f, "
-        "\"projected_in_place_p50\": %.0f, \"moved_in_place_p50\": %.0f%s}\n",
+        "\"projected_in_place_p50\": %.0f, \"moved_in_place_p50\": %.0f, "
+        "\"reshaded_in_place_p50\": %.0f%s}\n",
         argv[1], r, update.size(), scene.surfaceProps().size(), exactFaces ? "false" : "true",
         setMs, scene.triangleCount(), changedP50, erodeP50, updateP50, percentile(update, 0.95),
         erodeCpuP50, updateCpuP50, percentile(updateCpu, 0.95), percentile(projected, 0.5),
         mesh.initialVolumeMm3() - mesh.remainingVolumeMm3(), changedP50, erodeP50, updateP50,
         erodeCpuP50, updateCpuP50, percentile(shaded, 0.5), percentile(lookups, 0.5),
         percentile(dropped, 0.5), percentile(inPlace, 0.5), percentile(movedInPlace, 0.5),
-        bench::checksumField(checksum, sum).c_str());
+        percentile(reshaded, 0.5), bench::checksumField(checksum, sum).c_str());
   } catch (const std::exception& e) {
     std::cerr << "tetdrill-render-bench: error: " << e.what() << "\n";
     return 2;

@@ -160,7 +160,8 @@ SurfaceUpdateInfo BoneScene::updateRoots(const core::HierarchicalMesh& mesh,
   {
     const auto caps = impl_->shading.capsules();
     if (impl_->shownCapsules < caps.size()) {
-      surface.invalidateSmooth(caps.subspan(impl_->shownCapsules), impl_->shading, roots, cells);
+      surface.invalidateSmooth(caps.subspan(impl_->shownCapsules), impl_->shading, roots, cells,
+                               dirty);
     }
     impl_->shownCapsules = caps.size();
     // One extraction per root, with the union of its cells.
@@ -218,7 +219,8 @@ SurfaceUpdateInfo BoneScene::updateCellsFrom(std::span<const RootCells> changes)
     std::vector<std::uint64_t> cells;
     const auto caps = impl_->shading.capsules();
     if (impl_->shownCapsules < caps.size()) {
-      surface.invalidateSmooth(caps.subspan(impl_->shownCapsules), impl_->shading, roots, cells);
+      surface.invalidateSmooth(caps.subspan(impl_->shownCapsules), impl_->shading, roots, cells,
+                               dirty);
     }
     moved.reserve(roots.size());
     for (std::size_t i = 0; i < roots.size(); ++i) moved.emplace_back(roots[i], cells[i]);
@@ -314,6 +316,8 @@ std::size_t BoneScene::staleSmoothCells() const { return impl_->staleSmoothCells
 void BoneScene::setSmoothGuardSlack(double mm) { impl_->surface.setGuardSlack(mm); }
 
 void BoneScene::setSmoothCornerMemos(bool on) { impl_->surface.setCornerMemos(on); }
+
+void BoneScene::setSmoothReshadeInPlace(bool on) { impl_->surface.setReshadeInPlace(on); }
 
 void BoneScene::setSmoothRimFromCutFaces(bool on) {
   impl_->shading.setRimFromCutFaces(on);

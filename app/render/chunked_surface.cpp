@@ -40,6 +40,7 @@ void ChunkedSurface::RootTris::clear() {
   pos.clear();
   nrm.clear();
   cell.clear();
+  ids.clear();
 }
 
 void ChunkedSurface::RootTris::drop(std::uint64_t cells) {
@@ -50,12 +51,14 @@ void ChunkedSurface::RootTris::drop(std::uint64_t cells) {
       std::memcpy(&pos[9 * w], &pos[9 * t], 9 * sizeof(float));
       std::memcpy(&nrm[9 * w], &nrm[9 * t], 9 * sizeof(float));
       cell[w] = cell[t];
+      ids[w] = ids[t];
     }
     ++w;
   }
   pos.shrink(9 * w);
   nrm.shrink(9 * w);
   cell.resize(w);
+  ids.resize(w);
 }
 
 void ChunkedSurface::Floats::grow() {
@@ -78,20 +81,41 @@ void ChunkedSurface::RootTris::add(const core::VisibleTriangle& t, const Surface
       for (int d = 0; d < 3; ++d) xyz[3 * k + d] = static_cast<float>(t.corners[k][d]);
   }
   cell.push_back(static_cast<std::uint8_t>(t.cell));
+  ids.push_back(kNoCorners);
 }
 
-void ChunkedSurface::RootTris::add(const core::VisibleTriangle& t, const SurfaceShading& shading,
-                                   const float pos9[9], SurfaceShading::CornerMemo* const memo[3]) {
-  float* out = nrm.append9();
+namespace {
+
+// RootTris::add and shadeAt: the normals, the positions, the winding of a folded smooth triangle.
+[[gnu::always_inline]] inline void shadeInto(const core::VisibleTriangle& t,
+                                             const SurfaceShading& shading, const float pos9[9],
+                                             SurfaceShading::CornerMemo* const memo[3], float* xyz,
+                                             float* out) {
   if (memo[0] != nullptr) {
     shading.cornerNormals(t, out, memo);
   } else {
     shading.cornerNormals(t, out);
   }
-  float* xyz = pos.append9();
   std::memcpy(xyz, pos9, 9 * sizeof(float));
-  shading.orientShown(xyz, out);  // a folded smooth triangle
+  shading.orientShown(xyz, out);
+}
+
+}  // namespace
+
+void ChunkedSurface::RootTris::add(const core::VisibleTriangle& t, const SurfaceShading& shading,
+                                   const float pos9[9], SurfaceShading::CornerMemo* const memo[3],
+                                   const std::array<std::uint32_t, 3>& corners) {
+  float* out = nrm.append9();
+  float* xyz = pos.append9();
+  shadeInto(t, shading, pos9, memo, xyz, out);
   cell.push_back(static_cast<std::uint8_t>(t.cell));
+  ids.push_back(memo[0] != nullptr && !t.onBoundary ? corners : kNoCorners);
+}
+
+void ChunkedSurface::RootTris::shadeAt(std::size_t i, const core::VisibleTriangle& t,
+                                       const SurfaceShading& shading, const float pos9[9],
+                                       SurfaceShading::CornerMemo* const memo[3]) {
+  shadeInto(t, shading, pos9, memo, &pos[9 * i], &nrm[9 * i]);
 }
 
 ChunkedSurface::ChunkedSurface(vtkRenderer* renderer) : renderer_(renderer) {}
@@ -168,22 +192,7 @@ void ChunkedSurface::extract(const core::HierarchicalMesh& mesh, std::uint32_t r
     std::size_t count = 0;
     void add(const core::VisibleTriangle& t) override {
       ++count;
-      if (exact != nullptr && !t.onBoundary) {  // a cut face of the exact faces
-        float pos[9];
-        SurfaceShading::CornerMemo* memo[3];
-        self->exactCorners(*exact, t, pos, memo);
-        rt->add(t, *shading, pos, memo);
-        return;
-      }
-      if (!smooth) {
-        rt->add(t, *shading);
-        return;
-      }
-      float pos[9];
-      SurfaceShading::CornerMemo* memo[3];
-      self->smoothPositions(*smooth, t, *shading, pos, memo);
-      if (!self->cornerMemos_) memo[0] = nullptr;
-      rt->add(t, *shading, pos, memo);
+      self->addShaded(*rt, smooth, exact, t, *shading);
     }
   };
   CacheSink sink;
@@ -213,23 +222,28 @@ void ChunkedSurface::replaceCells(std::uint32_t r, std::uint64_t cells,
   for (const core::VisibleTriangle& t : triangles) {
     if (!((cells >> t.cell) & 1u)) continue;  // a cell of the extraction that is not replaced
     ++counts_.shadedTriangles;
-    if (ec != nullptr && !t.onBoundary) {  // a cut face of the exact faces
-      float pos[9];
-      SurfaceShading::CornerMemo* memo[3];
-      exactCorners(*ec, t, pos, memo);
-      rt.add(t, shading, pos, memo);
-      continue;
-    }
-    if (sc == nullptr) {
-      rt.add(t, shading);
-      continue;
-    }
-    float pos[9];
-    SurfaceShading::CornerMemo* memo[3];
-    smoothPositions(*sc, t, shading, pos, memo);
-    if (!cornerMemos_) memo[0] = nullptr;
-    rt.add(t, shading, pos, memo);
+    addShaded(rt, sc, ec, t, shading);
   }
+}
+
+// The one triangle path of extract() (the mouse) and replaceCells() (a device session).
+void ChunkedSurface::addShaded(RootTris& rt, SmoothCorners* smooth, SmoothCorners* exact,
+                               const core::VisibleTriangle& t, const SurfaceShading& shading) {
+  float pos[9];
+  SurfaceShading::CornerMemo* memo[3];
+  std::array<std::uint32_t, 3> ids;
+  if (exact != nullptr && !t.onBoundary) {  // a cut face of the exact faces
+    exactCorners(*exact, t, pos, memo, ids);
+    rt.add(t, shading, pos, memo, ids);
+    return;
+  }
+  if (smooth == nullptr) {
+    rt.add(t, shading);
+    return;
+  }
+  smoothPositions(*smooth, t, shading, pos, memo, ids);
+  if (!cornerMemos_) memo[0] = nullptr;
+  rt.add(t, shading, pos, memo, ids);
 }
 
 // The chunk keeps its poly data and arrays: they are resized and refilled (the corner layout

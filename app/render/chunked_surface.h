@@ -8,6 +8,7 @@
 #include <memory>
 #include <span>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "tetdrill/core/hierarchical_mesh.h"
@@ -91,8 +92,16 @@ class ChunkedSurface {
   /// faces' corners (exactCorners) and only their capsule normals are brought up to date (a
   /// corner inside a new capsule is dropped, its cells shaded again), so that the exact faces
   /// too equal a from-scratch extraction (tests/app/test_smooth_normals.cpp).
+  ///
+  /// A corner whose capsule normal changed, or whose shown position moved, while the triangles
+  /// around it stay (no original-surface triangle uses it, none of its cells is re-extracted:
+  /// neither the cells already in `roots`/`cells` when called, nor those this call appends) is
+  /// not a reason to re-extract: the cut triangles using it are shaded again in place, each from
+  /// its corners' cache entries as extract() would shade it (same bits), and their chunks are
+  /// appended to `dirtyChunks` (to assemble).
   void invalidateSmooth(std::span<const core::Capsule> capsules, const SurfaceShading& shading,
-                        std::vector<std::uint32_t>& roots, std::vector<std::uint64_t>& cells);
+                        std::vector<std::uint32_t>& roots, std::vector<std::uint64_t>& cells,
+                        std::vector<std::uint32_t>& dirtyChunks);
   /// The rim of the smooth cut (SurfaceShading::RimPoint): the corners that joined the rim since
   /// the last call (a cut face used them in extract() or replaceCells()) are projected again in
   /// every root whose cache holds them, whatever the guard, and the triangles showing them get
@@ -115,6 +124,10 @@ class ChunkedSurface {
   /// For tests: false shades every smooth triangle without the cached corners' memos
   /// (SurfaceShading::CornerMemo), as the exact faces are shaded; the same result bit for bit.
   void setCornerMemos(bool on) { cornerMemos_ = on; }
+  /// For tests and benchmarks: false re-extracts the cells of every corner whose normal or
+  /// position a new capsule changed (invalidateSmooth), as before the in-place shading; the same
+  /// result bit for bit.
+  void setReshadeInPlace(bool on) { reshadeInPlace_ = on; }
 
   /// Triangles of all chunks.
   [[nodiscard]] std::size_t totalTriangles() const;
@@ -173,6 +186,10 @@ class ChunkedSurface {
     Floats pos;  ///< 9 per triangle
     Floats nrm;  ///< 9 per triangle
     std::vector<std::uint8_t> cell;
+    /// Per triangle: its corners' entries in the root's SmoothCorners, in extraction order, for a
+    /// cut triangle shaded with memos (kNoCorners[0] otherwise): what shading it again in place
+    /// needs (ChunkedSurface::reshade).
+    std::vector<std::array<std::uint32_t, 3>> ids;
     void clear();
     /// Drops the triangles of the cells in `cells`.
     void drop(std::uint64_t cells);
@@ -181,8 +198,13 @@ class ChunkedSurface {
     /// The same with the corner positions given (9 values) and the corners' memos (none when
     /// memo[0] is null).
     void add(const core::VisibleTriangle& t, const SurfaceShading& shading, const float pos9[9],
-             SurfaceShading::CornerMemo* const memo[3]);
+             SurfaceShading::CornerMemo* const memo[3],
+             const std::array<std::uint32_t, 3>& corners = kNoCorners);
+    /// Shades triangle i again: `t` with the corner positions given, as add() shades it.
+    void shadeAt(std::size_t i, const core::VisibleTriangle& t, const SurfaceShading& shading,
+                 const float pos9[9], SurfaceShading::CornerMemo* const memo[3]);
   };
+  static constexpr std::array<std::uint32_t, 3> kNoCorners{0xFFFFFFFFu, 0xFFFFFFFFu, 0xFFFFFFFFu};
   /// One smooth corner of a root (invalidateSmooth): its exact position (the key), shown
   /// position, guard, the render cells of the triangles that used it, and what the shading
   /// keeps of it (its capsule normal; memo.simplex: SurfaceShading::cornerSimplex).
@@ -192,20 +214,25 @@ class ChunkedSurface {
     std::uint64_t cells = 0;  ///< render cells of the triangles that used it
     float moved[3] = {0.0f, 0.0f, 0.0f};
     SurfaceShading::CornerMemo memo;
+    std::uint32_t reshade = 0;  ///< reshadeStamp_ of the invalidateSmooth() that changed it
+    bool boundary = false;      ///< an original-surface triangle used it (never shaded in place)
+    bool dead = false;          ///< removed: the slot waits in SmoothCorners::free
   };
-  /// One root's smooth corners: a dense array (appended in extraction order, so the corners of
-  /// one extraction share cache lines; removal moves the last one into the hole) and an open
+  /// One root's smooth corners: an array (appended in extraction order, so the corners of one
+  /// extraction share cache lines; a removed entry leaves a dead slot that the next added corner
+  /// takes, so that an entry never moves and triangles can name their corners) and an open
   /// addressing index over it (linear probing, at most half full). An index slot holds the low 32
   /// bits of the key's hash and the entry + 1 (0: empty), so probing and growing never touch the
   /// entries and growing copies 8 bytes per slot.
   struct SmoothCorners {
     std::vector<SmoothCorner> entries;
+    std::vector<std::uint32_t> free;  ///< dead entries, reused by add()
     std::vector<std::uint64_t> index;
     /// The entry of p (hash h = cornerHash(p)), or nullptr.
     [[nodiscard]] inline SmoothCorner* find(const core::Vec3& p, std::uint32_t h);
     /// Appends an entry for p (not present; hash h) and returns it.
     SmoothCorner& add(const core::Vec3& p, std::uint32_t h);
-    /// Removes entry k; the last entry takes its place.
+    /// Removes entry k (its slot is dead until add() reuses it).
     void remove(std::size_t k);
     void growIndex();
   };
@@ -223,11 +250,23 @@ class ChunkedSurface {
   /// Exact faces: the exact positions of t's corners (9 values) and their memos from root r's
   /// cache `sc` (its cut corners, added on a miss; guard 0, never projected), so that
   /// invalidateSmooth() finds the corners whose capsule normal a new capsule changes.
+  /// Both give the corners' entries in `ids`.
   void exactCorners(SmoothCorners& sc, const core::VisibleTriangle& t, float pos[9],
-                    SurfaceShading::CornerMemo* memo[3]);
+                    SurfaceShading::CornerMemo* memo[3], std::array<std::uint32_t, 3>& ids);
   void smoothPositions(SmoothCorners& sc, const core::VisibleTriangle& t,
                        const SurfaceShading& shading, float pos[9],
-                       SurfaceShading::CornerMemo* memo[3]);
+                       SurfaceShading::CornerMemo* memo[3], std::array<std::uint32_t, 3>& ids);
+  /// Shades `t` into rt: smooth corners through the root's cache `smooth`, or the exact faces'
+  /// cut corners through `exact` (nullptr: not cached).
+  void addShaded(RootTris& rt, SmoothCorners* smooth, SmoothCorners* exact,
+                 const core::VisibleTriangle& t, const SurfaceShading& shading);
+  /// invalidateSmooth() for at most kBatch capsules; the roots whose corners are to be shaded
+  /// again in place are appended to reshadeRoots_ with their cells.
+  void invalidateBatch(std::span<const core::Capsule> capsules, const SurfaceShading& shading,
+                       std::vector<std::uint32_t>& roots, std::vector<std::uint64_t>& cells);
+  /// Shades again, in place, the cut triangles of root r in the cells `cells` that use a corner
+  /// marked with the current reshadeStamp_; returns how many.
+  std::size_t reshade(std::uint32_t r, std::uint64_t cells, const SurfaceShading& shading);
 
   vtkRenderer* renderer_;
   std::vector<Chunk> chunks_;
@@ -248,6 +287,9 @@ class ChunkedSurface {
   SurfaceWorkCounts counts_;  ///< projections: smoothProjections_
   double guardSlack_ = 0.0;
   bool cornerMemos_ = true;
+  bool reshadeInPlace_ = true;
+  std::uint32_t reshadeStamp_ = 0;  ///< per invalidateSmooth() call (SmoothCorner::reshade)
+  std::vector<std::pair<std::uint32_t, std::uint64_t>> reshadeRoots_;  ///< (root, cells)
 };
 
 }  // namespace tetdrill::render

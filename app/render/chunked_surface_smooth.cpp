@@ -35,10 +35,17 @@ ChunkedSurface::SmoothCorner& ChunkedSurface::SmoothCorners::add(const core::Vec
   const std::size_t mask = index.size() - 1;
   std::size_t i = h & mask;
   while (index[i] != 0) i = (i + 1) & mask;
-  index[i] = (std::uint64_t{h} << 32) | (entries.size() + 1);
-  entries.emplace_back();
-  entries.back().p = p;
-  return entries.back();
+  std::size_t e = entries.size();
+  if (free.empty()) {
+    entries.emplace_back();
+  } else {
+    e = free.back();
+    free.pop_back();
+    entries[e] = SmoothCorner{};
+  }
+  index[i] = (std::uint64_t{h} << 32) | (e + 1);
+  entries[e].p = p;
+  return entries[e];
 }
 
 void ChunkedSurface::SmoothCorners::growIndex() {
@@ -76,19 +83,17 @@ void ChunkedSurface::SmoothCorners::remove(std::size_t k) {
     }
   }
   index[hole] = 0;
-  const std::size_t last = entries.size() - 1;
-  if (k != last) {
-    const std::size_t i = slotOf(last);
-    index[i] = (index[i] & ~std::uint64_t{0xFFFFFFFFu}) | (k + 1);
-    entries[k] = entries[last];
-  }
-  entries.pop_back();
+  // The slot stays (an entry never moves: triangles name their corners by entry, RootTris::ids).
+  entries[k].dead = true;
+  entries[k].cells = 0;
+  free.push_back(static_cast<std::uint32_t>(k));
 }
 
 // The one smooth-corner path of extract() (the mouse) and replaceCells() (a device session).
 void ChunkedSurface::smoothPositions(SmoothCorners& sc, const core::VisibleTriangle& t,
                                      const SurfaceShading& shading, float pos[9],
-                                     SurfaceShading::CornerMemo* memo[3]) {
+                                     SurfaceShading::CornerMemo* memo[3],
+                                     std::array<std::uint32_t, 3>& ids) {
   counts_.cornerLookups += 3;
   // Room for three more entries first: no miss below grows the index (and with it the entries),
   // so the memo pointers stay valid.
@@ -112,8 +117,10 @@ void ChunkedSurface::smoothPositions(SmoothCorners& sc, const core::VisibleTrian
       if (std::isfinite(c->guard)) maxGuard_ = std::max(maxGuard_, c->guard);
     }
     c->cells |= std::uint64_t{1} << t.cell;
+    c->boundary = c->boundary || t.onBoundary;
     std::memcpy(&pos[3 * k], c->moved, sizeof c->moved);
     memo[k] = &c->memo;
+    ids[k] = static_cast<std::uint32_t>(c - sc.entries.data());
     // Shading without memos (a test's reference) still keeps the memo's capsule normal, as
     // cornerNormals() with memos does, for invalidateSmooth to tell which corners it changes.
     if (!cornerMemos_ && !t.onBoundary) shading.refreshMemoNormal(t.root, c->memo, p, true);
@@ -121,7 +128,8 @@ void ChunkedSurface::smoothPositions(SmoothCorners& sc, const core::VisibleTrian
 }
 
 void ChunkedSurface::exactCorners(SmoothCorners& sc, const core::VisibleTriangle& t, float pos[9],
-                                  SurfaceShading::CornerMemo* memo[3]) {
+                                  SurfaceShading::CornerMemo* memo[3],
+                                  std::array<std::uint32_t, 3>& ids) {
   counts_.exactCornerLookups += 3;
   if (2 * (sc.entries.size() + 3) > sc.index.size()) sc.growIndex();  // memo pointers stay valid
   for (int k = 0; k < 3; ++k) {
@@ -138,21 +146,91 @@ void ChunkedSurface::exactCorners(SmoothCorners& sc, const core::VisibleTriangle
     c->cells |= std::uint64_t{1} << t.cell;
     std::memcpy(&pos[3 * k], c->moved, sizeof c->moved);
     memo[k] = &c->memo;
+    ids[k] = static_cast<std::uint32_t>(c - sc.entries.data());
   }
 }
 
 void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
                                       const SurfaceShading& shading,
                                       std::vector<std::uint32_t>& roots,
-                                      std::vector<std::uint64_t>& cells) {
+                                      std::vector<std::uint64_t>& cells,
+                                      std::vector<std::uint32_t>& dirtyChunks) {
   if (capsules.empty()) return;
-  constexpr std::size_t kBatch = 16;  // a long list (a late renderer catching up): in batches
-  if (capsules.size() > kBatch) {
-    for (std::size_t k = 0; k < capsules.size(); k += kBatch)
-      invalidateSmooth(capsules.subspan(k, std::min(kBatch, capsules.size() - k)), shading, roots,
-                       cells);
-    return;
+  if (++reshadeStamp_ == 0) {  // 0 marks no entry: after a wrap, none may keep an old stamp
+    for (SmoothCorners& sc : smooth_)
+      for (SmoothCorner& c : sc.entries) c.reshade = 0;
+    reshadeStamp_ = 1;
   }
+  reshadeRoots_.clear();
+  constexpr std::size_t kBatch = 16;  // a long list (a late renderer catching up): in batches
+  for (std::size_t k = 0; k < capsules.size(); k += kBatch)
+    invalidateBatch(capsules.subspan(k, std::min(kBatch, capsules.size() - k)), shading, roots,
+                    cells);
+  if (reshadeRoots_.empty()) return;
+  // After every batch (shading a triangle brings all its corners' memos up to date, which must
+  // not hide a later batch's change from refreshMemoNormal): per root, the cells to shade again
+  // in place are those no extraction of this update rewrites anyway.
+  std::vector<std::pair<std::uint32_t, std::uint64_t>> extracted;
+  extracted.reserve(roots.size());
+  for (std::size_t i = 0; i < roots.size(); ++i) extracted.emplace_back(roots[i], cells[i]);
+  std::sort(extracted.begin(), extracted.end());
+  std::sort(reshadeRoots_.begin(), reshadeRoots_.end());
+  auto ex = extracted.begin();
+  for (std::size_t i = 0; i < reshadeRoots_.size();) {
+    const std::uint32_t r = reshadeRoots_[i].first;
+    std::uint64_t want = 0;
+    for (; i < reshadeRoots_.size() && reshadeRoots_[i].first == r; ++i)
+      want |= reshadeRoots_[i].second;
+    while (ex != extracted.end() && ex->first < r) ++ex;
+    for (; ex != extracted.end() && ex->first == r; ++ex) want &= ~ex->second;
+    if (want == 0 || r >= rootTris_.size()) continue;
+    if (reshade(r, want, shading) > 0 && r < chunkOfRoot_.size())
+      dirtyChunks.push_back(chunkOfRoot_[r]);
+  }
+}
+
+std::size_t ChunkedSurface::reshade(std::uint32_t r, std::uint64_t cells,
+                                    const SurfaceShading& shading) {
+  RootTris& rt = rootTris_[r];
+  SmoothCorners& sc = smooth_[r];
+  shading.beginRoot(r);
+  std::size_t count = 0;
+  core::VisibleTriangle t;
+  t.root = r;
+  t.onBoundary = false;
+  for (std::size_t i = 0; i < rt.cell.size(); ++i) {
+    if (!((cells >> rt.cell[i]) & 1u)) continue;
+    const std::array<std::uint32_t, 3>& id = rt.ids[i];
+    if (id[0] == kNoCorners[0]) continue;  // an original-surface triangle, or shaded without memos
+    SmoothCorner* c[3] = {&sc.entries[id[0]], &sc.entries[id[1]], &sc.entries[id[2]]};
+    if (c[0]->reshade != reshadeStamp_ && c[1]->reshade != reshadeStamp_ &&
+        c[2]->reshade != reshadeStamp_)
+      continue;
+    // A cell that a device session's entries did not carry (BoneScene's stale cells) may keep
+    // a triangle whose corner was dropped: it stays as it is.
+    if (c[0]->dead || c[1]->dead || c[2]->dead) continue;
+    // The triangle as the extraction gave it (corners in its order; a cut triangle's shading
+    // reads no barycentrics), its corners from the cache (shown positions: smoothPositions' or
+    // exactCorners'): extract()'s result bit for bit.
+    float pos[9];
+    SurfaceShading::CornerMemo* memo[3];
+    for (int k = 0; k < 3; ++k) {
+      t.corners[k] = c[k]->p;
+      std::memcpy(&pos[3 * k], c[k]->moved, sizeof c[k]->moved);
+      memo[k] = &c[k]->memo;
+    }
+    t.cell = rt.cell[i];
+    rt.shadeAt(i, t, shading, pos, memo);
+    ++count;
+  }
+  counts_.reshadedInPlace += count;
+  return count;
+}
+
+void ChunkedSurface::invalidateBatch(std::span<const core::Capsule> capsules,
+                                     const SurfaceShading& shading,
+                                     std::vector<std::uint32_t>& roots,
+                                     std::vector<std::uint64_t>& cells) {
   // A corner changes only where d_C(p) <= its guard <= maxGuard_ for one of the capsules C: their
   // boxes padded by radius + maxGuard_ hold all of them (margin for rounding in the bound). Each
   // corner is examined once against all of them (a GUI frame brings several).
@@ -190,6 +268,10 @@ void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
   std::sort(near.begin(), near.end());
   // Exact faces: the entries are the cut corners (exactCorners), never projected.
   const bool exact = !shading.smoothCacheable();
+  // A corner whose normal or shown position changes while its triangles stay: shaded again in
+  // place (invalidateSmooth) unless an original-surface triangle uses it (its normal and
+  // winding need more than the cache holds) or memos are off (a test's reference shading).
+  const bool inPlace = reshadeInPlace_ && cornerMemos_;
   for (const std::uint32_t r : near) {
     SmoothCorners& sc = smooth_[r];
     if (sc.entries.empty()) continue;
@@ -198,9 +280,21 @@ void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
     for (int d = 0; d < 3; ++d) apart = apart || box[1][d] < lo[d] || box[0][d] > hi[d];
     if (apart) continue;
     std::uint64_t mask = 0;
+    std::uint64_t again = 0;  // cells of the corners shaded again in place
     std::size_t dropped = 0;
-    for (std::size_t i = 0; i < sc.entries.size();) {
+    // The triangles using corner c stay; their normals or positions change.
+    auto changed = [&](SmoothCorner& c) {
+      if (inPlace && !c.boundary) {
+        c.reshade = reshadeStamp_;
+        again |= c.cells;
+      } else {
+        mask |= c.cells;
+        ++dropped;
+      }
+    };
+    for (std::size_t i = 0; i < sc.entries.size(); ++i) {
       SmoothCorner& c = sc.entries[i];
+      if (c.dead) continue;
       bool inBox = true;  // a fixed corner (guard -infinity) too: its capsule normal may change
       for (int d = 0; d < 3 && inBox; ++d) inBox = !(c.p[d] < lo[d] || c.p[d] > hi[d]);
       double dc = 1e300;  // the least signed distance of the capsules
@@ -212,11 +306,7 @@ void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
         return dc <= normalReach + kMargin && shading.refreshMemoNormal(r, c.memo, c.p);
       };
       if (!inBox || (exact && dc > 0.0) || (!exact && dc > c.guard + kMargin)) {
-        if (inBox && normalChanged()) {
-          mask |= c.cells;
-          ++dropped;
-        }
-        ++i;
+        if (inBox && normalChanged()) changed(c);
         continue;
       }
       if (dc > 0.0 && !exact) {
@@ -231,28 +321,23 @@ void ChunkedSurface::invalidateSmooth(std::span<const core::Capsule> capsules,
         if (std::isfinite(c.guard)) maxGuard_ = std::max(maxGuard_, c.guard);
         float moved[3];
         for (int d = 0; d < 3; ++d) moved[d] = static_cast<float>(mv[d]);
-        ++i;
         if (std::memcmp(moved, c.moved, sizeof moved) == 0) {
-          if (normalChanged()) {
-            mask |= c.cells;
-            ++dropped;
-          }
+          if (normalChanged()) changed(c);
           continue;
         }
         std::memcpy(c.moved, moved, sizeof moved);
         ++counts_.movedInPlace;
-        mask |= c.cells;
-        ++dropped;
+        changed(c);
         continue;
       }
       // Inside one: mostly material it removes, so not projected now. Dropped; its cells
-      // are shaded again, and it is projected there if it is still on the surface. The last
-      // entry moves into slot i and is examined next.
+      // are shaded again, and it is projected there if it is still on the surface.
       mask |= c.cells;
       ++dropped;
       ++counts_.droppedInside;
       sc.remove(i);
     }
+    if (again != 0) reshadeRoots_.emplace_back(r, again);
     if (dropped == 0) continue;
     // A shallow leaf's triangles carry the first cell it covers (core::kRenderCellDepth): with
     // the first cell of each group and cell 0 they are dropped whenever the leaf is re-visited.
@@ -330,6 +415,8 @@ void ChunkedSurface::updateRim(const SurfaceShading& shading,
 
 void ChunkedSurface::clearSmoothCache() {
   for (SmoothCorners& sc : smooth_) sc = SmoothCorners{};
+  // The cached triangles no longer name entries (never shaded in place until re-extracted).
+  for (RootTris& rt : rootTris_) std::fill(rt.ids.begin(), rt.ids.end(), kNoCorners);
   maxGuard_ = 0.0;
 }
 

@@ -13,8 +13,10 @@
 #include <array>
 #include <cstdint>
 #include <cstring>
+#include <iterator>
 #include <vector>
 
+#include "render_scenes.h"
 #include "tetdrill/core/smooth_surface.h"
 #include "tetdrill/render/bone_scene.h"
 
@@ -54,9 +56,10 @@ inline std::vector<ShownTriangle> shownTriangles(const render::BoneScene& scene)
   return out;
 }
 
-/// A shown triangle as raw bits: corners rotated so that the least position comes first (the
-/// winding kept), each corner its position then its normal. Scenes that agree bit for bit agree
-/// on these, whatever the order of their chunks, triangles or corners.
+/// A shown triangle as raw bits: the least of its 3 rotations (the winding kept), each corner its
+/// position then its normal. Scenes that agree bit for bit agree on these, whatever the order of
+/// their chunks, triangles or corners (a triangle with two equal corners too: there swapping the
+/// other two is a rotation).
 using TriangleBits = std::array<std::uint32_t, 18>;
 
 inline TriangleBits triangleBits(const ShownTriangle& t) {
@@ -65,14 +68,13 @@ inline TriangleBits triangleBits(const ShownTriangle& t) {
     std::memcpy(&c[k][0], t.p[k].data(), sizeof t.p[k]);
     std::memcpy(&c[k][3], t.n[k].data(), sizeof t.n[k]);
   }
-  auto pos = [&](int k) { return std::array<std::uint32_t, 3>{c[k][0], c[k][1], c[k][2]}; };
-  int first = 0;
-  for (int k = 1; k < 3; ++k) {
-    if (pos(k) < pos(first)) first = k;
-  }
   TriangleBits out{};
-  for (int k = 0; k < 3; ++k) {
-    for (int d = 0; d < 6; ++d) out[6 * k + d] = c[(first + k) % 3][d];
+  for (int first = 0; first < 3; ++first) {
+    TriangleBits r{};
+    for (int k = 0; k < 3; ++k) {
+      for (int d = 0; d < 6; ++d) r[6 * k + d] = c[(first + k) % 3][d];
+    }
+    if (first == 0 || r < out) out = r;
   }
   return out;
 }
@@ -83,6 +85,21 @@ inline std::vector<TriangleBits> sceneTriangleBits(const render::BoneScene& scen
   for (const ShownTriangle& t : shownTriangles(scene)) out.push_back(triangleBits(t));
   std::sort(out.begin(), out.end());
   return out;
+}
+
+/// Triangles of `scene` and of a scene built from scratch from its capsules on `mesh` (render
+/// cells of depth 2) that the other does not have (both ways); `triangles`: the from-scratch
+/// scene's count.
+inline std::size_t differenceFromScratch(const render::BoneScene& scene,
+                                         const core::HierarchicalMesh& mesh,
+                                         std::size_t& triangles) {
+  render::BoneScene full;
+  buildFromScratch(full, scene, mesh, 2);
+  const std::vector<TriangleBits> a = sceneTriangleBits(scene), b = sceneTriangleBits(full);
+  triangles = b.size();
+  std::vector<TriangleBits> d;
+  std::set_symmetric_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(d));
+  return d.size();
 }
 
 /// The corners only.

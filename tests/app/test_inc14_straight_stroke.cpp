@@ -18,21 +18,7 @@
 namespace tetdrill {
 namespace {
 
-using test::TriangleBits;
-
-/// Triangles of `scene` and of a scene built from scratch from its capsules on `mesh` that the
-/// other does not have (both ways); `triangles`: the from-scratch scene's count.
-std::size_t differenceFromScratch(const render::BoneScene& scene,
-                                  const core::HierarchicalMesh& mesh, std::size_t& triangles) {
-  render::BoneScene full;
-  test::buildFromScratch(full, scene, mesh, 2);
-  const std::vector<TriangleBits> a = test::sceneTriangleBits(scene),
-                                  b = test::sceneTriangleBits(full);
-  triangles = b.size();
-  std::vector<TriangleBits> d;
-  std::set_symmetric_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(d));
-  return d.size();
-}
+using test::differenceFromScratch;
 
 /// How the stroke's capsules reach the scene.
 enum class Steps {

@@ -49,6 +49,9 @@ struct SurfaceWorkCounts {
   std::size_t movedInPlace = 0;      ///< of those, whose shown position changed
   /// Exact faces: cut-face corners looked up in the per-root cache of their capsule normals
   std::size_t exactCornerLookups = 0;
+  /// Cut triangles shaded again in place (a corner's normal or position changed, the triangles
+  /// stayed), without re-extracting their cells (ChunkedSurface::invalidateSmooth)
+  std::size_t reshadedInPlace = 0;
 };
 
 /// The renderer and the actors of one view of the drilled bone.
@@ -141,6 +144,10 @@ class BoneScene {
   /// For tests (the corner memos of the smooth cut, SurfaceShading::CornerMemo): false shades
   /// every triangle without them, as the exact faces are shaded (the same surface bit for bit).
   void setSmoothCornerMemos(bool on);
+  /// For tests and benchmarks (ChunkedSurface::setReshadeInPlace): false re-extracts the cells
+  /// of every cached corner whose normal or position a new capsule changes, rather than shading
+  /// the cut triangles using it again in place (the same surface bit for bit).
+  void setSmoothReshadeInPlace(bool on);
   /// For tests (negative control of the rim, SurfaceShading::setRimFromCutFaces): false keeps
   /// the corners on the original surface outside the swept region in place, rim or not. Call
   /// before setMesh().
