@@ -3,12 +3,10 @@
 // cache of each root also keeps the capsule normal of the corner (brought up to date with the
 // capsules added since, not computed again) and whether the rim set has seen it. A scene with
 // them must show what a scene without them shows, positions and normals bit for bit, after every
-// update: the same cells are shaded again in both (and both equal a from-scratch scene's,
-// test_smooth_normals.cpp). Label `render`.
+// update (and both equal a from-scratch scene's, test_smooth_normals.cpp). Label `render`.
 #include <gtest/gtest.h>
 
 #include <cstdint>
-#include <cstring>
 #include <string>
 #include <vector>
 
@@ -20,20 +18,11 @@
 namespace tetdrill {
 namespace {
 
-/// The raw bits of every shown position and normal, in the scene's order.
-std::vector<std::uint32_t> shownBits(const render::BoneScene& scene) {
-  std::vector<std::uint32_t> out;
-  for (const test::ShownTriangle& t : test::shownTriangles(scene)) {
-    for (int k = 0; k < 3; ++k)
-      for (int d = 0; d < 3; ++d) {
-        std::uint32_t p = 0, n = 0;
-        std::memcpy(&p, &t.p[k][d], 4);
-        std::memcpy(&n, &t.n[k][d], 4);
-        out.push_back(p);
-        out.push_back(n);
-      }
-  }
-  return out;
+/// The raw bits of every shown triangle (positions and normals), sorted: the scene with memos
+/// shades some triangles again in place where the one without re-extracts their cells, so the
+/// order of triangles within a chunk differs.
+std::vector<test::TriangleBits> shownBits(const render::BoneScene& scene) {
+  return test::sceneTriangleBits(scene);
 }
 
 /// Applies `path` to two scenes of `mesh` (with and without memos), `perUpdate` capsules per
