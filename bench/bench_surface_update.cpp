@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include <sys/resource.h>
+
 #include "bench_surface_checksum.h"
 #include "bench_surface_device.h"
 #include "tetdrill/core/error.h"
@@ -103,7 +105,13 @@ int main(int argc, char** argv) {
     };
     std::vector<double> erode, erodeCpu, update, updateCpu, changed, projected;
     // Work counts per update (issue 16: what the smooth cut adds to the exact faces).
-    std::vector<double> shaded, lookups, dropped, inPlace, movedInPlace, reshaded;
+    std::vector<double> shaded, lookups, dropped, inPlace, movedInPlace, reshaded, faults;
+    // Minor page faults of the process (first touches of new memory: kernel time in the CPU time).
+    auto minorFaults = [] {
+      rusage ru{};
+      getrusage(RUSAGE_SELF, &ru);
+      return static_cast<double>(ru.ru_minflt);
+    };
     std::uint64_t sum = 0;  // --checksum: every update's surface, folded
     core::Vec3 prev{b[1] + r, y, z};
     for (int i = 1; i <= steps; ++i) {
@@ -116,12 +124,14 @@ int main(int argc, char** argv) {
       if (res.changedRoots.empty()) continue;
       w0 = wallMs();
       c0 = cpuMs();
+      const double f0 = minorFaults();
       const std::size_t p0 = scene.smoothProjections();
       const render::SurfaceWorkCounts k0 = scene.workCounts();
       scene.addErodedCapsule(cap);
       scene.updateRoots(mesh, res.changedRoots, res.changedCells);
       update.push_back(wallMs() - w0);
       updateCpu.push_back(cpuMs() - c0);
+      faults.push_back(minorFaults() - f0);
       erode.push_back(ew);
       erodeCpu.push_back(ec);
       changed.push_back(static_cast<double>(res.changedRoots.size()));
@@ -153,14 +163,15 @@ int main(int argc, char** argv) {
         "\"surface_update_cpu_ms_median\": %.3f, \"shaded_triangles_p50\": %.0f, "
         "\"corner_lookups_p50\": %.0f, \"dropped_inside_p50\": %.0f, "
         "\"projected_in_place_p50\": %.0f, \"moved_in_place_p50\": %.0f, "
-        "\"reshaded_in_place_p50\": %.0f%s}\n",
+        "\"reshaded_in_place_p50\": %.0f, \"page_faults_p50\": %.0f%s}\n",
         argv[1], r, update.size(), scene.surfaceProps().size(), exactFaces ? "false" : "true",
         setMs, scene.triangleCount(), changedP50, erodeP50, updateP50, percentile(update, 0.95),
         erodeCpuP50, updateCpuP50, percentile(updateCpu, 0.95), percentile(projected, 0.5),
         mesh.initialVolumeMm3() - mesh.remainingVolumeMm3(), changedP50, erodeP50, updateP50,
         erodeCpuP50, updateCpuP50, percentile(shaded, 0.5), percentile(lookups, 0.5),
         percentile(dropped, 0.5), percentile(inPlace, 0.5), percentile(movedInPlace, 0.5),
-        percentile(reshaded, 0.5), bench::checksumField(checksum, sum).c_str());
+        percentile(reshaded, 0.5), percentile(faults, 0.5),
+        bench::checksumField(checksum, sum).c_str());
   } catch (const std::exception& e) {
     std::cerr << "tetdrill-render-bench: error: " << e.what() << "\n";
     return 2;

@@ -30,6 +30,7 @@ target_sources(tetdrill_render PRIVATE
   camera_presets.cpp
   chunked_surface.cpp
   chunked_surface_smooth.cpp
+  surface_arena.cpp
   drill_actor.cpp
   structure_actors.cpp
   surface_picker.cpp

@@ -63,10 +63,26 @@ void ChunkedSurface::RootTris::drop(std::uint64_t cells) {
 
 void ChunkedSurface::Floats::grow() {
   const std::size_t cap = std::max<std::size_t>(2 * cap_, 9 * 64);
-  std::unique_ptr<float[]> q(new float[cap]);  // not value-initialised: only [0, n_) is read
-  if (n_ > 0) std::memcpy(q.get(), p_.get(), n_ * sizeof(float));
-  p_ = std::move(q);
+  // Not initialised: only [0, n_) is read.
+  auto* q = static_cast<float*>(mr_->allocate(cap * sizeof(float), alignof(float)));
+  if (n_ > 0) std::memcpy(q, p_, n_ * sizeof(float));
+  const std::size_t n = n_;
+  release();
+  p_ = q;
+  n_ = n;
   cap_ = cap;
+}
+
+void ChunkedSurface::resetRoots(std::size_t n) {
+  rootTris_.clear();
+  smooth_.clear();
+  arena_.release();  // nothing uses it now
+  rootTris_.reserve(n);
+  smooth_.reserve(n);
+  for (std::size_t r = 0; r < n; ++r) {
+    rootTris_.emplace_back(arena_.resource());
+    smooth_.emplace_back(arena_.resource());
+  }
 }
 
 // Both append in place (Floats::append9): the shading writes the normals into the array.
@@ -128,8 +144,7 @@ void ChunkedSurface::clear() {
   spares_.clear();
   chunks_.clear();
   chunkOfRoot_.clear();
-  rootTris_.clear();
-  smooth_.clear();
+  resetRoots(0);
   rootBox_.clear();
   rootGrid_.clear();
   rootStamp_.clear();
@@ -364,10 +379,8 @@ std::size_t ChunkedSurface::totalTriangles() const {
 
 void ChunkedSurface::assignChunks(const core::TetMesh& roots, std::size_t rootsPerChunk) {
   const std::size_t n = roots.numTets();
-  rootTris_.clear();
-  rootTris_.resize(n);
+  resetRoots(n);
   rootCentroid_.assign(n, core::Vec3{});
-  smooth_.assign(n, SmoothCorners{});
   rootBox_.assign(n, {core::Vec3{1e300, 1e300, 1e300}, core::Vec3{-1e300, -1e300, -1e300}});
   maxGuard_ = 0.0;
   for (std::size_t t = 0; t < n; ++t) {

@@ -6,11 +6,13 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <memory_resource>
 #include <span>
 #include <unordered_map>
 #include <utility>
 #include <vector>
 
+#include "surface_arena.h"
 #include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/render/bone_scene.h"
 #include "tetdrill/render/surface_shading.h"
@@ -158,11 +160,32 @@ class ChunkedSurface {
   /// A growing float array that appends a triangle's 9 values in place: no zero-filling (as
   /// std::vector::resize would) and no out-of-line copy call per triangle (as insert makes).
   /// Shrinking keeps the storage; growth doubles it.
+  /// Its storage comes from the surface's arena (surface_arena.h).
   class Floats {
    public:
+    explicit Floats(std::pmr::memory_resource* mr) : mr_(mr) {}
+    Floats(Floats&& o) noexcept : mr_(o.mr_), p_(o.p_), n_(o.n_), cap_(o.cap_) {
+      o.p_ = nullptr;
+      o.n_ = o.cap_ = 0;
+    }
+    Floats& operator=(Floats&& o) noexcept {
+      if (this != &o) {
+        release();
+        mr_ = o.mr_;
+        p_ = o.p_;
+        n_ = o.n_;
+        cap_ = o.cap_;
+        o.p_ = nullptr;
+        o.n_ = o.cap_ = 0;
+      }
+      return *this;
+    }
+    Floats(const Floats&) = delete;
+    Floats& operator=(const Floats&) = delete;
+    ~Floats() { release(); }
     [[nodiscard]] std::size_t size() const { return n_; }
-    [[nodiscard]] float* data() { return p_.get(); }
-    [[nodiscard]] const float* data() const { return p_.get(); }
+    [[nodiscard]] float* data() { return p_; }
+    [[nodiscard]] const float* data() const { return p_; }
     float& operator[](std::size_t i) { return p_[i]; }
     const float& operator[](std::size_t i) const { return p_[i]; }
     void clear() { n_ = 0; }
@@ -171,25 +194,31 @@ class ChunkedSurface {
     /// Appends 9 values, returned for the caller to write (valid until the next append).
     float* append9() {
       if (n_ + 9 > cap_) grow();
-      float* q = p_.get() + n_;
+      float* q = p_ + n_;
       n_ += 9;
       return q;
     }
 
    private:
     void grow();
-    std::unique_ptr<float[]> p_;
+    void release() {
+      if (p_ != nullptr) mr_->deallocate(p_, cap_ * sizeof(float), alignof(float));
+      p_ = nullptr;
+    }
+    std::pmr::memory_resource* mr_;
+    float* p_ = nullptr;  ///< [0, n_) written, cap_ allocated
     std::size_t n_ = 0, cap_ = 0;
   };
   /// One root's shaded triangles.
   struct RootTris {
+    explicit RootTris(std::pmr::memory_resource* mr) : pos(mr), nrm(mr), cell(mr), ids(mr) {}
     Floats pos;  ///< 9 per triangle
     Floats nrm;  ///< 9 per triangle
-    std::vector<std::uint8_t> cell;
+    std::pmr::vector<std::uint8_t> cell;
     /// Per triangle: its corners' entries in the root's SmoothCorners, in extraction order, for a
     /// cut triangle shaded with memos (kNoCorners[0] otherwise): what shading it again in place
     /// needs (ChunkedSurface::reshade).
-    std::vector<std::array<std::uint32_t, 3>> ids;
+    std::pmr::vector<std::array<std::uint32_t, 3>> ids;
     void clear();
     /// Drops the triangles of the cells in `cells`.
     void drop(std::uint64_t cells);
@@ -213,10 +242,11 @@ class ChunkedSurface {
     double guard = 0.0;
     std::uint64_t cells = 0;  ///< render cells of the triangles that used it
     float moved[3] = {0.0f, 0.0f, 0.0f};
-    SurfaceShading::CornerMemo memo;
+    // In the first cache line with p (invalidateSmooth reads these of every entry it scans).
     std::uint32_t reshade = 0;  ///< reshadeStamp_ of the invalidateSmooth() that changed it
     bool boundary = false;      ///< an original-surface triangle used it (never shaded in place)
     bool dead = false;          ///< removed: the slot waits in SmoothCorners::free
+    SurfaceShading::CornerMemo memo;
   };
   /// One root's smooth corners: an array (appended in extraction order, so the corners of one
   /// extraction share cache lines; a removed entry leaves a dead slot that the next added corner
@@ -225,9 +255,10 @@ class ChunkedSurface {
   /// bits of the key's hash and the entry + 1 (0: empty), so probing and growing never touch the
   /// entries and growing copies 8 bytes per slot.
   struct SmoothCorners {
-    std::vector<SmoothCorner> entries;
-    std::vector<std::uint32_t> free;  ///< dead entries, reused by add()
-    std::vector<std::uint64_t> index;
+    explicit SmoothCorners(std::pmr::memory_resource* mr) : entries(mr), free(mr), index(mr) {}
+    std::pmr::vector<SmoothCorner> entries;
+    std::pmr::vector<std::uint32_t> free;  ///< dead entries, reused by add()
+    std::pmr::vector<std::uint64_t> index;
     /// The entry of p (hash h = cornerHash(p)), or nullptr.
     [[nodiscard]] inline SmoothCorner* find(const core::Vec3& p, std::uint32_t h);
     /// Appends an entry for p (not present; hash h) and returns it.
@@ -268,7 +299,11 @@ class ChunkedSurface {
   /// marked with the current reshadeStamp_; returns how many.
   std::size_t reshade(std::uint32_t r, std::uint64_t cells, const SurfaceShading& shading);
 
+  /// Resets rootTris_ and smooth_ to `n` empty roots each (their memory from arena_).
+  void resetRoots(std::size_t n);
+
   vtkRenderer* renderer_;
+  SurfaceArena arena_;  ///< before the containers that use it (destroyed after them)
   std::vector<Chunk> chunks_;
   std::vector<Spare> spares_;
   std::vector<RootTris> rootTris_;

@@ -49,7 +49,7 @@ ChunkedSurface::SmoothCorner& ChunkedSurface::SmoothCorners::add(const core::Vec
 }
 
 void ChunkedSurface::SmoothCorners::growIndex() {
-  std::vector<std::uint64_t> old;
+  std::pmr::vector<std::uint64_t> old(index.get_allocator());
   old.swap(index);
   // Four times larger: a root near the burr gains corners on every step, and each growth
   // rehashes every slot and moves every entry (at most half and at least an eighth full).
@@ -414,7 +414,7 @@ void ChunkedSurface::updateRim(const SurfaceShading& shading,
 }
 
 void ChunkedSurface::clearSmoothCache() {
-  for (SmoothCorners& sc : smooth_) sc = SmoothCorners{};
+  for (SmoothCorners& sc : smooth_) sc = SmoothCorners(arena_.resource());
   // The cached triangles no longer name entries (never shaded in place until re-extracted).
   for (RootTris& rt : rootTris_) std::fill(rt.ids.begin(), rt.ids.end(), kNoCorners);
   maxGuard_ = 0.0;
