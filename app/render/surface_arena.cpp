@@ -23,16 +23,18 @@ std::size_t roundUp(std::size_t bytes) {
 #if defined(__linux__)
 
 void* HugePageResource::do_allocate(std::size_t bytes, std::size_t alignment) {
-  if (alignment > kBlock) throw std::bad_alloc();
+  // A pool asks for blocks aligned to their size (a 4 MiB block on a 4 MiB boundary).
+  const std::size_t align = std::max(alignment, kBlock);
+  if ((align & (align - 1)) != 0) throw std::bad_alloc();
   const std::size_t size = roundUp(bytes);
-  // Mapped one block larger, then trimmed to a 2 MiB aligned range: a huge page needs one.
+  // Mapped `align` larger, then trimmed to an aligned range (a huge page needs 2 MiB).
   void* raw =
-      mmap(nullptr, size + kBlock, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+      mmap(nullptr, size + align, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
   if (raw == MAP_FAILED) throw std::bad_alloc();
   const auto start = reinterpret_cast<std::uintptr_t>(raw);
-  const std::uintptr_t aligned = (start + kBlock - 1) / kBlock * kBlock;
+  const std::uintptr_t aligned = (start + align - 1) / align * align;
   if (aligned > start) munmap(raw, aligned - start);
-  const std::uintptr_t end = start + size + kBlock;
+  const std::uintptr_t end = start + size + align;
   if (end > aligned + size) munmap(reinterpret_cast<void*>(aligned + size), end - aligned - size);
   void* p = reinterpret_cast<void*>(aligned);
 #if defined(MADV_HUGEPAGE)

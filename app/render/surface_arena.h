@@ -13,8 +13,9 @@
 
 namespace tetdrill::render {
 
-/// Memory in multiples of 2 MiB, 2 MiB aligned, mapped anonymously and advised for huge pages;
-/// each allocation its own mapping, unmapped when deallocated.
+/// Memory in multiples of 2 MiB, aligned to 2 MiB (or the larger power of two asked for),
+/// mapped anonymously and advised for huge pages; each allocation its own mapping, unmapped when
+/// deallocated.
 class HugePageResource final : public std::pmr::memory_resource {
  public:
   static constexpr std::size_t kBlock = std::size_t{2} << 20;
