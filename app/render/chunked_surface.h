@@ -245,6 +245,7 @@ class ChunkedSurface {
     // In the first cache line with p (invalidateSmooth reads these of every entry it scans).
     std::uint32_t reshade = 0;  ///< reshadeStamp_ of the invalidateSmooth() that changed it
     bool boundary = false;      ///< an original-surface triangle used it (never shaded in place)
+    bool cut = false;           ///< a cut triangle used it (its memo holds a capsule normal)
     bool dead = false;          ///< removed: the slot waits in SmoothCorners::free
     SurfaceShading::CornerMemo memo;
   };

@@ -118,6 +118,7 @@ void ChunkedSurface::smoothPositions(SmoothCorners& sc, const core::VisibleTrian
     }
     c->cells |= std::uint64_t{1} << t.cell;
     c->boundary = c->boundary || t.onBoundary;
+    c->cut = c->cut || !t.onBoundary;
     std::memcpy(&pos[3 * k], c->moved, sizeof c->moved);
     memo[k] = &c->memo;
     ids[k] = static_cast<std::uint32_t>(c - sc.entries.data());
@@ -139,6 +140,7 @@ void ChunkedSurface::exactCorners(SmoothCorners& sc, const core::VisibleTriangle
     if (c == nullptr) {
       c = &sc.add(p, h);
       c->memo.simplex = SurfaceShading::cornerSimplex(t, k);
+      c->cut = true;  // exactCorners sees cut triangles only
       for (int d = 0; d < 3; ++d) c->moved[d] = static_cast<float>(p[d]);
       c->guard = 0.0;  // never projected (invalidateSmooth: exact faces)
       c->cells = 0;
@@ -302,8 +304,11 @@ void ChunkedSurface::invalidateBatch(std::span<const core::Capsule> capsules,
         dc = std::min(dc, core::SmoothProjector::capsuleDistance(c.p, capsules[k]));
       // The capsule normal of a corner that stays (the shading's, brought up to date here):
       // where it changed, the triangles using the corner are shaded again.
+      // A cut corner whose memo has no normal yet (its triangles were shaded before the first
+      // capsule, as a carved CT mesh's bone surface is) gets one here: the first capsule near it
+      // changes its normal from the face normal.
       auto normalChanged = [&] {
-        return dc <= normalReach + kMargin && shading.refreshMemoNormal(r, c.memo, c.p);
+        return dc <= normalReach + kMargin && shading.refreshMemoNormal(r, c.memo, c.p, c.cut);
       };
       if (!inBox || (exact && dc > 0.0) || (!exact && dc > c.guard + kMargin)) {
         if (inBox && normalChanged()) changed(c);

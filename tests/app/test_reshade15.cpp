@@ -141,5 +141,44 @@ TEST(Reshade15, RandomStrokesOnAJitteredMeshEqualFromScratch) {
   }
 }
 
+// A mesh whose surface has cut faces before the scene knows any capsule (a carved CT mesh: the
+// bone surface runs through the sub-tets; here a pocket eroded before the scene was set up and
+// never recorded): their corners have no capsule normal yet. The first recorded capsules near
+// them give them one, and every triangle using such a corner must show it, as a from-scratch
+// scene does (the renderer used to miss these on the Philips CT mesh, exact faces most).
+TEST(Reshade15, CutFacesShownBeforeTheFirstCapsuleTakeItsNormal) {
+  for (const bool smooth : {true, false}) {
+    for (const bool reshade : {true, false}) {
+      SCOPED_TRACE(std::string(smooth ? "smooth" : "exact faces") +
+                   (reshade ? ", in place" : ", re-extracted"));
+      core::HierarchicalMesh mesh = test::cube(5);
+      // The unrecorded pocket: a groove in the top face.
+      for (int i = 0; i < 6; ++i) {
+        const double x = -2.5 + 0.8 * i;
+        static_cast<void>(mesh.erode({{x, 0.4, 5.1}, {x + 0.8, 0.4, 5.1}, 1.3}));
+      }
+      render::BoneScene scene;
+      scene.setSmoothCuts(smooth);
+      scene.setSmoothReshadeInPlace(reshade);
+      scene.setMesh(mesh, 2);
+      ASSERT_EQ(scene.erodedCapsuleCount(), 0u);
+      // Recorded strokes beside it and across it, one capsule per update.
+      test::PendingChanges pending;
+      std::size_t different = 0, triangles = 0;
+      const std::vector<core::Capsule> path = {{{-1.0, 2.4, 5.3}, {0.5, 2.3, 5.3}, 1.0},
+                                               {{0.5, 2.3, 5.3}, {1.5, 1.2, 5.2}, 1.0},
+                                               {{1.5, 1.2, 5.2}, {1.6, -0.6, 5.2}, 1.0},
+                                               {{1.6, -0.6, 5.2}, {0.2, -1.9, 5.3}, 1.0}};
+      for (const core::Capsule& c : path) {
+        test::erodeStep(mesh, c, pending, {&scene});
+        test::updateScenes(mesh, pending, {&scene});
+        different += test::differenceFromScratch(scene, mesh, triangles);
+      }
+      EXPECT_GT(triangles, 2000u);
+      EXPECT_EQ(different, 0u);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace tetdrill
