@@ -13,15 +13,6 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <array>
-#include <cstring>
-#include <iterator>
-#include <vtkActor.h>
-#include <vtkFloatArray.h>
-#include <vtkMapper.h>
-#include <vtkPointData.h>
-#include <vtkPolyData.h>
-
 #include <ctime>
 #include <iostream>
 #include <string>
@@ -154,49 +145,6 @@ int main(int argc, char** argv) {
       reshaded.push_back(static_cast<double>(k1.reshadedInPlace - k0.reshadedInPlace));
       if (checksum) sum = sum * 0x100000001B3ull + bench::surfaceChecksum(scene);
     }
-  if (std::getenv("SCRATCH")) {
-    render::BoneScene full;
-    full.setSmoothCuts(scene.smoothCuts());
-    for (const core::Capsule& c : scene.erodedCapsules()) full.addErodedCapsule(c);
-    full.setMesh(mesh, chunk);
-    auto rot = [](const render::BoneScene& sc) {
-      std::vector<std::array<std::uint32_t, 18>> out;
-      for (vtkProp* prop : sc.surfaceProps()) {
-        auto* actor = vtkActor::SafeDownCast(prop);
-        if (!actor || !actor->GetMapper()) continue;
-        auto* pd = vtkPolyData::SafeDownCast(actor->GetMapper()->GetInputDataObject(0, 0));
-        if (!pd || pd->GetNumberOfPolys() == 0 || !pd->GetPoints()) continue;
-        auto* pos = vtkFloatArray::SafeDownCast(pd->GetPoints()->GetData());
-        auto* nrm = vtkFloatArray::SafeDownCast(pd->GetPointData()->GetNormals());
-        for (vtkIdType t = 0; t < pd->GetNumberOfPolys(); ++t) {
-          std::array<std::uint32_t, 18> best{};
-          for (int f = 0; f < 3; ++f) {
-            std::array<std::uint32_t, 18> r{};
-            for (int k = 0; k < 3; ++k) for (int d = 0; d < 3; ++d) {
-              float a = pos->GetValue(9 * t + 3 * ((f + k) % 3) + d), b = nrm->GetValue(9 * t + 3 * ((f + k) % 3) + d);
-              std::memcpy(&r[6 * k + d], &a, 4); std::memcpy(&r[6 * k + 3 + d], &b, 4);
-            }
-            if (f == 0 || r < best) best = r;
-          }
-          out.push_back(best);
-        }
-      }
-      std::sort(out.begin(), out.end());
-      return out;
-    };
-    const auto a = rot(scene), b = rot(full);
-    std::vector<std::array<std::uint32_t, 18>> d;
-    std::set_symmetric_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(d));
-    std::fprintf(stderr, "final incremental %zu scratch %zu differ %zu\n", a.size(), b.size(), d.size());
-    if (FILE* f = std::fopen(std::getenv("SCRATCH"), "wb")) {
-      std::fwrite(a.data(), sizeof a[0], a.size(), f);
-      std::fclose(f);
-    }
-    if (FILE* f = std::fopen((std::string(std::getenv("SCRATCH")) + ".full").c_str(), "wb")) {
-      std::fwrite(b.data(), sizeof b[0], b.size(), f);
-      std::fclose(f);
-    }
-  }
     using core::percentile;
     const double updateP50 = percentile(update, 0.5), updateCpuP50 = percentile(updateCpu, 0.5);
     const double erodeP50 = percentile(erode, 0.5), erodeCpuP50 = percentile(erodeCpu, 0.5);
