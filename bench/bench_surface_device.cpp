@@ -39,6 +39,11 @@ double wallMs() {
 
 }  // namespace
 
+std::string scratchField(bool on, std::size_t differences) {
+  if (!on) return {};
+  return ", \"scratch_differences\": " + std::to_string(differences);
+}
+
 std::string checksumField(bool on, std::uint64_t sum) {
   if (!on) return {};
   char buf[64];
@@ -49,7 +54,7 @@ std::string checksumField(bool on, std::uint64_t sum) {
 
 int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double radiusMm,
                    double plungeMm, double plungeS, std::size_t rootsPerChunk, bool exactFaces,
-                   int frameSteps, bool checksum) {
+                   int frameSteps, bool checksum, bool scratchDiff) {
   render::BoneScene scene;
   scene.setSmoothCuts(!exactFaces);
   const double t0 = wallMs();
@@ -120,7 +125,7 @@ int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double
       "\"surface_update_ms_p50\": %.3f, \"surface_update_ms_p95\": %.3f, "
       "\"surface_update_cpu_ms_p50\": %.3f, \"surface_update_cpu_ms_p95\": %.3f, "
       "\"smooth_projections_p50\": %.0f, \"stale_smooth_cells\": %zu, "
-      "\"run_wall_s\": %.2f, \"run_cpu_s\": %.2f, \"removed_mm3\": %.2f%s}\n",
+      "\"run_wall_s\": %.2f, \"run_cpu_s\": %.2f, \"removed_mm3\": %.2f%s%s}\n",
       input.c_str(), radiusMm, plungeMm, plungeS, frameSteps, update.size(),
       static_cast<unsigned long long>(st.collisionSteps), static_cast<unsigned long long>(entries),
       static_cast<unsigned long long>(st.surfacesDropped), scene.surfaceProps().size(),
@@ -129,7 +134,9 @@ int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double
       percentile(updateCpu, 0.5), percentile(updateCpu, 0.95), percentile(projections, 0.5),
       scene.staleSmoothCells(), runWall / 1e3, runCpu / 1e3,
       volumeBefore - simulator.mesh().remainingVolumeMm3(),
-      checksumField(checksum, checksum ? surfaceChecksum(scene) : 0).c_str());
+      checksumField(checksum, checksum ? surfaceChecksum(scene) : 0).c_str(),
+      scratchField(scratchDiff, scratchDiff ? scratchDifferences(scene, simulator.mesh()) : 0)
+          .c_str());
   return 0;
 }
 

@@ -13,12 +13,15 @@ namespace tetdrill::bench {
 /// plungeS seconds through the haptics Simulator; prints one JSON line with the per-step
 /// render-cell surface update (BoneScene::updateCellsFrom from the step surfaces, the entries of
 /// frameSteps collision steps merged into one update, as the GUI's frame takes them); with
-/// `checksum`, also the final surface's fingerprint (bench_surface_checksum.h). Returns 0.
+/// `checksum`, also the final surface's fingerprint, with `scratchDiff` its difference from a
+/// from-scratch scene of the simulator's final mesh (bench_surface_checksum.h). Returns 0.
 int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double radiusMm,
                    double plungeMm, double plungeS, std::size_t rootsPerChunk, bool exactFaces,
-                   int frameSteps, bool checksum);
+                   int frameSteps, bool checksum, bool scratchDiff = false);
 
 /// `, "surface_checksum": "HEX"` when `on`, else empty (the JSON lines' last field).
 std::string checksumField(bool on, std::uint64_t sum);
+/// `, "scratch_differences": N` when `on`, else empty.
+std::string scratchField(bool on, std::size_t differences);
 
 }  // namespace tetdrill::bench

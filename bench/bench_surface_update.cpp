@@ -36,6 +36,9 @@ int main(int argc, char** argv) {
   // --no-reshade: re-extract the cells of corners whose normal or position changed (the update
   // before in-place shading; the same surface), for a comparison in one build.
   bool reshade = true;
+  // --scratch-diff: the final surface's difference from a from-scratch scene (JSON
+  // scratch_differences; bench_surface_checksum.h).
+  bool scratchDiff = false;
   double plungeMm = 12.0, plungeS = 2.0;
   int frameSteps = 8;
   int n = 0;
@@ -44,6 +47,8 @@ int main(int argc, char** argv) {
       exactFaces = true;
     } else if (std::string(argv[i]) == "--checksum") {
       checksum = true;
+    } else if (std::string(argv[i]) == "--scratch-diff") {
+      scratchDiff = true;
     } else if (std::string(argv[i]) == "--no-reshade") {
       reshade = false;
     } else if (std::string(argv[i]) == "--device") {
@@ -61,7 +66,8 @@ int main(int argc, char** argv) {
   argc = n;
   if (argc < 2) {
     std::cerr << "usage: tetdrill-render-bench MESH.vtu|cube12 [RADIUS_MM] [STEPS] "
-                 "[ROOTS_PER_CHUNK] [--exact-faces] [--checksum] [--no-reshade] [--device "
+                 "[ROOTS_PER_CHUNK] [--exact-faces] [--checksum] [--no-reshade] [--scratch-diff] "
+                 "[--device "
                  "[--plunge-mm MM] "
                  "[--plunge-s S] "
                  "[--frame-steps N]]\n";
@@ -78,7 +84,7 @@ int main(int argc, char** argv) {
         throw InputError(
             "--device: burr radius 0.5..5 mm, --plunge-mm and --plunge-s > 0, --frame-steps >= 1");
       return bench::runDeviceBench(argv[1], std::move(*in.mesh), r, plungeMm, plungeS, chunk,
-                                   exactFaces, frameSteps, checksum);
+                                   exactFaces, frameSteps, checksum, scratchDiff);
     }
     render::BoneScene scene;
     scene.setSmoothCuts(!exactFaces);
@@ -163,7 +169,7 @@ int main(int argc, char** argv) {
         "\"surface_update_cpu_ms_median\": %.3f, \"shaded_triangles_p50\": %.0f, "
         "\"corner_lookups_p50\": %.0f, \"dropped_inside_p50\": %.0f, "
         "\"projected_in_place_p50\": %.0f, \"moved_in_place_p50\": %.0f, "
-        "\"reshaded_in_place_p50\": %.0f, \"page_faults_p50\": %.0f%s}\n",
+        "\"reshaded_in_place_p50\": %.0f, \"page_faults_p50\": %.0f%s%s}\n",
         argv[1], r, update.size(), scene.surfaceProps().size(), exactFaces ? "false" : "true",
         setMs, scene.triangleCount(), changedP50, erodeP50, updateP50, percentile(update, 0.95),
         erodeCpuP50, updateCpuP50, percentile(updateCpu, 0.95), percentile(projected, 0.5),
@@ -171,7 +177,9 @@ int main(int argc, char** argv) {
         erodeCpuP50, updateCpuP50, percentile(shaded, 0.5), percentile(lookups, 0.5),
         percentile(dropped, 0.5), percentile(inPlace, 0.5), percentile(movedInPlace, 0.5),
         percentile(reshaded, 0.5), percentile(faults, 0.5),
-        bench::checksumField(checksum, sum).c_str());
+        bench::checksumField(checksum, sum).c_str(),
+        bench::scratchField(scratchDiff, scratchDiff ? bench::scratchDifferences(scene, mesh) : 0)
+            .c_str());
   } catch (const std::exception& e) {
     std::cerr << "tetdrill-render-bench: error: " << e.what() << "\n";
     return 2;
