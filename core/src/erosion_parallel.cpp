@@ -18,6 +18,14 @@ using namespace frontier;  // the frontier walk (erosion_walk.h) is what this fi
 // to apply (about 100 us of the box's apply pass: a VM's wake-up takes 50-100 us).
 inline constexpr std::size_t kPrewakeOps = 1500;
 
+// The thread that applies plans while the others plan (planAndApply): worker 1, which takes its
+// roots from the front of the near list, the first to be applied, so that it applies mostly its
+// own plans on the nodes its walk has just read. Thread 0 takes its roots from the back and
+// applies them (and whatever the applier left) after the join, on its own nodes too: the next
+// step's plans find their nodes in their own core's cache (when thread 0 applied every plan,
+// the worker's walk fetched each node it read from the other core and cost twice thread 0's).
+inline constexpr int kApplier = 1;
+
 namespace {
 
 std::atomic<std::size_t> gParallelMinRoots{kParallelMinRoots};  // walkParallel
@@ -242,7 +250,10 @@ Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip
   sc.guard.stop.store(false, std::memory_order_relaxed);
   sc.guard.reading.store(false, std::memory_order_relaxed);
   sc.failed.store(false, std::memory_order_relaxed);
-  for (std::size_t t = 1; t < sc.buffers.size(); ++t) sc.buffers[t].guard = &sc.guard;
+  // The applier (kApplier, a worker) reads the other workers' buffers while they still plan.
+  for (std::size_t t = 0; t < sc.buffers.size(); ++t) {
+    sc.buffers[t].guard = static_cast<int>(t) > kApplier ? &sc.guard : nullptr;
+  }
   if (gCheckEarlyBar.load(std::memory_order_relaxed)) checkEarlyBars(h);
   std::atomic<std::uint64_t> range{std::uint64_t{nearSize}};  // [0, near.size())
   EraseOnContact strategy;
@@ -258,7 +269,9 @@ Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip
   std::size_t bar = 0;
   bool stopped = false;
   std::size_t earlyLeft = gEarlyApplyLimit.load(std::memory_order_relaxed);
-  // Returns false when root `applied` must wait for more plans.
+  // Returns false when root `applied` must wait for more plans. Run by the applier alone, which
+  // stops at thread 0's first plan: thread 0 appends to its buffer until it has planned its last
+  // root, and applies its plans itself after the join.
   const auto applyEarly = [&h, &sc, &applied, &appliedWorkers, &donePrefix, &bar, &stopped,
                            &earlyLeft, nearSize]() {
     while (applied < nearSize && !stopped) {
@@ -269,6 +282,10 @@ Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip
       while (donePrefix < nearSize && sc.done[donePrefix].load(std::memory_order_acquire)) {
         ++donePrefix;
       }
+      if (applied < donePrefix && sc.roots[applied].buffer == 0) {
+        stopped = true;  // thread 0's plan: it and the rest are applied after the join
+        break;
+      }
       if (bar == 0) bar = earlyBar(h, applied);
       // Root near[applied] and its face neighbours (what its apply changes) are planned: no
       // worker reads them any more.
@@ -278,7 +295,8 @@ Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip
         stopped = true;
         break;
       }
-      if (rp.buffer != 0) {
+      const bool other = rp.buffer != kApplier;  // another worker's buffer, maybe still growing
+      if (other) {
         sc.guard.reading.store(true);
         if (sc.guard.stop.load()) {
           sc.guard.reading.store(false);
@@ -287,7 +305,7 @@ Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip
         }
       }
       applyPlan(h, h.near[applied], sc.buffers[static_cast<std::size_t>(rp.buffer)], rp, sc.vbase);
-      if (rp.buffer != 0) sc.guard.reading.store(false, std::memory_order_release);
+      if (other) sc.guard.reading.store(false, std::memory_order_release);
       appliedWorkers += rp.buffer != 0;
       ++applied;
       bar = 0;
@@ -314,7 +332,7 @@ Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip
               rp.end = buf.ops.size();
               rp.refines = buf.refines - refines0;
               sc.done[i].store(1, std::memory_order_release);
-              if (t == 0) applyEarly();
+              if (t == kApplier) applyEarly();
             }
           }
         } catch (...) {
@@ -322,16 +340,15 @@ Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip
           throw;
         }
         buf.visited = walk.visited;
-        if (t != 0) return;
         // Nothing left to take: the workers finish their last roots now and would then sleep
-        // through the rest of this apply (kWakeSpin); when this step was likely not the last
-        // parallel one (the last step's work, walkParallel), they spin for the next step's job
-        // instead (a VM's wake-up takes 50-100 us).
-        if (prewake) pool.prewake();
-        // Apply the workers' plans as they finish, until all are applied. A worker that has
-        // lost its core (a loaded machine) holds back every root after its own: after
-        // kDoneSpin without a plan to apply, the rest waits for the join (which blocks, and
-        // leaves this core to the worker).
+        // through thread 0's apply after the join (kWakeSpin); when this step was likely not the
+        // last parallel one (the last step's work, walkParallel), they spin for the next step's
+        // job instead (a VM's wake-up takes 50-100 us).
+        if (t == 0 && prewake) pool.prewake();
+        if (t != kApplier) return;
+        // The applier: apply the plans as they finish, up to thread 0's first. A planner that
+        // has lost its core (a loaded machine) holds back every root after its own: after
+        // kDoneSpin without a plan to apply, the rest waits for thread 0's apply after the join.
         auto since = std::chrono::steady_clock::now();
         std::size_t last = applied;
         for (int i = 0; applied < nearSize && !stopped && !applyEarly(); ++i) {

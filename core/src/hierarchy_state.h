@@ -50,8 +50,10 @@ inline constexpr std::uint32_t kBlockMask = 0x3FFFFFFFu;
 inline constexpr std::uint32_t kMayShow = 1u << 30;
 
 inline bool isInternal(std::uint32_t s) { return (s & kInternal) != 0; }
-inline bool isErased(std::uint32_t s) { return !isInternal(s) && (s & kErased) != 0; }
-inline bool isLiveLeaf(std::uint32_t s) { return !isInternal(s) && (s & kErased) == 0; }
+// One masked compare each, no short-circuit: the walk reads them for 8 children at a time, and
+// the branches that `!isInternal(s) && ...` compiled to were mispredicted.
+inline bool isErased(std::uint32_t s) { return (s & (kInternal | kErased)) == kErased; }
+inline bool isLiveLeaf(std::uint32_t s) { return (s & (kInternal | kErased)) == 0; }
 // Only live leaves with a visible face, and the internal nodes that may hold them, can show.
 inline bool mayShow(std::uint32_t s) {
   return isInternal(s) ? (s & kMayShow) != 0 : isLiveLeaf(s) && (s & kVisMask) != 0;
