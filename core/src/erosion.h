@@ -96,10 +96,11 @@ struct PlanOp {
   std::uint64_t slot;  // a pool slot, or a virtual one (kVirtual in erosion_walk.h)
   std::uint64_t index;
 };
-// Thread 0 applies the workers' finished plans while they still plan (erosion_parallel.cpp,
-// planAndApply): a worker's buffer must not move then. Before a worker's buffer grows, the worker
-// raises `stop` and waits while thread 0 is `reading` one of its plans; thread 0 raises `reading`
-// before such an apply and, when it sees `stop`, applies no more of the workers' plans this step.
+// The applier (worker 1) applies the other workers' finished plans while they still plan
+// (erosion_parallel.cpp, planAndApply): their buffers must not move then. Before such a worker's
+// buffer grows, the worker raises `stop` and waits while the applier is `reading` one of its
+// plans; the applier raises `reading` before such an apply and, when it sees `stop`, applies no
+// more plans this step (thread 0 applies the rest after the join).
 // Both sides are seq_cst (a store then a load of the other's flag: at least one sees the other).
 struct PlanGuard {
   std::atomic<bool> stop{false};
@@ -119,7 +120,7 @@ struct alignas(64) PlanBuffer {
   std::uint64_t largestRoot = 0;  // the most nodes one root's plan visited
   std::uint64_t changes = 0;      // kRefine and kTake ops
   std::uint64_t refines = 0;      // kRefine ops
-  PlanGuard* guard = nullptr;     // a worker's buffer: its growth waits for thread 0's reads
+  PlanGuard* guard = nullptr;     // a worker's buffer: its growth waits for the applier's reads
   void add(PlanOp::Kind kind, std::uint64_t slot, std::uint64_t index, int depth,
            const std::array<NbRef, 4>* nb) {
     if (guard && (ops.size() == ops.capacity() || (nb && refs.size() == refs.capacity())))
@@ -202,9 +203,13 @@ std::uint64_t lastStepWorkForTest(std::uint64_t* walked = nullptr);
 // *workers (if not null): of those, the roots a worker planned.
 std::size_t setEarlyApplyLimitForTest(std::size_t roots);
 std::uint64_t earlyAppliedRootsForTest(std::uint64_t* workers = nullptr);
+// Test hook (process-wide): the roots of parallel steps applied by the thread that planned them
+// so far, and in *all (if not null) every root of those steps (planAndApply: worker 1 applies its
+// own plans early, thread 0 its own after the join).
+std::uint64_t ownAppliedRootsForTest(std::uint64_t* all = nullptr);
 // Test hooks (process-wide): with it on (returns the previous setting), every parallel step
-// starts with plan buffers of no capacity, so the workers' buffers grow while thread 0 applies
-// their plans (PlanGuard); the steps in which a worker's buffer grew so far.
+// starts with plan buffers of no capacity, so the workers' buffers grow while the applier (worker
+// 1) applies another worker's plans (PlanGuard); the steps in which a worker's buffer grew so far.
 bool setShrinkPlanBuffersForTest(bool on);
 std::uint64_t planBufferGrowStopsForTest();
 // Test hooks (process-wide): with the check on (returns the previous setting), every parallel

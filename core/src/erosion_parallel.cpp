@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 // The parallel erosion step (ErosionParams::threads > 1): the roots near the tool are planned on
-// the pool (erosion_threads.h) with the walk in plan mode (erosion_walk.h) and applied by thread 0
-// alone, in root order: while the workers plan, as their plans complete, and after the join.
+// the pool (erosion_threads.h) with the walk in plan mode (erosion_walk.h) and applied one at a
+// time in root order: by worker 1 while the others plan, as their plans complete, up to thread
+// 0's first, then by thread 0 after the join.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -37,10 +38,15 @@ std::atomic<std::size_t> gEarlyApplyLimit{~std::size_t{0}};     // per step (tes
 std::atomic<std::uint64_t> gEarlyApplied{0};                    // roots applied early
 std::atomic<std::uint64_t> gEarlyAppliedWorkers{0};             // of them, workers' plans
 std::atomic<std::uint64_t> gGuardStops{0};                      // steps a worker's buffer grew in
+std::atomic<std::uint64_t> gOwnApplied{0};   // roots applied by the thread that planned them
+std::atomic<std::uint64_t> gParallelRoots{0};  // roots of the parallel steps
 std::atomic<bool> gShrinkPlanBuffers{false};                    // per step (test hook)
 std::atomic<bool> gCheckEarlyBar{false};                        // earlyBarMismatchesForTest
 std::atomic<std::uint64_t> gEarlyBarChecks{0};
 std::atomic<std::uint64_t> gEarlyBarMismatches{0};
+
+// How far ahead applyPlan asks the cache for an op's node and neighbours.
+inline constexpr std::size_t kApplyAhead = 6;
 
 // The serial pass of a parallel step: root r's plan, applied as the serial walk would have
 // changed the state (the same calls in the same order).
@@ -54,6 +60,12 @@ void applyPlan(HierarchyState& h, std::uint32_t r, const PlanBuffer& b, const Ro
   };
   for (std::size_t i = rp.begin; i < rp.end; ++i) {
     const PlanOp& op = b.ops[i];
+    if (i + kApplyAhead < rp.end) {
+      // A hint only: the node and neighbours an op a few ahead reads, planned a while ago.
+      const PlanOp& ahead = b.ops[i + kApplyAhead];
+      if (!(ahead.slot & kVirtual)) __builtin_prefetch(h.pool.data() + ahead.slot);
+      __builtin_prefetch(b.refs.data() + ahead.refs);
+    }
     const std::uint64_t slot = real(op.slot);
     switch (op.kind) {
       case PlanOp::kRefine:
@@ -209,13 +221,15 @@ void walkRoot(FrontierWalk<EraseOnContact, kPlan>& walk, HierarchyState& h,
 
 // A plain step on params.threads threads: the roots near the tool are planned in parallel
 // (read-only; the workers take them from the front of h.near, thread 0 from the back, each as it
-// becomes free), and thread 0 alone applies the plans in the order of h.near (the workers' as they
-// complete, between its own roots and after it has taken its last, then the rest after the
-// join), so the state is byte for byte that of the serial walk whatever the thread count or the
-// timing (tests/core/test_parallel_erosion.cpp, test_apply14_worker_plans.cpp). Session 12's
-// order (thread 0 from the front, applying only its own plans early) left ~3/4 of the ops to a
-// serial apply after the join while the worker idled; now thread 0 applies while the workers plan
-// and what is left after the join is mostly thread 0's own plans, in its own cache.
+// becomes free) and applied in the order of h.near, so the state is byte for byte that of the
+// serial walk whatever the thread count or the timing (tests/core/test_parallel_erosion.cpp,
+// test_apply14_worker_plans.cpp). Worker 1 (kApplier) applies the plans as they complete, between
+// its own roots and after it has taken its last, up to thread 0's first plan; thread 0 applies
+// the rest after the join. So on 2 threads each thread applies its own plans, on the nodes its
+// walk has just read, and the next step's walk finds them in its own cache. Session 14's order
+// (thread 0 applied every plan, the workers' while they planned) made the worker's walk fetch
+// its nodes from the other core: it cost twice thread 0's, and 2 threads were slower than 1 on
+// the session-15/16 VM (box: 2.14 against 2.33 real-time factor; now 2.50).
 Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip,
                     bool planes) {
   const int n = h.params.threads;
@@ -265,6 +279,7 @@ Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip
   // grew, or a worker failed).
   std::size_t applied = 0;
   std::size_t appliedWorkers = 0;  // of them, workers' plans
+  std::size_t ownApplied = 0;      // roots applied by the thread that planned them
   std::size_t donePrefix = 0;
   std::size_t bar = 0;
   bool stopped = false;
@@ -272,8 +287,8 @@ Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip
   // Returns false when root `applied` must wait for more plans. Run by the applier alone, which
   // stops at thread 0's first plan: thread 0 appends to its buffer until it has planned its last
   // root, and applies its plans itself after the join.
-  const auto applyEarly = [&h, &sc, &applied, &appliedWorkers, &donePrefix, &bar, &stopped,
-                           &earlyLeft, nearSize]() {
+  const auto applyEarly = [&h, &sc, &applied, &appliedWorkers, &ownApplied, &donePrefix, &bar,
+                           &stopped, &earlyLeft, nearSize]() {
     while (applied < nearSize && !stopped) {
       if (earlyLeft == 0) {
         stopped = true;
@@ -307,6 +322,7 @@ Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip
       applyPlan(h, h.near[applied], sc.buffers[static_cast<std::size_t>(rp.buffer)], rp, sc.vbase);
       if (other) sc.guard.reading.store(false, std::memory_order_release);
       appliedWorkers += rp.buffer != 0;
+      ownApplied += rp.buffer == kApplier;
       ++applied;
       bar = 0;
       --earlyLeft;
@@ -391,8 +407,11 @@ Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip
       prewoken = true;
     }
     applyPlan(h, h.near[i], sc.buffers[static_cast<std::size_t>(rp.buffer)], rp, sc.vbase);
+    ownApplied += rp.buffer == 0;
     left -= rp.end - rp.begin;
   }
+  gOwnApplied.fetch_add(ownApplied, std::memory_order_relaxed);
+  gParallelRoots.fetch_add(nearSize, std::memory_order_relaxed);
   gParallelSteps.fetch_add(1, std::memory_order_relaxed);
   return w;
 }
@@ -448,6 +467,10 @@ std::uint64_t earlyAppliedRootsForTest(std::uint64_t* workers) {
 }
 bool setShrinkPlanBuffersForTest(bool on) { return gShrinkPlanBuffers.exchange(on); }
 std::uint64_t planBufferGrowStopsForTest() { return gGuardStops.load(); }
+std::uint64_t ownAppliedRootsForTest(std::uint64_t* all) {
+  if (all) *all = gParallelRoots.load();
+  return gOwnApplied.load();
+}
 bool setEarlyBarCheckForTest(bool on) { return gCheckEarlyBar.exchange(on); }
 std::uint64_t earlyBarMismatchesForTest(std::uint64_t* checked) {
   if (checked) *checked = gEarlyBarChecks.load();

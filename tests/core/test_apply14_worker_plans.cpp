@@ -123,3 +123,47 @@ TEST(Apply14, WorkersPlansAppliedEarlyGiveTheSerialBytes) {
 
 }  // namespace
 }  // namespace tetdrill
+
+namespace tetdrill {
+namespace {
+
+// Session 16: on 2 threads each thread applies its own plans (worker 1, which plans from the
+// front of the near list, while it plans; thread 0 after the join), on the nodes its walk has
+// just read. The bytes are the serial walk's, the worker's plans are applied early, and nearly
+// every root is applied by the thread that planned it (with thread 0 applying every plan, as in
+// session 14, about half of them were not).
+TEST(Apply16, OnTwoThreadsEachThreadAppliesItsOwnPlans) {
+  std::uint64_t all0 = 0, workers0 = 0;
+  const std::uint64_t own0 = core::hierarchy::ownAppliedRootsForTest(&all0);
+  core::hierarchy::earlyAppliedRootsForTest(&workers0);
+  const std::uint64_t steps0 = core::hierarchy::parallelStepsForTest();
+  {
+    const EveryStepParallel on(false);
+    for (const PathCase& c : cases14()) {
+      core::ErosionParams pn = c.params;
+      pn.threads = 2;
+      core::HierarchicalMesh serial(c.mesh, c.params);
+      core::HierarchicalMesh parallel(c.mesh, pn);
+      const auto path = handPath(90, c.lo, c.hi, c.rMin, c.rMax, 7);
+      for (std::size_t i = 0; i < path.size(); ++i) {
+        const std::string where = c.name + " step " + std::to_string(i);
+        expectSameStep14(parallel.erode(path[i]), serial.erode(path[i]), where);
+        if (HasFailure()) return;
+      }
+      expectSameState14(parallel, serial, c.name);
+      if (HasFailure()) return;
+    }
+  }
+  std::uint64_t all1 = 0, workers1 = 0;
+  const std::uint64_t own = core::hierarchy::ownAppliedRootsForTest(&all1) - own0;
+  const std::uint64_t all = all1 - all0;
+  core::hierarchy::earlyAppliedRootsForTest(&workers1);
+  const std::uint64_t parallelSteps = core::hierarchy::parallelStepsForTest() - steps0;
+  EXPECT_GT(workers1 - workers0, parallelSteps);
+  // Measured: 97 % (session 14's order: 79 %). A root is applied by the other thread only when
+  // the applier stops early (the pool's capacity, a growing buffer, a planner without its core).
+  EXPECT_GE(static_cast<double>(own), 0.88 * static_cast<double>(all)) << own << " of " << all;
+}
+
+}  // namespace
+}  // namespace tetdrill
