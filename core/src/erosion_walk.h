@@ -226,8 +226,11 @@ class FrontierWalk {
                   << kLevelShift |
               d;
     }
-    if (base & kVirtual) {
-      if constexpr (kPlan) plan_->add(PlanOp::kPlane, base, plane, 0, nullptr);
+    if constexpr (kPlan) {
+      // A plan writes nothing shared, a real block's plane neither: planes of nearby blocks share
+      // cache lines, and the applier writes them while the others plan (same bytes, +1 % on the
+      // box at 2 threads). The walk never reads a plane it stored in the same step.
+      plan_->add(PlanOp::kPlane, base, plane, 0, nullptr);
       return;
     }
     h_.planes[(base - h_.nRoots()) >> 3] = plane;
