@@ -35,7 +35,7 @@ struct LazyRefs {
   LazyRefs() {}  // NOLINT(modernize-use-equals-default): `own` stays uninitialized
   const std::array<NbRef, 4>& get(std::uint32_t r) {
     if (parent) {
-      for (int k = 0; k < 4; ++k) childRefInto(own[k], *parent, r, parentIdx, child, k);
+      childRefsInto(own, *parent, r, parentIdx, child);
       parent = nullptr;
     }
     return own;

@@ -69,6 +69,72 @@ inline void childRefInto(NbRef& ref, const std::array<NbRef, 4>& parentRefs, std
   ref.vmap = link.vmap;
   ref.index = scheme::childIndex(p.index, link.child);
 }
+// The parent face that face f of child c lies on, or -1 inside the parent (ChildFace::parentFace,
+// at compile time: a face lies on parent face g iff none of its 3 points touches vertex g).
+constexpr int childParentFace(int c, int f) {
+  int on = -1;
+  for (int g = 0; g < 4; ++g) {
+    bool all = true;
+    for (int k = 0; k < 4; ++k) {
+      const scheme::VertexPair v = scheme::kChildVertices[static_cast<std::size_t>(c)]
+                                                         [static_cast<std::size_t>(k)];
+      if (k != f && (v.a == g || v.b == g)) all = false;
+    }
+    if (all) on = g;
+  }
+  return on;
+}
+// childRefInto with the child and the face known at compile time: whether the face lies inside
+// the parent is then no branch (childRefsInto).
+template <int C, int F>
+inline void childRefIntoFixed(NbRef& ref, const std::array<NbRef, 4>& parentRefs,
+                              std::uint32_t ourRoot, std::uint64_t parentIdx) {
+  constexpr int kParentFace = childParentFace(C, F);
+  if constexpr (kParentFace < 0) {
+    const scheme::ChildFace& cf = kTab.childFace[C][F];
+    ref.root = ourRoot;
+    ref.face = cf.siblingMap[F];
+    ref.vmap = cf.siblingMap;
+    ref.index = scheme::childIndex(parentIdx, cf.sibling);
+  } else {
+    const NbRef& p = parentRefs[kParentFace];
+    if (p.root == kNoTet) {
+      ref.root = kNoTet;  // a boundary ref, as NbRef{}
+      ref.face = 0;
+      ref.vmap = {};
+      ref.index = 0;
+      return;
+    }
+    const scheme::CrossLink& link = crossLink(scheme::vmapCode(p.vmap), C, F);
+    ref.root = p.root;
+    ref.face = link.vmap[F];
+    ref.vmap = link.vmap;
+    ref.index = scheme::childIndex(p.index, link.child);
+  }
+}
+template <int C>
+inline void childRefsIntoFixed(std::array<NbRef, 4>& out, const std::array<NbRef, 4>& parentRefs,
+                               std::uint32_t ourRoot, std::uint64_t parentIdx) {
+  childRefIntoFixed<C, 0>(out[0], parentRefs, ourRoot, parentIdx);
+  childRefIntoFixed<C, 1>(out[1], parentRefs, ourRoot, parentIdx);
+  childRefIntoFixed<C, 2>(out[2], parentRefs, ourRoot, parentIdx);
+  childRefIntoFixed<C, 3>(out[3], parentRefs, ourRoot, parentIdx);
+}
+// The 4 same-level neighbours of child c, as childRefInto for f = 0..3 gives them, with one
+// switch on c instead of a branch per face.
+inline void childRefsInto(std::array<NbRef, 4>& out, const std::array<NbRef, 4>& parentRefs,
+                          std::uint32_t ourRoot, std::uint64_t parentIdx, int c) {
+  switch (c) {
+    case 0: childRefsIntoFixed<0>(out, parentRefs, ourRoot, parentIdx); break;
+    case 1: childRefsIntoFixed<1>(out, parentRefs, ourRoot, parentIdx); break;
+    case 2: childRefsIntoFixed<2>(out, parentRefs, ourRoot, parentIdx); break;
+    case 3: childRefsIntoFixed<3>(out, parentRefs, ourRoot, parentIdx); break;
+    case 4: childRefsIntoFixed<4>(out, parentRefs, ourRoot, parentIdx); break;
+    case 5: childRefsIntoFixed<5>(out, parentRefs, ourRoot, parentIdx); break;
+    case 6: childRefsIntoFixed<6>(out, parentRefs, ourRoot, parentIdx); break;
+    default: childRefsIntoFixed<7>(out, parentRefs, ourRoot, parentIdx); break;
+  }
+}
 inline NbRef childRef(const std::array<NbRef, 4>& parentRefs, std::uint32_t ourRoot,
                       std::uint64_t parentIdx, int c, int f) {
   NbRef ref;
