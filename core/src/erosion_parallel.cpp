@@ -38,10 +38,10 @@ std::atomic<std::size_t> gEarlyApplyLimit{~std::size_t{0}};     // per step (tes
 std::atomic<std::uint64_t> gEarlyApplied{0};                    // roots applied early
 std::atomic<std::uint64_t> gEarlyAppliedWorkers{0};             // of them, workers' plans
 std::atomic<std::uint64_t> gGuardStops{0};                      // steps a worker's buffer grew in
-std::atomic<std::uint64_t> gOwnApplied{0};   // roots applied by the thread that planned them
+std::atomic<std::uint64_t> gOwnApplied{0};     // roots applied by the thread that planned them
 std::atomic<std::uint64_t> gParallelRoots{0};  // roots of the parallel steps
-std::atomic<bool> gShrinkPlanBuffers{false};                    // per step (test hook)
-std::atomic<bool> gCheckEarlyBar{false};                        // earlyBarMismatchesForTest
+std::atomic<bool> gShrinkPlanBuffers{false};   // per step (test hook)
+std::atomic<bool> gCheckEarlyBar{false};       // earlyBarMismatchesForTest
 std::atomic<std::uint64_t> gEarlyBarChecks{0};
 std::atomic<std::uint64_t> gEarlyBarMismatches{0};
 

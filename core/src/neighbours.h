@@ -76,8 +76,8 @@ constexpr int childParentFace(int c, int f) {
   for (int g = 0; g < 4; ++g) {
     bool all = true;
     for (int k = 0; k < 4; ++k) {
-      const scheme::VertexPair v = scheme::kChildVertices[static_cast<std::size_t>(c)]
-                                                         [static_cast<std::size_t>(k)];
+      const scheme::VertexPair v =
+          scheme::kChildVertices[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)];
       if (k != f && (v.a == g || v.b == g)) all = false;
     }
     if (all) on = g;
@@ -125,14 +125,30 @@ inline void childRefsIntoFixed(std::array<NbRef, 4>& out, const std::array<NbRef
 inline void childRefsInto(std::array<NbRef, 4>& out, const std::array<NbRef, 4>& parentRefs,
                           std::uint32_t ourRoot, std::uint64_t parentIdx, int c) {
   switch (c) {
-    case 0: childRefsIntoFixed<0>(out, parentRefs, ourRoot, parentIdx); break;
-    case 1: childRefsIntoFixed<1>(out, parentRefs, ourRoot, parentIdx); break;
-    case 2: childRefsIntoFixed<2>(out, parentRefs, ourRoot, parentIdx); break;
-    case 3: childRefsIntoFixed<3>(out, parentRefs, ourRoot, parentIdx); break;
-    case 4: childRefsIntoFixed<4>(out, parentRefs, ourRoot, parentIdx); break;
-    case 5: childRefsIntoFixed<5>(out, parentRefs, ourRoot, parentIdx); break;
-    case 6: childRefsIntoFixed<6>(out, parentRefs, ourRoot, parentIdx); break;
-    default: childRefsIntoFixed<7>(out, parentRefs, ourRoot, parentIdx); break;
+    case 0:
+      childRefsIntoFixed<0>(out, parentRefs, ourRoot, parentIdx);
+      break;
+    case 1:
+      childRefsIntoFixed<1>(out, parentRefs, ourRoot, parentIdx);
+      break;
+    case 2:
+      childRefsIntoFixed<2>(out, parentRefs, ourRoot, parentIdx);
+      break;
+    case 3:
+      childRefsIntoFixed<3>(out, parentRefs, ourRoot, parentIdx);
+      break;
+    case 4:
+      childRefsIntoFixed<4>(out, parentRefs, ourRoot, parentIdx);
+      break;
+    case 5:
+      childRefsIntoFixed<5>(out, parentRefs, ourRoot, parentIdx);
+      break;
+    case 6:
+      childRefsIntoFixed<6>(out, parentRefs, ourRoot, parentIdx);
+      break;
+    default:
+      childRefsIntoFixed<7>(out, parentRefs, ourRoot, parentIdx);
+      break;
   }
 }
 inline NbRef childRef(const std::array<NbRef, 4>& parentRefs, std::uint32_t ourRoot,
