@@ -27,6 +27,7 @@
 
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/core/mix64.h"
 #include "tetdrill/core/percentile.h"
 #include "tetdrill/core/smooth_surface.h"
 #include "tetdrill/render/bone_scene.h"
@@ -47,13 +48,7 @@ std::uint64_t bitsOf(double x) {
   return u;
 }
 
-std::uint64_t mix(std::uint64_t x) {
-  x ^= x >> 30;
-  x *= 0xBF58476D1CE4E5B9ull;
-  x ^= x >> 27;
-  x *= 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+using core::mix64;
 
 double cpuNs() {
   timespec ts{};
@@ -70,8 +65,8 @@ class NewCorners : public core::VisibleTriangleSink {
   void add(const core::VisibleTriangle& t) override {
     for (int k = 0; k < 3; ++k) {
       const core::Vec3& p = t.corners[k];
-      const std::uint64_t key =
-          mix(bitsOf(p[0]) ^ mix(bitsOf(p[1]) ^ mix(bitsOf(p[2]) ^ (std::uint64_t{t.root} << 1))));
+      const std::uint64_t key = mix64(
+          bitsOf(p[0]) ^ mix64(bitsOf(p[1]) ^ mix64(bitsOf(p[2]) ^ (std::uint64_t{t.root} << 1))));
       if (!seen_.insert(key).second) continue;
       // As the renderer: recomputed weights snapped to exact zeros.
       std::array<double, 4> b = t.bary[k];
@@ -149,7 +144,8 @@ int main(int argc, char** argv) {
           core::Vec3 p = k.p;
           double guard = -1e300;
           moved += proj.move(p, k.c, false, &guard) ? 1 : 0;
-          sum += mix(bitsOf(p[0]) ^ mix(bitsOf(p[1]) ^ mix(bitsOf(p[2]) ^ mix(bitsOf(guard)))));
+          sum += mix64(bitsOf(p[0]) ^
+                       mix64(bitsOf(p[1]) ^ mix64(bitsOf(p[2]) ^ mix64(bitsOf(guard)))));
         }
         ns += cpuNs() - t0;
         n += perStep[s].size();

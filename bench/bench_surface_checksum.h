@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "tetdrill/core/hierarchical_mesh.h"
+#include "tetdrill/core/mix64.h"
 #include "tetdrill/render/bone_scene.h"
 
 #include <vtkActor.h>
@@ -54,13 +55,6 @@ void forEachShownTriangle(const render::BoneScene& scene, const F& f) {
 /// hashed per triangle and summed: independent of the order of chunks and triangles, changed by
 /// any bit of any corner or normal.
 inline std::uint64_t surfaceChecksum(const render::BoneScene& scene) {
-  auto mix = [](std::uint64_t x) {
-    x ^= x >> 30;
-    x *= 0xBF58476D1CE4E5B9ull;
-    x ^= x >> 27;
-    x *= 0x94D049BB133111EBull;
-    return x ^ (x >> 31);
-  };
   std::uint64_t sum = 0;
   forEachShownTriangle(scene, [&](const float* pos, const float* nrm) {
     std::uint64_t h = 0x9E3779B97F4A7C15ull;
@@ -68,7 +62,7 @@ inline std::uint64_t surfaceChecksum(const render::BoneScene& scene) {
       std::uint32_t a = 0, b = 0;
       std::memcpy(&a, &pos[i], 4);
       std::memcpy(&b, &nrm[i], 4);
-      h = mix(h ^ ((std::uint64_t{a} << 32) | b));
+      h = core::mix64(h ^ ((std::uint64_t{a} << 32) | b));
     }
     sum += h;
   });

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 #include "tetdrill/render/surface_shading.h"
 
+#include "tetdrill/core/mix64.h"
 #include "tetdrill/core/subdivision_scheme.h"
 #include "tetdrill/core/vec3.h"
 
@@ -25,15 +26,9 @@ struct PointKeyHash {
     std::uint64_t h[3];
     std::memcpy(h, c, sizeof h);
     // Lattice points have mostly zero low mantissa bits and the tables mask the low bits: each
-    // word goes through a full 64-bit mixer (splitmix64's finaliser).
-    auto mix = [](std::uint64_t x) {
-      x ^= x >> 30;
-      x *= 0xBF58476D1CE4E5B9ull;
-      x ^= x >> 27;
-      x *= 0x94D049BB133111EBull;
-      return x ^ (x >> 31);
-    };
-    return static_cast<std::size_t>(mix(mix(mix(h[0]) ^ h[1]) ^ h[2]));
+    // word goes through a full 64-bit mixer.
+    using core::mix64;
+    return static_cast<std::size_t>(mix64(mix64(mix64(h[0]) ^ h[1]) ^ h[2]));
   }
 };
 

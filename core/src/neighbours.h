@@ -43,19 +43,18 @@ inline const scheme::CrossLink& crossLink(std::uint8_t pvmapCode, int c, int f) 
                      static_cast<std::size_t>(f)];
 }
 
-// Written in place, field by field (LazyRefs fills its refs so): a ref built aside and copied
-// whole made every later read of it wait for the partial stores (store-to-load forwarding).
-inline void childRefInto(NbRef& ref, const std::array<NbRef, 4>& parentRefs, std::uint32_t ourRoot,
-                         std::uint64_t parentIdx, int c, int f) {
-  const scheme::ChildFace& cf = kTab.childFace[c][f];
-  if (cf.parentFace < 0) {
-    ref.root = ourRoot;
-    ref.face = cf.siblingMap[f];
-    ref.vmap = cf.siblingMap;
-    ref.index = scheme::childIndex(parentIdx, cf.sibling);
-    return;
-  }
-  const NbRef& p = parentRefs[cf.parentFace];
+// The two cases of a child's ref across face f, written in place, field by field (LazyRefs fills
+// its refs so): a ref built aside and copied whole made every later read of it wait for the
+// partial stores (store-to-load forwarding). Inside the parent: the sibling sharing the face.
+inline void siblingRefInto(NbRef& ref, const scheme::ChildFace& cf, std::uint32_t ourRoot,
+                           std::uint64_t parentIdx, int f) {
+  ref.root = ourRoot;
+  ref.face = cf.siblingMap[static_cast<std::size_t>(f)];
+  ref.vmap = cf.siblingMap;
+  ref.index = scheme::childIndex(parentIdx, cf.sibling);
+}
+// On the parent's face whose neighbour is p: a child of p, or the mesh boundary.
+inline void crossRefInto(NbRef& ref, const NbRef& p, int c, int f) {
   if (p.root == kNoTet) {
     ref.root = kNoTet;  // a boundary ref, as NbRef{}
     ref.face = 0;
@@ -65,9 +64,20 @@ inline void childRefInto(NbRef& ref, const std::array<NbRef, 4>& parentRefs, std
   }
   const scheme::CrossLink& link = crossLink(scheme::vmapCode(p.vmap), c, f);
   ref.root = p.root;
-  ref.face = link.vmap[f];
+  ref.face = link.vmap[static_cast<std::size_t>(f)];
   ref.vmap = link.vmap;
   ref.index = scheme::childIndex(p.index, link.child);
+}
+
+// Same-level neighbour of child c across its face f, from the parent's neighbours.
+inline void childRefInto(NbRef& ref, const std::array<NbRef, 4>& parentRefs, std::uint32_t ourRoot,
+                         std::uint64_t parentIdx, int c, int f) {
+  const scheme::ChildFace& cf = kTab.childFace[c][f];
+  if (cf.parentFace < 0) {
+    siblingRefInto(ref, cf, ourRoot, parentIdx, f);
+  } else {
+    crossRefInto(ref, parentRefs[static_cast<std::size_t>(cf.parentFace)], c, f);
+  }
 }
 // The parent face that face f of child c lies on, or -1 inside the parent (ChildFace::parentFace,
 // at compile time: a face lies on parent face g iff none of its 3 points touches vertex g).
@@ -91,25 +101,9 @@ inline void childRefIntoFixed(NbRef& ref, const std::array<NbRef, 4>& parentRefs
                               std::uint32_t ourRoot, std::uint64_t parentIdx) {
   constexpr int kParentFace = childParentFace(C, F);
   if constexpr (kParentFace < 0) {
-    const scheme::ChildFace& cf = kTab.childFace[C][F];
-    ref.root = ourRoot;
-    ref.face = cf.siblingMap[F];
-    ref.vmap = cf.siblingMap;
-    ref.index = scheme::childIndex(parentIdx, cf.sibling);
+    siblingRefInto(ref, kTab.childFace[C][F], ourRoot, parentIdx, F);
   } else {
-    const NbRef& p = parentRefs[kParentFace];
-    if (p.root == kNoTet) {
-      ref.root = kNoTet;  // a boundary ref, as NbRef{}
-      ref.face = 0;
-      ref.vmap = {};
-      ref.index = 0;
-      return;
-    }
-    const scheme::CrossLink& link = crossLink(scheme::vmapCode(p.vmap), C, F);
-    ref.root = p.root;
-    ref.face = link.vmap[F];
-    ref.vmap = link.vmap;
-    ref.index = scheme::childIndex(p.index, link.child);
+    crossRefInto(ref, parentRefs[kParentFace], C, F);
   }
 }
 template <int C>
@@ -121,35 +115,22 @@ inline void childRefsIntoFixed(std::array<NbRef, 4>& out, const std::array<NbRef
   childRefIntoFixed<C, 3>(out[3], parentRefs, ourRoot, parentIdx);
 }
 // The 4 same-level neighbours of child c, as childRefInto for f = 0..3 gives them, with one
-// switch on c instead of a branch per face.
+// switch on c instead of a branch per face (a compiled jump table: a fold of 8 tests of c was
+// 3 % slower on the box).
 inline void childRefsInto(std::array<NbRef, 4>& out, const std::array<NbRef, 4>& parentRefs,
                           std::uint32_t ourRoot, std::uint64_t parentIdx, int c) {
+  // clang-format off
   switch (c) {
-    case 0:
-      childRefsIntoFixed<0>(out, parentRefs, ourRoot, parentIdx);
-      break;
-    case 1:
-      childRefsIntoFixed<1>(out, parentRefs, ourRoot, parentIdx);
-      break;
-    case 2:
-      childRefsIntoFixed<2>(out, parentRefs, ourRoot, parentIdx);
-      break;
-    case 3:
-      childRefsIntoFixed<3>(out, parentRefs, ourRoot, parentIdx);
-      break;
-    case 4:
-      childRefsIntoFixed<4>(out, parentRefs, ourRoot, parentIdx);
-      break;
-    case 5:
-      childRefsIntoFixed<5>(out, parentRefs, ourRoot, parentIdx);
-      break;
-    case 6:
-      childRefsIntoFixed<6>(out, parentRefs, ourRoot, parentIdx);
-      break;
-    default:
-      childRefsIntoFixed<7>(out, parentRefs, ourRoot, parentIdx);
-      break;
+    case 0: return childRefsIntoFixed<0>(out, parentRefs, ourRoot, parentIdx);
+    case 1: return childRefsIntoFixed<1>(out, parentRefs, ourRoot, parentIdx);
+    case 2: return childRefsIntoFixed<2>(out, parentRefs, ourRoot, parentIdx);
+    case 3: return childRefsIntoFixed<3>(out, parentRefs, ourRoot, parentIdx);
+    case 4: return childRefsIntoFixed<4>(out, parentRefs, ourRoot, parentIdx);
+    case 5: return childRefsIntoFixed<5>(out, parentRefs, ourRoot, parentIdx);
+    case 6: return childRefsIntoFixed<6>(out, parentRefs, ourRoot, parentIdx);
+    default: return childRefsIntoFixed<7>(out, parentRefs, ourRoot, parentIdx);
   }
+  // clang-format on
 }
 inline NbRef childRef(const std::array<NbRef, 4>& parentRefs, std::uint32_t ourRoot,
                       std::uint64_t parentIdx, int c, int f) {
