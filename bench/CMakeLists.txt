@@ -10,6 +10,11 @@ if(TARGET tetdrill_io)  # --mesh-file (real bones, issue 10)
   target_link_libraries(bench_erosion PRIVATE tetdrill_io)
 endif()
 
+# bench_pingpong: the round trip of a cache line between two threads (the dev VM's two modes,
+# which decide whether a second erosion thread pays; issue 10). JSON.
+add_executable(bench_pingpong bench_pingpong.cpp)
+target_link_libraries(bench_pingpong PRIVATE Threads::Threads tetdrill_build_options)
+
 # bench_budget: erosion steps under an energy budget (material resistance), a device-like plunge,
 # microseconds per step. Prints JSON.
 add_executable(bench_budget bench_budget.cpp)
