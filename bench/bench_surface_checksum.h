@@ -69,11 +69,17 @@ inline std::uint64_t surfaceChecksum(const render::BoneScene& scene) {
   return sum;
 }
 
+/// --scratch-diff: how a scene differs from one built from scratch.
+struct ScratchDiff {
+  std::size_t differences = 0;  ///< triangles the two do not share (both ways)
+  std::size_t triangles = 0;    ///< shown by the from-scratch scene
+};
+
 /// --scratch-diff: the triangles that `scene` and a scene built from scratch from its capsules
 /// on `mesh` do not share (both ways), each compared bit for bit as the least rotation of its
 /// corners (position then normal per corner, the winding kept). 0: the incremental update
 /// shows what a fresh extraction would.
-inline std::size_t scratchDifferences(const render::BoneScene& scene,
+inline ScratchDiff scratchDifferences(const render::BoneScene& scene,
                                       const core::HierarchicalMesh& mesh) {
   render::BoneScene full;
   full.setSmoothCuts(scene.smoothCuts());
@@ -101,7 +107,7 @@ inline std::size_t scratchDifferences(const render::BoneScene& scene,
   const std::vector<Bits> a = bits(scene), b = bits(full);
   std::vector<Bits> d;
   std::set_symmetric_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(d));
-  return d.size();
+  return {d.size(), b.size()};
 }
 
 }  // namespace tetdrill::bench

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -39,9 +40,10 @@ double wallMs() {
 
 }  // namespace
 
-std::string scratchField(bool on, std::size_t differences) {
+std::string scratchField(bool on, std::size_t differences, std::size_t scratchTriangles) {
   if (!on) return {};
-  return ", \"scratch_differences\": " + std::to_string(differences);
+  return ", \"scratch_differences\": " + std::to_string(differences) +
+         ", \"scratch_triangles\": " + std::to_string(scratchTriangles);
 }
 
 std::string checksumField(bool on, std::uint64_t sum) {
@@ -115,11 +117,30 @@ int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double
   const double r0 = wallMs(), rc0 = cpuMs();
   const haptics::SimulationStats st = simulator.runDeterministic();
   const double runWall = wallMs() - r0, runCpu = cpuMs() - rc0;
+  // The run is over: the steps after the last frame (up to frameSteps - 1 of them, still eroding
+  // when the plunge ends held in the bone) and whatever the end's flush queued are still in the
+  // queue. DeviceDrill::finish() shows them, and so does the bench, untimed (it is not a frame),
+  // before the surface is fingerprinted or compared with a from-scratch scene.
+  std::uint64_t entriesAtEnd = 0;
+  auto drainAtEnd = [&] {
+    std::vector<std::unique_ptr<haptics::StepSurface>> rest;
+    std::unique_ptr<haptics::StepSurface> one;
+    while (simulator.popStepSurface(one)) rest.push_back(std::move(one));
+    if (rest.empty()) return;
+    entriesAtEnd += rest.size();
+    render::showStepSurface(scene, haptics::mergeStepSurfaces(rest));
+  };
+  drainAtEnd();
+  for (int i = 0; i < 4 && simulator.surfaceRootsOwed() > 0; ++i) {
+    simulator.flushOwedSurfaces();
+    drainAtEnd();
+  }
+  const ScratchDiff sd = scratchDiff ? scratchDifferences(scene, simulator.mesh()) : ScratchDiff{};
   using core::percentile;
   std::printf(
       "{\"input\": \"%s\", \"mode\": \"device\", \"burr_radius_mm\": %.2f, \"plunge_mm\": %.1f, "
       "\"plunge_s\": %.2f, \"frame_steps\": %d, \"updates\": %zu, \"collision_steps\": %llu, "
-      "\"surface_entries\": %llu, "
+      "\"surface_entries\": %llu, \"entries_at_end\": %llu, "
       "\"surfaces_dropped\": %llu, \"chunks\": %zu, \"smooth_cuts\": %s, \"set_mesh_ms\": %.1f, "
       "\"triangles\": %zu, \"step_triangles_p50\": %.0f, \"step_cells_p50\": %.0f, "
       "\"surface_update_ms_p50\": %.3f, \"surface_update_ms_p95\": %.3f, "
@@ -128,6 +149,7 @@ int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double
       "\"run_wall_s\": %.2f, \"run_cpu_s\": %.2f, \"removed_mm3\": %.2f%s%s}\n",
       input.c_str(), radiusMm, plungeMm, plungeS, frameSteps, update.size(),
       static_cast<unsigned long long>(st.collisionSteps), static_cast<unsigned long long>(entries),
+      static_cast<unsigned long long>(entriesAtEnd),
       static_cast<unsigned long long>(st.surfacesDropped), scene.surfaceProps().size(),
       exactFaces ? "false" : "true", setMs, scene.triangleCount(), percentile(triangles, 0.5),
       percentile(cells, 0.5), percentile(update, 0.5), percentile(update, 0.95),
@@ -135,8 +157,7 @@ int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double
       scene.staleSmoothCells(), runWall / 1e3, runCpu / 1e3,
       volumeBefore - simulator.mesh().remainingVolumeMm3(),
       checksumField(checksum, checksum ? surfaceChecksum(scene) : 0).c_str(),
-      scratchField(scratchDiff, scratchDiff ? scratchDifferences(scene, simulator.mesh()) : 0)
-          .c_str());
+      scratchField(scratchDiff, sd.differences, sd.triangles).c_str());
   return 0;
 }
 

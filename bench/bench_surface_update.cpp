@@ -151,6 +151,8 @@ int main(int argc, char** argv) {
       reshaded.push_back(static_cast<double>(k1.reshadedInPlace - k0.reshadedInPlace));
       if (checksum) sum = sum * 0x100000001B3ull + bench::surfaceChecksum(scene);
     }
+    const bench::ScratchDiff sd =
+        scratchDiff ? bench::scratchDifferences(scene, mesh) : bench::ScratchDiff{};
     using core::percentile;
     const double updateP50 = percentile(update, 0.5), updateCpuP50 = percentile(updateCpu, 0.5);
     const double erodeP50 = percentile(erode, 0.5), erodeCpuP50 = percentile(erodeCpu, 0.5);
@@ -178,8 +180,7 @@ int main(int argc, char** argv) {
         percentile(dropped, 0.5), percentile(inPlace, 0.5), percentile(movedInPlace, 0.5),
         percentile(reshaded, 0.5), percentile(faults, 0.5),
         bench::checksumField(checksum, sum).c_str(),
-        bench::scratchField(scratchDiff, scratchDiff ? bench::scratchDifferences(scene, mesh) : 0)
-            .c_str());
+        bench::scratchField(scratchDiff, sd.differences, sd.triangles).c_str());
   } catch (const std::exception& e) {
     std::cerr << "tetdrill-render-bench: error: " << e.what() << "\n";
     return 2;
