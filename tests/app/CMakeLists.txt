@@ -23,6 +23,7 @@ tetdrill_add_gtest(tetdrill_render_tests
     test_exact14_chunks.cpp
     test_inc14_straight_stroke.cpp
     test_reshade15.cpp
+    test_device_session_end.cpp
     test_surface_arena.cpp
     test_drill_workspace.cpp
     test_cli_report_session.cpp

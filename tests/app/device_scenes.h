@@ -20,12 +20,25 @@
 
 namespace tetdrill::test {
 
+/// How runCube12DeviceSession ends.
+struct Cube12SessionEnd {
+  /// The script's last stretch stays in the bone, 1 mm deeper at the end (its last steps still
+  /// erode, as the render bench's plunge does), instead of going back up above the cube.
+  bool inBone = false;
+  /// When the run has returned, show what is still queued and what dropped entries still owe, as
+  /// DeviceDrill::finish() does. Off only to show that this matters.
+  bool show = true;
+};
+
 /// Runs the session on `scene` (configured by the caller, e.g. setSmoothCuts; its mesh is set
 /// here), with a step-surface queue of `capacity` entries (small: entries are dropped and owed).
 /// `atEnd` sees the simulator's final mesh (for a from-scratch scene); returns the run's stats.
+/// `entriesAtEnd` (may be null): the entries still queued when the run returned, counting
+/// those that the owed cells' flushes queued.
 inline haptics::SimulationStats runCube12DeviceSession(
     render::BoneScene& scene, int frameSteps, std::size_t capacity,
-    const std::function<void(const core::HierarchicalMesh&)>& atEnd) {
+    const std::function<void(const core::HierarchicalMesh&)>& atEnd, Cube12SessionEnd end = {},
+    std::size_t* entriesAtEnd = nullptr) {
   core::ErosionParams params;
   params.dMax = 5;
   core::TetMesh m = core::makeCube12(10.0);
@@ -41,7 +54,7 @@ inline haptics::SimulationStats runCube12DeviceSession(
   rows[3].t = 1.3;
   rows[3].position = {2.0, -1.5, 4.0};
   rows[4].t = 1.5;
-  rows[4].position = {2.0, -1.5, 8.0};
+  rows[4].position = end.inBone ? core::Vec3{2.0, -1.5, 3.0} : core::Vec3{2.0, -1.5, 8.0};
   haptics::ScriptedDevice device(rows);
   haptics::SimulatorConfig cfg;
   cfg.hapticHz = 1000;
@@ -53,21 +66,29 @@ inline haptics::SimulationStats runCube12DeviceSession(
   cfg.stepSurfaceQueueCapacity = capacity;
   cfg.moreRenderCells = scene.rootsNearCopy();
   haptics::Simulator* sim = nullptr;
-  auto drain = [&] {
+  // Takes the queued entries, shows them merged (unless `show` is off); returns how many.
+  auto drain = [&](bool show) {
     std::vector<std::unique_ptr<haptics::StepSurface>> batch;
     std::unique_ptr<haptics::StepSurface> one;
     while (sim->popStepSurface(one)) batch.push_back(std::move(one));
-    if (batch.empty()) return;
-    render::showStepSurface(scene, haptics::mergeStepSurfaces(batch));
+    if (show && !batch.empty()) render::showStepSurface(scene, haptics::mergeStepSurfaces(batch));
+    return batch.size();
   };
   std::size_t steps = 0;
   cfg.onCollisionStep = [&](const haptics::CollisionStepInfo&) {
-    if (++steps % static_cast<std::size_t>(frameSteps) == 0) drain();
+    if (++steps % static_cast<std::size_t>(frameSteps) == 0) drain(true);
   };
   haptics::Simulator simulator(std::move(mesh), device, cfg);
   sim = &simulator;
   const haptics::SimulationStats st = simulator.runDeterministic();
-  drain();
+  // DeviceDrill::finish(): the steps after the last frame, then what is still owed (the run is
+  // over, so this thread may queue it).
+  std::size_t left = drain(end.show);
+  for (int i = 0; end.show && i < 4 && simulator.surfaceRootsOwed() > 0; ++i) {
+    simulator.flushOwedSurfaces();
+    left += drain(true);
+  }
+  if (entriesAtEnd != nullptr) *entriesAtEnd = left;
   atEnd(simulator.mesh());
   return st;
 }
