@@ -121,20 +121,7 @@ int runDeviceBench(const std::string& input, core::HierarchicalMesh mesh, double
   // when the plunge ends held in the bone) and whatever the end's flush queued are still in the
   // queue. DeviceDrill::finish() shows them, and so does the bench, untimed (it is not a frame),
   // before the surface is fingerprinted or compared with a from-scratch scene.
-  std::uint64_t entriesAtEnd = 0;
-  auto drainAtEnd = [&] {
-    std::vector<std::unique_ptr<haptics::StepSurface>> rest;
-    std::unique_ptr<haptics::StepSurface> one;
-    while (simulator.popStepSurface(one)) rest.push_back(std::move(one));
-    if (rest.empty()) return;
-    entriesAtEnd += rest.size();
-    render::showStepSurface(scene, haptics::mergeStepSurfaces(rest));
-  };
-  drainAtEnd();
-  for (int i = 0; i < 4 && simulator.surfaceRootsOwed() > 0; ++i) {
-    simulator.flushOwedSurfaces();
-    drainAtEnd();
-  }
+  const std::uint64_t entriesAtEnd = render::showStepSurfacesAfterRun(scene, simulator);
   const ScratchDiff sd = scratchDiff ? scratchDifferences(scene, simulator.mesh()) : ScratchDiff{};
   using core::percentile;
   std::printf(

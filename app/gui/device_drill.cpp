@@ -148,14 +148,9 @@ void DeviceDrill::start(render::DrillWorkspace& workspace, const DeviceSessionSe
 
 void DeviceDrill::drainSurfaces() {
   if (!sim_ || workspace_ == nullptr) return;
-  std::vector<std::unique_ptr<haptics::StepSurface>> batch;
-  std::unique_ptr<haptics::StepSurface> ss;
-  while (sim_->popStepSurface(ss)) batch.push_back(std::move(ss));
-  if (batch.empty()) return;
-  render::BoneScene& scene = workspace_->scene();
   // The batch (about 8 steps per frame) as one entry: each cell is shaded once, with the newest
   // triangles; the exact capsules first (they shade the cut), then the cells.
-  render::showStepSurface(scene, haptics::mergeStepSurfaces(batch));
+  render::showQueuedStepSurfaces(workspace_->scene(), *sim_);
 }
 
 void DeviceDrill::tick() {
@@ -187,12 +182,8 @@ void DeviceDrill::finish() {
   // The drill is shown where the device left it (the last timer tick may be well before the end:
   // a scripted session that only turns the handpiece ended showing its early tilt).
   emit telemetryUpdated(live_);
-  drainSurfaces();  // whatever the collision thread queued last (it has finished)
-  // Entries dropped near the end are still owed: the run is over, so this thread may queue them.
-  for (int i = 0; i < 4 && sim_->surfaceRootsOwed() > 0; ++i) {
-    sim_->flushOwedSurfaces();
-    drainSurfaces();
-  }
+  // Whatever the collision thread queued last (it has finished), then what dropped entries owe.
+  if (workspace_ != nullptr) render::showStepSurfacesAfterRun(workspace_->scene(), *sim_);
   liveTriangles_ = workspace_->scene().triangleCount();
   // The exact capsules of the session, from the collision steps (complete even when entries
   // were dropped): the scene's list is made exactly that before the mesh is shown again, so a

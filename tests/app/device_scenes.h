@@ -81,13 +81,10 @@ inline haptics::SimulationStats runCube12DeviceSession(
   haptics::Simulator simulator(std::move(mesh), device, cfg);
   sim = &simulator;
   const haptics::SimulationStats st = simulator.runDeterministic();
-  // DeviceDrill::finish(): the steps after the last frame, then what is still owed (the run is
-  // over, so this thread may queue it).
-  std::size_t left = drain(end.show);
-  for (int i = 0; end.show && i < 4 && simulator.surfaceRootsOwed() > 0; ++i) {
-    simulator.flushOwedSurfaces();
-    left += drain(true);
-  }
+  // DeviceDrill::finish(): the steps after the last frame, then what is still owed (or, left
+  // out, only taken from the queue).
+  const std::size_t left =
+      end.show ? render::showStepSurfacesAfterRun(scene, simulator) : drain(false);
   if (entriesAtEnd != nullptr) *entriesAtEnd = left;
   atEnd(simulator.mesh());
   return st;

@@ -4,6 +4,8 @@
 // Header-only: the render library itself does not link the haptics module; its users do.
 #pragma once
 
+#include <cstddef>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -24,6 +26,31 @@ inline SurfaceUpdateInfo showStepSurface(BoneScene& scene, const haptics::StepSu
          std::span<const core::VisibleTriangle>(s.triangles).subspan(r.first, r.count), r.changed});
   }
   return scene.updateCellsFrom(changes);
+}
+
+/// Shows every step surface queued in `sim` (SimulatorConfig::pullStepSurfaces) as one merged
+/// entry (each cell shaded once, with the newest triangles: a GUI frame's batch); returns how
+/// many entries it took (0: none waiting, nothing shown).
+inline std::size_t showQueuedStepSurfaces(BoneScene& scene, haptics::Simulator& sim) {
+  std::vector<std::unique_ptr<haptics::StepSurface>> batch;
+  std::unique_ptr<haptics::StepSurface> one;
+  while (sim.popStepSurface(one)) batch.push_back(std::move(one));
+  if (!batch.empty()) showStepSurface(scene, haptics::mergeStepSurfaces(batch));
+  return batch.size();
+}
+
+/// The end of a device session, after run() returned: the steps after the last frame are still
+/// queued (a session that ends cutting leaves up to a frame's worth), and entries dropped near
+/// the end are still owed. Shows the queue, then, while cells are owed (at most 4 rounds), queues
+/// them (the run is over: this thread may act as the writer) and shows them. Returns the entries
+/// shown. DeviceDrill::finish(), the render bench and the tests' device sessions end with it.
+inline std::size_t showStepSurfacesAfterRun(BoneScene& scene, haptics::Simulator& sim) {
+  std::size_t shown = showQueuedStepSurfaces(scene, sim);
+  for (int i = 0; i < 4 && sim.surfaceRootsOwed() > 0; ++i) {
+    sim.flushOwedSurfaces();
+    shown += showQueuedStepSurfaces(scene, sim);
+  }
+  return shown;
 }
 
 }  // namespace tetdrill::render
