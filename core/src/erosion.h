@@ -197,7 +197,8 @@ std::uint64_t parallelStepsForTest();
 // Test hook (process-wide): the work (stepWork) of the last step walkParallel walked, and in
 // *walked (if not null) the number of steps it walked so far.
 std::uint64_t lastStepWorkForTest(std::uint64_t* walked = nullptr);
-// Test hooks (process-wide) of the early apply (erosion_parallel.cpp, earlyBar, fitsCapacity): at
+// Test hooks (process-wide) of the early apply (erosion_parallel.cpp, laterNeighbours,
+// fitsCapacity): at
 // most `roots` roots per step are applied while the workers plan (0: none; returns the previous
 // limit), as when the pool's capacity runs out mid-step; and the roots applied early so far.
 // *workers (if not null): of those, the roots a worker planned.
@@ -213,9 +214,18 @@ std::uint64_t ownAppliedRootsForTest(std::uint64_t* all = nullptr);
 bool setShrinkPlanBuffersForTest(bool on);
 std::uint64_t planBufferGrowStopsForTest();
 // Test hooks (process-wide): with the check on (returns the previous setting), every parallel
-// step compares each near root's early-apply bar (erosion_parallel.cpp, earlyBar) with a plain
-// search of h.near at every position; the mismatches so far, and in *checked the roots checked.
+// step compares each near root's later face neighbours (erosion_parallel.cpp, laterNeighbours,
+// what its early apply waits for) with a plain search of h.near at every position; the
+// mismatches so far, and in *checked the roots checked.
 bool setEarlyBarCheckForTest(bool on);
 std::uint64_t earlyBarMismatchesForTest(std::uint64_t* checked = nullptr);
+// Test hook (process-wide; counted while the check above is on): the roots applied early while a
+// root between them and their last face neighbour in h.near was not planned yet (session 16's
+// early apply waited for every root up to that neighbour; erosion_parallel.cpp, laterNeighbours).
+std::uint64_t aheadAppliesForTest();
+// Test hook (process-wide): with it on (returns the previous setting), the workers of a parallel
+// step start planning when thread 0 has planned its range (planAndApply), and thread 0 takes
+// none of theirs: the timing in which thread 0's plans are ready first, whatever the machine.
+bool setTailFirstForTest(bool on);
 
 }  // namespace tetdrill::core::hierarchy

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <thread>
 
 #include "erosion_threads.h"
 #include "erosion_walk.h"
@@ -21,10 +22,11 @@ inline constexpr std::size_t kPrewakeOps = 1500;
 
 // The thread that applies plans while the others plan (planAndApply): worker 1, which takes its
 // roots from the front of the near list, the first to be applied, so that it applies mostly its
-// own plans on the nodes its walk has just read. Thread 0 takes its roots from the back and
-// applies them (and whatever the applier left) after the join, on its own nodes too: the next
-// step's plans find their nodes in their own core's cache (when thread 0 applied every plan,
-// the worker's walk fetched each node it read from the other core and cost twice thread 0's).
+// own plans on the nodes its walk has just read. Thread 0 plans the rest, from the split
+// (planAndApply), and applies it (and whatever the applier left) after the join, on its own nodes
+// too: the next step's plans find their nodes in their own core's cache (when thread 0 applied
+// every plan, the worker's walk fetched each node it read from the other core and cost twice
+// thread 0's).
 inline constexpr int kApplier = 1;
 
 namespace {
@@ -44,6 +46,8 @@ std::atomic<bool> gShrinkPlanBuffers{false};   // per step (test hook)
 std::atomic<bool> gCheckEarlyBar{false};       // earlyBarMismatchesForTest
 std::atomic<std::uint64_t> gEarlyBarChecks{0};
 std::atomic<std::uint64_t> gEarlyBarMismatches{0};
+std::atomic<std::uint64_t> gAheadApplies{0};  // aheadAppliesForTest
+std::atomic<bool> gTailFirst{false};          // setTailFirstForTest
 
 // How far ahead applyPlan asks the cache for an op's node and neighbours.
 inline constexpr std::size_t kApplyAhead = 6;
@@ -98,34 +102,40 @@ void applyPlan(HierarchyState& h, std::uint32_t r, const PlanBuffer& b, const Ro
   }
 }
 
-// Whether thread 0 may apply root near[j]'s plan (the next in root order) while the workers still
-// plan: the apply changes root near[j] and its face neighbours only (Erase rule, visibility.cpp),
-// so none of those may be a root a thread reads or will read, i.e. all of them must be planned:
-// earlyBar(h, j) <= position, where the near roots before `position` are planned (planAndApply:
-// the prefix whose plans are complete). Then no root is planned after a neighbour's apply, as in
-// session 12's order. And the pool and the planes must not be reallocated under the workers'
-// reads, so the plan's refines must fit their capacity (fitsCapacity).
+// Whether the applier may apply root near[j]'s plan (the next in root order) while the others
+// still plan: the apply changes root near[j] and its face neighbours only (Erase rule,
+// visibility.cpp), so none of those may be a root a thread reads or will read, i.e. all of them
+// must be planned (their `done` flags). The neighbours before j in h.near are applied already
+// (roots are applied in order), so only those after it are looked at: laterNeighbours. And the
+// pool and the planes must not be reallocated under the others' reads, so the plan's refines must
+// fit their capacity (fitsCapacity).
 //
-// earlyBar: one more than the largest position in h.near of root near[j]'s face neighbours (at
-// least j + 1). Computed once per root: the check is repeated for every root thread 0 plans while
-// near[j] waits for its last neighbour, and its binary searches were ~5 % of thread 0's time on
-// the box (perf, session 12). A neighbour with a smaller id than near[j] lies before j (h.near is
-// ascending) and never holds it back, so only the others are searched for, after j.
-std::size_t earlyBar(const HierarchyState& h, std::size_t j) {
+// Session 16 waited instead for the whole prefix of h.near up to near[j]'s last neighbour to be
+// planned. With thread 0 planning the roots after the split (planAndApply), the applier's last
+// roots, whose neighbours lie there, then waited for the applier's own last plans: the applier
+// applied most of its roots after it had planned its last.
+struct LaterNeighbours {
+  std::array<std::size_t, 4> at{};  // positions in h.near
+  int count = 0;
+};
+// Computed once per root: the check is repeated while near[j] waits for a neighbour, and binary
+// searches at each check were ~5 % of the applying thread's time on the box (perf, session 12).
+// A neighbour with a smaller id than near[j] lies before j (h.near is ascending).
+LaterNeighbours laterNeighbours(const HierarchyState& h, std::size_t j) {
   const std::uint32_t r = h.near[j];
-  std::size_t bar = j + 1;
+  LaterNeighbours out;
   for (const Adjacency::Entry& e : h.adj.faces[r]) {
     if (e.tet == kNoTet || e.tet < r) continue;
     const auto first = h.near.begin() + static_cast<std::ptrdiff_t>(j + 1);
     const auto it = std::lower_bound(first, h.near.end(), e.tet);
     if (it != h.near.end() && *it == e.tet) {
-      bar = std::max(bar, static_cast<std::size_t>(it - h.near.begin()) + 1);
+      out.at[static_cast<std::size_t>(out.count++)] = static_cast<std::size_t>(it - h.near.begin());
     }
   }
-  return bar;
+  return out;
 }
-// The test oracle of earlyBar (the check it replaced, once per position): whether a face
-// neighbour of root near[j] lies at `position` or beyond in h.near.
+// The test oracle of laterNeighbours (a plain search): whether a face neighbour of root near[j]
+// lies at `position` or beyond in h.near.
 bool heldBackSlow(const HierarchyState& h, std::size_t j, std::size_t position) {
   for (const Adjacency::Entry& e : h.adj.faces[h.near[j]]) {
     if (e.tet == kNoTet) continue;
@@ -136,13 +146,16 @@ bool heldBackSlow(const HierarchyState& h, std::size_t j, std::size_t position) 
   }
   return false;
 }
-// With the test hook on: earlyBar against heldBackSlow for every root and position of the step.
+// With the test hook on: laterNeighbours against heldBackSlow for every root and position of the
+// step.
 void checkEarlyBars(const HierarchyState& h) {
   std::uint64_t mismatches = 0;
   for (std::size_t j = 0; j < h.near.size(); ++j) {
-    const std::size_t bar = earlyBar(h, j);
+    const LaterNeighbours later = laterNeighbours(h, j);
     for (std::size_t position = j + 1; position <= h.near.size(); ++position) {
-      mismatches += (bar > position) != heldBackSlow(h, j, position);
+      bool held = false;
+      for (int k = 0; k < later.count; ++k) held = held || later.at[k] >= position;
+      mismatches += held != heldBackSlow(h, j, position);
     }
   }
   gEarlyBarChecks.fetch_add(h.near.size(), std::memory_order_relaxed);
@@ -153,15 +166,13 @@ bool fitsCapacity(const HierarchyState& h, const RootPlan& rp) {
          h.planes.size() + rp.refines <= h.planes.capacity();
 }
 
-// Takes the next roots of a step's near list [front, back), [lo, hi): the workers from the front,
-// thread 0 from the back (thread 0 applies the workers' plans, in root order, while it plans its
-// own: planAndApply). The near list is in ascending root ids, which are spatially coherent
-// on the meshes the simulator uses (a grid's cells, TetGen's order), so from one step to the next
-// each thread mostly plans the roots it planned before and finds their nodes (and the planes it
-// wrote) in its own cache; an atomic counter shared out the roots at random, so every step moved
-// most of them between the cores' caches. The roots go in shrinking chunks (1/8 of what is left
-// per thread, at least 1): each take moves the word between the cores (about 0.2-0.5 us each on
-// the dev VM), and the box's 2 ms step has ~560 near roots. Returns false when none is left.
+// Takes the next roots of one of a step's ranges of the near list, [front, back), as [lo, hi):
+// from the front (the range's owner) or from the back (a thread whose own range is empty). The
+// near list is in ascending root ids, which are spatially coherent on the meshes the simulator
+// uses (a grid's cells, TetGen's order), so a range is a region of the mesh. The roots go in
+// shrinking chunks (1/8 of what is left per thread, at least 1): each take moves the word between
+// the cores (about 0.2-0.5 us each on the dev VM), and the box's 2 ms step has ~700 near roots.
+// Returns false when none is left.
 bool takeRoots(std::atomic<std::uint64_t>& range, bool front, int threads, std::size_t& lo,
                std::size_t& hi) {
   std::uint64_t cur = range.load(std::memory_order_relaxed);
@@ -202,6 +213,15 @@ std::uint64_t workBar(bool inParallel) {
   return inParallel ? minWork - minWork / 4 : minWork;
 }
 
+// Where thread 0's range starts in this step's near list (planAndApply): at the last step's
+// split root (the roots the workers planned then, from the front, go to them again), else at 2/5
+// of the list (the workers also apply theirs: they plan fewer).
+std::size_t splitPosition(const HierarchyState& h, std::uint32_t splitRoot) {
+  if (splitRoot == ~0u) return h.near.size() * 2 / 5;
+  return static_cast<std::size_t>(std::lower_bound(h.near.begin(), h.near.end(), splitRoot) -
+                                  h.near.begin());
+}
+
 // Root r's walk (the serial walk's loop body in erosion.cpp, walkFrontier): planned into `buf`
 // in plan mode, applied at once otherwise.
 template <bool kPlan>
@@ -220,16 +240,17 @@ void walkRoot(FrontierWalk<EraseOnContact, kPlan>& walk, HierarchyState& h,
 }
 
 // A plain step on params.threads threads: the roots near the tool are planned in parallel
-// (read-only; the workers take them from the front of h.near, thread 0 from the back, each as it
-// becomes free) and applied in the order of h.near, so the state is byte for byte that of the
-// serial walk whatever the thread count or the timing (tests/core/test_parallel_erosion.cpp,
-// test_apply14_worker_plans.cpp). Worker 1 (kApplier) applies the plans as they complete, between
-// its own roots and after it has taken its last, up to thread 0's first plan; thread 0 applies
-// the rest after the join. So on 2 threads each thread applies its own plans, on the nodes its
-// walk has just read, and the next step's walk finds them in its own cache. Session 14's order
-// (thread 0 applied every plan, the workers' while they planned) made the worker's walk fetch
-// its nodes from the other core: it cost twice thread 0's, and 2 threads were slower than 1 on
-// the session-15/16 VM (box: 2.14 against 2.33 real-time factor; now 2.50).
+// (read-only; the workers take them from the front of h.near, thread 0 from the split on, and
+// each then what is left of the other's) and applied in the order of h.near, so the state is byte
+// for byte that of the serial walk whatever the thread count or the timing
+// (tests/core/test_parallel_erosion.cpp, test_apply14_worker_plans.cpp). Worker 1 (kApplier)
+// applies the plans as they complete, between its own roots and after it has taken its last, up to
+// thread 0's first plan; thread 0 applies the rest after the join. So on 2 threads each thread
+// applies its own plans, on the nodes its walk has just read, and the next step's walk finds them
+// in its own cache. Session 14's order (thread 0 applied every plan, the workers' while they
+// planned) made the worker's walk fetch its nodes from the other core: it cost twice thread 0's,
+// and 2 threads were slower than 1 on the session-15/16 VM (box: 2.14 against 2.33 real-time
+// factor; now 2.50).
 Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip& skip,
                     bool planes) {
   const int n = h.params.threads;
@@ -268,43 +289,64 @@ Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip
   for (std::size_t t = 0; t < sc.buffers.size(); ++t) {
     sc.buffers[t].guard = static_cast<int>(t) > kApplier ? &sc.guard : nullptr;
   }
-  if (gCheckEarlyBar.load(std::memory_order_relaxed)) checkEarlyBars(h);
-  std::atomic<std::uint64_t> range{std::uint64_t{nearSize}};  // [0, near.size())
+  const bool checkBars = gCheckEarlyBar.load(std::memory_order_relaxed);
+  if (checkBars) checkEarlyBars(h);
+  // Two ranges of the near list: the workers plan [0, split) from the front while thread 0 plans
+  // [split, n) from its front, and each then takes what is left of the other's from the back. The
+  // split is where the last step's workers stopped (splitPosition), so each thread plans the
+  // region it planned before. Thread 0 plans the roots just after the split first: the face
+  // neighbours of the applier's last roots, which their applies wait for (laterNeighbours).
+  const std::size_t split = splitPosition(h, par.splitRoot);
+  const bool tailFirst = gTailFirst.load(std::memory_order_relaxed);  // test hook
+  std::atomic<bool> tailPlanned{false};
+  std::atomic<std::uint64_t> range{std::uint64_t{split}};                  // [0, split)
+  std::atomic<std::uint64_t> tail{std::uint64_t{split} << 32 | nearSize};  // [split, n)
   EraseOnContact strategy;
-  // Early apply: thread 0 applies the plans in root order while the workers still plan (the
-  // workers take their roots from the front of h.near, thread 0 from the back, so most of what
-  // thread 0 applies early is the workers' and what is left after the join is mostly its own).
-  // Roots [0, applied) are applied; [0, donePrefix) are planned. bar: earlyBar of root `applied`
-  // (0: not computed yet). stopped: no more early applies this step (capacity, a worker's buffer
-  // grew, or a worker failed).
+  // Early apply: the applier applies the plans in root order while the others still plan, up to
+  // thread 0's first. Roots [0, applied) are applied. stopped: no more early applies this step
+  // (capacity, a worker's buffer grew, or a worker failed).
   std::size_t applied = 0;
   std::size_t appliedWorkers = 0;  // of them, workers' plans
   std::size_t ownApplied = 0;      // roots applied by the thread that planned them
-  std::size_t donePrefix = 0;
-  std::size_t bar = 0;
+  LaterNeighbours later;           // of root `applied`, when `laterKnown`
+  bool laterKnown = false;
   bool stopped = false;
   std::size_t earlyLeft = gEarlyApplyLimit.load(std::memory_order_relaxed);
   // Returns false when root `applied` must wait for more plans. Run by the applier alone, which
   // stops at thread 0's first plan: thread 0 appends to its buffer until it has planned its last
   // root, and applies its plans itself after the join.
-  const auto applyEarly = [&h, &sc, &applied, &appliedWorkers, &ownApplied, &donePrefix, &bar,
-                           &stopped, &earlyLeft, nearSize]() {
+  const auto applyEarly = [&h, &sc, &applied, &appliedWorkers, &ownApplied, &later, &laterKnown,
+                           &stopped, &earlyLeft, nearSize, checkBars]() {
     while (applied < nearSize && !stopped) {
       if (earlyLeft == 0) {
         stopped = true;
         break;
       }
-      while (donePrefix < nearSize && sc.done[donePrefix].load(std::memory_order_acquire)) {
-        ++donePrefix;
-      }
-      if (applied < donePrefix && sc.roots[applied].buffer == 0) {
+      if (!sc.done[applied].load(std::memory_order_acquire)) return false;
+      if (sc.roots[applied].buffer == 0) {
         stopped = true;  // thread 0's plan: it and the rest are applied after the join
         break;
       }
-      if (bar == 0) bar = earlyBar(h, applied);
+      if (!laterKnown) {
+        later = laterNeighbours(h, applied);
+        laterKnown = true;
+      }
       // Root near[applied] and its face neighbours (what its apply changes) are planned: no
-      // worker reads them any more.
-      if (bar > donePrefix) return false;
+      // thread reads them any more.
+      std::size_t last = applied;  // the last of them
+      for (int k = 0; k < later.count; ++k) {
+        if (!sc.done[later.at[k]].load(std::memory_order_acquire)) return false;
+        last = std::max(last, later.at[k]);
+      }
+      if (checkBars) {
+        // Whether session 16's rule (every root up to the last neighbour planned) would wait.
+        for (std::size_t q = applied + 1; q < last; ++q) {
+          if (!sc.done[q].load(std::memory_order_acquire)) {
+            gAheadApplies.fetch_add(1, std::memory_order_relaxed);
+            break;
+          }
+        }
+      }
       const RootPlan& rp = sc.roots[applied];
       if (!fitsCapacity(h, rp)) {
         stopped = true;
@@ -324,62 +366,89 @@ Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip
       appliedWorkers += rp.buffer != 0;
       ownApplied += rp.buffer == kApplier;
       ++applied;
-      bar = 0;
+      laterKnown = false;
       --earlyLeft;
     }
     return true;
   };
-  const std::function<void(int)> job =
-      [&h, &tool, &skip, &sc, &range, &strategy, planes, &applyEarly, &applied, &stopped, nearSize,
-       prewake = par.lastWork >= workBar(true), &pool = *par.pool, threads = n](int t) {
-        PlanBuffer& buf = sc.buffers[static_cast<std::size_t>(t)];
-        FrontierWalk<EraseOnContact, true> walk(h, tool, strategy, skip, &buf, planes);
-        std::size_t lo = 0, hi = 0;
-        try {
-          while (takeRoots(range, t != 0, threads, lo, hi)) {
-            for (std::size_t k = lo; k < hi; ++k) {
-              const std::size_t i = t != 0 ? k : hi - 1 - (k - lo);  // thread 0 from the back
-              RootPlan& rp = sc.roots[i];
-              rp.buffer = t;
-              rp.begin = buf.ops.size();
-              const std::uint64_t v0 = walk.visited, refines0 = buf.refines;
-              walkRoot(walk, h, tool, skip, h.near[i], &buf);
-              buf.largestRoot = std::max(buf.largestRoot, walk.visited - v0);
-              rp.end = buf.ops.size();
-              rp.refines = buf.refines - refines0;
-              sc.done[i].store(1, std::memory_order_release);
-              if (t == kApplier) applyEarly();
-            }
-          }
-        } catch (...) {
-          sc.failed.store(true, std::memory_order_release);
-          throw;
+  const std::function<void(int)> job = [&h, &tool, &skip, &sc, &range, &tail, &strategy, planes,
+                                        &applyEarly, &applied, &stopped, tailFirst, &tailPlanned,
+                                        nearSize, prewake = par.lastWork >= workBar(true),
+                                        &pool = *par.pool, threads = n](int t) {
+    PlanBuffer& buf = sc.buffers[static_cast<std::size_t>(t)];
+    FrontierWalk<EraseOnContact, true> walk(h, tool, strategy, skip, &buf, planes);
+    // Plans the roots taken from `rg` (its front: ascending; its back: descending).
+    const auto planFrom = [&](std::atomic<std::uint64_t>& rg, bool front) {
+      std::size_t lo = 0, hi = 0;
+      while (takeRoots(rg, front, threads, lo, hi)) {
+        for (std::size_t k = lo; k < hi; ++k) {
+          const std::size_t i = front ? k : hi - 1 - (k - lo);
+          RootPlan& rp = sc.roots[i];
+          rp.buffer = t;
+          rp.begin = buf.ops.size();
+          const std::uint64_t v0 = walk.visited, refines0 = buf.refines;
+          walkRoot(walk, h, tool, skip, h.near[i], &buf);
+          buf.largestRoot = std::max(buf.largestRoot, walk.visited - v0);
+          rp.end = buf.ops.size();
+          rp.refines = buf.refines - refines0;
+          sc.done[i].store(1, std::memory_order_release);
+          if (t == kApplier) applyEarly();
         }
-        buf.visited = walk.visited;
-        // Nothing left to take: the workers finish their last roots now and would then sleep
-        // through thread 0's apply after the join (kWakeSpin); when this step was likely not the
-        // last parallel one (the last step's work, walkParallel), they spin for the next step's
-        // job instead (a VM's wake-up takes 50-100 us).
-        if (t == 0 && prewake) pool.prewake();
-        if (t != kApplier) return;
-        // The applier: apply the plans as they finish, up to thread 0's first. A planner that
-        // has lost its core (a loaded machine) holds back every root after its own: after
-        // kDoneSpin without a plan to apply, the rest waits for thread 0's apply after the join.
-        auto since = std::chrono::steady_clock::now();
-        std::size_t last = applied;
-        for (int i = 0; applied < nearSize && !stopped && !applyEarly(); ++i) {
-          if (sc.failed.load(std::memory_order_acquire)) break;
-          cpuRelax();
-          if ((i & 15) != 15) continue;
-          const auto now = std::chrono::steady_clock::now();
-          if (applied != last) {
-            last = applied;
-            since = now;
-          } else if (now - since > ErosionThreads::kDoneSpin) {
-            break;
-          }
+      }
+    };
+    try {
+      if (tailFirst && t != 0) {
+        // Test hook: the workers start when thread 0 has planned its range.
+        while (!tailPlanned.load(std::memory_order_acquire) &&
+               !sc.failed.load(std::memory_order_acquire)) {
+          std::this_thread::yield();
         }
-      };
+        planFrom(range, true);
+      } else if (tailFirst) {
+        // Thread 0 then leaves the workers' range to them (it takes what is left of it after
+        // 100 ms: a worker that never joins leaves its work to thread 0, as always).
+        planFrom(tail, true);
+        tailPlanned.store(true, std::memory_order_release);
+        const auto since = std::chrono::steady_clock::now();
+        for (std::uint64_t cur = range.load(); (cur >> 32) < (cur & 0xFFFFFFFFu);
+             cur = range.load()) {
+          if (std::chrono::steady_clock::now() - since > std::chrono::milliseconds(100)) break;
+          std::this_thread::yield();
+        }
+        planFrom(range, false);
+      } else {
+        planFrom(t == 0 ? tail : range, true);
+        planFrom(t == 0 ? range : tail, false);
+      }
+    } catch (...) {
+      sc.failed.store(true, std::memory_order_release);
+      throw;
+    }
+    buf.visited = walk.visited;
+    // Nothing left to take: the workers finish their last roots now and would then sleep
+    // through thread 0's apply after the join (kWakeSpin); when this step was likely not the
+    // last parallel one (the last step's work, walkParallel), they spin for the next step's
+    // job instead (a VM's wake-up takes 50-100 us).
+    if (t == 0 && prewake) pool.prewake();
+    if (t != kApplier) return;
+    // The applier: apply the plans as they finish, up to thread 0's first. A planner that
+    // has lost its core (a loaded machine) holds back every root after its own: after
+    // kDoneSpin without a plan to apply, the rest waits for thread 0's apply after the join.
+    auto since = std::chrono::steady_clock::now();
+    std::size_t last = applied;
+    for (int i = 0; applied < nearSize && !stopped && !applyEarly(); ++i) {
+      if (sc.failed.load(std::memory_order_acquire)) break;
+      cpuRelax();
+      if ((i & 15) != 15) continue;
+      const auto now = std::chrono::steady_clock::now();
+      if (applied != last) {
+        last = applied;
+        since = now;
+      } else if (now - since > ErosionThreads::kDoneSpin) {
+        break;
+      }
+    }
+  };
   par.pool->run(job);
   gEarlyApplied.fetch_add(applied, std::memory_order_relaxed);
   gEarlyAppliedWorkers.fetch_add(appliedWorkers, std::memory_order_relaxed);
@@ -410,6 +479,11 @@ Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip
     ownApplied += rp.buffer == 0;
     left -= rp.end - rp.begin;
   }
+  // The next step's split: the root after as many as the workers planned in this step (each
+  // thread takes what is left of the other's range, so the two ran out of roots together).
+  std::size_t workers = 0;
+  for (std::size_t i = 0; i < nearSize; ++i) workers += sc.roots[i].buffer != 0;
+  par.splitRoot = workers < nearSize ? h.near[workers] : h.near.back() + 1;
   gOwnApplied.fetch_add(ownApplied, std::memory_order_relaxed);
   gParallelRoots.fetch_add(nearSize, std::memory_order_relaxed);
   gParallelSteps.fetch_add(1, std::memory_order_relaxed);
@@ -472,6 +546,8 @@ std::uint64_t ownAppliedRootsForTest(std::uint64_t* all) {
   return gOwnApplied.load();
 }
 bool setEarlyBarCheckForTest(bool on) { return gCheckEarlyBar.exchange(on); }
+std::uint64_t aheadAppliesForTest() { return gAheadApplies.load(); }
+bool setTailFirstForTest(bool on) { return gTailFirst.exchange(on); }
 std::uint64_t earlyBarMismatchesForTest(std::uint64_t* checked) {
   if (checked) *checked = gEarlyBarChecks.load();
   return gEarlyBarMismatches.load();

@@ -105,6 +105,9 @@ struct ErosionParallel {
   // and whether that step was walked in parallel.
   std::uint64_t lastWork = 0;
   bool inParallel = false;
+  // The split of the near list (erosion_parallel.cpp, planAndApply): thread 0 starts at the first
+  // root at or after this id, the workers at the front (~0u: none yet, a step with no history).
+  std::uint32_t splitRoot = ~0u;
   ErosionParallel();
   ErosionParallel(const ErosionParallel& other);
   ErosionParallel& operator=(const ErosionParallel& other);

@@ -167,3 +167,56 @@ TEST(Apply16, OnTwoThreadsEachThreadAppliesItsOwnPlans) {
 
 }  // namespace
 }  // namespace tetdrill
+
+namespace tetdrill {
+namespace {
+
+// Session 17: the applier's root waits only for its own face neighbours later in the near list
+// (laterNeighbours), not for every root up to the last of them, and thread 0 plans the roots just
+// after the split first (planAndApply). The bytes are the serial walk's, the neighbours found are
+// a plain search's, and many roots are applied early while a root between them and their last
+// neighbour is not planned yet: session 16's rule held each of those back, and the applier then
+// applied most of its roots after it had planned its last.
+TEST(Apply17, TheApplierWaitsOnlyForTheNeighboursOfItsRoot) {
+  const bool previous = core::hierarchy::setEarlyBarCheckForTest(true);
+  // Thread 0's plans ready first (as when it has its core and the applier is still planning): on a
+  // loaded machine the two threads' order varies, and the count below with it.
+  const bool previousOrder = core::hierarchy::setTailFirstForTest(true);
+  std::uint64_t checked0 = 0, workers0 = 0;
+  const std::uint64_t mismatches0 = core::hierarchy::earlyBarMismatchesForTest(&checked0);
+  const std::uint64_t ahead0 = core::hierarchy::aheadAppliesForTest();
+  const std::uint64_t early0 = core::hierarchy::earlyAppliedRootsForTest(&workers0);
+  {
+    const EveryStepParallel on(false);
+    for (const PathCase& c : cases14()) {
+      core::ErosionParams pn = c.params;
+      pn.threads = 2;
+      core::HierarchicalMesh serial(c.mesh, c.params);
+      core::HierarchicalMesh parallel(c.mesh, pn);
+      const auto path = handPath(90, c.lo, c.hi, c.rMin, c.rMax, 5);
+      for (std::size_t i = 0; i < path.size(); ++i) {
+        const std::string where = c.name + " step " + std::to_string(i);
+        expectSameStep14(parallel.erode(path[i]), serial.erode(path[i]), where);
+        if (HasFailure()) break;
+      }
+      if (!HasFailure()) expectSameState14(parallel, serial, c.name);
+      if (HasFailure()) break;
+    }
+  }
+  std::uint64_t checked1 = 0;
+  const std::uint64_t mismatches =
+      core::hierarchy::earlyBarMismatchesForTest(&checked1) - mismatches0;
+  const std::uint64_t ahead = core::hierarchy::aheadAppliesForTest() - ahead0;
+  const std::uint64_t early = core::hierarchy::earlyAppliedRootsForTest() - early0;
+  core::hierarchy::setEarlyBarCheckForTest(previous);
+  core::hierarchy::setTailFirstForTest(previousOrder);
+  EXPECT_GT(checked1 - checked0, 1000u);
+  EXPECT_EQ(mismatches, 0u);
+  EXPECT_GT(early, 0u);
+  // Measured: 1,026 of 4,277 (24 %, the same every run with the hook). Session 16's rule: none.
+  EXPECT_GE(static_cast<double>(ahead), 0.15 * static_cast<double>(early))
+      << ahead << " of " << early;
+}
+
+}  // namespace
+}  // namespace tetdrill

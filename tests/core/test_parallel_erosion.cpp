@@ -395,8 +395,8 @@ TEST(ParallelErosion, WorkThresholdSwitchesOnAndOffWithHysteresis) {
   EXPECT_NE(ran, parallelByWork(works, minWork, false));
 }
 
-// Thread 0 applies the plans in root order while the workers still plan (the workers' as they
-// complete, then its own; earlyBar, fitsCapacity); limited to 0, 1 or 3 roots a step (as when the
+// The applier applies the plans in root order while the others still plan (laterNeighbours,
+// fitsCapacity); limited to 0, 1 or 3 roots a step (as when the
 // pool's capacity would run out mid-step) or not at all, the bytes are the serial walk's, and
 // without a limit some roots are applied early.
 TEST(ParallelErosion, EarlyApplyStoppedMidStepGivesTheSameBytes) {
@@ -433,10 +433,10 @@ TEST(ParallelErosion, EarlyApplyStoppedMidStepGivesTheSameBytes) {
   }
 }
 
-// The early apply's bar (earlyBar: computed once per root, one more than the last position of its
-// face neighbours in the near list) holds a root back at exactly the positions where a plain
-// search of the near list finds one of its neighbours at or beyond the position (the check it
-// replaced), on every root of every parallel step of a hand path.
+// What the early apply waits for (laterNeighbours: computed once per root, the positions of its
+// face neighbours after it in the near list) holds a root back at exactly the positions where a
+// plain search of the near list finds one of its neighbours at or beyond the position, on every
+// root of every parallel step of a hand path.
 TEST(ParallelErosion, EarlyApplyBarMatchesAPlainSearch) {
   const Case c = cases()[1];
   core::ErosionParams p2 = c.params;
