@@ -205,9 +205,12 @@ std::uint64_t lastStepWorkForTest(std::uint64_t* walked = nullptr);
 std::size_t setEarlyApplyLimitForTest(std::size_t roots);
 std::uint64_t earlyAppliedRootsForTest(std::uint64_t* workers = nullptr);
 // Test hook (process-wide): the roots of parallel steps applied by the thread that planned them
-// so far, and in *all (if not null) every root of those steps (planAndApply: worker 1 applies its
-// own plans early, thread 0 its own after the join).
-std::uint64_t ownAppliedRootsForTest(std::uint64_t* all = nullptr);
+// so far, in *all (if not null) every root of those steps (planAndApply: worker 1 applies its
+// own plans early, thread 0 its own after the join), and in *fromThread0 (if not null) those a
+// worker took from the back of thread 0's range when its own was empty (thread 0 applies them
+// after the join).
+std::uint64_t ownAppliedRootsForTest(std::uint64_t* all = nullptr,
+                                     std::uint64_t* fromThread0 = nullptr);
 // Test hooks (process-wide): with it on (returns the previous setting), every parallel step
 // starts with plan buffers of no capacity, so the workers' buffers grow while the applier (worker
 // 1) applies another worker's plans (PlanGuard); the steps in which a worker's buffer grew so far.

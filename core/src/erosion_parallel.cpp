@@ -42,6 +42,7 @@ std::atomic<std::uint64_t> gEarlyAppliedWorkers{0};             // of them, work
 std::atomic<std::uint64_t> gGuardStops{0};                      // steps a worker's buffer grew in
 std::atomic<std::uint64_t> gOwnApplied{0};     // roots applied by the thread that planned them
 std::atomic<std::uint64_t> gParallelRoots{0};  // roots of the parallel steps
+std::atomic<std::uint64_t> gWorkersTail{0};    // of them, planned by a worker in thread 0's range
 std::atomic<bool> gShrinkPlanBuffers{false};   // per step (test hook)
 std::atomic<bool> gCheckEarlyBar{false};       // earlyBarMismatchesForTest
 std::atomic<std::uint64_t> gEarlyBarChecks{0};
@@ -481,10 +482,14 @@ Walked planAndApply(HierarchyState& h, const CapsuleQuery& tool, const SweepSkip
   }
   // The next step's split: the root after as many as the workers planned in this step (each
   // thread takes what is left of the other's range, so the two ran out of roots together).
-  std::size_t workers = 0;
-  for (std::size_t i = 0; i < nearSize; ++i) workers += sc.roots[i].buffer != 0;
+  std::size_t workers = 0, workersTail = 0;
+  for (std::size_t i = 0; i < nearSize; ++i) {
+    workers += sc.roots[i].buffer != 0;
+    workersTail += i >= split && sc.roots[i].buffer != 0;
+  }
   par.splitRoot = workers < nearSize ? h.near[workers] : h.near.back() + 1;
   gOwnApplied.fetch_add(ownApplied, std::memory_order_relaxed);
+  gWorkersTail.fetch_add(workersTail, std::memory_order_relaxed);
   gParallelRoots.fetch_add(nearSize, std::memory_order_relaxed);
   gParallelSteps.fetch_add(1, std::memory_order_relaxed);
   return w;
@@ -541,8 +546,9 @@ std::uint64_t earlyAppliedRootsForTest(std::uint64_t* workers) {
 }
 bool setShrinkPlanBuffersForTest(bool on) { return gShrinkPlanBuffers.exchange(on); }
 std::uint64_t planBufferGrowStopsForTest() { return gGuardStops.load(); }
-std::uint64_t ownAppliedRootsForTest(std::uint64_t* all) {
+std::uint64_t ownAppliedRootsForTest(std::uint64_t* all, std::uint64_t* fromThread0) {
   if (all) *all = gParallelRoots.load();
+  if (fromThread0) *fromThread0 = gWorkersTail.load();
   return gOwnApplied.load();
 }
 bool setEarlyBarCheckForTest(bool on) { return gCheckEarlyBar.exchange(on); }

@@ -133,8 +133,8 @@ namespace {
 // every root is applied by the thread that planned it (with thread 0 applying every plan, as in
 // session 14, about half of them were not).
 TEST(Apply16, OnTwoThreadsEachThreadAppliesItsOwnPlans) {
-  std::uint64_t all0 = 0, workers0 = 0;
-  const std::uint64_t own0 = core::hierarchy::ownAppliedRootsForTest(&all0);
+  std::uint64_t all0 = 0, workers0 = 0, taken0 = 0;
+  const std::uint64_t own0 = core::hierarchy::ownAppliedRootsForTest(&all0, &taken0);
   core::hierarchy::earlyAppliedRootsForTest(&workers0);
   const std::uint64_t steps0 = core::hierarchy::parallelStepsForTest();
   {
@@ -154,14 +154,20 @@ TEST(Apply16, OnTwoThreadsEachThreadAppliesItsOwnPlans) {
       if (HasFailure()) return;
     }
   }
-  std::uint64_t all1 = 0, workers1 = 0;
-  const std::uint64_t own = core::hierarchy::ownAppliedRootsForTest(&all1) - own0;
-  const std::uint64_t all = all1 - all0;
+  std::uint64_t all1 = 0, workers1 = 0, taken1 = 0;
+  const std::uint64_t own = core::hierarchy::ownAppliedRootsForTest(&all1, &taken1) - own0;
+  // The roots the worker took from the back of thread 0's range (session 17) are thread 0's to
+  // apply after the join, by design; they are few (measured: 5-6 % of the roots), as the next
+  // step's split gives the worker as many roots as it planned.
+  const std::uint64_t taken = taken1 - taken0;
+  EXPECT_LE(4 * taken, all1 - all0);
+  const std::uint64_t all = all1 - all0 - taken;
   core::hierarchy::earlyAppliedRootsForTest(&workers1);
   const std::uint64_t parallelSteps = core::hierarchy::parallelStepsForTest() - steps0;
   EXPECT_GT(workers1 - workers0, parallelSteps);
-  // Measured: 97 % (session 14's order: 79 %). A root is applied by the other thread only when
-  // the applier stops early (the pool's capacity, a growing buffer, a planner without its core).
+  // Measured: 99 % (session 16: 97 %, of all roots; session 14's order: 79 %). A root is applied
+  // by the other thread only when the applier stops early (the pool's capacity, a growing buffer,
+  // a planner without its core), or when the worker took it from the back of thread 0's range.
   EXPECT_GE(static_cast<double>(own), 0.88 * static_cast<double>(all)) << own << " of " << all;
 }
 
