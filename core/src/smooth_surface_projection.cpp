@@ -22,25 +22,20 @@ namespace {
 
 constexpr double kSnap = 1e-9;  // barycentric weights below this are exactly 0 (lattice points)
 
-// Distance from p to the segment [a, b] and the closest point.
-double segmentDistance(const Vec3& p, const Capsule& c, Vec3& closest) {
-  const Vec3 ab = sub(c.b, c.a);
-  const double l2 = norm2(ab);
-  double t = 0.0;
-  if (l2 > 0) t = std::clamp(dot(sub(p, c.a), ab) / l2, 0.0, 1.0);
-  closest = add(c.a, scale(ab, t));
-  return dist(p, closest);
-}
-
-// The same with a, b - a and |b - a|^2 known: the same operations in the same order. Inlined
-// (the scans call it per capsule: the call and the closest point through memory cost a quarter
-// of a projection).
+// Distance from p to the segment [a, a + ab] (|ab|^2 = l2) and the closest point. Inlined (the
+// scans call it per capsule: the call and the closest point through memory cost a quarter of a
+// projection).
 [[gnu::always_inline]] inline double segmentDistanceOf(const Vec3& p, const Vec3& a, const Vec3& ab,
                                                        double l2, Vec3& closest) {
   double t = 0.0;
   if (l2 > 0) t = std::clamp(dot(sub(p, a), ab) / l2, 0.0, 1.0);
   closest = add(a, scale(ab, t));
   return dist(p, closest);
+}
+// The same for a capsule's axis [a, b].
+double segmentDistance(const Vec3& p, const Capsule& c, Vec3& closest) {
+  const Vec3 ab = sub(c.b, c.a);
+  return segmentDistanceOf(p, c.a, ab, norm2(ab), closest);
 }
 
 // static_cast<long long>(std::floor(x)) for finite x within the range of long long, without the
