@@ -127,6 +127,26 @@ TEST(Apply14, WorkersPlansAppliedEarlyGiveTheSerialBytes) {
 namespace tetdrill {
 namespace {
 
+// Every step of a hand path (seed) on each case parallel on 2 threads, against the serial walk:
+// every StepResult and the whole saved state.
+void expectTwoThreadsGiveTheSerialBytes(std::uint32_t seed) {
+  const EveryStepParallel on(false);
+  for (const PathCase& c : cases14()) {
+    core::ErosionParams pn = c.params;
+    pn.threads = 2;
+    core::HierarchicalMesh serial(c.mesh, c.params);
+    core::HierarchicalMesh parallel(c.mesh, pn);
+    const auto path = handPath(90, c.lo, c.hi, c.rMin, c.rMax, seed);
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      const std::string where = c.name + " step " + std::to_string(i);
+      expectSameStep14(parallel.erode(path[i]), serial.erode(path[i]), where);
+      if (::testing::Test::HasFailure()) return;
+    }
+    expectSameState14(parallel, serial, c.name);
+    if (::testing::Test::HasFailure()) return;
+  }
+}
+
 // Session 16: on 2 threads each thread applies its own plans (worker 1, which plans from the
 // front of the near list, while it plans; thread 0 after the join), on the nodes its walk has
 // just read. The bytes are the serial walk's, the worker's plans are applied early, and nearly
@@ -137,23 +157,8 @@ TEST(Apply16, OnTwoThreadsEachThreadAppliesItsOwnPlans) {
   const std::uint64_t own0 = core::hierarchy::ownAppliedRootsForTest(&all0, &taken0);
   core::hierarchy::earlyAppliedRootsForTest(&workers0);
   const std::uint64_t steps0 = core::hierarchy::parallelStepsForTest();
-  {
-    const EveryStepParallel on(false);
-    for (const PathCase& c : cases14()) {
-      core::ErosionParams pn = c.params;
-      pn.threads = 2;
-      core::HierarchicalMesh serial(c.mesh, c.params);
-      core::HierarchicalMesh parallel(c.mesh, pn);
-      const auto path = handPath(90, c.lo, c.hi, c.rMin, c.rMax, 7);
-      for (std::size_t i = 0; i < path.size(); ++i) {
-        const std::string where = c.name + " step " + std::to_string(i);
-        expectSameStep14(parallel.erode(path[i]), serial.erode(path[i]), where);
-        if (HasFailure()) return;
-      }
-      expectSameState14(parallel, serial, c.name);
-      if (HasFailure()) return;
-    }
-  }
+  expectTwoThreadsGiveTheSerialBytes(7);
+  if (::testing::Test::HasFailure()) return;
   std::uint64_t all1 = 0, workers1 = 0, taken1 = 0;
   const std::uint64_t own = core::hierarchy::ownAppliedRootsForTest(&all1, &taken1) - own0;
   // The roots the worker took from the back of thread 0's range (session 17) are thread 0's to
@@ -192,23 +197,7 @@ TEST(Apply17, TheApplierWaitsOnlyForTheNeighboursOfItsRoot) {
   const std::uint64_t mismatches0 = core::hierarchy::earlyBarMismatchesForTest(&checked0);
   const std::uint64_t ahead0 = core::hierarchy::aheadAppliesForTest();
   const std::uint64_t early0 = core::hierarchy::earlyAppliedRootsForTest(&workers0);
-  {
-    const EveryStepParallel on(false);
-    for (const PathCase& c : cases14()) {
-      core::ErosionParams pn = c.params;
-      pn.threads = 2;
-      core::HierarchicalMesh serial(c.mesh, c.params);
-      core::HierarchicalMesh parallel(c.mesh, pn);
-      const auto path = handPath(90, c.lo, c.hi, c.rMin, c.rMax, 5);
-      for (std::size_t i = 0; i < path.size(); ++i) {
-        const std::string where = c.name + " step " + std::to_string(i);
-        expectSameStep14(parallel.erode(path[i]), serial.erode(path[i]), where);
-        if (HasFailure()) break;
-      }
-      if (!HasFailure()) expectSameState14(parallel, serial, c.name);
-      if (HasFailure()) break;
-    }
-  }
+  expectTwoThreadsGiveTheSerialBytes(5);
   std::uint64_t checked1 = 0;
   const std::uint64_t mismatches =
       core::hierarchy::earlyBarMismatchesForTest(&checked1) - mismatches0;
