@@ -62,7 +62,9 @@ void ChunkedSurface::RootTris::drop(std::uint64_t cells) {
 }
 
 void ChunkedSurface::Floats::grow() {
-  const std::size_t cap = std::max<std::size_t>(2 * cap_, 9 * 64);
+  // From 8 triangles (most roots of a mesh show a few): the memory first touched is most of
+  // what loading a mesh costs.
+  const std::size_t cap = std::max<std::size_t>(2 * cap_, 9 * 8);
   // Not initialised: only [0, n_) is read.
   auto* q = static_cast<float*>(mr_->allocate(cap * sizeof(float), alignof(float)));
   if (n_ > 0) std::memcpy(q, p_, n_ * sizeof(float));

@@ -266,6 +266,9 @@ class ChunkedSurface {
     SmoothCorner& add(const core::Vec3& p, std::uint32_t h);
     /// Removes entry k (its slot is dead until add() reuses it).
     void remove(std::size_t k);
+    /// Room for k more entries: add() then grows neither the index nor the entries (pointers to
+    /// entries stay valid).
+    void makeRoom(std::size_t k);
     void growIndex();
   };
 

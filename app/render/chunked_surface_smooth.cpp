@@ -52,8 +52,9 @@ void ChunkedSurface::SmoothCorners::growIndex() {
   std::pmr::vector<std::uint64_t> old(index.get_allocator());
   old.swap(index);
   // Four times larger: a root near the burr gains corners on every step, and each growth
-  // rehashes every slot and moves every entry (at most half and at least an eighth full).
-  index.assign(std::max<std::size_t>(64, 4 * old.size()), 0);
+  // rehashes every slot (at most half and at least an eighth full). Small at first: most roots
+  // of a mesh hold a few corners (16 slots: 128 bytes).
+  index.assign(std::max<std::size_t>(16, 4 * old.size()), 0);
   const std::size_t mask = index.size() - 1;
   for (const std::uint64_t v : old) {
     if (v == 0) continue;
@@ -61,7 +62,15 @@ void ChunkedSurface::SmoothCorners::growIndex() {
     while (index[i] != 0) i = (i + 1) & mask;
     index[i] = v;
   }
-  if (entries.capacity() < index.size() / 2) entries.reserve(index.size() / 2);
+}
+
+void ChunkedSurface::SmoothCorners::makeRoom(std::size_t k) {
+  if (2 * (entries.size() + k) > index.size()) growIndex();
+  // The entries double on their own, not with the index: reserving the index's half (four times
+  // larger at each growth) left 2.4 times the corners a loaded mesh has (1.2 GB for the carved
+  // Philips; set_mesh_ms is mostly first touches of memory).
+  if (entries.capacity() < entries.size() + k)
+    entries.reserve(std::max({std::size_t{4}, 2 * entries.capacity(), entries.size() + k}));
 }
 
 void ChunkedSurface::SmoothCorners::remove(std::size_t k) {
@@ -95,9 +104,9 @@ void ChunkedSurface::smoothPositions(SmoothCorners& sc, const core::VisibleTrian
                                      SurfaceShading::CornerMemo* memo[3],
                                      std::array<std::uint32_t, 3>& ids) {
   counts_.cornerLookups += 3;
-  // Room for three more entries first: no miss below grows the index (and with it the entries),
-  // so the memo pointers stay valid.
-  if (2 * (sc.entries.size() + 3) > sc.index.size()) sc.growIndex();
+  // Room for three more entries first: no miss below grows the index or the entries, so the
+  // memo pointers stay valid.
+  sc.makeRoom(3);
   for (int k = 0; k < 3; ++k) {
     const core::Vec3& p = t.corners[k];
     const std::uint32_t h = cornerHash(p);
@@ -132,7 +141,7 @@ void ChunkedSurface::exactCorners(SmoothCorners& sc, const core::VisibleTriangle
                                   SurfaceShading::CornerMemo* memo[3],
                                   std::array<std::uint32_t, 3>& ids) {
   counts_.exactCornerLookups += 3;
-  if (2 * (sc.entries.size() + 3) > sc.index.size()) sc.growIndex();  // memo pointers stay valid
+  sc.makeRoom(3);  // memo pointers stay valid
   for (int k = 0; k < 3; ++k) {
     const core::Vec3& p = t.corners[k];
     const std::uint32_t h = cornerHash(p);
