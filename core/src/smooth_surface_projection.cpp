@@ -79,15 +79,14 @@ bool beyond(const Vec3& p, const std::array<double, 4>& b, double limit) {
   return dx * dx + dy * dy + dz * dz > lim * lim;
 }
 
-bool addPlane(std::vector<Vec3>& planes, const Vec3& n) {
-  for (const Vec3& m : planes) {
-    if (dot(m, n) > 1.0 - 1e-9) return false;
-  }
-  planes.push_back(n);
-  return true;
-}
-
 }  // namespace
+
+void SmoothProjector::PlaneSet::add(const Vec3& m) {
+  for (int k = 0; k < count; ++k) {
+    if (dot(n[k], m) > 1.0 - 1e-9) return;
+  }
+  if (count < 3) n[count++] = m;  // a fourth plane changes nothing read (count stays 3)
+}
 
 // ---- SweptBoundary -----------------------------------------------------------------------
 
@@ -470,6 +469,8 @@ SmoothProjector::SmoothProjector(const HierarchicalMesh& mesh, std::span<const C
   boundaryFace_.assign(roots_.numTets(), {0, 0, 0, 0});
   faceNormal_.assign(roots_.numTets() * 4, Vec3{0.0, 0.0, 0.0});
   const auto n = static_cast<std::uint64_t>(roots_.numPoints());
+  vertexPlanes_.assign(roots_.numPoints(), PlaneSet{});
+  edgePlanes_.reserve(3 * adj.boundary.size() / 2 + 1);  // each boundary edge in two faces
   for (const FaceRef& f : adj.boundary) {
     const auto& t = roots_.tets[f.tet];
     std::array<std::uint32_t, 3> v{};
@@ -483,10 +484,10 @@ SmoothProjector::SmoothProjector(const HierarchicalMesh& mesh, std::span<const C
     boundaryFace_[f.tet][f.face] = 1;
     faceNormal_[4 * std::size_t{f.tet} + f.face] = nrm;
     for (int a = 0; a < 3; ++a) {
-      addPlane(vertexPlanes_[v[a]], nrm);
+      vertexPlanes_[v[a]].add(nrm);
       const std::uint32_t lo = std::min(v[a], v[(a + 1) % 3]);
       const std::uint32_t hi = std::max(v[a], v[(a + 1) % 3]);
-      addPlane(edgePlanes_[lo * n + hi], nrm);
+      edgePlanes_[lo * n + hi].add(nrm);
     }
   }
 }
@@ -537,7 +538,7 @@ SurfaceConstraint SmoothProjector::constraintOfSimplex(std::uint32_t root,
     }
     return c;
   }
-  const std::vector<Vec3>* planes = nullptr;
+  const PlaneSet* planes = nullptr;
   if (count == 2) {
     const int j0 = std::countr_zero(static_cast<unsigned>(simplex));
     const int j1 = std::countr_zero(static_cast<unsigned>(simplex & (simplex - 1u)));
@@ -546,12 +547,11 @@ SurfaceConstraint SmoothProjector::constraintOfSimplex(std::uint32_t root,
     const auto it = edgePlanes_.find(lo * static_cast<std::uint64_t>(roots_.numPoints()) + hi);
     if (it != edgePlanes_.end()) planes = &it->second;
   } else if (count == 1) {
-    const auto it = vertexPlanes_.find(t[std::countr_zero(static_cast<unsigned>(simplex))]);
-    if (it != vertexPlanes_.end()) planes = &it->second;
+    planes = &vertexPlanes_[t[std::countr_zero(static_cast<unsigned>(simplex))]];
   }
   if (!planes) return c;
-  c.planes = static_cast<int>(std::min<std::size_t>(planes->size(), 3));
-  for (int k = 0; k < std::min(c.planes, 2); ++k) c.normal[k] = (*planes)[k];
+  c.planes = planes->count;
+  for (int k = 0; k < std::min(c.planes, 2); ++k) c.normal[k] = planes->n[k];
   return c;
 }
 

@@ -206,10 +206,18 @@ class SmoothProjector {
   TetMesh roots_;  // a copy: renderers keep the projector, not the mesh
   SweptBoundary swept_;
   double band_ = 0.0;
-  /// Boundary planes through each root-mesh vertex and edge (outward unit normals, coplanar
-  /// faces merged); key of an edge: lo * numPoints + hi.
-  std::unordered_map<std::uint32_t, std::vector<Vec3>> vertexPlanes_;
-  std::unordered_map<std::uint64_t, std::vector<Vec3>> edgePlanes_;
+  /// Distinct boundary planes through a vertex or an edge, the first three (constraintOfSimplex
+  /// reads how many, at most 3, and the first two): no allocation per vertex and edge.
+  struct PlaneSet {
+    std::array<Vec3, 3> n{};
+    int count = 0;
+    /// Adds outward unit normal m unless a kept plane has it (coplanar faces merged) or 3 are.
+    void add(const Vec3& m);
+  };
+  /// Boundary planes through each root-mesh vertex (by vertex) and edge (outward unit normals,
+  /// coplanar faces merged); key of an edge: lo * numPoints + hi.
+  std::vector<PlaneSet> vertexPlanes_;
+  std::unordered_map<std::uint64_t, PlaneSet> edgePlanes_;
   std::vector<std::array<std::int8_t, 4>> boundaryFace_;  ///< per root, per face: 1 on boundary
   std::vector<Vec3> faceNormal_;                          ///< per root * 4 + face (outward)
 };
