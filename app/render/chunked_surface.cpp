@@ -62,9 +62,10 @@ void ChunkedSurface::RootTris::drop(std::uint64_t cells) {
 }
 
 void ChunkedSurface::Floats::grow() {
-  // From 8 triangles (most roots of a mesh show a few): the memory first touched is most of
-  // what loading a mesh costs.
-  const std::size_t cap = std::max<std::size_t>(2 * cap_, 9 * 8);
+  // From 7 triangles (most roots of a mesh show a few): the memory first touched is most of
+  // what loading a mesh costs. A power of two bytes, as the pool's blocks are: a multiple of 9
+  // floats (36 bytes a triangle) is just past one, and took a block 1.78 times its size.
+  const std::size_t cap = std::max<std::size_t>(2 * cap_, 64);
   // Not initialised: only [0, n_) is read.
   auto* q = static_cast<float*>(mr_->allocate(cap * sizeof(float), alignof(float)));
   if (n_ > 0) std::memcpy(q, p_, n_ * sizeof(float));
