@@ -198,9 +198,9 @@ std::uint64_t parallelStepsForTest();
 // *walked (if not null) the number of steps it walked so far.
 std::uint64_t lastStepWorkForTest(std::uint64_t* walked = nullptr);
 // Test hooks (process-wide) of the early apply (erosion_parallel.cpp, laterNeighbours,
-// fitsCapacity): at
-// most `roots` roots per step are applied while the workers plan (0: none; returns the previous
-// limit), as when the pool's capacity runs out mid-step; and the roots applied early so far.
+// fitsCapacity): at most `roots` roots per step are applied while the workers plan (0: none;
+// returns the previous limit), as when the pool's capacity runs out mid-step; and the roots
+// applied early so far.
 // *workers (if not null): of those, the roots a worker planned.
 std::size_t setEarlyApplyLimitForTest(std::size_t roots);
 std::uint64_t earlyAppliedRootsForTest(std::uint64_t* workers = nullptr);

@@ -66,25 +66,23 @@ inline haptics::SimulationStats runCube12DeviceSession(
   cfg.stepSurfaceQueueCapacity = capacity;
   cfg.moreRenderCells = scene.rootsNearCopy();
   haptics::Simulator* sim = nullptr;
-  // Takes the queued entries, shows them merged (unless `show` is off); returns how many.
-  auto drain = [&](bool show) {
-    std::vector<std::unique_ptr<haptics::StepSurface>> batch;
-    std::unique_ptr<haptics::StepSurface> one;
-    while (sim->popStepSurface(one)) batch.push_back(std::move(one));
-    if (show && !batch.empty()) render::showStepSurface(scene, haptics::mergeStepSurfaces(batch));
-    return batch.size();
-  };
   std::size_t steps = 0;
   cfg.onCollisionStep = [&](const haptics::CollisionStepInfo&) {
-    if (++steps % static_cast<std::size_t>(frameSteps) == 0) drain(true);
+    if (++steps % static_cast<std::size_t>(frameSteps) == 0) {
+      render::showQueuedStepSurfaces(scene, *sim);
+    }
   };
   haptics::Simulator simulator(std::move(mesh), device, cfg);
   sim = &simulator;
   const haptics::SimulationStats st = simulator.runDeterministic();
   // DeviceDrill::finish(): the steps after the last frame, then what is still owed (or, left
   // out, only taken from the queue).
-  const std::size_t left =
-      end.show ? render::showStepSurfacesAfterRun(scene, simulator) : drain(false);
+  std::size_t left = 0;
+  if (end.show) {
+    left = render::showStepSurfacesAfterRun(scene, simulator);
+  } else {
+    for (std::unique_ptr<haptics::StepSurface> one; simulator.popStepSurface(one);) ++left;
+  }
   if (entriesAtEnd != nullptr) *entriesAtEnd = left;
   atEnd(simulator.mesh());
   return st;
