@@ -39,7 +39,7 @@ inline bool refinable(const ErosionParams& params, int depth, const std::array<V
 // of a parallel step): a node whose 8 children are all erased collapses (when the strategy
 // collapses), else its kMayShow hint learns about its children.
 inline void settleNode(HierarchyState& h, std::uint64_t slot, bool allErased, bool collapses) {
-  std::vector<std::uint32_t>& pool = h.pool;
+  StateVector& pool = h.pool;
   if (allErased && collapses) {
     // Collapse a fully erased subtree: same region, less memory.
     h.freeBlocks.push_back(pool[slot] & kBlockMask);

@@ -44,8 +44,8 @@ template <class T>
 void put(std::ostream& out, const T& v) {
   out.write(reinterpret_cast<const char*>(&v), sizeof(T));
 }
-template <class T>
-void putVec(std::ostream& out, const std::vector<T>& v) {
+template <class T, class A>
+void putVec(std::ostream& out, const std::vector<T, A>& v) {
   put<std::uint64_t>(out, v.size());
   if (!v.empty()) {
     out.write(reinterpret_cast<const char*>(v.data()),
@@ -141,7 +141,7 @@ HierarchicalMesh HierarchicalMesh::load(std::istream& in, const char* what) {
     if (b >= nBlocks || used[b]) rd.fail("corrupt (free list)");
     used[b] = 1;
   }
-  m.pool = std::move(pool);
+  m.pool.assign(pool.begin(), pool.end());
   m.freeBlocks = std::move(freeBlocks);
   // Walk every hierarchy from its root (iteratively, depth bounded by dMax).
   struct Item {

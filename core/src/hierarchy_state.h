@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "erosion_threads.h"
+#include "huge_page_allocator.h"
 #include "root_grid.h"
 #include "tetdrill/core/error.h"
 #include "tetdrill/core/hierarchical_mesh.h"
@@ -39,6 +40,9 @@ using scheme::kMaxDepth;
 using scheme::Lattice;
 
 inline const scheme::Tables& kTab = scheme::tables();
+
+// The node pool's and the planes' storage (huge_page_allocator.h).
+using StateVector = std::vector<std::uint32_t, HugePageAllocator<std::uint32_t>>;
 
 // ---- node state bits -------------------------------------------------------------------------
 inline constexpr std::uint32_t kInternal = 1u << 31;
@@ -106,7 +110,7 @@ struct HierarchyState {
   // Used by locate() only (neighbours.cpp; see doc/02-erosion.md, "Tree Table").
   std::shared_ptr<const TreeTable> treeTable;
   // pool[r] (r < nRoots) is root r; block b is pool[nRoots + 8b .. + 7].
-  std::vector<std::uint32_t> pool;
+  StateVector pool;
   std::vector<std::uint32_t> freeBlocks;
   std::vector<std::uint64_t> liveUnits;  // per root, in units of rootVolume / 8^kMaxDepth
   std::vector<double> rootVolume;
@@ -149,7 +153,7 @@ struct HierarchyState {
   // of that node that a plain step could change (packed direction and level; kNoPlane: none).
   // Meaningful only while !planesStale; a new or reused block has none.
   static constexpr std::uint32_t kNoPlane = 0;
-  std::vector<std::uint32_t> planes;
+  StateVector planes;
   bool planesStale = true;
   double planeRange = 1.0;      // 1 + (a bit more than) the largest |point| of the mesh
   double planeStepLimit = 0.0;  // the longest step (axis length, mm) that uses the planes
