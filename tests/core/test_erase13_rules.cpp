@@ -47,7 +47,9 @@ std::vector<PathCase> cases() {
 
 // What a rule wrote.
 struct Written {
-  std::vector<std::uint32_t> pool, freeBlocks, planes;
+  hc::StateVector pool;
+  std::vector<std::uint32_t> freeBlocks;
+  hc::StateVector planes;
   std::vector<std::uint64_t> liveUnits;
   std::vector<std::pair<std::uint32_t, std::uint64_t>> changed;
   bool operator==(const Written& o) const {

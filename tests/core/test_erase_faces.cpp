@@ -73,7 +73,7 @@ std::uint32_t visibleFromStates(const hc::HierarchyState& h, const Leaf& l) {
 
 // What an erasure wrote: the pool, the live volume and the changed roots with their cells.
 struct Written {
-  std::vector<std::uint32_t> pool;
+  hc::StateVector pool;
   std::vector<std::uint64_t> liveUnits;
   std::vector<std::pair<std::uint32_t, std::uint64_t>> changed;
 };
@@ -138,7 +138,7 @@ TEST(EraseFaces, SkippingFacesWritesWhatTheGeneralRuleWrites) {
         ASSERT_TRUE(hc::locate(h, l.root, l.index, slot, depth, refs));
         const std::uint32_t faces = hc::eraseRuleFaces(h.pool[l.slot], depth, c.params.dMax);
         skipped += static_cast<std::uint64_t>(4 - __builtin_popcount(faces));
-        const std::vector<std::uint32_t> pool0 = h.pool;
+        const hc::StateVector pool0 = h.pool;
         const std::vector<std::uint64_t> units0 = h.liveUnits;
         h.clearChanged();
         hc::eraseLeaf(h, l.root, slot, l.index, depth, refs);
