@@ -62,11 +62,11 @@ struct Reader {
     if (!in.read(reinterpret_cast<char*>(&v), sizeof(T))) fail("truncated");
     return v;
   }
-  template <class T>
-  std::vector<T> getVec(std::uint64_t maxCount) {
+  template <class T, class Vector = std::vector<T>>
+  Vector getVec(std::uint64_t maxCount) {
     const auto n = get<std::uint64_t>();
     if (n > maxCount) fail("corrupt (array too long)");
-    std::vector<T> v;
+    Vector v;
     // Read in chunks so that a corrupt length cannot allocate more than the stream holds.
     constexpr std::uint64_t kChunk = 1 << 20;
     for (std::uint64_t done = 0; done < n;) {
@@ -122,7 +122,7 @@ HierarchicalMesh HierarchicalMesh::load(std::istream& in, const char* what) {
   mesh.tets = rd.getVec<std::array<std::uint32_t, 4>>(kMax);
   mesh.density = rd.getVec<float>(kMax);
   mesh.material = rd.getVec<std::int32_t>(kMax);
-  std::vector<std::uint32_t> pool = rd.getVec<std::uint32_t>(kMax);
+  hierarchy::StateVector pool = rd.getVec<std::uint32_t, hierarchy::StateVector>(kMax);
   std::vector<std::uint32_t> freeBlocks = rd.getVec<std::uint32_t>(kMax);
   HierarchicalMesh h = [&]() {
     try {
@@ -141,7 +141,7 @@ HierarchicalMesh HierarchicalMesh::load(std::istream& in, const char* what) {
     if (b >= nBlocks || used[b]) rd.fail("corrupt (free list)");
     used[b] = 1;
   }
-  m.pool.assign(pool.begin(), pool.end());
+  m.pool = std::move(pool);
   m.freeBlocks = std::move(freeBlocks);
   // Walk every hierarchy from its root (iteratively, depth bounded by dMax).
   struct Item {
