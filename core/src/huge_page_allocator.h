@@ -8,6 +8,11 @@
 // never more than what was asked for (stats().bytes stays true). Where the kernel gives no huge
 // page, or off Linux, it is a plain aligned allocation. A hint only: the contents and every
 // result are the same.
+//
+// tetdrill_render has its own HugePageResource (app/render/surface_arena.h) for its surface
+// arena. It is not used here: it rounds every block up to whole 2 MiB pages and advises them all,
+// which a pool whose capacity bytesPerNode counts must not do, and core does not link the
+// renderer.
 #pragma once
 #include <cstddef>
 #include <cstdlib>
@@ -21,10 +26,12 @@ namespace tetdrill::core::hierarchy {
 
 inline constexpr std::size_t kHugePage = std::size_t{2} << 20;
 
-// Allocates `bytes` (> 0): 2 MiB aligned and advised when it spans at least two huge pages (one
-// would waste most of its alignment on a small array), else from operator new.
+// Whether a block of `bytes` is 2 MiB aligned and advised: when it spans at least two huge pages
+// (one would waste most of its alignment on a small array). Else it comes from operator new.
+inline bool onHugePages(std::size_t bytes) { return bytes >= 2 * kHugePage; }
+
 inline void* allocateLarge(std::size_t bytes) {
-  if (bytes < 2 * kHugePage) return ::operator new(bytes);
+  if (!onHugePages(bytes)) return ::operator new(bytes);
   void* p = nullptr;
   if (posix_memalign(&p, kHugePage, bytes) != 0) throw std::bad_alloc();
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
@@ -34,7 +41,7 @@ inline void* allocateLarge(std::size_t bytes) {
   return p;
 }
 inline void deallocateLarge(void* p, std::size_t bytes) noexcept {
-  if (bytes < 2 * kHugePage) {
+  if (!onHugePages(bytes)) {
     ::operator delete(p);
   } else {
     std::free(p);

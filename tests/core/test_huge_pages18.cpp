@@ -6,6 +6,7 @@
 // no transparent huge pages or hides smaps, that check is skipped (the alignment is not).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <fstream>
 #include <numeric>
@@ -22,7 +23,7 @@ namespace hc = core::hierarchy;
 
 struct Mapping {
   bool found = false;
-  std::uintptr_t begin = 0, end = 0;
+  std::uintptr_t end = 0;
   bool advised = false;  // VmFlags has "hg" (MADV_HUGEPAGE)
 };
 
@@ -41,7 +42,6 @@ Mapping mappingOf(const void* a) {
       inside = at >= b && at < e;
       if (inside) {
         m.found = true;
-        m.begin = b;
         m.end = e;
       }
       continue;
