@@ -18,6 +18,8 @@
 //                 [--stroke-s S]   (S < 10: erode only the first S seconds, for profiling)
 //                 [--mesh-file MESH.vtu [--dmax D]]...  (more meshes, scored as bones)
 // --threads N: erosion threads (default 1; --sweep runs 1 and 2).
+// Each run also reports core_round_trip_us, the cache-line round trip between two threads just
+// before and after its erosion (round_trip.h): which of the dev VM's modes it ran in.
 #include <sys/resource.h>
 #include <time.h>
 
@@ -36,6 +38,7 @@
 #include "bench_bones.h"
 #include "erosion_reference.h"
 #include "oracle_geometry.h"
+#include "round_trip.h"
 #include "tetdrill/core/hierarchical_mesh.h"
 #include "tetdrill/core/percentile.h"
 #include "tetdrill/core/tet_mesh.h"
@@ -80,12 +83,25 @@ Percentiles percentiles(std::vector<double> us) {
   return p;
 }
 
-/// The case's mesh eroded by `caps` one step each, timed per step (us), in wall and CPU seconds.
+/// The cache-line round trip between two threads now (round_trip.h, at most 20 ms of it), as a
+/// JSON value: the dev VM's second core has a fast and a slow mode, and which one a run had
+/// decides what its 2-thread numbers mean. null with one hardware thread.
+std::string roundTripJson() {
+  const auto us = tetdrill::bench::coreRoundTripUs(20000, std::chrono::milliseconds(20));
+  if (!us) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", *us);
+  return buf;
+}
+
+/// The case's mesh eroded by `caps` one step each, timed per step (us), in wall and CPU seconds,
+/// with the cache-line round trip just before and just after (roundTripJson).
 struct TimedErosion {
   tetdrill::core::HierarchicalMesh hm;
   std::vector<double> us, visited;      // visited: nodes each step tested (incremental erosion)
   std::vector<double> erased, refined;  // nodes each step erased and refined (its real work)
   double wallS = 0, cpuS = 0;
+  std::string roundTripBefore, roundTripAfter;
   TimedErosion(const Case& c, const std::vector<Capsule>& caps, int threads)
       : hm(c.mesh, [&] {
           tetdrill::core::ErosionParams params;
@@ -94,6 +110,7 @@ struct TimedErosion {
           return params;
         }()) {
     us.reserve(caps.size());
+    roundTripBefore = roundTripJson();
     const double cpu0 = cpuSeconds();
     const auto t0 = Clock::now();
     for (const auto& cap : caps) {
@@ -106,6 +123,7 @@ struct TimedErosion {
     }
     wallS = seconds(t0, Clock::now());
     cpuS = cpuSeconds() - cpu0;
+    roundTripAfter = roundTripJson();
   }
 };
 
@@ -309,6 +327,7 @@ void runCase(const Case& c, int stepMs, int threads, bool lastCase) {
     vxUs.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
   }
   const double vxSeconds = seconds(v0, Clock::now());
+  const std::string roundTripAfterVoxels = roundTripJson();
   const double vxRemoved = static_cast<double>(vxRemovedCount) * vs[0] * vs[1] * vs[2];
   std::vector<Vec3> vxVerts;
   for (int k = 0; k < n[2]; ++k)
@@ -347,8 +366,10 @@ void runCase(const Case& c, int stepMs, int threads, bool lastCase) {
 
   std::printf(
       "  {\n    \"mesh\": \"%s\", \"root_tets\": %zu, \"dmax\": %d, \"threads\": %d, "
-      "\"mean_finest_edge_mm\": %.5f,\n",
-      c.name.c_str(), mesh.numTets(), c.dMax, threads, finestEdge);
+      "\"mean_finest_edge_mm\": %.5f,\n    \"core_round_trip_us\": {\"before_tetdrill\": %s, "
+      "\"after_tetdrill\": %s, \"after_voxels\": %s},\n",
+      c.name.c_str(), mesh.numTets(), c.dMax, threads, finestEdge, td.roundTripBefore.c_str(),
+      td.roundTripAfter.c_str(), roundTripAfterVoxels.c_str());
   std::printf(
       "    \"stroke\": {\"duration_s\": %.1f, \"speed_mm_s\": %.1f, \"radius_mm\": %.2f, "
       "\"samples\": %zu, \"step_ms\": %d, \"steps\": %zu},\n",
@@ -412,13 +433,15 @@ void runErosionOnly(const Case& c, int stepMs, double strokeS, int threads, bool
       "\"step_us\": {\"p50\": %.2f, \"p99\": %.2f, \"max\": %.2f, \"median\": %.2f}, "
       "\"removed_mm3\": %.6f, "
       "\"visited_nodes_p50\": %.0f, \"erased_nodes_p50\": %.0f, \"refined_nodes_p50\": %.0f, "
-      "\"nodes\": %llu, \"bytes_per_node\": %.3f, \"state_hash\": \"%016llx\"}%s\n",
+      "\"nodes\": %llu, \"bytes_per_node\": %.3f, \"state_hash\": \"%016llx\", "
+      "\"core_round_trip_us\": {\"before\": %s, \"after\": %s}}%s\n",
       c.name.c_str(), c.mesh.numTets(), c.dMax, threads, stepMs, caps.size(), strokeSeconds, wall,
       cpu, strokeSeconds / wall, strokeSeconds / cpu, p.p50, p.p99, p.max, p.p50,
       hm.initialVolumeMm3() - hm.remainingVolumeMm3(), percentiles(td.visited).p50,
       percentiles(td.erased).p50, percentiles(td.refined).p50,
       static_cast<unsigned long long>(st.nodes), st.bytesPerNode,
-      static_cast<unsigned long long>(hash), last ? "" : ",");
+      static_cast<unsigned long long>(hash), td.roundTripBefore.c_str(), td.roundTripAfter.c_str(),
+      last ? "" : ",");
   std::fflush(stdout);
 }
 

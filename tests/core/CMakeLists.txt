@@ -35,14 +35,17 @@ tetdrill_add_gtest(tetdrill_smooth_surface_tests
   TIMEOUT 300)
 
 # Erosion on several threads (issue 10): own executable, so the TSan preset can build it alone.
+# test_round_trip19: the benchmarks' measure of the cache-line round trip between two threads.
 tetdrill_add_gtest(tetdrill_parallel_erosion_tests
   SOURCES test_parallel_erosion.cpp test_erosion_threads.cpp
-          test_apply14_worker_plans.cpp
+          test_apply14_worker_plans.cpp test_round_trip19.cpp
   LIBS tetdrill_core
   LABELS core
   TIMEOUT 300)
-# The threshold and pool test hooks (erosion.h, erosion_threads.h) are internal to core.
-target_include_directories(tetdrill_parallel_erosion_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+# The threshold and pool test hooks (erosion.h, erosion_threads.h) are internal to core; the
+# round trip is the benchmarks' (bench/round_trip.h).
+target_include_directories(tetdrill_parallel_erosion_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src
+                                                                   ${PROJECT_SOURCE_DIR}/bench)
 
 # The smooth cut's guard (issue 16: what renderers cache smooth corners by), random strokes, and
 # one projection's fast paths against the plain rule (its oracle uses core/src's helpers).
