@@ -27,14 +27,12 @@ inline std::optional<double> coreRoundTripUs(long trips, std::chrono::millisecon
   });
   const auto t0 = std::chrono::steady_clock::now();
   long done = 0;
-  for (; done < trips; ++done) {
+  while (done < trips) {
     word.store(1, std::memory_order_release);
     while (word.load(std::memory_order_acquire) != 0) {
     }
-    if ((done & 63) == 63 && std::chrono::steady_clock::now() - t0 > budget) {
-      ++done;
-      break;
-    }
+    ++done;
+    if (done % 64 == 0 && std::chrono::steady_clock::now() - t0 > budget) break;
   }
   const auto t1 = std::chrono::steady_clock::now();
   stop.store(true, std::memory_order_relaxed);
