@@ -85,7 +85,8 @@ Percentiles percentiles(std::vector<double> us) {
 
 /// The cache-line round trip between two threads now (round_trip.h, at most 20 ms of it), as a
 /// JSON value: the dev VM's second core has a fast and a slow mode, and which one a run had
-/// decides what its 2-thread numbers mean. null with one hardware thread.
+/// decides what its 2-thread numbers mean. null when the process may use
+/// only one CPU (`taskset -c 1`).
 std::string roundTripJson() {
   const auto us = tetdrill::bench::coreRoundTripUs(20000, std::chrono::milliseconds(20));
   if (!us) return "null";

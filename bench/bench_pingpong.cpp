@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   for (int run = 0; run < 5; ++run) {
     const auto rt = tetdrill::bench::coreRoundTripUs(trips, std::chrono::hours(1));
     if (!rt) {
-      std::fprintf(stderr, "bench_pingpong: needs two hardware threads\n");
+      std::fprintf(stderr, "bench_pingpong: needs two usable CPUs\n");
       return 1;
     }
     us.push_back(*rt);

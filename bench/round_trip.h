@@ -8,13 +8,28 @@
 #include <optional>
 #include <thread>
 
+#include <sched.h>
+
 namespace tetdrill::bench {
 
+// The CPUs this thread may run on (its affinity mask: `taskset -c 1` leaves one, whatever
+// std::thread::hardware_concurrency says); a new thread inherits the mask.
+inline int usableCpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) != 0) {
+    return static_cast<int>(std::thread::hardware_concurrency());
+  }
+  return CPU_COUNT(&set);
+}
+
 // Microseconds per round trip over `trips` round trips (the caller sets the word to 1, the other
-// thread sets it back to 0), or fewer when `budget` runs out first (checked every 64 trips).
-// Empty with a single hardware thread, where each round trip would wait for the scheduler.
+// thread sets it back to 0), or fewer when `budget` runs out first (checked every 64 trips, so
+// that the clock's reads cost little of a round trip). Empty when this thread may use only one CPU
+// (usableCpus), where each round trip would wait for the scheduler's time slice: a bench pinned
+// with `taskset -c 1` once spent about 30 s here (64 time slices a check).
 inline std::optional<double> coreRoundTripUs(long trips, std::chrono::milliseconds budget) {
-  if (trips <= 0 || std::thread::hardware_concurrency() < 2) return std::nullopt;
+  if (trips <= 0 || usableCpus() < 2) return std::nullopt;
   alignas(64) std::atomic<int> word{0};
   alignas(64) std::atomic<bool> stop{false};
   std::thread other([&word, &stop] {
