@@ -89,7 +89,9 @@ struct CollectForBudget {
 // read-only, into one of these buffers; a serial pass then applies the plans in root order.
 struct PlanOp {
   // kPlane: the cached plane (erosion_walk.h) of the block at `slot` (a virtual one) in `index`.
-  enum Kind : std::uint8_t { kRefine, kTake, kKeep, kSettle, kCollapse, kPlane };
+  // kTakeChild: the take of a live leaf at d_max whose parent's neighbours are refs[refs]
+  // (eraseLimitChild; the parent's refs are recorded once for all its children's takes).
+  enum Kind : std::uint8_t { kRefine, kTake, kKeep, kSettle, kCollapse, kPlane, kTakeChild };
   Kind kind;
   std::int8_t depth;
   std::uint32_t refs;  // kRefine, kTake: the node's neighbours, PlanBuffer::refs[refs]
@@ -135,6 +137,23 @@ struct alignas(64) PlanBuffer {
     changes += kind == PlanOp::kRefine || kind == PlanOp::kTake;
     refines += kind == PlanOp::kRefine;
     ops.push_back({kind, static_cast<std::int8_t>(depth), ri, slot, index});
+  }
+  // The neighbours of a node whose children's kTakeChild ops follow; returns their position.
+  std::uint32_t addRefs(const std::array<NbRef, 4>& nb) {
+    if (guard && refs.size() == refs.capacity()) [[unlikely]] {
+      guard->beforeGrow();
+    }
+    refs.push_back(nb);
+    return static_cast<std::uint32_t>(refs.size() - 1);
+  }
+  // The take of live leaf `slot` (node `index` at `depth` >= d_max), a child of the node whose
+  // neighbours addRefs stored at parentRefs.
+  void addChildTake(std::uint64_t slot, std::uint64_t index, int depth, std::uint32_t parentRefs) {
+    if (guard && ops.size() == ops.capacity()) [[unlikely]] {
+      guard->beforeGrow();
+    }
+    ++changes;
+    ops.push_back({PlanOp::kTakeChild, static_cast<std::int8_t>(depth), parentRefs, slot, index});
   }
 };
 // Where root near[i]'s plan lies: ops [begin, end) of buffer `buffer`, `refines` of them kRefine.

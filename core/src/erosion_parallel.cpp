@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <limits>
 #include <thread>
 
 #include "erosion_threads.h"
@@ -63,6 +64,8 @@ void applyPlan(HierarchyState& h, std::uint32_t r, const PlanBuffer& b, const Ro
     const std::uint64_t v = slot & ~kVirtual;
     return vbase[v >> 3] + (v & 7);
   };
+  ParentNeighbourPaths paths;  // kTakeChild: the neighbour paths of the parent refs[pathsOf]
+  std::uint32_t pathsOf = std::numeric_limits<std::uint32_t>::max();
   for (std::size_t i = rp.begin; i < rp.end; ++i) {
     const PlanOp& op = b.ops[i];
     if (i + kApplyAhead < rp.end) {
@@ -84,6 +87,16 @@ void applyPlan(HierarchyState& h, std::uint32_t r, const PlanBuffer& b, const Ro
         } else {
           eraseLeaf(h, r, slot, op.index, op.depth, b.refs[op.refs]);
         }
+        break;
+      case PlanOp::kTakeChild:
+        // The serial walk keeps one ParentNeighbourPaths per visit of the parent: its children's
+        // takes share refs[op.refs].
+        if (op.refs != pathsOf) {
+          paths.reached = {-1, -1, -1, -1};
+          pathsOf = op.refs;
+        }
+        eraseLimitChild(h, r, slot, op.index, op.depth, b.refs[op.refs],
+                        scheme::childNumber(op.index), paths);
         break;
       case PlanOp::kKeep:
         if (h.step) ++h.step->protectedLeaves;

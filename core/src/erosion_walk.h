@@ -75,6 +75,7 @@ class FrontierWalk {
       for (int j = 0; j < 3; ++j) mag += std::max(std::abs(tool.a[j]), std::abs(tool.b[j]));
       margin_ = 1e-8 * mag;
       step_ = planeStep(h);
+      invStep_ = 1.0 / step_;
       slack_ = h.params.planeTestSlackMm;
     }
     // The rounding scale of the tests near the limit: 1 + radius + per coordinate the largest |x|
@@ -219,7 +220,11 @@ class FrontierWalk {
   // Stores the plane (direction d, least x . w of what can change below the node: `level`) of
   // the node whose children are at `base`, rounded down by the margin and the quantization.
   void storePlane(std::uint64_t base, std::uint32_t d, double level) {
-    const double q = std::floor((level - margin_ + slack_ + h_.planeRange) / step_);
+    // Times the inverse step rather than over it (the division was ~4 % of the walk). The
+    // product is within an ulp or two of the quotient: where it rounds up to the integer the
+    // quotient lies just below, the level stored exceeds level - margin by those ulps times the
+    // step (~1e-14 mm), far inside the margin (1e-8 of the scale).
+    const double q = std::floor((level - margin_ + slack_ + h_.planeRange) * invStep_);
     std::uint32_t plane = 0;  // below the range: no plane
     if (q >= 1.0) {
       plane = static_cast<std::uint32_t>(std::min(q, static_cast<double>(kLevelMax)))
@@ -311,6 +316,9 @@ class FrontierWalk {
     }
     std::uint32_t goneMask = 0;  // children erased by their visits
     const std::array<NbRef, 4>* myRefs = nullptr;
+    ParentNeighbourPaths paths;  // (serial walk) the neighbour paths of the children's erasures
+    constexpr std::uint32_t kNoPlanRefs = std::numeric_limits<std::uint32_t>::max();
+    std::uint32_t planRefs = kNoPlanRefs;  // (plan mode) where this node's refs were recorded
     for (std::uint32_t w = work; w != 0; w &= w - 1) {
       const int c = std::countr_zero(w);
       const bool leaf = leaves >> c & 1u;
@@ -334,7 +342,19 @@ class FrontierWalk {
         // visit() of a live limit leaf that is inside or has its centroid inside (g2[c] is its
         // segDist2, bit for bit): it is eroded unless protected, then kept.
         if (free(cp)) {
-          gone = take(r, base + c, scheme::childIndex(idx, c), depth + 1, cp, clr);
+          if constexpr (kPlan) {
+            // take() of a leaf, with this node's refs recorded once for all its children.
+            if (planRefs == kNoPlanRefs) planRefs = plan_->addRefs(*myRefs);
+            plan_->addChildTake(base + c, scheme::childIndex(idx, c), depth + 1, planRefs);
+            gone = true;
+          } else if constexpr (std::is_same_v<Strategy, EraseOnContact>) {
+            // EraseOnContact::take of a leaf, from this node's refs (eraseLimitChild).
+            eraseLimitChild(h_, r, base + c, scheme::childIndex(idx, c), depth + 1, *myRefs, c,
+                            paths);
+            gone = true;
+          } else {
+            gone = take(r, base + c, scheme::childIndex(idx, c), depth + 1, cp, clr);
+          }
         } else {
           keep();
         }
@@ -558,6 +578,7 @@ class FrontierWalk {
   bool planes_ = false;
   double margin_ = 0.0;
   double step_ = 1.0;
+  double invStep_ = 1.0;
   double slack_ = 0.0;
   // skippedChildren: how far above the skip half-space a node's corners must be to skip testing
   // its midpoints.

@@ -110,20 +110,62 @@ inline void showNeighbour(HierarchyState& h, std::uint64_t slot, int face, bool 
 // The Erase rule past the walk to the neighbour across `ref` (node (depth, offset), walked to
 // `slot` at depth `reached`): the neighbour's NTree, or the face of the coarser leaf reached that
 // holds ours, becomes visible, and the render cells of what changed are marked.
-inline void showAcross(HierarchyState& h, const NbRef& ref, std::uint64_t slot, int reached,
-                       int depth, std::uint64_t offset, bool exposes, bool& any, bool& grew) {
+inline void showAcross(HierarchyState& h, std::uint32_t nbRoot, int nbFace, std::uint64_t slot,
+                       int reached, int depth, std::uint64_t offset, bool exposes, bool& any,
+                       bool& grew) {
   if (reached < depth) {
     // A coarser leaf covers the neighbour: find its face that contains ours.
-    int face = ref.face;
+    int face = nbFace;
     for (int k = depth - 1; k >= reached; --k) {
       face = kTab.childFace[pathDigit(offset, depth, k)][face].parentFace;
     }
     const std::uint32_t s = h.pool[slot];
     if (face >= 0 && isLiveLeaf(s)) showLeafFace(h, slot, s, face, exposes, any, grew);
   } else {
-    showNeighbour(h, slot, ref.face, exposes, any, grew);
+    showNeighbour(h, slot, nbFace, exposes, any, grew);
   }
-  if (any || grew) h.markCells(ref.root, cellsOfOffset(offset, depth, std::min(reached, depth)));
+  if (any || grew) h.markCells(nbRoot, cellsOfOffset(offset, depth, std::min(reached, depth)));
+}
+
+// The Erase rule across a face inside e's parent, to the sibling `sibling` on its face `face`:
+// in e's block, no walk. Its render cells are e's, which the caller marked, below
+// kRenderCellDepth; its ancestors are e's.
+inline void siblingRule(HierarchyState& h, ErasedNode& e, int sibling, int face, bool exposes) {
+  bool any = false;
+  bool grew = false;
+  const std::uint64_t slot = e.slot - static_cast<std::uint64_t>(scheme::childNumber(e.index)) +
+                             static_cast<std::uint64_t>(sibling);
+  showNeighbour(h, slot, face, exposes, any, grew);
+  if ((any || grew) && e.depth <= kRenderCellDepth) {
+    h.markCells(e.root,
+                cellsOfIndex(scheme::childIndex(scheme::parentIndex(e.index), sibling), e.depth));
+  }
+  if (any && !e.ancestorsMayShow) {
+    e.ancestorsMayShow = true;
+    const int depth = e.depth;
+    const std::uint64_t offset = indexOffset(e.index, depth);
+    std::uint64_t p = e.root;
+    for (int k = 0; k < depth; ++k) {
+      h.pool[p] |= kMayShow;
+      p = h.blockBase(h.pool[p]) + static_cast<std::uint64_t>(pathDigit(offset, depth, k));
+    }
+  }
+}
+
+// The Erase rule to the same-level neighbour (root nbRoot, its face nbFace, node (depth, offset))
+// whose path from its root is slots[0..reached] (walkPathFrom<true>).
+inline void acrossRule(HierarchyState& h, std::uint32_t nbRoot, int nbFace, int depth,
+                       std::uint64_t offset, const std::uint64_t* slots, int reached,
+                       bool exposes) {
+  bool any = false;
+  bool grew = false;
+  const std::uint64_t slot = slots[static_cast<std::size_t>(reached)];
+  // A leaf that shows a face already has kMayShow on its ancestors (see eraseLeafBody).
+  const bool pathMarked = isLiveLeaf(h.pool[slot]) && (h.pool[slot] & kVisMask) != 0;
+  showAcross(h, nbRoot, nbFace, slot, reached, depth, offset, exposes, any, grew);
+  if (any && !pathMarked) {
+    for (int k = 0; k < reached; ++k) h.pool[slots[k]] |= kMayShow;
+  }
 }
 
 // Erase rule (§2.1) for one face of an erased node e: the leaves of NTree(adj(t,i), j) become
@@ -132,28 +174,9 @@ inline void showAcross(HierarchyState& h, const NbRef& ref, std::uint64_t slot, 
 // before): its render cells change.
 void eraseRule(HierarchyState& h, ErasedNode& e, const NbRef& ref, bool exposes) {
   if (ref.root == kNoTet) return;
-  bool any = false;
-  bool grew = false;
   if (ref.root == e.root && e.depth > 0 &&
       scheme::parentIndex(ref.index) == scheme::parentIndex(e.index)) {
-    // A sibling (a face inside the parent): in e's block, no walk. Its render cells are e's,
-    // which the caller marked, below kRenderCellDepth; its ancestors are e's.
-    const std::uint64_t slot = e.slot - static_cast<std::uint64_t>(scheme::childNumber(e.index)) +
-                               static_cast<std::uint64_t>(scheme::childNumber(ref.index));
-    showNeighbour(h, slot, ref.face, exposes, any, grew);
-    if ((any || grew) && e.depth <= kRenderCellDepth) {
-      h.markCells(ref.root, cellsOfIndex(ref.index, e.depth));
-    }
-    if (any && !e.ancestorsMayShow) {
-      e.ancestorsMayShow = true;
-      const int depth = e.depth;
-      const std::uint64_t offset = indexOffset(e.index, depth);
-      std::uint64_t p = e.root;
-      for (int k = 0; k < depth; ++k) {
-        h.pool[p] |= kMayShow;
-        p = h.blockBase(h.pool[p]) + static_cast<std::uint64_t>(pathDigit(offset, depth, k));
-      }
-    }
+    siblingRule(h, e, scheme::childNumber(ref.index), ref.face, exposes);
     return;
   }
   // The path to a same-level neighbour: its depth is e's (none taken from the index), and the
@@ -162,13 +185,7 @@ void eraseRule(HierarchyState& h, ErasedNode& e, const NbRef& ref, bool exposes)
   const int depth = e.depth;
   const std::uint64_t offset = ref.index - kFirstIndex[static_cast<std::size_t>(depth)];
   const int reached = walkPathFrom<true>(h, ref.root, depth, offset, slots.data());
-  const std::uint64_t slot = slots[static_cast<std::size_t>(reached)];
-  // A leaf that shows a face already has kMayShow on its ancestors (see eraseLeafBody).
-  const bool pathMarked = isLiveLeaf(h.pool[slot]) && (h.pool[slot] & kVisMask) != 0;
-  showAcross(h, ref, slot, reached, depth, offset, exposes, any, grew);
-  if (any && !pathMarked) {
-    for (int k = 0; k < reached; ++k) h.pool[slots[k]] |= kMayShow;
-  }
+  acrossRule(h, ref.root, ref.face, depth, offset, slots.data(), reached, exposes);
 }
 
 // The Erase rule's neighbour walk as it was before session 13 (resolvePath: the depth from the
@@ -187,7 +204,7 @@ void eraseRuleReference(HierarchyState& h, ErasedNode& e, const NbRef& ref) {
   std::uint64_t offset = 0;
   const int reached = resolvePath(h, ref, depth, offset, slots.data());
   const std::uint64_t slot = slots[static_cast<std::size_t>(reached)];
-  showAcross(h, ref, slot, reached, depth, offset, true, any, grew);
+  showAcross(h, ref.root, ref.face, slot, reached, depth, offset, true, any, grew);
   if (any) {
     for (int k = 0; k < reached; ++k) h.pool[slots[static_cast<std::size_t>(k)]] |= kMayShow;
   }
@@ -347,6 +364,49 @@ void eraseLeafFacesReference(HierarchyState& h, std::uint32_t r, std::uint64_t s
   ErasedNode e{r, slot, idx, depth};
   for (int f = 0; f < 4; ++f) {
     if (faces & (1u << f)) eraseRuleReference(h, e, refs[f]);
+  }
+}
+
+void eraseLimitChild(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
+                     int depth, const std::array<NbRef, 4>& parentRefs, int c,
+                     ParentNeighbourPaths& paths) {
+  // eraseLeafBody with eraseRuleFaces at d_max, in the same order, each face's neighbour taken
+  // from the parent's as childRefInto takes it, but only its root, face and index, and only for
+  // the faces the rule visits.
+  const std::uint32_t s = h.pool[slot];
+  const std::uint32_t faces = ~s & kVisMask;
+  h.pool[slot] = kErased;
+  h.countErased(r, depth);
+  h.markCells(r, cellsOfIndex(idx, depth));
+  ErasedNode e{r, slot, idx, depth};
+  e.ancestorsMayShow = (s & kVisMask) != 0;
+  for (std::uint32_t m = faces; m != 0; m &= m - 1) {
+    const int f = std::countr_zero(m);
+    const scheme::ChildFace& cf = kTab.childFace[c][f];
+    if (cf.parentFace < 0) {
+      siblingRule(h, e, cf.sibling, cf.siblingMap[static_cast<std::size_t>(f)], true);
+      continue;
+    }
+    const int g = cf.parentFace;
+    const NbRef& p = parentRefs[static_cast<std::size_t>(g)];
+    if (p.root == kNoTet) continue;
+    const scheme::CrossLink& link = crossLink(scheme::vmapCode(p.vmap), c, f);
+    // The neighbour is child link.child of p: the path to p, walked once per parent face,
+    // and one step more.
+    const std::uint64_t pOffset = p.index - kFirstIndex[static_cast<std::size_t>(depth - 1)];
+    std::uint64_t* slots = paths.slots[static_cast<std::size_t>(g)].data();
+    int& pReached = paths.reached[static_cast<std::size_t>(g)];
+    if (pReached < 0) pReached = walkPathFrom<true>(h, p.root, depth - 1, pOffset, slots);
+    int reached = pReached;
+    if (reached == depth - 1) {
+      const std::uint32_t ps = h.pool[slots[reached]];
+      if (isInternal(ps)) {
+        slots[depth] = h.blockBase(ps) + link.child;
+        reached = depth;
+      }
+    }
+    acrossRule(h, p.root, link.vmap[static_cast<std::size_t>(f)], depth, pOffset * 8 + link.child,
+               slots, reached, true);
   }
 }
 

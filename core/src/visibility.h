@@ -45,6 +45,23 @@ void eraseLeafFacesReference(HierarchyState& h, std::uint32_t r, std::uint64_t s
                              std::uint64_t idx, int depth, const std::array<NbRef, 4>& refs,
                              std::uint32_t faces);
 
+// The paths to a node's same-level neighbours across its 4 faces, walked on first use
+// (walkPathFrom<true>; reached < 0: not yet), for the erasures of its children by
+// eraseLimitChild. Valid while no node on them changes between internal and leaf: within one
+// visit of a node whose children are at d_max, whose erasures change only those children.
+struct ParentNeighbourPaths {
+  std::array<int, 4> reached{-1, -1, -1, -1};
+  // Room for one more step: eraseLimitChild writes the child's neighbour at [depth].
+  std::array<std::array<std::uint64_t, kMaxDepth + 1>, 4> slots;  // NOLINT: written when reached
+};
+
+// eraseLeaf of the live leaf child c (in `slot`, node idx at `depth` >= d_max) of a node whose
+// same-level neighbours are parentRefs: the same changes, without building the child's refs, and
+// with each neighbour path walked once per parent face (paths) instead of once per face.
+void eraseLimitChild(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
+                     int depth, const std::array<NbRef, 4>& parentRefs, int c,
+                     ParentNeighbourPaths& paths);
+
 // Erase of an internal node: every live leaf below it at once (the blocks are freed and the node
 // becomes one erased leaf), then the Erase rule on its 4 faces.
 void eraseSubtree(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
