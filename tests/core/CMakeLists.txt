@@ -65,7 +65,7 @@ tetdrill_add_gtest(tetdrill_resolve_path_tests
           test_walk_children.cpp test_erase_faces.cpp test_walk_clearance.cpp
           test_surface_walk_resolve.cpp
           test_session_visibility.cpp test_walk13_shortcuts.cpp test_erase13_rules.cpp
-          test_child_refs16.cpp test_huge_pages18.cpp
+          test_child_refs16.cpp test_huge_pages18.cpp test_erase20_limit_child.cpp
   LIBS tetdrill_core
   LABELS core
   TIMEOUT 300)
