@@ -26,6 +26,7 @@
 #include "neighbours.h"
 #include "oracle_geometry.h"
 #include "oracle_path.h"
+#include "rule_writes.h"
 #include "tetdrill/core/tree_table.h"
 #include "visibility.h"
 
@@ -38,6 +39,9 @@ using test::Leaf;
 using test::liveLeaves;
 
 using test::makeState;
+using test::restoreWrites;
+using test::ruleWrites;
+using Written = test::RuleWrites;
 
 std::vector<PathCase> cases() {
   std::vector<PathCase> out = commonPathCases();
@@ -45,44 +49,17 @@ std::vector<PathCase> cases() {
   return out;
 }
 
-// What a rule wrote.
-struct Written {
-  hc::StateVector pool;
-  std::vector<std::uint32_t> freeBlocks;
-  hc::StateVector planes;
-  std::vector<std::uint64_t> liveUnits;
-  std::vector<std::pair<std::uint32_t, std::uint64_t>> changed;
-  bool operator==(const Written& o) const {
-    return pool == o.pool && freeBlocks == o.freeBlocks && planes == o.planes &&
-           liveUnits == o.liveUnits && changed == o.changed;
-  }
-};
-
-Written written(const hc::HierarchyState& h) {
-  Written w{h.pool, h.freeBlocks, h.planes, h.liveUnits, {}};
-  std::vector<std::uint32_t> roots = h.changed;
-  std::sort(roots.begin(), roots.end());
-  for (const std::uint32_t r : roots) w.changed.emplace_back(r, h.changedCellBits[r]);
-  return w;
-}
-
 // Runs `fast` and `slow` on copies of h's state (h is left as it was); true when they agree.
 template <class Fast, class Slow>
 bool sameWrites(hc::HierarchyState& h, Fast fast, Slow slow) {
-  const Written before = written(h);
-  const auto restore = [&] {
-    h.pool = before.pool;
-    h.freeBlocks = before.freeBlocks;
-    h.planes = before.planes;
-    h.liveUnits = before.liveUnits;
-    h.clearChanged();
-  };
+  const Written before = ruleWrites(h);
+  const auto restore = [&] { restoreWrites(h, before); };
   restore();
   fast();
-  const Written a = written(h);
+  const Written a = ruleWrites(h);
   restore();
   slow();
-  const Written b = written(h);
+  const Written b = ruleWrites(h);
   restore();
   return a == b;
 }

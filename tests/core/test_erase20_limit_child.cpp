@@ -24,6 +24,7 @@
 #include "live_leaves.h"
 #include "neighbours.h"
 #include "oracle_path.h"
+#include "rule_writes.h"
 #include "visibility.h"
 
 namespace tetdrill {
@@ -34,6 +35,9 @@ namespace hc = core::hierarchy;
 using test::Leaf;
 using test::liveLeaves;
 using test::makeState;
+using test::restoreWrites;
+using test::ruleWrites;
+using Written = test::RuleWrites;
 
 // The cases whose limit is d_max alone (the walk's limit-parent visit needs a_min off).
 std::vector<PathCase> cases() {
@@ -43,27 +47,6 @@ std::vector<PathCase> cases() {
   }
   out.push_back(test::kuhn3Case(5));
   return out;
-}
-
-// What the erasures wrote.
-struct Written {
-  hc::StateVector pool;
-  std::vector<std::uint32_t> freeBlocks;
-  hc::StateVector planes;
-  std::vector<std::uint64_t> liveUnits;
-  std::vector<std::pair<std::uint32_t, std::uint64_t>> changed;
-  bool operator==(const Written& o) const {
-    return pool == o.pool && freeBlocks == o.freeBlocks && planes == o.planes &&
-           liveUnits == o.liveUnits && changed == o.changed;
-  }
-};
-
-Written written(const hc::HierarchyState& h) {
-  Written w{h.pool, h.freeBlocks, h.planes, h.liveUnits, {}};
-  std::vector<std::uint32_t> roots = h.changed;
-  std::sort(roots.begin(), roots.end());
-  for (const std::uint32_t r : roots) w.changed.emplace_back(r, h.changedCellBits[r]);
-  return w;
 }
 
 // A node whose children are at d_max, with the children to erase (live leaves, child order).
@@ -123,21 +106,15 @@ TEST(Erase20LimitChild, WritesWhatTheReferenceRuleWrites) {
           std::uint64_t offset = 0;
           coarser += hc::resolvePath(h, pRefs[g], d, offset, slots.data()) < d;
         }
-        const Written before = written(h);
-        const auto restore = [&] {
-          h.pool = before.pool;
-          h.freeBlocks = before.freeBlocks;
-          h.planes = before.planes;
-          h.liveUnits = before.liveUnits;
-          h.clearChanged();
-        };
+        const Written before = ruleWrites(h);
+        const auto restore = [&] { restoreWrites(h, before); };
         restore();
         hc::ParentNeighbourPaths paths;
         for (const int ch : lp.children) {
           hc::eraseLimitChild(h, root, base + ch, core::scheme::childIndex(pIndex, ch), dMax, pRefs,
                               ch, paths);
         }
-        const Written fast = written(h);
+        const Written fast = ruleWrites(h);
         restore();
         for (const int ch : lp.children) {
           const std::uint64_t index = core::scheme::childIndex(pIndex, ch);
@@ -150,7 +127,7 @@ TEST(Erase20LimitChild, WritesWhatTheReferenceRuleWrites) {
           hc::eraseLeafFacesReference(h, root, slot, index, depth, refs,
                                       hc::eraseRuleFaces(h.pool[slot], depth, dMax));
         }
-        const Written slow = written(h);
+        const Written slow = ruleWrites(h);
         restore();
         ASSERT_TRUE(fast == slow) << c.name << " step " << i << " root " << root << " node "
                                   << pIndex << ", " << lp.children.size() << " children";
