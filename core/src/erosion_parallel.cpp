@@ -92,7 +92,7 @@ void applyPlan(HierarchyState& h, std::uint32_t r, const PlanBuffer& b, const Ro
         // The serial walk keeps one ParentNeighbourPaths per visit of the parent: its children's
         // takes share refs[op.refs].
         if (op.refs != pathsOf) {
-          paths.reached = {-1, -1, -1, -1};
+          paths.reset();
           pathsOf = op.refs;
         }
         eraseLimitChild(h, r, slot, op.index, op.depth, b.refs[op.refs],

@@ -342,13 +342,12 @@ class FrontierWalk {
         // visit() of a live limit leaf that is inside or has its centroid inside (g2[c] is its
         // segDist2, bit for bit): it is eroded unless protected, then kept.
         if (free(cp)) {
+          // take() of a leaf, from this node's refs (recorded once for all children in a plan).
           if constexpr (kPlan) {
-            // take() of a leaf, with this node's refs recorded once for all its children.
             if (planRefs == kNoPlanRefs) planRefs = plan_->addRefs(*myRefs);
             plan_->addChildTake(base + c, scheme::childIndex(idx, c), depth + 1, planRefs);
             gone = true;
           } else if constexpr (std::is_same_v<Strategy, EraseOnContact>) {
-            // EraseOnContact::take of a leaf, from this node's refs (eraseLimitChild).
             eraseLimitChild(h_, r, base + c, scheme::childIndex(idx, c), depth + 1, *myRefs, c,
                             paths);
             gone = true;

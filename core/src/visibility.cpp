@@ -211,8 +211,10 @@ void eraseRuleReference(HierarchyState& h, ErasedNode& e, const NbRef& ref) {
 }
 
 // eraseLeafFaces, inlined into eraseLeaf (the walk's call per erased leaf).
-inline void eraseLeafBody(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
-                          int depth, const std::array<NbRef, 4>& refs, std::uint32_t faces) {
+// The erasure of live leaf `slot` before its Erase rule runs (eraseLeafBody, eraseLimitChild):
+// the leaf is marked erased, its volume and render cells counted; returns the node for the rule.
+inline ErasedNode markLeafErased(HierarchyState& h, std::uint32_t r, std::uint64_t slot,
+                                 std::uint64_t idx, int depth) {
   const bool shown = (h.pool[slot] & kVisMask) != 0;
   h.pool[slot] = kErased;
   h.countErased(r, depth);
@@ -221,6 +223,12 @@ inline void eraseLeafBody(HierarchyState& h, std::uint32_t r, std::uint64_t slot
   // A live leaf with a visible face has kMayShow on all its ancestors (the surface walks skip
   // the internal nodes without it): a sibling's rule need not walk them again.
   e.ancestorsMayShow = shown;
+  return e;
+}
+
+inline void eraseLeafBody(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std::uint64_t idx,
+                          int depth, const std::array<NbRef, 4>& refs, std::uint32_t faces) {
+  ErasedNode e = markLeafErased(h, r, slot, idx, depth);
   for (int f = 0; f < 4; ++f) {
     if (faces & (1u << f)) eraseRule(h, e, refs[f], true);
   }
@@ -373,13 +381,8 @@ void eraseLimitChild(HierarchyState& h, std::uint32_t r, std::uint64_t slot, std
   // eraseLeafBody with eraseRuleFaces at d_max, in the same order, each face's neighbour taken
   // from the parent's as childRefInto takes it, but only its root, face and index, and only for
   // the faces the rule visits.
-  const std::uint32_t s = h.pool[slot];
-  const std::uint32_t faces = ~s & kVisMask;
-  h.pool[slot] = kErased;
-  h.countErased(r, depth);
-  h.markCells(r, cellsOfIndex(idx, depth));
-  ErasedNode e{r, slot, idx, depth};
-  e.ancestorsMayShow = (s & kVisMask) != 0;
+  const std::uint32_t faces = ~h.pool[slot] & kVisMask;
+  ErasedNode e = markLeafErased(h, r, slot, idx, depth);
   for (std::uint32_t m = faces; m != 0; m &= m - 1) {
     const int f = std::countr_zero(m);
     const scheme::ChildFace& cf = kTab.childFace[c][f];

@@ -53,6 +53,8 @@ struct ParentNeighbourPaths {
   std::array<int, 4> reached{-1, -1, -1, -1};
   // Room for one more step: eraseLimitChild writes the child's neighbour at [depth].
   std::array<std::array<std::uint64_t, kMaxDepth + 1>, 4> slots;  // NOLINT: written when reached
+  // For the children of another node.
+  void reset() { reached = {-1, -1, -1, -1}; }
 };
 
 // eraseLeaf of the live leaf child c (in `slot`, node idx at `depth` >= d_max) of a node whose
